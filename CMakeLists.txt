@@ -1,0 +1,96 @@
+cmake_minimum_required(VERSION 3.16)
+project(handseg VERSION 0.1.0 DESCRIPTION "Hand segmentation on RGB-D images with a random forest"
+        LANGUAGES CXX)
+
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(HANDSEG_TOP_LEVEL ON)
+else()
+  set(HANDSEG_TOP_LEVEL OFF)
+endif()
+
+option(HANDSEG_BUILD_TESTS "Build the tests" ${HANDSEG_TOP_LEVEL})
+option(HANDSEG_BUILD_TOOLS "Build the handseg command-line tool" ${HANDSEG_TOP_LEVEL})
+option(HANDSEG_BUILD_EXAMPLES "Build the examples" ${HANDSEG_TOP_LEVEL})
+option(HANDSEG_BUILD_BENCHMARKS "Build the benchmarks" ${HANDSEG_TOP_LEVEL})
+option(HANDSEG_INSTALL "Generate the install target" ${HANDSEG_TOP_LEVEL})
+option(HANDSEG_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(HANDSEG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+
+function(handseg_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  if(HANDSEG_WARNINGS_AS_ERRORS)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+if(HANDSEG_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The library: headers, plus a compiled part for file formats, training and data generation.
+add_library(handseg
+  src/forest_trainer.cpp
+  src/model_file.cpp
+)
+add_library(handseg::handseg ALIAS handseg)
+target_compile_features(handseg PUBLIC cxx_std_17)
+set_target_properties(handseg PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME handseg)
+target_include_directories(handseg PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(handseg PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs
+                                     Threads::Threads)
+handseg_warnings(handseg)
+
+if(HANDSEG_BUILD_TOOLS OR HANDSEG_BUILD_TESTS)
+  add_subdirectory(tools/handseg)
+endif()
+
+if(HANDSEG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(HANDSEG_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+if(HANDSEG_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  find_package(OpenCV QUIET COMPONENTS ml)
+  if(benchmark_FOUND AND OpenCV_ml_FOUND)
+    add_subdirectory(benchmarks)
+  else()
+    message(STATUS "handseg: Google Benchmark or OpenCV ml not found, benchmarks are not built")
+  endif()
+endif()
+
+if(HANDSEG_INSTALL)
+  include(CMakePackageConfigHelpers)
+  install(TARGETS handseg EXPORT handsegTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(DIRECTORY include/handseg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT handsegTargets NAMESPACE handseg:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handseg)
+  configure_package_config_file(cmake/handsegConfig.cmake.in
+    ${PROJECT_BINARY_DIR}/handsegConfig.cmake
+    INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handseg)
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/handsegConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/handsegConfig.cmake ${PROJECT_BINARY_DIR}/handsegConfigVersion.cmake
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handseg)
+  if(TARGET handseg_cli)
+    install(TARGETS handseg_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endif()

@@ -1,0 +1,3 @@
+add_executable(handseg_benchmarks features_benchmark.cpp forest_benchmark.cpp)
+target_link_libraries(handseg_benchmarks PRIVATE handseg::handseg benchmark::benchmark_main opencv_ml)
+handseg_warnings(handseg_benchmarks)

@@ -1,0 +1,56 @@
+#pragma once
+// An RGB-D frame: color, depth registered to it, and the camera's intrinsics (SPEC §1).
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <string>
+
+#include "handseg/core/error.hpp"
+
+namespace handseg {
+
+/// A depth value at or below this (0 included) is an invalid measurement (§2.3, §3.1.1).
+constexpr std::uint16_t kInvalidDepthMm = 10;
+
+inline bool is_valid_depth(std::uint16_t depth_mm) { return depth_mm > kInvalidDepthMm; }
+
+/// Pinhole intrinsics of the color camera, in pixels. The default focal length is the
+/// Kinect / Xtion VGA value the thesis uses (§3.2.2); the principal point defaults to the
+/// image centre when negative.
+struct Intrinsics {
+  double fx = 525.0;
+  double fy = 525.0;
+  double cx = -1.0;
+  double cy = -1.0;
+};
+
+/// Color `CV_8UC3` in OpenCV's BGR order, depth `CV_16UC1` in millimetres registered to it.
+struct Frame {
+  cv::Mat color;
+  cv::Mat depth;
+  Intrinsics intrinsics;
+
+  int rows() const { return color.rows; }
+  int cols() const { return color.cols; }
+};
+
+/// Throws `Error` naming `what` (e.g. a file name) when the frame's images are empty, of the
+/// wrong type, or of different sizes.
+inline void validate(const Frame& frame, const std::string& what = "frame") {
+  if (frame.color.empty()) detail::fail(what, ": the color image is empty");
+  if (frame.depth.empty()) detail::fail(what, ": the depth image is empty");
+  if (frame.color.type() != CV_8UC3)
+    detail::fail(what, ": the color image must be 8-bit, 3 channels (CV_8UC3, BGR); got ",
+                 cv::typeToString(frame.color.type()));
+  if (frame.depth.type() != CV_16UC1)
+    detail::fail(what, ": the depth image must be 16-bit, 1 channel (CV_16UC1, millimetres); got ",
+                 cv::typeToString(frame.depth.type()));
+  if (frame.color.size() != frame.depth.size())
+    detail::fail(what, ": color is ", frame.color.cols, "x", frame.color.rows, " but depth is ",
+                 frame.depth.cols, "x", frame.depth.rows, " (they must be registered, same size)");
+  if (!(frame.intrinsics.fx > 0.0) || !(frame.intrinsics.fy > 0.0))
+    detail::fail(what, ": the focal length must be positive");
+}
+
+}  // namespace handseg

@@ -1,0 +1,75 @@
+#pragma once
+// ColorPatch<Space>: the 27 values of a 3x3 patch in one color space (§3.2.1, (3.10)-(3.12)).
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <string>
+
+#include "handseg/core/parallel.hpp"
+#include "handseg/features/color_space.hpp"
+#include "handseg/features/prepared_frame.hpp"
+
+namespace handseg {
+
+template <class Space>
+constexpr std::uint16_t first_plane_of = 0;
+template <>
+constexpr std::uint16_t first_plane_of<RgbSpace> = plane::rgb;
+template <>
+constexpr std::uint16_t first_plane_of<HsvSpace> = plane::hsv;
+template <>
+constexpr std::uint16_t first_plane_of<LabSpace> = plane::lab;
+
+/// Order (3.11): rows m-1, m, m+1; within a row columns n-1, n, n+1; per pixel the three
+/// channels. Pixels outside the image replicate the border (SPEC §2.1).
+template <class Space>
+class ColorPatch {
+ public:
+  static constexpr std::size_t kSize = 27;
+  std::size_t size() const { return kSize; }
+  bool uses_depth() const { return false; }
+  const char* group_name() const { return Space::name; }
+
+  FeatureDescriptor descriptor(std::size_t i) const {
+    FeatureDescriptor d;
+    d.kind = FeatureDescriptor::Kind::PlaneSample;
+    d.plane = static_cast<std::uint16_t>(first_plane_of<Space> + i % 3);
+    d.dy = static_cast<std::int8_t>(static_cast<int>(i / 9) - 1);
+    d.dx = static_cast<std::int8_t>(static_cast<int>((i / 3) % 3) - 1);
+    return d;
+  }
+
+  /// "rgb[dy,dx].r": row and column offset of the patch pixel, then the channel.
+  std::string name(std::size_t i) const {
+    const FeatureDescriptor d = descriptor(i);
+    return std::string(Space::name) + "[" + std::to_string(d.dy) + "," + std::to_string(d.dx) +
+           "]." + Space::channels[i % 3];
+  }
+
+  /// Computes the space's three planes when any of them is needed.
+  void prepare(const Frame& frame, const PlaneMask& needed, PreparedFrame& out, int threads) const {
+    constexpr std::uint16_t first = first_plane_of<Space>;
+    if (!needed[first] && !needed[first + 1] && !needed[first + 2]) return;
+    cv::Mat* planes = &out.planes[first];
+    for (int c = 0; c < 3; ++c) planes[c].create(frame.color.size(), CV_32F);
+    parallel_ranges(static_cast<std::size_t>(frame.color.rows), threads, [&](std::size_t begin, std::size_t end) {
+      for (int y = static_cast<int>(begin); y < static_cast<int>(end); ++y) {
+        const cv::Vec3b* bgr = frame.color.ptr<cv::Vec3b>(y);
+        float* p0 = planes[0].ptr<float>(y);
+        float* p1 = planes[1].ptr<float>(y);
+        float* p2 = planes[2].ptr<float>(y);
+        for (int x = 0; x < frame.color.cols; ++x) {
+          const ColorTriplet c =
+              Space::convert(bgr[x][2] / 255.0, bgr[x][1] / 255.0, bgr[x][0] / 255.0);
+          p0[x] = static_cast<float>(c[0]);
+          p1[x] = static_cast<float>(c[1]);
+          p2[x] = static_cast<float>(c[2]);
+        }
+      }
+    });
+    for (int c = 0; c < 3; ++c) out.ready.set(first + c);
+  }
+};
+
+}  // namespace handseg

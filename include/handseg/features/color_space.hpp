@@ -1,0 +1,76 @@
+#pragma once
+// The three color spaces of the feature vector, per the thesis's formulas (§2.1, SPEC §2.1).
+// Written out rather than taken from cv::cvtColor: OpenCV's 8-bit HSV quantises hue to 0..180
+// and its BGR2Lab applies sRGB gamma, while the thesis applies M_RGB to the stored values.
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace handseg {
+
+/// One color: three channel values.
+using ColorTriplet = std::array<double, 3>;
+
+/// R, G, B scaled to [0, 1].
+struct RgbSpace {
+  static constexpr const char* name = "rgb";
+  static constexpr std::array<const char*, 3> channels{"r", "g", "b"};
+  static ColorTriplet convert(double r, double g, double b) { return {r, g, b}; }
+};
+
+/// HSV (2.1)-(2.6), each channel in [0, 1]; H = 0 for greys (the thesis leaves it undefined).
+struct HsvSpace {
+  static constexpr const char* name = "hsv";
+  static constexpr std::array<const char*, 3> channels{"h", "s", "v"};
+  static ColorTriplet convert(double r, double g, double b) {
+    const double high = std::max({r, g, b});
+    const double low = std::min({r, g, b});
+    const double range = high - low;
+    const double saturation = high > 0.0 ? range / high : 0.0;  // (2.2)
+    double hue = 0.0;
+    if (range > 0.0) {
+      const double rn = (high - r) / range, gn = (high - g) / range, bn = (high - b) / range;  // (2.5)
+      double h;  // (2.4)
+      if (r == high)
+        h = bn - gn;
+      else if (g == high)
+        h = rn - bn + 2.0;
+      else
+        h = gn - rn + 4.0;
+      hue = (h < 0.0 ? h + 6.0 : h) / 6.0;  // (2.6)
+    }
+    return {hue, saturation, high};  // (2.3): V = C_high with C_max = 1
+  }
+};
+
+/// CIEXYZ of linear RGB in [0, 1], by M_RGB of (2.7).
+inline Eigen::Vector3d rgb_to_xyz(double r, double g, double b) {
+  static const Eigen::Matrix3d m_rgb = (Eigen::Matrix3d() << 0.412453, 0.357580, 0.180423,  //
+                                        0.212671, 0.715160, 0.072169,                       //
+                                        0.019334, 0.119193, 0.950227)
+                                           .finished();
+  return m_rgb * Eigen::Vector3d(r, g, b);
+}
+
+/// CIELAB (2.7)-(2.9) without gamma, D65 white; L* uses f(Y/Yn) (the thesis's (2.9) prints
+/// f(X/Xn), a typo: SPEC §2.1).
+struct LabSpace {
+  static constexpr const char* name = "lab";
+  static constexpr std::array<const char*, 3> channels{"l", "a", "b"};
+  static constexpr double white_x = 0.950456, white_y = 1.0, white_z = 1.088754;
+  static constexpr double epsilon = 0.008856;
+  static constexpr double kappa = 903.3;
+
+  static double f(double c) { return c > epsilon ? std::cbrt(c) : (kappa * c + 16.0) / 116.0; }  // (2.8)
+
+  static ColorTriplet convert(double r, double g, double b) {
+    const Eigen::Vector3d xyz = rgb_to_xyz(r, g, b);
+    const double fx = f(xyz.x() / white_x), fy = f(xyz.y() / white_y), fz = f(xyz.z() / white_z);
+    return {116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz)};
+  }
+};
+
+}  // namespace handseg

@@ -1,0 +1,197 @@
+#pragma once
+// FeatureSet<Extractors...>: extractors composed at compile time into one feature layout, with
+// a stable name per feature, subsets, per-frame preparation of only the needed planes, and the
+// one evaluation path shared by bulk extraction and lazy per-pixel evaluation.
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "handseg/core/error.hpp"
+#include "handseg/core/frame.hpp"
+#include "handseg/core/parallel.hpp"
+#include "handseg/features/color_patch.hpp"
+#include "handseg/features/depth_difference.hpp"
+#include "handseg/features/gabor_bank.hpp"
+#include "handseg/features/prepared_frame.hpp"
+
+namespace handseg {
+
+/// A pixel position: x is the column, y the row.
+using Pixel = cv::Point;
+
+template <class... Extractors>
+class FeatureSet {
+ public:
+  FeatureSet() = default;
+  explicit FeatureSet(Extractors... extractors) : extractors_(std::move(extractors)...) {}
+
+  template <class Extractor>
+  const Extractor& get() const { return std::get<Extractor>(extractors_); }
+
+  /// Number of features in the full layout.
+  std::size_t size() const {
+    return std::apply([](const auto&... e) { return (std::size_t{0} + ... + e.size()); }, extractors_);
+  }
+
+  FeatureDescriptor descriptor(std::size_t index) const {
+    return visit(index, [](const auto& e, std::size_t local) { return e.descriptor(local); });
+  }
+  std::vector<FeatureDescriptor> descriptors(const std::vector<std::uint16_t>& indices) const {
+    std::vector<FeatureDescriptor> out;
+    out.reserve(indices.size());
+    for (auto i : indices) out.push_back(descriptor(i));
+    return out;
+  }
+  std::string name(std::size_t index) const {
+    return visit(index, [](const auto& e, std::size_t local) { return e.name(local); });
+  }
+  /// "rgb", "hsv", "lab", "gabor" or "depth".
+  std::string group_name(std::size_t index) const {
+    return visit(index, [](const auto& e, std::size_t) { return std::string(e.group_name()); });
+  }
+  bool uses_depth(std::size_t index) const {
+    return visit(index, [](const auto& e, std::size_t) { return e.uses_depth(); });
+  }
+
+  /// The index of a feature by its name; throws when no feature has it.
+  std::uint16_t index_of(const std::string& name_wanted) const {
+    for (std::size_t i = 0; i < size(); ++i)
+      if (name(i) == name_wanted) return static_cast<std::uint16_t>(i);
+    detail::fail("no feature is named '", name_wanted, "'");
+  }
+
+  /// Indices of every feature, of the depth features only, or of the image features only.
+  std::vector<std::uint16_t> all() const { return where([](bool) { return true; }); }
+  std::vector<std::uint16_t> depth_only() const { return where([](bool depth) { return depth; }); }
+  std::vector<std::uint16_t> color_only() const { return where([](bool depth) { return !depth; }); }
+
+  /// The planes that these features read.
+  PlaneMask planes_needed(const std::vector<std::uint16_t>& indices) const {
+    PlaneMask mask;
+    for (auto i : indices) {
+      const FeatureDescriptor d = descriptor(check(i));
+      if (d.kind == FeatureDescriptor::Kind::PlaneSample) mask.set(d.plane);
+    }
+    return mask;
+  }
+
+  /// Validates the frame and computes the planes in `needed` (keeping buffers of `out`).
+  void prepare(const Frame& frame, const PlaneMask& needed, PreparedFrame& out, int threads = 0,
+               const std::string& what = "frame") const {
+    validate(frame, what);
+    out.ready.reset();
+    out.rows = frame.rows();
+    out.cols = frame.cols();
+    out.depth = frame.depth;
+    double max_depth = 0.0;
+    cv::minMaxLoc(frame.depth, nullptr, &max_depth);
+    out.max_depth = static_cast<std::uint16_t>(max_depth);
+    std::apply([&](const auto&... e) { (e.prepare(frame, needed, out, threads), ...); }, extractors_);
+  }
+
+  /// Bulk extraction: values[j * pixels.size() + p] = feature j of `features` at pixels[p]
+  /// (column-major, as training wants it). The same `evaluate` as lazy traversal.
+  static void extract(const PreparedFrame& frame, const std::vector<FeatureDescriptor>& features,
+                      const std::vector<Pixel>& pixels, float* values, std::size_t column_stride) {
+    for (std::size_t j = 0; j < features.size(); ++j) {
+      float* column = values + j * column_stride;
+      for (std::size_t p = 0; p < pixels.size(); ++p)
+        column[p] = evaluate(frame, features[j], pixels[p].x, pixels[p].y);
+    }
+  }
+
+  std::uint16_t check(std::size_t index) const {
+    if (index >= size()) detail::fail("feature index ", index, " is out of range (", size(), " features)");
+    return static_cast<std::uint16_t>(index);
+  }
+
+ private:
+  template <class Function, std::size_t... I>
+  auto visit_impl(std::size_t index, Function&& f, std::index_sequence<I...>) const {
+    using Result = decltype(f(std::get<0>(extractors_), std::size_t{0}));
+    Result result{};
+    bool found = false;
+    auto try_one = [&](const auto& e) {
+      if (found) return;
+      if (index < e.size()) {
+        result = f(e, index);
+        found = true;
+      } else {
+        index -= e.size();
+      }
+    };
+    (try_one(std::get<I>(extractors_)), ...);
+    if (!found) detail::fail("feature index is out of range (", size(), " features)");
+    return result;
+  }
+  template <class Function>
+  auto visit(std::size_t index, Function&& f) const {
+    return visit_impl(index, std::forward<Function>(f), std::index_sequence_for<Extractors...>{});
+  }
+  template <class Predicate>
+  std::vector<std::uint16_t> where(Predicate keep) const {
+    std::vector<std::uint16_t> out;
+    for (std::size_t i = 0; i < size(); ++i)
+      if (keep(uses_depth(i))) out.push_back(static_cast<std::uint16_t>(i));
+    return out;
+  }
+
+  std::tuple<Extractors...> extractors_;
+};
+
+/// The thesis's 229-feature layout (3.21): RGB, HSV, CIELAB patches, Gabor bank, depth pairs.
+using HandFeatures = FeatureSet<ColorPatch<RgbSpace>, ColorPatch<HsvSpace>, ColorPatch<LabSpace>,
+                                GaborBank, DepthDifference>;
+
+/// The layout with given Gabor and depth parameters.
+inline HandFeatures make_hand_features(const GaborBank::Parameters& gabor = {},
+                                       const DepthDifference& depth = DepthDifference()) {
+  return HandFeatures(ColorPatch<RgbSpace>(), ColorPatch<HsvSpace>(), ColorPatch<LabSpace>(),
+                      GaborBank(gabor), depth);
+}
+
+/// Parses a feature choice: "depth", "color", "both" (or "all"), or a list of indices and
+/// ranges ("0-26,81,129-228"), or names ("lab[0,0].a,depth.3").
+template <class Set>
+std::vector<std::uint16_t> parse_feature_choice(const Set& set, const std::string& choice) {
+  if (choice == "depth") return set.depth_only();
+  if (choice == "color") return set.color_only();
+  if (choice == "both" || choice == "all") return set.all();
+  std::vector<std::uint16_t> out;
+  std::size_t start = 0;
+  while (start <= choice.size()) {
+    // Names contain commas inside brackets ("rgb[-1,0].r"): split on commas outside them.
+    std::size_t end = start;
+    int depth = 0;
+    while (end < choice.size() && (choice[end] != ',' || depth > 0)) {
+      if (choice[end] == '[') ++depth;
+      if (choice[end] == ']') --depth;
+      ++end;
+    }
+    const std::string item = choice.substr(start, end - start);
+    if (item.empty()) detail::fail("feature choice '", choice, "' has an empty item");
+    const bool numeric = item.find_first_not_of("0123456789-") == std::string::npos;
+    if (numeric) {
+      const auto dash = item.find('-');
+      try {
+        const std::size_t first = std::stoul(item.substr(0, dash));
+        const std::size_t last = dash == std::string::npos ? first : std::stoul(item.substr(dash + 1));
+        if (last < first) detail::fail("feature range '", item, "' runs backwards");
+        for (std::size_t i = first; i <= last; ++i) out.push_back(set.check(i));
+      } catch (const std::logic_error&) {
+        detail::fail("feature choice '", choice, "': '", item, "' is not an index or a range");
+      }
+    } else {
+      out.push_back(set.index_of(item));
+    }
+    start = end + 1;
+  }
+  return out;
+}
+
+}  // namespace handseg

@@ -1,0 +1,123 @@
+#pragma once
+// GaborBank: 3 scales x 8 orientations x (Re, Im) = 48 texture features (§2.2, §3.2.1,
+// (2.10), (3.13)-(3.18), SPEC §2.2).
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "handseg/core/parallel.hpp"
+#include "handseg/features/prepared_frame.hpp"
+
+namespace handseg {
+
+class GaborBank {
+ public:
+  static constexpr int kScales = 3;
+  static constexpr int kOrientations = 8;
+  static constexpr std::size_t kSize = kScales * kOrientations * 2;
+
+  struct Parameters {
+    double sigma_start = 2.0;  // smallest sigma, at scale i = 3 (§3.2.1)
+    double gamma = 1.25;       // spatial aspect ratio
+    int half_size = 15;        // L: the kernel is (2L+1) x (2L+1)
+  };
+
+  /// One kernel of the bank; scale i and orientation j count from 1 as in the thesis.
+  struct Kernel {
+    int scale = 1;
+    int orientation = 1;
+    double sigma = 0.0;
+    double lambda = 0.0;
+    double theta = 0.0;
+  };
+
+  GaborBank() = default;
+  explicit GaborBank(const Parameters& parameters) : parameters_(parameters) {}
+  const Parameters& parameters() const { return parameters_; }
+
+  std::size_t size() const { return kSize; }
+  bool uses_depth() const { return false; }
+  const char* group_name() const { return "gabor"; }
+
+  /// lambda_min of (3.14), read as the half-peak derivation it describes (SPEC §2.2).
+  double lambda_min() const {
+    const double pi = 3.14159265358979323846;
+    return 1.0 / (0.5 - std::sqrt(std::log(2.0)) / (std::sqrt(2.0) * pi * parameters_.sigma_start));
+  }
+
+  /// (3.13), (3.15), (3.16).
+  Kernel kernel(int scale, int orientation) const {
+    const double pi = 3.14159265358979323846;
+    const double step = std::pow(std::sqrt(2.0), 3 - scale);
+    return {scale, orientation, parameters_.sigma_start * step, step * lambda_min(),
+            pi * (orientation - 1) / kOrientations};
+  }
+
+  /// Feature i in the order of (3.17): scale, then orientation, then (Re, Im).
+  static int scale_of(std::size_t i) { return static_cast<int>(i / (2 * kOrientations)) + 1; }
+  static int orientation_of(std::size_t i) { return static_cast<int>((i / 2) % kOrientations) + 1; }
+  static bool is_imaginary(std::size_t i) { return i % 2 == 1; }
+
+  FeatureDescriptor descriptor(std::size_t i) const {
+    FeatureDescriptor d;
+    d.kind = FeatureDescriptor::Kind::PlaneSample;
+    d.plane = static_cast<std::uint16_t>(plane::gabor + i);
+    return d;
+  }
+
+  /// "gabor.s2.o3.im": thesis scale i and orientation j (from 1), real or imaginary part.
+  std::string name(std::size_t i) const {
+    return "gabor.s" + std::to_string(scale_of(i)) + ".o" + std::to_string(orientation_of(i)) +
+           (is_imaginary(i) ? ".im" : ".re");
+  }
+
+  /// The real (psi = 0) or imaginary (psi = -pi/2) part of kernel (2.10), CV_64F. OpenCV's
+  /// getGaborKernel computes exactly (2.10) without normalisation and stores it point-reflected,
+  /// so cv::filter2D (a correlation) with it is the convolution of (3.18).
+  cv::Mat kernel_part(std::size_t i) const {
+    const Kernel k = kernel(scale_of(i), orientation_of(i));
+    const int size = 2 * parameters_.half_size + 1;
+    const double psi = is_imaginary(i) ? -3.14159265358979323846 / 2.0 : 0.0;
+    return cv::getGaborKernel(cv::Size(size, size), k.sigma, k.theta, k.lambda, parameters_.gamma,
+                              psi, CV_64F);
+  }
+
+  /// The greyscale image B of (3.18): 0.299 R + 0.587 G + 0.114 B with R, G, B in [0, 1]
+  /// (ITU-R BT.601 weights as cv::cvtColor, but in double precision, not rounded to 8 bits).
+  static cv::Mat greyscale(const cv::Mat& bgr) {
+    cv::Mat grey(bgr.size(), CV_64F);
+    for (int y = 0; y < bgr.rows; ++y) {
+      const cv::Vec3b* in = bgr.ptr<cv::Vec3b>(y);
+      double* out = grey.ptr<double>(y);
+      for (int x = 0; x < bgr.cols; ++x)
+        out[x] = (0.299 * in[x][2] + 0.587 * in[x][1] + 0.114 * in[x][0]) / 255.0;
+    }
+    return grey;
+  }
+
+  /// Computes the needed responses: convolution in double precision, border replicated.
+  void prepare(const Frame& frame, const PlaneMask& needed, PreparedFrame& out, int threads) const {
+    std::vector<std::size_t> wanted;
+    for (std::size_t i = 0; i < kSize; ++i)
+      if (needed[plane::gabor + i]) wanted.push_back(i);
+    if (wanted.empty()) return;
+    const cv::Mat grey = greyscale(frame.color);
+    parallel_for(wanted.size(), threads, [&](std::size_t w) {
+      const std::size_t i = wanted[w];
+      cv::Mat response;
+      cv::filter2D(grey, response, CV_64F, kernel_part(i), cv::Point(-1, -1), 0.0, cv::BORDER_REPLICATE);
+      response.convertTo(out.planes[plane::gabor + i], CV_32F);
+    });
+    for (std::size_t i : wanted) out.ready.set(plane::gabor + i);
+  }
+
+ private:
+  Parameters parameters_;
+};
+
+}  // namespace handseg

@@ -1,0 +1,82 @@
+#pragma once
+// The per-frame planes that features read: color-space channels, Gabor responses, depth.
+// Only the planes the chosen features need are computed (DESIGN: never 229 planes per frame).
+
+#include <opencv2/core.hpp>
+
+#include <algorithm>
+#include <array>
+#include <bitset>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "handseg/core/frame.hpp"
+
+namespace handseg {
+
+/// Float planes of a prepared frame, by id. Three per color space, then 48 Gabor responses in
+/// the feature order of (3.17): scale, orientation, (Re, Im).
+namespace plane {
+constexpr std::uint16_t rgb = 0;
+constexpr std::uint16_t hsv = 3;
+constexpr std::uint16_t lab = 6;
+constexpr std::uint16_t gabor = 9;
+constexpr std::uint16_t count = gabor + 48;
+}  // namespace plane
+
+using PlaneMask = std::bitset<plane::count>;
+
+/// What a feature reads at a pixel. Plain data, so that one evaluation routine serves both
+/// training extraction and lazy evaluation during tree traversal (DESIGN "one feature code path").
+struct FeatureDescriptor {
+  enum class Kind : std::uint8_t { PlaneSample, DepthDifference };
+  Kind kind = Kind::PlaneSample;
+  std::uint16_t plane = 0;   // PlaneSample: which float plane
+  std::int8_t dx = 0;        // PlaneSample: column offset, border replicated
+  std::int8_t dy = 0;        // PlaneSample: row offset
+  float u[2] = {0.f, 0.f};   // DepthDifference: (column, row) offset in pixel*metre (3.19)
+  float v[2] = {0.f, 0.f};
+};
+
+/// A frame's planes. Reusable: `prepare` keeps the buffers of an earlier frame of the same size.
+struct PreparedFrame {
+  std::array<cv::Mat, plane::count> planes;  // CV_32F, frame size; empty when not prepared
+  PlaneMask ready;
+  cv::Mat depth;                 // CV_16U millimetres (shares the frame's data)
+  std::uint16_t max_depth = 0;   // read by out-of-image and invalid probes (§3.2.2)
+  int rows = 0;
+  int cols = 0;
+
+  bool depth_valid(int x, int y) const { return is_valid_depth(depth.at<std::uint16_t>(y, x)); }
+};
+
+/// Depth read by a probe: the frame's maximum where the probe is outside or invalid (§3.2.2).
+inline std::uint16_t probe_depth(const PreparedFrame& frame, int x, int y) {
+  if (x < 0 || y < 0 || x >= frame.cols || y >= frame.rows) return frame.max_depth;
+  const std::uint16_t d = frame.depth.ptr<std::uint16_t>(y)[x];
+  return is_valid_depth(d) ? d : frame.max_depth;
+}
+
+/// Pixel shift of an offset in pixel*metre at depth `depth_mm`: round(u / d(x)) with d(x) in
+/// metres (3.19), rounding half away from zero.
+inline int probe_shift(float offset, std::uint16_t depth_mm) {
+  return static_cast<int>(std::lround(static_cast<double>(offset) / (depth_mm / 1000.0)));
+}
+
+/// The value of one feature at pixel (x, y) = (column, row). A depth feature of a pixel whose own
+/// depth is invalid is undefined (§3.3.1): it reads NaN, never a training sample.
+inline float evaluate(const PreparedFrame& frame, const FeatureDescriptor& feature, int x, int y) {
+  if (feature.kind == FeatureDescriptor::Kind::PlaneSample) {
+    const int xx = std::min(std::max(x + feature.dx, 0), frame.cols - 1);
+    const int yy = std::min(std::max(y + feature.dy, 0), frame.rows - 1);
+    return frame.planes[feature.plane].ptr<float>(yy)[xx];
+  }
+  const std::uint16_t d = frame.depth.ptr<std::uint16_t>(y)[x];
+  if (!is_valid_depth(d)) return std::numeric_limits<float>::quiet_NaN();
+  const int first = probe_depth(frame, x + probe_shift(feature.u[0], d), y + probe_shift(feature.u[1], d));
+  const int second = probe_depth(frame, x + probe_shift(feature.v[0], d), y + probe_shift(feature.v[1], d));
+  return static_cast<float>(first - second);  // millimetres
+}
+
+}  // namespace handseg

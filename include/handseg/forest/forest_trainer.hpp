@@ -1,0 +1,61 @@
+#pragma once
+// Training a random forest on binned points (§2.4, §3.3, SPEC §3): per node mtry distinct
+// features, each with its optimal threshold by information gain (Shannon entropy), the best
+// kept; stop at the maximum depth, below the minimum split size, or when pure.
+
+#include <cstdint>
+#include <vector>
+
+#include "handseg/core/log.hpp"
+#include "handseg/forest/binned_matrix.hpp"
+#include "handseg/forest/feature_matrix.hpp"
+#include "handseg/forest/forest.hpp"
+#include "handseg/forest/forest_parameters.hpp"
+#include "handseg/forest/importance.hpp"
+
+namespace handseg {
+
+/// What training produced and measured.
+struct TrainingResult {
+  Forest forest;
+  Importance importance;           // empty unless asked for
+  double oob_accuracy = 0.0;       // majority of out-of-bag votes against the labels
+  std::size_t oob_points = 0;      // points that were out of bag for at least one tree
+  std::size_t points = 0;
+  std::size_t skin_points = 0;
+  double seconds = 0.0;
+};
+
+class ForestTrainer {
+ public:
+  explicit ForestTrainer(ForestParameters parameters = {}, LogCallback log = {},
+                         ProgressCallback progress = {})
+      : parameters_(parameters), log_(std::move(log)), progress_(std::move(progress)) {}
+
+  const ForestParameters& parameters() const { return parameters_; }
+
+  /// Trains on binned points; with `importance`, also the OOB permutation importance.
+  TrainingResult train(const BinnedMatrix& x, const Labels& y, bool importance = false) const;
+
+  /// Bins `x` (quantiles from a subsample) and trains.
+  TrainingResult train(const FeatureMatrix& x, const Labels& y, bool importance = false) const;
+
+  /// Trains with importance on every feature, keeps the k most important, retrains on those.
+  /// `selected` receives their column indices, most important first.
+  TrainingResult train_on_top_features(const BinnedMatrix& x, const Labels& y, std::size_t k,
+                                       std::vector<std::uint16_t>& selected,
+                                       Importance* full_importance = nullptr) const;
+
+  /// The in-bag points of tree `tree` (sorted; repeated under sampling with replacement).
+  std::vector<std::uint32_t> in_bag(std::size_t points, std::size_t tree) const;
+
+ private:
+  ForestParameters parameters_;
+  LogCallback log_;
+  ProgressCallback progress_;
+};
+
+/// A copy of the chosen columns of a binned matrix.
+BinnedMatrix select_columns(const BinnedMatrix& x, const std::vector<std::uint16_t>& columns);
+
+}  // namespace handseg

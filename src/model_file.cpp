@@ -1,0 +1,340 @@
+// Model file reading and writing (docs/model-format.md). All numbers little-endian.
+
+#include "handseg/io/model_file.hpp"
+
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "handseg/core/atomic_file.hpp"
+#include "handseg/core/error.hpp"
+
+namespace handseg {
+namespace {
+
+static_assert(sizeof(float) == 4 && sizeof(double) == 8, "IEEE 754 floats expected");
+
+std::uint64_t fnv1a(const char* data, std::size_t size) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (std::size_t i = 0; i < size; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+class Writer {
+ public:
+  template <class T>
+  void put(T value) {
+    static_assert(std::is_arithmetic<T>::value, "numbers only");
+    char raw[sizeof(T)];
+    std::memcpy(raw, &value, sizeof(T));
+    bytes_.append(raw, sizeof(T));  // x86-64 and AArch64 are little-endian
+  }
+  void put_string(const std::string& s) {
+    put<std::uint32_t>(static_cast<std::uint32_t>(s.size()));
+    bytes_ += s;
+  }
+  std::string& bytes() { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+class Reader {
+ public:
+  Reader(const std::string& bytes, std::size_t begin, std::size_t end, const std::string& what)
+      : bytes_(bytes), at_(begin), end_(end), what_(what) {}
+
+  template <class T>
+  T get(const char* field) {
+    need(sizeof(T), field);
+    T value;
+    std::memcpy(&value, bytes_.data() + at_, sizeof(T));
+    at_ += sizeof(T);
+    return value;
+  }
+  std::string get_string(const char* field) {
+    const auto size = get<std::uint32_t>(field);
+    need(size, field);
+    std::string s = bytes_.substr(at_, size);
+    at_ += size;
+    return s;
+  }
+  /// A count that must fit the remaining bytes at `item_bytes` each (guards huge allocations).
+  std::size_t get_count(const char* field, std::size_t item_bytes, std::size_t limit) {
+    const auto count = get<std::uint64_t>(field);
+    if (count > limit || count * item_bytes > end_ - at_)
+      detail::fail(what_, ": corrupted: ", field, " count ", count, " at byte ", at_ - 8, " is impossible");
+    return static_cast<std::size_t>(count);
+  }
+  void fail_at(const std::string& message) const { detail::fail(what_, ": corrupted at byte ", at_, ": ", message); }
+  bool done() const { return at_ == end_; }
+  std::size_t at() const { return at_; }
+
+ private:
+  void need(std::size_t n, const char* field) const {
+    if (end_ - at_ < n)
+      detail::fail(what_, ": corrupted: the payload ends at byte ", end_, " while reading ", field,
+                   " (", n, " bytes at byte ", at_, ")");
+  }
+  const std::string& bytes_;
+  std::size_t at_;
+  std::size_t end_;
+  const std::string& what_;
+};
+
+void put_parameters(Writer& w, const ForestParameters& p) {
+  w.put<std::int32_t>(p.trees);
+  w.put<std::int32_t>(p.max_depth);
+  w.put<std::uint64_t>(p.min_samples_split);
+  w.put<std::int32_t>(p.features_per_node);
+  w.put<double>(p.sample_fraction);
+  w.put<std::uint8_t>(p.with_replacement ? 1 : 0);
+  w.put<std::uint64_t>(p.seed);
+  w.put<std::uint64_t>(p.max_bins);
+  w.put<std::uint64_t>(p.binning_subsample);
+  w.put<std::uint64_t>(p.importance_max_oob);
+}
+
+ForestParameters get_parameters(Reader& r) {
+  ForestParameters p;
+  p.trees = r.get<std::int32_t>("parameters.trees");
+  p.max_depth = r.get<std::int32_t>("parameters.max_depth");
+  p.min_samples_split = r.get<std::uint64_t>("parameters.min_samples_split");
+  p.features_per_node = r.get<std::int32_t>("parameters.features_per_node");
+  p.sample_fraction = r.get<double>("parameters.sample_fraction");
+  p.with_replacement = r.get<std::uint8_t>("parameters.with_replacement") != 0;
+  p.seed = r.get<std::uint64_t>("parameters.seed");
+  p.max_bins = r.get<std::uint64_t>("parameters.max_bins");
+  p.binning_subsample = r.get<std::uint64_t>("parameters.binning_subsample");
+  p.importance_max_oob = r.get<std::uint64_t>("parameters.importance_max_oob");
+  return p;
+}
+
+void put_doubles(Writer& w, const std::vector<double>& v) {
+  w.put<std::uint64_t>(v.size());
+  for (double x : v) w.put<double>(x);
+}
+std::vector<double> get_doubles(Reader& r, const char* field) {
+  std::vector<double> v(r.get_count(field, 8, 1u << 20));
+  for (auto& x : v) x = r.get<double>(field);
+  return v;
+}
+
+constexpr std::size_t kHeaderBytes = 8 + 4 + 8;
+constexpr std::size_t kChecksumBytes = 8;
+
+}  // namespace
+
+std::string serialize_model(const Model& m) {
+  Writer w;
+  // Feature space.
+  w.put<std::uint8_t>(static_cast<std::uint8_t>(m.features.kind));
+  if (m.features.kind == FeatureSpace::Kind::Hand) {
+    w.put<double>(m.features.gabor.sigma_start);
+    w.put<double>(m.features.gabor.gamma);
+    w.put<std::int32_t>(m.features.gabor.half_size);
+    w.put<std::uint64_t>(m.features.depth.count);
+    w.put<std::uint8_t>(static_cast<std::uint8_t>(m.features.depth.distribution));
+    w.put<std::uint64_t>(m.features.depth.seed);
+    w.put<std::uint64_t>(m.features.probe_pairs.size());
+    for (const auto& p : m.features.probe_pairs)
+      for (float c : {p.u[0], p.u[1], p.v[0], p.v[1]}) w.put<float>(c);
+  } else {
+    w.put<std::uint64_t>(m.features.column_names.size());
+    for (const auto& name : m.features.column_names) w.put_string(name);
+  }
+  // Selected features.
+  w.put<std::uint64_t>(m.selected.size());
+  for (auto i : m.selected) w.put<std::uint16_t>(i);
+  // Forest.
+  w.put<std::uint64_t>(m.forest.feature_count());
+  w.put<std::uint64_t>(m.forest.tree_count());
+  for (const auto& tree : m.forest.trees()) {
+    w.put<std::uint64_t>(tree.nodes.size());
+    for (const auto& n : tree.nodes) {
+      w.put<float>(n.threshold);
+      w.put<std::uint32_t>(n.right);
+      w.put<std::uint16_t>(n.feature);
+      w.put<std::uint16_t>(n.bin);
+    }
+  }
+  // Thresholds.
+  w.put<std::int32_t>(m.skin_threshold);
+  w.put<std::int32_t>(m.filtered_skin_threshold);
+  // Importance.
+  put_doubles(w, m.importance.normalized);
+  put_doubles(w, m.importance.scaled);
+  put_doubles(w, m.importance.spread);
+  // Training metadata.
+  put_parameters(w, m.training.parameters);
+  w.put<std::uint64_t>(m.training.points);
+  w.put<std::uint64_t>(m.training.skin_points);
+  w.put<std::uint64_t>(m.training.images);
+  w.put<double>(m.training.oob_accuracy);
+  w.put<double>(m.training.seconds);
+  w.put_string(m.training.description);
+
+  std::string file(kModelMagic, 8);
+  Writer header;
+  header.put<std::uint32_t>(kModelVersion);
+  header.put<std::uint64_t>(w.bytes().size());
+  file += header.bytes();
+  file += w.bytes();
+  Writer checksum;
+  checksum.put<std::uint64_t>(fnv1a(file.data(), file.size()));
+  file += checksum.bytes();
+  return file;
+}
+
+Model deserialize_model(const std::string& bytes, const std::string& what) {
+  if (bytes.size() < 8 || std::memcmp(bytes.data(), kModelMagic, 8) != 0)
+    detail::fail(what, ": not a handseg model file (wrong magic number)");
+  if (bytes.size() < kHeaderBytes + kChecksumBytes)
+    detail::fail(what, ": truncated: ", bytes.size(), " bytes is shorter than the header");
+  Reader header(bytes, 8, kHeaderBytes, what);
+  const auto version = header.get<std::uint32_t>("version");
+  if (version != kModelVersion)
+    detail::fail(what, ": model file version ", version, " is not supported (this build reads version ",
+                 kModelVersion, ")");
+  const auto payload = header.get<std::uint64_t>("payload size");
+  if (bytes.size() < kHeaderBytes + kChecksumBytes || payload > bytes.size() - kHeaderBytes - kChecksumBytes)
+    detail::fail(what, ": truncated: ", bytes.size(), " bytes, the header announces ",
+                 payload + kHeaderBytes + kChecksumBytes);
+  if (payload != bytes.size() - kHeaderBytes - kChecksumBytes)
+    detail::fail(what, ": ", bytes.size() - kHeaderBytes - kChecksumBytes - payload,
+                 " unexpected bytes after the model");
+  const std::size_t end = kHeaderBytes + static_cast<std::size_t>(payload);
+  Reader tail(bytes, end, bytes.size(), what);
+  if (tail.get<std::uint64_t>("checksum") != fnv1a(bytes.data(), end))
+    detail::fail(what, ": corrupted: the checksum does not match the contents");
+
+  Reader r(bytes, kHeaderBytes, end, what);
+  Model m;
+  const auto kind = r.get<std::uint8_t>("feature space kind");
+  if (kind > 1) r.fail_at("unknown feature space kind " + std::to_string(kind));
+  m.features.kind = static_cast<FeatureSpace::Kind>(kind);
+  if (m.features.kind == FeatureSpace::Kind::Hand) {
+    m.features.gabor.sigma_start = r.get<double>("gabor.sigma_start");
+    m.features.gabor.gamma = r.get<double>("gabor.gamma");
+    m.features.gabor.half_size = r.get<std::int32_t>("gabor.half_size");
+    m.features.depth.count = r.get<std::uint64_t>("depth.count");
+    const auto distribution = r.get<std::uint8_t>("depth.distribution");
+    if (distribution > 2) r.fail_at("unknown offset distribution " + std::to_string(distribution));
+    m.features.depth.distribution = static_cast<OffsetDistribution>(distribution);
+    m.features.depth.seed = r.get<std::uint64_t>("depth.seed");
+    m.features.probe_pairs.resize(r.get_count("probe pairs", 16, 1u << 16));
+    for (auto& p : m.features.probe_pairs)
+      for (float* c : {&p.u[0], &p.u[1], &p.v[0], &p.v[1]}) *c = r.get<float>("probe pair");
+    if (m.features.probe_pairs.size() != m.features.depth.count) r.fail_at("probe pair count differs from depth.count");
+  } else {
+    m.features.column_names.resize(r.get_count("column names", 4, 1u << 16));
+    for (auto& name : m.features.column_names) name = r.get_string("column name");
+  }
+  const std::size_t space_size = m.features.size();
+  m.selected.resize(r.get_count("selected features", 2, 1u << 16));
+  for (auto& i : m.selected) {
+    i = r.get<std::uint16_t>("selected feature");
+    if (i >= space_size) r.fail_at("selected feature " + std::to_string(i) + " is outside the feature space");
+  }
+  const auto feature_count = r.get<std::uint64_t>("forest feature count");
+  if (feature_count != m.selected.size()) r.fail_at("the forest's feature count differs from the selection");
+  std::vector<Tree> trees(r.get_count("trees", 8, 255));
+  for (std::size_t t = 0; t < trees.size(); ++t) {
+    auto& nodes = trees[t].nodes;
+    nodes.resize(r.get_count("tree nodes", 12, 1u << 30));
+    if (nodes.empty()) r.fail_at("tree " + std::to_string(t) + " has no nodes");
+    for (auto& n : nodes) {
+      n.threshold = r.get<float>("node threshold");
+      n.right = r.get<std::uint32_t>("node right child");
+      n.feature = r.get<std::uint16_t>("node feature");
+      n.bin = r.get<std::uint16_t>("node bin");
+    }
+    // Every child must point forward inside the tree, so traversal always ends.
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      const TreeNode& n = nodes[i];
+      if (n.is_leaf()) {
+        if (n.right > 1) r.fail_at("tree " + std::to_string(t) + " node " + std::to_string(i) + ": leaf class is not 0 or 1");
+      } else if (n.feature >= feature_count || i + 1 >= nodes.size() || n.right <= i + 1 || n.right >= nodes.size()) {
+        r.fail_at("tree " + std::to_string(t) + " node " + std::to_string(i) + " has an invalid feature or child");
+      }
+    }
+  }
+  m.forest = Forest(std::move(trees), static_cast<std::size_t>(feature_count));
+  m.skin_threshold = r.get<std::int32_t>("skin threshold");
+  m.filtered_skin_threshold = r.get<std::int32_t>("filtered skin threshold");
+  m.importance.normalized = get_doubles(r, "importance");
+  m.importance.scaled = get_doubles(r, "scaled importance");
+  m.importance.spread = get_doubles(r, "importance spread");
+  m.training.parameters = get_parameters(r);
+  m.training.points = r.get<std::uint64_t>("training points");
+  m.training.skin_points = r.get<std::uint64_t>("training skin points");
+  m.training.images = r.get<std::uint64_t>("training images");
+  m.training.oob_accuracy = r.get<double>("oob accuracy");
+  m.training.seconds = r.get<double>("training seconds");
+  m.training.description = r.get_string("description");
+  if (!r.done()) r.fail_at("unexpected bytes after the last field");
+  return m;
+}
+
+void save_model(const Model& model, const std::filesystem::path& path) {
+  write_file_atomically(path, serialize_model(model));
+}
+
+Model load_model(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) detail::fail(path.string(), ": cannot open the model file");
+  std::ostringstream contents;
+  contents << in.rdbuf();
+  return deserialize_model(contents.str(), path.string());
+}
+
+std::string describe_model(const Model& m, std::size_t top_features) {
+  std::ostringstream out;
+  out << std::fixed;
+  out << "handseg model, format version " << kModelVersion << "\n";
+  if (m.features.kind == FeatureSpace::Kind::Hand) {
+    out << "features: " << m.selected.size() << " of the " << m.features.size() << "-feature RGB-D layout";
+    out << (m.uses_depth() ? " (uses depth)" : " (color only)") << "\n";
+    out << "  gabor: sigma_start " << std::setprecision(3) << m.features.gabor.sigma_start << ", gamma "
+        << m.features.gabor.gamma << ", kernel " << 2 * m.features.gabor.half_size + 1 << "x"
+        << 2 * m.features.gabor.half_size + 1 << "\n";
+    out << "  depth: " << m.features.depth.count << " probe pairs, " << to_string(m.features.depth.distribution)
+        << ", seed " << m.features.depth.seed << "\n";
+  } else {
+    out << "features: " << m.selected.size() << " of " << m.features.size() << " tabular columns\n";
+  }
+  std::size_t leaves = 0;
+  int depth = 0;
+  for (const auto& t : m.forest.trees()) {
+    for (const auto& n : t.nodes) leaves += n.is_leaf();
+    depth = std::max(depth, t.depth());
+  }
+  out << "forest: " << m.forest.tree_count() << " trees, " << m.forest.node_count() << " nodes (" << leaves
+      << " leaves, " << m.forest.node_count() * sizeof(TreeNode) / 1024 << " KiB), deepest leaf at depth " << depth << "\n";
+  const ForestParameters& p = m.training.parameters;
+  out << "training: " << m.training.points << " points (" << m.training.skin_points << " skin)";
+  if (m.training.images) out << " from " << m.training.images << " images";
+  out << ", max depth " << p.max_depth << ", min split " << p.min_samples_split << ", mtry "
+      << p.mtry(m.selected.size()) << ", " << std::setprecision(0) << p.sample_fraction * 100 << " % "
+      << (p.with_replacement ? "with" : "without") << " replacement, seed " << p.seed << "\n";
+  out << std::setprecision(4) << "  out-of-bag accuracy " << m.training.oob_accuracy * 100 << " %, "
+      << std::setprecision(1) << m.training.seconds << " s\n";
+  if (!m.training.description.empty()) out << "  " << m.training.description << "\n";
+  out << "skin threshold: " << (m.skin_threshold >= 0 ? std::to_string(m.skin_threshold) + " votes" : "not chosen");
+  out << "; after post-filter: "
+      << (m.filtered_skin_threshold >= 0 ? std::to_string(m.filtered_skin_threshold) + " votes" : "not chosen") << "\n";
+  if (!m.importance.empty()) {
+    out << "most important features (scaled importance, Fig. 4.2):\n";
+    for (auto j : m.importance.top(top_features))
+      out << "  " << std::setw(4) << m.selected[j] << "  " << std::setw(22) << std::left
+          << m.features.name(m.selected[j]) << std::right << std::setprecision(1) << std::setw(7)
+          << m.importance.scaled[j] << " %\n";
+  }
+  return out.str();
+}
+
+}  // namespace handseg

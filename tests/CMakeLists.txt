@@ -1,0 +1,20 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(handseg_tests
+  core/random_test.cpp
+  features/color_space_test.cpp
+  features/gabor_bank_test.cpp
+  features/depth_difference_test.cpp
+  features/feature_set_test.cpp
+  forest/forest_trainer_test.cpp
+  forest/importance_test.cpp
+  io/model_file_test.cpp
+)
+target_include_directories(handseg_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(handseg_tests PRIVATE handseg::handseg GTest::gtest_main)
+target_compile_definitions(handseg_tests PRIVATE
+  HANDSEG_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  HANDSEG_CLI="$<TARGET_FILE:handseg_cli>")
+handseg_warnings(handseg_tests)
+gtest_discover_tests(handseg_tests DISCOVERY_TIMEOUT 60)

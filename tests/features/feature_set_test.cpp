@@ -1,0 +1,110 @@
+#include "handseg/features/feature_set.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <set>
+
+#include "support/test_frames.hpp"
+
+namespace handseg {
+
+TEST(FeatureSet, TheThesisLayout) {
+  const HandFeatures features = make_hand_features();
+  ASSERT_EQ(features.size(), 229u);
+  EXPECT_EQ(features.name(0), "rgb[-1,-1].r");
+  EXPECT_EQ(features.name(27), "hsv[-1,-1].h");
+  EXPECT_EQ(features.name(54 + 3 * 3 + 1), "lab[0,-1].a");
+  EXPECT_EQ(features.name(81), "gabor.s1.o1.re");
+  EXPECT_EQ(features.name(128), "gabor.s3.o8.im");
+  EXPECT_EQ(features.name(129), "depth.0");
+  EXPECT_EQ(features.name(228), "depth.99");
+  EXPECT_EQ(features.group_name(60), "lab");
+  EXPECT_EQ(features.group_name(100), "gabor");
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < features.size(); ++i) names.insert(features.name(i));
+  EXPECT_EQ(names.size(), 229u);
+  EXPECT_EQ(features.index_of("gabor.s2.o3.im"), 81 + 16 + 5);
+  EXPECT_THROW(features.index_of("nope"), Error);
+  EXPECT_THROW(features.name(229), Error);
+}
+
+TEST(FeatureSet, Subsets) {
+  const HandFeatures features = make_hand_features();
+  const auto depth = parse_feature_choice(features, "depth");
+  ASSERT_EQ(depth.size(), 100u);
+  EXPECT_EQ(depth.front(), 129);
+  const auto color = parse_feature_choice(features, "color");
+  ASSERT_EQ(color.size(), 129u);
+  EXPECT_EQ(color.back(), 128);
+  EXPECT_EQ(parse_feature_choice(features, "both").size(), 229u);
+  const auto list = parse_feature_choice(features, "0-2,81,lab[-1,0].a,depth.3");
+  EXPECT_EQ(list, (std::vector<std::uint16_t>{0, 1, 2, 81, 54 + 4, 132}));
+  EXPECT_THROW(parse_feature_choice(features, "5-2"), Error);
+  EXPECT_THROW(parse_feature_choice(features, "0,,1"), Error);
+  EXPECT_THROW(parse_feature_choice(features, "300"), Error);
+  // Depth features need no float plane; HSV ones need the HSV planes only.
+  EXPECT_EQ(features.planes_needed(depth).count(), 0u);
+  const PlaneMask hsv = features.planes_needed(parse_feature_choice(features, "27-53"));
+  EXPECT_EQ(hsv.count(), 3u);
+  EXPECT_TRUE(hsv[plane::hsv] && hsv[plane::hsv + 1] && hsv[plane::hsv + 2]);
+}
+
+TEST(FeatureSet, PreparesOnlyTheNeededPlanes) {
+  const HandFeatures features = make_hand_features();
+  const Frame frame = testing::random_frame(20, 30, 1);
+  PreparedFrame prepared;
+  features.prepare(frame, features.planes_needed({60, 100}), prepared);
+  EXPECT_TRUE(prepared.ready[plane::lab]);
+  EXPECT_TRUE(prepared.ready[plane::gabor + 19]);
+  EXPECT_FALSE(prepared.ready[plane::rgb]);
+  EXPECT_EQ(prepared.ready.count(), 4u);
+}
+
+// The one code path: bulk extraction and lazy evaluation give the same bits.
+TEST(FeatureSet, BulkAndLazyAreBitIdentical) {
+  const HandFeatures features = make_hand_features();
+  const Frame frame = testing::random_frame(60, 80, 3, 0.0);
+  PreparedFrame prepared;
+  const auto all = features.all();
+  features.prepare(frame, features.planes_needed(all), prepared, 2);
+  Random random(17);
+  std::vector<Pixel> pixels;
+  for (int i = 0; i < 500; ++i)
+    pixels.emplace_back(static_cast<int>(random.below(80)), static_cast<int>(random.below(60)));
+  const auto descriptors = features.descriptors(all);
+  std::vector<float> bulk(descriptors.size() * pixels.size());
+  HandFeatures::extract(prepared, descriptors, pixels, bulk.data(), pixels.size());
+  for (int trial = 0; trial < 5000; ++trial) {
+    const std::size_t p = random.below(pixels.size()), j = random.below(all.size());
+    const float lazy = evaluate(prepared, features.descriptor(all[j]), pixels[p].x, pixels[p].y);
+    const float stored = bulk[j * pixels.size() + p];
+    ASSERT_EQ(std::memcmp(&lazy, &stored, sizeof(float)), 0) << features.name(all[j]);
+  }
+}
+
+TEST(FeatureSet, RejectsBadFrames) {
+  const HandFeatures features = make_hand_features();
+  PreparedFrame prepared;
+  Frame frame = testing::random_frame(10, 10, 1);
+  Frame wrong_type = frame;
+  wrong_type.depth.convertTo(wrong_type.depth, CV_32F);
+  EXPECT_THROW(features.prepare(wrong_type, PlaneMask(), prepared), Error);
+  Frame wrong_size = frame;
+  wrong_size.depth = cv::Mat::zeros(9, 10, CV_16UC1);
+  try {
+    features.prepare(wrong_size, PlaneMask(), prepared, 0, "my.png");
+    FAIL() << "a size mismatch must throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("my.png"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("10x9"), std::string::npos);
+  }
+  Frame empty = frame;
+  empty.color = cv::Mat();
+  EXPECT_THROW(features.prepare(empty, PlaneMask(), prepared), Error);
+  Frame gray = frame;
+  gray.color = cv::Mat::zeros(10, 10, CV_8UC1);
+  EXPECT_THROW(features.prepare(gray, PlaneMask(), prepared), Error);
+}
+
+}  // namespace handseg

@@ -1,0 +1,104 @@
+#include "handseg/io/model_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "handseg/forest/forest_trainer.hpp"
+#include "support/synthetic_tables.hpp"
+
+namespace handseg {
+namespace {
+
+Model trained_model() {
+  auto t = testing::informative_table(2000, 3, 3, 1);
+  ForestParameters p;
+  p.trees = 5;
+  p.threads = 1;
+  const auto result = ForestTrainer(p).train(t.x, t.y, true);
+  Model m;
+  m.features = FeatureSpace::hand(make_hand_features());
+  m.selected = {0, 60, 81, 129, 130, 228};
+  m.forest = result.forest;
+  m.importance = result.importance;
+  m.skin_threshold = 31;
+  m.filtered_skin_threshold = 28;
+  m.training.parameters = p;
+  m.training.points = result.points;
+  m.training.skin_points = result.skin_points;
+  m.training.oob_accuracy = result.oob_accuracy;
+  m.training.description = "test";
+  return m;
+}
+
+std::string error_of(const std::string& bytes) {
+  try {
+    deserialize_model(bytes, "m.model");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(ModelFile, RoundTripsEveryField) {
+  const Model m = trained_model();
+  const std::string bytes = serialize_model(m);
+  const Model back = deserialize_model(bytes);
+  EXPECT_EQ(serialize_model(back), bytes);
+  EXPECT_EQ(back.selected, m.selected);
+  EXPECT_EQ(back.skin_threshold, 31);
+  EXPECT_EQ(back.filtered_skin_threshold, 28);
+  EXPECT_EQ(back.forest.node_count(), m.forest.node_count());
+  EXPECT_EQ(back.features.probe_pairs.size(), 100u);
+  EXPECT_EQ(back.features.probe_pairs[7].u[1], m.features.probe_pairs[7].u[1]);
+  EXPECT_EQ(back.training.description, "test");
+  EXPECT_EQ(back.importance.scaled, m.importance.scaled);
+  EXPECT_TRUE(back.uses_depth());
+  // Same predictions.
+  auto t = testing::informative_table(300, 3, 3, 2);
+  EXPECT_EQ(back.forest.votes(t.x), m.forest.votes(t.x));
+}
+
+TEST(ModelFile, SavesAtomicallyAndLoads) {
+  const auto dir = std::filesystem::temp_directory_path() / "handseg_model_test";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "m.model";
+  save_model(trained_model(), path);
+  EXPECT_EQ(load_model(path).skin_threshold, 31);
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(entry.path().filename(), "m.model") << "no temporary is left behind";
+  EXPECT_THROW(load_model(dir / "missing.model"), Error);
+  EXPECT_THROW(save_model(trained_model(), dir / "no" / "such" / "folder.model"), Error);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ModelFile, RejectsWrongMagicVersionTruncationAndCorruption) {
+  const std::string bytes = serialize_model(trained_model());
+  EXPECT_NE(error_of("PK\x03\x04 not a model").find("wrong magic"), std::string::npos);
+  std::string version = bytes;
+  version[8] = 9;
+  EXPECT_NE(error_of(version).find("version 9 is not supported"), std::string::npos);
+  for (std::size_t keep : {std::size_t{10}, std::size_t{30}, bytes.size() / 2, bytes.size() - 1}) {
+    const std::string message = error_of(bytes.substr(0, keep));
+    EXPECT_NE(message.find("truncated"), std::string::npos) << keep << ": " << message;
+    EXPECT_NE(message.find("m.model"), std::string::npos);
+  }
+  EXPECT_NE(error_of(bytes + "x").find("unexpected bytes"), std::string::npos);
+  // Every single-bit flip past the magic is caught (checksum, or a header check).
+  for (std::size_t at = 8; at < bytes.size(); at += 7) {
+    std::string flipped = bytes;
+    flipped[at] = static_cast<char>(flipped[at] ^ (1 << (at % 8)));
+    EXPECT_FALSE(error_of(flipped).empty()) << "flip at byte " << at;
+  }
+}
+
+TEST(ModelFile, DescribeNamesTheEssentials) {
+  const std::string text = describe_model(trained_model());
+  EXPECT_NE(text.find("5 trees"), std::string::npos);
+  EXPECT_NE(text.find("skin threshold: 31 votes"), std::string::npos);
+  EXPECT_NE(text.find("6 of the 229-feature"), std::string::npos);
+}
+
+}  // namespace handseg

@@ -1,0 +1,137 @@
+// handseg forest train | predict | importance: the forest on tabular data.
+
+#include <cstdio>
+
+#include "cli.hpp"
+#include "handseg/forest/forest_trainer.hpp"
+#include "handseg/io/model_file.hpp"
+#include "table_io.hpp"
+
+namespace handseg::cli {
+namespace {
+
+bool is_npy(const std::string& path) { return path.size() > 4 && path.substr(path.size() - 4) == ".npy"; }
+
+ForestParameters forest_parameters(const Arguments& a) {
+  ForestParameters p;
+  p.trees = static_cast<int>(a.integer("trees", p.trees));
+  p.max_depth = static_cast<int>(a.integer("depth", p.max_depth));
+  p.min_samples_split = static_cast<std::size_t>(a.integer("min-split", static_cast<long long>(p.min_samples_split)));
+  p.features_per_node = static_cast<int>(a.integer("mtry", 0));
+  p.sample_fraction = a.number("fraction", p.sample_fraction);
+  p.with_replacement = a.has("replacement");
+  p.seed = static_cast<std::uint64_t>(a.integer("seed", static_cast<long long>(p.seed)));
+  p.threads = static_cast<int>(a.integer("threads", 0));
+  return p;
+}
+
+int train(const Arguments& a) {
+  if (a.positional().size() != 2) throw UsageError("give the training data: handseg forest train DATA");
+  if (!a.has("labels")) throw UsageError("give --labels COLUMN (CSV) or --labels LABELS.npy");
+  if (!a.has("model")) throw UsageError("give --model FILE to write the model to");
+  const std::string data = a.positional()[1];
+  Terminal terminal(a.has("quiet"));
+  const ForestParameters p = forest_parameters(a);
+  const ForestTrainer trainer(p, terminal.log(), terminal.progress());
+  Model model;
+  TrainingResult result;
+  if (is_npy(data)) {
+    BinningParameters binning;
+    binning.max_bins = p.max_bins;
+    binning.subsample = p.binning_subsample;
+    binning.seed = derive_seed(p.seed, 0xB1B1);
+    const BinnedMatrix x = read_npy_binned(data, binning, p.threads);
+    const Labels y = read_labels(a.get("labels"), x.rows());
+    std::vector<std::string> names;
+    for (std::size_t c = 0; c < x.cols(); ++c) names.push_back("c" + std::to_string(c));
+    model.features = FeatureSpace::tabular(names);
+    result = trainer.train(x, y, a.has("importance"));
+  } else {
+    Table table = read_csv(data, a.get("labels"));
+    model.features = FeatureSpace::tabular(table.names);
+    result = trainer.train(table.values, table.labels, a.has("importance"));
+  }
+  for (std::size_t c = 0; c < result.forest.feature_count(); ++c) model.selected.push_back(static_cast<std::uint16_t>(c));
+  model.forest = std::move(result.forest);
+  model.importance = result.importance;
+  model.training.parameters = p;
+  model.training.parameters.threads = 0;  // not a property of the model: keeps files identical
+  model.training.points = result.points;
+  model.training.skin_points = result.skin_points;
+  model.training.oob_accuracy = result.oob_accuracy;
+  model.training.seconds = result.seconds;
+  model.training.description = "handseg forest train " + data;
+  save_model(model, a.get("model"));
+  std::fprintf(stderr, "trained %zu trees (%zu nodes) on %zu points in %.1f s; out-of-bag accuracy %.2f %%\nwrote %s\n",
+               model.forest.tree_count(), model.forest.node_count(), result.points, result.seconds,
+               100.0 * result.oob_accuracy, a.get("model").c_str());
+  return 0;
+}
+
+int predict(const Arguments& a) {
+  if (a.positional().size() != 3) throw UsageError("give a model and the data: handseg forest predict MODEL DATA");
+  if (!a.has("out")) throw UsageError("give --out VOTES.csv or --out VOTES.npy");
+  const Model model = load_model(a.positional()[1]);
+  if (model.features.kind != FeatureSpace::Kind::Tabular)
+    throw Error(a.positional()[1] + ": this model segments RGB-D frames; use 'handseg segment'");
+  const std::string data = a.positional()[2];
+  FeatureMatrix x;
+  if (is_npy(data)) {
+    x = read_npy(data);
+  } else {
+    // Columns by name, so a label column or a different order does no harm.
+    Table table = read_csv(data, "");
+    x = FeatureMatrix(table.values.rows, model.selected.size());
+    for (std::size_t j = 0; j < model.selected.size(); ++j) {
+      const std::string& wanted = model.features.column_names[model.selected[j]];
+      std::size_t found = table.names.size();
+      for (std::size_t c = 0; c < table.names.size(); ++c)
+        if (table.names[c] == wanted) found = c;
+      if (found == table.names.size()) throw Error(data + ": the model needs a column named '" + wanted + "'");
+      std::copy(table.values.column(found), table.values.column(found) + x.rows, x.column(j));
+    }
+  }
+  if (x.cols != model.forest.feature_count())
+    throw Error(data + ": " + std::to_string(x.cols) + " columns, the model was trained on " +
+                std::to_string(model.forest.feature_count()));
+  validate_training_data(x, Labels(x.rows, 0), data);
+  write_votes(a.get("out"), model.forest.votes(x, static_cast<int>(a.integer("threads", 0))));
+  return 0;
+}
+
+int importance(const Arguments& a) {
+  if (a.positional().size() != 2) throw UsageError("give a model: handseg forest importance MODEL");
+  const Model model = load_model(a.positional()[1]);
+  if (model.importance.empty()) throw Error(a.positional()[1] + ": the model has no importance (train with --importance)");
+  std::printf("rank,index,name,importance,scaled_percent,spread\n");
+  std::size_t rank = 0;
+  for (auto j : model.importance.top(model.importance.normalized.size()))
+    std::printf("%zu,%u,\"%s\",%.6g,%.3f,%.6g\n", ++rank, unsigned(model.selected[j]),
+                model.features.name(model.selected[j]).c_str(), model.importance.normalized[j],
+                model.importance.scaled[j], model.importance.spread[j]);
+  return 0;
+}
+
+}  // namespace
+
+int run_forest(const std::vector<std::string>& args) {
+  Arguments a(args, {"importance", "replacement", "quiet"});
+  if (a.positional().empty()) throw UsageError("give a subcommand: train, predict or importance");
+  const std::string what = a.positional()[0];
+  if (what == "train") {
+    a.allow_only({"labels", "model", "trees", "depth", "min-split", "mtry", "fraction", "replacement", "seed",
+                  "threads", "importance", "quiet"});
+    return train(a);
+  }
+  if (what == "predict") {
+    a.allow_only({"out", "threads"});
+    return predict(a);
+  }
+  if (what == "importance") {
+    a.allow_only({});
+    return importance(a);
+  }
+  throw UsageError("unknown subcommand '" + what + "' (train, predict or importance)");
+}
+
+}  // namespace handseg::cli

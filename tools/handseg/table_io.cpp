@@ -1,0 +1,272 @@
+// CSV and .npy reading for the tabular forest commands.
+
+#include "table_io.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "handseg/core/atomic_file.hpp"
+#include "handseg/core/error.hpp"
+
+namespace handseg::cli {
+namespace {
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cell += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      cells.push_back(cell);
+      cell.clear();
+    } else if (c != '\r') {
+      cell += c;
+    }
+  }
+  cells.push_back(cell);
+  return cells;
+}
+
+double parse_number(const std::string& cell, const std::string& path, std::size_t line, std::size_t column) {
+  const char* begin = cell.c_str();
+  char* end = nullptr;
+  const double v = std::strtod(begin, &end);
+  while (end && (*end == ' ' || *end == '\t')) ++end;
+  if (end == begin || *end != '\0')
+    detail::fail(path, ": line ", line, ", column ", column + 1, ": '", cell, "' is not a number");
+  return v;
+}
+
+std::uint8_t to_label(double v, const std::string& where) {
+  if (v != 0.0 && v != 1.0) detail::fail(where, ": label ", v, " is not 0 or 1");
+  return static_cast<std::uint8_t>(v);
+}
+
+}  // namespace
+
+Table read_csv(const std::string& path, const std::string& label_column) {
+  std::ifstream in(path);
+  if (!in) detail::fail(path, ": cannot open the CSV file");
+  std::string line;
+  if (!std::getline(in, line)) detail::fail(path, ": the file is empty (a header row is needed)");
+  const std::vector<std::string> header = split_csv_line(line);
+  std::ptrdiff_t label_index = -1;
+  for (std::size_t c = 0; c < header.size(); ++c)
+    if (!label_column.empty() && header[c] == label_column) label_index = static_cast<std::ptrdiff_t>(c);
+  if (!label_column.empty() && label_index < 0) detail::fail(path, ": no column is named '", label_column, "'");
+  Table t;
+  for (std::size_t c = 0; c < header.size(); ++c)
+    if (static_cast<std::ptrdiff_t>(c) != label_index) t.names.push_back(header[c]);
+  std::vector<std::vector<float>> columns(t.names.size());
+  std::size_t line_number = 1;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const auto cells = split_csv_line(line);
+    if (cells.size() != header.size())
+      detail::fail(path, ": line ", line_number, " has ", cells.size(), " cells, the header has ", header.size());
+    std::size_t out = 0;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const double v = parse_number(cells[c], path, line_number, c);
+      if (static_cast<std::ptrdiff_t>(c) == label_index)
+        t.labels.push_back(to_label(v, path + ": line " + std::to_string(line_number)));
+      else
+        columns[out++].push_back(static_cast<float>(v));
+    }
+  }
+  const std::size_t rows = columns.empty() ? t.labels.size() : columns[0].size();
+  if (rows == 0) detail::fail(path, ": no data rows after the header");
+  t.values = FeatureMatrix(rows, t.names.size());
+  for (std::size_t c = 0; c < columns.size(); ++c) std::copy(columns[c].begin(), columns[c].end(), t.values.column(c));
+  return t;
+}
+
+NpyInfo read_npy_header(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) detail::fail(path, ": cannot open the .npy file");
+  char magic[8];
+  if (!in.read(magic, 8) || std::memcmp(magic, "\x93NUMPY", 6) != 0) detail::fail(path, ": not a NumPy .npy file");
+  std::size_t header_length = 0;
+  if (magic[6] == 1) {
+    unsigned char b[2];
+    in.read(reinterpret_cast<char*>(b), 2);
+    header_length = b[0] | (b[1] << 8);
+  } else {
+    unsigned char b[4];
+    in.read(reinterpret_cast<char*>(b), 4);
+    header_length = b[0] | (b[1] << 8) | (b[2] << 16) | (static_cast<std::size_t>(b[3]) << 24);
+  }
+  std::string header(header_length, ' ');
+  if (!in.read(&header[0], static_cast<std::streamsize>(header_length))) detail::fail(path, ": truncated .npy header");
+  NpyInfo info;
+  info.data_offset = static_cast<std::size_t>(in.tellg());
+  auto value_of = [&](const std::string& key) {
+    const auto at = header.find("'" + key + "'");
+    if (at == std::string::npos) detail::fail(path, ": .npy header has no '", key, "'");
+    return header.substr(header.find(':', at) + 1);
+  };
+  const std::string descr = value_of("descr");
+  const auto quote = descr.find('\'');
+  const std::string type = descr.substr(quote + 1, descr.find('\'', quote + 1) - quote - 1);
+  if (type.size() < 3 || (type[0] != '<' && type[0] != '|')) detail::fail(path, ": .npy type '", type, "' is not little-endian");
+  info.type = type[1];
+  info.item = std::stoul(type.substr(2));
+  const bool known = (info.type == 'f' && (info.item == 4 || info.item == 8)) ||
+                     ((info.type == 'i' || info.type == 'u') && (info.item == 1 || info.item == 2 || info.item == 4 || info.item == 8)) ||
+                     (info.type == 'b' && info.item == 1);
+  if (!known) detail::fail(path, ": .npy type '", type, "' is not supported (use float32, float64 or integers)");
+  if (info.type == 'b') info.type = 'u';
+  info.fortran = value_of("fortran_order").find("True") < value_of("fortran_order").find(',');
+  const std::string shape_text = value_of("shape");
+  const std::string dims = shape_text.substr(shape_text.find('(') + 1, shape_text.find(')') - shape_text.find('(') - 1);
+  std::vector<std::size_t> shape;
+  std::istringstream dims_in(dims);
+  std::string dim;
+  while (std::getline(dims_in, dim, ','))
+    if (dim.find_first_of("0123456789") != std::string::npos) shape.push_back(std::stoul(dim));
+  if (shape.empty() || shape.size() > 2) detail::fail(path, ": .npy must hold a vector or a matrix");
+  info.rows = shape[0];
+  info.cols = shape.size() == 2 ? shape[1] : 1;
+  in.seekg(0, std::ios::end);
+  const std::size_t size = static_cast<std::size_t>(in.tellg());
+  if (size < info.data_offset + info.rows * info.cols * info.item)
+    detail::fail(path, ": truncated: ", info.rows, "x", info.cols, " values announced, the file is ", size, " bytes");
+  return info;
+}
+
+namespace {
+
+// Reads rows [first, first + count) of all columns as floats, column-major into `out`.
+void read_npy_rows(std::ifstream& in, const NpyInfo& info, std::size_t first, std::size_t count, FeatureMatrix& out,
+                   const std::string& path) {
+  out = FeatureMatrix(count, info.cols);
+  auto convert = [&](const char* raw) -> double {
+    switch (info.type) {
+      case 'f': {
+        if (info.item == 4) { float v; std::memcpy(&v, raw, 4); return v; }
+        double v; std::memcpy(&v, raw, 8); return v;
+      }
+      case 'i': {
+        std::int64_t v = 0;
+        std::memcpy(&v, raw, info.item);
+        const int shift = static_cast<int>(64 - 8 * info.item);
+        return static_cast<double>((v << shift) >> shift);
+      }
+      default: {
+        std::uint64_t v = 0;
+        std::memcpy(&v, raw, info.item);
+        return static_cast<double>(v);
+      }
+    }
+  };
+  if (!info.fortran) {
+    std::vector<char> buffer(count * info.cols * info.item);
+    in.seekg(static_cast<std::streamoff>(info.data_offset + first * info.cols * info.item));
+    if (!in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()))) detail::fail(path, ": read error");
+    for (std::size_t r = 0; r < count; ++r)
+      for (std::size_t c = 0; c < info.cols; ++c)
+        out.column(c)[r] = static_cast<float>(convert(buffer.data() + (r * info.cols + c) * info.item));
+  } else {
+    std::vector<char> buffer(count * info.item);
+    for (std::size_t c = 0; c < info.cols; ++c) {
+      in.seekg(static_cast<std::streamoff>(info.data_offset + (c * info.rows + first) * info.item));
+      if (!in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()))) detail::fail(path, ": read error");
+      for (std::size_t r = 0; r < count; ++r) out.column(c)[r] = static_cast<float>(convert(buffer.data() + r * info.item));
+    }
+  }
+}
+
+void check_finite(const FeatureMatrix& m, std::size_t first_row, const std::string& path) {
+  for (std::size_t c = 0; c < m.cols; ++c)
+    for (std::size_t r = 0; r < m.rows; ++r)
+      if (!std::isfinite(m.column(c)[r]))
+        detail::fail(path, ": value at row ", first_row + r, ", column ", c, " is ", m.column(c)[r],
+                     " (values must be finite)");
+}
+
+}  // namespace
+
+FeatureMatrix read_npy(const std::string& path) {
+  const NpyInfo info = read_npy_header(path);
+  std::ifstream in(path, std::ios::binary);
+  FeatureMatrix m;
+  read_npy_rows(in, info, 0, info.rows, m, path);
+  return m;
+}
+
+BinnedMatrix read_npy_binned(const std::string& path, const BinningParameters& binning, int threads) {
+  const NpyInfo info = read_npy_header(path);
+  if (info.rows == 0 || info.cols == 0) detail::fail(path, ": the matrix is empty");
+  std::ifstream in(path, std::ios::binary);
+  // Quantile edges from a subsample of rows, read one by one.
+  const std::vector<std::size_t> rows = subsample_rows(info.rows, binning.subsample, binning.seed);
+  FeatureMatrix sample(rows.size(), info.cols), one;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    read_npy_rows(in, info, rows[i], 1, one, path);
+    for (std::size_t c = 0; c < info.cols; ++c) sample.column(c)[i] = one.column(c)[0];
+  }
+  BinnedMatrix binned(info.rows, quantile_edges(sample, binning.max_bins, threads));
+  sample = FeatureMatrix();
+  constexpr std::size_t chunk = 1 << 16;
+  FeatureMatrix block;
+  for (std::size_t first = 0; first < info.rows; first += chunk) {
+    const std::size_t count = std::min(chunk, info.rows - first);
+    read_npy_rows(in, info, first, count, block, path);
+    check_finite(block, first, path);
+    parallel_for(info.cols, threads, [&](std::size_t c) { binned.set_column(c, first, block.column(c), count); });
+  }
+  return binned;
+}
+
+Labels read_labels(const std::string& path, std::size_t expected) {
+  Labels labels;
+  if (path.size() > 4 && path.substr(path.size() - 4) == ".npy") {
+    const FeatureMatrix m = read_npy(path);
+    if (m.cols != 1) detail::fail(path, ": labels must be a vector, got ", m.rows, "x", m.cols);
+    for (std::size_t r = 0; r < m.rows; ++r) labels.push_back(to_label(m.column(0)[r], path + ": row " + std::to_string(r)));
+  } else {
+    const Table t = read_csv(path, "");
+    if (t.values.cols != 1) detail::fail(path, ": labels must be one column");
+    for (std::size_t r = 0; r < t.values.rows; ++r)
+      labels.push_back(to_label(t.values.column(0)[r], path + ": row " + std::to_string(r)));
+  }
+  if (labels.size() != expected)
+    detail::fail(path, ": ", labels.size(), " labels for ", expected, " points (they must be as many)");
+  return labels;
+}
+
+void write_votes(const std::string& path, const std::vector<std::uint8_t>& votes) {
+  std::string bytes;
+  if (path.size() > 4 && path.substr(path.size() - 4) == ".npy") {
+    std::string header = "{'descr': '|u1', 'fortran_order': False, 'shape': (" + std::to_string(votes.size()) + ",), }";
+    while ((10 + header.size() + 1) % 64 != 0) header += ' ';
+    header += '\n';
+    bytes = std::string("\x93NUMPY\x01\x00", 8);
+    bytes += static_cast<char>(header.size() & 0xFF);
+    bytes += static_cast<char>(header.size() >> 8);
+    bytes += header;
+    bytes.append(reinterpret_cast<const char*>(votes.data()), votes.size());
+  } else {
+    std::ostringstream out;
+    out << "votes\n";
+    for (auto v : votes) out << int(v) << "\n";
+    bytes = out.str();
+  }
+  write_file_atomically(path, bytes);
+}
+
+}  // namespace handseg::cli
