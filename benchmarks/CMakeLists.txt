@@ -1,3 +1,7 @@
-add_executable(handseg_benchmarks features_benchmark.cpp forest_benchmark.cpp)
-target_link_libraries(handseg_benchmarks PRIVATE handseg::handseg benchmark::benchmark_main opencv_ml)
+add_executable(handseg_benchmarks main.cpp features_benchmark.cpp forest_benchmark.cpp)
+target_link_libraries(handseg_benchmarks PRIVATE handseg::handseg benchmark::benchmark opencv_ml)
 handseg_warnings(handseg_benchmarks)
+
+add_executable(make_benchmark_table make_table.cpp)
+target_link_libraries(make_benchmark_table PRIVATE handseg::handseg)
+handseg_warnings(make_benchmark_table)

@@ -1,0 +1,60 @@
+// Feature extraction speed: preparing all planes of a VGA frame, bulk extraction of 2000 points
+// x 229 features (training), and lazy per-pixel evaluation (tree traversal).
+
+#include <benchmark/benchmark.h>
+
+#include "benchmark_data.hpp"
+#include "handseg/features/feature_set.hpp"
+
+namespace handseg::bench {
+namespace {
+
+void BM_PrepareAllPlanes(benchmark::State& state) {
+  const Frame frame = vga_frame();
+  const HandFeatures set = make_hand_features();
+  const PlaneMask all = set.planes_needed(set.all());
+  PreparedFrame prepared;
+  for (auto _ : state) set.prepare(frame, all, prepared, static_cast<int>(state.range(0)));
+  state.SetItemsProcessed(state.iterations() * 640 * 480);
+  state.counters["planes"] = static_cast<double>(all.count());
+}
+BENCHMARK(BM_PrepareAllPlanes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_BulkExtract2000x229(benchmark::State& state) {
+  const Frame frame = vga_frame();
+  const HandFeatures set = make_hand_features();
+  PreparedFrame prepared;
+  set.prepare(frame, set.planes_needed(set.all()), prepared);
+  Random random(1);
+  std::vector<Pixel> pixels;
+  for (int i = 0; i < 2000; ++i) pixels.emplace_back(static_cast<int>(random.below(640)), static_cast<int>(random.below(480)));
+  const auto descriptors = set.descriptors(set.all());
+  std::vector<float> values(descriptors.size() * pixels.size());
+  for (auto _ : state) {
+    HandFeatures::extract(prepared, descriptors, pixels, values.data(), pixels.size());
+    benchmark::DoNotOptimize(values.data());
+  }
+  state.SetItemsProcessed(state.iterations() * 2000 * 229);
+}
+BENCHMARK(BM_BulkExtract2000x229)->Unit(benchmark::kMicrosecond);
+
+void BM_LazyEvaluate(benchmark::State& state) {
+  const Frame frame = vga_frame();
+  const HandFeatures set = make_hand_features();
+  PreparedFrame prepared;
+  set.prepare(frame, set.planes_needed(set.all()), prepared);
+  const auto descriptors = set.descriptors(set.all());
+  Random random(2);
+  std::vector<std::pair<int, int>> queries;
+  for (int i = 0; i < 4096; ++i)
+    queries.emplace_back(static_cast<int>(random.below(640 * 480)), static_cast<int>(random.below(229)));
+  float sink = 0;
+  for (auto _ : state)
+    for (const auto& [p, f] : queries) sink += evaluate(prepared, descriptors[static_cast<std::size_t>(f)], p % 640, p / 640);
+  benchmark::DoNotOptimize(sink);
+  state.SetItemsProcessed(state.iterations() * 4096);
+}
+BENCHMARK(BM_LazyEvaluate)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace handseg::bench

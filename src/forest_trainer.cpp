@@ -46,44 +46,83 @@ struct Split {
   double cost = 0.0;  // n_left H(left) + n_right H(right), in nats: minimal is maximal gain (2.17)
 };
 
-// The best split among `candidates` for the points in samples[begin, end).
-Split best_split(const BinnedMatrix& x, const std::uint32_t* samples, std::size_t count,
-                 const std::vector<std::uint16_t>& candidates, std::size_t candidate_count) {
+// Keeps `best` up to date with the split after bin `bin` (left: bins <= bin).
+inline void consider(Split& best, std::uint16_t feature, std::size_t bin, std::uint32_t left0, std::uint32_t left1,
+                     std::uint32_t total0, std::uint32_t total1) {
   const XLogX& f = xlogx();
+  const std::uint32_t left = left0 + left1;
+  const std::uint32_t right0 = total0 - left0, right1 = total1 - left1;
+  const double cost = f(left) - f(left0) - f(left1) + f(right0 + right1) - f(right0) - f(right1);
+  if (!best.found || cost < best.cost) {
+    best.found = true;
+    best.feature = feature;
+    best.bin = static_cast<std::uint16_t>(bin);
+    best.cost = cost;
+  }
+}
+
+// Nodes this small sort their (bin, label) keys instead of filling and scanning 256 bins;
+// both paths consider the same candidates in the same order, so they choose the same split.
+constexpr std::size_t kSmallNode = 128;
+
+// The best split among the first `candidate_count` of `candidates` for `count` points. Candidate
+// thresholds are the upper edges of non-empty bins (the lowest edge of an equal partition).
+Split best_split(const BinnedMatrix& x, const std::uint32_t* samples, std::size_t count,
+                 const std::vector<std::uint16_t>& candidates, std::size_t candidate_count,
+                 std::vector<std::uint32_t>& histograms) {
   Split best;
-  std::array<std::uint32_t, 512> hist;
+  std::uint32_t total1 = 0;
+  for (std::size_t i = 0; i < count; ++i) total1 += samples[i] >> 31;
+  const std::uint32_t total0 = static_cast<std::uint32_t>(count) - total1;
+
+  if (count <= kSmallNode) {
+    std::array<std::uint16_t, kSmallNode> keys;
+    for (std::size_t k = 0; k < candidate_count; ++k) {
+      const std::uint16_t feature = candidates[k];
+      if (x.edges(feature).empty()) continue;  // constant feature
+      const std::uint8_t* column = x.column(feature);
+      for (std::size_t i = 0; i < count; ++i) {
+        const std::uint32_t s = samples[i];
+        keys[i] = static_cast<std::uint16_t>((column[s & kIndexMask] << 1) | (s >> 31));
+      }
+      std::sort(keys.begin(), keys.begin() + static_cast<std::ptrdiff_t>(count));
+      std::uint32_t left0 = 0, left1 = 0;
+      for (std::size_t i = 0; i < count; ++i) {
+        (keys[i] & 1 ? left1 : left0) += 1;
+        const std::size_t bin = keys[i] >> 1;
+        if (i + 1 < count && (keys[i + 1] >> 1) != bin) consider(best, feature, bin, left0, left1, total0, total1);
+      }
+    }
+    return best;
+  }
+
+  // One pass over the points fills the histograms of every candidate: each point issues
+  // candidate_count independent loads, and no two consecutive increments hit one counter chain.
+  histograms.assign(candidate_count * 512, 0u);
+  std::array<const std::uint8_t*, 64> columns{};
+  const std::size_t batch = std::min<std::size_t>(candidate_count, columns.size());
+  for (std::size_t first = 0; first < candidate_count; first += batch) {
+    const std::size_t n = std::min(batch, candidate_count - first);
+    for (std::size_t k = 0; k < n; ++k) columns[k] = x.column(candidates[first + k]);
+    std::uint32_t* hist = histograms.data() + first * 512;
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::uint32_t s = samples[i];
+      const std::uint32_t row = s & kIndexMask, label = s >> 31;
+      for (std::size_t k = 0; k < n; ++k) ++hist[k * 512 + 2u * columns[k][row] + label];
+    }
+  }
   for (std::size_t k = 0; k < candidate_count; ++k) {
     const std::uint16_t feature = candidates[k];
     const std::size_t bin_count = x.edges(feature).size() + 1;
-    if (bin_count < 2) continue;  // constant feature
-    std::fill(hist.begin(), hist.begin() + 2 * bin_count, 0u);
-    const std::uint8_t* column = x.column(feature);
-    for (std::size_t i = 0; i < count; ++i) {
-      const std::uint32_t s = samples[i];
-      ++hist[2u * column[s & kIndexMask] + (s >> 31)];
-    }
-    std::uint32_t total0 = 0, total1 = 0;
-    for (std::size_t b = 0; b < bin_count; ++b) {
-      total0 += hist[2 * b];
-      total1 += hist[2 * b + 1];
-    }
+    const std::uint32_t* hist = histograms.data() + k * 512;
     std::uint32_t left0 = 0, left1 = 0;
     for (std::size_t b = 0; b + 1 < bin_count; ++b) {
       const std::uint32_t h0 = hist[2 * b], h1 = hist[2 * b + 1];
-      if (h0 + h1 == 0) continue;  // same partition as the previous bin: keep the lower edge
+      if (h0 + h1 == 0) continue;
       left0 += h0;
       left1 += h1;
-      const std::uint32_t left = left0 + left1;
-      const std::uint32_t right = static_cast<std::uint32_t>(count) - left;
-      if (right == 0) break;
-      const std::uint32_t right0 = total0 - left0, right1 = total1 - left1;
-      const double cost = f(left) - f(left0) - f(left1) + f(right) - f(right0) - f(right1);
-      if (!best.found || cost < best.cost) {
-        best.found = true;
-        best.feature = feature;
-        best.bin = static_cast<std::uint16_t>(b);
-        best.cost = cost;
-      }
+      if (left0 + left1 == count) break;
+      consider(best, feature, b, left0, left1, total0, total1);
     }
   }
   return best;
@@ -103,6 +142,7 @@ Tree grow_tree(const BinnedMatrix& x, std::vector<std::uint32_t>& samples, const
   std::vector<std::uint16_t> features(d);
   for (std::size_t i = 0; i < d; ++i) features[i] = static_cast<std::uint16_t>(i);
   scratch.resize(samples.size());
+  std::vector<std::uint32_t> histograms;
 
   Tree tree;
   std::vector<PendingNode> stack{{0u, static_cast<std::uint32_t>(samples.size()), 0, -1}};
@@ -128,7 +168,7 @@ Tree grow_tree(const BinnedMatrix& x, std::vector<std::uint32_t>& samples, const
     }
     // mtry distinct features by a partial Fisher-Yates shuffle.
     for (std::size_t k = 0; k < mtry; ++k) std::swap(features[k], features[k + random.below(d - k)]);
-    const Split split = best_split(x, samples.data() + work.begin, count, features, mtry);
+    const Split split = best_split(x, samples.data() + work.begin, count, features, mtry, histograms);
     if (!split.found) {  // every drawn feature is constant here
       make_leaf();
       continue;

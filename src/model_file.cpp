@@ -175,7 +175,6 @@ std::string serialize_model(const Model& m) {
   w.put<std::uint64_t>(m.training.skin_points);
   w.put<std::uint64_t>(m.training.images);
   w.put<double>(m.training.oob_accuracy);
-  w.put<double>(m.training.seconds);
   w.put_string(m.training.description);
 
   std::string file(kModelMagic, 8);
@@ -274,7 +273,6 @@ Model deserialize_model(const std::string& bytes, const std::string& what) {
   m.training.skin_points = r.get<std::uint64_t>("training skin points");
   m.training.images = r.get<std::uint64_t>("training images");
   m.training.oob_accuracy = r.get<double>("oob accuracy");
-  m.training.seconds = r.get<double>("training seconds");
   m.training.description = r.get_string("description");
   if (!r.done()) r.fail_at("unexpected bytes after the last field");
   return m;
@@ -321,8 +319,7 @@ std::string describe_model(const Model& m, std::size_t top_features) {
   out << ", max depth " << p.max_depth << ", min split " << p.min_samples_split << ", mtry "
       << p.mtry(m.selected.size()) << ", " << std::setprecision(0) << p.sample_fraction * 100 << " % "
       << (p.with_replacement ? "with" : "without") << " replacement, seed " << p.seed << "\n";
-  out << std::setprecision(4) << "  out-of-bag accuracy " << m.training.oob_accuracy * 100 << " %, "
-      << std::setprecision(1) << m.training.seconds << " s\n";
+  out << std::setprecision(4) << "  out-of-bag accuracy " << m.training.oob_accuracy * 100 << " %\n";
   if (!m.training.description.empty()) out << "  " << m.training.description << "\n";
   out << "skin threshold: " << (m.skin_threshold >= 0 ? std::to_string(m.skin_threshold) + " votes" : "not chosen");
   out << "; after post-filter: "

@@ -59,7 +59,6 @@ int train(const Arguments& a) {
   model.training.points = result.points;
   model.training.skin_points = result.skin_points;
   model.training.oob_accuracy = result.oob_accuracy;
-  model.training.seconds = result.seconds;
   model.training.description = "handseg forest train " + data;
   save_model(model, a.get("model"));
   std::fprintf(stderr, "trained %zu trees (%zu nodes) on %zu points in %.1f s; out-of-bag accuracy %.2f %%\nwrote %s\n",

@@ -212,17 +212,21 @@ BinnedMatrix read_npy_binned(const std::string& path, const BinningParameters& b
   const NpyInfo info = read_npy_header(path);
   if (info.rows == 0 || info.cols == 0) detail::fail(path, ": the matrix is empty");
   std::ifstream in(path, std::ios::binary);
-  // Quantile edges from a subsample of rows, read one by one.
+  // Quantile edges from a subsample of rows, picked up in one pass over the file.
   const std::vector<std::size_t> rows = subsample_rows(info.rows, binning.subsample, binning.seed);
-  FeatureMatrix sample(rows.size(), info.cols), one;
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    read_npy_rows(in, info, rows[i], 1, one, path);
-    for (std::size_t c = 0; c < info.cols; ++c) sample.column(c)[i] = one.column(c)[0];
+  FeatureMatrix sample(rows.size(), info.cols), block;
+  constexpr std::size_t chunk = 1 << 16;
+  std::size_t next = 0;
+  for (std::size_t first = 0; first < info.rows && next < rows.size(); first += chunk) {
+    const std::size_t count = std::min(chunk, info.rows - first);
+    if (rows[next] >= first + count) continue;
+    read_npy_rows(in, info, first, count, block, path);
+    check_finite(block, first, path);
+    for (; next < rows.size() && rows[next] < first + count; ++next)
+      for (std::size_t c = 0; c < info.cols; ++c) sample.column(c)[next] = block.column(c)[rows[next] - first];
   }
   BinnedMatrix binned(info.rows, quantile_edges(sample, binning.max_bins, threads));
   sample = FeatureMatrix();
-  constexpr std::size_t chunk = 1 << 16;
-  FeatureMatrix block;
   for (std::size_t first = 0; first < info.rows; first += chunk) {
     const std::size_t count = std::min(chunk, info.rows - first);
     read_npy_rows(in, info, first, count, block, path);

@@ -58,7 +58,6 @@ struct TrainingInfo {
   std::uint64_t skin_points = 0;
   std::uint64_t images = 0;
   double oob_accuracy = 0.0;
-  double seconds = 0.0;
   std::string description;  // free text: data set, feature choice, command line
 };
 

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages handseg needs to build, test and benchmark. Run as root.
+set -euo pipefail
+export DEBIAN_FRONTEND=noninteractive
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends \
+  ca-certificates cmake ninja-build g++ make pkg-config \
+  libopencv-dev libeigen3-dev \
+  libgtest-dev libgmock-dev libbenchmark-dev >/dev/null
+echo "dependencies installed"

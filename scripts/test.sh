@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Sets up a fresh Debian 12 machine and runs every test: the Release build with warnings as
+# errors, an AddressSanitizer + UBSan build, and two consumer projects (find_package and
+# add_subdirectory). Usage: bash scripts/test.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+jobs=$(nproc)
+
+bash scripts/install-dependencies.sh
+
+echo "== Release build (warnings are errors) =="
+cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DHANDSEG_WARNINGS_AS_ERRORS=ON \
+  -DCMAKE_INSTALL_PREFIX="$root/build/install" >/dev/null
+cmake --build build/release -j "$jobs"
+ctest --test-dir build/release --output-on-failure -j "$jobs"
+
+echo "== Install, and consumer projects =="
+cmake --install build/release >/dev/null
+cmake -S tests/consumer/installed -B build/consumer-installed -G Ninja \
+  -DCMAKE_PREFIX_PATH="$root/build/install" >/dev/null
+cmake --build build/consumer-installed
+./build/consumer-installed/consumer
+cmake -S tests/consumer/subdirectory -B build/consumer-subdirectory -G Ninja \
+  -DHANDSEG_SOURCE_DIR="$root" >/dev/null
+cmake --build build/consumer-subdirectory
+./build/consumer-subdirectory/consumer
+
+echo "== AddressSanitizer + UndefinedBehaviorSanitizer build =="
+cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHANDSEG_SANITIZE=ON \
+  -DHANDSEG_BUILD_BENCHMARKS=OFF -DHANDSEG_BUILD_EXAMPLES=OFF >/dev/null
+cmake --build build/sanitize -j "$jobs"
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir build/sanitize --output-on-failure -j "$jobs"
+
+echo "all tests passed"

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.16)
+project(handseg_consumer_installed LANGUAGES CXX)
+find_package(handseg CONFIG REQUIRED)
+add_executable(consumer ../consumer.cpp)
+target_link_libraries(consumer PRIVATE handseg::handseg)

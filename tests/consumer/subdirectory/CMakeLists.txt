@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.16)
+project(handseg_consumer_subdirectory LANGUAGES CXX)
+set(HANDSEG_SOURCE_DIR "" CACHE PATH "handseg's source folder")
+add_subdirectory(${HANDSEG_SOURCE_DIR} handseg)
+add_executable(consumer ../consumer.cpp)
+target_link_libraries(consumer PRIVATE handseg::handseg)
