@@ -41,6 +41,9 @@ endif()
 add_library(handseg
   src/forest_trainer.cpp
   src/model_file.cpp
+  src/dataset.cpp
+  src/synth_scene.cpp
+  src/synth_writer.cpp
 )
 add_library(handseg::handseg ALIAS handseg)
 target_compile_features(handseg PUBLIC cxx_std_17)

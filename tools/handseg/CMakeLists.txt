@@ -3,6 +3,7 @@ add_executable(handseg_cli
   command_features.cpp
   command_forest.cpp
   command_inspect.cpp
+  command_generate.cpp
   table_io.cpp
 )
 set_target_properties(handseg_cli PROPERTIES OUTPUT_NAME handseg)

@@ -145,5 +145,6 @@ const std::vector<Command>& commands();
 int run_features(const std::vector<std::string>& args);
 int run_forest(const std::vector<std::string>& args);
 int run_inspect(const std::vector<std::string>& args);
+int run_generate(const std::vector<std::string>& args);
 
 }  // namespace handseg::cli

@@ -14,6 +14,7 @@ const std::vector<Command>& commands() {
   static const std::vector<Command> all = {
       {"features", "print the feature values of a frame at given pixels (CSV)", usage::features, run_features},
       {"forest", "train, apply and inspect a forest on tabular data (CSV / .npy)", usage::forest, run_forest},
+      {"generate", "write a data set of generated RGB-D desk scenes with exact masks", usage::generate, run_generate},
       {"inspect", "print a readable summary of a model file", usage::inspect, run_inspect},
   };
   return all;

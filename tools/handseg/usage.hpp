@@ -63,4 +63,23 @@ Prints what a model file holds: the features, the forest's size, how it was trai
 chosen thresholds and the N (default 20) most important features.
 )";
 
+constexpr const char* generate = R"(Usage: handseg generate OUT [--sessions N] [--frames M] [--seed S] [OPTIONS]
+
+Writes a data set (docs/dataset.md) of generated ego-centric desk scenes: per session a table
+with 3-8 objects (boxes, cylinders, mugs, books; some skin-colored; a printed photo of a hand),
+a reference frame without the hand, and M frames with a right hand and forearm entering from
+the bottom right (open, pointing, grasping, touching, partly hidden), each with its exact mask.
+Depth behaves like a structured-light camera: quantisation that grows with distance, noise, and
+invalid pixels in the projector's shadow, on dark surfaces and at depth edges.
+
+Options:
+  --sessions N          sessions (default 4)
+  --frames M            frames per session (default 10)
+  --seed S              seed (default 1): the same seed writes the same files
+  --family F            mixed (default) | ec1 (color is the better cue) | ec2 (depth is)
+  --size WxH            image size (default 640x480)
+  --captures K          depth captures per frame and reference (default 1), for averaging
+  --quiet               no progress output
+)";
+
 }  // namespace handseg::cli::usage

@@ -1,0 +1,191 @@
+// Data-set folders: reading, writing, splitting.
+
+#include "handseg/io/dataset.hpp"
+
+#include <opencv2/core/persistence.hpp>
+
+#include <algorithm>
+#include <functional>
+
+#include "handseg/core/atomic_file.hpp"
+#include "handseg/core/error.hpp"
+#include "handseg/core/random.hpp"
+#include "handseg/io/frame_io.hpp"
+
+namespace handseg {
+
+namespace fs = std::filesystem;
+
+void validate_mask(const cv::Mat& mask, const cv::Size& size, const std::string& what) {
+  if (mask.empty()) detail::fail(what, ": the mask is empty");
+  if (mask.type() != CV_8UC1) detail::fail(what, ": a mask must be 8-bit, one channel; got ", cv::typeToString(mask.type()));
+  if (mask.size() != size)
+    detail::fail(what, ": the mask is ", mask.cols, "x", mask.rows, " but the frame is ", size.width, "x", size.height);
+  for (int y = 0; y < mask.rows; ++y) {
+    const std::uint8_t* row = mask.ptr<std::uint8_t>(y);
+    for (int x = 0; x < mask.cols; ++x)
+      if (row[x] != mask_value::invalid && row[x] != mask_value::skin && row[x] != mask_value::non_skin)
+        detail::fail(what, ": pixel (", x, ", ", y, ") is ", int(row[x]),
+                     "; a mask holds only 0 (invalid), 128 (skin) and 255 (non-skin)");
+  }
+}
+
+fs::path Session::reference_depth(int capture) const {
+  return folder / (capture == 0 ? std::string("reference_depth.png") : "reference_depth_" + std::to_string(capture) + ".png");
+}
+fs::path Session::color(const std::string& id) const { return folder / "frames" / (id + "_color.png"); }
+fs::path Session::depth(const std::string& id, int capture) const {
+  return folder / "frames" / (capture == 0 ? id + "_depth.png" : id + "_depth_" + std::to_string(capture) + ".png");
+}
+
+cv::Mat average_valid_depth(const std::vector<cv::Mat>& captures) {
+  if (captures.empty()) detail::fail("averaging depth: no capture");
+  cv::Mat sum(captures[0].size(), CV_64F, cv::Scalar(0)), count(captures[0].size(), CV_32S, cv::Scalar(0));
+  for (const cv::Mat& d : captures) {
+    if (d.size() != captures[0].size() || d.type() != CV_16UC1) detail::fail("averaging depth: captures differ in size or type");
+    for (int y = 0; y < d.rows; ++y)
+      for (int x = 0; x < d.cols; ++x) {
+        const std::uint16_t v = d.at<std::uint16_t>(y, x);
+        if (!is_valid_depth(v)) continue;
+        sum.at<double>(y, x) += v;
+        ++count.at<int>(y, x);
+      }
+  }
+  cv::Mat out(captures[0].size(), CV_16UC1, cv::Scalar(0));
+  for (int y = 0; y < out.rows; ++y)
+    for (int x = 0; x < out.cols; ++x)
+      if (count.at<int>(y, x) > 0)
+        out.at<std::uint16_t>(y, x) = static_cast<std::uint16_t>(std::lround(sum.at<double>(y, x) / count.at<int>(y, x)));
+  return out;
+}
+
+namespace {
+
+cv::Mat read_depth_captures(const std::function<fs::path(int)>& path, bool average) {
+  cv::Mat first = read_image(path(0), cv::IMREAD_ANYDEPTH, "depth");
+  if (first.type() != CV_16UC1)
+    detail::fail(path(0).string(), ": the depth image must be 16-bit, one channel (mm); got ", cv::typeToString(first.type()));
+  if (!average) return first;
+  std::vector<cv::Mat> all{first};
+  for (int k = 1; fs::exists(path(k)); ++k) {
+    all.push_back(read_image(path(k), cv::IMREAD_ANYDEPTH, "depth"));
+    if (all.back().size() != first.size() || all.back().type() != CV_16UC1)
+      detail::fail(path(k).string(), ": this capture differs in size or type from ", path(0).string());
+  }
+  return average_valid_depth(all);
+}
+
+}  // namespace
+
+Frame Session::read_reference(bool average_captures) const {
+  Frame f;
+  f.color = read_image(reference_color(), cv::IMREAD_COLOR, "reference color");
+  f.depth = read_depth_captures([&](int k) { return reference_depth(k); }, average_captures);
+  f.intrinsics = intrinsics;
+  validate(f, reference_color().string());
+  return f;
+}
+
+Frame Session::read_frame(const std::string& id, bool average_captures) const {
+  Frame f;
+  f.color = read_image(color(id), cv::IMREAD_COLOR, "color");
+  f.depth = read_depth_captures([&](int k) { return depth(id, k); }, average_captures);
+  f.intrinsics = intrinsics;
+  validate(f, color(id).string());
+  return f;
+}
+
+cv::Mat Session::read_mask(const std::string& id) const {
+  const cv::Mat m = read_image(mask(id), cv::IMREAD_UNCHANGED, "mask");
+  const cv::Mat color_image = read_image(color(id), cv::IMREAD_COLOR, "color");
+  validate_mask(m, color_image.size(), mask(id).string());
+  return m;
+}
+
+cv::Mat Session::read_label(const std::string& id) const {
+  const cv::Mat m = read_image(label(id), cv::IMREAD_UNCHANGED, "label");
+  validate_mask(m, m.size(), label(id).string());
+  return m;
+}
+
+Session open_session(const fs::path& folder) {
+  Session s;
+  s.folder = folder;
+  s.name = folder.filename().string();
+  if (s.name.empty()) s.name = folder.parent_path().filename().string();
+  if (!fs::is_directory(folder)) detail::fail(folder.string(), ": not a folder");
+  const fs::path camera = folder / "camera.yml";
+  if (!fs::exists(camera)) detail::fail(camera.string(), ": the session's camera file is missing");
+  try {
+    cv::FileStorage file(camera.string(), cv::FileStorage::READ);
+    if (!file.isOpened()) detail::fail(camera.string(), ": cannot read the camera file");
+    s.intrinsics.fx = static_cast<double>(file["fx"]);
+    s.intrinsics.fy = static_cast<double>(file["fy"]);
+    s.intrinsics.cx = static_cast<double>(file["cx"]);
+    s.intrinsics.cy = static_cast<double>(file["cy"]);
+    const double unit = file["depth_unit_mm"].empty() ? 1.0 : static_cast<double>(file["depth_unit_mm"]);
+    if (unit != 1.0) detail::fail(camera.string(), ": depth_unit_mm is ", unit, "; only millimetre depth (1) is supported");
+  } catch (const cv::Exception& e) {
+    detail::fail(camera.string(), ": cannot parse the camera file: ", e.what());
+  }
+  if (!(s.intrinsics.fx > 0) || !(s.intrinsics.fy > 0)) detail::fail(camera.string(), ": fx and fy must be positive");
+  if (!fs::exists(s.reference_color())) detail::fail(s.reference_color().string(), ": the reference color image is missing");
+  if (!fs::exists(s.reference_depth())) detail::fail(s.reference_depth().string(), ": the reference depth image is missing");
+  const fs::path frames = folder / "frames";
+  if (!fs::is_directory(frames)) detail::fail(frames.string(), ": the session has no frames folder");
+  for (const auto& entry : fs::directory_iterator(frames)) {
+    const std::string name = entry.path().filename().string();
+    const std::string suffix = "_color.png";
+    if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      const std::string id = name.substr(0, name.size() - suffix.size());
+      if (!fs::exists(s.depth(id))) detail::fail(s.depth(id).string(), ": missing (the frame has a color image)");
+      s.frames.push_back(id);
+    }
+  }
+  if (s.frames.empty()) detail::fail(frames.string(), ": the session has no frames (NNNNNN_color.png + NNNNNN_depth.png)");
+  std::sort(s.frames.begin(), s.frames.end());
+  return s;
+}
+
+std::vector<Session> open_dataset(const fs::path& folder) {
+  if (!fs::is_directory(folder)) detail::fail(folder.string(), ": the data set folder does not exist");
+  if (fs::exists(folder / "camera.yml")) return {open_session(folder)};
+  std::vector<fs::path> candidates;
+  for (const auto& entry : fs::directory_iterator(folder))
+    if (entry.is_directory() && fs::exists(entry.path() / "camera.yml")) candidates.push_back(entry.path());
+  std::sort(candidates.begin(), candidates.end());
+  std::vector<Session> sessions;
+  for (const auto& c : candidates) sessions.push_back(open_session(c));
+  if (sessions.empty()) detail::fail(folder.string(), ": no session in the data set (a session folder holds camera.yml)");
+  return sessions;
+}
+
+void write_camera_file(const fs::path& session_folder, const Intrinsics& intrinsics) {
+  const fs::path path = session_folder / "camera.yml";
+  write_atomically(path, [&](const fs::path& temporary) {
+    cv::FileStorage file(temporary.string(), cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
+    file << "fx" << intrinsics.fx << "fy" << intrinsics.fy << "cx" << intrinsics.cx << "cy" << intrinsics.cy
+         << "depth_unit_mm" << 1.0;
+    file.release();
+  });
+}
+
+void split_sessions(const std::vector<Session>& sessions, double verification_fraction, std::uint64_t seed,
+                    std::vector<Session>& training, std::vector<Session>& verification) {
+  if (!(verification_fraction >= 0.0 && verification_fraction < 1.0))
+    detail::fail("the verification fraction must be in [0, 1), not ", verification_fraction);
+  std::vector<std::size_t> order(sessions.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  Random random(seed);
+  for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[random.below(i)]);
+  std::size_t verify = static_cast<std::size_t>(std::lround(verification_fraction * static_cast<double>(sessions.size())));
+  if (verification_fraction > 0 && verify == 0 && sessions.size() >= 2) verify = 1;
+  training.clear();
+  verification.clear();
+  for (std::size_t i = 0; i < order.size(); ++i) (i < verify ? verification : training).push_back(sessions[order[i]]);
+  auto by_name = [](const Session& a, const Session& b) { return a.name < b.name; };
+  std::sort(training.begin(), training.end(), by_name);
+  std::sort(verification.begin(), verification.end(), by_name);
+}
+
+}  // namespace handseg

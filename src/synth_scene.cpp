@@ -1,0 +1,616 @@
+// The procedural desk-scene renderer: ray casting of a few primitives, Lambertian shading with
+// sensor noise, and a structured-light depth model (disparity quantisation that grows with
+// distance, noise, invalid pixels in the projector's shadow, on dark surfaces and at edges).
+
+#include "handseg/synth/scene.hpp"
+
+#include <Eigen/Geometry>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "handseg/core/error.hpp"
+#include "handseg/core/random.hpp"
+
+namespace handseg {
+
+const char* to_string(SceneFamily family) {
+  switch (family) {
+    case SceneFamily::Mixed: return "mixed";
+    case SceneFamily::ColorFavoured: return "ec1";
+    case SceneFamily::DepthFavoured: return "ec2";
+  }
+  return "?";
+}
+
+SceneFamily scene_family_from_string(const std::string& name) {
+  if (name == "mixed") return SceneFamily::Mixed;
+  if (name == "ec1" || name == "color") return SceneFamily::ColorFavoured;
+  if (name == "ec2" || name == "depth") return SceneFamily::DepthFavoured;
+  detail::fail("scene family '", name, "' is unknown (use mixed, ec1 or ec2)");
+}
+
+const char* to_string(HandPose pose) {
+  switch (pose) {
+    case HandPose::Open: return "open";
+    case HandPose::Pointing: return "pointing";
+    case HandPose::Grasping: return "grasping";
+    case HandPose::Touching: return "touching";
+    case HandPose::Occluded: return "occluded";
+  }
+  return "?";
+}
+
+namespace {
+
+using Vec = Eigen::Vector3d;
+constexpr double kNoHit = std::numeric_limits<double>::infinity();
+
+enum class Texture { Plain, Wood, Stripes, PrintedHand };
+
+struct Material {
+  Vec albedo{0.5, 0.5, 0.5};  // R, G, B in [0, 1]
+  Texture texture = Texture::Plain;
+  Vec second{0.3, 0.3, 0.3};  // second color of a texture
+  bool hand = false;
+  double dark = 0.0;          // probability that the projector's pattern is lost (black, glossy)
+};
+
+struct Hit {
+  double t = kNoHit;
+  Vec normal{0, 0, -1};
+  Vec local{0, 0, 0};  // position in the primitive's own frame, for textures
+};
+
+// A primitive in camera coordinates (x right, y down, z forward, metres).
+struct Shape {
+  virtual ~Shape() = default;
+  virtual Hit intersect(const Vec& origin, const Vec& direction) const = 0;
+  Material material;
+};
+
+struct Plane : Shape {
+  Vec point, normal, u_axis, v_axis;
+  Hit intersect(const Vec& o, const Vec& d) const override {
+    Hit h;
+    const double denom = normal.dot(d);
+    if (std::abs(denom) < 1e-12) return h;
+    const double t = normal.dot(point - o) / denom;
+    if (t <= 1e-9) return h;
+    h.t = t;
+    h.normal = denom < 0 ? normal : Vec(-normal);
+    const Vec p = o + t * d - point;
+    h.local = Vec(p.dot(u_axis), p.dot(v_axis), 0);
+    return h;
+  }
+};
+
+// An oriented box: centre, orthonormal axes (columns), half extents.
+struct Box : Shape {
+  Vec centre;
+  Eigen::Matrix3d axes;
+  Vec half;
+  Hit intersect(const Vec& o, const Vec& d) const override {
+    const Vec lo = axes.transpose() * (o - centre), ld = axes.transpose() * d;
+    double t0 = -kNoHit, t1 = kNoHit;
+    int axis = 0;
+    double sign = 1;
+    for (int i = 0; i < 3; ++i) {
+      if (std::abs(ld[i]) < 1e-12) {
+        if (std::abs(lo[i]) > half[i]) return {};
+        continue;
+      }
+      double a = (-half[i] - lo[i]) / ld[i], b = (half[i] - lo[i]) / ld[i];
+      double s = -1;
+      if (a > b) {
+        std::swap(a, b);
+        s = 1;
+      }
+      if (a > t0) {
+        t0 = a;
+        axis = i;
+        sign = s;
+      }
+      t1 = std::min(t1, b);
+      if (t0 > t1) return {};
+    }
+    if (t0 <= 1e-9) return {};
+    Hit h;
+    h.t = t0;
+    Vec n = Vec::Zero();
+    n[axis] = sign;
+    h.normal = axes * n;
+    h.local = lo + t0 * ld;
+    return h;
+  }
+};
+
+// A capped cylinder (or, with round ends, a capsule) along segment a-b.
+struct Capsule : Shape {
+  Vec a, b;
+  double radius = 0.01;
+  bool round_ends = true;
+  Hit intersect(const Vec& o, const Vec& d) const override {
+    const Vec axis = b - a;
+    const double length = axis.norm();
+    const Vec w = axis / length;
+    const Vec oc = o - a;
+    const Vec dp = d - d.dot(w) * w, op = oc - oc.dot(w) * w;
+    const double qa = dp.squaredNorm(), qb = 2 * dp.dot(op), qc = op.squaredNorm() - radius * radius;
+    Hit best;
+    const double disc = qb * qb - 4 * qa * qc;
+    if (qa > 1e-14 && disc >= 0) {
+      const double t = (-qb - std::sqrt(disc)) / (2 * qa);
+      const double s = (oc + t * d).dot(w);
+      if (t > 1e-9 && s >= 0 && s <= length) {
+        best.t = t;
+        const Vec p = oc + t * d;
+        best.normal = (p - s * w).normalized();
+        best.local = Vec(s, 0, 0);
+      }
+    }
+    auto cap = [&](const Vec& centre, const Vec& outward) {
+      if (round_ends) {
+        const Vec oc2 = o - centre;
+        const double b2 = oc2.dot(d), c2 = oc2.squaredNorm() - radius * radius, a2 = d.squaredNorm();
+        const double disc2 = b2 * b2 - a2 * c2;
+        if (disc2 < 0) return;
+        const double t = (-b2 - std::sqrt(disc2)) / a2;
+        if (t > 1e-9 && t < best.t) {
+          best.t = t;
+          best.normal = (oc2 + t * d).normalized();
+        }
+      } else {
+        const double denom = outward.dot(d);
+        if (std::abs(denom) < 1e-12) return;
+        const double t = outward.dot(centre - o) / denom;
+        if (t > 1e-9 && t < best.t && (o + t * d - centre).norm() <= radius) {
+          best.t = t;
+          best.normal = outward;
+        }
+      }
+    };
+    cap(a, -w);
+    cap(b, w);
+    return best;
+  }
+};
+
+// An ellipsoid: centre, orthonormal axes (columns), radii.
+struct Ellipsoid : Shape {
+  Vec centre;
+  Eigen::Matrix3d axes;
+  Vec radii;
+  Hit intersect(const Vec& o, const Vec& d) const override {
+    const Vec lo = (axes.transpose() * (o - centre)).cwiseQuotient(radii);
+    const Vec ld = (axes.transpose() * d).cwiseQuotient(radii);
+    const double a = ld.squaredNorm(), b = lo.dot(ld), c = lo.squaredNorm() - 1;
+    const double disc = b * b - a * c;
+    if (disc < 0) return {};
+    const double t = (-b - std::sqrt(disc)) / a;
+    if (t <= 1e-9) return {};
+    Hit h;
+    h.t = t;
+    const Vec unit = lo + t * ld;
+    h.normal = (axes * unit.cwiseQuotient(radii)).normalized();
+    return h;
+  }
+};
+
+struct Scene {
+  std::vector<std::unique_ptr<Shape>> shapes;
+  Vec light{0, -1, 0};
+  double ambient = 0.35, diffuse = 0.65;
+  Vec tint{1, 1, 1};
+
+  std::pair<const Shape*, Hit> cast(const Vec& o, const Vec& d) const {
+    const Shape* nearest = nullptr;
+    Hit best;
+    for (const auto& s : shapes) {
+      const Hit h = s->intersect(o, d);
+      if (h.t < best.t) {
+        best = h;
+        nearest = s.get();
+      }
+    }
+    return {nearest, best};
+  }
+  bool blocked(const Vec& from, const Vec& to) const {
+    const Vec d = to - from;
+    for (const auto& s : shapes) {
+      const Hit h = s->intersect(from, d);
+      if (h.t > 1e-4 && h.t < 1.0 - 1e-4) return true;
+    }
+    return false;
+  }
+};
+
+// A printed photo of a hand: a palm and five fingers in the texture's (u, v) plane, metres.
+bool printed_hand_at(double u, double v) {
+  const double pu = u / 0.045, pv = (v + 0.01) / 0.055;
+  if (pu * pu + pv * pv < 1) return true;
+  const double bases[5] = {-0.035, -0.015, 0.003, 0.021, 0.04};
+  const double lengths[5] = {0.05, 0.075, 0.085, 0.078, 0.06};
+  const double tilt[5] = {-0.7, -0.12, 0.0, 0.1, 0.25};
+  for (int f = 0; f < 5; ++f) {
+    const double bu = bases[f], bv = f == 0 ? 0.0 : 0.035;
+    const double du = std::sin(tilt[f]), dv = std::cos(tilt[f]);
+    const double s = (u - bu) * du + (v - bv) * dv;
+    const double across = std::abs(-(u - bu) * dv + (v - bv) * du);
+    if (s >= 0 && s <= lengths[f] && across < 0.008) return true;
+  }
+  return false;
+}
+
+Vec albedo_at(const Material& m, const Hit& h) {
+  switch (m.texture) {
+    case Texture::Plain: return m.albedo;
+    case Texture::Wood: {
+      const double grain = 0.5 + 0.5 * std::sin(h.local.x() * 90 + 6 * std::sin(h.local.y() * 11));
+      return m.albedo * (0.85 + 0.15 * grain);
+    }
+    case Texture::Stripes: return std::fmod(std::abs(h.local.y()) * 40, 1.0) < 0.5 ? m.albedo : m.second;
+    case Texture::PrintedHand: return printed_hand_at(h.local.x(), h.local.y()) ? m.albedo : m.second;
+  }
+  return m.albedo;
+}
+
+Vec skin_tone(Random& r) {
+  // From light to dark skin (R, G, B), with a little variation.
+  const Vec tones[] = {{0.93, 0.76, 0.65}, {0.86, 0.64, 0.52}, {0.74, 0.53, 0.40}, {0.55, 0.37, 0.26}, {0.38, 0.25, 0.17}};
+  Vec t = tones[r.below(5)];
+  for (int i = 0; i < 3; ++i) t[i] = std::clamp(t[i] * r.uniform(0.93, 1.07), 0.0, 1.0);
+  return t;
+}
+
+Vec random_color(Random& r) { return Vec(r.uniform(0.05, 0.95), r.uniform(0.05, 0.95), r.uniform(0.05, 0.95)); }
+
+// The table's frame: origin on the table, x right, z away from the camera, n up (toward the camera).
+struct TableFrame {
+  Vec origin, x, forward, up;
+  Vec at(double u, double v, double h) const { return origin + u * x + v * forward + h * up; }
+  Eigen::Matrix3d axes(double yaw) const {
+    const Vec a = std::cos(yaw) * x + std::sin(yaw) * forward;
+    const Vec b = -std::sin(yaw) * x + std::cos(yaw) * forward;
+    Eigen::Matrix3d m;
+    m.col(0) = a;
+    m.col(1) = b;
+    m.col(2) = up;
+    return m;
+  }
+};
+
+struct Placed {
+  double u, v, radius, height;  // footprint on the table and height, for the hand to use
+};
+
+struct StaticScene {
+  TableFrame table;
+  std::vector<Placed> objects;
+  Vec skin;
+  std::vector<std::unique_ptr<Shape>> shapes;
+  Vec light;
+  double ambient, diffuse;
+  Vec tint;
+};
+
+StaticScene build_static_scene(SceneFamily family, Random& r) {
+  StaticScene s;
+  const double tilt = r.uniform(0.75, 1.05);  // camera pitch below the horizon, radians
+  s.table.up = Vec(0, -std::cos(tilt), -std::sin(tilt)).normalized();
+  s.table.x = Vec(1, 0, 0);
+  s.table.forward = s.table.up.cross(s.table.x).normalized();
+  if (s.table.forward.z() < 0) s.table.forward = -s.table.forward;
+  // The table's origin lies on the ray through the image centre.
+  s.table.origin = Vec(0, 0, r.uniform(0.62, 0.8));
+
+  auto table = std::make_unique<Plane>();
+  table->point = s.table.origin;
+  table->normal = s.table.up;
+  table->u_axis = s.table.x;
+  table->v_axis = s.table.forward;
+  table->material.texture = r.below(2) ? Texture::Wood : Texture::Plain;
+  const Vec wood[] = {{0.55, 0.4, 0.25}, {0.75, 0.7, 0.62}, {0.35, 0.36, 0.4}, {0.6, 0.5, 0.38}};
+  table->material.albedo = wood[r.below(4)];
+  s.shapes.push_back(std::move(table));
+  s.skin = skin_tone(r);
+
+  // Objects on the table, left and centre, leaving the right for the hand to come in.
+  const int count = 3 + static_cast<int>(r.below(6));
+  const bool skin_objects = family != SceneFamily::ColorFavoured;
+  for (int i = 0; i < count; ++i) {
+    const double u = r.uniform(-0.28, 0.2), v = r.uniform(-0.05, 0.3), yaw = r.uniform(0, 3.14159);
+    Material m;
+    m.albedo = random_color(r);
+    if (skin_objects && (i == 0 || r.uniform() < (family == SceneFamily::DepthFavoured ? 0.5 : 0.2)))
+      m.albedo = skin_tone(r);  // a skin-colored object: color alone must be fooled
+    if (r.uniform() < 0.15) {
+      m.albedo = Vec(0.04, 0.04, 0.05);  // black, glossy: the pattern is lost
+      m.dark = 0.7;
+    }
+    const auto kind = r.below(4);
+    if (kind == 0) {  // box
+      auto b = std::make_unique<Box>();
+      b->half = Vec(r.uniform(0.02, 0.06), r.uniform(0.02, 0.06), r.uniform(0.02, 0.07));
+      b->axes = s.table.axes(yaw);
+      b->centre = s.table.at(u, v, b->half.z());
+      b->material = m;
+      s.objects.push_back({u, v, std::max(b->half.x(), b->half.y()), 2 * b->half.z()});
+      s.shapes.push_back(std::move(b));
+    } else if (kind == 1) {  // book: flat, striped
+      auto b = std::make_unique<Box>();
+      b->half = Vec(r.uniform(0.07, 0.1), r.uniform(0.05, 0.075), r.uniform(0.008, 0.02));
+      b->axes = s.table.axes(yaw);
+      b->centre = s.table.at(u, v, b->half.z());
+      m.texture = Texture::Stripes;
+      m.second = random_color(r);
+      b->material = m;
+      s.objects.push_back({u, v, std::max(b->half.x(), b->half.y()), 2 * b->half.z()});
+      s.shapes.push_back(std::move(b));
+    } else {  // cylinder or mug
+      auto c = std::make_unique<Capsule>();
+      c->radius = r.uniform(0.025, 0.045);
+      const double height = r.uniform(0.06, 0.13);
+      c->a = s.table.at(u, v, 0);
+      c->b = s.table.at(u, v, height);
+      c->round_ends = false;
+      c->material = m;
+      const double radius = c->radius;
+      s.objects.push_back({u, v, radius, height});
+      s.shapes.push_back(std::move(c));
+      if (kind == 3) {  // a mug's handle
+        auto handle = std::make_unique<Capsule>();
+        const Vec side = s.table.axes(yaw).col(0);
+        handle->a = s.table.at(u, v, height * 0.3) + side * (radius + 0.012);
+        handle->b = s.table.at(u, v, height * 0.75) + side * (radius + 0.012);
+        handle->radius = 0.008;
+        handle->material = m;
+        s.shapes.push_back(std::move(handle));
+      }
+    }
+  }
+  if (family != SceneFamily::ColorFavoured) {  // a printed photo of a hand lying on the table
+    auto photo = std::make_unique<Box>();
+    photo->half = Vec(0.07, 0.09, 0.0008);
+    photo->axes = s.table.axes(r.uniform(-0.6, 0.6));
+    const double u = r.uniform(-0.25, 0.05), v = r.uniform(0.0, 0.25);
+    photo->centre = s.table.at(u, v, 0.0008);
+    photo->material.texture = Texture::PrintedHand;
+    photo->material.albedo = skin_tone(r);
+    photo->material.second = Vec(0.92, 0.92, 0.9);
+    s.shapes.push_back(std::move(photo));
+  }
+  s.light = Vec(r.uniform(-0.6, 0.6), r.uniform(-1.0, -0.4), r.uniform(-0.6, 0.2)).normalized();
+  s.ambient = r.uniform(0.4, 0.6);
+  s.diffuse = r.uniform(0.6, 0.9);
+  s.tint = Vec(r.uniform(0.9, 1.1), 1.0, r.uniform(0.85, 1.1));
+  return s;
+}
+
+// Adds the right hand and forearm: palm down, fingers forward and to the left, the forearm
+// leaving the image at the bottom right.
+void add_hand(const StaticScene& s, HandPose pose, Random& r, std::vector<std::unique_ptr<Shape>>& shapes) {
+  Material skin;
+  skin.albedo = s.skin;
+  skin.hand = true;
+  double u = r.uniform(0.0, 0.15), v = r.uniform(-0.1, 0.08), height = r.uniform(0.04, 0.14);
+  double curl = 0.15, index_curl = 0.15, thumb_curl = 0.2;
+  const Placed* target = nullptr;
+  if (pose == HandPose::Pointing) {
+    curl = 1.3;
+    index_curl = 0.1;
+    thumb_curl = 0.9;
+  }
+  if ((pose == HandPose::Grasping || pose == HandPose::Touching) && !s.objects.empty()) {
+    target = &s.objects[r.below(s.objects.size())];
+  }
+  if (pose == HandPose::Grasping) {
+    curl = index_curl = 0.9;
+    thumb_curl = 0.6;
+    if (target) {  // the hand wraps the object from its right side, just above its middle
+      u = target->u + target->radius + 0.04;
+      v = target->v - 0.03;
+      height = std::max(0.03, target->height * 0.6);
+    }
+  }
+  if (pose == HandPose::Touching) {
+    curl = index_curl = 0.55;
+    if (target && r.below(2)) {  // fingertips on top of an object
+      u = target->u + 0.05;
+      v = target->v - 0.06;
+      height = target->height + 0.035;
+    } else {  // fingertips on the table
+      height = 0.04;
+    }
+  }
+  const double yaw = r.uniform(1.9, 2.5);  // fingers pointing forward-left
+  const Vec forward = std::cos(yaw) * s.table.x + std::sin(yaw) * s.table.forward;
+  const Vec side = s.table.up.cross(forward).normalized();  // thumb side for a right hand, palm down
+  const Vec down = -s.table.up;
+  const Vec wrist = s.table.at(u, v, height);
+
+  auto palm = std::make_unique<Ellipsoid>();
+  palm->centre = wrist + 0.045 * forward;
+  palm->axes.col(0) = forward;
+  palm->axes.col(1) = side;
+  palm->axes.col(2) = s.table.up;
+  palm->radii = Vec(0.05, 0.042, 0.016);
+  palm->material = skin;
+  shapes.push_back(std::move(palm));
+
+  auto forearm = std::make_unique<Capsule>();
+  forearm->a = wrist - 0.01 * forward;
+  forearm->b = wrist - 0.6 * forward + 0.12 * s.table.up;  // leaves the image
+  forearm->radius = 0.028;
+  forearm->material = skin;
+  shapes.push_back(std::move(forearm));
+
+  auto finger = [&](const Vec& base, const Vec& direction, double length, double radius, double bend) {
+    Vec at = base, dir = direction;
+    const double parts[3] = {0.45, 0.32, 0.23};
+    for (double part : parts) {
+      dir = (std::cos(bend) * dir + std::sin(bend) * down).normalized();
+      auto c = std::make_unique<Capsule>();
+      c->a = at;
+      c->b = at + part * length * dir;
+      c->radius = radius;
+      c->material = skin;
+      at = c->b;
+      shapes.push_back(std::move(c));
+      radius *= 0.92;
+    }
+  };
+  const double offsets[4] = {0.027, 0.009, -0.009, -0.026};
+  const double lengths[4] = {0.075, 0.085, 0.08, 0.065};
+  const double spread = pose == HandPose::Open ? 0.12 : 0.03;
+  for (int f = 0; f < 4; ++f) {
+    const Vec base = wrist + 0.088 * forward + offsets[f] * side;
+    const Vec direction = (forward + (1.5 - f) * spread * side).normalized();
+    finger(base, direction, lengths[f], 0.0085, (f == 0 ? index_curl : curl) / 3.0 * (0.9 + 0.2 * r.uniform()));
+  }
+  finger(wrist + 0.03 * forward + 0.035 * side, (forward + 1.1 * side).normalized(), 0.065, 0.0105, thumb_curl / 3.0);
+
+  if (pose == HandPose::Occluded) {  // an object in front of the hand, between it and the camera
+    auto b = std::make_unique<Box>();
+    b->half = Vec(0.05, 0.025, r.uniform(0.04, 0.08));
+    b->axes = s.table.axes(yaw);
+    b->centre = s.table.at(u + 0.02, v - 0.1, b->half.z());
+    b->material.albedo = random_color(r);
+    shapes.push_back(std::move(b));
+  }
+}
+
+struct Render {
+  cv::Mat color, exact_mask;
+  std::vector<cv::Mat> depths;
+};
+
+Render render(const std::vector<const Shape*>& shapes_view, const StaticScene& s, const SceneParameters& p,
+              int captures, Random& r) {
+  Scene scene;
+  scene.light = s.light;
+  scene.ambient = s.ambient;
+  scene.diffuse = s.diffuse;
+  scene.tint = s.tint;
+  // The scene borrows the shapes: wrap them without ownership.
+  struct Borrowed : Shape {
+    const Shape* shape;
+    explicit Borrowed(const Shape* s) : shape(s) { material = s->material; }
+    Hit intersect(const Vec& o, const Vec& d) const override { return shape->intersect(o, d); }
+  };
+  for (const Shape* shape : shapes_view) scene.shapes.push_back(std::make_unique<Borrowed>(shape));
+
+  const double f = p.focal_length * p.cols / 640.0;
+  const double cx = (p.cols - 1) / 2.0, cy = (p.rows - 1) / 2.0;
+  const Vec projector(0.075, 0, 0);  // the pattern projector sits beside the camera
+  Render out;
+  out.color.create(p.rows, p.cols, CV_8UC3);
+  out.exact_mask.create(p.rows, p.cols, CV_8U);
+  cv::Mat z(p.rows, p.cols, CV_64F, cv::Scalar(0));
+  cv::Mat lost(p.rows, p.cols, CV_8U, cv::Scalar(0));
+  cv::Mat dark(p.rows, p.cols, CV_64F, cv::Scalar(0));
+  for (int y = 0; y < p.rows; ++y)
+    for (int x = 0; x < p.cols; ++x) {
+      const Vec d((x - cx) / f, (y - cy) / f, 1.0);
+      const auto [shape, hit] = scene.cast(Vec::Zero(), d);
+      cv::Vec3b& pixel = out.color.at<cv::Vec3b>(y, x);
+      if (!shape) {
+        pixel = cv::Vec3b(30, 30, 30);
+        out.exact_mask.at<std::uint8_t>(y, x) = 255;
+        lost.at<std::uint8_t>(y, x) = 1;
+        continue;
+      }
+      const Vec point = hit.t * d;
+      const Vec a = albedo_at(shape->material, hit);
+      const double shade = scene.ambient + scene.diffuse * std::max(0.0, hit.normal.dot(-scene.light)) *
+                                               (scene.blocked(point, point - 2.0 * scene.light) ? 0.35 : 1.0);
+      for (int c = 0; c < 3; ++c) {
+        const double v = a[c] * shade * scene.tint[c] * 255.0 + 4.0 * r.normal();
+        pixel[2 - c] = static_cast<std::uint8_t>(std::clamp(std::lround(v), 0l, 255l));
+      }
+      out.exact_mask.at<std::uint8_t>(y, x) = shape->material.hand ? 128 : 255;
+      z.at<double>(y, x) = point.z();
+      dark.at<double>(y, x) = shape->material.dark;
+      if (scene.blocked(projector, point)) lost.at<std::uint8_t>(y, x) = 1;  // the projector's shadow
+    }
+  // Depth edges lose the pattern now and then.
+  cv::Mat edges(p.rows, p.cols, CV_8U, cv::Scalar(0));
+  for (int y = 1; y + 1 < p.rows; ++y)
+    for (int x = 1; x + 1 < p.cols; ++x) {
+      const double c = z.at<double>(y, x);
+      const double dx = std::abs(z.at<double>(y, x + 1) - c), dy = std::abs(z.at<double>(y + 1, x) - c);
+      edges.at<std::uint8_t>(y, x) = std::max(dx, dy) > 0.03;
+    }
+  // Structured-light depth: disparity f b / z quantised to 1/8 px, with noise: the step grows as z^2.
+  const double baseline = 0.075;
+  for (int k = 0; k < captures; ++k) {
+    cv::Mat depth(p.rows, p.cols, CV_16U, cv::Scalar(0));
+    for (int y = 0; y < p.rows; ++y)
+      for (int x = 0; x < p.cols; ++x) {
+        const double zz = z.at<double>(y, x);
+        if (zz <= 0 || lost.at<std::uint8_t>(y, x)) continue;
+        if (r.uniform() < dark.at<double>(y, x)) continue;
+        if (edges.at<std::uint8_t>(y, x) && r.uniform() < 0.35) continue;
+        if (r.uniform() < 0.004) continue;  // speckle
+        const double disparity = f * baseline / zz + 0.06 * r.normal();
+        const double quantised = std::round(disparity * 8.0) / 8.0;
+        if (quantised <= 0) continue;
+        depth.at<std::uint16_t>(y, x) = static_cast<std::uint16_t>(std::clamp(std::lround(1000.0 * f * baseline / quantised), 0l, 65535l));
+      }
+    out.depths.push_back(depth);
+  }
+  return out;
+}
+
+}  // namespace
+
+SyntheticSession generate_session(const SceneParameters& p, int frames, std::uint64_t seed) {
+  if (p.rows < 16 || p.cols < 16) detail::fail("generated scenes: the image must be at least 16x16");
+  if (frames < 0) detail::fail("generated scenes: the frame count must not be negative");
+  if (p.captures < 1) detail::fail("generated scenes: at least one capture per frame");
+  Random r(seed);
+  const StaticScene s = build_static_scene(p.family, r);
+  Intrinsics intrinsics;
+  intrinsics.fx = intrinsics.fy = p.focal_length * p.cols / 640.0;
+  intrinsics.cx = (p.cols - 1) / 2.0;
+  intrinsics.cy = (p.rows - 1) / 2.0;
+
+  std::vector<const Shape*> fixed;
+  for (const auto& shape : s.shapes) fixed.push_back(shape.get());
+  SyntheticSession session;
+  {
+    Render ref = render(fixed, s, p, p.captures, r);
+    session.reference.color = ref.color;
+    session.reference.depth = ref.depths[0];
+    session.reference.intrinsics = intrinsics;
+    session.extra_reference_captures.assign(ref.depths.begin() + 1, ref.depths.end());
+  }
+  const HandPose mixed[] = {HandPose::Open, HandPose::Pointing, HandPose::Grasping, HandPose::Touching, HandPose::Occluded};
+  const HandPose color_favoured[] = {HandPose::Touching, HandPose::Grasping, HandPose::Occluded};
+  const HandPose depth_favoured[] = {HandPose::Open, HandPose::Pointing};
+  for (int i = 0; i < frames; ++i) {
+    HandPose pose = mixed[i % 5];
+    if (p.family == SceneFamily::ColorFavoured) pose = color_favoured[i % 3];
+    if (p.family == SceneFamily::DepthFavoured) pose = depth_favoured[i % 2];
+    std::vector<std::unique_ptr<Shape>> hand;
+    add_hand(s, pose, r, hand);
+    std::vector<const Shape*> all = fixed;
+    for (const auto& shape : hand) all.push_back(shape.get());
+    Render frame = render(all, s, p, p.captures, r);
+    SyntheticFrame out;
+    out.frame.color = frame.color;
+    out.frame.depth = frame.depths[0];
+    out.frame.intrinsics = intrinsics;
+    out.extra_depth_captures.assign(frame.depths.begin() + 1, frame.depths.end());
+    out.exact_mask = frame.exact_mask.clone();
+    out.exact_mask.setTo(0, out.frame.depth <= kInvalidDepthMm);
+    out.pose = pose;
+    session.frames.push_back(std::move(out));
+  }
+  return session;
+}
+
+}  // namespace handseg
