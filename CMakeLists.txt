@@ -42,6 +42,12 @@ add_library(handseg
   src/forest_trainer.cpp
   src/model_file.cpp
   src/dataset.cpp
+  src/reference_labeling.cpp
+  src/roi.cpp
+  src/training_points.cpp
+  src/threshold_sweep.cpp
+  src/evaluate_model.cpp
+  src/train_model.cpp
   src/synth_scene.cpp
   src/synth_writer.cpp
 )

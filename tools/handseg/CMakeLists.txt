@@ -4,6 +4,12 @@ add_executable(handseg_cli
   command_forest.cpp
   command_inspect.cpp
   command_generate.cpp
+  command_label.cpp
+  command_train.cpp
+  command_segment.cpp
+  command_evaluate.cpp
+  command_demo.cpp
+  evaluation_report.cpp
   table_io.cpp
 )
 set_target_properties(handseg_cli PROPERTIES OUTPUT_NAME handseg)

@@ -146,5 +146,10 @@ int run_features(const std::vector<std::string>& args);
 int run_forest(const std::vector<std::string>& args);
 int run_inspect(const std::vector<std::string>& args);
 int run_generate(const std::vector<std::string>& args);
+int run_label(const std::vector<std::string>& args);
+int run_train(const std::vector<std::string>& args);
+int run_segment(const std::vector<std::string>& args);
+int run_evaluate(const std::vector<std::string>& args);
+int run_demo(const std::vector<std::string>& args);
 
 }  // namespace handseg::cli

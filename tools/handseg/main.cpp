@@ -12,6 +12,11 @@ namespace handseg::cli {
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> all = {
+      {"demo", "generate scenes, train, evaluate and write a report (the main job)", usage::demo, run_demo},
+      {"train", "train a segmentation model on a data set", usage::train, run_train},
+      {"segment", "segment frames: votes map, mask and overlay per frame", usage::segment, run_segment},
+      {"evaluate", "score a model on a data set for every threshold, with plots", usage::evaluate, run_evaluate},
+      {"label", "ground truth from a session's reference frame, with review images", usage::label, run_label},
       {"features", "print the feature values of a frame at given pixels (CSV)", usage::features, run_features},
       {"forest", "train, apply and inspect a forest on tabular data (CSV / .npy)", usage::forest, run_forest},
       {"generate", "write a data set of generated RGB-D desk scenes with exact masks", usage::generate, run_generate},

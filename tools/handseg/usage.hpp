@@ -82,4 +82,103 @@ Options:
   --quiet               no progress output
 )";
 
+
+
+constexpr const char* train = R"(Usage: handseg train DATASET --model MODEL [OPTIONS]
+
+Trains a segmentation model on every session of DATASET (docs/dataset.md): 1000 skin and
+1000 non-skin points per image, their features, a forest with the thesis's parameters, the
+out-of-bag importance, and the skin threshold with the best mean F1 on the training set.
+
+Model options:
+  --features F          depth | color | both (default) | subset:N | index or name list
+  --subset N            train on the chosen features, keep the N most important, retrain
+  --roi                 draw the training points inside each image's RoI (§3.4)
+  --post-filter         also choose a threshold for the post-filtered votes (§4.4)
+  --points N            training points per class and image (default 1000)
+  --ground-truth G      mask (NNNNNN_mask.png, default) | label (NNNNNN_label.png)
+  --threshold-images N  images scored to choose the threshold (default: all)
+  --trees N --depth N --min-split N --mtry N --fraction F --replacement --seed N
+                        the forest (defaults: Tab. 3.6: 60, 20, 10, sqrt(d), 0.6, no, 1)
+  --depth-seed N --depth-distribution normal35|normal70|uniform210
+                        the depth probe pairs
+  --threads N           threads (default: every core)
+
+Example: handseg train data/training --features both --model both.model
+)";
+
+constexpr const char* segment = R"(Usage: handseg segment MODEL INPUTS... --out DIR [--threshold T] [--post-filter]
+
+Segments frames and writes, per frame, NAME_votes.png (the votes map as a color map),
+NAME_mask.png (255 skin) and NAME_overlay.png (the hand tinted on the color image).
+INPUTS are data-set or session folders, folders of NAME_color.png|jpg + NAME_depth.png pairs,
+or COLOR DEPTH file pairs.
+
+Options:
+  --threshold T   votes > T is skin (default: the model's chosen threshold)
+  --post-filter   filter the votes first (joint bilateral, §4.4) and use its threshold
+  --focal F       focal length of folder and file inputs, pixels (default 525)
+  --threads N     threads (default: every core)
+)";
+
+constexpr const char* evaluate = R"(Usage: handseg evaluate MODEL DATASET --out DIR [--roi] [--post-filter]
+
+The threshold evaluation of SPEC §5: for every threshold the mean per-image F1 and the pooled F1,
+the chosen (the model's) and the optimal F1, precision and recall. Writes thresholds.csv,
+images.csv (per image at the chosen threshold), f1.png and importance.png to DIR.
+
+Options:
+  --roi             score inside each image's RoI (§3.4) instead of the entire image
+  --post-filter     also score the post-filtered votes (filtered_*)
+  --ground-truth G  mask (default) | label
+  --max-images N    score at most N images, spread over the data set
+)";
+
+constexpr const char* label = R"(Usage: handseg label SESSION|DATASET [--average] [--write-masks]
+
+Ground truth from each session's reference frame (SPEC §6): pixels at least 9.9 mm in front of
+the reference, the blob nearest and largest by inverse-depth area, and blobs of >= 50 px within
+50 px of it. Writes NNNNNN_label.png per frame (0 invalid, 128 hand, 255 other) and a review
+image per frame in SESSION/review/; flags frames whose nearest blob is not the largest or whose
+hand area jumps. Where a frame already has NNNNNN_mask.png (e.g. generated scenes) it prints
+the agreement with it.
+
+Options:
+  --average        average the depth of several captures (reference_depth_K.png,
+                   NNNNNN_depth_K.png) over valid measurements first
+  --write-masks    write NNNNNN_mask.png instead (for recordings without masks)
+  --no-review      no review images
+  --difference MM --min-area PX --max-distance PX   the rule's parameters
+)";
+
+constexpr const char* demo = R"(Usage: handseg demo [--out DIR] [OPTIONS]
+
+The main job in one command: generates a small training and verification set of desk scenes,
+trains forests on depth, color and both feature types, chooses their thresholds on the
+training set, scores them on the verification set, and writes DIR/report.md with tables, plots
+and an image grid of verification frames (default DIR: handseg-demo). A few minutes on 2 cores.
+
+Options:
+  --sessions N   sessions (default 8, a quarter of them for verification)
+  --frames M     frames per session (default 6)
+  --size WxH     image size (default 320x240)
+  --seed S       seed of the scenes (default 7)
+  --trees N      trees per forest (default 60)
+  --threads N    threads (default: every core)
+
+Forest options (as for 'handseg train'):
+  --features F          depth | color | both (default) | subset:N | index or name list
+  --subset N            train on the chosen features, keep the N most important, retrain
+  --roi                 draw the training points inside each image's RoI (§3.4)
+  --post-filter         also choose a threshold for the post-filtered votes (§4.4)
+  --points N            training points per class and image (default 1000)
+  --ground-truth G      mask (NNNNNN_mask.png, default) | label (NNNNNN_label.png)
+  --threshold-images N  images scored to choose the threshold (default: all)
+  --trees N --depth N --min-split N --mtry N --fraction F --replacement --seed N
+                        the forest (defaults: Tab. 3.6: 60, 20, 10, sqrt(d), 0.6, no, 1)
+  --depth-seed N --depth-distribution normal35|normal70|uniform210
+                        the depth probe pairs
+  --threads N           threads (default: every core)
+)";
+
 }  // namespace handseg::cli::usage

@@ -1,0 +1,51 @@
+#pragma once
+// Training a segmentation model on data-set sessions (SPEC §3-§5): training points per image,
+// their features, the forest, the importance, the 60-feature subset, and the threshold chosen
+// on the training set.
+
+#include <string>
+#include <vector>
+
+#include "handseg/core/log.hpp"
+#include "handseg/features/feature_set.hpp"
+#include "handseg/forest/forest_parameters.hpp"
+#include "handseg/io/dataset.hpp"
+#include "handseg/io/model.hpp"
+#include "handseg/labeling/training_points.hpp"
+#include "handseg/pipeline/evaluate_model.hpp"
+
+namespace handseg {
+
+struct ModelTrainingOptions {
+  std::string features = "both";  // depth | color | both | an index / name list (docs/features.md)
+  std::size_t subset = 0;         // > 0: train on the chosen features, keep the top N by importance, retrain
+  bool roi = false;               // draw training points inside each image's RoI (experiment RoI)
+  TrainingPointParameters points; // 1000 + 1000 per image
+  ForestParameters forest;        // Tab. 3.6
+  GaborBank::Parameters gabor;
+  DepthDifference::Parameters depth;
+  std::string ground_truth = "mask";
+  bool choose_threshold = true;   // score the training set to choose the skin threshold (SPEC §5)
+  bool post_filter = false;       // also choose the post-filter's threshold
+  std::size_t threshold_images = 0;  // images scored to choose it (0: all)
+  std::uint64_t seed = 1;         // training points
+};
+
+struct ModelTrainingReport {
+  std::size_t images = 0;
+  std::size_t points = 0;
+  std::size_t skin_points = 0;
+  std::size_t short_images = 0;   // images with fewer points than asked
+  double oob_accuracy = 0;
+  double training_f1 = 0;         // mean F1 on the training set at the chosen threshold
+  Evaluation training_evaluation;
+  Importance full_importance;     // importance of every chosen feature before the subset
+  std::vector<std::uint16_t> full_selection;
+  double extract_seconds = 0, train_seconds = 0, threshold_seconds = 0;
+};
+
+Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptions& options,
+                  const LogCallback& log = {}, const ProgressCallback& progress = {},
+                  ModelTrainingReport* report = nullptr);
+
+}  // namespace handseg

@@ -1,0 +1,62 @@
+// Scoring a model on data-set sessions.
+
+#include "handseg/pipeline/evaluate_model.hpp"
+
+#include "handseg/labeling/roi.hpp"
+
+namespace handseg {
+
+cv::Mat read_ground_truth(const Session& session, const std::string& id, const std::string& ground_truth) {
+  if (ground_truth == "mask") return session.read_mask(id);
+  if (ground_truth == "label") return session.read_label(id);
+  detail::fail("ground truth '", ground_truth, "' is unknown (use mask or label)");
+}
+
+Evaluation evaluate_model(const Segmenter& segmenter, const std::vector<Session>& sessions,
+                          const EvaluationOptions& options, const ProgressCallback& progress,
+                          const ImageCallback& each_image) {
+  std::vector<std::pair<const Session*, std::string>> images;
+  for (const auto& s : sessions)
+    for (const auto& id : s.frames) images.emplace_back(&s, id);
+  if (options.max_images > 0 && images.size() > options.max_images) {
+    std::vector<std::pair<const Session*, std::string>> spread;  // evenly over the sessions
+    for (std::size_t i = 0; i < options.max_images; ++i) spread.push_back(images[i * images.size() / options.max_images]);
+    images.swap(spread);
+  }
+  if (images.empty()) detail::fail("evaluation: no images");
+  Evaluation e;
+  e.plain.trees = e.filtered.trees = segmenter.trees();
+  Segmenter::Workspace workspace;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    const Session& s = *images[i].first;
+    const std::string& id = images[i].second;
+    const Frame frame = s.read_frame(id);
+    const cv::Mat truth = read_ground_truth(s, id, options.ground_truth);
+    if (truth.size() != frame.color.size()) detail::fail(s.mask(id).string(), ": the ground truth's size differs from the frame's");
+    std::optional<cv::Rect> area;
+    if (options.roi) {
+      const auto roi = roi_from_mask(truth, frame.depth, frame.intrinsics.fx);
+      area = roi ? roi->rect : cv::Rect(0, 0, 0, 0);  // no hand: nothing to score
+    }
+    const cv::Mat votes = segmenter.votes(frame, workspace, area, s.color(id).string());
+    const cv::Rect scored = area ? *area : cv::Rect();
+    const bool empty_area = area && area->area() == 0;
+    VoteHistogram h = empty_area ? VoteHistogram{std::vector<std::uint64_t>(static_cast<std::size_t>(segmenter.trees()) + 1, 0),
+                                                 std::vector<std::uint64_t>(static_cast<std::size_t>(segmenter.trees()) + 1, 0), ""}
+                                 : count_votes(votes, truth, frame.depth, segmenter.trees(), scored);
+    h.name = s.name + "/" + id;
+    e.plain.images.push_back(h);
+    cv::Mat filtered;
+    if (options.post_filter) {
+      filtered = segmenter.filtered(frame, votes, area);
+      VoteHistogram hf = empty_area ? h : count_votes(filtered, truth, frame.depth, segmenter.trees(), scored);
+      hf.name = h.name;
+      e.filtered.images.push_back(hf);
+    }
+    if (each_image) each_image(s, id, frame, truth, votes, filtered);
+    if (progress) progress(i + 1, images.size(), "images scored");
+  }
+  return e;
+}
+
+}  // namespace handseg

@@ -1,0 +1,187 @@
+// Training a segmentation model on data-set sessions.
+
+#include "handseg/pipeline/train_model.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <sstream>
+
+#include "handseg/core/parallel.hpp"
+#include "handseg/core/random.hpp"
+#include "handseg/forest/binned_matrix.hpp"
+#include "handseg/forest/forest_trainer.hpp"
+#include "handseg/labeling/roi.hpp"
+
+namespace handseg {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+struct ImagePoints {
+  const Session* session;
+  std::string id;
+  std::vector<Pixel> pixels;
+  std::size_t first_row = 0;
+};
+
+}  // namespace
+
+Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptions& o, const LogCallback& log,
+                  const ProgressCallback& progress, ModelTrainingReport* report_out) {
+  ModelTrainingReport report;
+  const HandFeatures set = make_hand_features(o.gabor, DepthDifference(o.depth));
+  const std::vector<std::uint16_t> chosen = parse_feature_choice(set, o.features);
+  if (chosen.empty()) detail::fail("training: no features chosen");
+  if (o.subset > chosen.size()) detail::fail("training: a subset of ", o.subset, " of ", chosen.size(), " features");
+  const auto descriptors = set.descriptors(chosen);
+  const PlaneMask planes = set.planes_needed(chosen);
+  const int threads = resolve_threads(o.forest.threads);
+
+  // 1. Training points of every image (masks only: cheap), so that the row count is known.
+  auto start = std::chrono::steady_clock::now();
+  std::vector<ImagePoints> images;
+  Labels labels;
+  for (const auto& s : sessions)
+    for (const auto& id : s.frames) images.push_back({&s, id, {}, 0});
+  if (images.empty()) detail::fail("training: the data set has no frames");
+  std::vector<std::vector<std::uint8_t>> image_labels(images.size());
+  std::mutex log_mutex;
+  parallel_for(images.size(), threads, [&](std::size_t i) {
+    ImagePoints& image = images[i];
+    const cv::Mat truth = read_ground_truth(*image.session, image.id, o.ground_truth);
+    const cv::Mat depth = image.session->read_frame(image.id).depth;
+    if (truth.size() != depth.size()) detail::fail(image.session->mask(image.id).string(), ": size differs from the frame's");
+    std::optional<cv::Rect> area;
+    if (o.roi) {
+      const auto roi = roi_from_mask(truth, depth, image.session->intrinsics.fx);
+      area = roi ? roi->rect : cv::Rect(0, 0, 0, 0);
+    }
+    TrainingPoints points = draw_training_points(truth, depth, o.points, derive_seed(o.seed, i), area);
+    image.pixels = std::move(points.pixels);
+    image_labels[i] = std::move(points.labels);
+    if (points.skin_available < o.points.skin || points.non_skin_available < o.points.non_skin) {
+      std::lock_guard<std::mutex> lock(log_mutex);
+      ++report.short_images;
+      std::ostringstream m;
+      m << image.session->name << "/" << image.id << ": " << points.skin_available << " skin and "
+        << points.non_skin_available << " non-skin pixels available; took all of the smaller";
+      detail::log(log, LogLevel::Debug, m.str());
+    }
+  });
+  std::size_t rows = 0;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    images[i].first_row = rows;
+    rows += images[i].pixels.size();
+    labels.insert(labels.end(), image_labels[i].begin(), image_labels[i].end());
+  }
+  for (auto l : labels) report.skin_points += l;
+  report.images = images.size();
+  report.points = rows;
+  if (rows == 0) detail::fail("training: no labelled pixel with valid depth in any image");
+  if (report.short_images > 0) {
+    std::ostringstream m;
+    m << report.short_images << " of " << images.size() << " images had fewer labelled pixels than "
+      << o.points.skin << " skin + " << o.points.non_skin << " non-skin: all of them were taken";
+    detail::log(log, LogLevel::Info, m.str());
+  }
+
+  // 2. Bin edges from the features of up to 64 images spread over the set, then every image's
+  //    features straight into bins: the float matrix is never held whole.
+  auto extract = [&](const ImagePoints& image, PreparedFrame& prepared, std::vector<float>& values) {
+    const Frame frame = image.session->read_frame(image.id);
+    set.prepare(frame, planes, prepared, 1, image.session->color(image.id).string());
+    values.resize(descriptors.size() * image.pixels.size());
+    HandFeatures::extract(prepared, descriptors, image.pixels, values.data(), image.pixels.size());
+  };
+  const std::size_t edge_images = std::min<std::size_t>(64, images.size());
+  std::vector<std::vector<float>> sample_values(edge_images);
+  parallel_for(edge_images, threads, [&](std::size_t k) {
+    PreparedFrame prepared;
+    extract(images[k * images.size() / edge_images], prepared, sample_values[k]);
+  });
+  std::size_t sample_rows = 0;
+  for (std::size_t k = 0; k < edge_images; ++k) sample_rows += images[k * images.size() / edge_images].pixels.size();
+  FeatureMatrix sample(sample_rows, descriptors.size());
+  for (std::size_t k = 0, at = 0; k < edge_images; ++k) {
+    const std::size_t n = images[k * images.size() / edge_images].pixels.size();
+    for (std::size_t j = 0; j < descriptors.size(); ++j)
+      std::copy(sample_values[k].begin() + static_cast<std::ptrdiff_t>(j * n),
+                sample_values[k].begin() + static_cast<std::ptrdiff_t>((j + 1) * n), sample.column(j) + at);
+    at += n;
+  }
+  sample_values.clear();
+  BinnedMatrix x(rows, quantile_edges(sample, o.forest.max_bins, threads));
+  sample = FeatureMatrix();
+  std::size_t done = 0;
+  std::mutex progress_mutex;
+  parallel_for(images.size(), threads, [&](std::size_t i) {
+    PreparedFrame prepared;
+    std::vector<float> values;
+    extract(images[i], prepared, values);
+    const std::size_t n = images[i].pixels.size();
+    for (std::size_t j = 0; j < descriptors.size(); ++j) {
+      const float* column = values.data() + j * n;
+      for (std::size_t r = 0; r < n; ++r)
+        if (std::isnan(column[r])) detail::fail(images[i].session->color(images[i].id).string(), ": a NaN feature value");
+      x.set_column(j, images[i].first_row, column, n);
+    }
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    if (progress) progress(++done, images.size(), "images extracted");
+  });
+  report.extract_seconds = seconds_since(start);
+
+  // 3. The forest, with importance; the subset retrains on the most important features.
+  start = std::chrono::steady_clock::now();
+  const ForestTrainer trainer(o.forest, log, progress);
+  Model model;
+  model.features = FeatureSpace::hand(set);
+  TrainingResult result;
+  if (o.subset > 0) {
+    std::vector<std::uint16_t> top;
+    result = trainer.train_on_top_features(x, labels, o.subset, top, &report.full_importance);
+    report.full_selection = chosen;
+    for (auto j : top) model.selected.push_back(chosen[j]);
+  } else {
+    result = trainer.train(x, labels, true);
+    model.selected = chosen;
+  }
+  report.train_seconds = seconds_since(start);
+  report.oob_accuracy = result.oob_accuracy;
+  model.forest = std::move(result.forest);
+  model.importance = result.importance;
+  model.training.parameters = o.forest;
+  model.training.parameters.threads = 0;
+  model.training.points = rows;
+  model.training.skin_points = report.skin_points;
+  model.training.images = images.size();
+  model.training.oob_accuracy = result.oob_accuracy;
+  {
+    std::ostringstream d;
+    d << "features " << o.features << (o.subset ? " subset " + std::to_string(o.subset) : std::string()) << ", points "
+      << (o.roi ? "from the RoI" : "from the entire image") << ", " << sessions.size() << " sessions";
+    model.training.description = d.str();
+  }
+
+  // 4. The skin threshold: the best mean F1 on the training set (SPEC §5).
+  if (o.choose_threshold) {
+    start = std::chrono::steady_clock::now();
+    Segmenter segmenter(model, o.forest.threads);
+    EvaluationOptions e;
+    e.roi = o.roi;
+    e.post_filter = o.post_filter;
+    e.ground_truth = o.ground_truth;
+    e.max_images = o.threshold_images;
+    report.training_evaluation = evaluate_model(segmenter, sessions, e, progress);
+    model.skin_threshold = report.training_evaluation.plain.best_threshold();
+    report.training_f1 = report.training_evaluation.plain.mean_f1()[static_cast<std::size_t>(model.skin_threshold)];
+    if (o.post_filter) model.filtered_skin_threshold = report.training_evaluation.filtered.best_threshold();
+    report.threshold_seconds = seconds_since(start);
+  }
+  if (report_out) *report_out = std::move(report);
+  return model;
+}
+
+}  // namespace handseg

@@ -1,0 +1,110 @@
+// handseg segment MODEL INPUTS... --out DIR: votes map, mask and overlay per frame.
+
+#include <cstdio>
+#include <filesystem>
+
+#include "cli.hpp"
+#include "handseg/core/atomic_file.hpp"
+#include "handseg/io/dataset.hpp"
+#include "handseg/io/frame_io.hpp"
+#include "handseg/io/model_file.hpp"
+#include "handseg/report/images.hpp"
+#include "handseg/segment/segmenter.hpp"
+
+namespace handseg::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Input {
+  std::string name;
+  fs::path color, depth;
+  Intrinsics intrinsics;
+};
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// A data set or session folder, a folder of NAME_color.{png,jpg} + NAME_depth.png pairs, or
+// COLOR DEPTH file pairs.
+std::vector<Input> collect_inputs(const std::vector<std::string>& items, const Intrinsics& intrinsics) {
+  std::vector<Input> inputs;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const fs::path p = items[i];
+    if (fs::is_directory(p)) {
+      const bool is_dataset = fs::exists(p / "camera.yml") || [&] {
+        for (const auto& e : fs::directory_iterator(p))
+          if (e.is_directory() && fs::exists(e.path() / "camera.yml")) return true;
+        return false;
+      }();
+      if (is_dataset) {
+        for (const auto& s : open_dataset(p))
+          for (const auto& id : s.frames) inputs.push_back({s.name + "_" + id, s.color(id), s.depth(id), s.intrinsics});
+        continue;
+      }
+      std::vector<fs::path> colors;
+      for (const auto& e : fs::directory_iterator(p)) {
+        const std::string name = e.path().filename().string();
+        if (ends_with(name, "_color.png") || ends_with(name, "_color.jpg")) colors.push_back(e.path());
+      }
+      std::sort(colors.begin(), colors.end());
+      if (colors.empty()) detail::fail(p.string(), ": no data set, session or NAME_color.png / .jpg files in this folder");
+      for (const auto& c : colors) {
+        const std::string name = c.filename().string();
+        const std::string base = name.substr(0, name.size() - std::string("_color.png").size());
+        inputs.push_back({base, c, p / (base + "_depth.png"), intrinsics});
+      }
+      continue;
+    }
+    if (i + 1 >= items.size()) detail::fail(p.string(), ": a color image needs its depth image after it");
+    inputs.push_back({p.stem().string(), p, items[i + 1], intrinsics});
+    ++i;
+  }
+  return inputs;
+}
+
+}  // namespace
+
+int run_segment(const std::vector<std::string>& args) {
+  Arguments a(args, {"post-filter", "quiet"});
+  a.allow_only({"out", "threshold", "post-filter", "focal", "threads", "quiet"});
+  if (a.positional().size() < 2) throw UsageError("give a model and at least one input");
+  if (!a.has("out")) throw UsageError("give --out FOLDER for the images");
+  const Model model = load_model(a.positional()[0]);
+  if (model.features.kind != FeatureSpace::Kind::Hand)
+    throw Error(a.positional()[0] + ": this model was trained on tabular data; use 'handseg forest predict'");
+  const bool post_filter = a.has("post-filter");
+  int threshold = static_cast<int>(a.integer("threshold", -1));
+  if (threshold < 0) threshold = post_filter ? model.filtered_skin_threshold : model.skin_threshold;
+  if (threshold < 0) throw Error(a.positional()[0] + ": the model has no chosen threshold" + (post_filter ? " for the post-filter" : "") + "; give --threshold");
+  Intrinsics intrinsics;
+  intrinsics.fx = intrinsics.fy = a.number("focal", 525.0);
+  const std::vector<std::string> items(a.positional().begin() + 1, a.positional().end());
+  const auto inputs = collect_inputs(items, intrinsics);
+  for (const Input& in : inputs)  // every input is there before anything is written
+    for (const fs::path& f : {in.color, in.depth})
+      if (!fs::exists(f)) throw Error(f.string() + ": the file does not exist");
+  const fs::path out = a.get("out");
+  fs::create_directories(out);
+  const Segmenter segmenter(model, static_cast<int>(a.integer("threads", 0)));
+  Segmenter::Workspace workspace;
+  Terminal terminal(a.has("quiet"));
+  auto progress = terminal.progress();
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const Input& in = inputs[i];
+    const Frame frame = read_frame(in.color, in.depth, in.intrinsics);
+    cv::Mat votes = segmenter.votes(frame, workspace, std::nullopt, in.color.string());
+    if (post_filter) votes = segmenter.filtered(frame, votes);
+    const cv::Mat mask = votes > threshold;
+    write_image_atomically(out / (in.name + "_votes.png"), votes_image(votes, segmenter.trees()));
+    write_image_atomically(out / (in.name + "_mask.png"), mask);
+    write_image_atomically(out / (in.name + "_overlay.png"), tint_overlay(frame.color, mask));
+    progress(i + 1, inputs.size(), "frames");
+  }
+  std::fprintf(stderr, "segmented %zu frames at threshold %d votes of %d; wrote NAME_votes.png, NAME_mask.png and NAME_overlay.png to %s\n",
+               inputs.size(), threshold, segmenter.trees(), out.string().c_str());
+  return 0;
+}
+
+}  // namespace handseg::cli

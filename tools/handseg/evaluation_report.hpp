@@ -1,0 +1,31 @@
+#pragma once
+// Writing an evaluation: tables, CSV files and plots.
+
+#include <filesystem>
+#include <string>
+
+#include "handseg/io/model.hpp"
+#include "handseg/pipeline/evaluate_model.hpp"
+
+namespace handseg::cli {
+
+struct EvaluationSummary {
+  int chosen_threshold = -1;
+  double chosen_f1 = 0, optimal_f1 = 0, pooled_f1 = 0, precision = 0, recall = 0;
+  int optimal_threshold = 0;
+};
+
+/// Chosen (the model's threshold) and optimal scores of a sweep.
+EvaluationSummary summarize(const ThresholdSweep& sweep, int chosen_threshold);
+
+/// Writes DIR/PREFIXthresholds.csv, DIR/PREFIXimages.csv and DIR/PREFIXf1.png; returns a
+/// Markdown table of the scores.
+std::string write_sweep(const ThresholdSweep& sweep, int chosen_threshold, const std::filesystem::path& dir,
+                        const std::string& prefix, const std::string& title);
+
+/// Writes DIR/PREFIXimportance.png (scaled importance by feature, colored by group); false when
+/// the model has no importance.
+bool write_importance_plot(const Model& model, const std::filesystem::path& dir, const std::string& prefix,
+                           const std::string& title);
+
+}  // namespace handseg::cli

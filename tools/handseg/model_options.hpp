@@ -1,0 +1,47 @@
+#pragma once
+// Options shared by the commands that train segmentation models.
+
+#include "cli.hpp"
+#include "handseg/pipeline/train_model.hpp"
+
+namespace handseg::cli {
+
+/// The option names read by model_training_options.
+inline std::vector<std::string> model_training_option_names() {
+  return {"features", "subset", "roi", "post-filter", "trees", "depth", "min-split", "mtry", "fraction",
+          "replacement", "seed", "threads", "points", "ground-truth", "threshold-images", "depth-seed",
+          "depth-distribution"};
+}
+
+inline ModelTrainingOptions model_training_options(const Arguments& a) {
+  ModelTrainingOptions o;
+  o.features = a.get("features", "both");
+  o.subset = static_cast<std::size_t>(a.integer("subset", 0));
+  if (o.features.rfind("subset:", 0) == 0) {  // "--features subset:60" = all 229, then the top 60
+    o.subset = static_cast<std::size_t>(std::stoul(o.features.substr(7)));
+    o.features = "both";
+  }
+  o.roi = a.has("roi");
+  o.post_filter = a.has("post-filter");
+  o.forest.trees = static_cast<int>(a.integer("trees", o.forest.trees));
+  o.forest.max_depth = static_cast<int>(a.integer("depth", o.forest.max_depth));
+  o.forest.min_samples_split = static_cast<std::size_t>(a.integer("min-split", static_cast<long long>(o.forest.min_samples_split)));
+  o.forest.features_per_node = static_cast<int>(a.integer("mtry", 0));
+  o.forest.sample_fraction = a.number("fraction", o.forest.sample_fraction);
+  o.forest.with_replacement = a.has("replacement");
+  o.forest.seed = static_cast<std::uint64_t>(a.integer("seed", 1));
+  o.forest.threads = static_cast<int>(a.integer("threads", 0));
+  o.seed = o.forest.seed;
+  const auto per_class = static_cast<std::size_t>(a.integer("points", 1000));
+  o.points.skin = o.points.non_skin = per_class;
+  o.ground_truth = a.get("ground-truth", "mask");
+  o.threshold_images = static_cast<std::size_t>(a.integer("threshold-images", 0));
+  o.depth.seed = static_cast<std::uint64_t>(a.integer("depth-seed", static_cast<long long>(o.depth.seed)));
+  if (a.has("depth-distribution")) o.depth.distribution = offset_distribution_from_string(a.get("depth-distribution"));
+  return o;
+}
+
+/// The model's training summary, for the terminal.
+std::string training_summary(const Model& model, const ModelTrainingReport& report);
+
+}  // namespace handseg::cli
