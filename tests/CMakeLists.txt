@@ -10,6 +10,13 @@ add_executable(handseg_tests
   forest/forest_trainer_test.cpp
   forest/importance_test.cpp
   io/model_file_test.cpp
+  io/dataset_test.cpp
+  labeling/reference_labeling_test.cpp
+  labeling/roi_test.cpp
+  labeling/training_points_test.cpp
+  eval/threshold_sweep_test.cpp
+  synth/scene_test.cpp
+  pipeline/train_and_segment_test.cpp
 )
 target_include_directories(handseg_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handseg_tests PRIVATE handseg::handseg GTest::gtest_main)

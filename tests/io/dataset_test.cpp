@@ -1,0 +1,81 @@
+#include "handseg/io/dataset.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "handseg/core/atomic_file.hpp"
+#include "handseg/synth/scene.hpp"
+#include "support/temporary_folder.hpp"
+
+namespace handseg {
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void small_dataset(const std::filesystem::path& root, int sessions) {
+  SceneParameters p;
+  p.cols = 96;
+  p.rows = 72;
+  for (int s = 0; s < sessions; ++s) write_session(generate_session(p, 2, static_cast<std::uint64_t>(s)), root / ("s" + std::to_string(s)));
+}
+
+}  // namespace
+
+TEST(Dataset, OpensSessionsAndSplitsThemWhole) {
+  testing::TemporaryFolder dir("dataset");
+  small_dataset(dir.path(), 4);
+  const auto sessions = open_dataset(dir.path());
+  ASSERT_EQ(sessions.size(), 4u);
+  EXPECT_EQ(sessions[0].name, "s0");
+  EXPECT_EQ(open_dataset(dir.path() / "s2").size(), 1u);  // a session folder is a data set of one
+  std::vector<Session> training, verification;
+  split_sessions(sessions, 0.25, 1, training, verification);
+  EXPECT_EQ(training.size(), 3u);
+  EXPECT_EQ(verification.size(), 1u);
+  for (const auto& t : training) EXPECT_NE(t.name, verification[0].name);
+  EXPECT_THROW(split_sessions(sessions, 1.0, 1, training, verification), Error);
+}
+
+TEST(Dataset, ClearErrorsNamingTheFile) {
+  testing::TemporaryFolder dir("dataset_errors");
+  EXPECT_NE(error_of([&] { open_dataset(dir.path()); }).find("no session"), std::string::npos);
+  EXPECT_NE(error_of([&] { open_dataset(dir.path() / "missing"); }).find("does not exist"), std::string::npos);
+  small_dataset(dir.path(), 1);
+  const auto s = dir.path() / "s0";
+  // A mask with other values.
+  cv::Mat bad = cv::imread((s / "frames" / "000000_mask.png").string(), cv::IMREAD_UNCHANGED);
+  bad.at<std::uint8_t>(3, 4) = 7;
+  write_image_atomically(s / "frames" / "000000_mask.png", bad);
+  const std::string mask_error = error_of([&] { open_session(s).read_mask("000000"); });
+  EXPECT_NE(mask_error.find("000000_mask.png"), std::string::npos);
+  EXPECT_NE(mask_error.find("is 7"), std::string::npos);
+  // Reference and frame of different sizes.
+  write_image_atomically(s / "reference_depth.png", cv::Mat(10, 10, CV_16U, cv::Scalar(5)));
+  EXPECT_NE(error_of([&] { open_session(s).read_reference(); }).find("reference_color.png"), std::string::npos);
+  // A frame without its depth, then an empty session.
+  std::filesystem::remove(s / "frames" / "000001_depth.png");
+  EXPECT_NE(error_of([&] { open_session(s); }).find("000001_depth.png"), std::string::npos);
+  for (const auto& e : std::filesystem::directory_iterator(s / "frames")) std::filesystem::remove(e.path());
+  EXPECT_NE(error_of([&] { open_session(s); }).find("no frames"), std::string::npos);
+  std::filesystem::remove(s / "camera.yml");
+  EXPECT_NE(error_of([&] { open_session(s); }).find("camera.yml"), std::string::npos);
+}
+
+TEST(Dataset, AveragesOnlyValidMeasurements) {
+  const cv::Mat a = (cv::Mat_<std::uint16_t>(1, 3) << 1000, 0, 0);
+  const cv::Mat b = (cv::Mat_<std::uint16_t>(1, 3) << 1002, 900, 0);
+  const cv::Mat mean = average_valid_depth({a, b});
+  EXPECT_EQ(mean.at<std::uint16_t>(0, 0), 1001);
+  EXPECT_EQ(mean.at<std::uint16_t>(0, 1), 900);
+  EXPECT_EQ(mean.at<std::uint16_t>(0, 2), 0);
+}
+
+}  // namespace handseg

@@ -1,0 +1,150 @@
+#include <gtest/gtest.h>
+
+#include "handseg/eval/threshold_sweep.hpp"
+#include "handseg/io/dataset.hpp"
+#include "handseg/labeling/reference_labeling.hpp"
+#include "handseg/pipeline/train_model.hpp"
+#include "handseg/segment/segmenter.hpp"
+#include "handseg/synth/scene.hpp"
+#include "support/temporary_folder.hpp"
+
+namespace handseg {
+namespace {
+
+class Pipeline : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    folder_ = new testing::TemporaryFolder("pipeline");
+    SceneParameters p;
+    p.cols = 128;
+    p.rows = 96;
+    for (int s = 0; s < 3; ++s)
+      write_session(generate_session(p, 3, 100 + static_cast<std::uint64_t>(s)), folder_->path() / ("s" + std::to_string(s)));
+    sessions_ = new std::vector<Session>(open_dataset(folder_->path()));
+    ModelTrainingOptions o;
+    o.forest.trees = 12;
+    o.forest.max_depth = 14;
+    o.points.skin = o.points.non_skin = 300;
+    report_ = new ModelTrainingReport();
+    model_ = new Model(train_model(*sessions_, o, {}, {}, report_));
+  }
+  static void TearDownTestSuite() {
+    delete model_;
+    delete report_;
+    delete sessions_;
+    delete folder_;
+  }
+  static testing::TemporaryFolder* folder_;
+  static std::vector<Session>* sessions_;
+  static ModelTrainingReport* report_;
+  static Model* model_;
+};
+testing::TemporaryFolder* Pipeline::folder_ = nullptr;
+std::vector<Session>* Pipeline::sessions_ = nullptr;
+ModelTrainingReport* Pipeline::report_ = nullptr;
+Model* Pipeline::model_ = nullptr;
+
+TEST_F(Pipeline, TrainsAModelWithAChosenThreshold) {
+  EXPECT_EQ(model_->selected.size(), 229u);
+  EXPECT_EQ(report_->images, 9u);
+  EXPECT_GT(report_->points, 9u * 400);
+  EXPECT_GE(model_->skin_threshold, 0);
+  EXPECT_LE(model_->skin_threshold, 12);
+  EXPECT_GT(report_->oob_accuracy, 0.9);
+  EXPECT_GT(report_->training_f1, 0.8);
+  EXPECT_EQ(model_->importance.normalized.size(), 229u);
+  EXPECT_TRUE(model_->uses_depth());
+}
+
+// The segmenter's lazy per-pixel path gives exactly the votes of the straightforward path:
+// every pixel's 229 features extracted in bulk, then the forest on that matrix.
+TEST_F(Pipeline, SegmenterVotesEqualTheStraightforwardPath) {
+  const Session& s = (*sessions_)[1];
+  const Frame frame = s.read_frame("000002");
+  const Segmenter segmenter(*model_, 2);
+  const cv::Mat votes = segmenter.votes(frame);
+  const HandFeatures set = model_->features.hand_features();
+  PreparedFrame prepared;
+  set.prepare(frame, set.planes_needed(model_->selected), prepared);
+  std::vector<Pixel> valid;
+  for (int y = 0; y < frame.rows(); ++y)
+    for (int x = 0; x < frame.cols(); ++x)
+      if (prepared.depth_valid(x, y)) valid.emplace_back(x, y);
+      else EXPECT_EQ(votes.at<std::uint8_t>(y, x), 0) << "invalid depth gets no votes";
+  FeatureMatrix x(valid.size(), model_->selected.size());
+  HandFeatures::extract(prepared, set.descriptors(model_->selected), valid, x.values.data(), valid.size());
+  const auto expected = model_->forest.votes(x, 1);
+  for (std::size_t i = 0; i < valid.size(); ++i) ASSERT_EQ(votes.at<std::uint8_t>(valid[i]), expected[i]) << valid[i];
+  // Any thread count, and a RoI (0 outside, the same inside).
+  EXPECT_EQ(cv::norm(Segmenter(*model_, 1).votes(frame), votes, cv::NORM_L1), 0.0);
+  const cv::Rect roi(20, 10, 50, 40);
+  const cv::Mat in_roi = segmenter.votes(frame, roi);
+  EXPECT_EQ(cv::norm(in_roi(roi), votes(roi), cv::NORM_L1), 0.0);
+  cv::Mat outside = in_roi.clone();
+  outside(roi).setTo(0);
+  EXPECT_EQ(cv::countNonZero(outside), 0);
+  // The mask is [votes > threshold].
+  EXPECT_EQ(cv::countNonZero(segmenter.mask(votes) != (votes > model_->skin_threshold)), 0);
+}
+
+TEST_F(Pipeline, ColorOnlyModelsAndFeatureLists) {
+  ModelTrainingOptions o;
+  o.forest.trees = 4;
+  o.forest.max_depth = 8;
+  o.points.skin = o.points.non_skin = 100;
+  o.features = "color";
+  o.choose_threshold = false;
+  const Model color = train_model(*sessions_, o);
+  EXPECT_FALSE(color.uses_depth());
+  EXPECT_EQ(color.selected.size(), 129u);
+  EXPECT_EQ(color.skin_threshold, -1);
+  EXPECT_THROW(Segmenter(color).mask(cv::Mat(4, 4, CV_8U, cv::Scalar(0))), Error);
+  o.features = "0-26,129-139";
+  o.subset = 5;
+  const Model subset = train_model(*sessions_, o);
+  EXPECT_EQ(subset.selected.size(), 5u);
+  for (auto i : subset.selected) EXPECT_TRUE(i <= 26 || (i >= 129 && i <= 139));
+}
+
+// Ground truth from the reference comes close to the exact masks on generated sessions.
+TEST_F(Pipeline, ReferenceLabelsAgreeWithExactMasks) {
+  double sum = 0;
+  int n = 0;
+  for (const auto& s : *sessions_) {
+    const Frame reference = s.read_reference();
+    for (const auto& id : s.frames) {
+      const LabelingResult r = label_from_reference(reference.depth, s.read_frame(id).depth);
+      cv::Mat predicted = r.mask == 128;
+      predicted.setTo(1, predicted);
+      sum += count_votes(predicted, s.read_mask(id), cv::Mat(), 1).f1(0);
+      ++n;
+    }
+  }
+  EXPECT_GT(sum / n, 0.85);
+}
+
+TEST(PostFilter, IsTheThesisFormula) {
+  // Constant color: the range weight is 1 and the filter is the spatial Gaussian average.
+  cv::Mat votes(31, 31, CV_8U, cv::Scalar(0));
+  votes.at<std::uint8_t>(15, 15) = 100;
+  const cv::Mat flat(31, 31, CV_32F, cv::Scalar(50));
+  const cv::Mat zero(31, 31, CV_32F, cv::Scalar(0));
+  const cv::Mat out = joint_bilateral_filter(votes, {flat, zero, zero});
+  double weights = 0;
+  for (int dy = -7; dy <= 7; ++dy)
+    for (int dx = -7; dx <= 7; ++dx) weights += std::exp(-(dx * dx + dy * dy) / 50.0);
+  EXPECT_EQ(out.at<std::uint8_t>(15, 15), static_cast<int>(std::ceil(100.0 / weights)));
+  EXPECT_EQ(out.at<std::uint8_t>(15, 23), 0);  // outside the 15 x 15 window
+  // A strong CIELAB edge stops the votes: the left half bright, the right dark.
+  cv::Mat edge = flat.clone();
+  edge(cv::Rect(16, 0, 15, 31)).setTo(0);
+  cv::Mat left_votes(31, 31, CV_8U, cv::Scalar(0));
+  left_votes(cv::Rect(0, 0, 16, 31)).setTo(60);
+  const cv::Mat filtered = joint_bilateral_filter(left_votes, {edge, zero, zero});
+  EXPECT_EQ(filtered.at<std::uint8_t>(15, 10), 60);
+  EXPECT_EQ(filtered.at<std::uint8_t>(15, 17), 1);  // ceil of a tiny leak
+  EXPECT_THROW(joint_bilateral_filter(votes, {flat, zero, zero}, {14, 10, 5}), Error);
+}
+
+}  // namespace
+}  // namespace handseg
