@@ -17,6 +17,7 @@ add_executable(handseg_tests
   eval/threshold_sweep_test.cpp
   synth/scene_test.cpp
   pipeline/train_and_segment_test.cpp
+  tools/cli_test.cpp
 )
 target_include_directories(handseg_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handseg_tests PRIVATE handseg::handseg GTest::gtest_main)
