@@ -140,7 +140,8 @@ TEST_F(Cli, BadInputFailsClearlyAndWritesNothing) {
   EXPECT_EQ(r.status, 1);
   EXPECT_FALSE(fs::exists(path("v.csv")));
   // A data set that is not one.
-  r = run("train " + path("seg").string() + " --model " + path("x.model").string());
+  fs::create_directories(path("not_a_dataset") / "empty");
+  r = run("train " + path("not_a_dataset").string() + " --model " + path("x.model").string());
   EXPECT_EQ(r.status, 1);
   EXPECT_TRUE(has(r.output, "no session"));
   EXPECT_FALSE(fs::exists(path("x.model")));
