@@ -9,6 +9,7 @@ add_executable(handseg_cli
   command_segment.cpp
   command_evaluate.cpp
   command_demo.cpp
+  command_experiment.cpp
   evaluation_report.cpp
   table_io.cpp
 )

@@ -151,5 +151,6 @@ int run_train(const std::vector<std::string>& args);
 int run_segment(const std::vector<std::string>& args);
 int run_evaluate(const std::vector<std::string>& args);
 int run_demo(const std::vector<std::string>& args);
+int run_experiment(const std::vector<std::string>& args);
 
 }  // namespace handseg::cli

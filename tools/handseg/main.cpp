@@ -16,6 +16,7 @@ const std::vector<Command>& commands() {
       {"train", "train a segmentation model on a data set", usage::train, run_train},
       {"segment", "segment frames: votes map, mask and overlay per frame", usage::segment, run_segment},
       {"evaluate", "score a model on a data set for every threshold, with plots", usage::evaluate, run_evaluate},
+      {"experiment", "the thesis's experiments on a data set, as a Markdown report", usage::experiment, run_experiment},
       {"label", "ground truth from a session's reference frame, with review images", usage::label, run_label},
       {"features", "print the feature values of a frame at given pixels (CSV)", usage::features, run_features},
       {"forest", "train, apply and inspect a forest on tabular data (CSV / .npy)", usage::forest, run_forest},

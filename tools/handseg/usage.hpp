@@ -151,6 +151,22 @@ Options:
   --difference MM --min-area PX --max-distance PX   the rule's parameters
 )";
 
+constexpr const char* experiment = R"(Usage: handseg experiment DATASET --out DIR [OPTIONS]
+
+The thesis's experiments (chapter 4) on any data set: its sessions are split into training and
+verification; forests on depth, color, both and the most important subset of features are
+trained on the entire image (EI) and on the RoI, evaluated on the entire image and inside the
+RoI, with and without the post-filter; then the forest-size study of §3.3.2. Writes
+DIR/report.md with tables shaped like Tab. 4.1, 4.2, 4.4 and 4.5, the plots, and whether each of
+the thesis's findings holds on this data.
+
+Options:
+  --verify-fraction F   sessions for verification (default 0.25)
+  --subset-size N       features in the subset (default 60)
+  --extreme DATASET     also score the RoI models on a data set of extreme cases (Tab. 4.4)
+  plus the forest options of 'handseg train' (--trees, --depth, --points, --threads, ...)
+)";
+
 constexpr const char* demo = R"(Usage: handseg demo [--out DIR] [OPTIONS]
 
 The main job in one command: generates a small training and verification set of desk scenes,
