@@ -31,6 +31,17 @@ std::complex<double> direct_convolution(const cv::Mat& grey, int px, int py, int
   return sum;
 }
 
+// Every plane of the bank, prepared for `frame`.
+PreparedFrame prepared_bank(const GaborBank& bank, const Frame& frame) {
+  PreparedFrame prepared;
+  prepared.rows = frame.rows();
+  prepared.cols = frame.cols();
+  PlaneMask all;
+  all.set();
+  bank.prepare(frame, all, prepared, 2);
+  return prepared;
+}
+
 }  // namespace
 
 TEST(GaborBank, ParametersOfSpec) {
@@ -77,12 +88,7 @@ TEST(GaborBank, KernelsAreTheFormula) {
 TEST(GaborBank, ResponsesEqualDirectConvolution) {
   const Frame frame = testing::random_frame(40, 50, 9);
   GaborBank bank;
-  PreparedFrame prepared;
-  prepared.rows = frame.rows();
-  prepared.cols = frame.cols();
-  PlaneMask all;
-  all.set();
-  bank.prepare(frame, all, prepared, 2);
+  const PreparedFrame prepared = prepared_bank(bank, frame);
   const cv::Mat grey = GaborBank::greyscale(frame.color);
   const int pixels[][2] = {{0, 0}, {25, 20}, {49, 39}, {3, 30}, {44, 2}};
   for (std::size_t i = 0; i < 48; i += 5) {
@@ -100,12 +106,7 @@ TEST(GaborBank, ResponsesEqualDirectConvolution) {
 TEST(GaborBank, OppositeOrientationGivesTheConjugate) {
   const Frame frame = testing::random_frame(32, 32, 5);
   GaborBank bank;
-  PreparedFrame prepared;
-  prepared.rows = frame.rows();
-  prepared.cols = frame.cols();
-  PlaneMask all;
-  all.set();
-  bank.prepare(frame, all, prepared, 1);
+  const PreparedFrame prepared = prepared_bank(bank, frame);
   const cv::Mat grey = GaborBank::greyscale(frame.color);
   for (int j = 1; j <= 8; ++j) {
     const auto k = bank.kernel(1, j);

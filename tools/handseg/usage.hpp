@@ -1,6 +1,23 @@
 #pragma once
 // The --help texts of the tool.
 
+// The forest and feature options shared by train, demo and experiment.
+#define HANDSEG_MODEL_OPTIONS \
+  "\n" \
+  "Model options:\n" \
+  "  --features F          depth | color | both (default) | subset:N | index or name list\n" \
+  "  --subset N            train on the chosen features, keep the N most important, retrain\n" \
+  "  --roi                 draw the training points inside each image's RoI (§3.4)\n" \
+  "  --post-filter         also choose a threshold for the post-filtered votes (§4.4)\n" \
+  "  --points N            training points per class and image (default 1000)\n" \
+  "  --ground-truth G      mask (NNNNNN_mask.png, default) | label (NNNNNN_label.png)\n" \
+  "  --threshold-images N  images scored to choose the threshold (default: all)\n" \
+  "  --trees N --depth N --min-split N --mtry N --fraction F --replacement --seed N\n" \
+  "                        the forest (defaults: Tab. 3.6: 60, 20, 10, sqrt(d), 0.6, no, 1)\n" \
+  "  --depth-seed N --depth-distribution normal35|normal70|uniform210\n" \
+  "                        the depth probe pairs\n" \
+  "  --threads N           threads (default: every core)\n"
+
 namespace handseg::cli::usage {
 
 constexpr const char* overview = R"(handseg - segment a hand from RGB-D images with a random forest
@@ -182,19 +199,6 @@ Options:
   --trees N      trees per forest (default 60)
   --threads N    threads (default: every core)
 
-Forest options (as for 'handseg train'):
-  --features F          depth | color | both (default) | subset:N | index or name list
-  --subset N            train on the chosen features, keep the N most important, retrain
-  --roi                 draw the training points inside each image's RoI (§3.4)
-  --post-filter         also choose a threshold for the post-filtered votes (§4.4)
-  --points N            training points per class and image (default 1000)
-  --ground-truth G      mask (NNNNNN_mask.png, default) | label (NNNNNN_label.png)
-  --threshold-images N  images scored to choose the threshold (default: all)
-  --trees N --depth N --min-split N --mtry N --fraction F --replacement --seed N
-                        the forest (defaults: Tab. 3.6: 60, 20, 10, sqrt(d), 0.6, no, 1)
-  --depth-seed N --depth-distribution normal35|normal70|uniform210
-                        the depth probe pairs
-  --threads N           threads (default: every core)
-)";
+)" HANDSEG_MODEL_OPTIONS;
 
 }  // namespace handseg::cli::usage
