@@ -6,6 +6,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <sstream>
 
@@ -80,10 +81,9 @@ Split best_split(const BinnedMatrix& x, const std::uint32_t* samples, std::size_
     for (std::size_t k = 0; k < candidate_count; ++k) {
       const std::uint16_t feature = candidates[k];
       if (x.edges(feature).empty()) continue;  // constant feature
-      const std::uint8_t* column = x.column(feature);
       for (std::size_t i = 0; i < count; ++i) {
         const std::uint32_t s = samples[i];
-        keys[i] = static_cast<std::uint16_t>((column[s & kIndexMask] << 1) | (s >> 31));
+        keys[i] = static_cast<std::uint16_t>((x.at(s & kIndexMask, feature) << 1) | (s >> 31));
       }
       std::sort(keys.begin(), keys.begin() + static_cast<std::ptrdiff_t>(count));
       std::uint32_t left0 = 0, left1 = 0;
@@ -96,20 +96,16 @@ Split best_split(const BinnedMatrix& x, const std::uint32_t* samples, std::size_
     return best;
   }
 
-  // One pass over the points fills the histograms of every candidate: each point issues
-  // candidate_count independent loads, and no two consecutive increments hit one counter chain.
+  // One pass over the points fills the histograms of every candidate: a point's candidate bins
+  // lie in the few cache lines of its row, and no two consecutive increments hit one counter.
   histograms.assign(candidate_count * 512, 0u);
-  std::array<const std::uint8_t*, 64> columns{};
-  const std::size_t batch = std::min<std::size_t>(candidate_count, columns.size());
-  for (std::size_t first = 0; first < candidate_count; first += batch) {
-    const std::size_t n = std::min(batch, candidate_count - first);
-    for (std::size_t k = 0; k < n; ++k) columns[k] = x.column(candidates[first + k]);
-    std::uint32_t* hist = histograms.data() + first * 512;
-    for (std::size_t i = 0; i < count; ++i) {
-      const std::uint32_t s = samples[i];
-      const std::uint32_t row = s & kIndexMask, label = s >> 31;
-      for (std::size_t k = 0; k < n; ++k) ++hist[k * 512 + 2u * columns[k][row] + label];
-    }
+  std::uint32_t* hist = histograms.data();
+  const std::uint16_t* features = candidates.data();
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint32_t s = samples[i];
+    const std::uint8_t* row = x.row(s & kIndexMask);
+    const std::uint32_t label = s >> 31;
+    for (std::size_t k = 0; k < candidate_count; ++k) ++hist[k * 512 + 2u * row[features[k]] + label];
   }
   for (std::size_t k = 0; k < candidate_count; ++k) {
     const std::uint16_t feature = candidates[k];
@@ -174,12 +170,11 @@ Tree grow_tree(const BinnedMatrix& x, std::vector<std::uint32_t>& samples, const
       continue;
     }
     // Stable partition: points keep their (ascending) order, which keeps later gathers local.
-    const std::uint8_t* column = x.column(split.feature);
     std::uint32_t left_end = work.begin;
     std::size_t right_count = 0;
     for (std::uint32_t i = work.begin; i < work.end; ++i) {
       const std::uint32_t s = samples[i];
-      if (column[s & kIndexMask] > split.bin)
+      if (x.at(s & kIndexMask, split.feature) > split.bin)
         scratch[right_count++] = s;
       else
         samples[left_end++] = s;
@@ -202,7 +197,7 @@ std::uint8_t predict_binned(const Tree& tree, const BinnedMatrix& x, std::uint32
   const TreeNode* nodes = tree.nodes.data();
   const TreeNode* node = nodes;
   while (!node->is_leaf()) {
-    const std::uint8_t bin = node->feature == replaced_feature ? replacement : x.column(node->feature)[row];
+    const std::uint8_t bin = node->feature == replaced_feature ? replacement : x.at(row, node->feature);
     node = bin > node->bin ? nodes + node->right : node + 1;
   }
   return node->leaf_class();
@@ -235,7 +230,7 @@ std::vector<double> tree_importance(const Tree& tree, const BinnedMatrix& x, con
     const TreeNode* node = tree.nodes.data();
     while (!node->is_leaf()) {
       path.push_back(node->feature);
-      node = x.column(node->feature)[oob[i]] > node->bin ? tree.nodes.data() + node->right : node + 1;
+      node = x.at(oob[i], node->feature) > node->bin ? tree.nodes.data() + node->right : node + 1;
     }
     correct[i] = node->leaf_class() == y[oob[i]];
     n_correct += correct[i];
@@ -246,8 +241,7 @@ std::vector<double> tree_importance(const Tree& tree, const BinnedMatrix& x, con
   std::vector<std::uint8_t> shuffled(oob.size());
   for (std::size_t m = 0; m < x.cols(); ++m) {
     if (touched[m].empty()) continue;
-    const std::uint8_t* column = x.column(m);
-    for (std::size_t i = 0; i < oob.size(); ++i) shuffled[i] = column[oob[i]];
+    for (std::size_t i = 0; i < oob.size(); ++i) shuffled[i] = x.at(oob[i], m);
     for (std::size_t i = shuffled.size(); i > 1; --i) std::swap(shuffled[i - 1], shuffled[random.below(i)]);
     std::int64_t change = 0;
     for (std::uint32_t i : touched[m]) {
@@ -378,18 +372,7 @@ TrainingResult ForestTrainer::train_on_top_features(const BinnedMatrix& x, const
   TrainingResult full = train(x, y, true);
   selected = full.importance.top(k);
   if (full_importance) *full_importance = full.importance;
-  return train(select_columns(x, selected), y, true);
-}
-
-BinnedMatrix select_columns(const BinnedMatrix& x, const std::vector<std::uint16_t>& columns) {
-  std::vector<std::vector<float>> edges;
-  for (auto c : columns) {
-    if (c >= x.cols()) detail::fail("column ", c, " is out of range (", x.cols(), " columns)");
-    edges.push_back(x.edges(c));
-  }
-  BinnedMatrix out(x.rows(), std::move(edges));
-  for (std::size_t j = 0; j < columns.size(); ++j) out.copy_bins(j, x.column(columns[j]));
-  return out;
+  return train(x.select_columns(selected), y, true);
 }
 
 }  // namespace handseg

@@ -122,12 +122,9 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
     std::vector<float> values;
     extract(images[i], prepared, values);
     const std::size_t n = images[i].pixels.size();
-    for (std::size_t j = 0; j < descriptors.size(); ++j) {
-      const float* column = values.data() + j * n;
-      for (std::size_t r = 0; r < n; ++r)
-        if (std::isnan(column[r])) detail::fail(images[i].session->color(images[i].id).string(), ": a NaN feature value");
-      x.set_column(j, images[i].first_row, column, n);
-    }
+    for (float v : values)
+      if (std::isnan(v)) detail::fail(images[i].session->color(images[i].id).string(), ": a NaN feature value");
+    x.set_rows(images[i].first_row, n, [&](std::size_t r, std::size_t j) { return values[j * n + r]; });
     std::lock_guard<std::mutex> lock(progress_mutex);
     if (progress) progress(++done, images.size(), "images extracted");
   });

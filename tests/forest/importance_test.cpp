@@ -29,7 +29,7 @@ TEST(BinnedMatrix, FewDistinctValuesAreExactEdges) {
   EXPECT_EQ(b.edges(0), (std::vector<float>{1, 2, 3}));
   for (std::size_t r = 0; r < 6; ++r)
     for (std::size_t e = 0; e < 3; ++e)  // bin > e exactly when value > edge e
-      EXPECT_EQ(b.column(0)[r] > e, values[r] > b.edges(0)[e]);
+      EXPECT_EQ(b.at(r, 0) > e, values[r] > b.edges(0)[e]);
 }
 
 TEST(BinnedMatrix, ManyDistinctValuesGetQuantileEdges) {
@@ -38,7 +38,7 @@ TEST(BinnedMatrix, ManyDistinctValuesGetQuantileEdges) {
   const BinnedMatrix b = BinnedMatrix::build(x);
   ASSERT_EQ(b.edges(0).size(), 255u);
   std::vector<int> counts(256, 0);
-  for (std::size_t r = 0; r < 10000; ++r) ++counts[b.column(0)[r]];
+  for (std::size_t r = 0; r < 10000; ++r) ++counts[b.at(r, 0)];
   for (int c : counts) EXPECT_NEAR(c, 10000 / 256.0, 2.0);  // equal-frequency bins
 }
 

@@ -150,52 +150,54 @@ NpyInfo read_npy_header(const std::string& path) {
 
 namespace {
 
-// Reads rows [first, first + count) of all columns as floats, column-major into `out`.
-void read_npy_rows(std::ifstream& in, const NpyInfo& info, std::size_t first, std::size_t count, FeatureMatrix& out,
+// Reads rows [first, first + count) as floats, row-major into `out` (float32 C-order files are
+// copied as they are; other types are converted value by value).
+void read_npy_rows(std::ifstream& in, const NpyInfo& info, std::size_t first, std::size_t count, std::vector<float>& out,
                    const std::string& path) {
-  out = FeatureMatrix(count, info.cols);
-  auto convert = [&](const char* raw) -> double {
+  out.resize(count * info.cols);
+  auto convert = [&](const char* raw) -> float {
     switch (info.type) {
       case 'f': {
         if (info.item == 4) { float v; std::memcpy(&v, raw, 4); return v; }
-        double v; std::memcpy(&v, raw, 8); return v;
+        double v; std::memcpy(&v, raw, 8); return static_cast<float>(v);
       }
       case 'i': {
         std::int64_t v = 0;
         std::memcpy(&v, raw, info.item);
         const int shift = static_cast<int>(64 - 8 * info.item);
-        return static_cast<double>((v << shift) >> shift);
+        return static_cast<float>((v << shift) >> shift);
       }
       default: {
         std::uint64_t v = 0;
         std::memcpy(&v, raw, info.item);
-        return static_cast<double>(v);
+        return static_cast<float>(v);
       }
     }
   };
   if (!info.fortran) {
-    std::vector<char> buffer(count * info.cols * info.item);
     in.seekg(static_cast<std::streamoff>(info.data_offset + first * info.cols * info.item));
+    if (info.type == 'f' && info.item == 4) {
+      if (!in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(out.size() * 4))) detail::fail(path, ": read error");
+      return;
+    }
+    std::vector<char> buffer(count * info.cols * info.item);
     if (!in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()))) detail::fail(path, ": read error");
-    for (std::size_t r = 0; r < count; ++r)
-      for (std::size_t c = 0; c < info.cols; ++c)
-        out.column(c)[r] = static_cast<float>(convert(buffer.data() + (r * info.cols + c) * info.item));
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = convert(buffer.data() + i * info.item);
   } else {
     std::vector<char> buffer(count * info.item);
     for (std::size_t c = 0; c < info.cols; ++c) {
       in.seekg(static_cast<std::streamoff>(info.data_offset + (c * info.rows + first) * info.item));
       if (!in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()))) detail::fail(path, ": read error");
-      for (std::size_t r = 0; r < count; ++r) out.column(c)[r] = static_cast<float>(convert(buffer.data() + r * info.item));
+      for (std::size_t r = 0; r < count; ++r) out[r * info.cols + c] = convert(buffer.data() + r * info.item);
     }
   }
 }
 
-void check_finite(const FeatureMatrix& m, std::size_t first_row, const std::string& path) {
-  for (std::size_t c = 0; c < m.cols; ++c)
-    for (std::size_t r = 0; r < m.rows; ++r)
-      if (!std::isfinite(m.column(c)[r]))
-        detail::fail(path, ": value at row ", first_row + r, ", column ", c, " is ", m.column(c)[r],
-                     " (values must be finite)");
+void check_finite(const std::vector<float>& row_major, std::size_t cols, std::size_t first_row, const std::string& path) {
+  for (std::size_t i = 0; i < row_major.size(); ++i)
+    if (!std::isfinite(row_major[i]))
+      detail::fail(path, ": value at row ", first_row + i / cols, ", column ", i % cols, " is ", row_major[i],
+                   " (values must be finite)");
 }
 
 }  // namespace
@@ -203,8 +205,11 @@ void check_finite(const FeatureMatrix& m, std::size_t first_row, const std::stri
 FeatureMatrix read_npy(const std::string& path) {
   const NpyInfo info = read_npy_header(path);
   std::ifstream in(path, std::ios::binary);
-  FeatureMatrix m;
-  read_npy_rows(in, info, 0, info.rows, m, path);
+  std::vector<float> rows;
+  read_npy_rows(in, info, 0, info.rows, rows, path);
+  FeatureMatrix m(info.rows, info.cols);
+  for (std::size_t r = 0; r < info.rows; ++r)
+    for (std::size_t c = 0; c < info.cols; ++c) m.column(c)[r] = rows[r * info.cols + c];
   return m;
 }
 
@@ -212,26 +217,36 @@ BinnedMatrix read_npy_binned(const std::string& path, const BinningParameters& b
   const NpyInfo info = read_npy_header(path);
   if (info.rows == 0 || info.cols == 0) detail::fail(path, ": the matrix is empty");
   std::ifstream in(path, std::ios::binary);
-  // Quantile edges from a subsample of rows, picked up in one pass over the file.
+  // Quantile edges from a subsample of rows: read one by one when sparse, else in one pass.
   const std::vector<std::size_t> rows = subsample_rows(info.rows, binning.subsample, binning.seed);
-  FeatureMatrix sample(rows.size(), info.cols), block;
-  constexpr std::size_t chunk = 1 << 16;
-  std::size_t next = 0;
-  for (std::size_t first = 0; first < info.rows && next < rows.size(); first += chunk) {
-    const std::size_t count = std::min(chunk, info.rows - first);
-    if (rows[next] >= first + count) continue;
-    read_npy_rows(in, info, first, count, block, path);
-    check_finite(block, first, path);
-    for (; next < rows.size() && rows[next] < first + count; ++next)
-      for (std::size_t c = 0; c < info.cols; ++c) sample.column(c)[next] = block.column(c)[rows[next] - first];
+  FeatureMatrix sample(rows.size(), info.cols);
+  std::vector<float> block;
+  constexpr std::size_t chunk = 1 << 15;
+  if (rows.size() * 16 < info.rows) {
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      read_npy_rows(in, info, rows[i], 1, block, path);
+      check_finite(block, info.cols, rows[i], path);
+      for (std::size_t c = 0; c < info.cols; ++c) sample.column(c)[i] = block[c];
+    }
+  } else {
+    std::size_t next = 0;
+    for (std::size_t first = 0; first < info.rows && next < rows.size(); first += chunk) {
+      const std::size_t count = std::min(chunk, info.rows - first);
+      read_npy_rows(in, info, first, count, block, path);
+      for (; next < rows.size() && rows[next] < first + count; ++next)
+        for (std::size_t c = 0; c < info.cols; ++c) sample.column(c)[next] = block[(rows[next] - first) * info.cols + c];
+    }
+    check_finite(std::vector<float>(sample.values.begin(), sample.values.end()), 1, 0, path);
   }
   BinnedMatrix binned(info.rows, quantile_edges(sample, binning.max_bins, threads));
   sample = FeatureMatrix();
   for (std::size_t first = 0; first < info.rows; first += chunk) {
     const std::size_t count = std::min(chunk, info.rows - first);
     read_npy_rows(in, info, first, count, block, path);
-    check_finite(block, first, path);
-    parallel_for(info.cols, threads, [&](std::size_t c) { binned.set_column(c, first, block.column(c), count); });
+    check_finite(block, info.cols, first, path);
+    parallel_ranges(count, threads, [&](std::size_t begin, std::size_t end) {
+      binned.set_rows(first + begin, end - begin, [&](std::size_t r, std::size_t c) { return block[(begin + r) * info.cols + c]; });
+    });
   }
   return binned;
 }

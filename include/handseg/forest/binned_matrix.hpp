@@ -1,13 +1,15 @@
 #pragma once
-// Training points quantised once to <= 256 bins per feature and stored column-major as uint8
+// Training points quantised once to <= 256 bins per feature and stored as uint8
 // (the LightGBM / XGBoost idea): a node's split search is then a 256 x 2 class-count histogram.
 // Bin edges are float values of the data, so a split at bin b is the raw test [v > edge_b] and
 // prediction never bins.
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
+#include "handseg/core/error.hpp"
 #include "handseg/core/parallel.hpp"
 #include "handseg/core/random.hpp"
 #include "handseg/forest/feature_matrix.hpp"
@@ -55,12 +57,23 @@ inline std::vector<std::size_t> subsample_rows(std::size_t rows, std::size_t cou
   return sample;
 }
 
+/// Binned points, row-major: a point's bins are adjacent, so the mtry features a node tests of
+/// one point sit in a few cache lines (column-major would cost one cache miss per feature once
+/// nodes are small and their points scattered; docs/forest.md has the measurement).
 class BinnedMatrix {
  public:
   BinnedMatrix() = default;
-  /// An all-zero matrix of `rows` points with the given edges per column; fill it with `set_column`.
+  /// An all-zero matrix of `rows` points with the given edges (at most 255) per column.
   BinnedMatrix(std::size_t rows, std::vector<std::vector<float>> edges)
-      : rows_(rows), cols_(edges.size()), bins_(rows * edges.size()), edges_(std::move(edges)) {}
+      : rows_(rows), cols_(edges.size()), bins_(rows * edges.size()), edges_(std::move(edges)) {
+    padded_.resize(cols_ * 256);
+    for (std::size_t c = 0; c < cols_; ++c) {
+      if (edges_[c].size() > 255) detail::fail("binning: at most 255 edges per feature, not ", edges_[c].size());
+      float* p = padded_.data() + c * 256;
+      std::fill(p, p + 256, std::numeric_limits<float>::infinity());
+      std::copy(edges_[c].begin(), edges_[c].end(), p);
+    }
+  }
 
   /// Edges from a subsample of `x`, then every value binned.
   static BinnedMatrix build(const FeatureMatrix& x, const BinningParameters& parameters = {}, int threads = 0) {
@@ -69,30 +82,48 @@ class BinnedMatrix {
     for (std::size_t c = 0; c < x.cols; ++c)
       for (std::size_t i = 0; i < rows.size(); ++i) sample.column(c)[i] = x.column(c)[rows[i]];
     BinnedMatrix m(x.rows, quantile_edges(sample, parameters.max_bins, threads));
-    parallel_for(x.cols, threads, [&](std::size_t c) { m.set_column(c, 0, x.column(c), x.rows); });
+    parallel_ranges(x.rows, threads, [&](std::size_t begin, std::size_t end) {
+      m.set_rows(begin, end - begin, [&](std::size_t r, std::size_t c) { return x.column(c)[begin + r]; });
+    });
     return m;
   }
 
-  /// Bins values[0..count) into rows [first_row, first_row + count) of column c.
-  void set_column(std::size_t c, std::size_t first_row, const float* values, std::size_t count) {
-    std::uint8_t* bins = bins_.data() + c * rows_ + first_row;
-    const std::vector<float>& edges = edges_[c];
-    for (std::size_t r = 0; r < count; ++r) bins[r] = bin_of(edges, values[r]);
+  /// Bins rows [first_row, first_row + count): value(r, c) gives row first_row + r, column c.
+  /// Disjoint row ranges may be set from several threads.
+  template <class Value>
+  void set_rows(std::size_t first_row, std::size_t count, Value&& value) {
+    for (std::size_t r = 0; r < count; ++r) {
+      std::uint8_t* row = bins_.data() + (first_row + r) * cols_;
+      for (std::size_t c = 0; c < cols_; ++c) row[c] = bin(c, value(r, c));
+    }
   }
 
-  /// Copies a whole column of bins (e.g. from another matrix with the same edges).
-  void copy_bins(std::size_t c, const std::uint8_t* bins) {
-    std::copy(bins, bins + rows_, bins_.data() + c * rows_);
+  /// The bin of v in column c: the number of edges below v, so bin > b exactly when v > edges[b].
+  /// A branch-free search over the column's edges padded with +inf to 256.
+  std::uint8_t bin(std::size_t c, float v) const {
+    const float* p = padded_.data() + c * 256;
+    std::size_t at = 0;
+    for (std::size_t step = 128; step > 0; step /= 2) at += p[at + step - 1] < v ? step : 0;
+    return static_cast<std::uint8_t>(at);
   }
 
-  /// The number of edges below v: bin_of(v) > b exactly when v > edges[b].
-  static std::uint8_t bin_of(const std::vector<float>& edges, float v) {
-    return static_cast<std::uint8_t>(std::lower_bound(edges.begin(), edges.end(), v) - edges.begin());
+  /// A copy holding only the given columns, in that order.
+  BinnedMatrix select_columns(const std::vector<std::uint16_t>& columns) const {
+    std::vector<std::vector<float>> edges;
+    for (auto c : columns) {
+      if (c >= cols_) detail::fail("column ", c, " is out of range (", cols_, " columns)");
+      edges.push_back(edges_[c]);
+    }
+    BinnedMatrix out(rows_, std::move(edges));
+    for (std::size_t r = 0; r < rows_; ++r)
+      for (std::size_t j = 0; j < columns.size(); ++j) out.bins_[r * out.cols_ + j] = bins_[r * cols_ + columns[j]];
+    return out;
   }
 
   std::size_t rows() const { return rows_; }
   std::size_t cols() const { return cols_; }
-  const std::uint8_t* column(std::size_t c) const { return bins_.data() + c * rows_; }
+  const std::uint8_t* row(std::size_t r) const { return bins_.data() + r * cols_; }
+  std::uint8_t at(std::size_t r, std::size_t c) const { return bins_[r * cols_ + c]; }
   const std::vector<float>& edges(std::size_t c) const { return edges_[c]; }
   std::size_t bytes() const { return bins_.size(); }
 
@@ -101,6 +132,7 @@ class BinnedMatrix {
   std::size_t cols_ = 0;
   std::vector<std::uint8_t> bins_;
   std::vector<std::vector<float>> edges_;
+  std::vector<float> padded_;
 };
 
 }  // namespace handseg

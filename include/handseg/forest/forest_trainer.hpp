@@ -55,7 +55,4 @@ class ForestTrainer {
   ProgressCallback progress_;
 };
 
-/// A copy of the chosen columns of a binned matrix.
-BinnedMatrix select_columns(const BinnedMatrix& x, const std::vector<std::uint16_t>& columns);
-
 }  // namespace handseg
