@@ -66,6 +66,9 @@ inline void consider(Split& best, std::uint16_t feature, std::size_t bin, std::u
 // both paths consider the same candidates in the same order, so they choose the same split.
 constexpr std::size_t kSmallNode = 128;
 
+// How many points ahead the gathers prefetch.
+constexpr std::size_t kPrefetch = 16;
+
 // The best split among the first `candidate_count` of `candidates` for `count` points. Candidate
 // thresholds are the upper edges of non-empty bins (the lowest edge of an equal partition).
 Split best_split(const BinnedMatrix& x, const std::uint32_t* samples, std::size_t count,
@@ -83,6 +86,7 @@ Split best_split(const BinnedMatrix& x, const std::uint32_t* samples, std::size_
       if (x.edges(feature).empty()) continue;  // constant feature
       for (std::size_t i = 0; i < count; ++i) {
         const std::uint32_t s = samples[i];
+        if (k == 0 && i + kPrefetch < count) __builtin_prefetch(x.row(samples[i + kPrefetch] & kIndexMask) + feature);
         keys[i] = static_cast<std::uint16_t>((x.at(s & kIndexMask, feature) << 1) | (s >> 31));
       }
       std::sort(keys.begin(), keys.begin() + static_cast<std::ptrdiff_t>(count));
@@ -103,6 +107,10 @@ Split best_split(const BinnedMatrix& x, const std::uint32_t* samples, std::size_
   const std::uint16_t* features = candidates.data();
   for (std::size_t i = 0; i < count; ++i) {
     const std::uint32_t s = samples[i];
+    if (i + kPrefetch < count) {  // the rows of later points, so that their misses overlap
+      const std::uint8_t* later = x.row(samples[i + kPrefetch] & kIndexMask);
+      for (std::size_t line = 0; line < x.cols(); line += 64) __builtin_prefetch(later + line);
+    }
     const std::uint8_t* row = x.row(s & kIndexMask);
     const std::uint32_t label = s >> 31;
     for (std::size_t k = 0; k < candidate_count; ++k) ++hist[k * 512 + 2u * row[features[k]] + label];
@@ -174,6 +182,7 @@ Tree grow_tree(const BinnedMatrix& x, std::vector<std::uint32_t>& samples, const
     std::size_t right_count = 0;
     for (std::uint32_t i = work.begin; i < work.end; ++i) {
       const std::uint32_t s = samples[i];
+      if (i + kPrefetch < work.end) __builtin_prefetch(x.row(samples[i + kPrefetch] & kIndexMask) + split.feature);
       if (x.at(s & kIndexMask, split.feature) > split.bin)
         scratch[right_count++] = s;
       else
