@@ -62,15 +62,13 @@ inline void consider(Split& best, std::uint16_t feature, std::size_t bin, std::u
   }
 }
 
-// Nodes this small sort their (bin, label) keys instead of filling and scanning 256 bins;
-// both paths consider the same candidates in the same order, so they choose the same split.
-constexpr std::size_t kSmallNode = 128;
-
 // How many points ahead the gathers prefetch.
 constexpr std::size_t kPrefetch = 16;
 
 // The best split among the first `candidate_count` of `candidates` for `count` points. Candidate
 // thresholds are the upper edges of non-empty bins (the lowest edge of an equal partition).
+// Histograms serve every node size: a sort-based path for small nodes (sorting (bin, label) keys)
+// was measured slower at every size limit tried (16 to 256 points), so there is none.
 Split best_split(const BinnedMatrix& x, const std::uint32_t* samples, std::size_t count,
                  const std::vector<std::uint16_t>& candidates, std::size_t candidate_count,
                  std::vector<std::uint32_t>& histograms) {
@@ -78,27 +76,6 @@ Split best_split(const BinnedMatrix& x, const std::uint32_t* samples, std::size_
   std::uint32_t total1 = 0;
   for (std::size_t i = 0; i < count; ++i) total1 += samples[i] >> 31;
   const std::uint32_t total0 = static_cast<std::uint32_t>(count) - total1;
-
-  if (count <= kSmallNode) {
-    std::array<std::uint16_t, kSmallNode> keys;
-    for (std::size_t k = 0; k < candidate_count; ++k) {
-      const std::uint16_t feature = candidates[k];
-      if (x.edges(feature).empty()) continue;  // constant feature
-      for (std::size_t i = 0; i < count; ++i) {
-        const std::uint32_t s = samples[i];
-        if (k == 0 && i + kPrefetch < count) __builtin_prefetch(x.row(samples[i + kPrefetch] & kIndexMask) + feature);
-        keys[i] = static_cast<std::uint16_t>((x.at(s & kIndexMask, feature) << 1) | (s >> 31));
-      }
-      std::sort(keys.begin(), keys.begin() + static_cast<std::ptrdiff_t>(count));
-      std::uint32_t left0 = 0, left1 = 0;
-      for (std::size_t i = 0; i < count; ++i) {
-        (keys[i] & 1 ? left1 : left0) += 1;
-        const std::size_t bin = keys[i] >> 1;
-        if (i + 1 < count && (keys[i + 1] >> 1) != bin) consider(best, feature, bin, left0, left1, total0, total1);
-      }
-    }
-    return best;
-  }
 
   // One pass over the points fills the histograms of every candidate: a point's candidate bins
   // lie in the few cache lines of its row, and no two consecutive increments hit one counter.

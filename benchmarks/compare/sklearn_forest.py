@@ -1,0 +1,58 @@
+#!/usr/bin/python3
+"""Trains and applies scikit-learn's RandomForestClassifier and `handseg forest` on the same
+.npy files, with the closest settings (60 trees, depth 20, min 10 points, 15 features per node,
+60 % of the points per tree), and prints times, held-out F1 and the ratios.
+
+Usage (Debian's python3-sklearn; files from benchmarks' make_benchmark_table):
+  make_benchmark_table 200000 train.npy train_labels.npy 1
+  make_benchmark_table 307200 test.npy test_labels.npy 2
+  /usr/bin/python3 benchmarks/compare/sklearn_forest.py HANDSEG train.npy train_labels.npy test.npy test_labels.npy
+"""
+
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+from sklearn.ensemble import RandomForestClassifier
+from sklearn.metrics import f1_score
+
+
+def main():
+    if len(sys.argv) != 6:
+        sys.exit(__doc__)
+    handseg, x_train, y_train, x_test, y_test = sys.argv[1:]
+    xt, yt = np.load(x_train), np.load(y_train)
+    xv, yv = np.load(x_test), np.load(y_test)
+
+    forest = RandomForestClassifier(n_estimators=60, max_depth=20, min_samples_split=10, max_features=15,
+                                    bootstrap=True, max_samples=0.6, criterion="entropy", n_jobs=2, random_state=1)
+    start = time.perf_counter()
+    forest.fit(xt, yt)
+    sk_train = time.perf_counter() - start
+    start = time.perf_counter()
+    sk_predicted = forest.predict(xv)
+    sk_votes = time.perf_counter() - start
+    sk_f1 = f1_score(yv, sk_predicted)
+
+    with tempfile.TemporaryDirectory() as folder:
+        model, votes = os.path.join(folder, "m.model"), os.path.join(folder, "votes.npy")
+        start = time.perf_counter()
+        subprocess.run([handseg, "forest", "train", x_train, "--labels", y_train, "--model", model, "--quiet"], check=True)
+        hs_train = time.perf_counter() - start
+        start = time.perf_counter()
+        subprocess.run([handseg, "forest", "predict", model, x_test, "--out", votes], check=True)
+        hs_votes = time.perf_counter() - start
+        hs_f1 = f1_score(yv, np.load(votes) > 30)
+
+    print(f"{'':24}{'handseg':>12}{'scikit-learn':>14}{'ratio':>8}")
+    print(f"{'train (s)':24}{hs_train:12.1f}{sk_train:14.1f}{sk_train / hs_train:7.1f}x")
+    print(f"{'votes, incl. loading (s)':24}{hs_votes:12.2f}{sk_votes:14.2f}{sk_votes / hs_votes:7.1f}x")
+    print(f"{'held-out F1':24}{hs_f1:12.4f}{sk_f1:14.4f}")
+    print("handseg's times include process start and reading the .npy files; scikit-learn's do not.")
+
+
+if __name__ == "__main__":
+    main()
