@@ -89,7 +89,7 @@ Frame Session::read_reference(bool average_captures) const {
 Frame Session::read_frame(const std::string& id, bool average_captures) const {
   Frame f;
   f.color = read_image(color(id), cv::IMREAD_COLOR, "color");
-  f.depth = read_depth_captures([&](int k) { return depth(id, k); }, average_captures);
+  f.depth = read_depth(id, average_captures);
   f.intrinsics = intrinsics;
   validate(f, color(id).string());
   return f;
@@ -97,9 +97,12 @@ Frame Session::read_frame(const std::string& id, bool average_captures) const {
 
 cv::Mat Session::read_mask(const std::string& id) const {
   const cv::Mat m = read_image(mask(id), cv::IMREAD_UNCHANGED, "mask");
-  const cv::Mat color_image = read_image(color(id), cv::IMREAD_COLOR, "color");
-  validate_mask(m, color_image.size(), mask(id).string());
+  validate_mask(m, m.size(), mask(id).string());  // the size is checked against the frame by its user
   return m;
+}
+
+cv::Mat Session::read_depth(const std::string& id, bool average_captures) const {
+  return read_depth_captures([&](int k) { return depth(id, k); }, average_captures);
 }
 
 cv::Mat Session::read_label(const std::string& id) const {

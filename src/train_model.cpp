@@ -52,7 +52,7 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   parallel_for(images.size(), threads, [&](std::size_t i) {
     ImagePoints& image = images[i];
     const cv::Mat truth = read_ground_truth(*image.session, image.id, o.ground_truth);
-    const cv::Mat depth = image.session->read_frame(image.id).depth;
+    const cv::Mat depth = image.session->read_depth(image.id);
     if (truth.size() != depth.size()) detail::fail(image.session->mask(image.id).string(), ": size differs from the frame's");
     std::optional<cv::Rect> area;
     if (o.roi) {

@@ -49,6 +49,7 @@ int run_label(const std::vector<std::string>& args) {
       }
       if (!write_masks && s.has_mask(id)) {  // measure against the existing (e.g. exact) mask
         const cv::Mat truth = s.read_mask(id);
+        if (truth.size() != frame.depth.size()) throw Error(s.mask(id).string() + ": the mask's size differs from the frame's");
         cv::Mat as_votes = r.mask == mask_value::skin;
         as_votes.setTo(1, as_votes);
         agreement_sum += count_votes(as_votes, truth, cv::Mat(), 1).f1(0);

@@ -39,7 +39,9 @@ struct Session {
   /// of every capture (reference_depth.png, reference_depth_1.png, ...).
   Frame read_reference(bool average_captures = false) const;
   Frame read_frame(const std::string& id, bool average_captures = false) const;
-  /// The frame's mask (`_mask.png`), validated against the frame size.
+  /// The frame's depth alone (averaged over its captures when asked).
+  cv::Mat read_depth(const std::string& id, bool average_captures = false) const;
+  /// The frame's mask (`_mask.png`), its values validated; compare its size with the frame's.
   cv::Mat read_mask(const std::string& id) const;
   /// The label written by `handseg label` (`_label.png`).
   cv::Mat read_label(const std::string& id) const;
