@@ -69,12 +69,10 @@ constexpr std::size_t kPrefetch = 16;
 // thresholds are the upper edges of non-empty bins (the lowest edge of an equal partition).
 // Histograms serve every node size: a sort-based path for small nodes (sorting (bin, label) keys)
 // was measured slower at every size limit tried (16 to 256 points), so there is none.
-Split best_split(const BinnedMatrix& x, const std::uint32_t* samples, std::size_t count,
+Split best_split(const BinnedMatrix& x, const std::uint32_t* samples, std::size_t count, std::uint32_t total1,
                  const std::vector<std::uint16_t>& candidates, std::size_t candidate_count,
                  std::vector<std::uint32_t>& histograms) {
   Split best;
-  std::uint32_t total1 = 0;
-  for (std::size_t i = 0; i < count; ++i) total1 += samples[i] >> 31;
   const std::uint32_t total0 = static_cast<std::uint32_t>(count) - total1;
 
   // One pass over the points fills the histograms of every candidate: a point's candidate bins
@@ -149,7 +147,7 @@ Tree grow_tree(const BinnedMatrix& x, std::vector<std::uint32_t>& samples, const
     }
     // mtry distinct features by a partial Fisher-Yates shuffle.
     for (std::size_t k = 0; k < mtry; ++k) std::swap(features[k], features[k + random.below(d - k)]);
-    const Split split = best_split(x, samples.data() + work.begin, count, features, mtry, histograms);
+    const Split split = best_split(x, samples.data() + work.begin, count, skin, features, mtry, histograms);
     if (!split.found) {  // every drawn feature is constant here
       make_leaf();
       continue;

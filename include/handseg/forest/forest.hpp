@@ -31,14 +31,6 @@ class Forest {
     return n;
   }
 
-  /// Votes of one point: the number of trees voting skin.
-  template <class Value>
-  int votes_of(Value&& value) const {
-    int v = 0;
-    for (const auto& t : trees_) v += t.predict(value);
-    return v;
-  }
-
   /// Votes of every row of `x`. Thread-safe; `threads` <= 0 uses every core.
   std::vector<std::uint8_t> votes(const FeatureMatrix& x, int threads = 0) const {
     if (x.cols != feature_count_)

@@ -22,15 +22,6 @@ static_assert(sizeof(TreeNode) == 12, "TreeNode is packed to 12 bytes");
 struct Tree {
   std::vector<TreeNode> nodes;
 
-  /// The class this tree gives a point; `value(feature)` returns the point's feature value.
-  template <class Value>
-  std::uint8_t predict(Value&& value) const {
-    const TreeNode* node = nodes.data();
-    while (!node->is_leaf())
-      node = value(node->feature) > node->threshold ? nodes.data() + node->right : node + 1;
-    return node->leaf_class();
-  }
-
   /// Depth of the deepest leaf (the root alone is depth 0).
   int depth() const {
     int deepest = 0;
