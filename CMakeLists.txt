@@ -15,6 +15,8 @@ option(HANDSEG_BUILD_BENCHMARKS "Build the benchmarks" ${HANDSEG_TOP_LEVEL})
 option(HANDSEG_INSTALL "Generate the install target" ${HANDSEG_TOP_LEVEL})
 option(HANDSEG_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(HANDSEG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+set(HANDSEG_WITH_OPENNI2 AUTO CACHE STRING "Build the OpenNI2 camera component: AUTO (when libopenni2-dev is found), ON, OFF")
+set_property(CACHE HANDSEG_WITH_OPENNI2 PROPERTY STRINGS AUTO ON OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -50,6 +52,10 @@ add_library(handseg
   src/train_model.cpp
   src/synth_scene.cpp
   src/synth_writer.cpp
+  src/session_writer.cpp
+  src/folder_grabber.cpp
+  src/synthetic_grabber.cpp
+  src/oni_recording_info.cpp
 )
 add_library(handseg::handseg ALIAS handseg)
 target_compile_features(handseg PUBLIC cxx_std_17)
@@ -60,6 +66,29 @@ target_include_directories(handseg PUBLIC
 target_link_libraries(handseg PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs
                                      Threads::Threads)
 handseg_warnings(handseg)
+
+# The optional OpenNI2 component: handseg::openni2, for cameras and .oni recordings.
+set(HANDSEG_HAS_OPENNI2 OFF)
+if(NOT HANDSEG_WITH_OPENNI2 STREQUAL "OFF")
+  find_path(OPENNI2_INCLUDE_DIR OpenNI.h PATH_SUFFIXES openni2)
+  find_library(OPENNI2_LIBRARY OpenNI2)
+  if(OPENNI2_INCLUDE_DIR AND OPENNI2_LIBRARY)
+    set(HANDSEG_HAS_OPENNI2 ON)
+  elseif(HANDSEG_WITH_OPENNI2 STREQUAL "ON")
+    message(FATAL_ERROR "handseg: HANDSEG_WITH_OPENNI2=ON but OpenNI2 is not found (apt-get install libopenni2-dev)")
+  endif()
+endif()
+if(HANDSEG_HAS_OPENNI2)
+  add_library(handseg_openni2 src/openni2/openni2_grabber.cpp)
+  add_library(handseg::openni2 ALIAS handseg_openni2)
+  set_target_properties(handseg_openni2 PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME openni2)
+  target_include_directories(handseg_openni2 SYSTEM PRIVATE ${OPENNI2_INCLUDE_DIR})
+  target_link_libraries(handseg_openni2 PUBLIC handseg::handseg PRIVATE ${OPENNI2_LIBRARY})
+  handseg_warnings(handseg_openni2)
+  message(STATUS "handseg: OpenNI2 found, building handseg::openni2")
+else()
+  message(STATUS "handseg: OpenNI2 not built (HANDSEG_WITH_OPENNI2=${HANDSEG_WITH_OPENNI2}); cameras and .oni files need libopenni2-dev")
+endif()
 
 if(HANDSEG_BUILD_TOOLS OR HANDSEG_BUILD_TESTS)
   add_subdirectory(tools/handseg)
@@ -92,6 +121,12 @@ if(HANDSEG_INSTALL)
           INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(DIRECTORY include/handseg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(EXPORT handsegTargets NAMESPACE handseg:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handseg)
+  if(HANDSEG_HAS_OPENNI2)
+    install(TARGETS handseg_openni2 EXPORT handsegOpenNI2Targets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+    install(EXPORT handsegOpenNI2Targets NAMESPACE handseg:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handseg)
+  endif()
   configure_package_config_file(cmake/handsegConfig.cmake.in
     ${PROJECT_BINARY_DIR}/handsegConfig.cmake
     INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handseg)

@@ -10,24 +10,28 @@ jobs=$(nproc)
 bash scripts/install-dependencies.sh
 
 echo "== Release build (warnings are errors) =="
-cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DHANDSEG_WARNINGS_AS_ERRORS=ON \
+cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DHANDSEG_WARNINGS_AS_ERRORS=ON -DHANDSEG_WITH_OPENNI2=ON \
   -DCMAKE_INSTALL_PREFIX="$root/build/install" >/dev/null
 cmake --build build/release -j "$jobs"
 ctest --test-dir build/release --output-on-failure -j "$jobs"
 
 echo "== Install, and consumer projects =="
 cmake --install build/release >/dev/null
-cmake -S tests/consumer/installed -B build/consumer-installed -G Ninja \
+cmake -S tests/consumer/installed -B build/consumer-installed -G Ninja -DWITH_OPENNI2=ON \
   -DCMAKE_PREFIX_PATH="$root/build/install" >/dev/null
 cmake --build build/consumer-installed
 ./build/consumer-installed/consumer
+./build/consumer-installed/consumer_openni2
+oni="$root/../shared/data/oni/Captured.oni"
+if [ -f "$oni" ]; then ./build/consumer-installed/consumer_openni2 "$oni"; else echo "real recording not found at $oni: skipped"; fi
 cmake -S tests/consumer/subdirectory -B build/consumer-subdirectory -G Ninja \
   -DHANDSEG_SOURCE_DIR="$root" >/dev/null
 cmake --build build/consumer-subdirectory
 ./build/consumer-subdirectory/consumer
 
-echo "== AddressSanitizer + UndefinedBehaviorSanitizer build =="
-cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHANDSEG_SANITIZE=ON \
+# Built without OpenNI2, which also shows that everything but the camera component works without it.
+echo "== AddressSanitizer + UndefinedBehaviorSanitizer build, without OpenNI2 =="
+cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHANDSEG_SANITIZE=ON -DHANDSEG_WITH_OPENNI2=OFF \
   -DHANDSEG_BUILD_BENCHMARKS=OFF -DHANDSEG_BUILD_EXAMPLES=OFF >/dev/null
 cmake --build build/sanitize -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \

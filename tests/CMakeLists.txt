@@ -18,11 +18,19 @@ add_executable(handseg_tests
   synth/scene_test.cpp
   pipeline/train_and_segment_test.cpp
   tools/cli_test.cpp
+  tools/camera_cli_test.cpp
+  camera/grabber_test.cpp
+  camera/oni_recording_info_test.cpp
 )
 target_include_directories(handseg_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handseg_tests PRIVATE handseg::handseg GTest::gtest_main)
 target_compile_definitions(handseg_tests PRIVATE
   HANDSEG_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   HANDSEG_CLI="$<TARGET_FILE:handseg_cli>")
+if(TARGET handseg::openni2)
+  target_sources(handseg_tests PRIVATE camera/openni2_grabber_test.cpp)
+  target_link_libraries(handseg_tests PRIVATE handseg::openni2)
+  target_compile_definitions(handseg_tests PRIVATE HANDSEG_HAS_OPENNI2)
+endif()
 handseg_warnings(handseg_tests)
 gtest_discover_tests(handseg_tests DISCOVERY_TIMEOUT 60)

@@ -12,6 +12,7 @@
 #include "handseg/features/feature_set.hpp"
 #include "handseg/io/frame_io.hpp"
 #include "handseg/io/model_file.hpp"
+#include "support/run_cli.hpp"
 #include "support/temporary_folder.hpp"
 
 namespace handseg {
@@ -19,22 +20,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int status;
-  std::string output;  // stdout and stderr together
-};
-
-Outcome run(const std::string& arguments) {
-  const std::string command = std::string(HANDSEG_CLI) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
-
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+using testing::has;
+using testing::Outcome;
+using testing::run;
 
 class Cli : public ::testing::Test {
  protected:

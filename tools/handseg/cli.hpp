@@ -152,5 +152,7 @@ int run_segment(const std::vector<std::string>& args);
 int run_evaluate(const std::vector<std::string>& args);
 int run_demo(const std::vector<std::string>& args);
 int run_experiment(const std::vector<std::string>& args);
+int run_live(const std::vector<std::string>& args);
+int run_capture(const std::vector<std::string>& args);
 
 }  // namespace handseg::cli

@@ -17,6 +17,8 @@ const std::vector<Command>& commands() {
       {"segment", "segment frames: votes map, mask and overlay per frame", usage::segment, run_segment},
       {"evaluate", "score a model on a data set for every threshold, with plots", usage::evaluate, run_evaluate},
       {"experiment", "the thesis's experiments on a data set, as a Markdown report", usage::experiment, run_experiment},
+      {"live", "segment a camera, recording or folder frame by frame, with fps", usage::live, run_live},
+      {"capture", "collect a training session from a camera or recording, then label it", usage::capture, run_capture},
       {"label", "ground truth from a session's reference frame, with review images", usage::label, run_label},
       {"features", "print the feature values of a frame at given pixels (CSV)", usage::features, run_features},
       {"forest", "train, apply and inspect a forest on tabular data (CSV / .npy)", usage::forest, run_forest},

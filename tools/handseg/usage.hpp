@@ -74,6 +74,66 @@ predict writes one vote count (0..trees) per row: VOTES.csv (a "votes" column) o
 (uint8). importance prints each feature's normalised and scaled importance and spread.
 )";
 
+#define HANDSEG_SOURCE_OPTIONS \
+  "Frame source (exactly one):\n" \
+  "  --device[=URI]        an OpenNI2 camera (Kinect v1, Xtion, Carmine, Orbbec); alone: the first found\n" \
+  "  --oni FILE            an OpenNI .oni recording, read as fast as it is processed\n" \
+  "  --synthetic           generated desk scenes (frame 0 without the hand); --synthetic-frames N (30),\n" \
+  "                        --seed S (1), --width W --height H (640x480)\n" \
+  "Camera and recording options:\n" \
+  "  --width W --height H --fps F   the camera's mode (640x480 at 30)\n" \
+  "  --mirror yes|no       mirrored images (no: the true view, whatever the camera's default)\n" \
+  "  --recording-mirrored yes|no    override what a recording says about its mirroring\n" \
+  "  --recording-registered yes|no  override what a recording says about depth registration\n" \
+  "  --timeout MS          the longest wait for a frame before it is an error (5000)\n"
+
+constexpr const char* live = "Usage: handseg live MODEL SOURCE [--out DIR] [--video FILE.avi] [OPTIONS]\n"
+"\n"
+"Segments frames as they come: each frame's votes inside the region of interest around the\n"
+"hand found in the previous frame (the whole frame when there was none), then [votes > T].\n"
+"Shows a window where there is a display (q or Esc stops); else writes overlays to DIR\n"
+"(handseg-live when neither --out nor --video is given). Prints frames per second; on sources\n"
+"with ground truth (--synthetic, --folder with masks) also the mean F1.\n"
+"\n"
+HANDSEG_SOURCE_OPTIONS
+"  --folder SESSION      a session folder of the data-set format (docs/dataset.md)\n"
+"Options:\n"
+"  --out DIR             write NNNNNN_overlay.png per frame (hand tinted green, RoI in orange)\n"
+"  --video FILE.avi      write the overlays as an MJPG video\n"
+"  --frames N            stop after N frames\n"
+"  --threshold T         votes above T are hand (default: the model's chosen threshold)\n"
+"  --post-filter         smooth the votes with the joint bilateral post-filter first\n"
+"  --no-roi              segment every whole frame\n"
+"  --full-every N        segment the whole frame every N-th frame to find a lost hand (15; 0 never)\n"
+"  --display | --no-display   force the window on or off\n"
+"  --threads N           threads for one frame (0 = all cores)\n"
+"  --quiet               no progress lines\n"
+"\n"
+"Example: handseg live hand.model --oni Captured.oni --out live-overlays\n";
+
+constexpr const char* capture = "Usage: handseg capture SOURCE --out SESSION [--every N | --keys] [OPTIONS]\n"
+"\n"
+"Collects a training session as the thesis did (§3.1): first the reference frame, the scene\n"
+"without the hand; then frames with the hand, one per Enter key press (the default for a\n"
+"camera; q and Enter ends) or every N-th frame (the default for recordings and --synthetic:\n"
+"every frame). Writes a session folder (docs/dataset.md) and then labels it from the\n"
+"reference as 'handseg label' does, with review images in SESSION/review.\n"
+"\n"
+HANDSEG_SOURCE_OPTIONS
+"Options:\n"
+"  --out SESSION         the session folder to create\n"
+"  --every N             take every N-th frame, no key presses\n"
+"  --keys                take a frame per line on standard input, also from recordings\n"
+"  --frames N            stop after N frames with the hand\n"
+"  --reference-captures K    K depth captures of the reference, averaged when labelling (1)\n"
+"  --skip N              drop the first N frames (a camera's exposure settling)\n"
+"  --record FILE.oni     also record both streams to an .oni file (--device or --oni)\n"
+"  --overwrite           write into a folder that already holds a session\n"
+"  --no-label            do not label the frames afterwards\n"
+"  --quiet               no progress lines\n"
+"\n"
+"Example: handseg capture --device --out sessions/desk01 --reference-captures 3\n";
+
 constexpr const char* inspect = R"(Usage: handseg inspect MODEL [--top N]
 
 Prints what a model file holds: the features, the forest's size, how it was trained, the

@@ -1,0 +1,24 @@
+#pragma once
+// What an OpenNI recording (.oni) says about itself in its own property records, read without
+// OpenNI. Needed because OpenNI2 2.2 reports OpenNI 1.x recordings of a Kinect as unregistered
+// and unmirrored although the camera registered depth to color and mirrored both images: the
+// camera-level properties ("AlternativeViewPoint", "Mirror") are in the file, but OpenNI2 only
+// maps its own ("xnMirror", registration off).
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace handseg {
+
+struct OniRecordingInfo {
+  std::string magic;                     // "NI10" for every OpenNI 1.x and 2.x recording
+  std::optional<bool> depth_registered;  // a stream recorded with AlternativeViewPoint = 1
+  std::optional<bool> mirrored;          // a stream recorded with Mirror = 1
+};
+
+/// Reads the property records of `path`. Throws naming the file when it cannot be read or is
+/// not an OpenNI recording; fields stay empty when the file does not record them.
+OniRecordingInfo read_oni_recording_info(const std::filesystem::path& path);
+
+}  // namespace handseg

@@ -1,0 +1,192 @@
+// handseg live MODEL SOURCE: segments each frame as it comes, the RoI following the hand from
+// the previous frame's mask (§3.4 at run time); shows a window where there is a display, else
+// writes overlay images and/or a video; prints frames per second.
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include <opencv2/imgproc.hpp>
+#ifdef HANDSEG_HAS_HIGHGUI
+#include <opencv2/highgui.hpp>
+#endif
+#ifdef HANDSEG_HAS_VIDEOIO
+#include <opencv2/videoio.hpp>
+#endif
+
+#include "cli.hpp"
+#include "frame_source.hpp"
+#include "handseg/core/atomic_file.hpp"
+#include "handseg/eval/threshold_sweep.hpp"
+#include "handseg/io/dataset.hpp"
+#include "handseg/io/model_file.hpp"
+#include "handseg/labeling/roi.hpp"
+#include "handseg/report/images.hpp"
+#include "handseg/segment/segmenter.hpp"
+
+namespace handseg::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+bool display_available() {
+#ifdef HANDSEG_HAS_HIGHGUI
+  return std::getenv("DISPLAY") != nullptr || std::getenv("WAYLAND_DISPLAY") != nullptr;
+#else
+  return false;
+#endif
+}
+
+// The area to segment next: the RoI of the previous mask's skin, grown by half its side so a
+// moving hand stays inside; the whole frame when the hand was lost.
+std::optional<cv::Rect> next_area(const cv::Mat& mask, const cv::Mat& depth, double focal_length) {
+  if (mask.empty() || cv::countNonZero(mask) == 0) return std::nullopt;
+  cv::Mat coded(mask.size(), CV_8U, cv::Scalar(mask_value::non_skin));
+  coded.setTo(mask_value::skin, mask);
+  const auto roi = roi_from_mask(coded, depth, focal_length);
+  if (!roi) return std::nullopt;
+  const cv::Rect r = roi->rect;
+  const int grow_x = r.width / 4, grow_y = r.height / 4;
+  return cv::Rect(r.x - grow_x, r.y - grow_y, r.width + 2 * grow_x, r.height + 2 * grow_y) &
+         cv::Rect(0, 0, mask.cols, mask.rows);
+}
+
+}  // namespace
+
+int run_live(const std::vector<std::string>& args) {
+  std::vector<std::string> flags = {"post-filter", "no-roi", "display", "no-display", "quiet", "synthetic", "device"};
+  Arguments a(args, flags);
+  std::vector<std::string> known = {"out", "video", "frames", "threshold", "post-filter", "no-roi", "display",
+                                    "no-display", "threads", "quiet", "timeout", "full-every"};
+  for (const auto& o : frame_source_options()) known.push_back(o);
+  a.allow_only(known);
+  if (a.positional().size() != 1) throw UsageError("give one model file");
+  const Model model = load_model(a.positional()[0]);
+  if (model.features.kind != FeatureSpace::Kind::Hand)
+    throw Error(a.positional()[0] + ": this model was trained on tabular data; it cannot segment frames");
+  const bool post_filter = a.has("post-filter");
+  int threshold = static_cast<int>(a.integer("threshold", -1));
+  if (threshold < 0) threshold = post_filter ? model.filtered_skin_threshold : model.skin_threshold;
+  if (threshold < 0)
+    throw Error(a.positional()[0] + ": the model has no chosen threshold" + (post_filter ? " for the post-filter" : "") +
+                "; give --threshold");
+  const bool display = a.has("display") || (!a.has("no-display") && display_available());
+  if (a.has("display") && !display_available())
+    throw Error("--display: no display (DISPLAY is not set, or this handseg was built without OpenCV's highgui)");
+  fs::path out = a.get("out");
+  if (out.empty() && !display && !a.has("video")) out = "handseg-live";  // something to look at afterwards
+  if (!out.empty()) fs::create_directories(out);
+  const long long max_frames = a.integer("frames", -1);
+  const std::chrono::milliseconds timeout(a.integer("timeout", 5000));
+  const long long full_every = a.integer("full-every", 15);
+
+  Terminal terminal(a.has("quiet"));
+  const LogCallback log = terminal.log();
+  std::unique_ptr<Grabber> grabber = open_frame_source(a, log, /*allow_folder=*/true);
+  const Segmenter segmenter(model, static_cast<int>(a.integer("threads", 0)));
+  Segmenter::Workspace workspace;
+#ifdef HANDSEG_HAS_VIDEOIO
+  cv::VideoWriter video;  // written under a temporary name, renamed when complete
+  const fs::path video_path = a.get("video");
+  const fs::path video_temporary = video_path.parent_path() / (video_path.stem().string() + ".part" + video_path.extension().string());
+#endif
+  if (a.has("video")) {
+#ifndef HANDSEG_HAS_VIDEOIO
+    throw Error("--video: this handseg was built without OpenCV's videoio; use --out for images");
+#endif
+  }
+  log(LogLevel::Info, "segmenting " + grabber->description() + (display ? " (press q or Esc in the window to stop)" : ""));
+
+  cv::Mat previous_mask, previous_depth;
+  double previous_focal = 0;
+  long long frames = 0, roi_frames = 0;
+  double segment_seconds = 0, f1_sum = 0;
+  long long scored = 0;
+  const auto start = Clock::now();
+  auto last_report = start;
+  long long frames_at_report = 0;
+  while (max_frames < 0 || frames < max_frames) {
+    std::optional<GrabbedFrame> g = grabber->next(timeout);
+    if (!g) break;
+    const Frame& frame = g->frame;
+    const auto t0 = Clock::now();
+    // The whole frame every `full_every` frames, so a hand that left the RoI is found again.
+    const bool whole = a.has("no-roi") || previous_mask.size() != frame.color.size() ||
+                       (full_every > 0 && frames % full_every == 0);
+    const std::optional<cv::Rect> area = whole ? std::nullopt : next_area(previous_mask, previous_depth, previous_focal);
+    cv::Mat votes = segmenter.votes(frame, workspace, area, grabber->description() + ", frame " + std::to_string(g->index));
+    if (post_filter) votes = segmenter.filtered(frame, votes, area);
+    const cv::Mat mask = votes > threshold;
+    segment_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    roi_frames += area ? 1 : 0;
+    if (!g->mask.empty()) {
+      f1_sum += count_votes(votes, g->mask, frame.depth, segmenter.trees()).f1(threshold);
+      ++scored;
+    }
+    previous_mask = mask;
+    previous_depth = frame.depth;
+    previous_focal = frame.intrinsics.fx;
+    ++frames;
+
+    cv::Mat view = tint_overlay(frame.color, mask);
+    if (area) cv::rectangle(view, *area, cv::Scalar(0, 200, 255), 2);
+    const double fps_so_far = static_cast<double>(frames) / std::chrono::duration<double>(Clock::now() - start).count();
+    char caption[128];
+    std::snprintf(caption, sizeof caption, "frame %lld  %.1f fps%s", static_cast<long long>(g->index), fps_so_far,
+                  area ? "  RoI" : "");
+    cv::putText(view, caption, cv::Point(8, 22), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
+    if (!out.empty()) {
+      char name[64];
+      std::snprintf(name, sizeof name, "%06lld_overlay.png", static_cast<long long>(g->index));
+      write_image_atomically(out / name, view);
+    }
+#ifdef HANDSEG_HAS_VIDEOIO
+    if (a.has("video")) {
+      if (!video.isOpened() &&
+          !video.open(video_temporary.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30.0, view.size()))
+        throw Error(a.get("video") + ": cannot write a video here (MJPG in .avi is what OpenCV can always write)");
+      video.write(view);
+    }
+#endif
+#ifdef HANDSEG_HAS_HIGHGUI
+    if (display) {
+      cv::imshow("handseg live", view);
+      const int key = cv::waitKey(1);
+      if (key == 'q' || key == 27) break;
+    }
+#endif
+    const auto now = Clock::now();
+    if (now - last_report >= std::chrono::seconds(1)) {
+      const double fps = static_cast<double>(frames - frames_at_report) / std::chrono::duration<double>(now - last_report).count();
+      char line[128];
+      std::snprintf(line, sizeof line, "frame %lld: %.1f fps (%.0f ms segmenting per frame)", frames, fps,
+                    1000 * segment_seconds / static_cast<double>(frames));
+      log(LogLevel::Info, line);
+      last_report = now;
+      frames_at_report = frames;
+    }
+  }
+#ifdef HANDSEG_HAS_VIDEOIO
+  if (video.isOpened()) {
+    video.release();
+    std::error_code ec;
+    fs::rename(video_temporary, video_path, ec);
+    if (ec) throw Error(video_path.string() + ": cannot rename the finished video: " + ec.message());
+  }
+#endif
+  const double total = std::chrono::duration<double>(Clock::now() - start).count();
+  std::printf("%lld frames in %.1f s: %.2f fps; %.0f ms segmenting per frame; %lld of them in the RoI of the previous frame\n",
+              frames, total, total > 0 ? static_cast<double>(frames) / total : 0.0,
+              frames > 0 ? 1000 * segment_seconds / static_cast<double>(frames) : 0.0, roi_frames);
+  if (scored > 0)
+    std::printf("F1 against the source's ground truth at threshold %d: %.2f %% (mean over %lld frames)\n", threshold,
+                100 * f1_sum / static_cast<double>(scored), scored);
+  if (!out.empty()) std::printf("overlays: %s/NNNNNN_overlay.png\n", out.string().c_str());
+  if (a.has("video")) std::printf("video: %s\n", a.get("video").c_str());
+  if (frames == 0) throw Error(grabber->description() + ": gave no frame");
+  return 0;
+}
+
+}  // namespace handseg::cli

@@ -1,0 +1,73 @@
+// Opening the frame source named on the command line.
+
+#include "frame_source.hpp"
+
+#include "handseg/camera/folder_grabber.hpp"
+#include "handseg/camera/synthetic_grabber.hpp"
+#ifdef HANDSEG_HAS_OPENNI2
+#include "handseg/camera/openni2_grabber.hpp"
+#endif
+
+namespace handseg::cli {
+
+const std::vector<std::string>& frame_source_options() {
+  static const std::vector<std::string> options = {"device", "oni", "folder", "synthetic", "synthetic-frames",
+                                                   "seed", "mirror", "recording-mirrored", "recording-registered",
+                                                   "width", "height", "fps"};
+  return options;
+}
+
+namespace {
+
+std::optional<bool> yes_no(const Arguments& a, const std::string& name) {
+  if (!a.has(name)) return std::nullopt;
+  const std::string v = a.get(name);
+  if (v == "yes" || v == "on" || v == "1") return true;
+  if (v == "no" || v == "off" || v == "0") return false;
+  throw UsageError("option --" + name + " takes yes or no, not '" + v + "'");
+}
+
+}  // namespace
+
+std::unique_ptr<Grabber> open_frame_source(const Arguments& a, const LogCallback& log, bool allow_folder) {
+  int given = 0;
+  for (const char* o : {"device", "oni", "folder", "synthetic"}) given += a.has(o) ? 1 : 0;
+  if (given != 1)
+    throw UsageError(std::string("give exactly one frame source: --device[=URI], --oni FILE, ") +
+                     (allow_folder ? "--folder SESSION, " : "") + "or --synthetic");
+  if (a.has("folder")) {
+    if (!allow_folder) throw UsageError("--folder is not a capture source; use --oni, --device or --synthetic");
+    return std::make_unique<FolderGrabber>(a.get("folder"));
+  }
+  if (a.has("synthetic")) {
+    SceneParameters scene;
+    scene.rows = static_cast<int>(a.integer("height", 480));
+    scene.cols = static_cast<int>(a.integer("width", 640));
+    return std::make_unique<SyntheticGrabber>(scene, static_cast<int>(a.integer("synthetic-frames", 30)),
+                                              static_cast<std::uint64_t>(a.integer("seed", 1)));
+  }
+#ifdef HANDSEG_HAS_OPENNI2
+  OpenNI2Options o;
+  if (a.has("oni")) {
+    o.uri = a.get("oni");
+    if (o.uri.empty() || o.uri == "1") throw UsageError("--oni needs a recording file");
+  } else {
+    o.uri = a.get("device") == "1" ? "" : a.get("device");  // --device alone: the first camera
+  }
+  o.width = static_cast<int>(a.integer("width", o.width));
+  o.height = static_cast<int>(a.integer("height", o.height));
+  o.fps = static_cast<int>(a.integer("fps", o.fps));
+  o.mirror = yes_no(a, "mirror").value_or(false);
+  o.recording_mirrored = yes_no(a, "recording-mirrored");
+  o.recording_registered = yes_no(a, "recording-registered");
+  auto grabber = std::make_unique<OpenNI2Grabber>(o);
+  for (const std::string& note : grabber->notes()) log(LogLevel::Info, note);
+  return grabber;
+#else
+  (void)log;
+  throw Error("this handseg was built without OpenNI2, so --device and --oni are not available; install "
+              "libopenni2-dev and build again (docs/cameras.md)");
+#endif
+}
+
+}  // namespace handseg::cli
