@@ -1,4 +1,4 @@
-add_executable(handseg_benchmarks main.cpp features_benchmark.cpp forest_benchmark.cpp)
+add_executable(handseg_benchmarks main.cpp features_benchmark.cpp forest_benchmark.cpp frame_benchmark.cpp)
 target_link_libraries(handseg_benchmarks PRIVATE handseg::handseg benchmark::benchmark opencv_ml)
 handseg_warnings(handseg_benchmarks)
 

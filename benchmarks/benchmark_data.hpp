@@ -3,6 +3,7 @@
 // rule, both made in code so that every run measures the same thing.
 
 #include <opencv2/core.hpp>
+#include <opencv2/ml.hpp>
 
 #include <cmath>
 
@@ -65,6 +66,29 @@ inline double f1_score(const std::vector<std::uint8_t>& predicted_skin, const La
     fn += !predicted_skin[i] && y[i];
   }
   return tp > 0 ? 2 * tp / (2 * tp + fp + fn) : 0.0;
+}
+
+inline cv::Mat row_major(const FeatureMatrix& x) {
+  cv::Mat m(static_cast<int>(x.rows), static_cast<int>(x.cols), CV_32F);
+  for (std::size_t c = 0; c < x.cols; ++c)
+    for (std::size_t r = 0; r < x.rows; ++r) m.at<float>(static_cast<int>(r), static_cast<int>(c)) = x.column(c)[r];
+  return m;
+}
+
+/// OpenCV's forest with the settings closest to the thesis's (Tab. 3.6).
+inline cv::Ptr<cv::ml::RTrees> train_rtrees(const FeatureMatrix& x, const Labels& y) {
+  auto rtrees = cv::ml::RTrees::create();
+  rtrees->setMaxDepth(20);
+  rtrees->setMinSampleCount(10);
+  rtrees->setActiveVarCount(15);
+  rtrees->setCalculateVarImportance(false);
+  rtrees->setRegressionAccuracy(0);
+  rtrees->setUseSurrogates(false);
+  rtrees->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER, 60, 0));
+  cv::Mat labels(static_cast<int>(y.size()), 1, CV_32S);
+  for (std::size_t i = 0; i < y.size(); ++i) labels.at<int>(static_cast<int>(i)) = y[i];
+  rtrees->train(cv::ml::TrainData::create(row_major(x), cv::ml::ROW_SAMPLE, labels));
+  return rtrees;
 }
 
 }  // namespace handseg::bench

@@ -3,7 +3,6 @@
 // at the end of the run by benchmarks/main.cpp.
 
 #include <benchmark/benchmark.h>
-#include <opencv2/ml.hpp>
 
 #include <map>
 
@@ -27,35 +26,13 @@ ForestParameters thesis_parameters() {
   return p;
 }
 
-cv::Mat row_major(const FeatureMatrix& x) {
-  cv::Mat m(static_cast<int>(x.rows), static_cast<int>(x.cols), CV_32F);
-  for (std::size_t c = 0; c < x.cols; ++c)
-    for (std::size_t r = 0; r < x.rows; ++r) m.at<float>(static_cast<int>(r), static_cast<int>(c)) = x.column(c)[r];
-  return m;
-}
-
-cv::Ptr<cv::ml::RTrees> train_rtrees(const Table& t) {
-  auto rtrees = cv::ml::RTrees::create();
-  rtrees->setMaxDepth(20);
-  rtrees->setMinSampleCount(10);
-  rtrees->setActiveVarCount(15);
-  rtrees->setCalculateVarImportance(false);
-  rtrees->setRegressionAccuracy(0);
-  rtrees->setUseSurrogates(false);
-  rtrees->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER, 60, 0));
-  cv::Mat labels(static_cast<int>(t.y.size()), 1, CV_32S);
-  for (std::size_t i = 0; i < t.y.size(); ++i) labels.at<int>(static_cast<int>(i)) = t.y[i];
-  rtrees->train(cv::ml::TrainData::create(row_major(t.x), cv::ml::ROW_SAMPLE, labels));
-  return rtrees;
-}
-
 // Models trained once per run and shared by the voting benchmarks (training RTrees takes minutes).
 const Forest& our_forest() {
   static const Forest forest = ForestTrainer(thesis_parameters()).train(table(200000).x, table(200000).y).forest;
   return forest;
 }
 const cv::Ptr<cv::ml::RTrees>& their_forest() {
-  static const cv::Ptr<cv::ml::RTrees> rtrees = train_rtrees(table(200000));
+  static const cv::Ptr<cv::ml::RTrees> rtrees = train_rtrees(table(200000).x, table(200000).y);
   return rtrees;
 }
 
@@ -75,7 +52,7 @@ BENCHMARK(BM_Train_handseg)->Arg(200000)->Arg(1000000)->Unit(benchmark::kSecond)
 void BM_Train_OpenCvRTrees(benchmark::State& state) {
   const Table& t = table(static_cast<std::size_t>(state.range(0)));
   cv::Ptr<cv::ml::RTrees> rtrees;
-  for (auto _ : state) rtrees = t.x.rows == 200000 ? their_forest() : train_rtrees(t);
+  for (auto _ : state) rtrees = t.x.rows == 200000 ? their_forest() : train_rtrees(t.x, t.y);
   cv::Mat predicted;
   rtrees->predict(row_major(held_out().x), predicted);
   std::vector<std::uint8_t> skin(held_out().y.size());

@@ -13,7 +13,9 @@ class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
-    for (const auto& run : runs) seconds_[run.benchmark_name()] = run.GetAdjustedRealTime();
+    for (const auto& run : runs)
+      if (run.iterations > 0)
+        seconds_[run.benchmark_name()] = run.real_accumulated_time / static_cast<double>(run.iterations);
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
@@ -28,6 +30,19 @@ class RatioReporter : public benchmark::ConsoleReporter {
       if (!header) std::printf("\nhandseg against cv::ml::RTrees in this run (higher is faster):\n");
       header = true;
       std::printf("  %-40s %8.1fx\n", name.c_str(), it->second / ours);
+    }
+    // The per-frame targets (640x480, the thesis's forest, planes included).
+    const std::pair<const char*, double> targets[] = {{"BM_FrameVotes_handseg/real_time", 100.0},
+                                                      {"BM_FrameMaskEarlyExit_handseg/real_time", 40.0},
+                                                      {"BM_FrameVotesRoi/real_time", 8.0}};
+    header = false;
+    for (const auto& [name, target_ms] : targets) {
+      auto it = seconds_.find(name);
+      if (it == seconds_.end()) continue;
+      if (!header) std::printf("\nper-frame targets (this run):\n");
+      header = true;
+      const double ms = it->second * 1000.0;
+      std::printf("  %-40s %8.1f ms  target <= %.0f ms: %s\n", name, ms, target_ms, ms <= target_ms ? "met" : "NOT met");
     }
   }
 

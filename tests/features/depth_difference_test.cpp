@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "handseg/core/random.hpp"
 #include "handseg/features/feature_set.hpp"
 #include "support/test_frames.hpp"
 
@@ -140,6 +141,26 @@ TEST(DepthDifference, InvariantToDistanceAlongTheOpticalAxis) {
   }
   EXPECT_GT(unnormalised_breaks, compared * 3 / 4);
   EXPECT_GT(compared, 100);
+}
+
+TEST(DepthDifference, InlineRoundingEqualsLround) {
+  // probe_shift rounds without calling the library; it must agree with std::lround everywhere,
+  // the half-way quotients included (offsets that are exact multiples of d / 2000).
+  Random random(3);
+  std::size_t checked = 0;
+  for (int d = 11; d <= 12000; d += 1) {
+    const double metres = d / 1000.0;
+    const float offsets[] = {0.f, 0.25f, -0.25f, static_cast<float>(metres / 2), static_cast<float>(-metres / 2),
+                             static_cast<float>(1.5 * metres), static_cast<float>(-2.5 * metres),
+                             static_cast<float>(random.normal() * 70), static_cast<float>(random.normal() * 210)};
+    for (const float o : offsets) {
+      ASSERT_EQ(probe_shift(o, static_cast<std::uint16_t>(d)),
+                static_cast<int>(std::lround(static_cast<double>(o) / (d / 1000.0))))
+          << "offset " << o << " depth " << d;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100000u);
 }
 
 }  // namespace handseg

@@ -10,7 +10,8 @@ namespace handseg {
 namespace {
 
 // Kernel (2.10) straight from the formula, x the column and y the row offset.
-std::complex<double> gabor_formula(double x, double y, double sigma, double theta, double lambda, double gamma) {
+std::complex<double> gabor_formula(double x, double y, double sigma, double theta, double lambda,
+                                   double gamma) {
   const double pi = 3.14159265358979323846;
   const double xr = x * std::cos(theta) + y * std::sin(theta);
   const double yr = -x * std::sin(theta) + y * std::cos(theta);
@@ -19,8 +20,8 @@ std::complex<double> gabor_formula(double x, double y, double sigma, double thet
 }
 
 // The 2-D convolution of (3.18) at one pixel: sum over k of B[p - k] h[k], border replicated.
-std::complex<double> direct_convolution(const cv::Mat& grey, int px, int py, int half, double sigma, double theta,
-                                        double lambda, double gamma) {
+std::complex<double> direct_convolution(const cv::Mat& grey, int px, int py, int half, double sigma,
+                                        double theta, double lambda, double gamma) {
   std::complex<double> sum = 0.0;
   for (int ky = -half; ky <= half; ++ky)
     for (int kx = -half; kx <= half; ++kx) {
@@ -80,24 +81,31 @@ TEST(GaborBank, KernelsAreTheFormula) {
     for (int r = 0; r < 31; r += 3)
       for (int c = 0; c < 31; c += 5) {
         const auto h = gabor_formula(15 - c, 15 - r, k.sigma, k.theta, k.lambda, 1.25);
-        EXPECT_NEAR(kernel.at<double>(r, c), GaborBank::is_imaginary(i) ? h.imag() : h.real(), 1e-12);
+        EXPECT_NEAR(kernel.at<double>(r, c), GaborBank::is_imaginary(i) ? h.imag() : h.real(),
+                    1e-12);
       }
   }
 }
 
 TEST(GaborBank, ResponsesEqualDirectConvolution) {
-  const Frame frame = testing::random_frame(40, 50, 9);
-  GaborBank bank;
-  const PreparedFrame prepared = prepared_bank(bank, frame);
-  const cv::Mat grey = GaborBank::greyscale(frame.color);
-  const int pixels[][2] = {{0, 0}, {25, 20}, {49, 39}, {3, 30}, {44, 2}};
-  for (std::size_t i = 0; i < 48; i += 5) {
-    const auto k = bank.kernel(GaborBank::scale_of(i), GaborBank::orientation_of(i));
-    for (const auto& p : pixels) {
-      const auto expected = direct_convolution(grey, p[0], p[1], 15, k.sigma, k.theta, k.lambda, 1.25);
-      const double want = GaborBank::is_imaginary(i) ? expected.imag() : expected.real();
-      const float got = evaluate(prepared, bank.descriptor(i), p[0], p[1]);
-      EXPECT_NEAR(got, want, 1e-5 * std::max(1.0, std::abs(want))) << bank.name(i);
+  // A small frame, and a VGA one: the shared DFT's rounding grows with the transform's size.
+  for (const cv::Size size : {cv::Size(50, 40), cv::Size(640, 480)}) {
+    const Frame frame = testing::random_frame(size.height, size.width, 9);
+    GaborBank bank;
+    const PreparedFrame prepared = prepared_bank(bank, frame);
+    const cv::Mat grey = GaborBank::greyscale(frame.color);
+    const int w = size.width - 1, h = size.height - 1;
+    const int pixels[][2] = {{0, 0}, {w / 2, h / 2}, {w, h}, {3, h - 9}, {w - 5, 2}};
+    for (std::size_t i = 0; i < 48; i += 5) {
+      const auto k = bank.kernel(GaborBank::scale_of(i), GaborBank::orientation_of(i));
+      for (const auto& p : pixels) {
+        const auto expected =
+            direct_convolution(grey, p[0], p[1], 15, k.sigma, k.theta, k.lambda, 1.25);
+        const double want = GaborBank::is_imaginary(i) ? expected.imag() : expected.real();
+        const float got = evaluate(prepared, bank.descriptor(i), p[0], p[1]);
+        EXPECT_NEAR(got, want, 1e-5 * std::max(1.0, std::abs(want)))
+            << bank.name(i) << " at " << size;
+      }
     }
   }
 }
@@ -110,7 +118,8 @@ TEST(GaborBank, OppositeOrientationGivesTheConjugate) {
   const cv::Mat grey = GaborBank::greyscale(frame.color);
   for (int j = 1; j <= 8; ++j) {
     const auto k = bank.kernel(1, j);
-    const auto opposite = direct_convolution(grey, 16, 16, 15, k.sigma, k.theta + 3.14159265358979323846, k.lambda, 1.25);
+    const auto opposite = direct_convolution(grey, 16, 16, 15, k.sigma,
+                                             k.theta + 3.14159265358979323846, k.lambda, 1.25);
     const std::size_t re = static_cast<std::size_t>(2 * (j - 1));
     EXPECT_NEAR(evaluate(prepared, bank.descriptor(re), 16, 16), opposite.real(), 1e-4);
     EXPECT_NEAR(evaluate(prepared, bank.descriptor(re + 1), 16, 16), -opposite.imag(), 1e-4);

@@ -2,6 +2,7 @@
 
 #include "handseg/eval/threshold_sweep.hpp"
 #include "handseg/io/dataset.hpp"
+#include "handseg/io/frame_io.hpp"
 #include "handseg/labeling/reference_labeling.hpp"
 #include "handseg/pipeline/train_model.hpp"
 #include "handseg/segment/segmenter.hpp"
@@ -10,6 +11,33 @@
 
 namespace handseg {
 namespace {
+
+// The straightforward path: every tree walked node by node on the training-time nodes.
+std::vector<std::uint8_t> naive_votes(const Forest& forest, const FeatureMatrix& x) {
+  std::vector<std::uint8_t> votes(x.rows, 0);
+  for (const Tree& tree : forest.trees())
+    for (std::size_t r = 0; r < x.rows; ++r) {
+      std::uint32_t i = 0;
+      while (!tree.nodes[i].is_leaf()) i = x.at(r, tree.nodes[i].feature) > tree.nodes[i].threshold ? tree.nodes[i].right : i + 1;
+      votes[r] += tree.nodes[i].leaf_class();
+    }
+  return votes;
+}
+
+// Early exit must give exactly [full votes > t] for every threshold, the whole frame and a RoI.
+void expect_early_exit_mask_equals_votes(const Segmenter& segmenter, const Frame& frame) {
+  Segmenter::Workspace w;
+  const cv::Mat votes = segmenter.votes(frame, w);
+  const cv::Rect roi(frame.cols() / 4, frame.rows() / 5, frame.cols() / 2, frame.rows() / 2);
+  const cv::Mat roi_votes = segmenter.votes(frame, w, roi);
+  for (int t = 0; t <= segmenter.trees(); ++t) {
+    const cv::Mat mask = segmenter.mask(frame, w, std::nullopt, t);
+    ASSERT_EQ(cv::countNonZero(mask != (votes > t)), 0) << "threshold " << t;
+    const cv::Mat roi_mask = segmenter.mask(frame, w, roi, t);
+    ASSERT_EQ(cv::countNonZero(roi_mask != (roi_votes > t)), 0) << "threshold " << t << " in the RoI";
+  }
+  EXPECT_GT(cv::countNonZero(votes > 0), 0) << "a test that can fail: some pixel has votes";
+}
 
 class Pipeline : public ::testing::Test {
  protected:
@@ -73,8 +101,10 @@ TEST_F(Pipeline, SegmenterVotesEqualTheStraightforwardPath) {
       else EXPECT_EQ(votes.at<std::uint8_t>(y, x), 0) << "invalid depth gets no votes";
   FeatureMatrix x(valid.size(), model_->selected.size());
   HandFeatures::extract(prepared, set.descriptors(model_->selected), valid, x.values.data(), valid.size());
-  const auto expected = model_->forest.votes(x, 1);
+  const auto expected = naive_votes(model_->forest, x);
   for (std::size_t i = 0; i < valid.size(); ++i) ASSERT_EQ(votes.at<std::uint8_t>(valid[i]), expected[i]) << valid[i];
+  const auto matrix_votes = model_->forest.votes(x, 1);
+  EXPECT_TRUE(std::equal(matrix_votes.begin(), matrix_votes.end(), expected.begin()));
   // Any thread count, and a RoI (0 outside, the same inside).
   EXPECT_EQ(cv::norm(Segmenter(*model_, 1).votes(frame), votes, cv::NORM_L1), 0.0);
   const cv::Rect roi(20, 10, 50, 40);
@@ -85,6 +115,37 @@ TEST_F(Pipeline, SegmenterVotesEqualTheStraightforwardPath) {
   EXPECT_EQ(cv::countNonZero(outside), 0);
   // The mask is [votes > threshold].
   EXPECT_EQ(cv::countNonZero(segmenter.mask(votes) != (votes > model_->skin_threshold)), 0);
+}
+
+TEST_F(Pipeline, EarlyExitMaskEqualsTheFullVote) {
+  const Segmenter segmenter(*model_, 2);
+  expect_early_exit_mask_equals_votes(segmenter, (*sessions_)[0].read_frame("000001"));
+  Model without_threshold = *model_;
+  without_threshold.skin_threshold = -1;
+  Segmenter::Workspace w;
+  EXPECT_THROW(Segmenter(without_threshold, 1).mask((*sessions_)[0].read_frame("000001"), w), Error)
+      << "no chosen threshold and none given";
+}
+
+// The same on real Kinect frames: noise, holes in the depth, real skin.
+TEST_F(Pipeline, FastPathsAreExactOnRealFrames) {
+  const std::filesystem::path ntu = std::filesystem::path(HANDSEG_SHARED_DATA) / "ntu";
+  if (!std::filesystem::exists(ntu / "P01_G01_01_color.jpg")) GTEST_SKIP() << "real recordings not found in " << ntu << ": skipped";
+  const Frame frame = read_frame(ntu / "P01_G01_01_color.jpg", ntu / "P01_G01_01_depth.png");
+  const Segmenter segmenter(*model_, 2);
+  expect_early_exit_mask_equals_votes(segmenter, frame);
+  const cv::Mat votes = segmenter.votes(frame);
+  const HandFeatures set = model_->features.hand_features();
+  PreparedFrame prepared;
+  set.prepare(frame, set.planes_needed(model_->selected), prepared);
+  std::vector<Pixel> valid;
+  for (int y = 0; y < frame.rows(); y += 3)  // every third row keeps the naive walk short
+    for (int x = 0; x < frame.cols(); ++x)
+      if (prepared.depth_valid(x, y)) valid.emplace_back(x, y);
+  FeatureMatrix x(valid.size(), model_->selected.size());
+  HandFeatures::extract(prepared, set.descriptors(model_->selected), valid, x.values.data(), valid.size());
+  const auto expected = naive_votes(model_->forest, x);
+  for (std::size_t i = 0; i < valid.size(); ++i) ASSERT_EQ(votes.at<std::uint8_t>(valid[i]), expected[i]) << valid[i];
 }
 
 TEST_F(Pipeline, ColorOnlyModelsAndFeatureLists) {

@@ -100,23 +100,66 @@ class GaborBank {
     return grey;
   }
 
-  /// Computes the needed responses: convolution in double precision, border replicated.
+  /// Computes the needed responses, border replicated: one forward DFT of the padded greyscale
+  /// image shared by every kernel, then per (scale, orientation) one product with the spectrum
+  /// of the complex kernel Re + i Im and one inverse DFT, whose real and imaginary parts are the
+  /// two responses. Equal to the direct convolution of (3.18) up to the DFT's rounding (a test
+  /// checks 1e-5); the kernel spectra are cached in `out` for the next frame of the same size.
   void prepare(const Frame& frame, const PlaneMask& needed, PreparedFrame& out, int threads) const {
-    std::vector<std::size_t> wanted;
-    for (std::size_t i = 0; i < kSize; ++i)
-      if (needed[plane::gabor + i]) wanted.push_back(i);
-    if (wanted.empty()) return;
-    const cv::Mat grey = greyscale(frame.color);
-    parallel_for(wanted.size(), threads, [&](std::size_t w) {
-      const std::size_t i = wanted[w];
-      cv::Mat response;
-      cv::filter2D(grey, response, CV_64F, kernel_part(i), cv::Point(-1, -1), 0.0, cv::BORDER_REPLICATE);
-      response.convertTo(out.planes[plane::gabor + i], CV_32F);
+    std::vector<std::size_t> pairs;  // kernel k = (scale, orientation) gives planes 2k and 2k + 1
+    for (std::size_t k = 0; k < kSize / 2; ++k)
+      if (needed[plane::gabor + 2 * k] || needed[plane::gabor + 2 * k + 1]) pairs.push_back(k);
+    if (pairs.empty()) return;
+    const int L = parameters_.half_size;
+    cv::Mat padded;
+    cv::copyMakeBorder(greyscale(frame.color), padded, L, L, L, L, cv::BORDER_REPLICATE);
+    // The circular convolution equals the linear one on the kept area as long as the transform
+    // is at least as large as the padded image (the kernel reaches L pixels, the padding is L).
+    const cv::Size size(cv::getOptimalDFTSize(padded.cols), cv::getOptimalDFTSize(padded.rows));
+    cv::Mat image = cv::Mat::zeros(size, CV_32F);
+    padded.convertTo(image(cv::Rect(0, 0, padded.cols, padded.rows)), CV_32F);
+    cv::Mat spectrum;
+    cv::dft(image, spectrum, cv::DFT_COMPLEX_OUTPUT);
+    if (out.gabor_spectra_size != size || out.gabor_spectra_half_size != L) {
+      out.gabor_spectra.assign(kSize / 2, cv::Mat());
+      out.gabor_spectra_size = size;
+      out.gabor_spectra_half_size = L;
+    }
+    parallel_for(pairs.size(), threads, [&](std::size_t w) {
+      const std::size_t k = pairs[w];
+      cv::Mat& kernel_spectrum = out.gabor_spectra[k];
+      if (kernel_spectrum.empty()) kernel_spectrum = spectrum_of_kernel(k, size);
+      cv::Mat product, response;
+      cv::mulSpectrums(spectrum, kernel_spectrum, product, 0);
+      cv::idft(product, response, cv::DFT_SCALE | cv::DFT_COMPLEX_OUTPUT);
+      cv::Mat parts[2];
+      cv::split(response(cv::Rect(L, L, frame.cols(), frame.rows())), parts);
+      for (int part = 0; part < 2; ++part)
+        if (needed[plane::gabor + 2 * k + part]) parts[part].copyTo(out.planes[plane::gabor + 2 * k + part]);
     });
-    for (std::size_t i : wanted) out.ready.set(plane::gabor + i);
+    for (std::size_t k : pairs)
+      for (std::size_t part = 0; part < 2; ++part)
+        if (needed[plane::gabor + 2 * k + part]) out.ready.set(plane::gabor + 2 * k + part);
   }
 
  private:
+  // The DFT of the complex kernel Re + i Im of pair k, point-reflected (filter2D's correlation
+  // with getGaborKernel's kernel is the convolution of (3.18)) and wrapped around the origin.
+  cv::Mat spectrum_of_kernel(std::size_t k, const cv::Size& size) const {
+    const cv::Mat re = kernel_part(2 * k), im = kernel_part(2 * k + 1);
+    const int L = parameters_.half_size;
+    cv::Mat wrapped = cv::Mat::zeros(size, CV_32FC2);
+    for (int r = 0; r < re.rows; ++r)
+      for (int c = 0; c < re.cols; ++c) {
+        const int y = ((L - r) % size.height + size.height) % size.height;
+        const int x = ((L - c) % size.width + size.width) % size.width;
+        wrapped.at<cv::Vec2f>(y, x) = cv::Vec2f(static_cast<float>(re.at<double>(r, c)), static_cast<float>(im.at<double>(r, c)));
+      }
+    cv::Mat spectrum;
+    cv::dft(wrapped, spectrum, cv::DFT_COMPLEX_OUTPUT);
+    return spectrum;
+  }
+
   Parameters parameters_;
 };
 

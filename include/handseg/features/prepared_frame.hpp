@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "handseg/core/frame.hpp"
 
@@ -47,6 +48,10 @@ struct PreparedFrame {
   std::uint16_t max_depth = 0;   // read by out-of-image and invalid probes (§3.2.2)
   int rows = 0;
   int cols = 0;
+  // Cache of the Gabor kernels' spectra for frames of one size (GaborBank::prepare).
+  std::vector<cv::Mat> gabor_spectra;
+  cv::Size gabor_spectra_size;
+  int gabor_spectra_half_size = -1;
 
   bool depth_valid(int x, int y) const { return is_valid_depth(depth.at<std::uint16_t>(y, x)); }
 };
@@ -61,7 +66,35 @@ inline std::uint16_t probe_depth(const PreparedFrame& frame, int x, int y) {
 /// Pixel shift of an offset in pixel*metre at depth `depth_mm`: round(u / d(x)) with d(x) in
 /// metres (3.19), rounding half away from zero.
 inline int probe_shift(float offset, std::uint16_t depth_mm) {
-  return static_cast<int>(std::lround(static_cast<double>(offset) / (depth_mm / 1000.0)));
+  // Equal to std::lround of the quotient for every value it can take (|q| < 2^31), but inline:
+  // the library call was a tenth of the time of a whole frame's votes. The cast truncates toward
+  // zero and q - t is exact, so the half-way test is exact too.
+  const double q = static_cast<double>(offset) / (depth_mm / 1000.0);
+  const int t = static_cast<int>(q);
+  const double fraction = q - t;
+  return t + (fraction >= 0.5) - (fraction <= -0.5);
+}
+
+/// probe_shift(offset, depth_mm) given inverse = 1000.0 / depth_mm: a multiplication instead
+/// of a division, exact because the product is within a few ulp of the quotient, which can
+/// change the rounding only next to a half-integer; there it takes the division.
+inline int probe_shift_by_inverse(float offset, std::uint16_t depth_mm, double inverse) {
+  const double q = static_cast<double>(offset) * inverse;
+  const int t = static_cast<int>(q);
+  const double fraction = q - t;
+  if (std::abs(std::abs(fraction) - 0.5) < 1e-9) return probe_shift(offset, depth_mm);
+  return t + (fraction > 0.5) - (fraction < -0.5);
+}
+
+/// The depth-difference feature of a pixel with valid depth `d` (inverse = 1000.0 / d): the
+/// same value as evaluate(), for the traversal's inner loop.
+inline float depth_difference_at(const PreparedFrame& frame, const FeatureDescriptor& feature, int x, int y,
+                                 std::uint16_t d, double inverse) {
+  const int first = probe_depth(frame, x + probe_shift_by_inverse(feature.u[0], d, inverse),
+                                y + probe_shift_by_inverse(feature.u[1], d, inverse));
+  const int second = probe_depth(frame, x + probe_shift_by_inverse(feature.v[0], d, inverse),
+                                 y + probe_shift_by_inverse(feature.v[1], d, inverse));
+  return static_cast<float>(first - second);
 }
 
 /// The value of one feature at pixel (x, y) = (column, row). A depth feature of a pixel whose own

@@ -1,6 +1,7 @@
 #pragma once
 // A trained forest: votes 0..T per point (4.2), from a feature matrix or any value source.
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -54,25 +55,75 @@ class Forest {
   }
 
   /// Adds each tree's vote for points 0..n-1 to votes[i]; value(i, feature) reads a point's
-  /// feature. Groups of points walk a tree in lock-step for exactly the tree's depth, leaves
-  /// looping on themselves, so the walk has no data-dependent branch and the node loads of a
-  /// group overlap. Values must not be NaN.
+  /// feature. Values must not be NaN.
   template <class Value>
   void walk_lockstep(std::size_t n, std::uint8_t* votes, Value&& value) const {
+    for (std::size_t t = 0; t < compiled_.size(); ++t)
+      walk_tree(t, n, [](std::size_t i) { return i; }, votes, value);
+  }
+
+  /// Adds every tree's vote for points first..first+m-1 to votes[i], tree by tree.
+  template <class Value>
+  void walk_tree_all(std::size_t first, std::size_t m, std::uint8_t* votes, Value&& value) const {
+    for (std::size_t t = 0; t < compiled_.size(); ++t)
+      walk_tree(t, m, [first](std::size_t i) { return first + i; }, votes, value);
+  }
+
+  /// Adds tree t's vote for the points point(0..m-1) to votes[point(i)]. Groups of 8 points walk
+  /// the tree in lock-step, leaves looping on themselves, so the walk has no data-dependent
+  /// branch and the node loads of a group overlap; a group stops once none of its points moved
+  /// (all at leaves), at most the tree's depth. (Refilling a lane with the next point as soon as
+  /// it reaches a leaf was measured slower: the leaf test is a branch.)
+  template <class Point, class Value>
+  void walk_tree(std::size_t t, std::size_t m, Point&& point, std::uint8_t* votes, Value&& value) const {
     constexpr std::size_t group = 8;
-    for (const auto& tree : compiled_) {
-      const InferenceNode* nodes = tree.nodes.data();
-      for (std::size_t first = 0; first < n; first += group) {
-        const std::size_t m = std::min(group, n - first);
-        std::uint32_t at[group] = {};
-        for (int step = 0; step < tree.depth; ++step)
-          for (std::size_t j = 0; j < m; ++j) {
-            const InferenceNode& node = nodes[at[j]];
-            at[j] = value(first + j, node.feature) > node.threshold ? node.greater : at[j] + 1;
-          }
-        for (std::size_t j = 0; j < m; ++j) votes[first + j] += static_cast<std::uint8_t>(nodes[at[j]].leaf_class);
+    const InferenceNode* nodes = compiled_[t].nodes.data();
+    const int depth = compiled_[t].depth;
+    for (std::size_t first = 0; first < m; first += group) {
+      const std::size_t k = std::min(group, m - first);
+      std::uint32_t at[group] = {};
+      std::size_t id[group];
+      for (std::size_t j = 0; j < k; ++j) id[j] = point(first + j);
+      for (int step = 0; step < depth; ++step) {
+        std::uint32_t moved = 0;
+        for (std::size_t j = 0; j < k; ++j) {
+          const InferenceNode& node = nodes[at[j]];
+          // A select by arithmetic: compilers turn the ?: into a branch, which mispredicts half the time.
+          const std::uint32_t go = 0u - static_cast<std::uint32_t>(value(id[j], node.feature) > node.threshold);
+          const std::uint32_t next = (at[j] + 1) ^ (go & ((at[j] + 1) ^ node.greater));
+          moved |= next ^ at[j];
+          at[j] = next;
+        }
+        if (moved == 0) break;
       }
+      for (std::size_t j = 0; j < k; ++j) votes[id[j]] += static_cast<std::uint8_t>(nodes[at[j]].leaf_class);
     }
+  }
+
+  /// skin[i] = [votes of point i > threshold] with exact early exit: after each tree, a point
+  /// leaves the walk once its side is settled (votes > threshold already, or too few trees left
+  /// to pass it). Identical to thresholding the full votes. `votes` and `active` are scratch of
+  /// n entries (reused by the caller from call to call).
+  template <class Value>
+  void decide(std::size_t n, int threshold, std::uint8_t* skin, std::uint8_t* votes, std::uint32_t* active,
+              Value&& value) const {
+    const int trees = static_cast<int>(compiled_.size());
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      votes[i] = 0;
+      if (trees > threshold && threshold >= 0) active[m++] = static_cast<std::uint32_t>(i);
+    }
+    for (int t = 0; t < trees && m > 0; ++t) {
+      walk_tree(static_cast<std::size_t>(t), m, [&](std::size_t j) { return active[j]; }, votes, value);
+      const int remaining = trees - t - 1;
+      std::size_t kept = 0;
+      for (std::size_t j = 0; j < m; ++j) {
+        const int v = votes[active[j]];
+        if (v <= threshold && v + remaining > threshold) active[kept++] = active[j];
+      }
+      m = kept;
+    }
+    for (std::size_t i = 0; i < n; ++i) skin[i] = votes[i] > threshold ? 1 : 0;
   }
 
  private:

@@ -4,6 +4,8 @@
 
 #include <opencv2/core.hpp>
 
+#include <algorithm>
+#include <cstdlib>
 #include <optional>
 #include <vector>
 
@@ -17,9 +19,16 @@ namespace handseg {
 
 class Segmenter {
  public:
-  /// Buffers one caller reuses from frame to frame (one per thread).
+  /// Buffers one caller reuses from frame to frame (one per thread): after the first frame of a
+  /// size, segmenting allocates nothing but the output image.
   struct Workspace {
     PreparedFrame prepared;
+    struct Band {  // scratch of one band of rows
+      std::vector<std::uint32_t> columns, active;
+      std::vector<std::uint8_t> votes, skin;
+      std::vector<float> tile;
+    };
+    std::vector<Band> bands;
   };
 
   explicit Segmenter(Model model, int threads = 0)
@@ -27,6 +36,16 @@ class Segmenter {
     descriptors_ = features_.descriptors(model_.selected);
     planes_ = features_.planes_needed(model_.selected);
     uses_depth_ = model_.uses_depth();
+    for (const FeatureDescriptor& d : descriptors_)
+      if (d.kind == FeatureDescriptor::Kind::PlaneSample)
+        margin_ = std::max({margin_, std::abs(int{d.dx}), std::abs(int{d.dy})});
+    std::vector<bool> used(descriptors_.size(), false);
+    if (!used.empty()) used[0] = true;  // leaves test column 0 against -inf
+    for (const Tree& tree : model_.forest.trees())
+      for (const TreeNode& node : tree.nodes)
+        if (!node.is_leaf() && node.feature < used.size()) used[node.feature] = true;
+    for (std::size_t f = 0; f < used.size(); ++f)
+      if (used[f]) used_.push_back(static_cast<std::uint16_t>(f));
     if (model_.forest.tree_count() == 0) detail::fail("segmenter: the model has no trees");
     if (model_.forest.feature_count() != model_.selected.size())
       detail::fail("segmenter: the model's forest and feature selection disagree");
@@ -44,25 +63,33 @@ class Segmenter {
 
   cv::Mat votes(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi = std::nullopt,
                 const std::string& what = "frame") const {
-    features_.prepare(frame, planes_, w.prepared, threads_, what);
-    const cv::Rect full(0, 0, frame.cols(), frame.rows());
-    const cv::Rect area = roi ? (*roi & full) : full;
     cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
-    const PreparedFrame& prepared = w.prepared;
-    parallel_for(static_cast<std::size_t>(area.height), threads_, [&](std::size_t row) {
-      const int y = area.y + static_cast<int>(row);
-      std::vector<int> columns;
-      columns.reserve(static_cast<std::size_t>(area.width));
-      const std::uint16_t* depth = frame.depth.ptr<std::uint16_t>(y);
-      for (int x = area.x; x < area.x + area.width; ++x)
-        if (!uses_depth_ || is_valid_depth(depth[x])) columns.push_back(x);
-      std::vector<std::uint8_t> row_votes(columns.size(), 0);
-      model_.forest.walk_lockstep(columns.size(), row_votes.data(), [&](std::size_t i, std::uint16_t f) {
-        return evaluate(prepared, descriptors_[f], columns[i], y);
-      });
-      std::uint8_t* o = out.ptr<std::uint8_t>(y);
-      for (std::size_t i = 0; i < columns.size(); ++i) o[columns[i]] = row_votes[i];
-    });
+    run(frame, w, roi, what, -1, out);
+    return out;
+  }
+
+  /// votes() in two steps, for callers that time them or segment several areas of one frame:
+  /// prepare() computes the planes the forest reads into `w`; prepared_votes() walks the
+  /// forest on them (`frame` must be the one prepared).
+  void prepare(const Frame& frame, Workspace& w, const std::string& what = "frame") const {
+    features_.prepare(frame, planes_, w.prepared, threads_, what);
+  }
+  cv::Mat prepared_votes(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi = std::nullopt) const {
+    if (w.prepared.rows != frame.rows() || w.prepared.cols != frame.cols() || w.prepared.depth.data != frame.depth.data)
+      detail::fail("segmenter: the workspace does not hold this frame's planes; call prepare() first");
+    cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
+    traverse(frame, w, roi, -1, out);
+    return out;
+  }
+
+  /// The mask [votes > threshold] (255 skin, 0 elsewhere) straight from the frame, with exact
+  /// early exit: a pixel stops voting once no remaining tree can change its side. Identical to
+  /// mask(votes(frame), threshold), faster. A negative threshold takes the model's chosen one.
+  cv::Mat mask(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi = std::nullopt,
+               int threshold = -1, const std::string& what = "frame") const {
+    threshold = chosen_threshold(threshold, false);
+    cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
+    run(frame, w, roi, what, threshold, out);
     return out;
   }
 
@@ -80,19 +107,110 @@ class Segmenter {
   /// The mask of [votes > threshold]: 255 skin, 0 elsewhere. A negative threshold takes the
   /// model's chosen one (an error when it has none).
   cv::Mat mask(const cv::Mat& votes, int threshold = -1, bool filtered = false) const {
-    if (threshold < 0) threshold = filtered ? model_.filtered_skin_threshold : model_.skin_threshold;
-    if (threshold < 0)
-      detail::fail("segmenter: the model has no chosen ", filtered ? "post-filter " : "", "threshold; give one");
-    return votes > threshold;
+    return votes > chosen_threshold(threshold, filtered);
   }
 
  private:
+  int chosen_threshold(int threshold, bool filtered) const {
+    if (threshold < 0) threshold = filtered ? model_.filtered_skin_threshold : model_.skin_threshold;
+    if (threshold < 0)
+      detail::fail("segmenter: the model has no chosen ", filtered ? "post-filter " : "", "threshold; give one");
+    return threshold;
+  }
+
+  // Votes (threshold < 0: out = votes) or the early-exit mask (out = 255 where skin) of the
+  // area's pixels. Bands of rows run in parallel; within a row each tree walks every pixel
+  // before the next tree, so its hot nodes stay in cache.
+  void run(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, const std::string& what,
+           int threshold, cv::Mat& out) const {
+    prepare(frame, w, what);
+    traverse(frame, w, roi, threshold, out);
+  }
+
+  void traverse(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, int threshold, cv::Mat& out) const {
+    const cv::Rect full(0, 0, frame.cols(), frame.rows());
+    const cv::Rect area = roi ? (*roi & full) : full;
+    if (area.empty()) return;
+    const PreparedFrame& prepared = w.prepared;
+    // Pre-decoded features: a plane sample is one load at a fixed offset from the pixel.
+    struct Decoded {
+      const float* plane;
+      std::ptrdiff_t offset;
+    };
+    std::vector<Decoded> decoded(descriptors_.size(), Decoded{nullptr, 0});
+    for (std::size_t f = 0; f < descriptors_.size(); ++f)
+      if (descriptors_[f].kind == FeatureDescriptor::Kind::PlaneSample)
+        decoded[f] = {prepared.planes[descriptors_[f].plane].ptr<float>(0),
+                      std::ptrdiff_t{descriptors_[f].dy} * frame.cols() + descriptors_[f].dx};
+    const std::size_t band_rows = 8;
+    const std::size_t bands = (static_cast<std::size_t>(area.height) + band_rows - 1) / band_rows;
+    if (w.bands.size() < bands) w.bands.resize(bands);
+    parallel_for(bands, threads_, [&](std::size_t b) {
+      Workspace::Band& scratch = w.bands[b];
+      for (std::size_t r = b * band_rows; r < std::min<std::size_t>((b + 1) * band_rows, area.height); ++r) {
+        const int y = area.y + static_cast<int>(r);
+        std::vector<std::uint32_t>& columns = scratch.columns;
+        columns.clear();
+        const std::uint16_t* depth = frame.depth.ptr<std::uint16_t>(y);
+        for (int x = area.x; x < area.x + area.width; ++x)
+          if (!uses_depth_ || is_valid_depth(depth[x])) columns.push_back(static_cast<std::uint32_t>(x));
+        const std::size_t n = columns.size();
+        scratch.votes.assign(n, 0);
+        scratch.active.resize(n);
+        scratch.skin.resize(n);
+        const bool interior_row = y >= margin_ && y < frame.rows() - margin_;
+        const std::ptrdiff_t row_start = std::ptrdiff_t{y} * frame.cols();
+        const std::size_t F = descriptors_.size();
+        std::uint8_t* o = out.ptr<std::uint8_t>(y);
+        // Tiles of pixels: first every feature the forest uses, point by point (a plane sample is
+        // one load at a fixed offset; a depth feature multiplies by the pixel's inverse depth),
+        // then the trees on that small row-major table, which stays in cache. Evaluating features
+        // lazily inside the walk was 5x slower: a pixel visits ~600 nodes but has 229 features.
+        constexpr std::size_t tile = 64;
+        scratch.tile.resize(tile * F);
+        for (std::size_t first = 0; first < n; first += tile) {
+          const std::size_t k = std::min(tile, n - first);
+          for (std::size_t i = 0; i < k; ++i) {
+            const int x = static_cast<int>(columns[first + i]);
+            float* values = scratch.tile.data() + i * F;
+            const bool interior = interior_row && x >= margin_ && x < frame.cols() - margin_;
+            const std::uint16_t d = depth[x];
+            const double inverse = 1000.0 / std::max<std::uint16_t>(d, 1);
+            for (const std::uint16_t f : used_) {
+              const Decoded& decoded_f = decoded[f];
+              if (decoded_f.plane && interior)
+                values[f] = decoded_f.plane[row_start + x + decoded_f.offset];
+              else if (!decoded_f.plane && is_valid_depth(d))
+                values[f] = depth_difference_at(prepared, descriptors_[f], x, y, d, inverse);
+              else
+                values[f] = evaluate(prepared, descriptors_[f], x, y);
+            }
+          }
+          auto value = [&](std::size_t i, std::uint16_t f) { return scratch.tile[(i - first) * F + f]; };
+          if (threshold < 0) {
+            model_.forest.walk_tree_all(first, k, scratch.votes.data(), value);
+          } else {
+            model_.forest.decide(k, threshold, scratch.skin.data() + first, scratch.votes.data() + first,
+                                 scratch.active.data() + first,
+                                 [&](std::size_t i, std::uint16_t f) { return scratch.tile[i * F + f]; });
+          }
+        }
+        if (threshold < 0)
+          for (std::size_t i = 0; i < n; ++i) o[columns[i]] = scratch.votes[i];
+        else
+          for (std::size_t i = 0; i < n; ++i) o[columns[i]] = scratch.skin[i] ? 255 : 0;
+      }
+    });
+  }
+
   Model model_;
   int threads_;
   HandFeatures features_;
   std::vector<FeatureDescriptor> descriptors_;
   PlaneMask planes_;
   bool uses_depth_ = false;
+  int margin_ = 0;  // the largest plane-sample offset
+  std::vector<std::uint16_t> used_;  // the forest columns some split reads
 };
 
 }  // namespace handseg
