@@ -64,6 +64,7 @@ BENCHMARK(BM_Train_OpenCvRTrees)->Arg(200000)->Unit(benchmark::kSecond)->Iterati
 
 void BM_Votes307200_handseg(benchmark::State& state) {
   const Forest& forest = our_forest();
+  held_out();  // made outside the timing
   for (auto _ : state) benchmark::DoNotOptimize(forest.votes(held_out().x).data());
   state.counters["nodes"] = static_cast<double>(forest.node_count());
   state.SetItemsProcessed(state.iterations() * 307200);

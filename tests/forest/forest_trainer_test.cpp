@@ -174,3 +174,31 @@ TEST(ForestTrainer, TopFeaturesRetrain) {
 }
 
 }  // namespace handseg
+
+namespace handseg {
+namespace {
+
+// The radix sort behind the bin edges gives what std::sort + std::unique give.
+TEST(Binning, SortedDistinctEqualsSortAndUnique) {
+  Random random(11);
+  for (const std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{7}, std::size_t{5000}}) {
+    std::vector<float> v(n);
+    for (auto& x : v) {
+      const double u = random.uniform();
+      x = u < 0.1 ? 0.0f : u < 0.15 ? -0.0f : u < 0.5 ? static_cast<float>(std::floor(random.normal() * 8) / 4)
+                                                       : static_cast<float>(random.normal() * 1e4);
+    }
+    v.push_back(std::numeric_limits<float>::max());
+    v.push_back(-std::numeric_limits<float>::max());
+    v.push_back(std::numeric_limits<float>::denorm_min());
+    std::vector<float> expected = v;
+    std::sort(expected.begin(), expected.end());
+    expected.erase(std::unique(expected.begin(), expected.end()), expected.end());
+    const std::vector<float> got = sorted_distinct(v.data(), v.size());
+    ASSERT_EQ(got.size(), expected.size()) << n;
+    for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i], expected[i]) << i;
+  }
+}
+
+}  // namespace
+}  // namespace handseg

@@ -74,9 +74,19 @@ int predict(const Arguments& a) {
   if (model.features.kind != FeatureSpace::Kind::Tabular)
     throw Error(a.positional()[1] + ": this model segments RGB-D frames; use 'handseg segment'");
   const std::string data = a.positional()[2];
+  const int threads = static_cast<int>(a.integer("threads", 0));
   FeatureMatrix x;
-  if (is_npy(data)) {
-    x = read_npy(data);
+  if (is_npy(data)) {  // streamed: rows straight from the file to the trees, never transposed
+    const NpyInfo info = read_npy_header(data);
+    if (info.cols != model.forest.feature_count())
+      throw Error(data + ": " + std::to_string(info.cols) + " columns, the model was trained on " +
+                  std::to_string(model.forest.feature_count()));
+    std::vector<std::uint8_t> votes(info.rows, 0);
+    for_npy_chunks(data, 1 << 16, [&](std::size_t first, std::size_t count, const std::vector<float>& rows) {
+      model.forest.votes_of_rows(rows.data(), count, votes.data() + first, threads);
+    });
+    write_votes(a.get("out"), votes);
+    return 0;
   } else {
     // Columns by name, so a label column or a different order does no harm.
     Table table = read_csv(data, "");
@@ -94,7 +104,7 @@ int predict(const Arguments& a) {
     throw Error(data + ": " + std::to_string(x.cols) + " columns, the model was trained on " +
                 std::to_string(model.forest.feature_count()));
   validate_training_data(x, Labels(x.rows, 0), data);
-  write_votes(a.get("out"), model.forest.votes(x, static_cast<int>(a.integer("threads", 0))));
+  write_votes(a.get("out"), model.forest.votes(x, threads));
   return 0;
 }
 

@@ -213,6 +213,19 @@ FeatureMatrix read_npy(const std::string& path) {
   return m;
 }
 
+void for_npy_chunks(const std::string& path, std::size_t chunk_rows,
+                    const std::function<void(std::size_t, std::size_t, const std::vector<float>&)>& each) {
+  const NpyInfo info = read_npy_header(path);
+  std::ifstream in(path, std::ios::binary);
+  std::vector<float> block;
+  for (std::size_t first = 0; first < info.rows; first += chunk_rows) {
+    const std::size_t count = std::min(chunk_rows, info.rows - first);
+    read_npy_rows(in, info, first, count, block, path);
+    check_finite(block, info.cols, first, path);
+    each(first, count, block);
+  }
+}
+
 BinnedMatrix read_npy_binned(const std::string& path, const BinningParameters& binning, int threads) {
   const NpyInfo info = read_npy_header(path);
   if (info.rows == 0 || info.cols == 0) detail::fail(path, ": the matrix is empty");

@@ -2,6 +2,7 @@
 // Tables for `handseg forest`: CSV with a header, NumPy .npy matrices, streamed into bins.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,11 @@ NpyInfo read_npy_header(const std::string& path);
 
 /// The whole .npy matrix as floats.
 FeatureMatrix read_npy(const std::string& path);
+
+/// Calls each(first_row, count, rows) for consecutive chunks of a .npy matrix, rows row-major
+/// floats, every value checked finite (the error names the row).
+void for_npy_chunks(const std::string& path, std::size_t chunk_rows,
+                    const std::function<void(std::size_t, std::size_t, const std::vector<float>&)>& each);
 
 /// Bins a .npy matrix chunk by chunk, without holding its floats: edges from a subsample of rows.
 BinnedMatrix read_npy_binned(const std::string& path, const BinningParameters& binning, int threads);

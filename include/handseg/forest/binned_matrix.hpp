@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -22,15 +23,43 @@ struct BinningParameters {
   std::uint64_t seed = 0x5eed;
 };
 
+/// The distinct values of v[0..n), ascending (finite values; -0 and +0 count as one). An LSD
+/// radix sort on the order-preserving integer image of each float, 3 passes of 11 bits: at
+/// 200k points x 229 columns std::sort was most of the binning time.
+inline std::vector<float> sorted_distinct(const float* v, std::size_t n) {
+  std::vector<std::uint32_t> keys(n), buffer(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const float x = v[i] == 0.0f ? 0.0f : v[i];  // one zero
+    std::uint32_t bits;
+    std::memcpy(&bits, &x, 4);
+    keys[i] = bits & 0x80000000u ? ~bits : bits | 0x80000000u;  // negative: reversed; positive: above them
+  }
+  for (int shift = 0; shift < 32; shift += 11) {
+    std::size_t count[2049] = {};
+    for (std::size_t i = 0; i < n; ++i) ++count[((keys[i] >> shift) & 2047u) + 1];
+    for (std::size_t b = 1; b < 2049; ++b) count[b] += count[b - 1];
+    for (std::size_t i = 0; i < n; ++i) buffer[count[(keys[i] >> shift) & 2047u]++] = keys[i];
+    keys.swap(buffer);
+  }
+  std::vector<float> out;
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0 && keys[i] == keys[i - 1]) continue;
+    const std::uint32_t bits = keys[i] & 0x80000000u ? keys[i] & 0x7fffffffu : ~keys[i];
+    float x;
+    std::memcpy(&x, &bits, 4);
+    out.push_back(x);
+  }
+  return out;
+}
+
 /// Bin edges per column from sample points: a column with at most max_bins distinct values
 /// keeps each distinct value as an edge (exact thresholds); others get quantile edges.
 inline std::vector<std::vector<float>> quantile_edges(const FeatureMatrix& sample, std::size_t max_bins = 256,
                                                       int threads = 0) {
   std::vector<std::vector<float>> all(sample.cols);
   parallel_for(sample.cols, threads, [&](std::size_t c) {
-    std::vector<float> values(sample.column(c), sample.column(c) + sample.rows);
-    std::sort(values.begin(), values.end());
-    values.erase(std::unique(values.begin(), values.end()), values.end());
+    const std::vector<float> values = sorted_distinct(sample.column(c), sample.rows);
     std::vector<float>& edges = all[c];
     const std::size_t max_edges = max_bins - 1;
     if (values.size() <= max_bins) {

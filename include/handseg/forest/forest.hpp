@@ -54,6 +54,19 @@ class Forest {
     return out;
   }
 
+  /// Votes of n points stored row-major (point i's features at rows[i * feature_count()]),
+  /// written to out[0..n), without copying them. Values must be finite.
+  void votes_of_rows(const float* rows, std::size_t n, std::uint8_t* out, int threads = 0) const {
+    if (trees_.size() > 255) detail::fail("votes of more than 255 trees do not fit 8 bits");
+    const std::size_t cols = feature_count_;
+    constexpr std::size_t tile = 64;  // every tree walks a tile before the next: its hot nodes stay cached
+    parallel_for((n + tile - 1) / tile, threads, [&](std::size_t t) {
+      const std::size_t first = t * tile, m = std::min(tile, n - first);
+      std::fill(out + first, out + first + m, std::uint8_t{0});
+      walk_tree_all(first, m, out, [&](std::size_t r, std::uint16_t f) { return rows[r * cols + f]; });
+    });
+  }
+
   /// Adds each tree's vote for points 0..n-1 to votes[i]; value(i, feature) reads a point's
   /// feature. Values must not be NaN.
   template <class Value>
