@@ -17,22 +17,10 @@ using testing::has;
 using testing::Outcome;
 using testing::run;
 
-class CameraCli : public ::testing::Test {
+class CameraCli : public testing::TrainedModelSuite {
  protected:
-  static void SetUpTestSuite() {
-    folder_ = new testing::TemporaryFolder("camera_cli");
-    const auto data = folder_->path() / "data";
-    ASSERT_EQ(run("generate " + data.string() + " --sessions 2 --frames 3 --size 96x72 --quiet").status, 0);
-    const Outcome train = run("train " + data.string() + " --model " + (folder_->path() / "m.model").string() +
-                              " --trees 8 --depth 12 --points 300 --quiet");
-    ASSERT_EQ(train.status, 0) << train.output;
-  }
-  static void TearDownTestSuite() { delete folder_; }
-  static fs::path path(const std::string& p) { return folder_->path() / p; }
-  static std::string model() { return path("m.model").string(); }
-  static testing::TemporaryFolder* folder_;
+  static void SetUpTestSuite() { set_up("camera_cli", 3, "--trees 8 --depth 12 --points 300"); }
 };
-testing::TemporaryFolder* CameraCli::folder_ = nullptr;
 
 std::size_t files_in(const fs::path& folder) {
   std::size_t n = 0;

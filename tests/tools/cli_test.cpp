@@ -24,21 +24,10 @@ using testing::has;
 using testing::Outcome;
 using testing::run;
 
-class Cli : public ::testing::Test {
+class Cli : public testing::TrainedModelSuite {
  protected:
-  static void SetUpTestSuite() {
-    folder_ = new testing::TemporaryFolder("cli");
-    const auto data = folder_->path() / "data";
-    ASSERT_EQ(run("generate " + data.string() + " --sessions 2 --frames 2 --size 96x72 --quiet").status, 0);
-    const Outcome train = run("train " + data.string() + " --model " + (folder_->path() / "m.model").string() +
-                          " --trees 6 --depth 10 --points 200 --quiet");
-    ASSERT_EQ(train.status, 0) << train.output;
-  }
-  static void TearDownTestSuite() { delete folder_; }
-  static fs::path path(const std::string& p) { return folder_->path() / p; }
-  static testing::TemporaryFolder* folder_;
+  static void SetUpTestSuite() { set_up("cli", 2, "--trees 6 --depth 10 --points 200"); }
 };
-testing::TemporaryFolder* Cli::folder_ = nullptr;
 
 TEST_F(Cli, HelpListsTheCommands) {
   const Outcome help = run("--help");

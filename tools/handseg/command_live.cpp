@@ -17,10 +17,10 @@
 
 #include "cli.hpp"
 #include "frame_source.hpp"
+#include "segmentation_model.hpp"
 #include "handseg/core/atomic_file.hpp"
 #include "handseg/eval/threshold_sweep.hpp"
 #include "handseg/io/dataset.hpp"
-#include "handseg/io/model_file.hpp"
 #include "handseg/labeling/roi.hpp"
 #include "handseg/report/images.hpp"
 #include "handseg/segment/segmenter.hpp"
@@ -63,15 +63,8 @@ int run_live(const std::vector<std::string>& args) {
   for (const auto& o : frame_source_options()) known.push_back(o);
   a.allow_only(known);
   if (a.positional().size() != 1) throw UsageError("give one model file");
-  const Model model = load_model(a.positional()[0]);
-  if (model.features.kind != FeatureSpace::Kind::Hand)
-    throw Error(a.positional()[0] + ": this model was trained on tabular data; it cannot segment frames");
-  const bool post_filter = a.has("post-filter");
-  int threshold = static_cast<int>(a.integer("threshold", -1));
-  if (threshold < 0) threshold = post_filter ? model.filtered_skin_threshold : model.skin_threshold;
-  if (threshold < 0)
-    throw Error(a.positional()[0] + ": the model has no chosen threshold" + (post_filter ? " for the post-filter" : "") +
-                "; give --threshold");
+  const auto [model, threshold, post_filter] =
+      load_segmentation_model(a, a.positional()[0], "it cannot segment frames");
   const bool display = a.has("display") || (!a.has("no-display") && display_available());
   if (a.has("display") && !display_available())
     throw Error("--display: no display (DISPLAY is not set, or this handseg was built without OpenCV's highgui)");

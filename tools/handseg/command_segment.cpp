@@ -7,7 +7,7 @@
 #include "handseg/core/atomic_file.hpp"
 #include "handseg/io/dataset.hpp"
 #include "handseg/io/frame_io.hpp"
-#include "handseg/io/model_file.hpp"
+#include "segmentation_model.hpp"
 #include "handseg/report/images.hpp"
 #include "handseg/segment/segmenter.hpp"
 
@@ -71,13 +71,8 @@ int run_segment(const std::vector<std::string>& args) {
   a.allow_only({"out", "threshold", "post-filter", "focal", "threads", "quiet"});
   if (a.positional().size() < 2) throw UsageError("give a model and at least one input");
   if (!a.has("out")) throw UsageError("give --out FOLDER for the images");
-  const Model model = load_model(a.positional()[0]);
-  if (model.features.kind != FeatureSpace::Kind::Hand)
-    throw Error(a.positional()[0] + ": this model was trained on tabular data; use 'handseg forest predict'");
-  const bool post_filter = a.has("post-filter");
-  int threshold = static_cast<int>(a.integer("threshold", -1));
-  if (threshold < 0) threshold = post_filter ? model.filtered_skin_threshold : model.skin_threshold;
-  if (threshold < 0) throw Error(a.positional()[0] + ": the model has no chosen threshold" + (post_filter ? " for the post-filter" : "") + "; give --threshold");
+  const auto [model, threshold, post_filter] =
+      load_segmentation_model(a, a.positional()[0], "use 'handseg forest predict'");
   Intrinsics intrinsics;
   intrinsics.fx = intrinsics.fy = a.number("focal", 525.0);
   const std::vector<std::string> items(a.positional().begin() + 1, a.positional().end());
