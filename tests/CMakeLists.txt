@@ -29,7 +29,9 @@ target_compile_definitions(handseg_tests PRIVATE
   HANDSEG_CLI="$<TARGET_FILE:handseg_cli>")
 if(TARGET handseg::openni2)
   target_sources(handseg_tests PRIVATE camera/openni2_grabber_test.cpp)
-  target_link_libraries(handseg_tests PRIVATE handseg::openni2)
+  # The tests also call OpenNI2 directly, to make recordings with one stream missing.
+  target_include_directories(handseg_tests SYSTEM PRIVATE ${OPENNI2_INCLUDE_DIR})
+  target_link_libraries(handseg_tests PRIVATE handseg::openni2 ${OPENNI2_LIBRARY})
   target_compile_definitions(handseg_tests PRIVATE HANDSEG_HAS_OPENNI2)
 endif()
 handseg_warnings(handseg_tests)

@@ -1,7 +1,7 @@
 // OpenNI2Grabber: both streams started together and read with waitForAnyStream (reading one
 // stream of a recording to its end before starting the other blocks in OpenNI2 2.2), frames
 // paired by timestamp, every wait bounded, and a tear-down in the one order that lets
-// OpenNI::shutdown return (recorder, streams, device, runtime).
+// OpenNI::shutdown return (recorder, streams, device; the runtime stays, see below).
 
 #include "handseg/camera/openni2_grabber.hpp"
 
@@ -19,27 +19,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// OpenNI2's runtime is one per process; this counts its users so that several grabbers (or a
-// grabber and the caller's own OpenNI code) can live side by side.
-std::mutex& runtime_mutex() {
-  static std::mutex m;
-  return m;
-}
-int& runtime_users() {
-  static int users = 0;
-  return users;
-}
-
+// OpenNI2's runtime is one per process. It is initialised on first use and stays until the
+// process ends: shutting it down and initialising it again (one grabber after another) crashed
+// Debian's OpenNI2 2.2 now and then in its file player.
 void acquire_runtime() {
-  std::lock_guard<std::mutex> lock(runtime_mutex());
-  if (runtime_users() == 0 && openni::OpenNI::initialize() != openni::STATUS_OK)
+  static std::mutex mutex;
+  static bool initialised = false;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (initialised) return;
+  if (openni::OpenNI::initialize() != openni::STATUS_OK)
     detail::fail("OpenNI2: cannot initialise: ", openni::OpenNI::getExtendedError());
-  ++runtime_users();
-}
-
-void release_runtime() {
-  std::lock_guard<std::mutex> lock(runtime_mutex());
-  if (--runtime_users() == 0) openni::OpenNI::shutdown();
+  initialised = true;
 }
 
 std::string last_error() {
@@ -75,7 +65,6 @@ struct OpenNI2Grabber::Impl {
   openni::VideoStream depth, color;
   openni::Recorder recorder;
   fs::path recording_path, recording_temporary;
-  bool runtime = false;
   bool registered = false;
   bool flip = false;
   Intrinsics intrinsics;
@@ -95,7 +84,6 @@ struct OpenNI2Grabber::Impl {
 
   void open() {
     acquire_runtime();
-    runtime = true;
     std::string uri = options.uri;
     is_file = !uri.empty() && (fs::is_regular_file(uri) || fs::path(uri).extension() == ".oni");
     OniRecordingInfo info;
@@ -209,15 +197,13 @@ struct OpenNI2Grabber::Impl {
 
   void close() {
     stop_recording();
-    // Order matters: streams stopped before they are destroyed, all before the device closes,
-    // the device before the runtime shuts down, or OpenNI::shutdown can hang.
+    // Order matters: the recorder first, streams stopped before they are destroyed, all before
+    // the device closes; another order can make OpenNI::shutdown (at process end) hang.
     if (color.isValid()) color.stop();
     if (depth.isValid()) depth.stop();
     if (color.isValid()) color.destroy();
     if (depth.isValid()) depth.destroy();
     if (device.isValid()) device.close();
-    if (runtime) release_runtime();
-    runtime = false;
   }
 
   void stop_recording() {
@@ -359,7 +345,6 @@ std::vector<std::string> OpenNI2Grabber::device_uris() {
   openni::OpenNI::enumerateDevices(&devices);
   std::vector<std::string> uris;
   for (int i = 0; i < devices.getSize(); ++i) uris.emplace_back(devices[i].getUri());
-  release_runtime();
   return uris;
 }
 

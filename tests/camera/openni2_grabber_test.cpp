@@ -7,6 +7,8 @@
 #include <fstream>
 
 #include "handseg/camera/openni2_grabber.hpp"
+
+#include <OpenNI.h>
 #include "support/temporary_folder.hpp"
 
 namespace handseg {
@@ -161,6 +163,55 @@ TEST(OpenNI2Grabber, BadRecordingsGiveClearErrors) {
     const std::string e = error_of(o);
     EXPECT_NE(e.find(o.uri), std::string::npos) << e;
   }
+}
+
+// A recording of one stream only, made with OpenNI2 itself from the Kinect file. Both streams
+// play (one alone stalls and can crash Debian's file player); only one is recorded.
+void record_one_stream(const fs::path& from, const fs::path& to, openni::SensorType sensor) {
+  ASSERT_EQ(openni::OpenNI::initialize(), openni::STATUS_OK);
+  {
+    openni::Device device;
+    ASSERT_EQ(device.open(from.string().c_str()), openni::STATUS_OK);
+    device.getPlaybackControl()->setSpeed(-1);
+    device.getPlaybackControl()->setRepeatEnabled(false);
+    openni::VideoStream depth, color;
+    ASSERT_EQ(depth.create(device, openni::SENSOR_DEPTH), openni::STATUS_OK);
+    ASSERT_EQ(color.create(device, openni::SENSOR_COLOR), openni::STATUS_OK);
+    openni::Recorder recorder;
+    ASSERT_EQ(recorder.create(to.string().c_str()), openni::STATUS_OK);
+    ASSERT_EQ(recorder.attach(sensor == openni::SENSOR_DEPTH ? depth : color), openni::STATUS_OK);
+    ASSERT_EQ(depth.start(), openni::STATUS_OK);
+    ASSERT_EQ(color.start(), openni::STATUS_OK);
+    ASSERT_EQ(recorder.start(), openni::STATUS_OK);
+    openni::VideoStream* streams[2] = {&depth, &color};
+    for (int read = 0; read < 8; ++read) {
+      int which = -1;
+      if (openni::OpenNI::waitForAnyStream(streams, 2, &which, 2000) != openni::STATUS_OK) break;
+      openni::VideoFrameRef frame;
+      streams[which]->readFrame(&frame);
+    }
+    recorder.stop();
+    recorder.destroy();
+    color.stop();
+    depth.stop();
+    color.destroy();
+    depth.destroy();
+    device.close();
+  }
+  // No OpenNI::shutdown: the grabbers keep the runtime for the process (see openni2_grabber.cpp).
+}
+
+TEST(OpenNI2Grabber, ARecordingWithoutColorOrDepthIsRefused) {
+  REQUIRE_RECORDING();
+  testing::TemporaryFolder folder("oni_one_stream");
+  const fs::path depth_only = folder.path() / "depth_only.oni", color_only = folder.path() / "color_only.oni";
+  record_one_stream(recording(), depth_only, openni::SENSOR_DEPTH);
+  record_one_stream(recording(), color_only, openni::SENSOR_COLOR);
+  OpenNI2Options o;
+  o.uri = depth_only.string();
+  EXPECT_NE(error_of(o).find("has no color stream"), std::string::npos) << error_of(o);
+  o.uri = color_only.string();
+  EXPECT_NE(error_of(o).find("has no depth stream"), std::string::npos) << error_of(o);
 }
 
 TEST(OpenNI2Grabber, WithoutACameraSaysSo) {
