@@ -75,7 +75,7 @@ TEST_F(CameraCli, CaptureWritesALabelledSessionFromGeneratedScenes) {
   const cv::Mat label = s.read_label(s.frames[0]);
   EXPECT_GT(cv::countNonZero(label == 128), 50);
   // A second capture into the same folder is refused.
-  const Outcome again = run("capture --synthetic --out " + session.string());
+  const Outcome again = run("capture --synthetic --synthetic-frames 1 --width 96 --height 72 --out " + session.string());
   EXPECT_NE(again.status, 0);
   EXPECT_TRUE(has(again.output, "already holds a session")) << again.output;
 }

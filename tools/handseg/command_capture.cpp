@@ -72,6 +72,7 @@ int run_capture(const std::vector<std::string>& args) {
 
   Terminal terminal(a.has("quiet"));
   const LogCallback log = terminal.log();
+  SessionWriter writer(a.get("out"), a.has("overwrite"));  // a taken folder fails before the camera opens
   std::unique_ptr<Grabber> grabber = open_frame_source(a, log, /*allow_folder=*/false);
   const bool live = grabber->is_live();
   const bool keys = a.has("keys") || (live && !a.has("every"));
@@ -79,7 +80,6 @@ int run_capture(const std::vector<std::string>& args) {
     throw UsageError("a camera captures on key presses, but standard input is not a terminal: give --every N or --keys");
   const long long every = a.integer("every", 1);
   if (every < 1) throw UsageError("--every must be at least 1");
-  SessionWriter writer(a.get("out"), a.has("overwrite"));
 
   if (a.has("record")) {
 #ifdef HANDSEG_HAS_OPENNI2
