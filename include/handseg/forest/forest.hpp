@@ -59,7 +59,9 @@ class Forest {
   void votes_of_rows(const float* rows, std::size_t n, std::uint8_t* out, int threads = 0) const {
     if (trees_.size() > 255) detail::fail("votes of more than 255 trees do not fit 8 bits");
     const std::size_t cols = feature_count_;
-    constexpr std::size_t tile = 64;  // every tree walks a tile before the next: its hot nodes stay cached
+    // Every tree walks a tile before the next, so its hot nodes stay cached; 32 rows of 229 floats
+    // fit the L1 cache (64 and 256 were measured slower).
+    constexpr std::size_t tile = 32;
     parallel_for((n + tile - 1) / tile, threads, [&](std::size_t t) {
       const std::size_t first = t * tile, m = std::min(tile, n - first);
       std::fill(out + first, out + first + m, std::uint8_t{0});

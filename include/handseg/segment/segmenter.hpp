@@ -166,7 +166,7 @@ class Segmenter {
         // one load at a fixed offset; a depth feature multiplies by the pixel's inverse depth),
         // then the trees on that small row-major table, which stays in cache. Evaluating features
         // lazily inside the walk was 5x slower: a pixel visits ~600 nodes but has 229 features.
-        constexpr std::size_t tile = 64;
+        constexpr std::size_t tile = 32;
         scratch.tile.resize(tile * F);
         for (std::size_t first = 0; first < n; first += tile) {
           const std::size_t k = std::min(tile, n - first);
