@@ -64,7 +64,6 @@ OniRecordingInfo read_oni_recording_info(const std::filesystem::path& path) {
   if (data.size() < 4 || std::memcmp(data.data(), "NI10", 4) != 0)
     detail::fail(path.string(), ": not an OpenNI recording (an .oni file starts with 'NI10')");
   OniRecordingInfo info;
-  info.magic = "NI10";
   // The first value of each (node, name): what the stream was when recording started.
   std::map<std::pair<std::uint32_t, std::string>, std::uint64_t> first;
   const unsigned char* end = data.data() + data.size();

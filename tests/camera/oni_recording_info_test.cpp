@@ -46,7 +46,6 @@ TEST(OniRecordingInfo, ReadsTheCameraLevelProperties) {
             header + integer_property(1, "Mirror", 0) + integer_property(2, "Mirror", 1) +
                 integer_property(2, "AlternativeViewPoint", 1) + integer_property(2, "AlternativeViewPoint", 0));
   const OniRecordingInfo a = read_oni_recording_info(mirrored_registered);
-  EXPECT_EQ(a.magic, "NI10");
   EXPECT_EQ(a.mirrored, true);
   EXPECT_EQ(a.depth_registered, true);
 

@@ -144,7 +144,8 @@ TEST(DepthDifference, InvariantToDistanceAlongTheOpticalAxis) {
 }
 
 TEST(DepthDifference, InlineRoundingEqualsLround) {
-  // probe_shift rounds without calling the library; it must agree with std::lround everywhere,
+  // probe_shift rounds without calling the library, and probe_shift_by_inverse multiplies by the
+  // inverse depth instead of dividing; both must agree with std::lround everywhere,
   // the half-way quotients included (offsets that are exact multiples of d / 2000).
   Random random(3);
   std::size_t checked = 0;
@@ -154,9 +155,10 @@ TEST(DepthDifference, InlineRoundingEqualsLround) {
                              static_cast<float>(1.5 * metres), static_cast<float>(-2.5 * metres),
                              static_cast<float>(random.normal() * 70), static_cast<float>(random.normal() * 210)};
     for (const float o : offsets) {
-      ASSERT_EQ(probe_shift(o, static_cast<std::uint16_t>(d)),
-                static_cast<int>(std::lround(static_cast<double>(o) / (d / 1000.0))))
-          << "offset " << o << " depth " << d;
+      const int expected = static_cast<int>(std::lround(static_cast<double>(o) / (d / 1000.0)));
+      ASSERT_EQ(probe_shift(o, static_cast<std::uint16_t>(d)), expected) << "offset " << o << " depth " << d;
+      ASSERT_EQ(probe_shift_by_inverse(o, static_cast<std::uint16_t>(d), 1000.0 / d), expected)
+          << "by the inverse: offset " << o << " depth " << d;
       ++checked;
     }
   }

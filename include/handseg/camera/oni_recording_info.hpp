@@ -7,12 +7,10 @@
 
 #include <filesystem>
 #include <optional>
-#include <string>
 
 namespace handseg {
 
 struct OniRecordingInfo {
-  std::string magic;                     // "NI10" for every OpenNI 1.x and 2.x recording
   std::optional<bool> depth_registered;  // a stream recorded with AlternativeViewPoint = 1
   std::optional<bool> mirrored;          // a stream recorded with Mirror = 1
 };

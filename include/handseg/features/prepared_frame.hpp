@@ -86,8 +86,8 @@ inline int probe_shift_by_inverse(float offset, std::uint16_t depth_mm, double i
   return t + (fraction > 0.5) - (fraction < -0.5);
 }
 
-/// The depth-difference feature of a pixel with valid depth `d` (inverse = 1000.0 / d): the
-/// same value as evaluate(), for the traversal's inner loop.
+/// The depth-difference feature (3.19) of a pixel with valid depth `d`, given inverse =
+/// 1000.0 / d (the traversal computes it once per pixel); evaluate() calls it too.
 inline float depth_difference_at(const PreparedFrame& frame, const FeatureDescriptor& feature, int x, int y,
                                  std::uint16_t d, double inverse) {
   const int first = probe_depth(frame, x + probe_shift_by_inverse(feature.u[0], d, inverse),
@@ -107,9 +107,7 @@ inline float evaluate(const PreparedFrame& frame, const FeatureDescriptor& featu
   }
   const std::uint16_t d = frame.depth.ptr<std::uint16_t>(y)[x];
   if (!is_valid_depth(d)) return std::numeric_limits<float>::quiet_NaN();
-  const int first = probe_depth(frame, x + probe_shift(feature.u[0], d), y + probe_shift(feature.u[1], d));
-  const int second = probe_depth(frame, x + probe_shift(feature.v[0], d), y + probe_shift(feature.v[1], d));
-  return static_cast<float>(first - second);  // millimetres
+  return depth_difference_at(frame, feature, x, y, d, 1000.0 / d);
 }
 
 }  // namespace handseg

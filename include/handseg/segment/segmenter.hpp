@@ -19,8 +19,8 @@ namespace handseg {
 
 class Segmenter {
  public:
-  /// Buffers one caller reuses from frame to frame (one per thread): after the first frame of a
-  /// size, segmenting allocates nothing but the output image.
+  /// Buffers one caller reuses from frame to frame (one per thread): the planes, the Gabor
+  /// kernels' spectra and the per-band scratch of the traversal.
   struct Workspace {
     PreparedFrame prepared;
     struct Band {  // scratch of one band of rows
