@@ -144,8 +144,7 @@ TEST(DepthDifference, InvariantToDistanceAlongTheOpticalAxis) {
 }
 
 TEST(DepthDifference, InlineRoundingEqualsLround) {
-  // probe_shift rounds without calling the library, and probe_shift_by_inverse multiplies by the
-  // inverse depth instead of dividing; both must agree with std::lround everywhere,
+  // probe_shift rounds without calling the library; it must agree with std::lround everywhere,
   // the half-way quotients included (offsets that are exact multiples of d / 2000).
   Random random(3);
   std::size_t checked = 0;
@@ -157,8 +156,6 @@ TEST(DepthDifference, InlineRoundingEqualsLround) {
     for (const float o : offsets) {
       const int expected = static_cast<int>(std::lround(static_cast<double>(o) / (d / 1000.0)));
       ASSERT_EQ(probe_shift(o, static_cast<std::uint16_t>(d)), expected) << "offset " << o << " depth " << d;
-      ASSERT_EQ(probe_shift_by_inverse(o, static_cast<std::uint16_t>(d), 1000.0 / d), expected)
-          << "by the inverse: offset " << o << " depth " << d;
       ++checked;
     }
   }

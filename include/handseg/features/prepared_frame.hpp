@@ -75,28 +75,6 @@ inline int probe_shift(float offset, std::uint16_t depth_mm) {
   return t + (fraction >= 0.5) - (fraction <= -0.5);
 }
 
-/// probe_shift(offset, depth_mm) given inverse = 1000.0 / depth_mm: a multiplication instead
-/// of a division, exact because the product is within a few ulp of the quotient, which can
-/// change the rounding only next to a half-integer; there it takes the division.
-inline int probe_shift_by_inverse(float offset, std::uint16_t depth_mm, double inverse) {
-  const double q = static_cast<double>(offset) * inverse;
-  const int t = static_cast<int>(q);
-  const double fraction = q - t;
-  if (std::abs(std::abs(fraction) - 0.5) < 1e-9) return probe_shift(offset, depth_mm);
-  return t + (fraction > 0.5) - (fraction < -0.5);
-}
-
-/// The depth-difference feature (3.19) of a pixel with valid depth `d`, given inverse =
-/// 1000.0 / d (the traversal computes it once per pixel); evaluate() calls it too.
-inline float depth_difference_at(const PreparedFrame& frame, const FeatureDescriptor& feature, int x, int y,
-                                 std::uint16_t d, double inverse) {
-  const int first = probe_depth(frame, x + probe_shift_by_inverse(feature.u[0], d, inverse),
-                                y + probe_shift_by_inverse(feature.u[1], d, inverse));
-  const int second = probe_depth(frame, x + probe_shift_by_inverse(feature.v[0], d, inverse),
-                                 y + probe_shift_by_inverse(feature.v[1], d, inverse));
-  return static_cast<float>(first - second);
-}
-
 /// The value of one feature at pixel (x, y) = (column, row). A depth feature of a pixel whose own
 /// depth is invalid is undefined (§3.3.1): it reads NaN, never a training sample.
 inline float evaluate(const PreparedFrame& frame, const FeatureDescriptor& feature, int x, int y) {
@@ -107,7 +85,9 @@ inline float evaluate(const PreparedFrame& frame, const FeatureDescriptor& featu
   }
   const std::uint16_t d = frame.depth.ptr<std::uint16_t>(y)[x];
   if (!is_valid_depth(d)) return std::numeric_limits<float>::quiet_NaN();
-  return depth_difference_at(frame, feature, x, y, d, 1000.0 / d);
+  const int first = probe_depth(frame, x + probe_shift(feature.u[0], d), y + probe_shift(feature.u[1], d));
+  const int second = probe_depth(frame, x + probe_shift(feature.v[0], d), y + probe_shift(feature.v[1], d));
+  return static_cast<float>(first - second);
 }
 
 }  // namespace handseg

@@ -11,6 +11,7 @@
 
 #include "handseg/core/error.hpp"
 #include "handseg/core/parallel.hpp"
+#include "handseg/features/depth_probe_table.hpp"
 #include "handseg/features/feature_set.hpp"
 #include "handseg/io/model.hpp"
 #include "handseg/segment/joint_bilateral_filter.hpp"
@@ -20,9 +21,10 @@ namespace handseg {
 class Segmenter {
  public:
   /// Buffers one caller reuses from frame to frame (one per thread): the planes, the Gabor
-  /// kernels' spectra and the per-band scratch of the traversal.
+  /// kernels' spectra, the depth features' probe table and the per-band scratch of the traversal.
   struct Workspace {
     PreparedFrame prepared;
+    DepthProbeTable depth_probes;
     struct Band {  // scratch of one band of rows
       std::vector<std::uint32_t> columns, active;
       std::vector<std::uint8_t> votes, skin;
@@ -44,8 +46,15 @@ class Segmenter {
     for (const Tree& tree : model_.forest.trees())
       for (const TreeNode& node : tree.nodes)
         if (!node.is_leaf() && node.feature < used.size()) used[node.feature] = true;
-    for (std::size_t f = 0; f < used.size(); ++f)
-      if (used[f]) used_.push_back(static_cast<std::uint16_t>(f));
+    for (std::size_t f = 0; f < used.size(); ++f) {
+      if (!used[f]) continue;
+      if (descriptors_[f].kind == FeatureDescriptor::Kind::PlaneSample) {
+        used_planes_.push_back(static_cast<std::uint16_t>(f));
+      } else {
+        used_depths_.push_back(static_cast<std::uint16_t>(f));
+        depth_descriptors_.push_back(descriptors_[f]);
+      }
+    }
     if (model_.forest.tree_count() == 0) detail::fail("segmenter: the model has no trees");
     if (model_.forest.feature_count() != model_.selected.size())
       detail::fail("segmenter: the model's forest and feature selection disagree");
@@ -134,14 +143,16 @@ class Segmenter {
     const PreparedFrame& prepared = w.prepared;
     // Pre-decoded features: a plane sample is one load at a fixed offset from the pixel.
     struct Decoded {
+      std::uint16_t column;
       const float* plane;
       std::ptrdiff_t offset;
     };
-    std::vector<Decoded> decoded(descriptors_.size(), Decoded{nullptr, 0});
-    for (std::size_t f = 0; f < descriptors_.size(); ++f)
-      if (descriptors_[f].kind == FeatureDescriptor::Kind::PlaneSample)
-        decoded[f] = {prepared.planes[descriptors_[f].plane].ptr<float>(0),
-                      std::ptrdiff_t{descriptors_[f].dy} * frame.cols() + descriptors_[f].dx};
+    std::vector<Decoded> planes;
+    for (const std::uint16_t f : used_planes_)
+      planes.push_back({f, prepared.planes[descriptors_[f].plane].ptr<float>(0),
+                        std::ptrdiff_t{descriptors_[f].dy} * frame.cols() + descriptors_[f].dx});
+    DepthProbeTable& depth_probes = w.depth_probes;
+    if (!used_depths_.empty()) depth_probes.prepare(prepared, depth_descriptors_, area, threads_);
     const std::size_t band_rows = 8;
     const std::size_t bands = (static_cast<std::size_t>(area.height) + band_rows - 1) / band_rows;
     if (w.bands.size() < bands) w.bands.resize(bands);
@@ -163,9 +174,9 @@ class Segmenter {
         const std::size_t F = descriptors_.size();
         std::uint8_t* o = out.ptr<std::uint8_t>(y);
         // Tiles of pixels: first every feature the forest uses, point by point (a plane sample is
-        // one load at a fixed offset; a depth feature multiplies by the pixel's inverse depth),
-        // then the trees on that small row-major table, which stays in cache. Evaluating features
-        // lazily inside the walk was 5x slower: a pixel visits ~600 nodes but has 229 features.
+        // one load at a fixed offset; a depth feature two table reads, clamps and loads), then the
+        // trees on that small row-major table, which stays in cache. Evaluating features lazily
+        // inside the walk was 5x slower: a pixel visits ~600 nodes but has 229 features.
         constexpr std::size_t tile = 32;
         scratch.tile.resize(tile * F);
         for (std::size_t first = 0; first < n; first += tile) {
@@ -173,17 +184,15 @@ class Segmenter {
           for (std::size_t i = 0; i < k; ++i) {
             const int x = static_cast<int>(columns[first + i]);
             float* values = scratch.tile.data() + i * F;
-            const bool interior = interior_row && x >= margin_ && x < frame.cols() - margin_;
-            const std::uint16_t d = depth[x];
-            const double inverse = 1000.0 / std::max<std::uint16_t>(d, 1);
-            for (const std::uint16_t f : used_) {
-              const Decoded& decoded_f = decoded[f];
-              if (decoded_f.plane && interior)
-                values[f] = decoded_f.plane[row_start + x + decoded_f.offset];
-              else if (!decoded_f.plane && is_valid_depth(d))
-                values[f] = depth_difference_at(prepared, descriptors_[f], x, y, d, inverse);
-              else
-                values[f] = evaluate(prepared, descriptors_[f], x, y);
+            if (interior_row && x >= margin_ && x < frame.cols() - margin_) {
+              for (const Decoded& p : planes) values[p.column] = p.plane[row_start + x + p.offset];
+            } else {
+              for (const Decoded& p : planes) values[p.column] = evaluate(prepared, descriptors_[p.column], x, y);
+            }
+            if (!used_depths_.empty()) {
+              const std::int16_t* shifts = depth_probes.shifts_of(depth[x]);
+              for (std::size_t j = 0; j < used_depths_.size(); ++j)
+                values[used_depths_[j]] = depth_probes.value(j, x, y, shifts);
             }
           }
           auto value = [&](std::size_t i, std::uint16_t f) { return scratch.tile[(i - first) * F + f]; };
@@ -210,7 +219,9 @@ class Segmenter {
   PlaneMask planes_;
   bool uses_depth_ = false;
   int margin_ = 0;  // the largest plane-sample offset
-  std::vector<std::uint16_t> used_;  // the forest columns some split reads
+  // The forest columns some split reads (and column 0, which leaves read), by kind.
+  std::vector<std::uint16_t> used_planes_, used_depths_;
+  std::vector<FeatureDescriptor> depth_descriptors_;  // of used_depths_
 };
 
 }  // namespace handseg
