@@ -42,6 +42,7 @@ endif()
 # The library: headers, plus a compiled part for file formats, training and data generation.
 add_library(handseg
   src/forest_trainer.cpp
+  src/simd_walk.cpp
   src/model_file.cpp
   src/dataset.cpp
   src/reference_labeling.cpp

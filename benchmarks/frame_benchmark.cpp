@@ -145,16 +145,27 @@ BENCHMARK(BM_FrameMaskEarlyExit_OpenCvRTrees)->Unit(benchmark::kMillisecond)->Us
 // Our forest on the same precomputed features as RTrees: the traversal without lazy features.
 void BM_FramePrecomputedVotes(benchmark::State& state) {
   setup();  // made once per run, outside the timing
-  static const FeatureMatrix x = [] {
-    const cv::Mat& m = setup().frame_features;
-    FeatureMatrix x(static_cast<std::size_t>(m.rows), static_cast<std::size_t>(m.cols));
-    for (int c = 0; c < m.cols; ++c)
-      for (int r = 0; r < m.rows; ++r) x.column(static_cast<std::size_t>(c))[r] = m.at<float>(r, c);
-    return x;
-  }();
-  for (auto _ : state) benchmark::DoNotOptimize(setup().model.forest.votes(x).data());
+  const cv::Mat& m = setup().frame_features;
+  std::vector<std::uint8_t> votes(static_cast<std::size_t>(m.rows));
+  for (auto _ : state) setup().model.forest.votes_of_rows(m.ptr<float>(0), votes.size(), votes.data());
 }
 BENCHMARK(BM_FramePrecomputedVotes)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same with each walk: 0 scalar, 1 AVX2, 2 AVX-512 (skipped where the CPU lacks it).
+void BM_FrameWalkKernel(benchmark::State& state) {
+  setup();  // made once per run, outside the timing
+  Forest forest = setup().model.forest;
+  const auto kernel = static_cast<Forest::WalkKernel>(state.range(0));
+  if (!forest.can_walk_with(kernel)) {
+    state.SkipWithError("this CPU lacks the kernel");
+    return;
+  }
+  forest.select_walk(kernel);
+  const cv::Mat& m = setup().frame_features;
+  std::vector<std::uint8_t> votes(static_cast<std::size_t>(m.rows));
+  for (auto _ : state) forest.votes_of_rows(m.ptr<float>(0), votes.size(), votes.data());
+}
+BENCHMARK(BM_FrameWalkKernel)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_FrameTraversalRoi(benchmark::State& state) {
   setup();  // made once per run, outside the timing

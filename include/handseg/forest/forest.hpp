@@ -9,6 +9,7 @@
 #include "handseg/core/error.hpp"
 #include "handseg/core/parallel.hpp"
 #include "handseg/forest/feature_matrix.hpp"
+#include "handseg/forest/simd_walk.hpp"
 #include "handseg/forest/tree.hpp"
 
 namespace handseg {
@@ -32,24 +33,39 @@ class Forest {
     return n;
   }
 
+  /// How the trees are walked: the scalar lock-step walk (everywhere) or SIMD gathers of 8
+  /// (AVX2) or 16 (AVX-512) points. All give the same votes; the default is the fastest this
+  /// CPU runs.
+  enum class WalkKernel : std::uint8_t { Scalar, Avx2, Avx512 };
+  WalkKernel walk_kernel() const { return static_cast<WalkKernel>(simd_); }
+  /// Whether this CPU (and this forest's size: SIMD packs a node's feature and right child in 32
+  /// bits) can use `kernel`.
+  bool can_walk_with(WalkKernel kernel) const {
+    if (kernel == WalkKernel::Scalar) return true;
+    return packable_ && static_cast<std::uint8_t>(kernel) <= static_cast<std::uint8_t>(detail::best_simd_walk());
+  }
+  /// Chooses the walk (for tests and benchmarks); an error when can_walk_with(kernel) is false.
+  void select_walk(WalkKernel kernel) {
+    if (!can_walk_with(kernel)) detail::fail("forest: this CPU or forest cannot walk with the requested SIMD kernel");
+    simd_ = static_cast<detail::SimdWalk>(kernel);
+  }
+
   /// Votes of every row of `x`. Thread-safe; `threads` <= 0 uses every core.
   std::vector<std::uint8_t> votes(const FeatureMatrix& x, int threads = 0) const {
     if (x.cols != feature_count_)
       detail::fail("the data has ", x.cols, " features but the forest was trained on ", feature_count_);
-    if (trees_.size() > 255) detail::fail("votes of more than 255 trees do not fit 8 bits");
+    check_vote_width();
     std::vector<std::uint8_t> out(x.rows, 0);
     // Tiles of rows copied row-major (a node's feature is then one cache line away from the
     // last), each tree walked over the whole tile before the next (its hot nodes stay cached).
-    constexpr std::size_t tile = 64;
-    parallel_for((x.rows + tile - 1) / tile, threads, [&](std::size_t t) {
-      const std::size_t begin = t * tile, end = std::min(x.rows, begin + tile), n = end - begin;
+    parallel_for((x.rows + kTile - 1) / kTile, threads, [&](std::size_t t) {
+      const std::size_t begin = t * kTile, end = std::min(x.rows, begin + kTile), n = end - begin;
       std::vector<float> rows(n * x.cols);
       for (std::size_t c = 0; c < x.cols; ++c) {
         const float* column = x.column(c) + begin;
         for (std::size_t r = 0; r < n; ++r) rows[r * x.cols + c] = column[r];
       }
-      std::uint8_t* votes_out = out.data() + begin;
-      walk_lockstep(n, votes_out, [&](std::size_t r, std::uint16_t f) { return rows[r * x.cols + f]; });
+      walk_all(rows.data(), x.cols, n, out.data() + begin);
     });
     return out;
   }
@@ -57,71 +73,33 @@ class Forest {
   /// Votes of n points stored row-major (point i's features at rows[i * feature_count()]),
   /// written to out[0..n), without copying them. Values must be finite.
   void votes_of_rows(const float* rows, std::size_t n, std::uint8_t* out, int threads = 0) const {
-    if (trees_.size() > 255) detail::fail("votes of more than 255 trees do not fit 8 bits");
+    check_vote_width();
     const std::size_t cols = feature_count_;
-    // Every tree walks a tile before the next, so its hot nodes stay cached; 32 rows of 229 floats
-    // fit the L1 cache (64 and 256 were measured slower).
-    constexpr std::size_t tile = 32;
-    parallel_for((n + tile - 1) / tile, threads, [&](std::size_t t) {
-      const std::size_t first = t * tile, m = std::min(tile, n - first);
+    parallel_for((n + kTile - 1) / kTile, threads, [&](std::size_t t) {
+      const std::size_t first = t * kTile, m = std::min(kTile, n - first);
       std::fill(out + first, out + first + m, std::uint8_t{0});
-      walk_tree_all(first, m, out, [&](std::size_t r, std::uint16_t f) { return rows[r * cols + f]; });
+      walk_all(rows + first * cols, cols, m, out + first);
     });
   }
 
-  /// Adds each tree's vote for points 0..n-1 to votes[i]; value(i, feature) reads a point's
-  /// feature. Values must not be NaN.
-  template <class Value>
-  void walk_lockstep(std::size_t n, std::uint8_t* votes, Value&& value) const {
-    for (std::size_t t = 0; t < compiled_.size(); ++t)
-      walk_tree(t, n, [](std::size_t i) { return i; }, votes, value);
-  }
-
-  /// Adds every tree's vote for points first..first+m-1 to votes[i], tree by tree.
-  template <class Value>
-  void walk_tree_all(std::size_t first, std::size_t m, std::uint8_t* votes, Value&& value) const {
-    for (std::size_t t = 0; t < compiled_.size(); ++t)
-      walk_tree(t, m, [first](std::size_t i) { return first + i; }, votes, value);
-  }
-
-  /// Adds tree t's vote for the points point(0..m-1) to votes[point(i)]. Groups of 8 points walk
-  /// the tree in lock-step, leaves looping on themselves, so the walk has no data-dependent
-  /// branch and the node loads of a group overlap; a group stops once none of its points moved
-  /// (all at leaves), at most the tree's depth. (Refilling a lane with the next point as soon as
-  /// it reaches a leaf was measured slower: the leaf test is a branch.)
-  template <class Point, class Value>
-  void walk_tree(std::size_t t, std::size_t m, Point&& point, std::uint8_t* votes, Value&& value) const {
-    constexpr std::size_t group = 8;
-    const InferenceNode* nodes = compiled_[t].nodes.data();
-    const int depth = compiled_[t].depth;
-    for (std::size_t first = 0; first < m; first += group) {
-      const std::size_t k = std::min(group, m - first);
-      std::uint32_t at[group] = {};
-      std::size_t id[group];
-      for (std::size_t j = 0; j < k; ++j) id[j] = point(first + j);
-      for (int step = 0; step < depth; ++step) {
-        std::uint32_t moved = 0;
-        for (std::size_t j = 0; j < k; ++j) {
-          const InferenceNode& node = nodes[at[j]];
-          // A select by arithmetic: compilers turn the ?: into a branch, which mispredicts half the time.
-          const std::uint32_t go = 0u - static_cast<std::uint32_t>(value(id[j], node.feature) > node.threshold);
-          const std::uint32_t next = (at[j] + 1) ^ (go & ((at[j] + 1) ^ node.greater));
-          moved |= next ^ at[j];
-          at[j] = next;
-        }
-        if (moved == 0) break;
-      }
-      for (std::size_t j = 0; j < k; ++j) votes[id[j]] += static_cast<std::uint8_t>(nodes[at[j]].leaf_class);
+  /// Adds every tree's vote for the m points at rows[0], rows[stride], ... to votes[0..m), tree
+  /// by tree (each tree's hot nodes stay cached while it walks them all). Values must be finite;
+  /// m * stride < 2^31.
+  void walk_all(const float* rows, std::size_t stride, std::size_t m, std::uint8_t* votes) const {
+    std::uint32_t ids[kTile];
+    for (std::size_t first = 0; first < m; first += kTile) {
+      const std::size_t k = std::min(kTile, m - first);
+      for (std::size_t i = 0; i < k; ++i) ids[i] = static_cast<std::uint32_t>(i);
+      for (std::size_t t = 0; t < compiled_.size(); ++t) walk_tree(t, rows + first * stride, stride, ids, k, votes + first);
     }
   }
 
-  /// skin[i] = [votes of point i > threshold] with exact early exit: after each tree, a point
-  /// leaves the walk once its side is settled (votes > threshold already, or too few trees left
-  /// to pass it). Identical to thresholding the full votes. `votes` and `active` are scratch of
-  /// n entries (reused by the caller from call to call).
-  template <class Value>
+  /// skin[i] = [votes of point i > threshold] for the n points at rows[0], rows[stride], ...,
+  /// with exact early exit: after each tree, a point leaves the walk once its side is settled
+  /// (votes > threshold already, or too few trees left to pass it). Identical to thresholding
+  /// the full votes. `votes` and `active` are scratch of n entries (reused by the caller).
   void decide(std::size_t n, int threshold, std::uint8_t* skin, std::uint8_t* votes, std::uint32_t* active,
-              Value&& value) const {
+              const float* rows, std::size_t stride) const {
     const int trees = static_cast<int>(compiled_.size());
     std::size_t m = 0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -129,7 +107,7 @@ class Forest {
       if (trees > threshold && threshold >= 0) active[m++] = static_cast<std::uint32_t>(i);
     }
     for (int t = 0; t < trees && m > 0; ++t) {
-      walk_tree(static_cast<std::size_t>(t), m, [&](std::size_t j) { return active[j]; }, votes, value);
+      walk_tree(static_cast<std::size_t>(t), rows, stride, active, m, votes);
       const int remaining = trees - t - 1;
       std::size_t kept = 0;
       for (std::size_t j = 0; j < m; ++j) {
@@ -142,6 +120,50 @@ class Forest {
   }
 
  private:
+  // Points a tree walks before the next tree: 64 rows of 229 floats fit the L2 cache next to the
+  // trees, and give the SIMD walk four registers in flight (measured faster than 32 and 256).
+  static constexpr std::size_t kTile = 64;
+
+  void check_vote_width() const {
+    if (trees_.size() > 255) detail::fail("votes of more than 255 trees do not fit 8 bits");
+  }
+
+  /// Adds tree t's vote for points ids[0..m) (features at rows[id * stride]) to votes[id].
+  void walk_tree(std::size_t t, const float* rows, std::size_t stride, const std::uint32_t* ids, std::size_t m,
+                 std::uint8_t* votes) const {
+    if (simd_ != detail::SimdWalk::None) {
+      detail::simd_walk(simd_, packed_[t].nodes.data(), packed_[t].leaf_class.data(), compiled_[t].depth,
+                        feature_bits_, rows, stride, ids, m, votes);
+      return;
+    }
+    // Groups of 8 points walk the tree in lock-step, leaves looping on themselves, so the walk
+    // has no data-dependent branch and the node loads of a group overlap; a group stops once
+    // none of its points moved (all at leaves), at most the tree's depth. (Refilling a lane with
+    // the next point as soon as it reaches a leaf was measured slower: the leaf test is a branch.)
+    constexpr std::size_t group = 8;
+    const InferenceNode* nodes = compiled_[t].nodes.data();
+    const int depth = compiled_[t].depth;
+    for (std::size_t first = 0; first < m; first += group) {
+      const std::size_t k = std::min(group, m - first);
+      std::uint32_t at[group] = {};
+      const float* point[group];
+      for (std::size_t j = 0; j < k; ++j) point[j] = rows + ids[first + j] * stride;
+      for (int step = 0; step < depth; ++step) {
+        std::uint32_t moved = 0;
+        for (std::size_t j = 0; j < k; ++j) {
+          const InferenceNode& node = nodes[at[j]];
+          // A select by arithmetic: compilers turn the ?: into a branch, which mispredicts half the time.
+          const std::uint32_t go = 0u - static_cast<std::uint32_t>(point[j][node.feature] > node.threshold);
+          const std::uint32_t next = (at[j] + 1) ^ (go & ((at[j] + 1) ^ node.greater));
+          moved |= next ^ at[j];
+          at[j] = next;
+        }
+        if (moved == 0) break;
+      }
+      for (std::size_t j = 0; j < k; ++j) votes[ids[first + j]] += static_cast<std::uint8_t>(nodes[at[j]].leaf_class);
+    }
+  }
+
   /// A node for the branch-free walk: a leaf tests feature 0 against -inf and goes to itself.
   struct InferenceNode {
     float threshold;
@@ -170,10 +192,40 @@ class Forest {
       }
       compiled_.push_back(std::move(t));
     }
+    pack();
+  }
+
+  // The SIMD walk's nodes: feature and right child share 32 bits, when they fit.
+  void pack() {
+    packed_.clear();
+    feature_bits_ = 1;
+    while ((std::size_t{1} << feature_bits_) < feature_count_) ++feature_bits_;
+    packable_ = feature_bits_ < 32;
+    for (const auto& t : compiled_) packable_ = packable_ && (t.nodes.size() >> (32 - feature_bits_)) == 0;
+    simd_ = packable_ ? detail::best_simd_walk() : detail::SimdWalk::None;
+    if (!packable_) return;
+    for (const auto& t : compiled_) {
+      PackedTree p;
+      p.nodes.resize(t.nodes.size());
+      p.leaf_class.resize(t.nodes.size());
+      for (std::size_t i = 0; i < t.nodes.size(); ++i) {
+        p.nodes[i] = {t.nodes[i].threshold, (t.nodes[i].greater << feature_bits_) | t.nodes[i].feature};
+        p.leaf_class[i] = static_cast<std::uint8_t>(t.nodes[i].leaf_class);
+      }
+      packed_.push_back(std::move(p));
+    }
   }
 
   std::vector<Tree> trees_;
   std::vector<InferenceTree> compiled_;
+  struct PackedTree {
+    std::vector<detail::PackedNode> nodes;
+    std::vector<std::uint8_t> leaf_class;
+  };
+  std::vector<PackedTree> packed_;
+  unsigned feature_bits_ = 1;
+  bool packable_ = false;
+  detail::SimdWalk simd_ = detail::SimdWalk::None;
   std::size_t feature_count_ = 0;
 };
 

@@ -195,14 +195,11 @@ class Segmenter {
                 values[used_depths_[j]] = depth_probes.value(j, x, y, shifts);
             }
           }
-          auto value = [&](std::size_t i, std::uint16_t f) { return scratch.tile[(i - first) * F + f]; };
-          if (threshold < 0) {
-            model_.forest.walk_tree_all(first, k, scratch.votes.data(), value);
-          } else {
+          if (threshold < 0)
+            model_.forest.walk_all(scratch.tile.data(), F, k, scratch.votes.data() + first);
+          else
             model_.forest.decide(k, threshold, scratch.skin.data() + first, scratch.votes.data() + first,
-                                 scratch.active.data() + first,
-                                 [&](std::size_t i, std::uint16_t f) { return scratch.tile[i * F + f]; });
-          }
+                                 scratch.active.data() + first, scratch.tile.data(), F);
         }
         if (threshold < 0)
           for (std::size_t i = 0; i < n; ++i) o[columns[i]] = scratch.votes[i];

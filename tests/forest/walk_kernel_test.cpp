@@ -1,0 +1,81 @@
+// Every walk this CPU runs (scalar, AVX2, AVX-512) gives the same votes and early-exit
+// decisions, on tables of several widths (the SIMD nodes pack the feature in as many bits as
+// the width needs) and point counts that are not multiples of the SIMD blocks.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "handseg/forest/forest_trainer.hpp"
+#include "support/synthetic_tables.hpp"
+
+namespace handseg {
+namespace {
+
+std::vector<float> row_major(const FeatureMatrix& x) {
+  std::vector<float> rows(x.rows * x.cols);
+  for (std::size_t c = 0; c < x.cols; ++c)
+    for (std::size_t r = 0; r < x.rows; ++r) rows[r * x.cols + c] = x.column(c)[r];
+  return rows;
+}
+
+TEST(WalkKernel, EveryKernelGivesTheScalarVotesAndDecisions) {
+  const Forest::WalkKernel simd[] = {Forest::WalkKernel::Avx2, Forest::WalkKernel::Avx512};
+  int kernels_compared = 0;
+  for (const std::size_t noise : {5u, 300u}) {  // 4 and 9 bits of feature
+    auto train = testing::informative_table(3000, 4, noise, 11);
+    auto test = testing::informative_table(1013, 4, noise, 12);
+    // Values on a coarse grid: many equal a split's threshold, where > and >= differ.
+    for (FeatureMatrix* x : {&train.x, &test.x})
+      for (std::size_t c = 0; c < x->cols; ++c)
+        for (std::size_t r = 0; r < x->rows; ++r) x->column(c)[r] = std::round(x->column(c)[r] * 2.f) / 2.f;
+    ForestParameters p;
+    p.trees = 25;
+    p.threads = 2;
+    Forest forest = ForestTrainer(p).train(train.x, train.y).forest;
+    forest.select_walk(Forest::WalkKernel::Scalar);
+    const std::vector<std::uint8_t> expected = forest.votes(test.x, 2);
+    const std::vector<float> rows = row_major(test.x);
+    int spread = 0;
+    for (std::size_t i = 1; i < expected.size(); ++i) spread |= expected[i] != expected[0];
+    ASSERT_TRUE(spread) << "the test needs points with different votes";
+    for (const Forest::WalkKernel kernel : simd) {
+      if (!forest.can_walk_with(kernel)) continue;
+      forest.select_walk(kernel);
+      ++kernels_compared;
+      EXPECT_EQ(forest.votes(test.x, 2), expected);
+      std::vector<std::uint8_t> by_rows(test.x.rows);
+      forest.votes_of_rows(rows.data(), test.x.rows, by_rows.data(), 1);
+      EXPECT_EQ(by_rows, expected);
+      const std::size_t n = test.x.rows;
+      std::vector<std::uint8_t> skin(n), votes(n);
+      std::vector<std::uint32_t> active(n);
+      for (const int threshold : {0, 7, 12, 24}) {
+        forest.decide(n, threshold, skin.data(), votes.data(), active.data(), rows.data(), test.x.cols);
+        for (std::size_t i = 0; i < n; ++i)
+          ASSERT_EQ(skin[i], expected[i] > threshold ? 1 : 0) << "point " << i << ", threshold " << threshold;
+      }
+    }
+  }
+  if (kernels_compared == 0) GTEST_SKIP() << "this CPU runs the scalar walk only";
+}
+
+// A node packs feature and right child in 32 bits; a forest too wide for that walks scalar.
+TEST(WalkKernel, AForestThatDoesNotPackWalksScalar) {
+  Tree tree;
+  tree.nodes = {{0.f, 4, 0, 0}, {0.f, 3, 1, 0}, {0.f, 0, TreeNode::kLeaf, 0}, {0.f, 1, TreeNode::kLeaf, 0},
+                {0.f, 1, TreeNode::kLeaf, 0}};
+  Forest forest({tree}, std::size_t{1} << 30);  // 30 bits of feature leave 2 for 5 nodes
+  EXPECT_EQ(forest.walk_kernel(), Forest::WalkKernel::Scalar);
+  EXPECT_TRUE(forest.can_walk_with(Forest::WalkKernel::Scalar));
+  for (const auto kernel : {Forest::WalkKernel::Avx2, Forest::WalkKernel::Avx512}) {
+    EXPECT_FALSE(forest.can_walk_with(kernel));
+    EXPECT_THROW(forest.select_walk(kernel), Error);
+  }
+  // The same tree over two features packs: it walks scalar only on a CPU without AVX2.
+  const Forest narrow({tree}, 2);
+  EXPECT_EQ(narrow.walk_kernel() == Forest::WalkKernel::Scalar, !narrow.can_walk_with(Forest::WalkKernel::Avx2));
+}
+
+}  // namespace
+}  // namespace handseg
