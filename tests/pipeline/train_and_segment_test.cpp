@@ -107,12 +107,31 @@ TEST_F(Pipeline, SegmenterVotesEqualTheStraightforwardPath) {
   EXPECT_TRUE(std::equal(matrix_votes.begin(), matrix_votes.end(), expected.begin()));
   // Any thread count, and a RoI (0 outside, the same inside).
   EXPECT_EQ(cv::norm(Segmenter(*model_, 1).votes(frame), votes, cv::NORM_L1), 0.0);
+  // A RoI: 0 outside; inside, the straightforward path on planes prepared for the RoI and its
+  // one-pixel surroundings (their Gabor responses come from a transform of that area alone).
   const cv::Rect roi(20, 10, 50, 40);
   const cv::Mat in_roi = segmenter.votes(frame, roi);
-  EXPECT_EQ(cv::norm(in_roi(roi), votes(roi), cv::NORM_L1), 0.0);
+  PreparedFrame roi_prepared;
+  set.prepare(frame, set.planes_needed(model_->selected), roi_prepared, 2, "frame",
+              cv::Rect(roi.x - 1, roi.y - 1, roi.width + 2, roi.height + 2));
+  std::vector<Pixel> roi_pixels;
+  for (const Pixel& p : valid)
+    if (roi.contains(p)) roi_pixels.push_back(p);
+  FeatureMatrix roi_x(roi_pixels.size(), model_->selected.size());
+  HandFeatures::extract(roi_prepared, set.descriptors(model_->selected), roi_pixels, roi_x.values.data(), roi_pixels.size());
+  const auto roi_expected = naive_votes(model_->forest, roi_x);
+  for (std::size_t i = 0; i < roi_pixels.size(); ++i)
+    ASSERT_EQ(in_roi.at<std::uint8_t>(roi_pixels[i]), roi_expected[i]) << "RoI pixel " << roi_pixels[i];
+  // ...which the whole frame's votes match but for the rare pixel a rounding moves across a split.
+  EXPECT_LE(cv::countNonZero(in_roi(roi) != votes(roi)), roi.area() / 200);
   cv::Mat outside = in_roi.clone();
   outside(roi).setTo(0);
   EXPECT_EQ(cv::countNonZero(outside), 0);
+  // In two steps; planes prepared for the RoI do not serve the whole frame.
+  Segmenter::Workspace roi_only;
+  segmenter.prepare(frame, roi_only, "frame", roi);
+  EXPECT_EQ(cv::norm(segmenter.prepared_votes(frame, roi_only, roi), in_roi, cv::NORM_L1), 0.0);
+  EXPECT_THROW(segmenter.prepared_votes(frame, roi_only), Error);
   // The mask is [votes > threshold].
   EXPECT_EQ(cv::countNonZero(segmenter.mask(votes) != (votes > model_->skin_threshold)), 0);
 }

@@ -4,6 +4,7 @@
 #include <opencv2/core.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "handseg/core/parallel.hpp"
@@ -47,19 +48,21 @@ class ColorPatch {
            "]." + Space::channels[i % 3];
   }
 
-  /// Computes the space's three planes when any of them is needed.
-  void prepare(const Frame& frame, const PlaneMask& needed, PreparedFrame& out, int threads) const {
+  /// Computes the space's three planes when any of them is needed, over `area` (or all).
+  void prepare(const Frame& frame, const PlaneMask& needed, PreparedFrame& out, int threads,
+               const std::optional<cv::Rect>& area = std::nullopt) const {
     constexpr std::uint16_t first = first_plane_of<Space>;
     if (!needed[first] && !needed[first + 1] && !needed[first + 2]) return;
     cv::Mat* planes = &out.planes[first];
     for (int c = 0; c < 3; ++c) planes[c].create(frame.color.size(), CV_32F);
-    parallel_ranges(static_cast<std::size_t>(frame.color.rows), threads, [&](std::size_t begin, std::size_t end) {
-      for (int y = static_cast<int>(begin); y < static_cast<int>(end); ++y) {
+    const cv::Rect a = area_to_prepare(frame, area);
+    parallel_ranges(static_cast<std::size_t>(a.height), threads, [&](std::size_t begin, std::size_t end) {
+      for (int y = a.y + static_cast<int>(begin); y < a.y + static_cast<int>(end); ++y) {
         const cv::Vec3b* bgr = frame.color.ptr<cv::Vec3b>(y);
         float* p0 = planes[0].ptr<float>(y);
         float* p1 = planes[1].ptr<float>(y);
         float* p2 = planes[2].ptr<float>(y);
-        for (int x = 0; x < frame.color.cols; ++x) {
+        for (int x = a.x; x < a.x + a.width; ++x) {
           const ColorTriplet c =
               Space::convert(bgr[x][2] / 255.0, bgr[x][1] / 255.0, bgr[x][0] / 255.0);
           p0[x] = static_cast<float>(c[0]);

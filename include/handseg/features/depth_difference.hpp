@@ -80,7 +80,7 @@ class DepthDifference {
   std::string name(std::size_t k) const { return "depth." + std::to_string(k); }
 
   /// Depth features read the depth image only: nothing to prepare.
-  void prepare(const Frame&, const PlaneMask&, PreparedFrame&, int) const {}
+  void prepare(const Frame&, const PlaneMask&, PreparedFrame&, int, const std::optional<cv::Rect>& = std::nullopt) const {}
 
   /// The pairs of `parameters`: each component from the distribution; for half of the pairs,
   /// chosen at random, u or v (a coin flip) is set to (0, 0) (§3.2.2).

@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -80,18 +81,22 @@ class FeatureSet {
     return mask;
   }
 
-  /// Validates the frame and computes the planes in `needed` (keeping buffers of `out`).
+  /// Validates the frame and computes the planes in `needed` (keeping buffers of `out`), over
+  /// the whole frame or only over `area` (features of a pixel then need the pixel and its
+  /// plane-sample neighbours inside it). Gabor planes over an area come from a transform of the
+  /// area alone: equal to the whole frame's up to the transform's rounding (both 1e-5 from (3.18)).
   void prepare(const Frame& frame, const PlaneMask& needed, PreparedFrame& out, int threads = 0,
-               const std::string& what = "frame") const {
+               const std::string& what = "frame", const std::optional<cv::Rect>& area = std::nullopt) const {
     validate(frame, what);
     out.ready.reset();
+    out.area = area_to_prepare(frame, area);
     out.rows = frame.rows();
     out.cols = frame.cols();
     out.depth = frame.depth;
     double max_depth = 0.0;
     cv::minMaxLoc(frame.depth, nullptr, &max_depth);
     out.max_depth = static_cast<std::uint16_t>(max_depth);
-    std::apply([&](const auto&... e) { (e.prepare(frame, needed, out, threads), ...); }, extractors_);
+    std::apply([&](const auto&... e) { (e.prepare(frame, needed, out, threads, area), ...); }, extractors_);
   }
 
   /// Bulk extraction: values[j * pixels.size() + p] = feature j of `features` at pixels[p]

@@ -5,8 +5,10 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -104,38 +106,49 @@ class GaborBank {
   /// image shared by every kernel, then per (scale, orientation) one product with the spectrum
   /// of the complex kernel Re + i Im and one inverse DFT, whose real and imaginary parts are the
   /// two responses. Equal to the direct convolution of (3.18) up to the DFT's rounding (a test
-  /// checks 1e-5); the kernel spectra are cached in `out` for the next frame of the same size.
-  void prepare(const Frame& frame, const PlaneMask& needed, PreparedFrame& out, int threads) const {
+  /// checks 1e-5); the kernel spectra are cached in `out` for the next frames. Over an `area`,
+  /// the transform covers the area and the L pixels around it (the frame's border replicated
+  /// where they leave it, as for the whole frame), so the area's responses are the same
+  /// convolution, up to rounding.
+  void prepare(const Frame& frame, const PlaneMask& needed, PreparedFrame& out, int threads,
+               const std::optional<cv::Rect>& area = std::nullopt) const {
     std::vector<std::size_t> pairs;  // kernel k = (scale, orientation) gives planes 2k and 2k + 1
     for (std::size_t k = 0; k < kSize / 2; ++k)
       if (needed[plane::gabor + 2 * k] || needed[plane::gabor + 2 * k + 1]) pairs.push_back(k);
-    if (pairs.empty()) return;
+    const cv::Rect kept = area_to_prepare(frame, area);
+    if (pairs.empty() || kept.empty()) return;
     const int L = parameters_.half_size;
+    const cv::Rect grown(kept.x - L, kept.y - L, kept.width + 2 * L, kept.height + 2 * L);
+    const cv::Rect inside = grown & cv::Rect(0, 0, frame.cols(), frame.rows());
     cv::Mat padded;
-    cv::copyMakeBorder(greyscale(frame.color), padded, L, L, L, L, cv::BORDER_REPLICATE);
+    cv::copyMakeBorder(greyscale(frame.color(inside)), padded, inside.y - grown.y, grown.br().y - inside.br().y,
+                       inside.x - grown.x, grown.br().x - inside.br().x, cv::BORDER_REPLICATE);
     // The circular convolution equals the linear one on the kept area as long as the transform
     // is at least as large as the padded image (the kernel reaches L pixels, the padding is L).
-    const cv::Size size(cv::getOptimalDFTSize(padded.cols), cv::getOptimalDFTSize(padded.rows));
+    // An area's size is rounded up to 32 first, so that areas of similar sizes share spectra.
+    const bool whole = kept.size() == frame.color.size();
+    auto transform_size = [whole](int n) { return cv::getOptimalDFTSize(whole ? n : (n + 31) / 32 * 32); };
+    const cv::Size size(transform_size(padded.cols), transform_size(padded.rows));
     cv::Mat image = cv::Mat::zeros(size, CV_32F);
     padded.convertTo(image(cv::Rect(0, 0, padded.cols, padded.rows)), CV_32F);
     cv::Mat spectrum;
     cv::dft(image, spectrum, cv::DFT_COMPLEX_OUTPUT);
-    if (out.gabor_spectra_size != size || out.gabor_spectra_half_size != L) {
-      out.gabor_spectra.assign(kSize / 2, cv::Mat());
-      out.gabor_spectra_size = size;
-      out.gabor_spectra_half_size = L;
-    }
+    std::vector<cv::Mat>& kernel_spectra = spectra_for(out, size);
     parallel_for(pairs.size(), threads, [&](std::size_t w) {
       const std::size_t k = pairs[w];
-      cv::Mat& kernel_spectrum = out.gabor_spectra[k];
+      cv::Mat& kernel_spectrum = kernel_spectra[k];
       if (kernel_spectrum.empty()) kernel_spectrum = spectrum_of_kernel(k, size);
       cv::Mat product, response;
       cv::mulSpectrums(spectrum, kernel_spectrum, product, 0);
       cv::idft(product, response, cv::DFT_SCALE | cv::DFT_COMPLEX_OUTPUT);
       cv::Mat parts[2];
-      cv::split(response(cv::Rect(L, L, frame.cols(), frame.rows())), parts);
-      for (int part = 0; part < 2; ++part)
-        if (needed[plane::gabor + 2 * k + part]) parts[part].copyTo(out.planes[plane::gabor + 2 * k + part]);
+      cv::split(response(cv::Rect(L, L, kept.width, kept.height)), parts);
+      for (int part = 0; part < 2; ++part) {
+        cv::Mat& plane = out.planes[plane::gabor + 2 * k + part];
+        if (!needed[plane::gabor + 2 * k + part]) continue;
+        plane.create(frame.color.size(), CV_32F);
+        parts[part].copyTo(plane(kept));
+      }
     });
     for (std::size_t k : pairs)
       for (std::size_t part = 0; part < 2; ++part)
@@ -143,6 +156,21 @@ class GaborBank {
   }
 
  private:
+  // The kernel spectra for transforms of `size`: the whole frame's and a few areas' sizes are
+  // kept (a tracked RoI changes size from frame to frame).
+  std::vector<cv::Mat>& spectra_for(PreparedFrame& out, const cv::Size& size) const {
+    constexpr std::size_t kept_sizes = 4;
+    auto& cache = out.gabor_spectra;
+    for (std::size_t i = 0; i < cache.size(); ++i)
+      if (cache[i].size == size && cache[i].half_size == parameters_.half_size) {
+        std::rotate(cache.begin(), cache.begin() + static_cast<std::ptrdiff_t>(i), cache.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+        return cache.front().spectra;
+      }
+    if (cache.size() >= kept_sizes) cache.pop_back();
+    cache.insert(cache.begin(), GaborSpectra{size, parameters_.half_size, std::vector<cv::Mat>(kSize / 2)});
+    return cache.front().spectra;
+  }
+
   // The DFT of the complex kernel Re + i Im of pair k, point-reflected (filter2D's correlation
   // with getGaborKernel's kernel is the convolution of (3.18)) and wrapped around the origin.
   cv::Mat spectrum_of_kernel(std::size_t k, const cv::Size& size) const {

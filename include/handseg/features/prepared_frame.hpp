@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "handseg/core/frame.hpp"
@@ -40,21 +41,33 @@ struct FeatureDescriptor {
   float v[2] = {0.f, 0.f};
 };
 
+/// The Gabor kernels' spectra for transforms of one size.
+struct GaborSpectra {
+  cv::Size size;
+  int half_size = -1;
+  std::vector<cv::Mat> spectra;  // per (scale, orientation); empty until first needed
+};
+
 /// A frame's planes. Reusable: `prepare` keeps the buffers of an earlier frame of the same size.
 struct PreparedFrame {
   std::array<cv::Mat, plane::count> planes;  // CV_32F, frame size; empty when not prepared
   PlaneMask ready;
+  cv::Rect area;                 // where the planes hold values (the whole frame unless asked less)
   cv::Mat depth;                 // CV_16U millimetres (shares the frame's data)
   std::uint16_t max_depth = 0;   // read by out-of-image and invalid probes (§3.2.2)
   int rows = 0;
   int cols = 0;
-  // Cache of the Gabor kernels' spectra for frames of one size (GaborBank::prepare).
-  std::vector<cv::Mat> gabor_spectra;
-  cv::Size gabor_spectra_size;
-  int gabor_spectra_half_size = -1;
+  // The Gabor kernels' spectra of the last few transform sizes (GaborBank::prepare).
+  std::vector<GaborSpectra> gabor_spectra;
 
   bool depth_valid(int x, int y) const { return is_valid_depth(depth.at<std::uint16_t>(y, x)); }
 };
+
+/// The pixels an extractor computes: `area` within the frame, or the whole frame.
+inline cv::Rect area_to_prepare(const Frame& frame, const std::optional<cv::Rect>& area) {
+  const cv::Rect full(0, 0, frame.cols(), frame.rows());
+  return area ? (*area & full) : full;
+}
 
 /// Depth read by a probe: the frame's maximum where the probe is outside or invalid (§3.2.2).
 inline std::uint16_t probe_depth(const PreparedFrame& frame, int x, int y) {

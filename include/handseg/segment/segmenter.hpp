@@ -78,14 +78,19 @@ class Segmenter {
   }
 
   /// votes() in two steps, for callers that time them or segment several areas of one frame:
-  /// prepare() computes the planes the forest reads into `w`; prepared_votes() walks the
-  /// forest on them (`frame` must be the one prepared).
-  void prepare(const Frame& frame, Workspace& w, const std::string& what = "frame") const {
-    features_.prepare(frame, planes_, w.prepared, threads_, what);
+  /// prepare() computes the planes the forest reads into `w` (over the whole frame, or only
+  /// where the pixels of `roi` read them); prepared_votes() walks the forest on them (`frame`
+  /// must be the one prepared, `roi` inside the prepared one).
+  void prepare(const Frame& frame, Workspace& w, const std::string& what = "frame",
+               const std::optional<cv::Rect>& roi = std::nullopt) const {
+    features_.prepare(frame, planes_, w.prepared, threads_, what, planes_area(frame, roi));
   }
   cv::Mat prepared_votes(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi = std::nullopt) const {
     if (w.prepared.rows != frame.rows() || w.prepared.cols != frame.cols() || w.prepared.depth.data != frame.depth.data)
       detail::fail("segmenter: the workspace does not hold this frame's planes; call prepare() first");
+    const cv::Rect needed = planes_area(frame, roi).value_or(cv::Rect(0, 0, frame.cols(), frame.rows()));
+    if ((needed & w.prepared.area) != needed)
+      detail::fail("segmenter: the workspace holds the planes of a smaller area than the RoI; prepare() it");
     cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
     traverse(frame, w, roi, -1, out);
     return out;
@@ -132,8 +137,15 @@ class Segmenter {
   // before the next tree, so its hot nodes stay in cache.
   void run(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, const std::string& what,
            int threshold, cv::Mat& out) const {
-    prepare(frame, w, what);
+    prepare(frame, w, what, roi);
     traverse(frame, w, roi, threshold, out);
+  }
+
+  // Where the pixels of a RoI read planes: the RoI and its plane-sample neighbours.
+  std::optional<cv::Rect> planes_area(const Frame& frame, const std::optional<cv::Rect>& roi) const {
+    if (!roi) return std::nullopt;
+    const cv::Rect grown(roi->x - margin_, roi->y - margin_, roi->width + 2 * margin_, roi->height + 2 * margin_);
+    return grown & cv::Rect(0, 0, frame.cols(), frame.rows());
   }
 
   void traverse(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, int threshold, cv::Mat& out) const {
