@@ -107,6 +107,7 @@ void BM_FramePlanes(benchmark::State& state) {
   const HandFeatures features = setup().model.features.hand_features();
   const PlaneMask planes = features.planes_needed(setup().model.selected);
   PreparedFrame prepared;
+  features.prepare(setup().frame, planes, prepared, 0);  // the first frame also makes the Gabor kernels' spectra
   for (auto _ : state) features.prepare(setup().frame, planes, prepared, 0);
   state.counters["planes"] = static_cast<double>(planes.count());
 }
@@ -115,6 +116,7 @@ BENCHMARK(BM_FramePlanes)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_FrameVotes_handseg(benchmark::State& state) {
   setup();  // made once per run, outside the timing
   Segmenter::Workspace w;
+  segmenter().votes(setup().frame, w);  // the first frame also makes the Gabor kernels' spectra
   for (auto _ : state) benchmark::DoNotOptimize(segmenter().votes(setup().frame, w).data);
 }
 BENCHMARK(BM_FrameVotes_handseg)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -130,6 +132,7 @@ BENCHMARK(BM_FrameTraversal)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_FrameMaskEarlyExit_handseg(benchmark::State& state) {
   setup();  // made once per run, outside the timing
   Segmenter::Workspace w;
+  segmenter().mask(setup().frame, w);  // the first frame also makes the Gabor kernels' spectra
   for (auto _ : state) benchmark::DoNotOptimize(segmenter().mask(setup().frame, w).data);
 }
 BENCHMARK(BM_FrameMaskEarlyExit_handseg)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -178,6 +181,7 @@ BENCHMARK(BM_FrameTraversalRoi)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_FrameVotesRoi(benchmark::State& state) {
   setup();  // made once per run, outside the timing
   Segmenter::Workspace w;
+  segmenter().votes(setup().frame, w, setup().roi);  // the first frame also makes the Gabor kernels' spectra
   for (auto _ : state) benchmark::DoNotOptimize(segmenter().votes(setup().frame, w, setup().roi).data);
 }
 BENCHMARK(BM_FrameVotesRoi)->Unit(benchmark::kMillisecond)->UseRealTime();

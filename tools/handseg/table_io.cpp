@@ -194,6 +194,9 @@ void read_npy_rows(std::ifstream& in, const NpyInfo& info, std::size_t first, st
 }
 
 void check_finite(const std::vector<float>& row_major, std::size_t cols, std::size_t first_row, const std::string& path) {
+  bool finite = true;  // one pass without a branch first: the error is rare
+  for (const float v : row_major) finite &= std::isfinite(v);
+  if (finite) return;
   for (std::size_t i = 0; i < row_major.size(); ++i)
     if (!std::isfinite(row_major[i]))
       detail::fail(path, ": value at row ", first_row + i / cols, ", column ", i % cols, " is ", row_major[i],
@@ -246,10 +249,16 @@ BinnedMatrix read_npy_binned(const std::string& path, const BinningParameters& b
     for (std::size_t first = 0; first < info.rows && next < rows.size(); first += chunk) {
       const std::size_t count = std::min(chunk, info.rows - first);
       read_npy_rows(in, info, first, count, block, path);
-      for (; next < rows.size() && rows[next] < first + count; ++next)
-        for (std::size_t c = 0; c < info.cols; ++c) sample.column(c)[next] = block[(rows[next] - first) * info.cols + c];
+      check_finite(block, info.cols, first, path);
+      std::size_t stop = next;
+      while (stop < rows.size() && rows[stop] < first + count) ++stop;
+      // Transposed in tiles of 64 rows, which stay in cache while every column takes its part.
+      for (std::size_t tile = next; tile < stop; tile += 64)
+        for (std::size_t c = 0; c < info.cols; ++c)
+          for (std::size_t i = tile; i < std::min(stop, tile + 64); ++i)
+            sample.column(c)[i] = block[(rows[i] - first) * info.cols + c];
+      next = stop;
     }
-    check_finite(std::vector<float>(sample.values.begin(), sample.values.end()), 1, 0, path);
   }
   BinnedMatrix binned(info.rows, quantile_edges(sample, binning.max_bins, threads));
   sample = FeatureMatrix();
