@@ -17,7 +17,7 @@ import time
 
 import numpy as np
 from sklearn.ensemble import RandomForestClassifier
-from sklearn.metrics import f1_score
+from sklearn.metrics import accuracy_score, f1_score
 
 
 def main():
@@ -36,6 +36,10 @@ def main():
     sk_predicted = forest.predict(xv)
     sk_votes = time.perf_counter() - start
     sk_f1 = f1_score(yv, sk_predicted)
+    sk_accuracy = accuracy_score(yv, sk_predicted)
+    # The thesis's rule on scikit-learn's trees: each tree votes its leaf's majority class, the
+    # point is positive with more than half of the votes (handseg's votes > 30 of 60).
+    sk_hard = sum((tree.predict_proba(xv)[:, 1] > 0.5).astype(int) for tree in forest.estimators_) > 30
 
     with tempfile.TemporaryDirectory() as folder:
         model, votes = os.path.join(folder, "m.model"), os.path.join(folder, "votes.npy")
@@ -45,12 +49,16 @@ def main():
         start = time.perf_counter()
         subprocess.run([handseg, "forest", "predict", model, x_test, "--out", votes], check=True)
         hs_votes = time.perf_counter() - start
-        hs_f1 = f1_score(yv, np.load(votes) > 30)
+        hs_predicted = np.load(votes) > 30
+        hs_f1, hs_accuracy = f1_score(yv, hs_predicted), accuracy_score(yv, hs_predicted)
 
     print(f"{'':24}{'handseg':>12}{'scikit-learn':>14}{'ratio':>8}")
     print(f"{'train (s)':24}{hs_train:12.1f}{sk_train:14.1f}{sk_train / hs_train:7.1f}x")
     print(f"{'votes, incl. loading (s)':24}{hs_votes:12.2f}{sk_votes:14.2f}{sk_votes / hs_votes:7.1f}x")
-    print(f"{'held-out F1':24}{hs_f1:12.4f}{sk_f1:14.4f}")
+    print(f"{'held-out F1':24}{hs_f1:12.4f}{sk_f1:14.4f}   (scikit-learn averages leaf probabilities)")
+    print(f"{'held-out accuracy':24}{hs_accuracy:12.4f}{sk_accuracy:14.4f}")
+    print(f"{'F1, majority votes':24}{hs_f1:12.4f}{f1_score(yv, sk_hard):14.4f}   (both: votes > 30 of 60, the thesis's rule)")
+    print(f"{'accuracy, majority votes':24}{hs_accuracy:12.4f}{accuracy_score(yv, sk_hard):14.4f}")
     print("handseg's times include process start and reading the .npy files; scikit-learn's do not.")
 
 
