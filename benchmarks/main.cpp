@@ -13,9 +13,12 @@ class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
-    for (const auto& run : runs)
-      if (run.iterations > 0)
-        seconds_[run.benchmark_name()] = run.real_accumulated_time / static_cast<double>(run.iterations);
+    // With --benchmark_repetitions the median stands for the entry (it is reported last).
+    for (const auto& run : runs) {
+      if (run.iterations <= 0) continue;
+      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
+      seconds_[run.run_name.str()] = run.real_accumulated_time / static_cast<double>(run.iterations);
+    }
   }
   void Finalize() override {
     ConsoleReporter::Finalize();

@@ -178,6 +178,22 @@ TEST(ForestTrainer, TopFeaturesRetrain) {
 namespace handseg {
 namespace {
 
+// A value's bin is the number of its column's edges below it, for every value: below, at and
+// between the edges, beyond the last, with 1, 16, 17 and 255 edges (the search's block limits).
+TEST(Binning, BinCountsTheEdgesBelow) {
+  Random random(5);
+  for (const std::size_t count : {std::size_t{1}, std::size_t{16}, std::size_t{17}, std::size_t{200}, std::size_t{255}}) {
+    std::vector<float> edges(count);
+    for (std::size_t i = 0; i < count; ++i) edges[i] = static_cast<float>(i) * 2.f - 100.f;
+    const BinnedMatrix m(1, {edges});
+    for (int k = 0; k < 3000; ++k) {
+      const float v = k < 600 ? edges[static_cast<std::size_t>(k) % count] : static_cast<float>(random.uniform(-110.0, 420.0));
+      const auto expected = static_cast<std::size_t>(std::lower_bound(edges.begin(), edges.end(), v) - edges.begin());
+      ASSERT_EQ(m.bin(0, v), expected) << v << " with " << count << " edges";
+    }
+  }
+}
+
 // The radix sort behind the bin edges gives what std::sort + std::unique give.
 TEST(Binning, SortedDistinctEqualsSortAndUnique) {
   Random random(11);

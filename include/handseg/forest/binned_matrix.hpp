@@ -96,11 +96,13 @@ class BinnedMatrix {
   BinnedMatrix(std::size_t rows, std::vector<std::vector<float>> edges)
       : rows_(rows), cols_(edges.size()), bins_(rows * edges.size()), edges_(std::move(edges)) {
     padded_.resize(cols_ * 256);
+    block_last_.resize(cols_ * 16);
     for (std::size_t c = 0; c < cols_; ++c) {
       if (edges_[c].size() > 255) detail::fail("binning: at most 255 edges per feature, not ", edges_[c].size());
       float* p = padded_.data() + c * 256;
       std::fill(p, p + 256, std::numeric_limits<float>::infinity());
       std::copy(edges_[c].begin(), edges_[c].end(), p);
+      for (std::size_t b = 0; b < 16; ++b) block_last_[c * 16 + b] = p[16 * b + 15];
     }
   }
 
@@ -128,12 +130,18 @@ class BinnedMatrix {
   }
 
   /// The bin of v in column c: the number of edges below v, so bin > b exactly when v > edges[b].
-  /// A branch-free search over the column's edges padded with +inf to 256.
+  /// Two branch-free searches over the column's edges padded with +inf to 256: first among the
+  /// last edges of its 16 blocks of 16 (one cache line per column, which stays in L1 while rows
+  /// are binned), then inside the one block that holds the answer: one cold line per value
+  /// instead of eight dependent loads over the whole kilobyte.
   std::uint8_t bin(std::size_t c, float v) const {
-    const float* p = padded_.data() + c * 256;
+    const float* last = block_last_.data() + c * 16;
+    std::size_t block = 0;
+    for (std::size_t step = 8; step > 0; step /= 2) block += last[block + step - 1] < v ? step : 0;
+    const float* p = padded_.data() + c * 256 + 16 * block;  // block 15 ends in +inf: block <= 15
     std::size_t at = 0;
-    for (std::size_t step = 128; step > 0; step /= 2) at += p[at + step - 1] < v ? step : 0;
-    return static_cast<std::uint8_t>(at);
+    for (std::size_t step = 8; step > 0; step /= 2) at += p[at + step - 1] < v ? step : 0;
+    return static_cast<std::uint8_t>(16 * block + at);
   }
 
   /// A copy holding only the given columns, in that order.
@@ -161,7 +169,8 @@ class BinnedMatrix {
   std::size_t cols_ = 0;
   std::vector<std::uint8_t> bins_;
   std::vector<std::vector<float>> edges_;
-  std::vector<float> padded_;
+  std::vector<float> padded_;      // per column: the edges, then +inf up to 256
+  std::vector<float> block_last_;  // per column: padded_[16 b + 15] for the 16 blocks b
 };
 
 }  // namespace handseg

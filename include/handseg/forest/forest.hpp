@@ -1,5 +1,5 @@
 #pragma once
-// A trained forest: votes 0..T per point (4.2), from a feature matrix or any value source.
+// A trained forest: votes 0..T per point (4.2), from a feature matrix or row-major points.
 
 #include <algorithm>
 #include <cstdint>
