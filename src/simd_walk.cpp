@@ -25,7 +25,7 @@ __attribute__((target("avx512f"))) void walk_avx512(const PackedNode* nodes, con
                                                     std::size_t stride, const std::uint32_t* ids, std::size_t m,
                                                     std::uint8_t* votes) {
   constexpr std::size_t lanes = 16;
-  const __m512i one = _mm512_set1_epi32(1), feature_mask = _mm512_set1_epi32((1 << feature_bits) - 1);
+  const __m512i one = _mm512_set1_epi32(1), feature_mask = _mm512_set1_epi32(static_cast<int>((1u << feature_bits) - 1u));
   const __m512i stride_v = _mm512_set1_epi32(static_cast<int>(stride));
   const __m512i shift = _mm512_set1_epi32(static_cast<int>(feature_bits));
   const __m512i even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
@@ -77,7 +77,7 @@ __attribute__((target("avx2"))) void walk_avx2(const PackedNode* nodes, const st
                                                unsigned feature_bits, const float* rows, std::size_t stride,
                                                const std::uint32_t* ids, std::size_t m, std::uint8_t* votes) {
   constexpr std::size_t lanes = 8;
-  const __m256i one = _mm256_set1_epi32(1), feature_mask = _mm256_set1_epi32((1 << feature_bits) - 1);
+  const __m256i one = _mm256_set1_epi32(1), feature_mask = _mm256_set1_epi32(static_cast<int>((1u << feature_bits) - 1u));
   const __m256i stride_v = _mm256_set1_epi32(static_cast<int>(stride));
   const __m128i shift = _mm_cvtsi32_si128(static_cast<int>(feature_bits));
   const __m256i lane_index = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);

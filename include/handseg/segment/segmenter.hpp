@@ -144,13 +144,12 @@ class Segmenter {
   // Where the pixels of a RoI read planes: the RoI and its plane-sample neighbours.
   std::optional<cv::Rect> planes_area(const Frame& frame, const std::optional<cv::Rect>& roi) const {
     if (!roi) return std::nullopt;
-    const cv::Rect grown(roi->x - margin_, roi->y - margin_, roi->width + 2 * margin_, roi->height + 2 * margin_);
-    return grown & cv::Rect(0, 0, frame.cols(), frame.rows());
+    return area_to_prepare(frame, cv::Rect(roi->x - margin_, roi->y - margin_, roi->width + 2 * margin_,
+                                           roi->height + 2 * margin_));
   }
 
   void traverse(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, int threshold, cv::Mat& out) const {
-    const cv::Rect full(0, 0, frame.cols(), frame.rows());
-    const cv::Rect area = roi ? (*roi & full) : full;
+    const cv::Rect area = area_to_prepare(frame, roi);
     if (area.empty()) return;
     const PreparedFrame& prepared = w.prepared;
     // Pre-decoded features: a plane sample is one load at a fixed offset from the pixel.
