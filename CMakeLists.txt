@@ -17,6 +17,8 @@ option(HANDSEG_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(HANDSEG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 set(HANDSEG_WITH_OPENNI2 AUTO CACHE STRING "Build the OpenNI2 camera component: AUTO (when libopenni2-dev is found), ON, OFF")
 set_property(CACHE HANDSEG_WITH_OPENNI2 PROPERTY STRINGS AUTO ON OFF)
+set(HANDSEG_WITH_FFTW AUTO CACHE STRING "Gabor DFTs by FFTW (GPL-2+) instead of OpenCV's cv::dft: AUTO (when libfftw3-dev is found), ON, OFF")
+set_property(CACHE HANDSEG_WITH_FFTW PROPERTY STRINGS AUTO ON OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -43,6 +45,7 @@ endif()
 add_library(handseg
   src/forest_trainer.cpp
   src/simd_walk.cpp
+  src/complex_dft.cpp
   src/model_file.cpp
   src/dataset.cpp
   src/reference_labeling.cpp
@@ -67,6 +70,28 @@ target_include_directories(handseg PUBLIC
 target_link_libraries(handseg PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs
                                      Threads::Threads)
 handseg_warnings(handseg)
+
+# FFTW for the Gabor bank's transforms, 2.6-3.7x faster than cv::dft here (docs/performance.md).
+# FFTW is GPL-2+: a program linking a handseg built with it is bound by the GPL. OFF keeps
+# OpenCV's transform; the results agree up to float rounding.
+set(HANDSEG_HAS_FFTW OFF)
+if(NOT HANDSEG_WITH_FFTW STREQUAL "OFF")
+  find_path(FFTW3_INCLUDE_DIR fftw3.h)
+  find_library(FFTW3F_LIBRARY fftw3f)
+  if(FFTW3_INCLUDE_DIR AND FFTW3F_LIBRARY)
+    set(HANDSEG_HAS_FFTW ON)
+  elseif(HANDSEG_WITH_FFTW STREQUAL "ON")
+    message(FATAL_ERROR "handseg: HANDSEG_WITH_FFTW=ON but FFTW is not found (apt-get install libfftw3-dev)")
+  endif()
+endif()
+if(HANDSEG_HAS_FFTW)
+  target_include_directories(handseg SYSTEM PRIVATE ${FFTW3_INCLUDE_DIR})
+  target_link_libraries(handseg PRIVATE ${FFTW3F_LIBRARY})
+  set_source_files_properties(src/complex_dft.cpp PROPERTIES COMPILE_DEFINITIONS HANDSEG_HAVE_FFTW=1)
+  message(STATUS "handseg: Gabor transforms by FFTW (GPL-2+; -DHANDSEG_WITH_FFTW=OFF for OpenCV's)")
+else()
+  message(STATUS "handseg: Gabor transforms by OpenCV's cv::dft (HANDSEG_WITH_FFTW=${HANDSEG_WITH_FFTW})")
+endif()
 
 # The optional OpenNI2 component: handseg::openni2, for cameras and .oni recordings.
 set(HANDSEG_HAS_OPENNI2 OFF)

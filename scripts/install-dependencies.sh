@@ -7,7 +7,7 @@ SUDO=""
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends \
   ca-certificates cmake ninja-build g++ make pkg-config \
-  libopencv-dev libeigen3-dev \
+  libopencv-dev libeigen3-dev libfftw3-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
   libopenni2-dev >/dev/null
 echo "dependencies installed"

@@ -11,7 +11,7 @@ bash scripts/install-dependencies.sh
 
 echo "== Release build (warnings are errors) =="
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DHANDSEG_WARNINGS_AS_ERRORS=ON -DHANDSEG_WITH_OPENNI2=ON \
-  -DCMAKE_INSTALL_PREFIX="$root/build/install" >/dev/null
+  -DHANDSEG_WITH_FFTW=ON -DCMAKE_INSTALL_PREFIX="$root/build/install" >/dev/null
 cmake --build build/release -j "$jobs"
 ctest --test-dir build/release --output-on-failure -j "$jobs"
 
@@ -29,9 +29,10 @@ cmake -S tests/consumer/subdirectory -B build/consumer-subdirectory -G Ninja \
 cmake --build build/consumer-subdirectory
 ./build/consumer-subdirectory/consumer
 
-# Built without OpenNI2, which also shows that everything but the camera component works without it.
-echo "== AddressSanitizer + UndefinedBehaviorSanitizer build, without OpenNI2 =="
-cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHANDSEG_SANITIZE=ON -DHANDSEG_WITH_OPENNI2=OFF \
+# Built without OpenNI2 and FFTW, which also shows that everything but the camera component works
+# without them, and tests OpenCV's transform for the Gabor bank.
+echo "== AddressSanitizer + UndefinedBehaviorSanitizer build, without OpenNI2 and FFTW =="
+cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHANDSEG_SANITIZE=ON -DHANDSEG_WITH_OPENNI2=OFF -DHANDSEG_WITH_FFTW=OFF \
   -DHANDSEG_BUILD_BENCHMARKS=OFF -DHANDSEG_BUILD_EXAMPLES=OFF >/dev/null
 cmake --build build/sanitize -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \

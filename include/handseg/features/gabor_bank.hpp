@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "handseg/core/parallel.hpp"
+#include "handseg/features/complex_dft.hpp"
 #include "handseg/features/prepared_frame.hpp"
 
 namespace handseg {
@@ -127,27 +128,45 @@ class GaborBank {
     // is at least as large as the padded image (the kernel reaches L pixels, the padding is L).
     // An area's size is rounded up to 32 first, so that areas of similar sizes share spectra.
     const bool whole = kept.size() == frame.color.size();
-    auto transform_size = [whole](int n) { return cv::getOptimalDFTSize(whole ? n : (n + 31) / 32 * 32); };
-    const cv::Size size(transform_size(padded.cols), transform_size(padded.rows));
-    cv::Mat image = cv::Mat::zeros(size, CV_32F);
-    padded.convertTo(image(cv::Rect(0, 0, padded.cols, padded.rows)), CV_32F);
+    auto rounded = [whole](int n) { return whole ? n : (n + 31) / 32 * 32; };
+    const cv::Size size = ComplexDft::fast_size(cv::Size(rounded(padded.cols), rounded(padded.rows)));
+    GaborSpectra& cached = spectra_for(out, size);
+    const ComplexDft& dft = *cached.dft;
+    cv::Mat image = cv::Mat::zeros(size, CV_32FC2);
+    for (int y = 0; y < padded.rows; ++y) {
+      const double* in = padded.ptr<double>(y);
+      float* row = image.ptr<float>(y);
+      for (int x = 0; x < padded.cols; ++x) row[2 * x] = static_cast<float>(in[x]);
+    }
     cv::Mat spectrum;
-    cv::dft(image, spectrum, cv::DFT_COMPLEX_OUTPUT);
-    std::vector<cv::Mat>& kernel_spectra = spectra_for(out, size);
-    parallel_for(pairs.size(), threads, [&](std::size_t w) {
-      const std::size_t k = pairs[w];
-      cv::Mat& kernel_spectrum = kernel_spectra[k];
-      if (kernel_spectrum.empty()) kernel_spectrum = spectrum_of_kernel(k, size);
-      cv::Mat product, response;
-      cv::mulSpectrums(spectrum, kernel_spectrum, product, 0);
-      cv::idft(product, response, cv::DFT_SCALE | cv::DFT_COMPLEX_OUTPUT);
-      cv::Mat parts[2];
-      cv::split(response(cv::Rect(L, L, kept.width, kept.height)), parts);
-      for (int part = 0; part < 2; ++part) {
-        cv::Mat& plane = out.planes[plane::gabor + 2 * k + part];
-        if (!needed[plane::gabor + 2 * k + part]) continue;
-        plane.create(frame.color.size(), CV_32F);
-        parts[part].copyTo(plane(kept));
+    dft.forward(image, spectrum);
+    // Pairs are dealt to the workers in turn, each with its own product and response buffers,
+    // kept from frame to frame.
+    const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(resolve_threads(threads)), pairs.size());
+    if (out.gabor_scratch.size() < workers) out.gabor_scratch.resize(workers);
+    parallel_for(workers, threads, [&](std::size_t worker) {
+      cv::Mat& product = out.gabor_scratch[worker][0];
+      cv::Mat& response = out.gabor_scratch[worker][1];
+      for (std::size_t w = worker; w < pairs.size(); w += workers) {
+        const std::size_t k = pairs[w];
+        cv::Mat& kernel_spectrum = cached.spectra[k];
+        if (kernel_spectrum.empty()) kernel_spectrum = spectrum_of_kernel(k, dft);
+        cv::mulSpectrums(spectrum, kernel_spectrum, product, 0);
+        dft.inverse(product, response);  // the 1/N is in the kernel's spectrum
+        cv::Mat* planes[2] = {nullptr, nullptr};
+        for (int part = 0; part < 2; ++part) {
+          if (!needed[plane::gabor + 2 * k + part]) continue;
+          planes[part] = &out.planes[plane::gabor + 2 * k + part];
+          planes[part]->create(frame.color.size(), CV_32F);
+        }
+        for (int y = 0; y < kept.height; ++y) {  // the real and imaginary parts, de-interleaved
+          const float* r = response.ptr<float>(y + L) + 2 * L;
+          for (int part = 0; part < 2; ++part)
+            if (planes[part]) {
+              float* o = planes[part]->ptr<float>(kept.y + y) + kept.x;
+              for (int x = 0; x < kept.width; ++x) o[x] = r[2 * x + part];
+            }
+        }
       }
     });
     for (std::size_t k : pairs)
@@ -158,22 +177,25 @@ class GaborBank {
  private:
   // The kernel spectra for transforms of `size`: the whole frame's and a few areas' sizes are
   // kept (a tracked RoI changes size from frame to frame).
-  std::vector<cv::Mat>& spectra_for(PreparedFrame& out, const cv::Size& size) const {
+  GaborSpectra& spectra_for(PreparedFrame& out, const cv::Size& size) const {
     constexpr std::size_t kept_sizes = 4;
     auto& cache = out.gabor_spectra;
     for (std::size_t i = 0; i < cache.size(); ++i)
       if (cache[i].size == size && cache[i].half_size == parameters_.half_size) {
         std::rotate(cache.begin(), cache.begin() + static_cast<std::ptrdiff_t>(i), cache.begin() + static_cast<std::ptrdiff_t>(i) + 1);
-        return cache.front().spectra;
+        return cache.front();
       }
     if (cache.size() >= kept_sizes) cache.pop_back();
-    cache.insert(cache.begin(), GaborSpectra{size, parameters_.half_size, std::vector<cv::Mat>(kSize / 2)});
-    return cache.front().spectra;
+    cache.insert(cache.begin(), GaborSpectra{size, parameters_.half_size, std::make_shared<const ComplexDft>(size),
+                                             std::vector<cv::Mat>(kSize / 2)});
+    return cache.front();
   }
 
   // The DFT of the complex kernel Re + i Im of pair k, point-reflected (filter2D's correlation
-  // with getGaborKernel's kernel is the convolution of (3.18)) and wrapped around the origin.
-  cv::Mat spectrum_of_kernel(std::size_t k, const cv::Size& size) const {
+  // with getGaborKernel's kernel is the convolution of (3.18)) and wrapped around the origin,
+  // times 1/N: the inverse transforms are unnormalised.
+  cv::Mat spectrum_of_kernel(std::size_t k, const ComplexDft& dft) const {
+    const cv::Size size = dft.size();
     const cv::Mat re = kernel_part(2 * k), im = kernel_part(2 * k + 1);
     const int L = parameters_.half_size;
     cv::Mat wrapped = cv::Mat::zeros(size, CV_32FC2);
@@ -184,7 +206,8 @@ class GaborBank {
         wrapped.at<cv::Vec2f>(y, x) = cv::Vec2f(static_cast<float>(re.at<double>(r, c)), static_cast<float>(im.at<double>(r, c)));
       }
     cv::Mat spectrum;
-    cv::dft(wrapped, spectrum, cv::DFT_COMPLEX_OUTPUT);
+    dft.forward(wrapped, spectrum);
+    spectrum *= 1.0 / (static_cast<double>(size.width) * size.height);
     return spectrum;
   }
 

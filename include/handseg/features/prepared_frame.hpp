@@ -10,10 +10,12 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "handseg/core/frame.hpp"
+#include "handseg/features/complex_dft.hpp"
 
 namespace handseg {
 
@@ -41,11 +43,12 @@ struct FeatureDescriptor {
   float v[2] = {0.f, 0.f};
 };
 
-/// The Gabor kernels' spectra for transforms of one size.
+/// The Gabor kernels' spectra for transforms of one size, and that size's transform.
 struct GaborSpectra {
   cv::Size size;
   int half_size = -1;
-  std::vector<cv::Mat> spectra;  // per (scale, orientation); empty until first needed
+  std::shared_ptr<const ComplexDft> dft;
+  std::vector<cv::Mat> spectra;  // per (scale, orientation), times 1/N; empty until first needed
 };
 
 /// A frame's planes. Reusable: `prepare` keeps the buffers of an earlier frame of the same size.
@@ -59,6 +62,7 @@ struct PreparedFrame {
   int cols = 0;
   // The Gabor kernels' spectra of the last few transform sizes (GaborBank::prepare).
   std::vector<GaborSpectra> gabor_spectra;
+  std::vector<std::array<cv::Mat, 2>> gabor_scratch;  // per worker: a product and its transform
 
   bool depth_valid(int x, int y) const { return is_valid_depth(depth.at<std::uint16_t>(y, x)); }
 };
