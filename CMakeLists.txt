@@ -45,6 +45,7 @@ endif()
 add_library(handseg
   src/forest_trainer.cpp
   src/simd_walk.cpp
+  src/simd_depth_features.cpp
   src/complex_dft.cpp
   src/model_file.cpp
   src/dataset.cpp

@@ -22,12 +22,13 @@ namespace {
 template <int G>
 __attribute__((target("avx512f"))) void walk_avx512(const PackedNode* nodes, const std::uint8_t* leaf_class,
                                                     int depth, unsigned feature_bits, const float* rows,
-                                                    std::size_t stride, const std::uint32_t* ids, std::size_t m,
-                                                    std::uint8_t* votes) {
+                                                    std::size_t stride, unsigned feature_shift,
+                                                    const std::uint32_t* ids, std::size_t m, std::uint8_t* votes) {
   constexpr std::size_t lanes = 16;
   const __m512i one = _mm512_set1_epi32(1), feature_mask = _mm512_set1_epi32(static_cast<int>((1u << feature_bits) - 1u));
   const __m512i stride_v = _mm512_set1_epi32(static_cast<int>(stride));
   const __m512i shift = _mm512_set1_epi32(static_cast<int>(feature_bits));
+  const __m128i feature_step = _mm_cvtsi32_si128(static_cast<int>(feature_shift));
   const __m512i even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
   const __m512i odd = _mm512_add_epi32(even, one);
   for (std::size_t first = 0; first < m; first += G * lanes) {
@@ -50,7 +51,8 @@ __attribute__((target("avx512f"))) void walk_avx512(const PackedNode* nodes, con
                                                          _mm512_extracti64x4_epi64(at[g], 1), nodes, 8);
         const __m512 threshold = _mm512_castsi512_ps(_mm512_permutex2var_epi32(low, even, high));
         const __m512i word = _mm512_permutex2var_epi32(low, odd, high);
-        const __m512i column = _mm512_add_epi32(base[g], _mm512_and_si512(word, feature_mask));
+        const __m512i column =
+            _mm512_add_epi32(base[g], _mm512_sll_epi32(_mm512_and_si512(word, feature_mask), feature_step));
         const __m512 value = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), live[g], column, rows, 4);
         const __mmask16 right = _mm512_mask_cmp_ps_mask(live[g], value, threshold, _CMP_GT_OQ);
         const __m512i next = _mm512_mask_blend_epi32(right, _mm512_add_epi32(at[g], one),
@@ -75,11 +77,13 @@ __attribute__((target("avx512f"))) void walk_avx512(const PackedNode* nodes, con
 template <int G>
 __attribute__((target("avx2"))) void walk_avx2(const PackedNode* nodes, const std::uint8_t* leaf_class, int depth,
                                                unsigned feature_bits, const float* rows, std::size_t stride,
-                                               const std::uint32_t* ids, std::size_t m, std::uint8_t* votes) {
+                                               unsigned feature_shift, const std::uint32_t* ids, std::size_t m,
+                                               std::uint8_t* votes) {
   constexpr std::size_t lanes = 8;
   const __m256i one = _mm256_set1_epi32(1), feature_mask = _mm256_set1_epi32(static_cast<int>((1u << feature_bits) - 1u));
   const __m256i stride_v = _mm256_set1_epi32(static_cast<int>(stride));
   const __m128i shift = _mm_cvtsi32_si128(static_cast<int>(feature_bits));
+  const __m128i feature_step = _mm_cvtsi32_si128(static_cast<int>(feature_shift));
   const __m256i lane_index = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const float* thresholds = &nodes[0].threshold;
   const int* packed = reinterpret_cast<const int*>(&nodes[0].packed);
@@ -100,7 +104,8 @@ __attribute__((target("avx2"))) void walk_avx2(const PackedNode* nodes, const st
         const __m256 threshold =
             _mm256_mask_i32gather_ps(_mm256_setzero_ps(), thresholds, slot, _mm256_castsi256_ps(live[g]), 4);
         const __m256i word = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), packed, slot, live[g], 4);
-        const __m256i column = _mm256_add_epi32(base[g], _mm256_and_si256(word, feature_mask));
+        const __m256i column =
+            _mm256_add_epi32(base[g], _mm256_sll_epi32(_mm256_and_si256(word, feature_mask), feature_step));
         const __m256 value = _mm256_mask_i32gather_ps(_mm256_setzero_ps(), rows, column, _mm256_castsi256_ps(live[g]), 4);
         const __m256i right = _mm256_castps_si256(_mm256_cmp_ps(value, threshold, _CMP_GT_OQ));
         const __m256i next = _mm256_blendv_epi8(_mm256_add_epi32(at[g], one), _mm256_srl_epi32(word, shift), right);
@@ -131,24 +136,24 @@ SimdWalk best_simd_walk() {
 }
 
 void simd_walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* leaf_class, int depth,
-               unsigned feature_bits, const float* rows, std::size_t stride, const std::uint32_t* ids,
-               std::size_t m, std::uint8_t* votes) {
+               unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift,
+               const std::uint32_t* ids, std::size_t m, std::uint8_t* votes) {
   // Four registers in flight where there are enough points (64 measured faster than 32 on
   // large blocks), two for the rest.
   const std::size_t wide = kernel == SimdWalk::Avx512 ? 64 : 32, bulk = m / wide * wide;
   if (kernel == SimdWalk::Avx512) {
-    walk_avx512<4>(nodes, leaf_class, depth, feature_bits, rows, stride, ids, bulk, votes);
-    walk_avx512<2>(nodes, leaf_class, depth, feature_bits, rows, stride, ids + bulk, m - bulk, votes);
+    walk_avx512<4>(nodes, leaf_class, depth, feature_bits, rows, stride, feature_shift, ids, bulk, votes);
+    walk_avx512<2>(nodes, leaf_class, depth, feature_bits, rows, stride, feature_shift, ids + bulk, m - bulk, votes);
   } else if (kernel == SimdWalk::Avx2) {
-    walk_avx2<4>(nodes, leaf_class, depth, feature_bits, rows, stride, ids, bulk, votes);
-    walk_avx2<2>(nodes, leaf_class, depth, feature_bits, rows, stride, ids + bulk, m - bulk, votes);
+    walk_avx2<4>(nodes, leaf_class, depth, feature_bits, rows, stride, feature_shift, ids, bulk, votes);
+    walk_avx2<2>(nodes, leaf_class, depth, feature_bits, rows, stride, feature_shift, ids + bulk, m - bulk, votes);
   }
 }
 
 #else
 
 SimdWalk best_simd_walk() { return SimdWalk::None; }
-void simd_walk(SimdWalk, const PackedNode*, const std::uint8_t*, int, unsigned, const float*, std::size_t,
+void simd_walk(SimdWalk, const PackedNode*, const std::uint8_t*, int, unsigned, const float*, std::size_t, unsigned,
                const std::uint32_t*, std::size_t, std::uint8_t*) {}
 
 #endif

@@ -58,6 +58,46 @@ TEST(DepthProbeTable, EqualsEvaluateOnEveryPixelOfTheArea) {
   EXPECT_GT(compared, 100000u);
 }
 
+// A row at a time, with every kernel this CPU runs, into a column-major table with its rows in
+// another order: the values of value(), on runs of neighbouring pixels and on rows with holes.
+TEST(DepthProbeTable, EveryKernelsRowsEqualValue) {
+  Frame frame = testing::random_frame(60, 80, 6, 0.15);
+  frame.depth.at<std::uint16_t>(10, 10) = 11;
+  frame.depth.at<std::uint16_t>(30, 40) = 500;
+  PreparedFrame prepared;
+  make_hand_features().prepare(frame, PlaneMask(), prepared);
+  const std::vector<FeatureDescriptor> features = probe_features();
+  const std::size_t F = features.size(), stride = 96;  // more pixels than a row holds
+  std::vector<std::uint16_t> out_rows(F);
+  for (std::size_t k = 0; k < F; ++k) out_rows[k] = static_cast<std::uint16_t>(F - 1 - k);
+  DepthProbeTable table;
+  const cv::Rect area(0, 0, 80, 60);
+  table.prepare(prepared, features, area, 2);
+  int kernels = 0;
+  for (const auto kernel : {detail::SimdWalk::None, detail::SimdWalk::Avx2, detail::SimdWalk::Avx512}) {
+    if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_walk())) continue;
+    table.select_simd(kernel);
+    ++kernels;
+    for (int y = 0; y < area.height; ++y) {
+      const std::uint16_t* depth = frame.depth.ptr<std::uint16_t>(y);
+      std::vector<std::int32_t> xs;
+      for (int x = 0; x < area.width; ++x)
+        if (is_valid_depth(depth[x])) xs.push_back(x);
+      for (const std::size_t n : {xs.size(), std::min<std::size_t>(xs.size(), 13)}) {  // 13: partial registers
+        std::vector<float> out(F * stride, -1.f);
+        table.values_of_row(xs.data(), n, y, depth, out_rows.data(), out.data(), stride);
+        for (std::size_t k = 0; k < F; ++k)
+          for (std::size_t i = 0; i < stride; ++i) {
+            const float expected = i < n ? table.value(k, xs[i], y, table.shifts_of(depth[xs[i]])) : -1.f;
+            ASSERT_EQ(out[out_rows[k] * stride + i], expected)
+                << "kernel " << int(kernel) << ", feature " << k << ", pixel " << i << " of row " << y;
+          }
+      }
+    }
+  }
+  EXPECT_GE(kernels, 1);
+}
+
 TEST(DepthProbeTable, RefusesAFeatureThatIsNotADepthFeature) {
   const Frame frame = testing::random_frame(8, 8, 1);
   PreparedFrame prepared;

@@ -60,6 +60,38 @@ TEST(WalkKernel, EveryKernelGivesTheScalarVotesAndDecisions) {
   if (kernels_compared == 0) GTEST_SKIP() << "this CPU runs the scalar walk only";
 }
 
+// Column-major blocks of 2^5 points (feature f of point i at block[f * 32 + i], as the segmenter's
+// tiles are) give every kernel the votes and decisions of the row-major table.
+TEST(WalkKernel, ColumnMajorBlocksGiveTheRowMajorVotes) {
+  auto train = testing::informative_table(3000, 4, 300, 21);
+  auto test = testing::informative_table(1013, 4, 300, 22);
+  ForestParameters p;
+  p.trees = 25;
+  p.threads = 2;
+  Forest forest = ForestTrainer(p).train(train.x, train.y).forest;
+  const std::vector<std::uint8_t> expected = forest.votes(test.x, 2);
+  constexpr unsigned shift = 5;
+  constexpr std::size_t block = std::size_t{1} << shift;
+  const std::size_t n = test.x.rows, F = test.x.cols;
+  for (const auto kernel : {Forest::WalkKernel::Scalar, Forest::WalkKernel::Avx2, Forest::WalkKernel::Avx512}) {
+    if (!forest.can_walk_with(kernel)) continue;
+    forest.select_walk(kernel);
+    std::vector<std::uint8_t> votes(n, 0), skin(block), scratch(block);
+    std::vector<std::uint32_t> active(block);
+    std::vector<float> values(F * block);
+    for (std::size_t first = 0; first < n; first += block) {
+      const std::size_t k = std::min(block, n - first);
+      for (std::size_t f = 0; f < F; ++f)
+        for (std::size_t i = 0; i < k; ++i) values[f * block + i] = test.x.column(f)[first + i];
+      forest.walk_all(values.data(), 1, k, votes.data() + first, shift);
+      forest.decide(k, 12, skin.data(), scratch.data(), active.data(), values.data(), 1, shift);
+      for (std::size_t i = 0; i < k; ++i)
+        ASSERT_EQ(skin[i], expected[first + i] > 12 ? 1 : 0) << "point " << first + i << ", kernel " << int(kernel);
+    }
+    EXPECT_EQ(votes, expected) << "kernel " << int(kernel);
+  }
+}
+
 // A node packs feature and right child in 32 bits; a forest too wide for that walks scalar.
 TEST(WalkKernel, AForestThatDoesNotPackWalksScalar) {
   Tree tree;

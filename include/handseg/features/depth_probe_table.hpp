@@ -4,6 +4,7 @@
 // pixel shift round(u / d(x)) is computed once per distinct depth (by probe_shift itself) and
 // read from a table; out-of-image and invalid probes read a copy of the depth with a one-pixel
 // border in which both already hold the frame's maximum (§3.2.2), so a probe is clamp and load.
+// values_of_row() computes a row's pixels with SIMD gathers where the CPU has them.
 
 #include <opencv2/core.hpp>
 
@@ -15,6 +16,7 @@
 #include "handseg/core/error.hpp"
 #include "handseg/core/parallel.hpp"
 #include "handseg/features/prepared_frame.hpp"
+#include "handseg/features/simd_depth_features.hpp"
 
 namespace handseg {
 
@@ -34,7 +36,8 @@ class DepthProbeTable {
     rows_ = frame.rows;
     stride_ = frame.cols + 2;
     feature_count_ = features.size();
-    probes_.assign(static_cast<std::size_t>(stride_) * (frame.rows + 2), frame.max_depth);
+    // One spare element: a SIMD gather reads 32 bits at the last depth.
+    probes_.assign(static_cast<std::size_t>(stride_) * (frame.rows + 2) + 1, frame.max_depth);
     for (int y = 0; y < frame.rows; ++y) {
       const std::uint16_t* in = frame.depth.ptr<std::uint16_t>(y);
       std::uint16_t* out = probes_.data() + static_cast<std::size_t>(y + 1) * stride_ + 1;
@@ -51,41 +54,75 @@ class DepthProbeTable {
           depths_.push_back(in[x]);
         }
     }
-    shifts_.resize(depths_.size() * feature_count_ * 4);
+    if (depths_.size() * feature_count_ * 2 >= std::size_t{1} << 31)
+      detail::fail("depth probe table: ", depths_.size(), " depths x ", feature_count_, " features do not fit");
+    shifts_.resize(depths_.size() * feature_count_ * 2);
     // A shift beyond the frame's size lands outside it either way; clamped, it fits 16 bits.
     const int limit = std::max(frame.cols, frame.rows) + 1;
-    auto shift = [limit](float offset, std::uint16_t d) {
-      return static_cast<std::int16_t>(std::clamp(probe_shift(offset, d), -limit, limit));
+    auto shift = [limit](const float* offset, std::uint16_t d) {  // dx in the low, dy in the high 16 bits
+      const auto dx = static_cast<std::uint16_t>(std::clamp(probe_shift(offset[0], d), -limit, limit));
+      const auto dy = static_cast<std::uint16_t>(std::clamp(probe_shift(offset[1], d), -limit, limit));
+      return static_cast<std::int32_t>(std::uint32_t{dx} | (std::uint32_t{dy} << 16));
     };
     parallel_for(depths_.size(), threads, [&](std::size_t r) {
-      std::int16_t* row = shifts_.data() + r * feature_count_ * 4;
+      std::int32_t* row = shifts_.data() + r * feature_count_ * 2;
       for (std::size_t k = 0; k < feature_count_; ++k) {
-        const FeatureDescriptor& f = features[k];
-        row[4 * k + 0] = shift(f.u[0], depths_[r]);
-        row[4 * k + 1] = shift(f.u[1], depths_[r]);
-        row[4 * k + 2] = shift(f.v[0], depths_[r]);
-        row[4 * k + 3] = shift(f.v[1], depths_[r]);
+        row[2 * k + 0] = shift(features[k].u, depths_[r]);
+        row[2 * k + 1] = shift(features[k].v, depths_[r]);
       }
     });
+  }
+
+  /// Which SIMD kernel values_of_row() uses (the widest this CPU runs unless chosen, for tests).
+  detail::SimdWalk simd() const { return simd_; }
+  void select_simd(detail::SimdWalk kernel) {
+    if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_walk()))
+      detail::fail("depth probe table: this CPU cannot run the requested SIMD kernel");
+    simd_ = kernel;
+  }
+
+  /// Every feature k at the n pixels (xs[i], y) of one row of the prepared area, all of valid
+  /// depth (depth_row is that row of the frame's depth): out[out_rows[k] * out_stride + i] =
+  /// value(k, xs[i], y, ...). Thread-safe.
+  void values_of_row(const std::int32_t* xs, std::size_t n, int y, const std::uint16_t* depth_row,
+                     const std::uint16_t* out_rows, float* out, std::size_t out_stride) const {
+    constexpr std::size_t chunk = 64;
+    std::int32_t rows[chunk];
+    for (std::size_t first = 0; first < n; first += chunk) {
+      const std::size_t m = std::min(chunk, n - first);
+      for (std::size_t i = 0; i < m; ++i)
+        rows[i] = static_cast<std::int32_t>(row_of_[depth_row[xs[first + i]]] * feature_count_ * 2);
+      if (simd_ != detail::SimdWalk::None) {
+        const detail::ProbeTableView view{probes_.data(), stride_, cols_, rows_, shifts_.data()};
+        detail::simd_depth_features(simd_, view, feature_count_, rows, xs + first, y, m, out_rows, out + first,
+                                    out_stride);
+        continue;
+      }
+      for (std::size_t k = 0; k < feature_count_; ++k) {
+        float* o = out + out_rows[k] * out_stride + first;
+        for (std::size_t i = 0; i < m; ++i) o[i] = value(k, xs[first + i], y, shifts_.data() + rows[i]);
+      }
+    }
   }
 
   std::size_t distinct_depths() const { return depths_.size(); }
 
   /// The shifts of `d`, the valid depth of a pixel of the prepared area: pass to value().
-  const std::int16_t* shifts_of(std::uint16_t d) const { return shifts_.data() + row_of_[d] * feature_count_ * 4; }
+  const std::int32_t* shifts_of(std::uint16_t d) const { return shifts_.data() + row_of_[d] * feature_count_ * 2; }
 
   /// Feature k (its index in prepare()'s list) at pixel (x, y) whose depth's shifts are `shifts`.
-  float value(std::size_t k, int x, int y, const std::int16_t* shifts) const {
-    const std::int16_t* s = shifts + 4 * k;
-    return static_cast<float>(int{probe(x + s[0], y + s[1])} - int{probe(x + s[2], y + s[3])});
+  float value(std::size_t k, int x, int y, const std::int32_t* shifts) const {
+    return static_cast<float>(int{probe(x, y, shifts[2 * k])} - int{probe(x, y, shifts[2 * k + 1])});
   }
 
  private:
   static constexpr std::uint32_t kNoRow = std::numeric_limits<std::uint32_t>::max();
 
-  std::uint16_t probe(int x, int y) const {
-    x = std::clamp(x, -1, cols_);
-    y = std::clamp(y, -1, rows_);
+  // The depth a probe of pixel (x, y) with shift `packed` reads.
+  std::uint16_t probe(int x, int y, std::int32_t packed) const {
+    const auto word = static_cast<std::uint32_t>(packed);
+    x = std::clamp(x + static_cast<std::int16_t>(word & 0xffffu), -1, cols_);
+    y = std::clamp(y + static_cast<std::int16_t>(word >> 16), -1, rows_);
     return probes_[static_cast<std::size_t>(y + 1) * static_cast<std::size_t>(stride_) + static_cast<std::size_t>(x + 1)];
   }
 
@@ -94,7 +131,8 @@ class DepthProbeTable {
   std::vector<std::uint16_t> probes_;     // depth, invalid and a one-pixel border = max depth
   std::vector<std::uint32_t> row_of_;     // depth in mm -> row of shifts_
   std::vector<std::uint16_t> depths_;     // row -> depth
-  std::vector<std::int16_t> shifts_;      // row-major: per feature (u.x, u.y, v.x, v.y)
+  std::vector<std::int32_t> shifts_;      // row-major: per feature u then v, each dx | dy << 16
+  detail::SimdWalk simd_ = detail::best_simd_walk();
 };
 
 }  // namespace handseg

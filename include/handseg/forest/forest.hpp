@@ -82,24 +82,27 @@ class Forest {
     });
   }
 
-  /// Adds every tree's vote for the m points at rows[0], rows[stride], ... to votes[0..m), tree
-  /// by tree (each tree's hot nodes stay cached while it walks them all). Values must be finite;
-  /// m * stride < 2^31.
-  void walk_all(const float* rows, std::size_t stride, std::size_t m, std::uint8_t* votes) const {
+  /// Adds every tree's vote for m points to votes[0..m), tree by tree (each tree's hot nodes stay
+  /// cached while it walks them all). Point i's feature f is rows[i * stride + (f << feature_shift)]:
+  /// row-major points have stride = feature_count() and shift 0; a column-major block of 2^s
+  /// points has stride 1 and shift s. Values must be finite; every index < 2^31.
+  void walk_all(const float* rows, std::size_t stride, std::size_t m, std::uint8_t* votes,
+                unsigned feature_shift = 0) const {
     std::uint32_t ids[kTile];
     for (std::size_t first = 0; first < m; first += kTile) {
       const std::size_t k = std::min(kTile, m - first);
       for (std::size_t i = 0; i < k; ++i) ids[i] = static_cast<std::uint32_t>(i);
-      for (std::size_t t = 0; t < compiled_.size(); ++t) walk_tree(t, rows + first * stride, stride, ids, k, votes + first);
+      for (std::size_t t = 0; t < compiled_.size(); ++t)
+        walk_tree(t, rows + first * stride, stride, feature_shift, ids, k, votes + first);
     }
   }
 
-  /// skin[i] = [votes of point i > threshold] for the n points at rows[0], rows[stride], ...,
-  /// with exact early exit: after each tree, a point leaves the walk once its side is settled
-  /// (votes > threshold already, or too few trees left to pass it). Identical to thresholding
-  /// the full votes. `votes` and `active` are scratch of n entries (reused by the caller).
+  /// skin[i] = [votes of point i > threshold] for n points laid out as for walk_all, with exact
+  /// early exit: after each tree, a point leaves the walk once its side is settled (votes >
+  /// threshold already, or too few trees left to pass it). Identical to thresholding the full
+  /// votes. `votes` and `active` are scratch of n entries (reused by the caller).
   void decide(std::size_t n, int threshold, std::uint8_t* skin, std::uint8_t* votes, std::uint32_t* active,
-              const float* rows, std::size_t stride) const {
+              const float* rows, std::size_t stride, unsigned feature_shift = 0) const {
     const int trees = static_cast<int>(compiled_.size());
     std::size_t m = 0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -107,7 +110,7 @@ class Forest {
       if (trees > threshold && threshold >= 0) active[m++] = static_cast<std::uint32_t>(i);
     }
     for (int t = 0; t < trees && m > 0; ++t) {
-      walk_tree(static_cast<std::size_t>(t), rows, stride, active, m, votes);
+      walk_tree(static_cast<std::size_t>(t), rows, stride, feature_shift, active, m, votes);
       const int remaining = trees - t - 1;
       std::size_t kept = 0;
       for (std::size_t j = 0; j < m; ++j) {
@@ -128,12 +131,13 @@ class Forest {
     if (trees_.size() > 255) detail::fail("votes of more than 255 trees do not fit 8 bits");
   }
 
-  /// Adds tree t's vote for points ids[0..m) (features at rows[id * stride]) to votes[id].
-  void walk_tree(std::size_t t, const float* rows, std::size_t stride, const std::uint32_t* ids, std::size_t m,
-                 std::uint8_t* votes) const {
+  /// Adds tree t's vote for points ids[0..m) (feature f at rows[id * stride + (f << shift)]) to
+  /// votes[id].
+  void walk_tree(std::size_t t, const float* rows, std::size_t stride, unsigned shift, const std::uint32_t* ids,
+                 std::size_t m, std::uint8_t* votes) const {
     if (simd_ != detail::SimdWalk::None) {
       detail::simd_walk(simd_, packed_[t].nodes.data(), packed_[t].leaf_class.data(), compiled_[t].depth,
-                        feature_bits_, rows, stride, ids, m, votes);
+                        feature_bits_, rows, stride, shift, ids, m, votes);
       return;
     }
     // Groups of 8 points walk the tree in lock-step, leaves looping on themselves, so the walk
@@ -153,7 +157,7 @@ class Forest {
         for (std::size_t j = 0; j < k; ++j) {
           const InferenceNode& node = nodes[at[j]];
           // A select by arithmetic: compilers turn the ?: into a branch, which mispredicts half the time.
-          const std::uint32_t go = 0u - static_cast<std::uint32_t>(point[j][node.feature] > node.threshold);
+          const std::uint32_t go = 0u - static_cast<std::uint32_t>(point[j][std::size_t{node.feature} << shift] > node.threshold);
           const std::uint32_t next = (at[j] + 1) ^ (go & ((at[j] + 1) ^ node.greater));
           moved |= next ^ at[j];
           at[j] = next;

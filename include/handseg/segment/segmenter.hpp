@@ -26,7 +26,8 @@ class Segmenter {
     PreparedFrame prepared;
     DepthProbeTable depth_probes;
     struct Band {  // scratch of one band of rows
-      std::vector<std::uint32_t> columns, active;
+      std::vector<std::int32_t> columns;
+      std::vector<std::uint32_t> active;
       std::vector<std::uint8_t> votes, skin;
       std::vector<float> tile;
     };
@@ -171,11 +172,11 @@ class Segmenter {
       Workspace::Band& scratch = w.bands[b];
       for (std::size_t r = b * band_rows; r < std::min<std::size_t>((b + 1) * band_rows, area.height); ++r) {
         const int y = area.y + static_cast<int>(r);
-        std::vector<std::uint32_t>& columns = scratch.columns;
+        std::vector<std::int32_t>& columns = scratch.columns;
         columns.clear();
         const std::uint16_t* depth = frame.depth.ptr<std::uint16_t>(y);
         for (int x = area.x; x < area.x + area.width; ++x)
-          if (!uses_depth_ || is_valid_depth(depth[x])) columns.push_back(static_cast<std::uint32_t>(x));
+          if (!uses_depth_ || is_valid_depth(depth[x])) columns.push_back(x);
         const std::size_t n = columns.size();
         scratch.votes.assign(n, 0);
         scratch.active.resize(n);
@@ -184,33 +185,37 @@ class Segmenter {
         const std::ptrdiff_t row_start = std::ptrdiff_t{y} * frame.cols();
         const std::size_t F = descriptors_.size();
         std::uint8_t* o = out.ptr<std::uint8_t>(y);
-        // Tiles of pixels: first every feature the forest uses, point by point (a plane sample is
-        // one load at a fixed offset; a depth feature two table reads, clamps and loads), then the
-        // trees on that small row-major table, which stays in cache. Evaluating features lazily
-        // inside the walk was 5x slower: a pixel visits ~600 nodes but has 229 features.
-        constexpr std::size_t tile = 32;
+        // Tiles of pixels: first every feature the forest uses into a small column-major table
+        // (feature f of pixel i at tile[f * 64 + i]; 64 x 229 floats stay in the L2 cache; 64 measured
+        // faster than 32 and as fast as 128), then the trees on it.
+        // Feature by feature, a plane sample of neighbouring pixels is one contiguous copy, and
+        // depth features take SIMD gathers. Evaluating features lazily inside the walk was 5x
+        // slower: a pixel visits ~600 nodes but has 229 features.
+        constexpr unsigned tile_shift = 6;
+        constexpr std::size_t tile = std::size_t{1} << tile_shift;
         scratch.tile.resize(tile * F);
+        float* values = scratch.tile.data();
         for (std::size_t first = 0; first < n; first += tile) {
           const std::size_t k = std::min(tile, n - first);
-          for (std::size_t i = 0; i < k; ++i) {
-            const int x = static_cast<int>(columns[first + i]);
-            float* values = scratch.tile.data() + i * F;
-            if (interior_row && x >= margin_ && x < frame.cols() - margin_) {
-              for (const Decoded& p : planes) values[p.column] = p.plane[row_start + x + p.offset];
+          const std::int32_t* xs = columns.data() + first;
+          const bool inside = interior_row && xs[0] >= margin_ && xs[k - 1] < frame.cols() - margin_;
+          const bool contiguous = static_cast<std::size_t>(xs[k - 1] - xs[0]) == k - 1;
+          for (const Decoded& p : planes) {
+            float* column = values + std::size_t{p.column} * tile;
+            if (inside && contiguous) {
+              std::copy_n(p.plane + row_start + xs[0] + p.offset, k, column);
+            } else if (inside) {
+              for (std::size_t i = 0; i < k; ++i) column[i] = p.plane[row_start + xs[i] + p.offset];
             } else {
-              for (const Decoded& p : planes) values[p.column] = evaluate(prepared, descriptors_[p.column], x, y);
-            }
-            if (!used_depths_.empty()) {
-              const std::int16_t* shifts = depth_probes.shifts_of(depth[x]);
-              for (std::size_t j = 0; j < used_depths_.size(); ++j)
-                values[used_depths_[j]] = depth_probes.value(j, x, y, shifts);
+              for (std::size_t i = 0; i < k; ++i) column[i] = evaluate(prepared, descriptors_[p.column], xs[i], y);
             }
           }
+          if (!used_depths_.empty()) depth_probes.values_of_row(xs, k, y, depth, used_depths_.data(), values, tile);
           if (threshold < 0)
-            model_.forest.walk_all(scratch.tile.data(), F, k, scratch.votes.data() + first);
+            model_.forest.walk_all(values, 1, k, scratch.votes.data() + first, tile_shift);
           else
             model_.forest.decide(k, threshold, scratch.skin.data() + first, scratch.votes.data() + first,
-                                 scratch.active.data() + first, scratch.tile.data(), F);
+                                 scratch.active.data() + first, values, 1, tile_shift);
         }
         if (threshold < 0)
           for (std::size_t i = 0; i < n; ++i) o[columns[i]] = scratch.votes[i];
