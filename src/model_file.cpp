@@ -283,11 +283,18 @@ void save_model(const Model& model, const std::filesystem::path& path) {
 }
 
 Model load_model(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) detail::fail(path.string(), ": is a directory, not a model file");
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) detail::fail(path.string(), ": cannot open the model file");
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  return deserialize_model(contents.str(), path.string());
+  // One read into a string of the file's size (a stream buffer grows by copies).
+  const std::streamoff size = in.tellg();
+  if (size < 0) detail::fail(path.string(), ": cannot read the model file");
+  std::string contents(static_cast<std::size_t>(size), '\0');
+  in.seekg(0);
+  if (!in.read(contents.data(), static_cast<std::streamsize>(contents.size())))
+    detail::fail(path.string(), ": cannot read the model file");
+  return deserialize_model(contents, path.string());
 }
 
 std::string describe_model(const Model& m, std::size_t top_features) {

@@ -70,6 +70,12 @@ TEST(ModelFile, SavesAtomicallyAndLoads) {
   for (const auto& entry : std::filesystem::directory_iterator(dir))
     EXPECT_EQ(entry.path().filename(), "m.model") << "no temporary is left behind";
   EXPECT_THROW(load_model(dir / "missing.model"), Error);
+  try {
+    load_model(dir);
+    ADD_FAILURE() << "a directory loaded as a model";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(save_model(trained_model(), dir / "no" / "such" / "folder.model"), Error);
   std::filesystem::remove_all(dir);
 }

@@ -3,10 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iterator>
 
 #include "handseg/core/atomic_file.hpp"
 #include "handseg/features/feature_set.hpp"
@@ -23,6 +27,41 @@ namespace fs = std::filesystem;
 using testing::has;
 using testing::Outcome;
 using testing::run;
+
+// A .npy file of `rows` x `cols` values, v(r, c), as float32 in C order or float64 in Fortran order.
+void write_npy(const fs::path& path, std::size_t rows, std::size_t cols, bool float64_fortran,
+               const std::function<double(std::size_t, std::size_t)>& v) {
+  std::string header = std::string("{'descr': '") + (float64_fortran ? "<f8" : "<f4") + "', 'fortran_order': " +
+                       (float64_fortran ? "True" : "False") + ", 'shape': (" + std::to_string(rows) + ", " +
+                       std::to_string(cols) + "), }";
+  while ((10 + header.size() + 1) % 64 != 0) header += ' ';
+  header += '\n';
+  std::string bytes("\x93NUMPY\x01\x00", 8);
+  bytes += static_cast<char>(header.size() & 0xFF);
+  bytes += static_cast<char>(header.size() >> 8);
+  bytes += header;
+  for (std::size_t i = 0; i < rows * cols; ++i) {
+    const std::size_t r = float64_fortran ? i % rows : i / cols, c = float64_fortran ? i / rows : i % cols;
+    if (float64_fortran) {
+      const double d = v(r, c);
+      bytes.append(reinterpret_cast<const char*>(&d), 8);
+    } else {
+      const float f = static_cast<float>(v(r, c));
+      bytes.append(reinterpret_cast<const char*>(&f), 4);
+    }
+  }
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+// The votes a `forest predict --out V.npy` wrote: the bytes after the 64-byte-aligned header.
+std::vector<int> read_votes_npy(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t header = 10 + static_cast<unsigned char>(bytes.at(8)) + (static_cast<unsigned char>(bytes.at(9)) << 8);
+  std::vector<int> votes;
+  for (std::size_t i = header; i < bytes.size(); ++i) votes.push_back(static_cast<unsigned char>(bytes[i]));
+  return votes;
+}
 
 class Cli : public testing::TrainedModelSuite {
  protected:
@@ -122,6 +161,34 @@ TEST_F(Cli, BadInputFailsClearlyAndWritesNothing) {
   EXPECT_EQ(r.status, 1);
   EXPECT_TRUE(has(r.output, "no session"));
   EXPECT_FALSE(fs::exists(path("x.model")));
+}
+
+// .npy tables (float32 in C order, read in place; float64 in Fortran order, converted) give the
+// votes of the same rows as CSV, and a non-finite value is named by row and column.
+TEST_F(Cli, NpyTablesPredictLikeCsv) {
+  const std::size_t rows = 300, cols = 3;
+  auto value = [](std::size_t r, std::size_t c) { return c == 2 ? double((r * 37) % 11) : double((r >> c) % 2) + 0.25 * c; };
+  std::ofstream csv(path("n.csv"));
+  csv << "c0,c1,c2,label\n";
+  for (std::size_t r = 0; r < rows; ++r) csv << value(r, 0) << "," << value(r, 1) << "," << value(r, 2) << "," << (((r ^ (r >> 1)) & 1)) << "\n";
+  csv.close();
+  write_npy(path("n32.npy"), rows, cols, false, value);
+  write_npy(path("n64f.npy"), rows, cols, true, value);
+  ASSERT_EQ(run("forest train " + path("n.csv").string() + " --labels label --model " + path("n.model").string() + " --trees 9 --quiet").status, 0);
+  ASSERT_EQ(run("forest predict " + path("n.model").string() + " " + path("n.csv").string() + " --out " + path("n.csv.npy").string()).status, 0);
+  const std::vector<int> expected = read_votes_npy(path("n.csv.npy"));
+  ASSERT_EQ(expected.size(), rows);
+  EXPECT_NE(*std::min_element(expected.begin(), expected.end()), *std::max_element(expected.begin(), expected.end()));
+  for (const char* table : {"n32.npy", "n64f.npy"}) {
+    const Outcome r = run("forest predict " + path("n.model").string() + " " + path(table).string() + " --out " + path("v.npy").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(read_votes_npy(path("v.npy")), expected) << table;
+  }
+  write_npy(path("nan.npy"), rows, cols, false, [&](std::size_t r, std::size_t c) { return r == 123 && c == 1 ? NAN : value(r, c); });
+  const Outcome bad = run("forest predict " + path("n.model").string() + " " + path("nan.npy").string() + " --out " + path("never.npy").string());
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_TRUE(has(bad.output, "row 123, column 1")) << bad.output;
+  EXPECT_FALSE(fs::exists(path("never.npy")));
 }
 
 TEST_F(Cli, TabularForestRoundTrip) {

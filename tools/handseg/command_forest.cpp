@@ -82,8 +82,8 @@ int predict(const Arguments& a) {
       throw Error(data + ": " + std::to_string(info.cols) + " columns, the model was trained on " +
                   std::to_string(model.forest.feature_count()));
     std::vector<std::uint8_t> votes(info.rows, 0);
-    for_npy_chunks(data, 1 << 16, [&](std::size_t first, std::size_t count, const std::vector<float>& rows) {
-      model.forest.votes_of_rows(rows.data(), count, votes.data() + first, threads);
+    for_npy_chunks(data, 1 << 16, [&](std::size_t first, std::size_t count, const float* rows) {
+      model.forest.votes_of_rows(rows, count, votes.data() + first, threads);
     });
     write_votes(a.get("out"), votes);
     return 0;

@@ -7,6 +7,11 @@
 #include <fstream>
 #include <sstream>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "handseg/core/atomic_file.hpp"
 #include "handseg/core/error.hpp"
 
@@ -193,15 +198,48 @@ void read_npy_rows(std::ifstream& in, const NpyInfo& info, std::size_t first, st
   }
 }
 
-void check_finite(const std::vector<float>& row_major, std::size_t cols, std::size_t first_row, const std::string& path) {
+void check_finite(const float* row_major, std::size_t size, std::size_t cols, std::size_t first_row,
+                  const std::string& path) {
   bool finite = true;  // one pass without a branch first: the error is rare
-  for (const float v : row_major) finite &= std::isfinite(v);
+  for (std::size_t i = 0; i < size; ++i) finite &= std::isfinite(row_major[i]);
   if (finite) return;
-  for (std::size_t i = 0; i < row_major.size(); ++i)
+  for (std::size_t i = 0; i < size; ++i)
     if (!std::isfinite(row_major[i]))
       detail::fail(path, ": value at row ", first_row + i / cols, ", column ", i % cols, " is ", row_major[i],
                    " (values must be finite)");
 }
+void check_finite(const std::vector<float>& row_major, std::size_t cols, std::size_t first_row, const std::string& path) {
+  check_finite(row_major.data(), row_major.size(), cols, first_row, path);
+}
+
+// A file mapped read-only into memory; empty when mapping fails (the caller then reads it).
+class MappedFile {
+ public:
+  explicit MappedFile(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return;
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && st.st_size > 0) {
+      size_ = static_cast<std::size_t>(st.st_size);
+      // Populated at once: mapping the page cache's pages in one call is cheaper than a fault
+      // per page, and much cheaper than copying into fresh memory.
+      void* at = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+      data_ = at == MAP_FAILED ? nullptr : static_cast<const char*>(at);
+    }
+    ::close(fd);
+  }
+  ~MappedFile() {
+    if (data_) ::munmap(const_cast<char*>(data_), size_);
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  const char* data() const { return data_; }
+  std::size_t size() const { return size_; }
+
+ private:
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
 
 }  // namespace
 
@@ -217,15 +255,29 @@ FeatureMatrix read_npy(const std::string& path) {
 }
 
 void for_npy_chunks(const std::string& path, std::size_t chunk_rows,
-                    const std::function<void(std::size_t, std::size_t, const std::vector<float>&)>& each) {
+                    const std::function<void(std::size_t, std::size_t, const float*)>& each) {
   const NpyInfo info = read_npy_header(path);
+  // float32 in C order is used where it lies in the mapped file: no copy.
+  if (info.type == 'f' && info.item == 4 && !info.fortran && info.data_offset % alignof(float) == 0) {
+    const MappedFile file(path);
+    if (file.data() && file.size() >= info.data_offset + info.rows * info.cols * 4) {
+      const auto* values = reinterpret_cast<const float*>(file.data() + info.data_offset);
+      for (std::size_t first = 0; first < info.rows; first += chunk_rows) {
+        const std::size_t count = std::min(chunk_rows, info.rows - first);
+        const float* rows = values + first * info.cols;
+        check_finite(rows, count * info.cols, info.cols, first, path);
+        each(first, count, rows);
+      }
+      return;
+    }
+  }
   std::ifstream in(path, std::ios::binary);
   std::vector<float> block;
   for (std::size_t first = 0; first < info.rows; first += chunk_rows) {
     const std::size_t count = std::min(chunk_rows, info.rows - first);
     read_npy_rows(in, info, first, count, block, path);
     check_finite(block, info.cols, first, path);
-    each(first, count, block);
+    each(first, count, block.data());
   }
 }
 
