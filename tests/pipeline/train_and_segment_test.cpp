@@ -226,5 +226,44 @@ TEST(PostFilter, IsTheThesisFormula) {
   EXPECT_THROW(joint_bilateral_filter(votes, {flat, zero, zero}, {14, 10, 5}), Error);
 }
 
+// Every pixel, where the window's votes are all equal (the filter's shortcut) and where they are
+// not, equals (4.8)-(4.11) summed straight, in the image, at its borders and in an area.
+TEST(PostFilter, EqualsTheFormulaOnEveryPixel) {
+  const int rows = 40, cols = 52, half = 7;
+  cv::Mat votes(rows, cols, CV_8U, cv::Scalar(0));
+  votes(cv::Rect(20, 0, 32, 40)).setTo(60);           // two constant halves with an edge between
+  for (int i = 0; i < 25; ++i) votes.at<std::uint8_t>((i * 7) % rows, 30 + (i * 11) % 22) = static_cast<std::uint8_t>(i);
+  std::array<cv::Mat, 3> lab;
+  for (int c = 0; c < 3; ++c) {
+    lab[c].create(rows, cols, CV_32F);
+    cv::randu(lab[c], 0.0, 30.0);
+  }
+  auto formula = [&](int x, int y) {
+    double sum = 0, weight = 0;
+    for (int yy = std::max(0, y - half); yy <= std::min(rows - 1, y + half); ++yy)
+      for (int xx = std::max(0, x - half); xx <= std::min(cols - 1, x + half); ++xx) {
+        double d2 = 0;
+        for (int c = 0; c < 3; ++c) d2 += std::pow(double(lab[c].at<float>(yy, xx)) - lab[c].at<float>(y, x), 2);
+        const double w = std::exp(-d2 / 200.0) * std::exp(-((xx - x) * (xx - x) + (yy - y) * (yy - y)) / 50.0);
+        sum += w * votes.at<std::uint8_t>(yy, xx);
+        weight += w;
+      }
+    return static_cast<int>(std::ceil(sum / weight - 1e-9));
+  };
+  const cv::Mat out = joint_bilateral_filter(votes, lab, {}, cv::Rect(), 2);
+  int constant = 0;
+  for (int y = 0; y < rows; ++y)
+    for (int x = 0; x < cols; ++x) {
+      ASSERT_EQ(out.at<std::uint8_t>(y, x), formula(x, y)) << "at (" << x << ", " << y << ")";
+      constant += out.at<std::uint8_t>(y, x) == 0 || out.at<std::uint8_t>(y, x) == 60;
+    }
+  EXPECT_GT(constant, 200) << "the test needs windows of equal votes";
+  const cv::Rect area(3, 30, 20, 10);
+  const cv::Mat part = joint_bilateral_filter(votes, lab, {}, area, 1);
+  for (int y = 0; y < rows; ++y)
+    for (int x = 0; x < cols; ++x)
+      ASSERT_EQ(part.at<std::uint8_t>(y, x), area.contains({x, y}) ? formula(x, y) : 0) << "at (" << x << ", " << y << ")";
+}
+
 }  // namespace
 }  // namespace handseg

@@ -4,6 +4,7 @@
 // color distance and a round window, the thesis the Euclidean CIELAB distance and a square one.
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <array>
 #include <cmath>
@@ -39,10 +40,23 @@ inline cv::Mat joint_bilateral_filter(const cv::Mat& votes, const std::array<cv:
     for (int dx = -half; dx <= half; ++dx)
       spatial[static_cast<std::size_t>((dy + half) * p.window + dx + half)] = std::exp(-(dx * dx + dy * dy) / (2 * p.sigma_s * p.sigma_s));
   const double range_coefficient = -1.0 / (2 * p.sigma_r * p.sigma_r);
+  // Where every vote in the window is the same, the weighted mean is that vote whatever the
+  // weights: no exp needed. The window's minimum and maximum (OpenCV's erosion and dilation
+  // ignore pixels outside the image, as the window does) find those pixels.
+  const cv::Mat window = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(p.window, p.window));
+  cv::Mat lowest, highest;
+  cv::erode(votes, lowest, window);
+  cv::dilate(votes, highest, window);
   cv::Mat out(votes.size(), CV_8U, cv::Scalar(0));
   parallel_for(static_cast<std::size_t>(area.height), threads, [&](std::size_t row) {
     const int y = area.y + static_cast<int>(row);
+    const std::uint8_t* low = lowest.ptr<std::uint8_t>(y);
+    const std::uint8_t* high = highest.ptr<std::uint8_t>(y);
     for (int x = area.x; x < area.x + area.width; ++x) {
+      if (low[x] == high[x]) {
+        out.at<std::uint8_t>(y, x) = low[x];
+        continue;
+      }
       const float l0 = lab[0].at<float>(y, x), a0 = lab[1].at<float>(y, x), b0 = lab[2].at<float>(y, x);
       double sum = 0, weight = 0;
       for (int yy = std::max(0, y - half); yy <= std::min(votes.rows - 1, y + half); ++yy) {
