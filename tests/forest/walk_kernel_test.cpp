@@ -104,6 +104,25 @@ TEST(WalkKernel, AForestThatDoesNotPackWalksScalar) {
     EXPECT_FALSE(forest.can_walk_with(kernel));
     EXPECT_THROW(forest.select_walk(kernel), Error);
   }
+  // A chain too long for 32 bits next to 2^20 features' 20 (4201 nodes need 13): the wide nodes'
+  // walk gives each point the leaf it reaches.
+  const std::size_t features = std::size_t{1} << 20;
+  Tree chain;
+  const std::uint32_t splits = 2100;
+  for (std::uint32_t j = 0; j < splits; ++j) {
+    chain.nodes.push_back({0.5f, 2 * j + 2, static_cast<std::uint16_t>(j * 31 % 65000), 0});
+    chain.nodes.push_back({0.f, j % 2, TreeNode::kLeaf, 0});  // left of split j: class j % 2
+  }
+  chain.nodes.push_back({0.f, 1, TreeNode::kLeaf, 0});  // the end of the chain: class 1
+  const Forest wide({chain, chain}, features);
+  EXPECT_EQ(wide.walk_kernel(), Forest::WalkKernel::Scalar);
+  std::vector<float> rows(3 * features, 1.f);  // point 0 walks to the end
+  rows[features + 1001 * 31 % 65000] = 0.f;     // point 1 leaves left at split 1001: class 1
+  rows[2 * features + 1000 * 31 % 65000] = 0.f; // point 2 at split 1000: class 0
+  std::vector<std::uint8_t> votes(3);
+  wide.votes_of_rows(rows.data(), 3, votes.data(), 1);
+  EXPECT_EQ(votes, (std::vector<std::uint8_t>{2, 2, 0}));
+
   // The same tree over two features packs: it walks scalar only on a CPU without AVX2.
   const Forest narrow({tree}, 2);
   EXPECT_EQ(narrow.walk_kernel() == Forest::WalkKernel::Scalar, !narrow.can_walk_with(Forest::WalkKernel::Avx2));

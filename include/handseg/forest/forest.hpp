@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "handseg/core/error.hpp"
+#include "handseg/core/huge_page_allocator.hpp"
 #include "handseg/core/parallel.hpp"
 #include "handseg/forest/feature_matrix.hpp"
 #include "handseg/forest/simd_walk.hpp"
@@ -92,7 +93,7 @@ class Forest {
     for (std::size_t first = 0; first < m; first += kTile) {
       const std::size_t k = std::min(kTile, m - first);
       for (std::size_t i = 0; i < k; ++i) ids[i] = static_cast<std::uint32_t>(i);
-      for (std::size_t t = 0; t < compiled_.size(); ++t)
+      for (std::size_t t = 0; t < spans_.size(); ++t)
         walk_tree(t, rows + first * stride, stride, feature_shift, ids, k, votes + first);
     }
   }
@@ -103,7 +104,7 @@ class Forest {
   /// votes. `votes` and `active` are scratch of n entries (reused by the caller).
   void decide(std::size_t n, int threshold, std::uint8_t* skin, std::uint8_t* votes, std::uint32_t* active,
               const float* rows, std::size_t stride, unsigned feature_shift = 0) const {
-    const int trees = static_cast<int>(compiled_.size());
+    const int trees = static_cast<int>(spans_.size());
     std::size_t m = 0;
     for (std::size_t i = 0; i < n; ++i) {
       votes[i] = 0;
@@ -135,18 +136,26 @@ class Forest {
   /// votes[id].
   void walk_tree(std::size_t t, const float* rows, std::size_t stride, unsigned shift, const std::uint32_t* ids,
                  std::size_t m, std::uint8_t* votes) const {
-    if (simd_ != detail::SimdWalk::None) {
-      detail::simd_walk(simd_, packed_[t].nodes.data(), packed_[t].leaf_class.data(), compiled_[t].depth,
+    const TreeSpan& span = spans_[t];
+    if (!packable_) {
+      walk_scalar(WideNodes{wide_nodes_.data() + span.first}, span.depth, rows, stride, shift, ids, m, votes);
+    } else if (simd_ == detail::SimdWalk::None) {
+      walk_scalar(PackedNodes{packed_nodes_.data() + span.first, leaf_class_.data() + span.first, feature_bits_},
+                  span.depth, rows, stride, shift, ids, m, votes);
+    } else {
+      detail::simd_walk(simd_, packed_nodes_.data() + span.first, leaf_class_.data() + span.first, span.depth,
                         feature_bits_, rows, stride, shift, ids, m, votes);
-      return;
     }
-    // Groups of 8 points walk the tree in lock-step, leaves looping on themselves, so the walk
-    // has no data-dependent branch and the node loads of a group overlap; a group stops once
-    // none of its points moved (all at leaves), at most the tree's depth. (Refilling a lane with
-    // the next point as soon as it reaches a leaf was measured slower: the leaf test is a branch.)
+  }
+
+  // Groups of 8 points walk the tree in lock-step, leaves looping on themselves, so the walk has
+  // no data-dependent branch and the node loads of a group overlap; a group stops once none of
+  // its points moved (all at leaves), at most the tree's depth. (Refilling a lane with the next
+  // point as soon as it reaches a leaf was measured slower: the leaf test is a branch.)
+  template <class Nodes>
+  static void walk_scalar(const Nodes& nodes, int depth, const float* rows, std::size_t stride, unsigned shift,
+                          const std::uint32_t* ids, std::size_t m, std::uint8_t* votes) {
     constexpr std::size_t group = 8;
-    const InferenceNode* nodes = compiled_[t].nodes.data();
-    const int depth = compiled_[t].depth;
     for (std::size_t first = 0; first < m; first += group) {
       const std::size_t k = std::min(group, m - first);
       std::uint32_t at[group] = {};
@@ -155,78 +164,97 @@ class Forest {
       for (int step = 0; step < depth; ++step) {
         std::uint32_t moved = 0;
         for (std::size_t j = 0; j < k; ++j) {
-          const InferenceNode& node = nodes[at[j]];
           // A select by arithmetic: compilers turn the ?: into a branch, which mispredicts half the time.
-          const std::uint32_t go = 0u - static_cast<std::uint32_t>(point[j][std::size_t{node.feature} << shift] > node.threshold);
-          const std::uint32_t next = (at[j] + 1) ^ (go & ((at[j] + 1) ^ node.greater));
+          const std::uint32_t go =
+              0u - static_cast<std::uint32_t>(point[j][std::size_t{nodes.feature(at[j])} << shift] > nodes.threshold(at[j]));
+          const std::uint32_t next = (at[j] + 1) ^ (go & ((at[j] + 1) ^ nodes.right(at[j])));
           moved |= next ^ at[j];
           at[j] = next;
         }
         if (moved == 0) break;
       }
-      for (std::size_t j = 0; j < k; ++j) votes[ids[first + j]] += static_cast<std::uint8_t>(nodes[at[j]].leaf_class);
+      for (std::size_t j = 0; j < k; ++j) votes[ids[first + j]] += nodes.leaf_class(at[j]);
     }
   }
 
-  /// A node for the branch-free walk: a leaf tests feature 0 against -inf and goes to itself.
-  struct InferenceNode {
+  /// A node for the walk: a leaf tests feature 0 against -inf and goes to itself. Only forests
+  /// whose feature and right child do not fit the 32 bits of a packed node keep these.
+  struct WideNode {
     float threshold;
-    std::uint32_t greater;
+    std::uint32_t right;
     std::uint16_t feature;
     std::uint16_t leaf_class;
   };
-  static_assert(sizeof(InferenceNode) == 12, "InferenceNode is packed to 12 bytes");
-  struct InferenceTree {
-    std::vector<InferenceNode> nodes;
+  static_assert(sizeof(WideNode) == 12, "WideNode is packed to 12 bytes");
+  struct WideNodes {
+    const WideNode* nodes;
+    float threshold(std::uint32_t i) const { return nodes[i].threshold; }
+    std::uint32_t feature(std::uint32_t i) const { return nodes[i].feature; }
+    std::uint32_t right(std::uint32_t i) const { return nodes[i].right; }
+    std::uint8_t leaf_class(std::uint32_t i) const { return static_cast<std::uint8_t>(nodes[i].leaf_class); }
+  };
+  struct PackedNodes {
+    const detail::PackedNode* nodes;
+    const std::uint8_t* leaf;
+    unsigned bits;
+    float threshold(std::uint32_t i) const { return nodes[i].threshold; }
+    std::uint32_t feature(std::uint32_t i) const { return nodes[i].packed & ((1u << bits) - 1u); }
+    std::uint32_t right(std::uint32_t i) const { return nodes[i].packed >> bits; }
+    std::uint8_t leaf_class(std::uint32_t i) const { return leaf[i]; }
+  };
+  struct TreeSpan {
+    std::size_t first = 0;  // the tree's root in the node buffer; child indices count from it
     int depth = 0;
   };
 
+  // The trees for inference, all in one buffer: packed (8 bytes a node, for the SIMD and the
+  // scalar walk) when every tree's feature and right child fit 32 bits, else wide (12 bytes).
   void compile() {
-    compiled_.clear();
-    for (const auto& tree : trees_) {
-      InferenceTree t;
-      t.depth = tree.depth();
-      t.nodes.resize(tree.nodes.size());
-      for (std::size_t i = 0; i < tree.nodes.size(); ++i) {
-        const TreeNode& n = tree.nodes[i];
-        if (n.is_leaf())
-          t.nodes[i] = {-std::numeric_limits<float>::infinity(), static_cast<std::uint32_t>(i), 0, n.leaf_class()};
-        else
-          t.nodes[i] = {n.threshold, n.right, n.feature, 0};
-      }
-      compiled_.push_back(std::move(t));
-    }
-    pack();
-  }
-
-  // The SIMD walk's nodes: feature and right child share 32 bits, when they fit.
-  void pack() {
-    packed_.clear();
     feature_bits_ = 1;
     while ((std::size_t{1} << feature_bits_) < feature_count_) ++feature_bits_;
     packable_ = feature_bits_ < 32;
-    for (const auto& t : compiled_) packable_ = packable_ && (t.nodes.size() >> (32 - feature_bits_)) == 0;
+    spans_.clear();
+    std::size_t total = 0;
+    for (const auto& tree : trees_) {
+      spans_.push_back({total, tree.depth()});
+      total += tree.nodes.size();
+      packable_ = packable_ && (tree.nodes.size() >> (32 - feature_bits_)) == 0;
+    }
     simd_ = packable_ ? detail::best_simd_walk() : detail::SimdWalk::None;
-    if (!packable_) return;
-    for (const auto& t : compiled_) {
-      PackedTree p;
-      p.nodes.resize(t.nodes.size());
-      p.leaf_class.resize(t.nodes.size());
-      for (std::size_t i = 0; i < t.nodes.size(); ++i) {
-        p.nodes[i] = {t.nodes[i].threshold, (t.nodes[i].greater << feature_bits_) | t.nodes[i].feature};
-        p.leaf_class[i] = static_cast<std::uint8_t>(t.nodes[i].leaf_class);
+    packed_nodes_.clear();
+    leaf_class_.clear();
+    wide_nodes_.clear();
+    if (packable_) {
+      packed_nodes_.resize(total);
+      leaf_class_.resize(total);
+    } else {
+      wide_nodes_.resize(total);
+    }
+    for (std::size_t t = 0; t < trees_.size(); ++t) {
+      const std::size_t first = spans_[t].first;
+      const std::vector<TreeNode>& nodes = trees_[t].nodes;
+      for (std::size_t i = 0; i < nodes.size(); ++i) {
+        const TreeNode& n = nodes[i];
+        const bool leaf = n.is_leaf();
+        const float threshold = leaf ? -std::numeric_limits<float>::infinity() : n.threshold;
+        const auto right = static_cast<std::uint32_t>(leaf ? i : n.right);
+        const std::uint16_t feature = leaf ? 0 : n.feature;
+        const std::uint8_t leaf_class = leaf ? n.leaf_class() : 0;
+        if (packable_) {
+          packed_nodes_[first + i] = {threshold, (right << feature_bits_) | feature};
+          leaf_class_[first + i] = leaf_class;
+        } else {
+          wide_nodes_[first + i] = {threshold, right, feature, leaf_class};
+        }
       }
-      packed_.push_back(std::move(p));
     }
   }
 
   std::vector<Tree> trees_;
-  std::vector<InferenceTree> compiled_;
-  struct PackedTree {
-    std::vector<detail::PackedNode> nodes;
-    std::vector<std::uint8_t> leaf_class;
-  };
-  std::vector<PackedTree> packed_;
+  std::vector<TreeSpan> spans_;
+  std::vector<detail::PackedNode, detail::HugePageAllocator<detail::PackedNode>> packed_nodes_;
+  std::vector<std::uint8_t, detail::HugePageAllocator<std::uint8_t>> leaf_class_;
+  std::vector<WideNode, detail::HugePageAllocator<WideNode>> wide_nodes_;
   unsigned feature_bits_ = 1;
   bool packable_ = false;
   detail::SimdWalk simd_ = detail::SimdWalk::None;
