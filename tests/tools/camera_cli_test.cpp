@@ -35,6 +35,8 @@ TEST_F(CameraCli, LiveSegmentsGeneratedScenesAndScoresThem) {
   EXPECT_TRUE(has(o.output, "5 frames in")) << o.output;
   EXPECT_TRUE(has(o.output, "fps")) << o.output;
   EXPECT_TRUE(has(o.output, "F1 against the source's ground truth")) << o.output;
+  EXPECT_TRUE(has(o.output, "F1 inside the true hand's RoI")) << o.output;
+  EXPECT_TRUE(has(o.output, "over the 4 frames with a hand")) << o.output;  // the reference frame has none
   EXPECT_EQ(files_in(path("live-synthetic")), 5u);
   EXPECT_TRUE(fs::exists(path("live-synthetic") / "000004_overlay.png"));
 }

@@ -95,8 +95,8 @@ int run_live(const std::vector<std::string>& args) {
   cv::Mat previous_mask, previous_depth;
   double previous_focal = 0;
   long long frames = 0, roi_frames = 0;
-  double segment_seconds = 0, f1_sum = 0;
-  long long scored = 0;
+  double segment_seconds = 0, f1_sum = 0, roi_f1_sum = 0;
+  long long scored = 0, roi_scored = 0;
   const auto start = Clock::now();
   auto last_report = start;
   long long frames_at_report = 0;
@@ -117,6 +117,12 @@ int run_live(const std::vector<std::string>& args) {
     if (!g->mask.empty()) {
       f1_sum += count_votes(votes, g->mask, frame.depth, segmenter.trees()).f1(threshold);
       ++scored;
+      // The thesis's RoI experiment (Tab. 4.2) scores the RoI of the true mask: the hand without
+      // the forearm, which a RoI that follows the hand leaves out on purpose.
+      if (const auto hand = roi_from_mask(g->mask, frame.depth, frame.intrinsics.fx)) {
+        roi_f1_sum += count_votes(votes, g->mask, frame.depth, segmenter.trees(), hand->rect).f1(threshold);
+        ++roi_scored;
+      }
     }
     previous_mask = mask;
     previous_depth = frame.depth;
@@ -174,8 +180,11 @@ int run_live(const std::vector<std::string>& args) {
               frames, total, total > 0 ? static_cast<double>(frames) / total : 0.0,
               frames > 0 ? 1000 * segment_seconds / static_cast<double>(frames) : 0.0, roi_frames);
   if (scored > 0)
-    std::printf("F1 against the source's ground truth at threshold %d: %.2f %% (mean over %lld frames)\n", threshold,
-                100 * f1_sum / static_cast<double>(scored), scored);
+    std::printf("F1 against the source's ground truth at threshold %d: %.2f %% over the whole frame (mean over %lld frames)\n",
+                threshold, 100 * f1_sum / static_cast<double>(scored), scored);
+  if (roi_scored > 0)
+    std::printf("F1 inside the true hand's RoI (the thesis's RoI experiment): %.2f %% (mean over the %lld frames with a hand)\n",
+                100 * roi_f1_sum / static_cast<double>(roi_scored), roi_scored);
   if (!out.empty()) std::printf("overlays: %s/NNNNNN_overlay.png\n", out.string().c_str());
   if (a.has("video")) std::printf("video: %s\n", a.get("video").c_str());
   if (frames == 0) throw Error(grabber->description() + ": gave no frame");
