@@ -177,8 +177,9 @@ class Forest {
     }
   }
 
-  /// A node for the walk: a leaf tests feature 0 against -inf and goes to itself. Only forests
-  /// whose feature and right child do not fit the 32 bits of a packed node keep these.
+  /// A node for the walk: a leaf tests feature 0 against -inf and goes to itself. Forests whose
+  /// feature and right child do not fit the 32 bits of a packed node, or on a CPU without a SIMD
+  /// walk, keep these.
   struct WideNode {
     float threshold;
     std::uint32_t right;
@@ -207,8 +208,9 @@ class Forest {
     int depth = 0;
   };
 
-  // The trees for inference, all in one buffer: packed (8 bytes a node, for the SIMD and the
-  // scalar walk) when every tree's feature and right child fit 32 bits, else wide (12 bytes).
+  // The trees for inference, all in one buffer: packed (8 bytes a node, for the SIMD walk and,
+  // when chosen, the scalar one) when the CPU has a SIMD walk and every tree's feature and right
+  // child fit 32 bits, else wide (12 bytes).
   void compile() {
     feature_bits_ = 1;
     while ((std::size_t{1} << feature_bits_) < feature_count_) ++feature_bits_;
@@ -221,6 +223,9 @@ class Forest {
       packable_ = packable_ && (tree.nodes.size() >> (32 - feature_bits_)) == 0;
     }
     simd_ = packable_ ? detail::best_simd_walk() : detail::SimdWalk::None;
+    // Without a SIMD walk, the scalar walk reads 12-byte nodes: decoding packed ones cost it
+    // about a sixth of its time.
+    packable_ = packable_ && simd_ != detail::SimdWalk::None;
     packed_nodes_.clear();
     leaf_class_.clear();
     wide_nodes_.clear();
