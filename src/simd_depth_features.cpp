@@ -2,15 +2,7 @@
 
 #include <algorithm>
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define HANDSEG_X86_SIMD 1
-// GCC 12's AVX-512 headers start some intrinsics from an undefined register and warn about it
-// (GCC bug 105593, fixed in 13); the warning is about the header, not this code.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <immintrin.h>
-#pragma GCC diagnostic pop
-#endif
+#include "x86_intrinsics.hpp"
 
 namespace handseg::detail {
 

@@ -168,27 +168,37 @@ TEST_F(Cli, BadInputFailsClearlyAndWritesNothing) {
 TEST_F(Cli, NpyTablesPredictLikeCsv) {
   const std::size_t rows = 300, cols = 3;
   auto value = [](std::size_t r, std::size_t c) { return c == 2 ? double((r * 37) % 11) : double((r >> c) % 2) + 0.25 * c; };
-  std::ofstream csv(path("n.csv"));
+  std::ofstream csv(path("npy.csv"));
   csv << "c0,c1,c2,label\n";
   for (std::size_t r = 0; r < rows; ++r) csv << value(r, 0) << "," << value(r, 1) << "," << value(r, 2) << "," << (((r ^ (r >> 1)) & 1)) << "\n";
   csv.close();
-  write_npy(path("n32.npy"), rows, cols, false, value);
-  write_npy(path("n64f.npy"), rows, cols, true, value);
-  ASSERT_EQ(run("forest train " + path("n.csv").string() + " --labels label --model " + path("n.model").string() + " --trees 9 --quiet").status, 0);
-  ASSERT_EQ(run("forest predict " + path("n.model").string() + " " + path("n.csv").string() + " --out " + path("n.csv.npy").string()).status, 0);
-  const std::vector<int> expected = read_votes_npy(path("n.csv.npy"));
+  write_npy(path("npy32.npy"), rows, cols, false, value);
+  write_npy(path("npy64f.npy"), rows, cols, true, value);
+  ASSERT_EQ(run("forest train " + path("npy.csv").string() + " --labels label --model " + path("npy.model").string() + " --trees 9 --quiet").status, 0);
+  ASSERT_EQ(run("forest predict " + path("npy.model").string() + " " + path("npy.csv").string() + " --out " + path("npy_csv_votes.npy").string()).status, 0);
+  const std::vector<int> expected = read_votes_npy(path("npy_csv_votes.npy"));
   ASSERT_EQ(expected.size(), rows);
   EXPECT_NE(*std::min_element(expected.begin(), expected.end()), *std::max_element(expected.begin(), expected.end()));
-  for (const char* table : {"n32.npy", "n64f.npy"}) {
-    const Outcome r = run("forest predict " + path("n.model").string() + " " + path(table).string() + " --out " + path("v.npy").string());
+  for (const char* table : {"npy32.npy", "npy64f.npy"}) {
+    const Outcome r = run("forest predict " + path("npy.model").string() + " " + path(table).string() + " --out " + path("npy_votes.npy").string());
     ASSERT_EQ(r.status, 0) << r.output;
-    EXPECT_EQ(read_votes_npy(path("v.npy")), expected) << table;
+    EXPECT_EQ(read_votes_npy(path("npy_votes.npy")), expected) << table;
   }
-  write_npy(path("nan.npy"), rows, cols, false, [&](std::size_t r, std::size_t c) { return r == 123 && c == 1 ? NAN : value(r, c); });
-  const Outcome bad = run("forest predict " + path("n.model").string() + " " + path("nan.npy").string() + " --out " + path("never.npy").string());
+  // Trained from the .npy tables (binned from the mapped file), the forest is the CSV's.
+  write_npy(path("npy_labels.npy"), rows, 1, false, [](std::size_t r, std::size_t) { return double((r ^ (r >> 1)) & 1); });
+  for (const char* table : {"npy32.npy", "npy64f.npy"}) {
+    const Outcome r = run("forest train " + path(table).string() + " --labels " + path("npy_labels.npy").string() + " --model " +
+                          path("npy_trained.model").string() + " --trees 9 --quiet");
+    ASSERT_EQ(r.status, 0) << r.output;
+    ASSERT_EQ(run("forest predict " + path("npy_trained.model").string() + " " + path("npy32.npy").string() + " --out " +
+                  path("npy_votes.npy").string()).status, 0);
+    EXPECT_EQ(read_votes_npy(path("npy_votes.npy")), expected) << "trained on " << table;
+  }
+  write_npy(path("npy_nan.npy"), rows, cols, false, [&](std::size_t r, std::size_t c) { return r == 123 && c == 1 ? NAN : value(r, c); });
+  const Outcome bad = run("forest predict " + path("npy.model").string() + " " + path("npy_nan.npy").string() + " --out " + path("npy_never.npy").string());
   EXPECT_EQ(bad.status, 1);
   EXPECT_TRUE(has(bad.output, "row 123, column 1")) << bad.output;
-  EXPECT_FALSE(fs::exists(path("never.npy")));
+  EXPECT_FALSE(fs::exists(path("npy_never.npy")));
 }
 
 TEST_F(Cli, TabularForestRoundTrip) {

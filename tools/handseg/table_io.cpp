@@ -213,6 +213,9 @@ void check_finite(const std::vector<float>& row_major, std::size_t cols, std::si
 }
 
 // A file mapped read-only into memory; empty when mapping fails (the caller then reads it).
+// The caller populates the part it is about to read and releases it after: mapping the page
+// cache's pages a chunk at a time is cheaper than a fault per page, much cheaper than copying
+// them into fresh memory, and keeps the resident size to a chunk for files of many gigabytes.
 class MappedFile {
  public:
   explicit MappedFile(const std::string& path) {
@@ -221,9 +224,7 @@ class MappedFile {
     struct stat st {};
     if (::fstat(fd, &st) == 0 && st.st_size > 0) {
       size_ = static_cast<std::size_t>(st.st_size);
-      // Populated at once: mapping the page cache's pages in one call is cheaper than a fault
-      // per page, and much cheaper than copying into fresh memory.
-      void* at = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+      void* at = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
       data_ = at == MAP_FAILED ? nullptr : static_cast<const char*>(at);
     }
     ::close(fd);
@@ -233,10 +234,29 @@ class MappedFile {
   }
   MappedFile(const MappedFile&) = delete;
   MappedFile& operator=(const MappedFile&) = delete;
+
+  /// Maps bytes [begin, end) now, where the kernel can (MADV_POPULATE_READ, Linux 5.14).
+  void populate(std::size_t begin, std::size_t end) const {
+#ifdef MADV_POPULATE_READ
+    advise(begin, end, MADV_POPULATE_READ);
+#else
+    (void)begin;
+    (void)end;
+#endif
+  }
+  /// Drops the mapping of bytes [begin, end) (the file stays in the page cache).
+  void release(std::size_t begin, std::size_t end) const { advise(begin, end, MADV_DONTNEED); }
   const char* data() const { return data_; }
   std::size_t size() const { return size_; }
 
  private:
+  void advise(std::size_t begin, std::size_t end, int advice) const {
+    const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+    begin = begin / page * page;
+    end = std::min(end, size_);
+    if (data_ && begin < end) ::madvise(const_cast<char*>(data_) + begin, end - begin, advice);  // advice: failure is harmless
+  }
+
   const char* data_ = nullptr;
   std::size_t size_ = 0;
 };
@@ -264,9 +284,12 @@ void for_npy_chunks(const std::string& path, std::size_t chunk_rows,
       const auto* values = reinterpret_cast<const float*>(file.data() + info.data_offset);
       for (std::size_t first = 0; first < info.rows; first += chunk_rows) {
         const std::size_t count = std::min(chunk_rows, info.rows - first);
+        const std::size_t begin = info.data_offset + first * info.cols * 4, end = begin + count * info.cols * 4;
+        file.populate(begin, end);
         const float* rows = values + first * info.cols;
         check_finite(rows, count * info.cols, info.cols, first, path);
         each(first, count, rows);
+        file.release(begin, end);
       }
       return;
     }
@@ -298,10 +321,7 @@ BinnedMatrix read_npy_binned(const std::string& path, const BinningParameters& b
     }
   } else {
     std::size_t next = 0;
-    for (std::size_t first = 0; first < info.rows && next < rows.size(); first += chunk) {
-      const std::size_t count = std::min(chunk, info.rows - first);
-      read_npy_rows(in, info, first, count, block, path);
-      check_finite(block, info.cols, first, path);
+    for_npy_chunks(path, chunk, [&](std::size_t first, std::size_t count, const float* block) {
       std::size_t stop = next;
       while (stop < rows.size() && rows[stop] < first + count) ++stop;
       // Transposed in tiles of 64 rows, which stay in cache while every column takes its part.
@@ -310,18 +330,15 @@ BinnedMatrix read_npy_binned(const std::string& path, const BinningParameters& b
           for (std::size_t i = tile; i < std::min(stop, tile + 64); ++i)
             sample.column(c)[i] = block[(rows[i] - first) * info.cols + c];
       next = stop;
-    }
+    });
   }
   BinnedMatrix binned(info.rows, quantile_edges(sample, binning.max_bins, threads));
   sample = FeatureMatrix();
-  for (std::size_t first = 0; first < info.rows; first += chunk) {
-    const std::size_t count = std::min(chunk, info.rows - first);
-    read_npy_rows(in, info, first, count, block, path);
-    check_finite(block, info.cols, first, path);
+  for_npy_chunks(path, chunk, [&](std::size_t first, std::size_t count, const float* block) {
     parallel_ranges(count, threads, [&](std::size_t begin, std::size_t end) {
       binned.set_rows(first + begin, end - begin, [&](std::size_t r, std::size_t c) { return block[(begin + r) * info.cols + c]; });
     });
-  }
+  });
   return binned;
 }
 
