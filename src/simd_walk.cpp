@@ -13,7 +13,8 @@ namespace {
 // counting once none of its points moved, the group once none of its registers did.
 template <int G>
 __attribute__((target("avx512f"))) void walk_avx512(const PackedNode* nodes, const std::uint8_t* leaf_class,
-                                                    int depth, unsigned feature_bits, const float* rows,
+                                                    const TopLevels* top, int depth, unsigned feature_bits,
+                                                    const float* rows,
                                                     std::size_t stride, unsigned feature_shift,
                                                     const std::uint32_t* ids, std::size_t m, std::uint8_t* votes) {
   constexpr std::size_t lanes = 16;
@@ -33,7 +34,30 @@ __attribute__((target("avx512f"))) void walk_avx512(const PackedNode* nodes, con
       base[g] = _mm512_mullo_epi32(_mm512_maskz_loadu_epi32(live[g], ids + std::min(begin, m)), stride_v);
       at[g] = _mm512_setzero_si512();
     }
-    for (int step = 0; step < depth; ++step) {
+    int steps = depth;
+    if (top) {
+      // The first levels from registers: a node's threshold and feature by a permute of the
+      // 16-entry table at the lane's heap slot, so a step gathers only the feature value.
+      const __m512 thresholds = _mm512_loadu_ps(top->threshold);
+      const __m512i features = _mm512_loadu_si512(top->feature);
+      __m512i slot[G];
+      for (int g = 0; g < G; ++g) slot[g] = _mm512_setzero_si512();
+      for (int step = 0; step < TopLevels::kLevels; ++step)
+        for (int g = 0; g < G; ++g) {
+          const __m512 threshold = _mm512_permutexvar_ps(slot[g], thresholds);
+          const __m512i column =
+              _mm512_add_epi32(base[g], _mm512_sll_epi32(_mm512_permutexvar_epi32(slot[g], features), feature_step));
+          const __m512 value = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), live[g], column, rows, 4);
+          const __mmask16 right = _mm512_mask_cmp_ps_mask(live[g], value, threshold, _CMP_GT_OQ);
+          const __m512i left_slot = _mm512_add_epi32(_mm512_slli_epi32(slot[g], 1), one);
+          slot[g] = _mm512_mask_add_epi32(left_slot, right, left_slot, one);
+        }
+      const __m512i exits = _mm512_loadu_si512(top->exit);
+      const __m512i first_exit = _mm512_set1_epi32(TopLevels::kFirstExit);
+      for (int g = 0; g < G; ++g) at[g] = _mm512_permutexvar_epi32(_mm512_sub_epi32(slot[g], first_exit), exits);
+      steps = std::max(0, depth - TopLevels::kLevels);
+    }
+    for (int step = 0; step < steps; ++step) {
       __mmask16 moved = 0;
       for (int g = 0; g < G; ++g) {
         // A node is one 64-bit gather (8 points per gather), split into thresholds and words.
@@ -67,8 +91,8 @@ __attribute__((target("avx512f"))) void walk_avx512(const PackedNode* nodes, con
 }
 
 template <int G>
-__attribute__((target("avx2"))) void walk_avx2(const PackedNode* nodes, const std::uint8_t* leaf_class, int depth,
-                                               unsigned feature_bits, const float* rows, std::size_t stride,
+__attribute__((target("avx2"))) void walk_avx2(const PackedNode* nodes, const std::uint8_t* leaf_class,
+                                               const TopLevels* top, int depth, unsigned feature_bits, const float* rows, std::size_t stride,
                                                unsigned feature_shift, const std::uint32_t* ids, std::size_t m,
                                                std::uint8_t* votes) {
   constexpr std::size_t lanes = 8;
@@ -89,7 +113,29 @@ __attribute__((target("avx2"))) void walk_avx2(const PackedNode* nodes, const st
       base[g] = _mm256_mullo_epi32(id, stride_v);
       at[g] = _mm256_setzero_si256();
     }
-    for (int step = 0; step < depth; ++step) {
+    int steps = depth;
+    if (top) {
+      // The first three levels from registers (8-entry permutes), as in the AVX-512 walk.
+      const __m256 top_thresholds = _mm256_loadu_ps(top->threshold);
+      const __m256i top_features = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(top->feature));
+      __m256i slot[G];
+      for (int g = 0; g < G; ++g) slot[g] = _mm256_setzero_si256();
+      for (int step = 0; step < TopLevels::kLevels8; ++step)
+        for (int g = 0; g < G; ++g) {
+          const __m256 threshold = _mm256_permutevar8x32_ps(top_thresholds, slot[g]);
+          const __m256i column = _mm256_add_epi32(
+              base[g], _mm256_sll_epi32(_mm256_permutevar8x32_epi32(top_features, slot[g]), feature_step));
+          const __m256 value = _mm256_mask_i32gather_ps(_mm256_setzero_ps(), rows, column, _mm256_castsi256_ps(live[g]), 4);
+          const __m256i right = _mm256_and_si256(_mm256_castps_si256(_mm256_cmp_ps(value, threshold, _CMP_GT_OQ)), live[g]);
+          // 2 slot + 1, plus 1 to the right (right is all ones there: subtracting it adds 1).
+          slot[g] = _mm256_sub_epi32(_mm256_add_epi32(_mm256_slli_epi32(slot[g], 1), one), right);
+        }
+      const __m256i exits = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(top->exit8));
+      const __m256i first_exit = _mm256_set1_epi32(TopLevels::kFirstExit8);
+      for (int g = 0; g < G; ++g) at[g] = _mm256_permutevar8x32_epi32(exits, _mm256_sub_epi32(slot[g], first_exit));
+      steps = std::max(0, depth - TopLevels::kLevels8);
+    }
+    for (int step = 0; step < steps; ++step) {
       int moved = 0;
       for (int g = 0; g < G; ++g) {
         const __m256i slot = _mm256_slli_epi32(at[g], 1);
@@ -127,26 +173,26 @@ SimdWalk best_simd_walk() {
   return SimdWalk::None;
 }
 
-void simd_walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* leaf_class, int depth,
-               unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift,
+void simd_walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* leaf_class, const TopLevels* top,
+               int depth, unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift,
                const std::uint32_t* ids, std::size_t m, std::uint8_t* votes) {
   // Four registers in flight where there are enough points (64 measured faster than 32 on
   // large blocks), two for the rest.
   const std::size_t wide = kernel == SimdWalk::Avx512 ? 64 : 32, bulk = m / wide * wide;
   if (kernel == SimdWalk::Avx512) {
-    walk_avx512<4>(nodes, leaf_class, depth, feature_bits, rows, stride, feature_shift, ids, bulk, votes);
-    walk_avx512<2>(nodes, leaf_class, depth, feature_bits, rows, stride, feature_shift, ids + bulk, m - bulk, votes);
+    walk_avx512<4>(nodes, leaf_class, top, depth, feature_bits, rows, stride, feature_shift, ids, bulk, votes);
+    walk_avx512<2>(nodes, leaf_class, top, depth, feature_bits, rows, stride, feature_shift, ids + bulk, m - bulk, votes);
   } else if (kernel == SimdWalk::Avx2) {
-    walk_avx2<4>(nodes, leaf_class, depth, feature_bits, rows, stride, feature_shift, ids, bulk, votes);
-    walk_avx2<2>(nodes, leaf_class, depth, feature_bits, rows, stride, feature_shift, ids + bulk, m - bulk, votes);
+    walk_avx2<4>(nodes, leaf_class, top, depth, feature_bits, rows, stride, feature_shift, ids, bulk, votes);
+    walk_avx2<2>(nodes, leaf_class, top, depth, feature_bits, rows, stride, feature_shift, ids + bulk, m - bulk, votes);
   }
 }
 
 #else
 
 SimdWalk best_simd_walk() { return SimdWalk::None; }
-void simd_walk(SimdWalk, const PackedNode*, const std::uint8_t*, int, unsigned, const float*, std::size_t, unsigned,
-               const std::uint32_t*, std::size_t, std::uint8_t*) {}
+void simd_walk(SimdWalk, const PackedNode*, const std::uint8_t*, const TopLevels*, int, unsigned, const float*,
+               std::size_t, unsigned, const std::uint32_t*, std::size_t, std::uint8_t*) {}
 
 #endif
 

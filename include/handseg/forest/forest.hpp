@@ -143,8 +143,8 @@ class Forest {
       walk_scalar(PackedNodes{packed_nodes_.data() + span.first, leaf_class_.data() + span.first, feature_bits_},
                   span.depth, rows, stride, shift, ids, m, votes);
     } else {
-      detail::simd_walk(simd_, packed_nodes_.data() + span.first, leaf_class_.data() + span.first, span.depth,
-                        feature_bits_, rows, stride, shift, ids, m, votes);
+      detail::simd_walk(simd_, packed_nodes_.data() + span.first, leaf_class_.data() + span.first, &top_levels_[t],
+                        span.depth, feature_bits_, rows, stride, shift, ids, m, votes);
     }
   }
 
@@ -229,6 +229,9 @@ class Forest {
     packed_nodes_.clear();
     leaf_class_.clear();
     wide_nodes_.clear();
+    top_levels_.clear();
+    if (packable_)
+      for (const auto& tree : trees_) top_levels_.push_back(top_levels(tree));
     if (packable_) {
       packed_nodes_.resize(total);
       leaf_class_.resize(total);
@@ -255,8 +258,26 @@ class Forest {
     }
   }
 
+  // A tree's first levels for the SIMD walks (detail::TopLevels).
+  static detail::TopLevels top_levels(const Tree& tree) {
+    detail::TopLevels top{};
+    std::uint32_t node_of[2 * detail::TopLevels::kFirstExit + 1] = {};  // heap slot -> node
+    for (int s = 0; s < detail::TopLevels::kFirstExit; ++s) {
+      const TreeNode& n = tree.nodes[node_of[s]];
+      const bool leaf = n.is_leaf();
+      top.threshold[s] = leaf ? -std::numeric_limits<float>::infinity() : n.threshold;
+      top.feature[s] = leaf ? 0 : n.feature;
+      node_of[2 * s + 1] = leaf ? node_of[s] : node_of[s] + 1;
+      node_of[2 * s + 2] = leaf ? node_of[s] : n.right;
+    }
+    for (int s = 0; s < 16; ++s) top.exit[s] = node_of[detail::TopLevels::kFirstExit + s];
+    for (int s = 0; s < 8; ++s) top.exit8[s] = node_of[detail::TopLevels::kFirstExit8 + s];
+    return top;
+  }
+
   std::vector<Tree> trees_;
   std::vector<TreeSpan> spans_;
+  std::vector<detail::TopLevels> top_levels_;
   std::vector<detail::PackedNode, detail::HugePageAllocator<detail::PackedNode>> packed_nodes_;
   std::vector<std::uint8_t, detail::HugePageAllocator<std::uint8_t>> leaf_class_;
   std::vector<WideNode, detail::HugePageAllocator<WideNode>> wide_nodes_;

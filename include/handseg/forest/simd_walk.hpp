@@ -17,6 +17,19 @@ struct PackedNode {
 };
 static_assert(sizeof(PackedNode) == 8, "PackedNode is packed to 8 bytes");
 
+/// A tree's first levels in heap order (slot s has children 2s + 1 and 2s + 2), which the SIMD
+/// walks read from registers: thresholds and features of slots 0..14 (a leaf: -inf and feature
+/// 0, so it goes right to itself), and the node each slot after the AVX-512 walk's four levels
+/// (15..30) and the AVX2 walk's three (7..14) stands for.
+struct TopLevels {
+  static constexpr int kLevels = 4, kFirstExit = 15;   // 16 lanes
+  static constexpr int kLevels8 = 3, kFirstExit8 = 7;  // 8 lanes
+  float threshold[16];
+  std::uint32_t feature[16];
+  std::uint32_t exit[16];
+  std::uint32_t exit8[8];
+};
+
 enum class SimdWalk : std::uint8_t { None, Avx2, Avx512 };
 
 /// The widest kernel this CPU runs (None off x86-64 or without AVX2).
@@ -24,10 +37,10 @@ SimdWalk best_simd_walk();
 
 /// For i < m: walks point ids[i] (its feature f at rows[ids[i] * stride + (f << feature_shift)])
 /// from the root of `nodes` to a leaf in at most `depth` steps and adds that leaf's class
-/// (leaf_class[node]) to votes[ids[i]]. `kernel` must not be None and must run on this CPU; every
-/// index into `rows` < 2^31.
-void simd_walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* leaf_class, int depth,
-               unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift,
+/// (leaf_class[node]) to votes[ids[i]]. `top` (may be null) is the tree's first levels. `kernel` must not be None and must run on this CPU; every index into `rows`
+/// < 2^31.
+void simd_walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* leaf_class, const TopLevels* top,
+               int depth, unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift,
                const std::uint32_t* ids, std::size_t m, std::uint8_t* votes);
 
 }  // namespace handseg::detail
