@@ -57,29 +57,35 @@ class Forest {
       detail::fail("the data has ", x.cols, " features but the forest was trained on ", feature_count_);
     check_vote_width();
     std::vector<std::uint8_t> out(x.rows, 0);
-    // Tiles of rows copied row-major (a node's feature is then one cache line away from the
-    // last), each tree walked over the whole tile before the next (its hot nodes stay cached).
+    // Tiles of 64 points copied column-major (feature f of point i at tile[f * 64 + i]: the
+    // lanes of a gather then share cache lines), each tree walked over the whole tile before the
+    // next (its hot nodes stay cached).
     parallel_for((x.rows + kTile - 1) / kTile, threads, [&](std::size_t t) {
-      const std::size_t begin = t * kTile, end = std::min(x.rows, begin + kTile), n = end - begin;
-      std::vector<float> rows(n * x.cols);
-      for (std::size_t c = 0; c < x.cols; ++c) {
-        const float* column = x.column(c) + begin;
-        for (std::size_t r = 0; r < n; ++r) rows[r * x.cols + c] = column[r];
-      }
-      walk_all(rows.data(), x.cols, n, out.data() + begin);
+      const std::size_t begin = t * kTile, n = std::min(x.rows, begin + kTile) - begin;
+      std::vector<float> tile(kTile * x.cols);
+      for (std::size_t c = 0; c < x.cols; ++c) std::copy_n(x.column(c) + begin, n, tile.data() + c * kTile);
+      walk_all(tile.data(), 1, n, out.data() + begin, kTileShift);
     });
     return out;
   }
 
   /// Votes of n points stored row-major (point i's features at rows[i * feature_count()]),
-  /// written to out[0..n), without copying them. Values must be finite.
+  /// written to out[0..n). Values must be finite. Thread-safe.
   void votes_of_rows(const float* rows, std::size_t n, std::uint8_t* out, int threads = 0) const {
     check_vote_width();
     const std::size_t cols = feature_count_;
     parallel_for((n + kTile - 1) / kTile, threads, [&](std::size_t t) {
       const std::size_t first = t * kTile, m = std::min(kTile, n - first);
       std::fill(out + first, out + first + m, std::uint8_t{0});
-      walk_all(rows + first * cols, cols, m, out + first);
+      // Transposed into a column-major tile, as in votes(): the walk's gathers then touch a
+      // quarter of the cache lines, which pays for the copy.
+      thread_local std::vector<float> tile;
+      tile.resize(kTile * cols);
+      for (std::size_t i = 0; i < m; ++i) {
+        const float* point = rows + (first + i) * cols;
+        for (std::size_t c = 0; c < cols; ++c) tile[c * kTile + i] = point[c];
+      }
+      walk_all(tile.data(), 1, m, out + first, kTileShift);
     });
   }
 
@@ -126,7 +132,8 @@ class Forest {
  private:
   // Points a tree walks before the next tree: 64 rows of 229 floats fit the L2 cache next to the
   // trees, and give the SIMD walk four registers in flight (measured faster than 32 and 256).
-  static constexpr std::size_t kTile = 64;
+  static constexpr unsigned kTileShift = 6;
+  static constexpr std::size_t kTile = std::size_t{1} << kTileShift;
 
   void check_vote_width() const {
     if (trees_.size() > 255) detail::fail("votes of more than 255 trees do not fit 8 bits");
