@@ -3,7 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#ifdef HANDSEG_TEST_VIDEOIO
+#include <opencv2/videoio.hpp>
+#endif
 
 #include "handseg/io/dataset.hpp"
 #include "support/run_cli.hpp"
@@ -39,6 +46,43 @@ TEST_F(CameraCli, LiveSegmentsGeneratedScenesAndScoresThem) {
   EXPECT_TRUE(has(o.output, "over the 4 frames with a hand")) << o.output;  // the reference frame has none
   EXPECT_EQ(files_in(path("live-synthetic")), 5u);
   EXPECT_TRUE(fs::exists(path("live-synthetic") / "000004_overlay.png"));
+}
+
+// The MJPG video `live --video` writes is one OpenCV reads back: every frame, its size, and
+// the overlay images' pixels up to JPEG's loss; no partial file is left.
+TEST_F(CameraCli, LiveWritesAVideoOpenCvReads) {
+  const fs::path video = path("live.avi");
+  const Outcome o = run("live " + model() + " --synthetic --synthetic-frames 5 --width 96 --height 72 --seed 3 --out " +
+                        path("live-video").string() + " --video " + video.string() + " --no-display");
+  ASSERT_EQ(o.status, 0) << o.output;
+  ASSERT_TRUE(fs::exists(video));
+  EXPECT_FALSE(fs::exists(video.string() + ".part"));
+#ifdef HANDSEG_TEST_VIDEOIO
+  cv::VideoCapture in(video.string(), cv::CAP_OPENCV_MJPEG);
+  ASSERT_TRUE(in.isOpened());
+  EXPECT_EQ(in.get(cv::CAP_PROP_FRAME_COUNT), 6);
+  std::vector<cv::Mat> overlays;
+  for (int i = 0; i < 6; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d_overlay.png", i);
+    overlays.push_back(cv::imread((path("live-video") / name).string()));
+  }
+  auto difference = [](const cv::Mat& a, const cv::Mat& b) { return cv::norm(a, b, cv::NORM_L1) / static_cast<double>(a.total() * 3); };
+  int frames = 0;
+  for (cv::Mat frame; in.read(frame) && frames < 6; ++frames) {
+    ASSERT_EQ(frame.size(), overlays[0].size());
+    const double own = difference(frame, overlays[static_cast<std::size_t>(frames)]);
+    EXPECT_LT(own, 12.0) << "frame " << frames << " (JPEG's loss on a small image with text)";
+    for (int j = 0; j < 6; ++j) {  // and it is that frame, not another
+      if (j != frames) {
+        EXPECT_LT(own, difference(frame, overlays[static_cast<std::size_t>(j)])) << "frame " << frames << " against " << j;
+      }
+    }
+  }
+  EXPECT_EQ(frames, 6);
+#else
+  GTEST_SKIP() << "OpenCV's videoio is not installed: the video was written but not read back";
+#endif
 }
 
 TEST_F(CameraCli, LiveReadsASessionFolderAndStopsAfterNFrames) {

@@ -15,6 +15,7 @@ add_executable(handseg_cli
   frame_source.cpp
   evaluation_report.cpp
   table_io.cpp
+  mjpeg_avi_writer.cpp
 )
 set_target_properties(handseg_cli PROPERTIES OUTPUT_NAME handseg)
 target_link_libraries(handseg_cli PRIVATE handseg::handseg)
@@ -23,14 +24,11 @@ if(TARGET handseg::openni2)
   target_link_libraries(handseg_cli PRIVATE handseg::openni2)
   target_compile_definitions(handseg_cli PRIVATE HANDSEG_HAS_OPENNI2)
 endif()
-# A window for `handseg live` and video files, where OpenCV has them (the library needs neither).
-find_package(OpenCV QUIET COMPONENTS highgui videoio)
+# A window for `handseg live`, where OpenCV has one (the library needs none). Videos are written
+# without OpenCV's videoio (mjpeg_avi_writer.hpp): it would load 101 more libraries at every start.
+find_package(OpenCV QUIET COMPONENTS highgui)
 if(OpenCV_highgui_FOUND)
   target_link_libraries(handseg_cli PRIVATE opencv_highgui)
   target_compile_definitions(handseg_cli PRIVATE HANDSEG_HAS_HIGHGUI)
-endif()
-if(OpenCV_videoio_FOUND)
-  target_link_libraries(handseg_cli PRIVATE opencv_videoio)
-  target_compile_definitions(handseg_cli PRIVATE HANDSEG_HAS_VIDEOIO)
 endif()
 handseg_warnings(handseg_cli)

@@ -11,12 +11,10 @@
 #ifdef HANDSEG_HAS_HIGHGUI
 #include <opencv2/highgui.hpp>
 #endif
-#ifdef HANDSEG_HAS_VIDEOIO
-#include <opencv2/videoio.hpp>
-#endif
 
 #include "cli.hpp"
 #include "frame_source.hpp"
+#include "mjpeg_avi_writer.hpp"
 #include "segmentation_model.hpp"
 #include "handseg/core/atomic_file.hpp"
 #include "handseg/eval/threshold_sweep.hpp"
@@ -80,16 +78,7 @@ int run_live(const std::vector<std::string>& args) {
   std::unique_ptr<Grabber> grabber = open_frame_source(a, log, /*allow_folder=*/true);
   const Segmenter segmenter(model, static_cast<int>(a.integer("threads", 0)));
   Segmenter::Workspace workspace;
-#ifdef HANDSEG_HAS_VIDEOIO
-  cv::VideoWriter video;  // written under a temporary name, renamed when complete
-  const fs::path video_path = a.get("video");
-  const fs::path video_temporary = video_path.parent_path() / (video_path.stem().string() + ".part" + video_path.extension().string());
-#endif
-  if (a.has("video")) {
-#ifndef HANDSEG_HAS_VIDEOIO
-    throw Error("--video: this handseg was built without OpenCV's videoio; use --out for images");
-#endif
-  }
+  std::unique_ptr<MjpegAviWriter> video;  // written under a temporary name, renamed when complete
   log(LogLevel::Info, "segmenting " + grabber->description() + (display ? " (press q or Esc in the window to stop)" : ""));
 
   cv::Mat previous_mask, previous_depth;
@@ -141,14 +130,10 @@ int run_live(const std::vector<std::string>& args) {
       std::snprintf(name, sizeof name, "%06lld_overlay.png", static_cast<long long>(g->index));
       write_image_atomically(out / name, view);
     }
-#ifdef HANDSEG_HAS_VIDEOIO
     if (a.has("video")) {
-      if (!video.isOpened() &&
-          !video.open(video_temporary.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30.0, view.size()))
-        throw Error(a.get("video") + ": cannot write a video here (MJPG in .avi is what OpenCV can always write)");
-      video.write(view);
+      if (!video) video = std::make_unique<MjpegAviWriter>(a.get("video"), view.size(), 30);
+      video->write(view);
     }
-#endif
 #ifdef HANDSEG_HAS_HIGHGUI
     if (display) {
       cv::imshow("handseg live", view);
@@ -167,14 +152,7 @@ int run_live(const std::vector<std::string>& args) {
       frames_at_report = frames;
     }
   }
-#ifdef HANDSEG_HAS_VIDEOIO
-  if (video.isOpened()) {
-    video.release();
-    std::error_code ec;
-    fs::rename(video_temporary, video_path, ec);
-    if (ec) throw Error(video_path.string() + ": cannot rename the finished video: " + ec.message());
-  }
-#endif
+  if (video) video->close();
   const double total = std::chrono::duration<double>(Clock::now() - start).count();
   std::printf("%lld frames in %.1f s: %.2f fps; %.0f ms segmenting per frame; %lld of them in the RoI of the previous frame\n",
               frames, total, total > 0 ? static_cast<double>(frames) / total : 0.0,
