@@ -2,6 +2,7 @@
 
 #include "table_io.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -200,9 +201,25 @@ void read_npy_rows(std::ifstream& in, const NpyInfo& info, std::size_t first, st
 
 void check_finite(const float* row_major, std::size_t size, std::size_t cols, std::size_t first_row,
                   const std::string& path) {
-  bool finite = true;  // one pass without a branch first: the error is rare
-  for (std::size_t i = 0; i < size; ++i) finite &= std::isfinite(row_major[i]);
-  if (finite) return;
+  // One pass without a branch first (the error is rare), on the bits: a float is not finite
+  // when its exponent is all ones. The compiler vectorises this; std::isfinite it did not, and
+  // the check was a tenth of `forest predict`.
+  // Large blocks are split over the cores: the check reads the whole table once.
+  std::atomic<std::uint32_t> not_finite{0};
+  auto scan = [&](std::size_t begin, std::size_t end) {
+    std::uint32_t found = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      std::uint32_t bits;
+      std::memcpy(&bits, row_major + i, sizeof bits);
+      found |= static_cast<std::uint32_t>((bits & 0x7f800000u) == 0x7f800000u);
+    }
+    not_finite |= found;
+  };
+  if (size < (std::size_t{1} << 20))
+    scan(0, size);
+  else
+    parallel_ranges(size, 0, scan);
+  if (!not_finite) return;
   for (std::size_t i = 0; i < size; ++i)
     if (!std::isfinite(row_major[i]))
       detail::fail(path, ": value at row ", first_row + i / cols, ", column ", i % cols, " is ", row_major[i],
