@@ -37,12 +37,20 @@ bool display_available() {
 #endif
 }
 
-// The area to segment next: the RoI of the previous mask's skin, grown by half its side so a
-// moving hand stays inside; the whole frame when the hand was lost.
+// The area to segment next: the RoI of the previous mask's largest skin region, grown by half
+// its side so a moving hand stays inside; the whole frame when the hand was lost.
 std::optional<cv::Rect> next_area(const cv::Mat& mask, const cv::Mat& depth, double focal_length) {
   if (mask.empty() || cv::countNonZero(mask) == 0) return std::nullopt;
+  // Only the largest skin region, the arm and hand: §3.4 starts at the lowest skin row and ends
+  // at the skin pixel farthest from it, so one false positive on a skin-colored object far from
+  // the hand would pull the RoI onto that object.
+  cv::Mat labels, stats, centroids;
+  const int regions = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  int largest = 1;
+  for (int i = 2; i < regions; ++i)
+    if (stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(largest, cv::CC_STAT_AREA)) largest = i;
   cv::Mat coded(mask.size(), CV_8U, cv::Scalar(mask_value::non_skin));
-  coded.setTo(mask_value::skin, mask);
+  coded.setTo(mask_value::skin, labels == largest);
   const auto roi = roi_from_mask(coded, depth, focal_length);
   if (!roi) return std::nullopt;
   const cv::Rect r = roi->rect;
