@@ -4,10 +4,32 @@
 #include <benchmark/benchmark.h>
 
 #include "benchmark_data.hpp"
+#include "handseg/features/complex_dft.hpp"
 #include "handseg/features/feature_set.hpp"
 
 namespace handseg::bench {
 namespace {
+
+// One inverse complex transform of (width, height), as the Gabor bank runs 24 a frame: this
+// build's ComplexDft (FFTW or OpenCV) against cv::dft, on one core. A 640x480 frame is
+// transformed at ComplexDft::fast_size(670 x 510).
+void BM_InverseDft(benchmark::State& state) {
+  const cv::Size size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  cv::Mat in(size, CV_32FC2), out;
+  cv::randu(in, -1.0, 1.0);
+  const ComplexDft dft(size);
+  for (auto _ : state) dft.inverse(in, out);
+  state.SetLabel(ComplexDft::backend());
+}
+BENCHMARK(BM_InverseDft)->Args({720, 512})->Args({675, 512})->Args({640, 512})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_InverseDft_OpenCv(benchmark::State& state) {
+  const cv::Size size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  cv::Mat in(size, CV_32FC2), out;
+  cv::randu(in, -1.0, 1.0);
+  for (auto _ : state) cv::dft(in, out, cv::DFT_COMPLEX_OUTPUT | cv::DFT_INVERSE);
+}
+BENCHMARK(BM_InverseDft_OpenCv)->Args({720, 512})->Args({675, 512})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_PrepareAllPlanes(benchmark::State& state) {
   const Frame frame = vga_frame();

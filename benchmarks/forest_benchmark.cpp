@@ -4,10 +4,12 @@
 
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
 #include <map>
 
 #include "benchmark_data.hpp"
 #include "handseg/forest/forest_trainer.hpp"
+#include "handseg/io/model_file.hpp"
 
 namespace handseg::bench {
 namespace {
@@ -70,6 +72,22 @@ void BM_Votes307200_handseg(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * 307200);
 }
 BENCHMARK(BM_Votes307200_handseg)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Loading the 200k-point forest's model file (1.25M nodes, 15 MB), as `forest predict` does.
+void BM_LoadModel(benchmark::State& state) {
+  Model model;
+  std::vector<std::string> names;
+  for (std::size_t c = 0; c < our_forest().feature_count(); ++c) names.push_back("c" + std::to_string(c));
+  model.features = FeatureSpace::tabular(names);
+  for (std::size_t c = 0; c < names.size(); ++c) model.selected.push_back(static_cast<std::uint16_t>(c));
+  model.forest = our_forest();
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "handseg_benchmark_load.model";
+  save_model(model, path);
+  for (auto _ : state) benchmark::DoNotOptimize(load_model(path).forest.node_count());
+  std::filesystem::remove(path);
+  state.counters["nodes"] = static_cast<double>(model.forest.node_count());
+}
+BENCHMARK(BM_LoadModel)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Votes307200_OpenCvRTrees(benchmark::State& state) {
   const auto& rtrees = their_forest();

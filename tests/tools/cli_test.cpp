@@ -199,14 +199,23 @@ TEST_F(Cli, NpyTablesPredictLikeCsv) {
   EXPECT_EQ(bad.status, 1);
   EXPECT_TRUE(has(bad.output, "row 123, column 1")) << bad.output;
   EXPECT_FALSE(fs::exists(path("npy_never.npy")));
-  // A table of over 2^20 values is checked on every core: the error still names the value.
-  write_npy(path("npy_large_nan.npy"), 4400, 240, false,
-            [](std::size_t r, std::size_t c) { return r == 4000 && c == 7 ? INFINITY : double(r % 7 + c); });
+  // A table of over 2^20 values is checked on every core: the error still names the value, when
+  // training (its quantile sample) and when predicting.
+  auto wide = [](std::size_t r, std::size_t c) { return r == 4000 && c == 7 ? INFINITY : double((r + c) % 7); };
+  write_npy(path("npy_large_nan.npy"), 4400, 240, false, wide);
   const Outcome large = run("forest train " + path("npy_large_nan.npy").string() + " --labels " + path("npy_labels.npy").string() +
                             " --model " + path("npy_never.model").string() + " --quiet");
   EXPECT_EQ(large.status, 1);
   EXPECT_TRUE(has(large.output, "row 4000, column 7 is inf")) << large.output;
   EXPECT_FALSE(fs::exists(path("npy_never.model")));
+  write_npy(path("npy_wide.npy"), rows, 240, false, wide);  // 300 clean rows of the same width
+  ASSERT_EQ(run("forest train " + path("npy_wide.npy").string() + " --labels " + path("npy_labels.npy").string() + " --model " +
+                path("npy_wide.model").string() + " --trees 2 --quiet").status, 0);
+  const Outcome predicted = run("forest predict " + path("npy_wide.model").string() + " " + path("npy_large_nan.npy").string() +
+                                " --out " + path("npy_never.npy").string());
+  EXPECT_EQ(predicted.status, 1);
+  EXPECT_TRUE(has(predicted.output, "row 4000, column 7 is inf")) << predicted.output;
+  EXPECT_FALSE(fs::exists(path("npy_never.npy")));
 }
 
 TEST_F(Cli, TabularForestRoundTrip) {

@@ -84,7 +84,7 @@ int predict(const Arguments& a) {
     std::vector<std::uint8_t> votes(info.rows, 0);
     for_npy_chunks(data, 1 << 16, [&](std::size_t first, std::size_t count, const float* rows) {
       model.forest.votes_of_rows(rows, count, votes.data() + first, threads);
-    });
+    }, threads);
     write_votes(a.get("out"), votes);
     return 0;
   } else {

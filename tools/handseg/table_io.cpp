@@ -200,7 +200,7 @@ void read_npy_rows(std::ifstream& in, const NpyInfo& info, std::size_t first, st
 }
 
 void check_finite(const float* row_major, std::size_t size, std::size_t cols, std::size_t first_row,
-                  const std::string& path) {
+                  const std::string& path, int threads = 1) {
   // One pass without a branch first (the error is rare), on the bits: a float is not finite
   // when its exponent is all ones. The compiler vectorises this; std::isfinite it did not, and
   // the check was a tenth of `forest predict`.
@@ -218,7 +218,7 @@ void check_finite(const float* row_major, std::size_t size, std::size_t cols, st
   if (size < (std::size_t{1} << 20))
     scan(0, size);
   else
-    parallel_ranges(size, 0, scan);
+    parallel_ranges(size, threads, scan);
   if (!not_finite) return;
   for (std::size_t i = 0; i < size; ++i)
     if (!std::isfinite(row_major[i]))
@@ -292,7 +292,8 @@ FeatureMatrix read_npy(const std::string& path) {
 }
 
 void for_npy_chunks(const std::string& path, std::size_t chunk_rows,
-                    const std::function<void(std::size_t, std::size_t, const float*)>& each) {
+                    const std::function<void(std::size_t, std::size_t, const float*)>& each, int threads,
+                    bool check_values) {
   const NpyInfo info = read_npy_header(path);
   // float32 in C order is used where it lies in the mapped file: no copy.
   if (info.type == 'f' && info.item == 4 && !info.fortran && info.data_offset % alignof(float) == 0) {
@@ -304,7 +305,7 @@ void for_npy_chunks(const std::string& path, std::size_t chunk_rows,
         const std::size_t begin = info.data_offset + first * info.cols * 4, end = begin + count * info.cols * 4;
         file.populate(begin, end);
         const float* rows = values + first * info.cols;
-        check_finite(rows, count * info.cols, info.cols, first, path);
+        if (check_values) check_finite(rows, count * info.cols, info.cols, first, path, threads);
         each(first, count, rows);
         file.release(begin, end);
       }
@@ -316,7 +317,7 @@ void for_npy_chunks(const std::string& path, std::size_t chunk_rows,
   for (std::size_t first = 0; first < info.rows; first += chunk_rows) {
     const std::size_t count = std::min(chunk_rows, info.rows - first);
     read_npy_rows(in, info, first, count, block, path);
-    check_finite(block, info.cols, first, path);
+    if (check_values) check_finite(block.data(), block.size(), info.cols, first, path, threads);
     each(first, count, block.data());
   }
 }
@@ -338,16 +339,20 @@ BinnedMatrix read_npy_binned(const std::string& path, const BinningParameters& b
     }
   } else {
     std::size_t next = 0;
+    // Only the sampled rows are checked here (quantiles of a NaN are undefined); the binning
+    // pass below checks every value.
     for_npy_chunks(path, chunk, [&](std::size_t first, std::size_t count, const float* block) {
       std::size_t stop = next;
       while (stop < rows.size() && rows[stop] < first + count) ++stop;
+      for (std::size_t i = next; i < stop; ++i)
+        check_finite(block + (rows[i] - first) * info.cols, info.cols, info.cols, rows[i], path);
       // Transposed in tiles of 64 rows, which stay in cache while every column takes its part.
       for (std::size_t tile = next; tile < stop; tile += 64)
         for (std::size_t c = 0; c < info.cols; ++c)
           for (std::size_t i = tile; i < std::min(stop, tile + 64); ++i)
             sample.column(c)[i] = block[(rows[i] - first) * info.cols + c];
       next = stop;
-    });
+    }, threads, /*check_values=*/false);
   }
   BinnedMatrix binned(info.rows, quantile_edges(sample, binning.max_bins, threads));
   sample = FeatureMatrix();
@@ -355,7 +360,7 @@ BinnedMatrix read_npy_binned(const std::string& path, const BinningParameters& b
     parallel_ranges(count, threads, [&](std::size_t begin, std::size_t end) {
       binned.set_rows(first + begin, end - begin, [&](std::size_t r, std::size_t c) { return block[(begin + r) * info.cols + c]; });
     });
-  });
+  }, threads);
   return binned;
 }
 

@@ -36,9 +36,11 @@ NpyInfo read_npy_header(const std::string& path);
 FeatureMatrix read_npy(const std::string& path);
 
 /// Calls each(first_row, count, rows) for consecutive chunks of a .npy matrix, rows row-major
-/// floats, every value checked finite (the error names the row).
+/// floats, every value checked finite on `threads` threads (the error names the row) unless
+/// `check_values` is false.
 void for_npy_chunks(const std::string& path, std::size_t chunk_rows,
-                    const std::function<void(std::size_t, std::size_t, const float*)>& each);
+                    const std::function<void(std::size_t, std::size_t, const float*)>& each, int threads = 0,
+                    bool check_values = true);
 
 /// Bins a .npy matrix chunk by chunk, without holding its floats: edges from a subsample of rows.
 BinnedMatrix read_npy_binned(const std::string& path, const BinningParameters& binning, int threads);

@@ -181,12 +181,12 @@ class GaborBank {
     constexpr std::size_t kept_sizes = 4;
     auto& cache = out.gabor_spectra;
     for (std::size_t i = 0; i < cache.size(); ++i)
-      if (cache[i].size == size && cache[i].half_size == parameters_.half_size) {
+      if (cache[i].dft->size() == size && cache[i].half_size == parameters_.half_size) {
         std::rotate(cache.begin(), cache.begin() + static_cast<std::ptrdiff_t>(i), cache.begin() + static_cast<std::ptrdiff_t>(i) + 1);
         return cache.front();
       }
     if (cache.size() >= kept_sizes) cache.pop_back();
-    cache.insert(cache.begin(), GaborSpectra{size, parameters_.half_size, std::make_shared<const ComplexDft>(size),
+    cache.insert(cache.begin(), GaborSpectra{parameters_.half_size, std::make_shared<const ComplexDft>(size),
                                              std::vector<cv::Mat>(kSize / 2)});
     return cache.front();
   }

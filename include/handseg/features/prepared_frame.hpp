@@ -45,9 +45,8 @@ struct FeatureDescriptor {
 
 /// The Gabor kernels' spectra for transforms of one size, and that size's transform.
 struct GaborSpectra {
-  cv::Size size;
   int half_size = -1;
-  std::shared_ptr<const ComplexDft> dft;
+  std::shared_ptr<const ComplexDft> dft;  // its size is the transforms' size
   std::vector<cv::Mat> spectra;  // per (scale, orientation), times 1/N; empty until first needed
 };
 

@@ -57,14 +57,8 @@ class Forest {
       detail::fail("the data has ", x.cols, " features but the forest was trained on ", feature_count_);
     check_vote_width();
     std::vector<std::uint8_t> out(x.rows, 0);
-    // Tiles of 64 points copied column-major (feature f of point i at tile[f * 64 + i]: the
-    // lanes of a gather then share cache lines), each tree walked over the whole tile before the
-    // next (its hot nodes stay cached).
-    parallel_for((x.rows + kTile - 1) / kTile, threads, [&](std::size_t t) {
-      const std::size_t begin = t * kTile, n = std::min(x.rows, begin + kTile) - begin;
-      std::vector<float> tile(kTile * x.cols);
-      for (std::size_t c = 0; c < x.cols; ++c) std::copy_n(x.column(c) + begin, n, tile.data() + c * kTile);
-      walk_all(tile.data(), 1, n, out.data() + begin, kTileShift);
+    votes_of_tiles(x.rows, out.data(), threads, [&](std::size_t first, std::size_t m, float* tile) {
+      for (std::size_t c = 0; c < x.cols; ++c) std::copy_n(x.column(c) + first, m, tile + c * kTile);
     });
     return out;
   }
@@ -74,18 +68,12 @@ class Forest {
   void votes_of_rows(const float* rows, std::size_t n, std::uint8_t* out, int threads = 0) const {
     check_vote_width();
     const std::size_t cols = feature_count_;
-    parallel_for((n + kTile - 1) / kTile, threads, [&](std::size_t t) {
-      const std::size_t first = t * kTile, m = std::min(kTile, n - first);
-      std::fill(out + first, out + first + m, std::uint8_t{0});
-      // Transposed into a column-major tile, as in votes(): the walk's gathers then touch a
-      // quarter of the cache lines, which pays for the copy.
-      thread_local std::vector<float> tile;
-      tile.resize(kTile * cols);
+    std::fill(out, out + n, std::uint8_t{0});
+    votes_of_tiles(n, out, threads, [&](std::size_t first, std::size_t m, float* tile) {
       for (std::size_t i = 0; i < m; ++i) {
         const float* point = rows + (first + i) * cols;
         for (std::size_t c = 0; c < cols; ++c) tile[c * kTile + i] = point[c];
       }
-      walk_all(tile.data(), 1, m, out + first, kTileShift);
     });
   }
 
@@ -134,6 +122,21 @@ class Forest {
   // trees, and give the SIMD walk four registers in flight (measured faster than 32 and 256).
   static constexpr unsigned kTileShift = 6;
   static constexpr std::size_t kTile = std::size_t{1} << kTileShift;
+
+  // Tiles of 64 points filled column-major by fill(first, m, tile) (feature f of point i at
+  // tile[f * 64 + i]: the lanes of a gather then share cache lines, which pays for the copy),
+  // each tree walked over the whole tile before the next (its hot nodes stay cached); votes
+  // added to out[0..n).
+  template <class Fill>
+  void votes_of_tiles(std::size_t n, std::uint8_t* out, int threads, Fill&& fill) const {
+    parallel_for((n + kTile - 1) / kTile, threads, [&](std::size_t t) {
+      const std::size_t first = t * kTile, m = std::min(kTile, n - first);
+      thread_local std::vector<float> tile;
+      tile.resize(kTile * feature_count_);
+      fill(first, m, tile.data());
+      walk_all(tile.data(), 1, m, out + first, kTileShift);
+    });
+  }
 
   void check_vote_width() const {
     if (trees_.size() > 255) detail::fail("votes of more than 255 trees do not fit 8 bits");
