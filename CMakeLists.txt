@@ -44,6 +44,7 @@ endif()
 # The library: headers, plus a compiled part for file formats, training and data generation.
 add_library(handseg
   src/forest_trainer.cpp
+  src/simd_tile_walk.cpp
   src/simd_walk.cpp
   src/simd_depth_features.cpp
   src/complex_dft.cpp

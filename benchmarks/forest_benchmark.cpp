@@ -73,6 +73,17 @@ void BM_Votes307200_handseg(benchmark::State& state) {
 }
 BENCHMARK(BM_Votes307200_handseg)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The same with the tiles walked in lock-step, point by point: these rows are random points of
+// many frames, where neighbouring rows share few paths (the tile walk's worst case).
+void BM_Votes307200_LockStep(benchmark::State& state) {
+  Forest forest = our_forest();
+  forest.select_tile_walk(false);
+  held_out();  // made outside the timing
+  for (auto _ : state) benchmark::DoNotOptimize(forest.votes(held_out().x).data());
+  state.SetItemsProcessed(state.iterations() * 307200);
+}
+BENCHMARK(BM_Votes307200_LockStep)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // Loading the 200k-point forest's model file (1.25M nodes, 15 MB), as `forest predict` does.
 void BM_LoadModel(benchmark::State& state) {
   Model model;

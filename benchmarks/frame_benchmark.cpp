@@ -154,21 +154,43 @@ void BM_FramePrecomputedVotes(benchmark::State& state) {
 }
 BENCHMARK(BM_FramePrecomputedVotes)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The same with each walk: 0 scalar, 1 AVX2, 2 AVX-512 (skipped where the CPU lacks it).
+// The same with each walk: 0 scalar, 1 AVX2, 2 AVX-512 (skipped where the CPU lacks it), and
+// the tiles of 64 walked point by point in lock-step (0) or node by node as a mask (1).
 void BM_FrameWalkKernel(benchmark::State& state) {
   setup();  // made once per run, outside the timing
   Forest forest = setup().model.forest;
   const auto kernel = static_cast<Forest::WalkKernel>(state.range(0));
-  if (!forest.can_walk_with(kernel)) {
+  const bool tile_walk = state.range(1) != 0;
+  if (!forest.can_walk_with(kernel) || (tile_walk && kernel == Forest::WalkKernel::Scalar)) {
     state.SkipWithError("this CPU lacks the kernel");
     return;
   }
   forest.select_walk(kernel);
+  forest.select_tile_walk(tile_walk);
   const cv::Mat& m = setup().frame_features;
   std::vector<std::uint8_t> votes(static_cast<std::size_t>(m.rows));
   for (auto _ : state) forest.votes_of_rows(m.ptr<float>(0), votes.size(), votes.data());
 }
-BENCHMARK(BM_FrameWalkKernel)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FrameWalkKernel)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Args({2, 0})
+    ->Args({2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The traversal with the tiles walked in lock-step, point by point, as before the tile walk.
+void BM_FrameTraversalLockStep(benchmark::State& state) {
+  setup();  // made once per run, outside the timing
+  Model model = setup().model;
+  model.forest.select_tile_walk(false);
+  const Segmenter lock_step(model, 0);
+  Segmenter::Workspace w;
+  lock_step.prepare(setup().frame, w);
+  for (auto _ : state) benchmark::DoNotOptimize(lock_step.prepared_votes(setup().frame, w).data);
+}
+BENCHMARK(BM_FrameTraversalLockStep)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_FrameTraversalRoi(benchmark::State& state) {
   setup();  // made once per run, outside the timing

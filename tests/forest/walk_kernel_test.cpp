@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "handseg/forest/forest_trainer.hpp"
 #include "support/synthetic_tables.hpp"
@@ -60,37 +61,68 @@ TEST(WalkKernel, EveryKernelGivesTheScalarVotesAndDecisions) {
   if (kernels_compared == 0) GTEST_SKIP() << "this CPU runs the scalar walk only";
 }
 
-// Column-major blocks of 2^5 points (feature f of point i at block[f * 32 + i], as the segmenter's
-// tiles are) give every kernel the votes and decisions of the row-major table.
-TEST(WalkKernel, ColumnMajorBlocksGiveTheRowMajorVotes) {
+// Column-major blocks of 2^5 and 2^6 points (feature f of point i at block[(f << shift) + i], as the
+// segmenter's tiles are) give every kernel the votes and decisions of the row-major table: blocks
+// of 64 walk by the tile walk (node by node, the block's points as a mask) and by the lock-step
+// walk, with early exit at several thresholds. Values on a coarse grid, as above. Unrelated rows
+// make the tile walk hand over to the lock-step walk after its first trees; rows in runs of 16
+// copies (like neighbouring pixels) keep it to the end.
+class ColumnMajorBlocks : public ::testing::TestWithParam<bool> {};
+
+TEST_P(ColumnMajorBlocks, GiveTheRowMajorVotes) {
   auto train = testing::informative_table(3000, 4, 300, 21);
   auto test = testing::informative_table(1013, 4, 300, 22);
+  for (FeatureMatrix* x : {&train.x, &test.x})
+    for (std::size_t c = 0; c < x->cols; ++c)
+      for (std::size_t r = 0; r < x->rows; ++r) x->column(c)[r] = std::round(x->column(c)[r] * 2.f) / 2.f;
+  if (GetParam()) {
+    FeatureMatrix runs(test.x.rows, test.x.cols);
+    for (std::size_t c = 0; c < test.x.cols; ++c)
+      for (std::size_t r = 0; r < test.x.rows; ++r) runs.column(c)[r] = test.x.column(c)[r / 16];
+    test.x = runs;
+  }
   ForestParameters p;
   p.trees = 25;
   p.threads = 2;
   Forest forest = ForestTrainer(p).train(train.x, train.y).forest;
+  forest.select_walk(Forest::WalkKernel::Scalar);
   const std::vector<std::uint8_t> expected = forest.votes(test.x, 2);
-  constexpr unsigned shift = 5;
-  constexpr std::size_t block = std::size_t{1} << shift;
   const std::size_t n = test.x.rows, F = test.x.cols;
+  int tile_walks = 0;
   for (const auto kernel : {Forest::WalkKernel::Scalar, Forest::WalkKernel::Avx2, Forest::WalkKernel::Avx512}) {
     if (!forest.can_walk_with(kernel)) continue;
     forest.select_walk(kernel);
-    std::vector<std::uint8_t> votes(n, 0), skin(block), scratch(block);
-    std::vector<std::uint32_t> active(block);
-    std::vector<float> values(F * block);
-    for (std::size_t first = 0; first < n; first += block) {
-      const std::size_t k = std::min(block, n - first);
-      for (std::size_t f = 0; f < F; ++f)
-        for (std::size_t i = 0; i < k; ++i) values[f * block + i] = test.x.column(f)[first + i];
-      forest.walk_all(values.data(), 1, k, votes.data() + first, shift);
-      forest.decide(k, 12, skin.data(), scratch.data(), active.data(), values.data(), 1, shift);
-      for (std::size_t i = 0; i < k; ++i)
-        ASSERT_EQ(skin[i], expected[first + i] > 12 ? 1 : 0) << "point " << first + i << ", kernel " << int(kernel);
+    for (const bool tile_walk : {false, true}) {
+      if (tile_walk && kernel == Forest::WalkKernel::Scalar) continue;
+      forest.select_tile_walk(tile_walk);
+      tile_walks += tile_walk;
+      for (const unsigned shift : {5u, 6u}) {
+        const std::size_t block = std::size_t{1} << shift;
+        const std::string what = "kernel " + std::to_string(int(kernel)) + ", tile walk " + std::to_string(tile_walk) +
+                                 ", blocks of " + std::to_string(block);
+        std::vector<std::uint8_t> votes(n, 0), skin(block), scratch(block);
+        std::vector<std::uint32_t> active(block);
+        std::vector<float> values(F * block);
+        for (std::size_t first = 0; first < n; first += block) {
+          const std::size_t k = std::min(block, n - first);
+          for (std::size_t f = 0; f < F; ++f)
+            for (std::size_t i = 0; i < k; ++i) values[f * block + i] = test.x.column(f)[first + i];
+          forest.walk_all(values.data(), 1, k, votes.data() + first, shift);
+          for (const int threshold : {0, 7, 12, 24, 25}) {
+            forest.decide(k, threshold, skin.data(), scratch.data(), active.data(), values.data(), 1, shift);
+            for (std::size_t i = 0; i < k; ++i)
+              ASSERT_EQ(skin[i], expected[first + i] > threshold ? 1 : 0)
+                  << "point " << first + i << ", threshold " << threshold << ", " << what;
+          }
+        }
+        EXPECT_EQ(votes, expected) << what;
+      }
     }
-    EXPECT_EQ(votes, expected) << "kernel " << int(kernel);
   }
+  if (tile_walks == 0) GTEST_SKIP() << "this CPU runs the scalar walk only";
 }
+INSTANTIATE_TEST_SUITE_P(WalkKernel, ColumnMajorBlocks, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "InRunsOfCopies" : "OfUnrelatedRows"; });
 
 // A node packs feature and right child in 32 bits; a forest too wide for that walks scalar.
 TEST(WalkKernel, AForestThatDoesNotPackWalksScalar) {

@@ -10,6 +10,7 @@
 #include "handseg/core/huge_page_allocator.hpp"
 #include "handseg/core/parallel.hpp"
 #include "handseg/forest/feature_matrix.hpp"
+#include "handseg/forest/simd_tile_walk.hpp"
 #include "handseg/forest/simd_walk.hpp"
 #include "handseg/forest/tree.hpp"
 
@@ -51,6 +52,18 @@ class Forest {
     simd_ = static_cast<detail::SimdWalk>(kernel);
   }
 
+  /// Whether column-major tiles of 64 points (as votes(), votes_of_rows() and the segmenter make)
+  /// walk node by node with the tile's points as a bit mask (detail::simd_tile_walk; the default
+  /// wherever a SIMD walk runs), or point by point in lock-step. Both give the same votes.
+  bool tile_walk() const { return tile_walk_ && simd_ != detail::SimdWalk::None; }
+  /// Chooses between them (for tests and benchmarks); an error when the tile walk is asked for
+  /// where it cannot run (the scalar kernel, trees over 63 levels, leaf classes other than 0 and 1).
+  void select_tile_walk(bool on) {
+    if (on && !(tile_walkable_ && simd_ != detail::SimdWalk::None))
+      detail::fail("forest: this forest or walk kernel cannot walk tiles node by node");
+    tile_walk_ = on && tile_walkable_;
+  }
+
   /// Votes of every row of `x`. Thread-safe; `threads` <= 0 uses every core.
   std::vector<std::uint8_t> votes(const FeatureMatrix& x, int threads = 0) const {
     if (x.cols != feature_count_)
@@ -83,11 +96,16 @@ class Forest {
   /// points has stride 1 and shift s. Values must be finite; every index < 2^31.
   void walk_all(const float* rows, std::size_t stride, std::size_t m, std::uint8_t* votes,
                 unsigned feature_shift = 0) const {
+    std::size_t walked = 0;
+    if (walks_tile(m, stride, feature_shift)) {
+      walked = walk_tile(rows, m, -1, votes, nullptr, nullptr);
+      if (walked == spans_.size()) return;
+    }
     std::uint32_t ids[kTile];
     for (std::size_t first = 0; first < m; first += kTile) {
       const std::size_t k = std::min(kTile, m - first);
       for (std::size_t i = 0; i < k; ++i) ids[i] = static_cast<std::uint32_t>(i);
-      for (std::size_t t = 0; t < spans_.size(); ++t)
+      for (std::size_t t = walked; t < spans_.size(); ++t)
         walk_tree(t, rows + first * stride, stride, feature_shift, ids, k, votes + first);
     }
   }
@@ -104,7 +122,10 @@ class Forest {
       votes[i] = 0;
       if (trees > threshold && threshold >= 0) active[m++] = static_cast<std::uint32_t>(i);
     }
-    for (int t = 0; t < trees && m > 0; ++t) {
+    int walked = 0;
+    if (m > 0 && walks_tile(n, stride, feature_shift))
+      walked = static_cast<int>(walk_tile(rows, n, threshold, votes, active, &m));
+    for (int t = walked; t < trees && m > 0; ++t) {
       walk_tree(static_cast<std::size_t>(t), rows, stride, feature_shift, active, m, votes);
       const int remaining = trees - t - 1;
       std::size_t kept = 0;
@@ -137,6 +158,45 @@ class Forest {
       walk_all(tile.data(), 1, m, out + first, kTileShift);
     });
   }
+
+  // Whether a block of m points walks by the tile walk: a column-major tile of at most 64.
+  bool walks_tile(std::size_t m, std::size_t stride, unsigned feature_shift) const {
+    return tile_walk() && m > 0 && m <= kTile && stride == 1 &&
+           feature_shift == detail::kTileWalkShift;
+  }
+
+  // The tile walk's first trees measure how coherent a tile is: past kCoherentVisits node visits
+  // a tree on average (rows of unrelated points), the rest walk in lock-step, which was 2.7x
+  // faster there; a frame's tiles visit about 25 nodes a tree and walk node by node 2x faster.
+  static constexpr std::size_t kProbeTrees = 2, kCoherentVisits = 120;
+
+  // Walks a column-major tile of m <= 64 points by the tile walk (threshold >= 0: with early
+  // exit, the points still walking written to active[0..*kept) afterwards); returns how many of
+  // the first trees it walked: all of them, or kProbeTrees where the tile is not coherent.
+  std::size_t walk_tile(const float* tile, std::size_t m, int threshold, std::uint8_t* votes, std::uint32_t* active,
+                        std::size_t* kept) const {
+    alignas(64) std::uint8_t tile_votes[kTile] = {};
+    std::copy_n(votes, m, tile_votes);
+    const std::size_t trees = spans_.size(), probe = std::min(kProbeTrees, trees);
+    detail::TileWalkResult r = detail::simd_tile_walk(simd_, packed_nodes_.data(), leaf_class_.data(), spans_.data(),
+                                                      probe, trees - probe, feature_bits_, tile, points_mask(m),
+                                                      threshold, tile_votes);
+    std::size_t walked = probe;
+    if (probe < trees && r.visits <= probe * kCoherentVisits) {
+      r = detail::simd_tile_walk(simd_, packed_nodes_.data(), leaf_class_.data(), spans_.data() + probe, trees - probe,
+                                 0, feature_bits_, tile, r.points, threshold, tile_votes);
+      walked = trees;
+    }
+    std::copy_n(tile_votes, m, votes);
+    if (kept) {
+      *kept = 0;
+      for (std::size_t i = 0; i < m; ++i)
+        if (r.points >> i & 1u) active[(*kept)++] = static_cast<std::uint32_t>(i);
+    }
+    return walked;
+  }
+
+  static std::uint64_t points_mask(std::size_t m) { return m >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << m) - 1u; }
 
   void check_vote_width() const {
     if (trees_.size() > 255) detail::fail("votes of more than 255 trees do not fit 8 bits");
@@ -213,10 +273,7 @@ class Forest {
     std::uint32_t right(std::uint32_t i) const { return nodes[i].packed >> bits; }
     std::uint8_t leaf_class(std::uint32_t i) const { return leaf[i]; }
   };
-  struct TreeSpan {
-    std::size_t first = 0;  // the tree's root in the node buffer; child indices count from it
-    int depth = 0;
-  };
+  using TreeSpan = detail::TreeSpan;
 
   // The trees for inference, all in one buffer: packed (8 bytes a node, for the SIMD walk and,
   // when chosen, the scalar one) when the CPU has a SIMD walk and every tree's feature and right
@@ -236,6 +293,12 @@ class Forest {
     // Without a SIMD walk, the scalar walk reads 12-byte nodes: decoding packed ones cost it
     // about a sixth of its time.
     packable_ = packable_ && simd_ != detail::SimdWalk::None;
+    tile_walkable_ = packable_;
+    for (const auto& tree : trees_) {
+      tile_walkable_ = tile_walkable_ && tree.depth() <= detail::kTileWalkMaxDepth;
+      for (const TreeNode& n : tree.nodes) tile_walkable_ = tile_walkable_ && (!n.is_leaf() || n.leaf_class() <= 1);
+    }
+    tile_walk_ = tile_walkable_;
     packed_nodes_.clear();
     leaf_class_.clear();
     wide_nodes_.clear();
@@ -293,6 +356,8 @@ class Forest {
   std::vector<WideNode, detail::HugePageAllocator<WideNode>> wide_nodes_;
   unsigned feature_bits_ = 1;
   bool packable_ = false;
+  bool tile_walkable_ = false;  // whether detail::simd_tile_walk can walk these trees
+  bool tile_walk_ = false;      // and whether column-major tiles of 64 walk by it
   detail::SimdWalk simd_ = detail::SimdWalk::None;
   std::size_t feature_count_ = 0;
 };

@@ -43,4 +43,10 @@ void simd_walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* lea
                int depth, unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift,
                const std::uint32_t* ids, std::size_t m, std::uint8_t* votes);
 
+/// Where a tree's nodes start in a forest's node buffer (child indices count from there), and its depth.
+struct TreeSpan {
+  std::size_t first = 0;
+  int depth = 0;
+};
+
 }  // namespace handseg::detail

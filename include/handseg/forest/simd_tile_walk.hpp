@@ -1,0 +1,39 @@
+#pragma once
+// The tree walk over a tile of 64 neighbouring points, node by node: the points at a node are a
+// 64-bit mask, and a split compares its feature's 64 values (contiguous in a column-major tile)
+// with its threshold, so a step loads no point's node and gathers nothing. Neighbouring pixels
+// mostly take the same path: a tree of ~600 nodes visits about 25 of them per tile of a frame,
+// where the lock-step walk (simd_walk.hpp) takes ~10 dependent gathers per point. Chosen at run
+// time like simd_walk; the tests compare it with the scalar walk.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "handseg/forest/simd_walk.hpp"
+
+namespace handseg::detail {
+
+/// The tile: 64 points column-major, feature f of point i at tile[(f << kTileWalkShift) + i].
+constexpr unsigned kTileWalkShift = 6;
+constexpr std::size_t kTileWalkPoints = std::size_t{1} << kTileWalkShift;
+/// Trees deeper than this walk by simd_walk instead (the walk keeps a pending node per level).
+constexpr int kTileWalkMaxDepth = 63;
+
+/// What a tile walk leaves: the points still walking (with early exit: those not settled) and
+/// the nodes it visited (the caller's measure of how coherent the tile is).
+struct TileWalkResult {
+  std::uint64_t points;
+  std::size_t visits;
+};
+
+/// Adds the vote of every tree spans[0..trees) to votes[i] for the points i of one tile whose
+/// bit is set in `points`. With threshold >= 0, a point leaves after a tree once its side of
+/// [votes > threshold] is settled, counting `later_trees` more trees to come after these (exact
+/// early exit: its votes stop there, its side is final). Leaf classes must be 0 or 1, trees at
+/// most kTileWalkMaxDepth deep, and `kernel` not None.
+TileWalkResult simd_tile_walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* leaf_class,
+                              const TreeSpan* spans, std::size_t trees, std::size_t later_trees, unsigned feature_bits,
+                              const float* tile, std::uint64_t points, int threshold,
+                              std::uint8_t votes[kTileWalkPoints]);
+
+}  // namespace handseg::detail
