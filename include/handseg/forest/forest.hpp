@@ -70,8 +70,15 @@ class Forest {
       detail::fail("the data has ", x.cols, " features but the forest was trained on ", feature_count_);
     check_vote_width();
     std::vector<std::uint8_t> out(x.rows, 0);
-    votes_of_tiles(x.rows, out.data(), threads, [&](std::size_t first, std::size_t m, float* tile) {
+    // Tiles of 64 points, column-major (feature f of point i at tile[f * 64 + i]): the tile walk
+    // reads a feature's values with contiguous loads, the lock-step walk's gathers share lines.
+    // (Reading the matrix's columns in place was 1.5x slower on unrelated rows: the walk then
+    // waits on their first reads, which the copy streams.)
+    parallel_for((x.rows + kTile - 1) / kTile, threads, [&](std::size_t t) {
+      const std::size_t first = t * kTile, m = std::min(kTile, x.rows - first);
+      float* tile = scratch_tile();
       for (std::size_t c = 0; c < x.cols; ++c) std::copy_n(x.column(c) + first, m, tile + c * kTile);
+      walk_all(tile, 1, m, out.data() + first, kTileShift);
     });
     return out;
   }
@@ -82,11 +89,14 @@ class Forest {
     check_vote_width();
     const std::size_t cols = feature_count_;
     std::fill(out, out + n, std::uint8_t{0});
-    votes_of_tiles(n, out, threads, [&](std::size_t first, std::size_t m, float* tile) {
+    parallel_for((n + kTile - 1) / kTile, threads, [&](std::size_t t) {
+      const std::size_t first = t * kTile, m = std::min(kTile, n - first);
+      float* tile = scratch_tile();
       for (std::size_t i = 0; i < m; ++i) {
         const float* point = rows + (first + i) * cols;
         for (std::size_t c = 0; c < cols; ++c) tile[c * kTile + i] = point[c];
       }
+      walk_all(tile, 1, m, out + first, kTileShift);
     });
   }
 
@@ -96,16 +106,15 @@ class Forest {
   /// points has stride 1 and shift s. Values must be finite; every index < 2^31.
   void walk_all(const float* rows, std::size_t stride, std::size_t m, std::uint8_t* votes,
                 unsigned feature_shift = 0) const {
-    std::size_t walked = 0;
-    if (walks_tile(m, stride, feature_shift)) {
-      walked = walk_tile(rows, m, -1, votes, nullptr, nullptr);
-      if (walked == spans_.size()) return;
+    if (is_tile(m, stride, feature_shift)) {
+      walk_tile(rows, m, -1, votes);
+      return;
     }
     std::uint32_t ids[kTile];
     for (std::size_t first = 0; first < m; first += kTile) {
       const std::size_t k = std::min(kTile, m - first);
       for (std::size_t i = 0; i < k; ++i) ids[i] = static_cast<std::uint32_t>(i);
-      for (std::size_t t = walked; t < spans_.size(); ++t)
+      for (std::size_t t = 0; t < spans_.size(); ++t)
         walk_tree(t, rows + first * stride, stride, feature_shift, ids, k, votes + first);
     }
   }
@@ -116,17 +125,96 @@ class Forest {
   /// votes. `votes` and `active` are scratch of n entries (reused by the caller).
   void decide(std::size_t n, int threshold, std::uint8_t* skin, std::uint8_t* votes, std::uint32_t* active,
               const float* rows, std::size_t stride, unsigned feature_shift = 0) const {
-    const int trees = static_cast<int>(spans_.size());
+    if (is_tile(n, stride, feature_shift) && threshold >= 0) {
+      walk_tile(rows, n, threshold, skin);
+      return;
+    }
     std::size_t m = 0;
     for (std::size_t i = 0; i < n; ++i) {
       votes[i] = 0;
-      if (trees > threshold && threshold >= 0) active[m++] = static_cast<std::uint32_t>(i);
+      if (passable(threshold)) active[m++] = static_cast<std::uint32_t>(i);
     }
-    int walked = 0;
-    if (m > 0 && walks_tile(n, stride, feature_shift))
-      walked = static_cast<int>(walk_tile(rows, n, threshold, votes, active, &m));
-    for (int t = walked; t < trees && m > 0; ++t) {
-      walk_tree(static_cast<std::size_t>(t), rows, stride, feature_shift, active, m, votes);
+    decide_lock_step(0, threshold, rows, stride, feature_shift, active, m, votes);
+    for (std::size_t i = 0; i < n; ++i) skin[i] = votes[i] > threshold ? 1 : 0;
+  }
+
+ private:
+  // Points a tree walks before the next tree: 64 rows of 229 floats fit the L2 cache next to the
+  // trees, and give the SIMD walk four registers in flight (measured faster than 32 and 256).
+  static constexpr unsigned kTileShift = detail::kTileWalkShift;
+  static constexpr std::size_t kTile = std::size_t{1} << kTileShift;
+  static constexpr std::size_t kProbeTrees = 2, kCoherentVisits = 120;  // see walk_tile
+
+  bool is_tile(std::size_t m, std::size_t stride, unsigned feature_shift) const {
+    return m <= kTile && stride == 1 && feature_shift == kTileShift;
+  }
+  // Whether any point can pass the threshold: votes > threshold needs more than threshold trees.
+  bool passable(int threshold) const { return threshold >= 0 && static_cast<std::size_t>(threshold) < spans_.size(); }
+
+  // This thread's tile of 64 points (reused: no allocation per tile).
+  float* scratch_tile() const {
+    thread_local std::vector<float> tile;
+    tile.resize(kTile * feature_count_);
+    return tile.data();
+  }
+  // The column pointers of a column-major tile.
+  const float* const* columns_of_tile(const float* tile) const {
+    thread_local std::vector<const float*> columns;
+    columns.resize(feature_count_);
+    for (std::size_t c = 0; c < feature_count_; ++c) columns[c] = tile + c * kTile;
+    return columns.data();
+  }
+
+  // A column-major tile of m <= 64 points: with threshold < 0 adds every tree's vote to
+  // out[0..m), else out[i] = [votes > threshold] with exact early exit, as decide(). The tile walk
+  // first, the lock-step walk where it takes over.
+  void walk_tile(const float* tile, std::size_t m, int threshold, std::uint8_t* out) const {
+    if (m == 0) return;
+    const float* const* columns = columns_of_tile(tile);
+    alignas(64) std::uint8_t votes[kTile] = {};
+    if (threshold < 0) std::copy_n(out, m, votes);
+    const std::size_t trees = spans_.size();
+    std::uint64_t points = threshold < 0 || passable(threshold) ? detail::points_of(m) : 0;
+    std::size_t walked = 0;
+    if (tile_walk() && points != 0) {
+      // The first trees measure how coherent the tile is: past kCoherentVisits node visits a tree
+      // (rows of unrelated points) the rest walk in lock-step, which was 2.7x faster there; a
+      // frame's tiles visit about 25 nodes a tree and walk node by node 2x faster.
+      const std::size_t probe = std::min(kProbeTrees, trees);
+      detail::TileWalkResult r =
+          detail::simd_tile_walk(simd_, packed_nodes_.data(), leaf_class_.data(), spans_.data(), probe, trees - probe,
+                                 feature_bits_, columns, m, points, threshold, votes);
+      walked = probe;
+      if (probe < trees && r.visits <= probe * kCoherentVisits) {
+        r = detail::simd_tile_walk(simd_, packed_nodes_.data(), leaf_class_.data(), spans_.data() + probe,
+                                   trees - probe, 0, feature_bits_, columns, m, r.points, threshold, votes);
+        walked = trees;
+      }
+      points = r.points;
+    }
+    if (walked < trees && points != 0) {
+      std::uint32_t ids[kTile];
+      std::size_t n = 0;
+      for (std::size_t i = 0; i < m; ++i)
+        if (points >> i & 1u) ids[n++] = static_cast<std::uint32_t>(i);
+      if (threshold < 0)
+        for (std::size_t t = walked; t < trees; ++t) walk_tree(t, tile, 1, kTileShift, ids, n, votes);
+      else
+        decide_lock_step(walked, threshold, tile, 1, kTileShift, ids, n, votes);
+    }
+    if (threshold < 0)
+      std::copy_n(votes, m, out);
+    else
+      for (std::size_t i = 0; i < m; ++i) out[i] = votes[i] > threshold ? 1 : 0;
+  }
+
+  // The early-exit walk from tree `first_tree` on for the points active[0..m) (their votes so far
+  // in votes[]), a tree at a time in lock-step.
+  void decide_lock_step(std::size_t first_tree, int threshold, const float* rows, std::size_t stride, unsigned shift,
+                        std::uint32_t* active, std::size_t m, std::uint8_t* votes) const {
+    const int trees = static_cast<int>(spans_.size());
+    for (int t = static_cast<int>(first_tree); t < trees && m > 0; ++t) {
+      walk_tree(static_cast<std::size_t>(t), rows, stride, shift, active, m, votes);
       const int remaining = trees - t - 1;
       std::size_t kept = 0;
       for (std::size_t j = 0; j < m; ++j) {
@@ -135,68 +223,7 @@ class Forest {
       }
       m = kept;
     }
-    for (std::size_t i = 0; i < n; ++i) skin[i] = votes[i] > threshold ? 1 : 0;
   }
-
- private:
-  // Points a tree walks before the next tree: 64 rows of 229 floats fit the L2 cache next to the
-  // trees, and give the SIMD walk four registers in flight (measured faster than 32 and 256).
-  static constexpr unsigned kTileShift = 6;
-  static constexpr std::size_t kTile = std::size_t{1} << kTileShift;
-
-  // Tiles of 64 points filled column-major by fill(first, m, tile) (feature f of point i at
-  // tile[f * 64 + i]: the lanes of a gather then share cache lines, which pays for the copy),
-  // each tree walked over the whole tile before the next (its hot nodes stay cached); votes
-  // added to out[0..n).
-  template <class Fill>
-  void votes_of_tiles(std::size_t n, std::uint8_t* out, int threads, Fill&& fill) const {
-    parallel_for((n + kTile - 1) / kTile, threads, [&](std::size_t t) {
-      const std::size_t first = t * kTile, m = std::min(kTile, n - first);
-      thread_local std::vector<float> tile;
-      tile.resize(kTile * feature_count_);
-      fill(first, m, tile.data());
-      walk_all(tile.data(), 1, m, out + first, kTileShift);
-    });
-  }
-
-  // Whether a block of m points walks by the tile walk: a column-major tile of at most 64.
-  bool walks_tile(std::size_t m, std::size_t stride, unsigned feature_shift) const {
-    return tile_walk() && m > 0 && m <= kTile && stride == 1 &&
-           feature_shift == detail::kTileWalkShift;
-  }
-
-  // The tile walk's first trees measure how coherent a tile is: past kCoherentVisits node visits
-  // a tree on average (rows of unrelated points), the rest walk in lock-step, which was 2.7x
-  // faster there; a frame's tiles visit about 25 nodes a tree and walk node by node 2x faster.
-  static constexpr std::size_t kProbeTrees = 2, kCoherentVisits = 120;
-
-  // Walks a column-major tile of m <= 64 points by the tile walk (threshold >= 0: with early
-  // exit, the points still walking written to active[0..*kept) afterwards); returns how many of
-  // the first trees it walked: all of them, or kProbeTrees where the tile is not coherent.
-  std::size_t walk_tile(const float* tile, std::size_t m, int threshold, std::uint8_t* votes, std::uint32_t* active,
-                        std::size_t* kept) const {
-    alignas(64) std::uint8_t tile_votes[kTile] = {};
-    std::copy_n(votes, m, tile_votes);
-    const std::size_t trees = spans_.size(), probe = std::min(kProbeTrees, trees);
-    detail::TileWalkResult r = detail::simd_tile_walk(simd_, packed_nodes_.data(), leaf_class_.data(), spans_.data(),
-                                                      probe, trees - probe, feature_bits_, tile, points_mask(m),
-                                                      threshold, tile_votes);
-    std::size_t walked = probe;
-    if (probe < trees && r.visits <= probe * kCoherentVisits) {
-      r = detail::simd_tile_walk(simd_, packed_nodes_.data(), leaf_class_.data(), spans_.data() + probe, trees - probe,
-                                 0, feature_bits_, tile, r.points, threshold, tile_votes);
-      walked = trees;
-    }
-    std::copy_n(tile_votes, m, votes);
-    if (kept) {
-      *kept = 0;
-      for (std::size_t i = 0; i < m; ++i)
-        if (r.points >> i & 1u) active[(*kept)++] = static_cast<std::uint32_t>(i);
-    }
-    return walked;
-  }
-
-  static std::uint64_t points_mask(std::size_t m) { return m >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << m) - 1u; }
 
   void check_vote_width() const {
     if (trees_.size() > 255) detail::fail("votes of more than 255 trees do not fit 8 bits");
