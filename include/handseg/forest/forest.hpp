@@ -92,9 +92,15 @@ class Forest {
     parallel_for((n + kTile - 1) / kTile, threads, [&](std::size_t t) {
       const std::size_t first = t * kTile, m = std::min(kTile, n - first);
       float* tile = scratch_tile();
-      for (std::size_t i = 0; i < m; ++i) {
-        const float* point = rows + (first + i) * cols;
-        for (std::size_t c = 0; c < cols; ++c) tile[c * kTile + i] = point[c];
+      // Transposed 16 features at a time: their 16 tile columns stay in the L1 cache while the
+      // 64 points' rows are read a cache line each (the plain loop was about a third of the votes).
+      constexpr std::size_t block = 16;
+      for (std::size_t c0 = 0; c0 < cols; c0 += block) {
+        const std::size_t b = std::min(block, cols - c0);
+        for (std::size_t i = 0; i < m; ++i) {
+          const float* point = rows + (first + i) * cols + c0;
+          for (std::size_t c = 0; c < b; ++c) tile[(c0 + c) * kTile + i] = point[c];
+        }
       }
       walk_all(tile, 1, m, out + first, kTileShift);
     });
