@@ -17,8 +17,10 @@ const std::vector<std::string>& frame_source_options() {
   return options;
 }
 
+#ifdef HANDSEG_HAS_OPENNI2
 namespace {
 
+// The camera options that take yes or no (only the OpenNI2 source has them).
 std::optional<bool> yes_no(const Arguments& a, const std::string& name) {
   if (!a.has(name)) return std::nullopt;
   const std::string v = a.get(name);
@@ -28,6 +30,7 @@ std::optional<bool> yes_no(const Arguments& a, const std::string& name) {
 }
 
 }  // namespace
+#endif
 
 std::unique_ptr<Grabber> open_frame_source(const Arguments& a, const LogCallback& log, bool allow_folder) {
   int given = 0;
