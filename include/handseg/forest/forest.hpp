@@ -149,7 +149,7 @@ class Forest {
   // trees, and give the SIMD walk four registers in flight (measured faster than 32 and 256).
   static constexpr unsigned kTileShift = detail::kTileWalkShift;
   static constexpr std::size_t kTile = std::size_t{1} << kTileShift;
-  static constexpr std::size_t kProbeTrees = 2, kCoherentVisits = 120;  // see walk_tile
+  static constexpr std::size_t kProbeTrees = 2, kCoherentVisits = 120, kSkippedTiles = 7;  // see walk_tile
 
   bool is_tile(std::size_t m, std::size_t stride, unsigned feature_shift) const {
     return m <= kTile && stride == 1 && feature_shift == kTileShift;
@@ -182,7 +182,13 @@ class Forest {
     const std::size_t trees = spans_.size();
     std::uint64_t points = threshold < 0 || passable(threshold) ? detail::points_of(m) : 0;
     std::size_t walked = 0;
-    if (tile_walk() && points != 0) {
+    // After a tile that was not coherent, this thread's next kSkippedTiles tiles walk in
+    // lock-step without measuring (tables of unrelated rows then pay for 1 probe in 8). Only
+    // the speed depends on it, never the votes.
+    thread_local std::size_t skipped = 0;
+    if (tile_walk() && points != 0 && skipped > 0) {
+      --skipped;
+    } else if (tile_walk() && points != 0) {
       // The first trees measure how coherent the tile is: past kCoherentVisits node visits a tree
       // (rows of unrelated points) the rest walk in lock-step, which was 2.7x faster there; a
       // frame's tiles visit about 25 nodes a tree and walk node by node 2x faster.
@@ -195,6 +201,8 @@ class Forest {
         r = detail::simd_tile_walk(simd_, packed_nodes_.data(), leaf_class_.data(), spans_.data() + probe,
                                    trees - probe, 0, feature_bits_, columns, m, r.points, threshold, votes);
         walked = trees;
+      } else {
+        skipped = kSkippedTiles;
       }
       points = r.points;
     }
