@@ -34,6 +34,14 @@ class RatioReporter : public benchmark::ConsoleReporter {
       header = true;
       std::printf("  %-40s %8.1fx\n", name.c_str(), it->second / ours);
     }
+    // Our trees on RTrees's precomputed features against RTrees: the ratio target.
+    const auto ours = seconds_.find("BM_FramePrecomputedVotes/real_time");
+    const auto theirs = seconds_.find("BM_FrameVotes_OpenCvRTrees/real_time");
+    if (ours != seconds_.end() && theirs != seconds_.end()) {
+      const double ratio = theirs->second / ours->second;
+      std::printf("\nour trees on RTrees's precomputed features: %.1fx RTrees  target >= 20x: %s\n", ratio,
+                  ratio >= 20.0 ? "met" : "NOT met");
+    }
     // The per-frame targets (640x480, the thesis's forest, planes included).
     const std::pair<const char*, double> targets[] = {{"BM_FrameVotes_handseg/real_time", 100.0},
                                                       {"BM_FrameMaskEarlyExit_handseg/real_time", 40.0},

@@ -32,8 +32,9 @@ __attribute__((target("avx512f"), always_inline)) inline __m512i run_probe_avx51
                                                                                  bool run, int x0, __mmask16 live,
                                                                                  __m512i x, __m512i y, int row,
                                                                                  __m512i packed) {
-  if (run && _mm512_cmpneq_epi32_mask(packed, _mm512_set1_epi32(_mm_cvtsi128_si32(_mm512_castsi512_si128(packed)))) == 0) {
-    const auto shift = static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm512_castsi512_si128(packed)));
+  const int first = _mm_cvtsi128_si32(_mm512_castsi512_si128(packed));
+  if (run && _mm512_cmpneq_epi32_mask(packed, _mm512_set1_epi32(first)) == 0) {
+    const auto shift = static_cast<std::uint32_t>(first);
     const int dx = static_cast<std::int16_t>(shift & 0xffffu), dy = static_cast<std::int16_t>(shift >> 16);
     const int px = x0 + dx, py = std::min(std::max(row + dy, -1), t.rows);
     if (px >= -1 && px + 15 <= t.cols)

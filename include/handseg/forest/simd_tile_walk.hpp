@@ -33,9 +33,10 @@ inline std::uint64_t points_of(std::size_t m) {
 }
 
 /// Adds the vote of every tree spans[0..trees) to votes[i] for the points i set in `points` of
-/// one tile of m <= 64, whose feature f is columns[f][i] (i < m; nothing past m is read). With threshold >= 0, a point
-/// leaves after a tree once its side of [votes > threshold] is settled, counting `later_trees`
-/// more trees to come after these (exact early exit: its votes stop there, its side is final).
+/// one tile of m <= 64, whose feature f is columns[f][i] (i < m; nothing past m is read). With
+/// threshold >= 0, a point leaves after a tree once its side of [votes > threshold] is settled,
+/// counting `later_trees` more trees to come after these (exact early exit: its votes stop
+/// there, its side is final).
 /// Leaf classes must be 0 or 1, trees at most kTileWalkMaxDepth deep, and `kernel` not None.
 TileWalkResult simd_tile_walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* leaf_class,
                               const TreeSpan* spans, std::size_t trees, std::size_t later_trees, unsigned feature_bits,
