@@ -1,7 +1,5 @@
 #include "handseg/forest/simd_tile_walk.hpp"
 
-#include <algorithm>
-
 #include "x86_intrinsics.hpp"
 
 namespace handseg::detail {
@@ -34,12 +32,12 @@ struct TreeWalk {
 // and a leaf adds its points to `hand` when its class is 1. A leaf tests feature 0 against -inf
 // and names itself as its right child: `split` is 0 and it puts nothing back.
 template <class Isa>
-inline void tile_step(const Isa& isa, TreeWalk& w, unsigned feature_bits, std::uint32_t feature_mask,
-                      const float* const* columns) {
+inline void tile_step(TreeWalk& w, unsigned feature_bits, std::uint32_t feature_mask, const float* tile) {
   const Pending item = w.stack[--w.pending];
   const PackedNode n = w.nodes[item.node];
   const std::uint32_t right = n.packed >> feature_bits;
-  const std::uint64_t greater = isa.greater(columns[n.packed & feature_mask], n.threshold);
+  const std::uint64_t greater =
+      Isa::greater(tile + (std::size_t{n.packed & feature_mask} << kTileWalkShift), n.threshold);
   const std::uint64_t go_right = item.points & greater, go_left = item.points & ~greater;
   w.hand |= item.points & (0 - static_cast<std::uint64_t>(w.leaf_class[item.node]));
   const int split = right != item.node;
@@ -56,8 +54,7 @@ inline void tile_step(const Isa& isa, TreeWalk& w, unsigned feature_bits, std::u
 template <class Isa>
 inline TileWalkResult tile_walk(Isa& isa, const PackedNode* nodes, const std::uint8_t* leaf_class,
                                 const TreeSpan* spans, std::size_t trees, std::size_t later_trees,
-                                unsigned feature_bits, const float* const* columns, std::uint64_t points,
-                                int threshold) {
+                                unsigned feature_bits, const float* tile, std::uint64_t points, int threshold) {
   const std::uint32_t feature_mask = (1u << feature_bits) - 1u;
   TreeWalk walks[kTreesInFlight];
   std::size_t next = 0, done = 0;
@@ -78,7 +75,7 @@ inline TileWalkResult tile_walk(Isa& isa, const PackedNode* nodes, const std::ui
   while (running > 0) {
     for (TreeWalk& w : walks) {
       if (w.pending == 0) continue;
-      tile_step(isa, w, feature_bits, feature_mask, columns);
+      tile_step<Isa>(w, feature_bits, feature_mask, tile);
       ++visits;
       if (w.pending != 0) continue;
       isa.add(w.hand);
@@ -90,25 +87,16 @@ inline TileWalkResult tile_walk(Isa& isa, const PackedNode* nodes, const std::ui
   return {points, visits};
 }
 
-// Votes of the 64 points in one register; AVX512BW adds under a 64-bit mask. A column's values
-// past the block's m points are not read (masked loads: a column may end there).
+// Votes of the 64 points in one register; AVX512BW adds under a 64-bit mask.
 struct Avx512 {
   __m512i votes;
-  __mmask16 lanes[4];
 
-  __attribute__((target("avx512f,avx512bw"))) Avx512(const std::uint8_t* v, std::size_t m)
-      : votes(_mm512_loadu_si512(v)) {
-    for (std::size_t j = 0; j < 4; ++j) {
-      const std::size_t k = m > 16 * j ? std::min<std::size_t>(16, m - 16 * j) : 0;
-      lanes[j] = static_cast<__mmask16>((1u << k) - 1u);
-    }
-  }
-  __attribute__((target("avx512f,avx512bw"))) std::uint64_t greater(const float* column, float threshold) const {
+  __attribute__((target("avx512f,avx512bw"))) static std::uint64_t greater(const float* column, float threshold) {
     const __m512 t = _mm512_set1_ps(threshold);
-    const __mmask16 a = _mm512_cmp_ps_mask(_mm512_maskz_loadu_ps(lanes[0], column), t, _CMP_GT_OQ);
-    const __mmask16 b = _mm512_cmp_ps_mask(_mm512_maskz_loadu_ps(lanes[1], column + 16), t, _CMP_GT_OQ);
-    const __mmask16 c = _mm512_cmp_ps_mask(_mm512_maskz_loadu_ps(lanes[2], column + 32), t, _CMP_GT_OQ);
-    const __mmask16 d = _mm512_cmp_ps_mask(_mm512_maskz_loadu_ps(lanes[3], column + 48), t, _CMP_GT_OQ);
+    const __mmask16 a = _mm512_cmp_ps_mask(_mm512_loadu_ps(column), t, _CMP_GT_OQ);
+    const __mmask16 b = _mm512_cmp_ps_mask(_mm512_loadu_ps(column + 16), t, _CMP_GT_OQ);
+    const __mmask16 c = _mm512_cmp_ps_mask(_mm512_loadu_ps(column + 32), t, _CMP_GT_OQ);
+    const __mmask16 d = _mm512_cmp_ps_mask(_mm512_loadu_ps(column + 48), t, _CMP_GT_OQ);
     return _mm512_kunpackd(_mm512_kunpackw(d, c), _mm512_kunpackw(b, a));
   }
   __attribute__((target("avx512f,avx512bw"))) void add(std::uint64_t hand) {
@@ -123,33 +111,17 @@ struct Avx512 {
   }
 };
 
-// Votes in two registers of 32; a mask's bits become bytes by a shuffle and a compare. A block of
-// fewer than 64 points reads its columns by masked loads.
+// Votes in two registers of 32; a mask's bits become bytes by a shuffle and a compare.
 struct Avx2 {
   __m256i low, high;
-  std::size_t m;
 
-  __attribute__((target("avx2"))) Avx2(const std::uint8_t* v, std::size_t points)
-      : low(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(v))),
-        high(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(v + 32))),
-        m(points) {}
-  __attribute__((target("avx2"))) std::uint64_t greater(const float* column, float threshold) const {
+  __attribute__((target("avx2"))) static std::uint64_t greater(const float* column, float threshold) {
     const __m256 t = _mm256_set1_ps(threshold);
     std::uint64_t out = 0;
-    if (m == kTileWalkPoints) {
-      for (int j = 0; j < 8; ++j)
-        out |= static_cast<std::uint64_t>(static_cast<unsigned>(
-                   _mm256_movemask_ps(_mm256_cmp_ps(_mm256_loadu_ps(column + 8 * j), t, _CMP_GT_OQ))))
-               << (8 * j);
-      return out;
-    }
-    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    for (int j = 0; j < 8; ++j) {
-      const __m256i live = _mm256_cmpgt_epi32(_mm256_set1_epi32(static_cast<int>(m) - 8 * j), lane);
+    for (int j = 0; j < 8; ++j)
       out |= static_cast<std::uint64_t>(static_cast<unsigned>(
-                 _mm256_movemask_ps(_mm256_cmp_ps(_mm256_maskload_ps(column + 8 * j, live), t, _CMP_GT_OQ))))
+                 _mm256_movemask_ps(_mm256_cmp_ps(_mm256_loadu_ps(column + 8 * j), t, _CMP_GT_OQ))))
              << (8 * j);
-    }
     return out;
   }
   // 0xff at byte i where bit i of the 32 is set.
@@ -184,22 +156,23 @@ struct Avx2 {
 // instructions (a template cannot carry a target of its own).
 __attribute__((target("avx512f,avx512bw"), flatten)) TileWalkResult tile_walk_avx512(
     const PackedNode* nodes, const std::uint8_t* leaf_class, const TreeSpan* spans, std::size_t trees,
-    std::size_t later_trees, unsigned feature_bits, const float* const* columns, std::size_t m,
-    std::uint64_t points, int threshold, std::uint8_t* votes) {
-  Avx512 isa(votes, m);
+    std::size_t later_trees, unsigned feature_bits, const float* tile, std::uint64_t points, int threshold,
+    std::uint8_t* votes) {
+  Avx512 isa{_mm512_loadu_si512(votes)};
   const TileWalkResult r =
-      tile_walk(isa, nodes, leaf_class, spans, trees, later_trees, feature_bits, columns, points, threshold);
+      tile_walk(isa, nodes, leaf_class, spans, trees, later_trees, feature_bits, tile, points, threshold);
   _mm512_storeu_si512(votes, isa.votes);
   return r;
 }
 
 __attribute__((target("avx2"), flatten)) TileWalkResult tile_walk_avx2(
     const PackedNode* nodes, const std::uint8_t* leaf_class, const TreeSpan* spans, std::size_t trees,
-    std::size_t later_trees, unsigned feature_bits, const float* const* columns, std::size_t m,
-    std::uint64_t points, int threshold, std::uint8_t* votes) {
-  Avx2 isa(votes, m);
+    std::size_t later_trees, unsigned feature_bits, const float* tile, std::uint64_t points, int threshold,
+    std::uint8_t* votes) {
+  Avx2 isa{_mm256_loadu_si256(reinterpret_cast<const __m256i*>(votes)),
+           _mm256_loadu_si256(reinterpret_cast<const __m256i*>(votes + 32))};
   const TileWalkResult r =
-      tile_walk(isa, nodes, leaf_class, spans, trees, later_trees, feature_bits, columns, points, threshold);
+      tile_walk(isa, nodes, leaf_class, spans, trees, later_trees, feature_bits, tile, points, threshold);
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(votes), isa.low);
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(votes + 32), isa.high);
   return r;
@@ -209,21 +182,19 @@ __attribute__((target("avx2"), flatten)) TileWalkResult tile_walk_avx2(
 
 TileWalkResult simd_tile_walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* leaf_class,
                               const TreeSpan* spans, std::size_t trees, std::size_t later_trees, unsigned feature_bits,
-                              const float* const* columns, std::size_t m, std::uint64_t points, int threshold,
+                              const float* tile, std::uint64_t points, int threshold,
                               std::uint8_t votes[kTileWalkPoints]) {
   if (kernel == SimdWalk::Avx512)
-    return tile_walk_avx512(nodes, leaf_class, spans, trees, later_trees, feature_bits, columns, m, points, threshold,
-                            votes);
+    return tile_walk_avx512(nodes, leaf_class, spans, trees, later_trees, feature_bits, tile, points, threshold, votes);
   if (kernel == SimdWalk::Avx2)
-    return tile_walk_avx2(nodes, leaf_class, spans, trees, later_trees, feature_bits, columns, m, points, threshold,
-                          votes);
+    return tile_walk_avx2(nodes, leaf_class, spans, trees, later_trees, feature_bits, tile, points, threshold, votes);
   return {points, 0};
 }
 
 #else
 
 TileWalkResult simd_tile_walk(SimdWalk, const PackedNode*, const std::uint8_t*, const TreeSpan*, std::size_t,
-                              std::size_t, unsigned, const float* const*, std::size_t, std::uint64_t points, int,
+                              std::size_t, unsigned, const float*, std::uint64_t points, int,
                               std::uint8_t[kTileWalkPoints]) {
   return {points, 0};
 }

@@ -163,20 +163,11 @@ class Forest {
     tile.resize(kTile * feature_count_);
     return tile.data();
   }
-  // The column pointers of a column-major tile.
-  const float* const* columns_of_tile(const float* tile) const {
-    thread_local std::vector<const float*> columns;
-    columns.resize(feature_count_);
-    for (std::size_t c = 0; c < feature_count_; ++c) columns[c] = tile + c * kTile;
-    return columns.data();
-  }
-
   // A column-major tile of m <= 64 points: with threshold < 0 adds every tree's vote to
   // out[0..m), else out[i] = [votes > threshold] with exact early exit, as decide(). The tile walk
   // first, the lock-step walk where it takes over.
   void walk_tile(const float* tile, std::size_t m, int threshold, std::uint8_t* out) const {
     if (m == 0) return;
-    const float* const* columns = columns_of_tile(tile);
     alignas(64) std::uint8_t votes[kTile] = {};
     if (threshold < 0) std::copy_n(out, m, votes);
     const std::size_t trees = spans_.size();
@@ -195,11 +186,11 @@ class Forest {
       const std::size_t probe = std::min(kProbeTrees, trees);
       detail::TileWalkResult r =
           detail::simd_tile_walk(simd_, packed_nodes_.data(), leaf_class_.data(), spans_.data(), probe, trees - probe,
-                                 feature_bits_, columns, m, points, threshold, votes);
+                                 feature_bits_, tile, points, threshold, votes);
       walked = probe;
       if (probe < trees && r.visits <= probe * kCoherentVisits) {
         r = detail::simd_tile_walk(simd_, packed_nodes_.data(), leaf_class_.data(), spans_.data() + probe,
-                                   trees - probe, 0, feature_bits_, columns, m, r.points, threshold, votes);
+                                   trees - probe, 0, feature_bits_, tile, r.points, threshold, votes);
         walked = trees;
       } else {
         skipped = kSkippedTiles;

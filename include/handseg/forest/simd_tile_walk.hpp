@@ -13,8 +13,7 @@
 
 namespace handseg::detail {
 
-/// A tile holds up to 64 points; column-major in a buffer, feature f of point i at
-/// tile[(f << kTileWalkShift) + i].
+/// A tile holds up to 64 points column-major: feature f of point i at tile[(f << kTileWalkShift) + i].
 constexpr unsigned kTileWalkShift = 6;
 constexpr std::size_t kTileWalkPoints = std::size_t{1} << kTileWalkShift;
 /// Trees deeper than this walk by simd_walk instead (the walk keeps a pending node per level).
@@ -33,14 +32,15 @@ inline std::uint64_t points_of(std::size_t m) {
 }
 
 /// Adds the vote of every tree spans[0..trees) to votes[i] for the points i set in `points` of
-/// one tile of m <= 64, whose feature f is columns[f][i] (i < m; nothing past m is read). With
+/// one column-major tile (64 values per feature are read; those of points not set do not
+/// matter). With
 /// threshold >= 0, a point leaves after a tree once its side of [votes > threshold] is settled,
 /// counting `later_trees` more trees to come after these (exact early exit: its votes stop
 /// there, its side is final).
 /// Leaf classes must be 0 or 1, trees at most kTileWalkMaxDepth deep, and `kernel` not None.
 TileWalkResult simd_tile_walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* leaf_class,
                               const TreeSpan* spans, std::size_t trees, std::size_t later_trees, unsigned feature_bits,
-                              const float* const* columns, std::size_t m, std::uint64_t points, int threshold,
+                              const float* tile, std::uint64_t points, int threshold,
                               std::uint8_t votes[kTileWalkPoints]);
 
 }  // namespace handseg::detail
