@@ -86,12 +86,17 @@ __attribute__((target("avx512f"))) void depth_avx512(const ProbeTableView& t, st
     const __m512i shifts = _mm512_maskz_loadu_epi32(live, shift_rows + first);
     const bool run = live == 0xffff && xs[first + 15] - xs[first] == 15;
     const int x0 = xs[first];
+    const __m512i own = run_probe_avx512(t, run, x0, live, x, row, y, zero);
     for (std::size_t k = 0; k < features; ++k) {
       const __m512i u = _mm512_add_epi32(shifts, _mm512_set1_epi32(static_cast<int>(2 * k)));
       const __m512i first_probe =
-          run_probe_avx512(t, run, x0, live, x, row, y, _mm512_mask_i32gather_epi32(zero, live, u, t.shifts, 4));
-      const __m512i second_probe = run_probe_avx512(
-          t, run, x0, live, x, row, y, _mm512_mask_i32gather_epi32(zero, live, _mm512_add_epi32(u, one), t.shifts, 4));
+          (t.own[k] & 1u) ? own
+                          : run_probe_avx512(t, run, x0, live, x, row, y,
+                                             _mm512_mask_i32gather_epi32(zero, live, u, t.shifts, 4));
+      const __m512i second_probe =
+          (t.own[k] & 2u) ? own
+                          : run_probe_avx512(t, run, x0, live, x, row, y,
+                                             _mm512_mask_i32gather_epi32(zero, live, _mm512_add_epi32(u, one), t.shifts, 4));
       _mm512_mask_storeu_ps(out + out_rows[k] * out_stride + first, live,
                             _mm512_cvtepi32_ps(_mm512_sub_epi32(first_probe, second_probe)));
     }
@@ -112,13 +117,17 @@ __attribute__((target("avx2"))) void depth_avx2(const ProbeTableView& t, std::si
     const __m256i shifts = _mm256_maskload_epi32(shift_rows + first, live);
     const bool run = n - first >= 8 && xs[first + 7] - xs[first] == 7;
     const int x0 = xs[first];
+    const __m256i own = run_probe_avx2(t, run, x0, live, x, row, y, zero);
     for (std::size_t k = 0; k < features; ++k) {
       const __m256i u = _mm256_add_epi32(shifts, _mm256_set1_epi32(static_cast<int>(2 * k)));
-      const __m256i first_probe = run_probe_avx2(t, run, x0, live, x, row, y,
-                                                 _mm256_mask_i32gather_epi32(zero, shift_table, u, live, 4));
+      const __m256i first_probe =
+          (t.own[k] & 1u) ? own
+                          : run_probe_avx2(t, run, x0, live, x, row, y,
+                                           _mm256_mask_i32gather_epi32(zero, shift_table, u, live, 4));
       const __m256i second_probe =
-          run_probe_avx2(t, run, x0, live, x, row, y,
-                         _mm256_mask_i32gather_epi32(zero, shift_table, _mm256_add_epi32(u, one), live, 4));
+          (t.own[k] & 2u) ? own
+                          : run_probe_avx2(t, run, x0, live, x, row, y,
+                                           _mm256_mask_i32gather_epi32(zero, shift_table, _mm256_add_epi32(u, one), live, 4));
       _mm256_maskstore_ps(out + out_rows[k] * out_stride + first, live,
                           _mm256_cvtepi32_ps(_mm256_sub_epi32(first_probe, second_probe)));
     }

@@ -71,6 +71,13 @@ class DepthProbeTable {
         row[2 * k + 1] = shift(features[k].v, depths_[r]);
       }
     });
+    // A probe whose shift is zero at every depth of the area reads the pixel itself.
+    own_.assign(feature_count_, 3);
+    for (std::size_t r = 0; r < depths_.size(); ++r) {
+      const std::int32_t* row = shifts_.data() + r * feature_count_ * 2;
+      for (std::size_t k = 0; k < feature_count_; ++k)
+        own_[k] &= static_cast<std::uint8_t>((row[2 * k] == 0 ? 1u : 0u) | (row[2 * k + 1] == 0 ? 2u : 0u));
+    }
   }
 
   /// Which SIMD kernel values_of_row() uses (the widest this CPU runs unless chosen, for tests).
@@ -93,7 +100,7 @@ class DepthProbeTable {
       for (std::size_t i = 0; i < m; ++i)
         rows[i] = static_cast<std::int32_t>(row_of_[depth_row[xs[first + i]]] * feature_count_ * 2);
       if (simd_ != detail::SimdWalk::None) {
-        const detail::ProbeTableView view{probes_.data(), stride_, cols_, rows_, shifts_.data()};
+        const detail::ProbeTableView view{probes_.data(), stride_, cols_, rows_, shifts_.data(), own_.data()};
         detail::simd_depth_features(simd_, view, feature_count_, rows, xs + first, y, m, out_rows, out + first,
                                     out_stride);
         continue;
@@ -132,6 +139,7 @@ class DepthProbeTable {
   std::vector<std::uint32_t> row_of_;     // depth in mm -> row of shifts_
   std::vector<std::uint16_t> depths_;     // row -> depth
   std::vector<std::int32_t> shifts_;      // row-major: per feature u then v, each dx | dy << 16
+  std::vector<std::uint8_t> own_;         // per feature: bit 0 (u), bit 1 (v): shift 0 at every depth
   detail::SimdWalk simd_ = detail::best_simd_walk();
 };
 
