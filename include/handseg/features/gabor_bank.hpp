@@ -97,11 +97,11 @@ class GaborBank {
     for (int y = 0; y < bgr.rows; ++y) {
       const cv::Vec3b* in = bgr.ptr<cv::Vec3b>(y);
       double* out = grey.ptr<double>(y);
-      for (int x = 0; x < bgr.cols; ++x)
-        out[x] = (0.299 * in[x][2] + 0.587 * in[x][1] + 0.114 * in[x][0]) / 255.0;
+      for (int x = 0; x < bgr.cols; ++x) out[x] = grey_of(in[x]);
     }
     return grey;
   }
+  static double grey_of(const cv::Vec3b& bgr) { return (0.299 * bgr[2] + 0.587 * bgr[1] + 0.114 * bgr[0]) / 255.0; }
 
   /// Computes the needed responses, border replicated: one forward DFT of the padded greyscale
   /// image shared by every kernel, then per (scale, orientation) one product with the spectrum
@@ -120,26 +120,17 @@ class GaborBank {
     if (pairs.empty() || kept.empty()) return;
     const int L = parameters_.half_size;
     const cv::Rect grown(kept.x - L, kept.y - L, kept.width + 2 * L, kept.height + 2 * L);
-    const cv::Rect inside = grown & cv::Rect(0, 0, frame.cols(), frame.rows());
-    cv::Mat padded;
-    cv::copyMakeBorder(greyscale(frame.color(inside)), padded, inside.y - grown.y, grown.br().y - inside.br().y,
-                       inside.x - grown.x, grown.br().x - inside.br().x, cv::BORDER_REPLICATE);
     // The circular convolution equals the linear one on the kept area as long as the transform
     // is at least as large as the padded image (the kernel reaches L pixels, the padding is L).
     // An area's size is rounded up to 32 first, so that areas of similar sizes share spectra.
     const bool whole = kept.size() == frame.color.size();
     auto rounded = [whole](int n) { return whole ? n : (n + 31) / 32 * 32; };
-    const cv::Size size = ComplexDft::fast_size(cv::Size(rounded(padded.cols), rounded(padded.rows)));
+    const cv::Size size = ComplexDft::fast_size(cv::Size(rounded(grown.width), rounded(grown.height)));
     GaborSpectra& cached = spectra_for(out, size);
     const ComplexDft& dft = *cached.dft;
-    cv::Mat image = cv::Mat::zeros(size, CV_32FC2);
-    for (int y = 0; y < padded.rows; ++y) {
-      const double* in = padded.ptr<double>(y);
-      float* row = image.ptr<float>(y);
-      for (int x = 0; x < padded.cols; ++x) row[2 * x] = static_cast<float>(in[x]);
-    }
-    cv::Mat spectrum;
-    dft.forward(image, spectrum);
+    pad_greyscale(frame, grown, size, out.gabor_image, threads);
+    cv::Mat& spectrum = out.gabor_spectrum;
+    dft.forward(out.gabor_image, spectrum);
     // Pairs are dealt to the workers in turn, each with its own product and response buffers,
     // kept from frame to frame.
     const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(resolve_threads(threads)), pairs.size());
@@ -175,6 +166,24 @@ class GaborBank {
   }
 
  private:
+  // The transform's input: the greyscale image of `grown` as Re, its pixels outside the frame
+  // replicating the frame's border (cv::BORDER_REPLICATE), zero beyond `grown` and in Im.
+  // Written into a buffer kept from frame to frame.
+  static void pad_greyscale(const Frame& frame, const cv::Rect& grown, const cv::Size& size, cv::Mat& image,
+                            int threads) {
+    image.create(size, CV_32FC2);
+    parallel_ranges(static_cast<std::size_t>(size.height), threads, [&](std::size_t begin, std::size_t end) {
+      for (int y = static_cast<int>(begin); y < static_cast<int>(end); ++y) {
+        float* row = image.ptr<float>(y);
+        std::fill(row, row + 2 * size.width, 0.0f);
+        if (y >= grown.height) continue;
+        const cv::Vec3b* in = frame.color.ptr<cv::Vec3b>(std::clamp(grown.y + y, 0, frame.rows() - 1));
+        for (int x = 0; x < grown.width; ++x)
+          row[2 * x] = static_cast<float>(grey_of(in[std::clamp(grown.x + x, 0, frame.cols() - 1)]));
+      }
+    });
+  }
+
   // The kernel spectra for transforms of `size`: the whole frame's and a few areas' sizes are
   // kept (a tracked RoI changes size from frame to frame).
   GaborSpectra& spectra_for(PreparedFrame& out, const cv::Size& size) const {

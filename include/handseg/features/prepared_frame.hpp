@@ -62,6 +62,7 @@ struct PreparedFrame {
   // The Gabor kernels' spectra of the last few transform sizes (GaborBank::prepare).
   std::vector<GaborSpectra> gabor_spectra;
   std::vector<std::array<cv::Mat, 2>> gabor_scratch;  // per worker: a product and its transform
+  cv::Mat gabor_image, gabor_spectrum;  // the padded greyscale image and its transform
 
   bool depth_valid(int x, int y) const { return is_valid_depth(depth.at<std::uint16_t>(y, x)); }
 };
