@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <set>
 
@@ -80,6 +81,31 @@ TEST(FeatureSet, BulkAndLazyAreBitIdentical) {
     const float lazy = evaluate(prepared, features.descriptor(all[j]), pixels[p].x, pixels[p].y);
     const float stored = bulk[j * pixels.size() + p];
     ASSERT_EQ(std::memcmp(&lazy, &stored, sizeof(float)), 0) << features.name(all[j]);
+  }
+}
+
+// The traversal reads a plane sample's neighbour outside the frame from the planes' border,
+// which must hold what evaluate()'s clamp reads: the nearest pixel (cv::BORDER_REPLICATE).
+TEST(FeatureSet, PlaneBordersReplicateTheEdge) {
+  const HandFeatures features = make_hand_features();
+  const Frame frame = testing::random_frame(24, 36, 5);
+  for (const cv::Rect area : {cv::Rect(0, 0, 36, 24), cv::Rect(0, 0, 10, 7), cv::Rect(20, 15, 16, 9)}) {
+    PreparedFrame prepared;
+    features.prepare(frame, features.planes_needed(features.all()), prepared, 1, "frame", area);
+    for (std::size_t id = 0; id < plane::count; ++id) {
+      ASSERT_TRUE(prepared.ready[id]);
+      const cv::Mat& bordered = prepared.bordered[id];
+      ASSERT_EQ(bordered.size(), cv::Size(36 + 2 * kPlaneBorder, 24 + 2 * kPlaneBorder));
+      // Every border pixel whose nearest frame pixel lies in the area equals that pixel.
+      for (int y = -kPlaneBorder; y < 24 + kPlaneBorder; ++y)
+        for (int x = -kPlaneBorder; x < 36 + kPlaneBorder; ++x) {
+          const cv::Point nearest(std::clamp(x, 0, 35), std::clamp(y, 0, 23));
+          if (nearest == cv::Point(x, y) || !area.contains(nearest)) continue;
+          const float want = prepared.planes[id].at<float>(nearest);
+          ASSERT_EQ(bordered.at<float>(y + kPlaneBorder, x + kPlaneBorder), want)
+              << "plane " << id << " at (" << x << ", " << y << ") of area " << area;
+        }
+    }
   }
 }
 

@@ -54,7 +54,7 @@ class ColorPatch {
     constexpr std::uint16_t first = first_plane_of<Space>;
     if (!needed[first] && !needed[first + 1] && !needed[first + 2]) return;
     cv::Mat* planes = &out.planes[first];
-    for (int c = 0; c < 3; ++c) planes[c].create(frame.color.size(), CV_32F);
+    for (int c = 0; c < 3; ++c) create_plane(out, static_cast<std::uint16_t>(first + c), frame.color.size());
     const cv::Rect a = area_to_prepare(frame, area);
     parallel_ranges(static_cast<std::size_t>(a.height), threads, [&](std::size_t begin, std::size_t end) {
       for (int y = a.y + static_cast<int>(begin); y < a.y + static_cast<int>(end); ++y) {

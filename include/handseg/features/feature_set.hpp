@@ -97,6 +97,7 @@ class FeatureSet {
     cv::minMaxLoc(frame.depth, nullptr, &max_depth);
     out.max_depth = static_cast<std::uint16_t>(max_depth);
     std::apply([&](const auto&... e) { (e.prepare(frame, needed, out, threads, area), ...); }, extractors_);
+    fill_plane_borders(out);
   }
 
   /// Bulk extraction: values[j * pixels.size() + p] = feature j of `features` at pixels[p]

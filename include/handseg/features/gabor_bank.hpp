@@ -147,8 +147,7 @@ class GaborBank {
         cv::Mat* planes[2] = {nullptr, nullptr};
         for (int part = 0; part < 2; ++part) {
           if (!needed[plane::gabor + 2 * k + part]) continue;
-          planes[part] = &out.planes[plane::gabor + 2 * k + part];
-          planes[part]->create(frame.color.size(), CV_32F);
+          planes[part] = &create_plane(out, static_cast<std::uint16_t>(plane::gabor + 2 * k + part), frame.color.size());
         }
         for (int y = 0; y < kept.height; ++y) {  // the real and imaginary parts, de-interleaved
           const float* r = response.ptr<float>(y + L) + 2 * L;

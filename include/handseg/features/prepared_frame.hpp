@@ -50,9 +50,15 @@ struct GaborSpectra {
   std::vector<cv::Mat> spectra;  // per (scale, orientation), times 1/N; empty until first needed
 };
 
+/// Pixels around every plane: a plane sample's neighbour outside the frame lies in this border,
+/// which replicates the frame's edge (fill_plane_borders), so the traversal reads it without a
+/// clamp. The 3x3 color patches reach one pixel.
+constexpr int kPlaneBorder = 1;
+
 /// A frame's planes. Reusable: `prepare` keeps the buffers of an earlier frame of the same size.
 struct PreparedFrame {
   std::array<cv::Mat, plane::count> planes;  // CV_32F, frame size; empty when not prepared
+  std::array<cv::Mat, plane::count> bordered;  // each plane's buffer, kPlaneBorder pixels wider on every side
   PlaneMask ready;
   cv::Rect area;                 // where the planes hold values (the whole frame unless asked less)
   cv::Mat depth;                 // CV_16U millimetres (shares the frame's data)
@@ -66,6 +72,42 @@ struct PreparedFrame {
 
   bool depth_valid(int x, int y) const { return is_valid_depth(depth.at<std::uint16_t>(y, x)); }
 };
+
+/// Makes plane `id` of `out` a CV_32F plane of `size` inside a buffer with kPlaneBorder pixels
+/// around it, keeping the buffer of an earlier frame of the same size.
+inline cv::Mat& create_plane(PreparedFrame& out, std::uint16_t id, const cv::Size& size) {
+  out.bordered[id].create(size.height + 2 * kPlaneBorder, size.width + 2 * kPlaneBorder, CV_32F);
+  out.planes[id] = out.bordered[id](cv::Rect(kPlaneBorder, kPlaneBorder, size.width, size.height));
+  return out.planes[id];
+}
+
+/// Fills the border of every ready plane next to where `out.area` meets the frame's edge with
+/// the nearest pixel of the area (cv::BORDER_REPLICATE), as evaluate()'s clamp reads it.
+inline void fill_plane_borders(PreparedFrame& out) {
+  const cv::Rect a = out.area;
+  if (a.empty()) return;
+  constexpr int b = kPlaneBorder;
+  for (std::size_t id = 0; id < plane::count; ++id) {
+    if (!out.ready[id]) continue;
+    cv::Mat& buffer = out.bordered[id];  // pixel (x, y) of the plane is (x + b, y + b) here
+    const int cols = buffer.cols - 2 * b, rows = buffer.rows - 2 * b;
+    // The columns to fill, and the area's columns, in the buffer's coordinates.
+    const int left = a.x + b, right = a.br().x + b;  // [left, right)
+    const int first = a.x == 0 ? 0 : left, end = a.br().x == cols ? cols + 2 * b : right;
+    for (int y = a.y + b; y < a.br().y + b; ++y) {
+      float* row = buffer.ptr<float>(y);
+      std::fill(row + first, row + left, row[left]);
+      std::fill(row + right, row + end, row[right - 1]);
+    }
+    auto copy_row = [&](int from, int to) {
+      std::copy(buffer.ptr<float>(from) + first, buffer.ptr<float>(from) + end, buffer.ptr<float>(to) + first);
+    };
+    if (a.y == 0)
+      for (int y = 0; y < b; ++y) copy_row(b, y);
+    if (a.br().y == rows)
+      for (int y = rows + b; y < rows + 2 * b; ++y) copy_row(rows + b - 1, y);
+  }
+}
 
 /// The pixels an extractor computes: `area` within the frame, or the whole frame.
 inline cv::Rect area_to_prepare(const Frame& frame, const std::optional<cv::Rect>& area) {

@@ -153,16 +153,19 @@ class Segmenter {
     const cv::Rect area = area_to_prepare(frame, roi);
     if (area.empty()) return;
     const PreparedFrame& prepared = w.prepared;
-    // Pre-decoded features: a plane sample is one load at a fixed offset from the pixel.
+    // Pre-decoded features: a plane sample is one load at a fixed offset from the pixel; the
+    // planes' border (kPlaneBorder) holds the neighbours outside the frame.
     struct Decoded {
       std::uint16_t column;
       const float* plane;
-      std::ptrdiff_t offset;
+      std::ptrdiff_t stride, offset;
     };
     std::vector<Decoded> planes;
-    for (const std::uint16_t f : used_planes_)
-      planes.push_back({f, prepared.planes[descriptors_[f].plane].ptr<float>(0),
-                        std::ptrdiff_t{descriptors_[f].dy} * frame.cols() + descriptors_[f].dx});
+    for (const std::uint16_t f : used_planes_) {
+      const cv::Mat& plane = prepared.planes[descriptors_[f].plane];
+      const auto stride = static_cast<std::ptrdiff_t>(plane.step1());
+      planes.push_back({f, plane.ptr<float>(0), stride, descriptors_[f].dy * stride + descriptors_[f].dx});
+    }
     DepthProbeTable& depth_probes = w.depth_probes;
     if (!used_depths_.empty()) depth_probes.prepare(prepared, depth_descriptors_, area, threads_);
     const std::size_t band_rows = 8;
@@ -181,8 +184,7 @@ class Segmenter {
         scratch.votes.assign(n, 0);
         scratch.active.resize(n);
         scratch.skin.resize(n);
-        const bool interior_row = y >= margin_ && y < frame.rows() - margin_;
-        const std::ptrdiff_t row_start = std::ptrdiff_t{y} * frame.cols();
+        const bool interior_row = margin_ <= kPlaneBorder || (y >= margin_ && y < frame.rows() - margin_);
         const std::size_t F = descriptors_.size();
         std::uint8_t* o = out.ptr<std::uint8_t>(y);
         // Tiles of pixels: first every feature the forest uses into a small column-major table
@@ -198,14 +200,15 @@ class Segmenter {
         for (std::size_t first = 0; first < n; first += tile) {
           const std::size_t k = std::min(tile, n - first);
           const std::int32_t* xs = columns.data() + first;
-          const bool inside = interior_row && xs[0] >= margin_ && xs[k - 1] < frame.cols() - margin_;
+          const bool inside = interior_row && (margin_ <= kPlaneBorder || (xs[0] >= margin_ && xs[k - 1] < frame.cols() - margin_));
           const bool contiguous = static_cast<std::size_t>(xs[k - 1] - xs[0]) == k - 1;
           for (const Decoded& p : planes) {
             float* column = values + std::size_t{p.column} * tile;
+            const float* at = p.plane + y * p.stride + p.offset;
             if (inside && contiguous) {
-              std::copy_n(p.plane + row_start + xs[0] + p.offset, k, column);
+              std::copy_n(at + xs[0], k, column);
             } else if (inside) {
-              for (std::size_t i = 0; i < k; ++i) column[i] = p.plane[row_start + xs[i] + p.offset];
+              for (std::size_t i = 0; i < k; ++i) column[i] = at[xs[i]];
             } else {
               for (std::size_t i = 0; i < k; ++i) column[i] = evaluate(prepared, descriptors_[p.column], xs[i], y);
             }
