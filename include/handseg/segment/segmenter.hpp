@@ -5,6 +5,7 @@
 #include <opencv2/core.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <optional>
 #include <vector>
@@ -25,11 +26,14 @@ class Segmenter {
   struct Workspace {
     PreparedFrame prepared;
     DepthProbeTable depth_probes;
+    // A tile in more runs of neighbouring pixels than this reads its plane samples one by one.
+    static constexpr std::size_t kMaxRuns = 8;
     struct Band {  // scratch of one band of rows
       std::vector<std::int32_t> columns;
       std::vector<std::uint32_t> active;
       std::vector<std::uint8_t> votes, skin;
       std::vector<float> tile;
+      std::array<std::size_t, kMaxRuns + 2> runs;  // where each run of a tile starts, then its end
     };
     std::vector<Band> bands;
   };
@@ -201,12 +205,21 @@ class Segmenter {
           const std::size_t k = std::min(tile, n - first);
           const std::int32_t* xs = columns.data() + first;
           const bool inside = interior_row && (margin_ <= kPlaneBorder || (xs[0] >= margin_ && xs[k - 1] < frame.cols() - margin_));
-          const bool contiguous = static_cast<std::size_t>(xs[k - 1] - xs[0]) == k - 1;
+          // The tile's pixels as runs of neighbouring columns (invalid depths split them): a
+          // run of a plane is one contiguous copy, unless the runs are too short to pay.
+          std::size_t run_count = 0;
+          for (std::size_t i = 0; i < k && run_count <= Workspace::kMaxRuns; ++i)
+            if (i == 0 || xs[i] != xs[i - 1] + 1) scratch.runs[run_count++] = i;
+          const bool in_runs = run_count <= Workspace::kMaxRuns;
+          if (in_runs) scratch.runs[run_count] = k;
           for (const Decoded& p : planes) {
             float* column = values + std::size_t{p.column} * tile;
             const float* at = p.plane + y * p.stride + p.offset;
-            if (inside && contiguous) {
-              std::copy_n(at + xs[0], k, column);
+            if (inside && in_runs) {
+              for (std::size_t r = 0; r < run_count; ++r) {
+                const std::size_t i = scratch.runs[r];
+                std::copy_n(at + xs[i], scratch.runs[r + 1] - i, column + i);
+              }
             } else if (inside) {
               for (std::size_t i = 0; i < k; ++i) column[i] = at[xs[i]];
             } else {
