@@ -17,6 +17,7 @@ using ColorTriplet = std::array<double, 3>;
 /// R, G, B scaled to [0, 1].
 struct RgbSpace {
   static constexpr const char* name = "rgb";
+  static constexpr bool costly = false;  // worth caching per color (ColorPatch)
   static constexpr std::array<const char*, 3> channels{"r", "g", "b"};
   static ColorTriplet convert(double r, double g, double b) { return {r, g, b}; }
 };
@@ -24,6 +25,7 @@ struct RgbSpace {
 /// HSV (2.1)-(2.6), each channel in [0, 1]; H = 0 for greys (the thesis leaves it undefined).
 struct HsvSpace {
   static constexpr const char* name = "hsv";
+  static constexpr bool costly = true;
   static constexpr std::array<const char*, 3> channels{"h", "s", "v"};
   static ColorTriplet convert(double r, double g, double b) {
     const double high = std::max({r, g, b});
@@ -59,6 +61,7 @@ inline Eigen::Vector3d rgb_to_xyz(double r, double g, double b) {
 /// f(X/Xn), a typo: SPEC §2.1).
 struct LabSpace {
   static constexpr const char* name = "lab";
+  static constexpr bool costly = true;
   static constexpr std::array<const char*, 3> channels{"l", "a", "b"};
   static constexpr double white_x = 0.950456, white_y = 1.0, white_z = 1.088754;
   static constexpr double epsilon = 0.008856;
