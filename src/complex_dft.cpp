@@ -27,13 +27,13 @@ void check_argument(const cv::Mat& in, const cv::Mat& out, cv::Size size) {
 
 namespace {
 
-// n = 2^a 3^b 5^c, with a <= max_twos.
-bool smooth(int n, int max_twos) {
+// n = 2^a 3^b 5^c, with min_twos <= a <= max_twos.
+bool smooth(int n, int min_twos, int max_twos) {
   int twos = 0;
   for (; n % 2 == 0; n /= 2) ++twos;
   for (int p : {3, 5})
     while (n % p == 0) n /= p;
-  return n == 1 && twos <= max_twos;
+  return n == 1 && twos >= min_twos && twos <= max_twos;
 }
 
 }  // namespace
@@ -92,11 +92,20 @@ void ComplexDft::run(bool inverse, const cv::Mat& in, cv::Mat& out) const {
 cv::Size ComplexDft::fast_size(cv::Size at_least) {
   // The column pass strides by a row; a width with a large power of two maps a column's
   // elements onto few cache sets (512 x 640 took 5.4 ms, 512 x 720 1.3 ms), so widths keep at
-  // most 2^4 once past 64.
+  // most 2^4 once past 64. Sides with few twos are slow too (FFTW's odd radices: 225 x 225
+  // took 287 us, 216 x 216 281 us, 240 x 240 166 us), so a side past 64 takes the smallest size
+  // with at least 2^4, else 2^3, else any, that lies within a quarter above the request.
   auto next = [](int n, int max_twos) {
-    int m = std::max(n, 1);
-    while (!smooth(m, m > 64 ? max_twos : 30)) ++m;
-    return m;
+    n = std::max(n, 1);
+    auto first = [&](int min_twos) {
+      int m = n;
+      while (!smooth(m, min_twos, m > 64 ? max_twos : 30)) ++m;
+      return m;
+    };
+    if (n <= 64) return first(0);
+    for (int min_twos : {4, 3})
+      if (const int m = first(min_twos); m <= n + n / 4) return m;
+    return first(0);
   };
   return {next(at_least.width, 4), next(at_least.height, 30)};
 }
