@@ -48,6 +48,7 @@ add_library(handseg
   src/simd_walk.cpp
   src/simd_depth_features.cpp
   src/complex_dft.cpp
+  src/spectrum_product.cpp
   src/model_file.cpp
   src/dataset.cpp
   src/reference_labeling.cpp

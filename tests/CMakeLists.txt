@@ -6,6 +6,7 @@ add_executable(handseg_tests
   features/color_space_test.cpp
   features/gabor_bank_test.cpp
   features/complex_dft_test.cpp
+  features/spectrum_product_test.cpp
   features/depth_difference_test.cpp
   features/depth_probe_table_test.cpp
   features/feature_set_test.cpp

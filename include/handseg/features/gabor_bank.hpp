@@ -15,6 +15,7 @@
 #include "handseg/core/parallel.hpp"
 #include "handseg/features/complex_dft.hpp"
 #include "handseg/features/prepared_frame.hpp"
+#include "handseg/features/spectrum_product.hpp"
 
 namespace handseg {
 
@@ -142,7 +143,7 @@ class GaborBank {
         const std::size_t k = pairs[w];
         cv::Mat& kernel_spectrum = cached.spectra[k];
         if (kernel_spectrum.empty()) kernel_spectrum = spectrum_of_kernel(k, dft);
-        cv::mulSpectrums(spectrum, kernel_spectrum, product, 0);
+        multiply_spectra(spectrum, kernel_spectrum, product);  // cv::mulSpectrums's values, vectorised
         dft.inverse(product, response);  // the 1/N is in the kernel's spectrum
         cv::Mat* planes[2] = {nullptr, nullptr};
         for (int part = 0; part < 2; ++part) {
