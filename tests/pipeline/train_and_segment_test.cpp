@@ -132,6 +132,12 @@ TEST_F(Pipeline, SegmenterVotesEqualTheStraightforwardPath) {
   segmenter.prepare(frame, roi_only, "frame", roi);
   EXPECT_EQ(cv::norm(segmenter.prepared_votes(frame, roi_only, roi), in_roi, cv::NORM_L1), 0.0);
   EXPECT_THROW(segmenter.prepared_votes(frame, roi_only), Error);
+  // A plane swapped for one without the border the traversal reads is refused, not read past.
+  Segmenter::Workspace swapped;
+  segmenter.prepare(frame, swapped);
+  for (std::size_t id = 0; id < plane::count; ++id)
+    if (swapped.prepared.ready[id]) swapped.prepared.planes[id] = swapped.prepared.planes[id].clone();
+  EXPECT_THROW(segmenter.prepared_votes(frame, swapped), Error);
   // The mask is [votes > threshold].
   EXPECT_EQ(cv::countNonZero(segmenter.mask(votes) != (votes > model_->skin_threshold)), 0);
 }
