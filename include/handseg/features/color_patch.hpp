@@ -71,7 +71,7 @@ class ColorPatch {
         float* p1 = planes[1].ptr<float>(y);
         float* p2 = planes[2].ptr<float>(y);
         for (int x = a.x; x < a.x + a.width; ++x) {
-          const std::array<float, 3>& c = cache.of(bgr[x]);
+          const std::array<float, 3> c = cache.of(bgr[x]);
           p0[x] = c[0];
           p1[x] = c[1];
           p2[x] = c[2];
@@ -88,10 +88,9 @@ class ColorPatch {
   // RGB's conversion is a division: no cache.
   class ColorCache {
    public:
-    const std::array<float, 3>& of(const cv::Vec3b& bgr) {
+    std::array<float, 3> of(const cv::Vec3b& bgr) {
       if constexpr (!Space::costly) {
-        scratch_ = converted(bgr);
-        return scratch_;
+        return converted(bgr);
       } else {
         const std::uint32_t key = std::uint32_t{bgr[0]} | std::uint32_t{bgr[1]} << 8 | std::uint32_t{bgr[2]} << 16;
         Entry& e = entries_[(key * 2654435761u) >> (32 - kBits)];  // Knuth's multiplicative hash
@@ -109,8 +108,7 @@ class ColorPatch {
       std::uint32_t key = ~std::uint32_t{0};  // no 24-bit color
       std::array<float, 3> value{};
     };
-    std::array<Entry, (Space::costly ? std::size_t{1} << kBits : 1)> entries_{};
-    std::array<float, 3> scratch_{};
+    std::array<Entry, (Space::costly ? std::size_t{1} << kBits : 1)> entries_{};  // none used for RGB
   };
 };
 

@@ -46,6 +46,9 @@ class Segmenter {
     for (const FeatureDescriptor& d : descriptors_)
       if (d.kind == FeatureDescriptor::Kind::PlaneSample)
         margin_ = std::max({margin_, std::abs(int{d.dx}), std::abs(int{d.dy})});
+    // The traversal reads a plane sample's neighbours outside the frame from the planes' border.
+    if (margin_ > kPlaneBorder)
+      detail::fail("segmenter: a plane sample ", margin_, " pixels away; the planes' border holds ", kPlaneBorder);
     std::vector<bool> used(descriptors_.size(), false);
     if (!used.empty()) used[0] = true;  // leaves test column 0 against -inf
     for (const Tree& tree : model_.forest.trees())
@@ -198,7 +201,6 @@ class Segmenter {
         scratch.votes.assign(n, 0);
         scratch.active.resize(n);
         scratch.skin.resize(n);
-        const bool interior_row = margin_ <= kPlaneBorder || (y >= margin_ && y < frame.rows() - margin_);
         const std::size_t F = descriptors_.size();
         std::uint8_t* o = out.ptr<std::uint8_t>(y);
         // Tiles of pixels: first every feature the forest uses into a small column-major table
@@ -214,7 +216,6 @@ class Segmenter {
         for (std::size_t first = 0; first < n; first += tile) {
           const std::size_t k = std::min(tile, n - first);
           const std::int32_t* xs = columns.data() + first;
-          const bool inside = interior_row && (margin_ <= kPlaneBorder || (xs[0] >= margin_ && xs[k - 1] < frame.cols() - margin_));
           // The tile's pixels as runs of neighbouring columns (invalid depths split them): a
           // run of a plane is one contiguous copy, unless the runs are too short to pay.
           std::size_t run_count = 0;
@@ -225,15 +226,13 @@ class Segmenter {
           for (const Decoded& p : planes) {
             float* column = values + std::size_t{p.column} * tile;
             const float* at = p.plane + y * p.stride + p.offset;
-            if (inside && in_runs) {
+            if (in_runs) {
               for (std::size_t r = 0; r < run_count; ++r) {
                 const std::size_t i = scratch.runs[r];
                 std::copy_n(at + xs[i], scratch.runs[r + 1] - i, column + i);
               }
-            } else if (inside) {
-              for (std::size_t i = 0; i < k; ++i) column[i] = at[xs[i]];
             } else {
-              for (std::size_t i = 0; i < k; ++i) column[i] = evaluate(prepared, descriptors_[p.column], xs[i], y);
+              for (std::size_t i = 0; i < k; ++i) column[i] = at[xs[i]];
             }
           }
           if (!used_depths_.empty()) depth_probes.values_of_row(xs, k, y, depth, used_depths_.data(), values, tile);
