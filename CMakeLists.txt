@@ -46,6 +46,7 @@ add_library(handseg
   src/forest_trainer.cpp
   src/simd_tile_walk.cpp
   src/simd_walk.cpp
+  src/simd_binning.cpp
   src/simd_depth_features.cpp
   src/complex_dft.cpp
   src/spectrum_product.cpp

@@ -216,5 +216,45 @@ TEST(Binning, SortedDistinctEqualsSortAndUnique) {
   }
 }
 
+// Every binning kernel this CPU runs gives each value the count of its column's edges below it
+// (so bin > b exactly when v > edges[b]), for columns of 0 to 255 edges and values on, between
+// and beyond the edges.
+TEST(Binning, EveryKernelCountsTheEdgesBelowEachValue) {
+  Random random(5);
+  std::vector<std::vector<float>> edges;
+  for (const std::size_t n : {0, 1, 15, 16, 17, 100, 254, 255}) {
+    std::vector<float> e;
+    float at = -50.0f;
+    for (std::size_t i = 0; i < n; ++i) e.push_back(at += 0.5f + static_cast<float>(random.uniform()));
+    edges.push_back(e);
+  }
+  edges.push_back({-1.0f, -0.0f, 2.0f});  // a zero edge: +0 is not below it
+  const std::size_t rows = 4000, cols = edges.size();
+  std::vector<float> values(rows * cols);
+  for (std::size_t r = 0; r < rows; ++r)
+    for (std::size_t c = 0; c < cols; ++c) {
+      const std::vector<float>& e = edges[c];
+      const double u = random.uniform();
+      float v = static_cast<float>(random.uniform() * 400 - 100);
+      if (u < 0.4 && !e.empty()) v = e[random.below(e.size())];  // exactly an edge
+      if (u >= 0.4 && u < 0.5) v = 0.0f;
+      values[r * cols + c] = v;
+    }
+  int kernels = 0;
+  for (const auto kernel : {detail::SimdWalk::None, detail::SimdWalk::Avx2, detail::SimdWalk::Avx512}) {
+    if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_walk())) continue;
+    ++kernels;
+    BinnedMatrix m(rows, edges);
+    m.set_rows(0, rows, [&](std::size_t r, std::size_t c) { return values[r * cols + c]; }, kernel);
+    for (std::size_t r = 0; r < rows; ++r)
+      for (std::size_t c = 0; c < cols; ++c) {
+        const float v = values[r * cols + c];
+        const auto below = std::lower_bound(edges[c].begin(), edges[c].end(), v) - edges[c].begin();
+        ASSERT_EQ(int(m.at(r, c)), below) << "kernel " << int(kernel) << ", value " << v << ", column " << c;
+      }
+  }
+  EXPECT_GE(kernels, 1);
+}
+
 }  // namespace
 }  // namespace handseg

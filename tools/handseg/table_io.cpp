@@ -347,10 +347,12 @@ BinnedMatrix read_npy_binned(const std::string& path, const BinningParameters& b
       for (std::size_t i = next; i < stop; ++i)
         check_finite(block + (rows[i] - first) * info.cols, info.cols, info.cols, rows[i], path);
       // Transposed in tiles of 64 rows, which stay in cache while every column takes its part.
-      for (std::size_t tile = next; tile < stop; tile += 64)
+      parallel_for((stop - next + 63) / 64, threads, [&](std::size_t t) {
+        const std::size_t tile = next + 64 * t;
         for (std::size_t c = 0; c < info.cols; ++c)
           for (std::size_t i = tile; i < std::min(stop, tile + 64); ++i)
             sample.column(c)[i] = block[(rows[i] - first) * info.cols + c];
+      });
       next = stop;
     }, threads, /*check_values=*/false);
   }

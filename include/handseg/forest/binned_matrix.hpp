@@ -11,9 +11,11 @@
 #include <vector>
 
 #include "handseg/core/error.hpp"
+#include "handseg/core/huge_page_allocator.hpp"
 #include "handseg/core/parallel.hpp"
 #include "handseg/core/random.hpp"
 #include "handseg/forest/feature_matrix.hpp"
+#include "handseg/forest/simd_binning.hpp"
 
 namespace handseg {
 
@@ -23,33 +25,49 @@ struct BinningParameters {
   std::uint64_t seed = 0x5eed;
 };
 
-/// The distinct values of v[0..n), ascending (finite values; -0 and +0 count as one). An LSD
-/// radix sort on the order-preserving integer image of each float, 3 passes of 11 bits: at
-/// 200k points x 229 columns std::sort was most of the binning time.
-inline std::vector<float> sorted_distinct(const float* v, std::size_t n) {
-  std::vector<std::uint32_t> keys(n), buffer(n);
+/// Reused buffers of sorted_distinct: a fresh pair per column was a third of the binning time
+/// in page faults and zeroing (two 800 KB blocks a column at 200k points).
+struct DistinctScratch {
+  std::vector<std::uint32_t> keys, buffer;
+};
+
+/// The distinct values of v[0..n), ascending, into `out` (finite values; -0 and +0 count as
+/// one). An LSD radix sort on the order-preserving integer image of each float, 3 passes of 11
+/// bits: at 200k points x 229 columns std::sort was most of the binning time.
+inline void sorted_distinct(const float* v, std::size_t n, DistinctScratch& scratch, std::vector<float>& out) {
+  std::vector<std::uint32_t>& keys = scratch.keys;
+  std::vector<std::uint32_t>& buffer = scratch.buffer;
+  if (keys.size() < n) keys.resize(n);
+  if (buffer.size() < n) buffer.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const float x = v[i] == 0.0f ? 0.0f : v[i];  // one zero
     std::uint32_t bits;
     std::memcpy(&bits, &x, 4);
     keys[i] = bits & 0x80000000u ? ~bits : bits | 0x80000000u;  // negative: reversed; positive: above them
   }
+  std::uint32_t* from = keys.data();
+  std::uint32_t* to = buffer.data();
   for (int shift = 0; shift < 32; shift += 11) {
     std::size_t count[2049] = {};
-    for (std::size_t i = 0; i < n; ++i) ++count[((keys[i] >> shift) & 2047u) + 1];
+    for (std::size_t i = 0; i < n; ++i) ++count[((from[i] >> shift) & 2047u) + 1];
     for (std::size_t b = 1; b < 2049; ++b) count[b] += count[b - 1];
-    for (std::size_t i = 0; i < n; ++i) buffer[count[(keys[i] >> shift) & 2047u]++] = keys[i];
-    keys.swap(buffer);
+    for (std::size_t i = 0; i < n; ++i) to[count[(from[i] >> shift) & 2047u]++] = from[i];
+    std::swap(from, to);
   }
-  std::vector<float> out;
-  out.reserve(n);
+  out.clear();
   for (std::size_t i = 0; i < n; ++i) {
-    if (i > 0 && keys[i] == keys[i - 1]) continue;
-    const std::uint32_t bits = keys[i] & 0x80000000u ? keys[i] & 0x7fffffffu : ~keys[i];
+    if (i > 0 && from[i] == from[i - 1]) continue;
+    const std::uint32_t bits = from[i] & 0x80000000u ? from[i] & 0x7fffffffu : ~from[i];
     float x;
     std::memcpy(&x, &bits, 4);
     out.push_back(x);
   }
+}
+
+inline std::vector<float> sorted_distinct(const float* v, std::size_t n) {
+  DistinctScratch scratch;
+  std::vector<float> out;
+  sorted_distinct(v, n, scratch, out);
   return out;
 }
 
@@ -58,15 +76,19 @@ inline std::vector<float> sorted_distinct(const float* v, std::size_t n) {
 inline std::vector<std::vector<float>> quantile_edges(const FeatureMatrix& sample, std::size_t max_bins = 256,
                                                       int threads = 0) {
   std::vector<std::vector<float>> all(sample.cols);
-  parallel_for(sample.cols, threads, [&](std::size_t c) {
-    const std::vector<float> values = sorted_distinct(sample.column(c), sample.rows);
-    std::vector<float>& edges = all[c];
-    const std::size_t max_edges = max_bins - 1;
-    if (values.size() <= max_bins) {
-      if (!values.empty()) edges.assign(values.begin(), values.end() - 1);  // v > value_i parts i from i + 1
-    } else {
-      for (std::size_t b = 1; b <= max_edges; ++b) edges.push_back(values[(b * values.size()) / (max_edges + 1) - 1]);
-      edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  parallel_ranges(sample.cols, threads, [&](std::size_t begin, std::size_t end) {
+    DistinctScratch scratch;
+    std::vector<float> values;
+    for (std::size_t c = begin; c < end; ++c) {
+      sorted_distinct(sample.column(c), sample.rows, scratch, values);
+      std::vector<float>& edges = all[c];
+      const std::size_t max_edges = max_bins - 1;
+      if (values.size() <= max_bins) {
+        if (!values.empty()) edges.assign(values.begin(), values.end() - 1);  // v > value_i parts i from i + 1
+      } else {
+        for (std::size_t b = 1; b <= max_edges; ++b) edges.push_back(values[(b * values.size()) / (max_edges + 1) - 1]);
+        edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+      }
     }
   });
   return all;
@@ -120,29 +142,26 @@ class BinnedMatrix {
   }
 
   /// Bins rows [first_row, first_row + count): value(r, c) gives row first_row + r, column c.
-  /// Disjoint row ranges may be set from several threads.
+  /// Disjoint row ranges may be set from several threads. `kernel` (for tests) must run on this
+  /// CPU; all give the same bins.
   template <class Value>
-  void set_rows(std::size_t first_row, std::size_t count, Value&& value) {
+  void set_rows(std::size_t first_row, std::size_t count, Value&& value,
+                detail::SimdWalk kernel = detail::best_simd_walk()) {
+    if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_walk()))
+      detail::fail("binning: this CPU cannot run the requested SIMD kernel");
+    std::vector<float> values(cols_);
     for (std::size_t r = 0; r < count; ++r) {
-      std::uint8_t* row = bins_.data() + (first_row + r) * cols_;
-      for (std::size_t c = 0; c < cols_; ++c) row[c] = bin(c, value(r, c));
+      for (std::size_t c = 0; c < cols_; ++c) values[c] = value(r, c);
+      detail::bin_row(kernel, block_last_.data(), padded_.data(), cols_, values.data(), bins_.data() + (first_row + r) * cols_);
     }
   }
 
   /// The bin of v in column c: the number of edges below v, so bin > b exactly when v > edges[b].
-  /// Two branch-free searches over the column's edges padded with +inf to 256: first among the
-  /// last edges of its 16 blocks of 16 (one cache line per column, which stays in L1 while rows
-  /// are binned), then inside the one block that holds the answer: one cold line per value
-  /// instead of eight dependent loads over the whole kilobyte.
-  std::uint8_t bin(std::size_t c, float v) const {
-    const float* last = block_last_.data() + c * 16;
-    std::size_t block = 0;
-    for (std::size_t step = 8; step > 0; step /= 2) block += last[block + step - 1] < v ? step : 0;
-    const float* p = padded_.data() + c * 256 + 16 * block;  // block 15 ends in +inf: block <= 15
-    std::size_t at = 0;
-    for (std::size_t step = 8; step > 0; step /= 2) at += p[at + step - 1] < v ? step : 0;
-    return static_cast<std::uint8_t>(16 * block + at);
-  }
+  /// Two searches over the column's edges padded with +inf to 256: first among the last edges of
+  /// its 16 blocks of 16 (one cache line per column, which stays in L1 while rows are binned),
+  /// then inside the one block that holds the answer (detail::bin_of, and detail::bin_row's SIMD
+  /// compares for whole rows).
+  std::uint8_t bin(std::size_t c, float v) const { return detail::bin_of(block_last_.data() + c * 16, padded_.data() + c * 256, v); }
 
   /// A copy holding only the given columns, in that order.
   BinnedMatrix select_columns(const std::vector<std::uint16_t>& columns) const {
@@ -167,7 +186,7 @@ class BinnedMatrix {
  private:
   std::size_t rows_ = 0;
   std::size_t cols_ = 0;
-  std::vector<std::uint8_t> bins_;
+  std::vector<std::uint8_t, detail::HugePageAllocator<std::uint8_t>> bins_;  // 1.57 GB at the thesis's scale
   std::vector<std::vector<float>> edges_;
   std::vector<float> padded_;      // per column: the edges, then +inf up to 256
   std::vector<float> block_last_;  // per column: padded_[16 b + 15] for the 16 blocks b
