@@ -6,54 +6,48 @@
 namespace handseg {
 namespace {
 
-// The reference: the arithmetic of cv::mulSpectrums for one complex pair.
-void multiply_scalar(const float* a, const float* b, float* out, std::size_t from, std::size_t n) {
+void multiply_scalar(const float* a, const float* k, float* out, std::size_t from, std::size_t n) {
   for (std::size_t i = from; i < n; ++i) {
-    const double ar = a[2 * i], ai = a[2 * i + 1], br = b[2 * i], bi = b[2 * i + 1];
-    out[2 * i] = static_cast<float>(ar * br - ai * bi);
-    out[2 * i + 1] = static_cast<float>(ar * bi + ai * br);
+    out[2 * i] = a[2 * i] * k[i];
+    out[2 * i + 1] = a[2 * i + 1] * k[i];
   }
 }
 
 #ifdef HANDSEG_X86_SIMD
-// Four complex values per step: (ar br - ai bi, ar bi + ai br) in double, rounded to float.
-__attribute__((target("avx512f"))) void multiply_avx512(const float* a, const float* b, float* out, std::size_t n) {
+// Eight complex values per step: each real factor twice, beside its value's Re and Im.
+__attribute__((target("avx512f"))) void multiply_avx512(const float* a, const float* k, float* out, std::size_t n) {
+  const __m512i twice = _mm512_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7);
   std::size_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    const __m512d x = _mm512_cvtps_pd(_mm256_loadu_ps(a + 2 * i));
-    const __m512d y = _mm512_cvtps_pd(_mm256_loadu_ps(b + 2 * i));
-    const __m512d p = _mm512_mul_pd(_mm512_movedup_pd(x), y);                                  // ar br, ar bi
-    const __m512d q = _mm512_mul_pd(_mm512_permute_pd(x, 0xff), _mm512_permute_pd(y, 0x55));  // ai bi, ai br
-    const __m512d sum = _mm512_mask_sub_pd(_mm512_add_pd(p, q), 0x55, p, q);                  // even lanes p - q
-    _mm256_storeu_ps(out + 2 * i, _mm512_cvtpd_ps(sum));
+  for (; i + 8 <= n; i += 8) {
+    const __m512 factor = _mm512_permutexvar_ps(twice, _mm512_castps256_ps512(_mm256_loadu_ps(k + i)));
+    _mm512_storeu_ps(out + 2 * i, _mm512_mul_ps(_mm512_loadu_ps(a + 2 * i), factor));
   }
-  multiply_scalar(a, b, out, i, n);
+  multiply_scalar(a, k, out, i, n);
 }
 
-// Two complex values per step.
-__attribute__((target("avx2"))) void multiply_avx2(const float* a, const float* b, float* out, std::size_t n) {
+// Four complex values per step.
+__attribute__((target("avx2"))) void multiply_avx2(const float* a, const float* k, float* out, std::size_t n) {
+  const __m256i twice = _mm256_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3);
   std::size_t i = 0;
-  for (; i + 2 <= n; i += 2) {
-    const __m256d x = _mm256_cvtps_pd(_mm_loadu_ps(a + 2 * i));
-    const __m256d y = _mm256_cvtps_pd(_mm_loadu_ps(b + 2 * i));
-    const __m256d p = _mm256_mul_pd(_mm256_movedup_pd(x), y);
-    const __m256d q = _mm256_mul_pd(_mm256_permute_pd(x, 0xf), _mm256_permute_pd(y, 0x5));
-    _mm_storeu_ps(out + 2 * i, _mm256_cvtpd_ps(_mm256_addsub_pd(p, q)));  // even lanes p - q
+  for (; i + 4 <= n; i += 4) {
+    const __m256 factor = _mm256_permutevar8x32_ps(_mm256_castps128_ps256(_mm_loadu_ps(k + i)), twice);
+    _mm256_storeu_ps(out + 2 * i, _mm256_mul_ps(_mm256_loadu_ps(a + 2 * i), factor));
   }
-  multiply_scalar(a, b, out, i, n);
+  multiply_scalar(a, k, out, i, n);
 }
 #endif
 
 }  // namespace
 
-void multiply_spectra(const cv::Mat& a, const cv::Mat& b, cv::Mat& out, detail::SimdWalk kernel) {
-  if (a.type() != CV_32FC2 || b.type() != CV_32FC2 || a.size() != b.size() || !a.isContinuous() || !b.isContinuous())
-    throw Error("multiply_spectra: the spectra must be continuous CV_32FC2 matrices of one size");
+void multiply_by_real_spectrum(const cv::Mat& a, const cv::Mat& k, cv::Mat& out, detail::SimdWalk kernel) {
+  if (a.type() != CV_32FC2 || k.type() != CV_32F || a.size() != k.size() || !a.isContinuous() || !k.isContinuous())
+    throw Error("multiply_by_real_spectrum: the spectrum must be a continuous CV_32FC2 matrix and the factor a "
+                "continuous CV_32F one of the same size");
   if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_walk()))
-    throw Error("multiply_spectra: this CPU cannot run the requested SIMD kernel");
+    throw Error("multiply_by_real_spectrum: this CPU cannot run the requested SIMD kernel");
   out.create(a.size(), CV_32FC2);
   const auto* x = a.ptr<float>();
-  const auto* y = b.ptr<float>();
+  const auto* y = k.ptr<float>();
   auto* z = out.ptr<float>();
   const std::size_t n = a.total();
 #ifdef HANDSEG_X86_SIMD

@@ -105,8 +105,8 @@ class GaborBank {
   static double grey_of(const cv::Vec3b& bgr) { return (0.299 * bgr[2] + 0.587 * bgr[1] + 0.114 * bgr[0]) / 255.0; }
 
   /// Computes the needed responses, border replicated: one forward DFT of the padded greyscale
-  /// image shared by every kernel, then per (scale, orientation) one product with the spectrum
-  /// of the complex kernel Re + i Im and one inverse DFT, whose real and imaginary parts are the
+  /// image shared by every kernel, then per (scale, orientation) one product with the (real)
+  /// spectrum of the complex kernel Re + i Im and one inverse DFT, whose real and imaginary parts are the
   /// two responses. Equal to the direct convolution of (3.18) up to the DFT's rounding (a test
   /// checks 1e-5); the kernel spectra are cached in `out` for the next frames. Over an `area`,
   /// the transform covers the area and the L pixels around it (the frame's border replicated
@@ -143,7 +143,7 @@ class GaborBank {
         const std::size_t k = pairs[w];
         cv::Mat& kernel_spectrum = cached.spectra[k];
         if (kernel_spectrum.empty()) kernel_spectrum = spectrum_of_kernel(k, dft);
-        multiply_spectra(spectrum, kernel_spectrum, product);  // cv::mulSpectrums's values, vectorised
+        multiply_by_real_spectrum(spectrum, kernel_spectrum, product);
         dft.inverse(product, response);  // the 1/N is in the kernel's spectrum
         cv::Mat* planes[2] = {nullptr, nullptr};
         for (int part = 0; part < 2; ++part) {
@@ -202,7 +202,9 @@ class GaborBank {
 
   // The DFT of the complex kernel Re + i Im of pair k, point-reflected (filter2D's correlation
   // with getGaborKernel's kernel is the convolution of (3.18)) and wrapped around the origin,
-  // times 1/N: the inverse transforms are unnormalised.
+  // times 1/N: the inverse transforms are unnormalised. Its real part only: Re is even and Im
+  // odd, exactly so in float too, so the imaginary part is the transform's rounding
+  // (spectrum_product.hpp).
   cv::Mat spectrum_of_kernel(std::size_t k, const ComplexDft& dft) const {
     const cv::Size size = dft.size();
     const cv::Mat re = kernel_part(2 * k), im = kernel_part(2 * k + 1);
@@ -214,10 +216,11 @@ class GaborBank {
         const int x = ((L - c) % size.width + size.width) % size.width;
         wrapped.at<cv::Vec2f>(y, x) = cv::Vec2f(static_cast<float>(re.at<double>(r, c)), static_cast<float>(im.at<double>(r, c)));
       }
-    cv::Mat spectrum;
+    cv::Mat spectrum, real;
     dft.forward(wrapped, spectrum);
-    spectrum *= 1.0 / (static_cast<double>(size.width) * size.height);
-    return spectrum;
+    cv::extractChannel(spectrum, real, 0);
+    real *= 1.0 / (static_cast<double>(size.width) * size.height);
+    return real;
   }
 
   Parameters parameters_;

@@ -1,9 +1,10 @@
 #pragma once
-// The Gabor bank's product of two spectra, element by element: the value cv::mulSpectrums(a, b,
-// out, 0) gives, bit for bit, with AVX-512 or AVX2 where the CPU has them. OpenCV computes each
-// product in double and rounds it to float once; a product of two floats is exact in double, so
-// every order of the operations (and a fused multiply-add) rounds the same way, and so do the
-// vector kernels. A test compares each kernel this CPU runs with cv::mulSpectrums.
+// The Gabor bank's product of the image's spectrum with a kernel's, element by element. The
+// complex kernel Re + i Im of (2.10) is Hermitian once point-reflected and wrapped around the
+// origin (Re is even, Im odd: h(-x) = conj(h(x))), so its spectrum is real; the bank keeps
+// only that real part (half the memory, and half the bytes each frame reads) and the product
+// is (a_re k, a_im k). Each is one float product, so every kernel rounds alike and gives
+// cv::mulSpectrums's value with a zero imaginary part; a test compares each kernel with it.
 
 #include <opencv2/core.hpp>
 
@@ -11,10 +12,11 @@
 
 namespace handseg {
 
-/// out = a * b per element, for continuous CV_32FC2 matrices of one size (out is (re)allocated).
-/// `kernel` picks the SIMD kernel (the widest this CPU runs by default); throws handseg::Error for
-/// inputs of another type or size, or a kernel this CPU cannot run.
-void multiply_spectra(const cv::Mat& a, const cv::Mat& b, cv::Mat& out,
-                      detail::SimdWalk kernel = detail::best_simd_walk());
+/// out = a * k per element, for a continuous CV_32FC2 matrix `a` and a continuous CV_32F matrix
+/// `k` of the same size (out is (re)allocated). `kernel` picks the SIMD kernel (the widest this
+/// CPU runs by default); throws handseg::Error for inputs of another type or size, or a kernel
+/// this CPU cannot run.
+void multiply_by_real_spectrum(const cv::Mat& a, const cv::Mat& k, cv::Mat& out,
+                               detail::SimdWalk kernel = detail::best_simd_walk());
 
 }  // namespace handseg
