@@ -27,6 +27,19 @@ def main():
     xt, yt = np.load(x_train), np.load(y_train)
     xv, yv = np.load(x_test), np.load(y_test)
 
+    # handseg first: right after scikit-learn's calls the handseg process ran slower (predict
+    # 1.65 s against 1.26 s before them, one run each; its worker threads may still be busy).
+    with tempfile.TemporaryDirectory() as folder:
+        model, votes = os.path.join(folder, "m.model"), os.path.join(folder, "votes.npy")
+        start = time.perf_counter()
+        subprocess.run([handseg, "forest", "train", x_train, "--labels", y_train, "--model", model, "--quiet"], check=True)
+        hs_train = time.perf_counter() - start
+        start = time.perf_counter()
+        subprocess.run([handseg, "forest", "predict", model, x_test, "--out", votes], check=True)
+        hs_votes = time.perf_counter() - start
+        hs_predicted = np.load(votes) > 30
+        hs_f1, hs_accuracy = f1_score(yv, hs_predicted), accuracy_score(yv, hs_predicted)
+
     forest = RandomForestClassifier(n_estimators=60, max_depth=20, min_samples_split=10, max_features=15,
                                     bootstrap=True, max_samples=0.6, criterion="entropy", n_jobs=2, random_state=1)
     start = time.perf_counter()
@@ -40,17 +53,6 @@ def main():
     # The thesis's rule on scikit-learn's trees: each tree votes its leaf's majority class, the
     # point is positive with more than half of the votes (handseg's votes > 30 of 60).
     sk_hard = sum((tree.predict_proba(xv)[:, 1] > 0.5).astype(int) for tree in forest.estimators_) > 30
-
-    with tempfile.TemporaryDirectory() as folder:
-        model, votes = os.path.join(folder, "m.model"), os.path.join(folder, "votes.npy")
-        start = time.perf_counter()
-        subprocess.run([handseg, "forest", "train", x_train, "--labels", y_train, "--model", model, "--quiet"], check=True)
-        hs_train = time.perf_counter() - start
-        start = time.perf_counter()
-        subprocess.run([handseg, "forest", "predict", model, x_test, "--out", votes], check=True)
-        hs_votes = time.perf_counter() - start
-        hs_predicted = np.load(votes) > 30
-        hs_f1, hs_accuracy = f1_score(yv, hs_predicted), accuracy_score(yv, hs_predicted)
 
     print(f"{'':24}{'handseg':>12}{'scikit-learn':>14}{'ratio':>8}")
     print(f"{'train (s)':24}{hs_train:12.1f}{sk_train:14.1f}{sk_train / hs_train:7.1f}x")
