@@ -2,6 +2,7 @@
 
 #include "handseg/io/model_file.hpp"
 
+#include <cstddef>
 #include <cstring>
 #include <fstream>
 #include <iomanip>
@@ -37,11 +38,20 @@ class Writer {
     put<std::uint32_t>(static_cast<std::uint32_t>(s.size()));
     bytes_ += s;
   }
+  /// Raw bytes: arrays whose memory layout is their file layout.
+  void put_bytes(const void* data, std::size_t n) { bytes_.append(static_cast<const char*>(data), n); }
   std::string& bytes() { return bytes_; }
 
  private:
   std::string bytes_;
 };
+
+// A tree's nodes are stored as their memory holds them, field after field in little-endian
+// order: threshold (float), right (u32), feature (u16), bin (u16). So they are read and written
+// as one block.
+static_assert(sizeof(TreeNode) == 12 && offsetof(TreeNode, threshold) == 0 && offsetof(TreeNode, right) == 4 &&
+                  offsetof(TreeNode, feature) == 8 && offsetof(TreeNode, bin) == 10,
+              "TreeNode's layout is the model file's node layout");
 
 class Reader {
  public:
@@ -62,6 +72,11 @@ class Reader {
     std::string s = bytes_.substr(at_, size);
     at_ += size;
     return s;
+  }
+  void get_bytes(void* out, std::size_t n, const char* field) {
+    need(n, field);
+    std::memcpy(out, bytes_.data() + at_, n);
+    at_ += n;
   }
   /// A count that must fit the remaining bytes at `item_bytes` each (guards huge allocations).
   std::size_t get_count(const char* field, std::size_t item_bytes, std::size_t limit) {
@@ -155,12 +170,7 @@ std::string serialize_model(const Model& m) {
   w.put<std::uint64_t>(m.forest.tree_count());
   for (const auto& tree : m.forest.trees()) {
     w.put<std::uint64_t>(tree.nodes.size());
-    for (const auto& n : tree.nodes) {
-      w.put<float>(n.threshold);
-      w.put<std::uint32_t>(n.right);
-      w.put<std::uint16_t>(n.feature);
-      w.put<std::uint16_t>(n.bin);
-    }
+    w.put_bytes(tree.nodes.data(), tree.nodes.size() * sizeof(TreeNode));
   }
   // Thresholds.
   w.put<std::int32_t>(m.skin_threshold);
@@ -246,12 +256,7 @@ Model deserialize_model(const std::string& bytes, const std::string& what) {
     auto& nodes = trees[t].nodes;
     nodes.resize(r.get_count("tree nodes", 12, 1u << 30));
     if (nodes.empty()) r.fail_at("tree " + std::to_string(t) + " has no nodes");
-    for (auto& n : nodes) {
-      n.threshold = r.get<float>("node threshold");
-      n.right = r.get<std::uint32_t>("node right child");
-      n.feature = r.get<std::uint16_t>("node feature");
-      n.bin = r.get<std::uint16_t>("node bin");
-    }
+    r.get_bytes(nodes.data(), nodes.size() * sizeof(TreeNode), "tree nodes");
     // Every child must point forward inside the tree, so traversal always ends.
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       const TreeNode& n = nodes[i];
