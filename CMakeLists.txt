@@ -165,6 +165,6 @@ if(HANDSEG_INSTALL)
   install(FILES ${PROJECT_BINARY_DIR}/handsegConfig.cmake ${PROJECT_BINARY_DIR}/handsegConfigVersion.cmake
           DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handseg)
   if(TARGET handseg_cli)
-    install(TARGETS handseg_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    install(TARGETS handseg_cli handseg_images_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()
 endif()

@@ -19,8 +19,9 @@ struct Outcome {
   std::string output;  // stdout and stderr together
 };
 
-inline Outcome run(const std::string& arguments) {
-  const std::string command = std::string(HANDSEG_CLI) + " " + arguments + " 2>&1";
+/// Runs `program` (the built handseg tool unless given) with `arguments`.
+inline Outcome run(const std::string& arguments, const std::string& program = HANDSEG_CLI) {
+  const std::string command = program + " " + arguments + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   std::string output;
   std::array<char, 4096> buffer;

@@ -80,6 +80,26 @@ TEST_F(Cli, HelpListsTheCommands) {
   EXPECT_TRUE(has(unknown.output, "unknown option --frob"));
 }
 
+// `handseg` runs the commands on tables and model files itself and starts handseg-images beside
+// it for the others (their outcome, and their exit status, are handseg-images'); a copy without
+// it still runs the first kind and names what is missing for the second.
+TEST_F(Cli, CommandsOnImagesRunInTheImageToolBesideIt) {
+  const Outcome segmented = run("segment " + model() + " " + path("no-such-folder").string() + " --out " + path("s").string());
+  EXPECT_EQ(segmented.status, 1) << segmented.output;
+  EXPECT_TRUE(has(segmented.output, "handseg segment: error")) << segmented.output;
+  const testing::TemporaryFolder alone("cli-alone");
+  const fs::path copy = alone.path() / "handseg";
+  fs::copy_file(HANDSEG_CLI, copy);
+  const Outcome inspected = run("inspect " + model(), copy.string());
+  EXPECT_EQ(inspected.status, 0) << inspected.output;
+  EXPECT_TRUE(has(inspected.output, "forest: 6 trees")) << inspected.output;
+  const Outcome generated = run("generate " + (alone.path() / "out").string(), copy.string());
+  EXPECT_EQ(generated.status, 1);
+  EXPECT_TRUE(has(generated.output, "handseg-images")) << generated.output;
+  EXPECT_TRUE(has(generated.output, "cannot be started")) << generated.output;
+  EXPECT_FALSE(fs::exists(alone.path() / "out"));
+}
+
 TEST_F(Cli, FeaturesMatchTheLibrary) {
   const auto frames = path("data/session000/frames");
   const Outcome r = run("features " + (frames / "000000_color.png").string() + " " + (frames / "000000_depth.png").string() +

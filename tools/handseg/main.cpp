@@ -1,28 +1,47 @@
 // The handseg command-line tool: one subcommand per job.
+//
+// It is built twice from this file. `handseg-images` runs every command. `handseg` runs the
+// commands that need no image files (forest, inspect) itself and hands the others to
+// `handseg-images` beside it: it does not link OpenCV's imgcodecs, whose Debian build loads
+// about 120 more libraries at every start (0.13 s of each command here; docs/cli.md).
 
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
 
+#if defined(HANDSEG_IMAGE_TOOL)
+#include <unistd.h>
+
+#include <filesystem>
+#endif
+
 #include "cli.hpp"
 #include "usage.hpp"
+
+// A command that needs images: its function here, or none where `handseg-images` runs it.
+#if defined(HANDSEG_IMAGE_TOOL)
+#define HANDSEG_IMAGE_COMMAND(function) nullptr
+#else
+#define HANDSEG_IMAGE_COMMAND(function) function
+#endif
 
 namespace handseg::cli {
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> all = {
-      {"demo", "generate scenes, train, evaluate and write a report (the main job)", usage::demo, run_demo},
-      {"train", "train a segmentation model on a data set", usage::train, run_train},
-      {"segment", "segment frames: votes map, mask and overlay per frame", usage::segment, run_segment},
-      {"evaluate", "score a model on a data set for every threshold, with plots", usage::evaluate, run_evaluate},
-      {"experiment", "the thesis's experiments on a data set, as a Markdown report", usage::experiment, run_experiment},
-      {"live", "segment a camera, recording or folder frame by frame, with fps", usage::live, run_live},
-      {"capture", "collect a training session from a camera or recording, then label it", usage::capture, run_capture},
-      {"label", "ground truth from a session's reference frame, with review images", usage::label, run_label},
-      {"features", "print the feature values of a frame at given pixels (CSV)", usage::features, run_features},
+      {"demo", "generate scenes, train, evaluate and write a report (the main job)", usage::demo, HANDSEG_IMAGE_COMMAND(run_demo)},
+      {"train", "train a segmentation model on a data set", usage::train, HANDSEG_IMAGE_COMMAND(run_train)},
+      {"segment", "segment frames: votes map, mask and overlay per frame", usage::segment, HANDSEG_IMAGE_COMMAND(run_segment)},
+      {"evaluate", "score a model on a data set for every threshold, with plots", usage::evaluate, HANDSEG_IMAGE_COMMAND(run_evaluate)},
+      {"experiment", "the thesis's experiments on a data set, as a Markdown report", usage::experiment, HANDSEG_IMAGE_COMMAND(run_experiment)},
+      {"live", "segment a camera, recording or folder frame by frame, with fps", usage::live, HANDSEG_IMAGE_COMMAND(run_live)},
+      {"capture", "collect a training session from a camera or recording, then label it", usage::capture, HANDSEG_IMAGE_COMMAND(run_capture)},
+      {"label", "ground truth from a session's reference frame, with review images", usage::label, HANDSEG_IMAGE_COMMAND(run_label)},
+      {"features", "print the feature values of a frame at given pixels (CSV)", usage::features, HANDSEG_IMAGE_COMMAND(run_features)},
       {"forest", "train, apply and inspect a forest on tabular data (CSV / .npy)", usage::forest, run_forest},
-      {"generate", "write a data set of generated RGB-D desk scenes with exact masks", usage::generate, run_generate},
+      {"generate", "write a data set of generated RGB-D desk scenes with exact masks", usage::generate, HANDSEG_IMAGE_COMMAND(run_generate)},
       {"inspect", "print a readable summary of a model file", usage::inspect, run_inspect},
   };
   return all;
@@ -37,6 +56,21 @@ void print_overview() {
   for (const auto& c : handseg::cli::commands()) std::printf("  %-10s %s\n", c.name, c.summary);
   std::printf("\nRun 'handseg COMMAND --help' for a command's options.\n");
 }
+
+#if defined(HANDSEG_IMAGE_TOOL)
+// Runs `handseg-images` from this program's folder with the same arguments; returns only when
+// it cannot be started.
+int run_image_tool(const char* command, char** argv) {
+  std::error_code error;
+  std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (error) self = argv[0];
+  const std::filesystem::path tool = self.parent_path() / HANDSEG_IMAGE_TOOL;
+  ::execv(tool.c_str(), argv);
+  std::fprintf(stderr, "handseg %s: error: this command runs in %s, which cannot be started: %s\n", command,
+               tool.c_str(), std::strerror(errno));
+  return 1;
+}
+#endif
 
 }  // namespace
 
@@ -59,6 +93,9 @@ int main(int argc, char** argv) {
         std::printf("%s", c.usage);
         return 0;
       }
+#if defined(HANDSEG_IMAGE_TOOL)
+    if (c.run == nullptr) return run_image_tool(c.name, argv);
+#endif
     try {
       return c.run(rest);
     } catch (const UsageError& e) {
