@@ -326,9 +326,9 @@ class Forest {
     // about a sixth of its time.
     packable_ = packable_ && simd_ != detail::SimdWalk::None;
     tile_walkable_ = packable_;
-    for (const auto& tree : trees_) {
-      tile_walkable_ = tile_walkable_ && tree.depth() <= detail::kTileWalkMaxDepth;
-      for (const TreeNode& n : tree.nodes) tile_walkable_ = tile_walkable_ && (!n.is_leaf() || n.leaf_class() <= 1);
+    for (std::size_t t = 0; t < trees_.size(); ++t) {
+      tile_walkable_ = tile_walkable_ && spans_[t].depth <= detail::kTileWalkMaxDepth;
+      for (const TreeNode& n : trees_[t].nodes) tile_walkable_ = tile_walkable_ && (!n.is_leaf() || n.leaf_class() <= 1);
     }
     tile_walk_ = tile_walkable_;
     packed_nodes_.clear();
