@@ -86,7 +86,8 @@ TEST_F(Cli, HelpListsTheCommands) {
 TEST_F(Cli, CommandsOnImagesRunInTheImageToolBesideIt) {
   const Outcome segmented = run("segment " + model() + " " + path("no-such-folder").string() + " --out " + path("s").string());
   EXPECT_EQ(segmented.status, 1) << segmented.output;
-  EXPECT_TRUE(has(segmented.output, "handseg segment: error")) << segmented.output;
+  EXPECT_TRUE(has(segmented.output, "no-such-folder")) << segmented.output;  // segment's own error
+  EXPECT_FALSE(has(segmented.output, "cannot be started")) << segmented.output;
   const testing::TemporaryFolder alone("cli-alone");
   const fs::path copy = alone.path() / "handseg";
   fs::copy_file(HANDSEG_CLI, copy);
