@@ -140,6 +140,9 @@ Tree grow_tree(const BinnedMatrix& x, std::vector<std::uint32_t>& samples, const
     auto make_leaf = [&] {
       tree.nodes[index].feature = TreeNode::kLeaf;
       tree.nodes[index].right = majority;
+      // The leaf's share of skin points, for soft votes (Forest::probabilities); the thesis's
+      // votes read the majority class only.
+      tree.nodes[index].threshold = static_cast<float>(skin) / static_cast<float>(count);
     };
     if (work.depth >= p.max_depth || count < p.min_samples_split || skin == 0 || skin == count) {
       make_leaf();

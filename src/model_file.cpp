@@ -262,6 +262,8 @@ Model deserialize_model(const std::string& bytes, const std::string& what) {
       const TreeNode& n = nodes[i];
       if (n.is_leaf()) {
         if (n.right > 1) r.fail_at("tree " + std::to_string(t) + " node " + std::to_string(i) + ": leaf class is not 0 or 1");
+        if (!(n.skin_share() >= 0.f && n.skin_share() <= 1.f))
+          r.fail_at("tree " + std::to_string(t) + " node " + std::to_string(i) + ": leaf skin share is not in [0, 1]");
       } else if (n.feature >= feature_count || i + 1 >= nodes.size() || n.right <= i + 1 || n.right >= nodes.size()) {
         r.fail_at("tree " + std::to_string(t) + " node " + std::to_string(i) + " has an invalid feature or child");
       }

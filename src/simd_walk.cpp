@@ -16,7 +16,8 @@ __attribute__((target("avx512f"))) void walk_avx512(const PackedNode* nodes, con
                                                     const TopLevels* top, int depth, unsigned feature_bits,
                                                     const float* rows,
                                                     std::size_t stride, unsigned feature_shift,
-                                                    const std::uint32_t* ids, std::size_t m, std::uint8_t* votes) {
+                                                    const std::uint32_t* ids, std::size_t m, std::uint8_t* votes,
+                                                    std::uint32_t* leaves) {
   constexpr std::size_t lanes = 16;
   const __m512i one = _mm512_set1_epi32(1), feature_mask = _mm512_set1_epi32(static_cast<int>((1u << feature_bits) - 1u));
   const __m512i stride_v = _mm512_set1_epi32(static_cast<int>(stride));
@@ -85,7 +86,11 @@ __attribute__((target("avx512f"))) void walk_avx512(const PackedNode* nodes, con
       if (begin >= m) break;
       alignas(64) std::uint32_t leaf[lanes];
       _mm512_store_si512(reinterpret_cast<__m512i*>(leaf), at[g]);
-      for (std::size_t j = 0, k = std::min(lanes, m - begin); j < k; ++j) votes[ids[begin + j]] += leaf_class[leaf[j]];
+      const std::size_t k = std::min(lanes, m - begin);
+      if (leaves)
+        for (std::size_t j = 0; j < k; ++j) leaves[ids[begin + j]] = leaf[j];
+      else
+        for (std::size_t j = 0; j < k; ++j) votes[ids[begin + j]] += leaf_class[leaf[j]];
     }
   }
 }
@@ -94,7 +99,7 @@ template <int G>
 __attribute__((target("avx2"))) void walk_avx2(const PackedNode* nodes, const std::uint8_t* leaf_class,
                                                const TopLevels* top, int depth, unsigned feature_bits, const float* rows, std::size_t stride,
                                                unsigned feature_shift, const std::uint32_t* ids, std::size_t m,
-                                               std::uint8_t* votes) {
+                                               std::uint8_t* votes, std::uint32_t* leaves) {
   constexpr std::size_t lanes = 8;
   const __m256i one = _mm256_set1_epi32(1), feature_mask = _mm256_set1_epi32(static_cast<int>((1u << feature_bits) - 1u));
   const __m256i stride_v = _mm256_set1_epi32(static_cast<int>(stride));
@@ -160,7 +165,11 @@ __attribute__((target("avx2"))) void walk_avx2(const PackedNode* nodes, const st
       if (begin >= m) break;
       alignas(32) std::uint32_t leaf[lanes];
       _mm256_store_si256(reinterpret_cast<__m256i*>(leaf), at[g]);
-      for (std::size_t j = 0, k = std::min(lanes, m - begin); j < k; ++j) votes[ids[begin + j]] += leaf_class[leaf[j]];
+      const std::size_t k = std::min(lanes, m - begin);
+      if (leaves)
+        for (std::size_t j = 0; j < k; ++j) leaves[ids[begin + j]] = leaf[j];
+      else
+        for (std::size_t j = 0; j < k; ++j) votes[ids[begin + j]] += leaf_class[leaf[j]];
     }
   }
 }
@@ -173,19 +182,38 @@ SimdWalk best_simd_walk() {
   return SimdWalk::None;
 }
 
-void simd_walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* leaf_class, const TopLevels* top,
-               int depth, unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift,
-               const std::uint32_t* ids, std::size_t m, std::uint8_t* votes) {
+namespace {
+
+// Votes when `leaves` is null, else each point's leaf (simd_walk, simd_walk_to_leaves).
+void walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* leaf_class, const TopLevels* top, int depth,
+          unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift, const std::uint32_t* ids,
+          std::size_t m, std::uint8_t* votes, std::uint32_t* leaves) {
   // Four registers in flight where there are enough points (64 measured faster than 32 on
   // large blocks), two for the rest.
   const std::size_t wide = kernel == SimdWalk::Avx512 ? 64 : 32, bulk = m / wide * wide;
   if (kernel == SimdWalk::Avx512) {
-    walk_avx512<4>(nodes, leaf_class, top, depth, feature_bits, rows, stride, feature_shift, ids, bulk, votes);
-    walk_avx512<2>(nodes, leaf_class, top, depth, feature_bits, rows, stride, feature_shift, ids + bulk, m - bulk, votes);
+    walk_avx512<4>(nodes, leaf_class, top, depth, feature_bits, rows, stride, feature_shift, ids, bulk, votes, leaves);
+    walk_avx512<2>(nodes, leaf_class, top, depth, feature_bits, rows, stride, feature_shift, ids + bulk, m - bulk, votes,
+                   leaves);
   } else if (kernel == SimdWalk::Avx2) {
-    walk_avx2<4>(nodes, leaf_class, top, depth, feature_bits, rows, stride, feature_shift, ids, bulk, votes);
-    walk_avx2<2>(nodes, leaf_class, top, depth, feature_bits, rows, stride, feature_shift, ids + bulk, m - bulk, votes);
+    walk_avx2<4>(nodes, leaf_class, top, depth, feature_bits, rows, stride, feature_shift, ids, bulk, votes, leaves);
+    walk_avx2<2>(nodes, leaf_class, top, depth, feature_bits, rows, stride, feature_shift, ids + bulk, m - bulk, votes,
+                 leaves);
   }
+}
+
+}  // namespace
+
+void simd_walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* leaf_class, const TopLevels* top,
+               int depth, unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift,
+               const std::uint32_t* ids, std::size_t m, std::uint8_t* votes) {
+  walk(kernel, nodes, leaf_class, top, depth, feature_bits, rows, stride, feature_shift, ids, m, votes, nullptr);
+}
+
+void simd_walk_to_leaves(SimdWalk kernel, const PackedNode* nodes, const TopLevels* top, int depth,
+                         unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift,
+                         const std::uint32_t* ids, std::size_t m, std::uint32_t* leaves) {
+  walk(kernel, nodes, nullptr, top, depth, feature_bits, rows, stride, feature_shift, ids, m, nullptr, leaves);
 }
 
 #else
@@ -193,6 +221,8 @@ void simd_walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* lea
 SimdWalk best_simd_walk() { return SimdWalk::None; }
 void simd_walk(SimdWalk, const PackedNode*, const std::uint8_t*, const TopLevels*, int, unsigned, const float*,
                std::size_t, unsigned, const std::uint32_t*, std::size_t, std::uint8_t*) {}
+void simd_walk_to_leaves(SimdWalk, const PackedNode*, const TopLevels*, int, unsigned, const float*, std::size_t,
+                         unsigned, const std::uint32_t*, std::size_t, std::uint32_t*) {}
 
 #endif
 

@@ -12,6 +12,7 @@ add_executable(handseg_tests
   features/feature_set_test.cpp
   forest/forest_trainer_test.cpp
   forest/importance_test.cpp
+  forest/probabilities_test.cpp
   forest/walk_kernel_test.cpp
   io/model_file_test.cpp
   io/dataset_test.cpp

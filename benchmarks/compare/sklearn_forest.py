@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """Trains and applies scikit-learn's RandomForestClassifier and `handseg forest` on the same
 .npy files, with the closest settings (60 trees, depth 20, min 10 points, 15 features per node,
-60 % of the points per tree), and prints times, held-out F1 and the ratios.
+60 % of the points per tree), and prints times, held-out F1 and the ratios: scikit-learn's
+predict (averaged leaf probabilities) against `handseg forest predict --probabilities`, and
+both under the thesis's majority vote.
 
 Usage (Debian's python3-sklearn; files from benchmarks' make_benchmark_table):
   make_benchmark_table 200000 train.npy train_labels.npy 1
@@ -39,6 +41,14 @@ def main():
         hs_votes = time.perf_counter() - start
         hs_predicted = np.load(votes) > 30
         hs_f1, hs_accuracy = f1_score(yv, hs_predicted), accuracy_score(yv, hs_predicted)
+        probabilities = os.path.join(folder, "probabilities.npy")
+        start = time.perf_counter()
+        subprocess.run([handseg, "forest", "predict", model, x_test, "--out", probabilities, "--probabilities"],
+                       check=True)
+        hs_soft_time = time.perf_counter() - start
+        # scikit-learn's predict: class 1 where its probability is the larger (ties: class 0).
+        hs_soft = np.load(probabilities) > 0.5
+        hs_soft_f1, hs_soft_accuracy = f1_score(yv, hs_soft), accuracy_score(yv, hs_soft)
 
     forest = RandomForestClassifier(n_estimators=60, max_depth=20, min_samples_split=10, max_features=15,
                                     bootstrap=True, max_samples=0.6, criterion="entropy", n_jobs=2, random_state=1)
@@ -57,8 +67,10 @@ def main():
     print(f"{'':24}{'handseg':>12}{'scikit-learn':>14}{'ratio':>8}")
     print(f"{'train (s)':24}{hs_train:12.1f}{sk_train:14.1f}{sk_train / hs_train:7.1f}x")
     print(f"{'votes, incl. loading (s)':24}{hs_votes:12.2f}{sk_votes:14.2f}{sk_votes / hs_votes:7.1f}x")
-    print(f"{'held-out F1':24}{hs_f1:12.4f}{sk_f1:14.4f}   (scikit-learn averages leaf probabilities)")
-    print(f"{'held-out accuracy':24}{hs_accuracy:12.4f}{sk_accuracy:14.4f}")
+    print(f"{'soft votes (s)':24}{hs_soft_time:12.2f}{sk_votes:14.2f}{sk_votes / hs_soft_time:7.1f}x"
+          "   (handseg --probabilities against predict)")
+    print(f"{'F1, soft votes':24}{hs_soft_f1:12.4f}{sk_f1:14.4f}   (both average leaf probabilities, > 0.5)")
+    print(f"{'accuracy, soft votes':24}{hs_soft_accuracy:12.4f}{sk_accuracy:14.4f}")
     print(f"{'F1, majority votes':24}{hs_f1:12.4f}{f1_score(yv, sk_hard):14.4f}   (both: votes > 30 of 60, the thesis's rule)")
     print(f"{'accuracy, majority votes':24}{hs_accuracy:12.4f}{accuracy_score(yv, sk_hard):14.4f}")
     print("handseg's times include process start and reading the .npy files; scikit-learn's do not.")

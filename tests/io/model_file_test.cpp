@@ -56,9 +56,22 @@ TEST(ModelFile, RoundTripsEveryField) {
   EXPECT_EQ(back.training.description, "test");
   EXPECT_EQ(back.importance.scaled, m.importance.scaled);
   EXPECT_TRUE(back.uses_depth());
-  // Same predictions.
+  // Same predictions, hard and soft.
   auto t = testing::informative_table(300, 3, 3, 2);
   EXPECT_EQ(back.forest.votes(t.x), m.forest.votes(t.x));
+  EXPECT_EQ(back.forest.probabilities(t.x), m.forest.probabilities(t.x));
+}
+
+TEST(ModelFile, RejectsALeafSkinShareOutsideZeroToOne) {
+  Model m = trained_model();
+  std::vector<Tree> trees = m.forest.trees();
+  std::size_t leaf = 0;
+  while (!trees[0].nodes[leaf].is_leaf()) ++leaf;
+  trees[0].nodes[leaf].threshold = 1.5f;
+  m.forest = Forest(trees, m.forest.feature_count());
+  const std::string message = error_of(serialize_model(m));
+  EXPECT_NE(message.find("node " + std::to_string(leaf) + ": leaf skin share is not in [0, 1]"), std::string::npos)
+      << message;
 }
 
 TEST(ModelFile, SavesAtomicallyAndLoads) {
@@ -86,6 +99,8 @@ TEST(ModelFile, RejectsWrongMagicVersionTruncationAndCorruption) {
   std::string version = bytes;
   version[8] = 9;
   EXPECT_NE(error_of(version).find("version 9 is not supported"), std::string::npos);
+  version[8] = 1;  // before leaves held their skin share
+  EXPECT_NE(error_of(version).find("version 1 is not supported (this build reads version 2)"), std::string::npos);
   for (std::size_t keep : {std::size_t{10}, std::size_t{30}, bytes.size() / 2, bytes.size() - 1}) {
     const std::string message = error_of(bytes.substr(0, keep));
     EXPECT_NE(message.find("truncated"), std::string::npos) << keep << ": " << message;

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -237,6 +238,50 @@ TEST_F(Cli, NpyTablesPredictLikeCsv) {
   EXPECT_EQ(predicted.status, 1);
   EXPECT_TRUE(has(predicted.output, "row 4000, column 7 is inf")) << predicted.output;
   EXPECT_FALSE(fs::exists(path("npy_never.npy")));
+}
+
+TEST_F(Cli, PredictWritesTheLibrarysSoftVotes) {
+  // Noisy labels and shallow trees: leaves mix both classes, so soft votes fall between 0 and 1.
+  const std::size_t rows = 500;
+  auto value = [](std::size_t r, std::size_t c) { return double((r * (7 + 6 * c)) % 23); };
+  auto label = [&](std::size_t r) { return (value(r, 0) + value(r, 1) > 22) != (r % 5 == 0) ? 1 : 0; };
+  std::ofstream csv(path("soft.csv"));
+  csv << "c0,c1,label\n";
+  for (std::size_t r = 0; r < rows; ++r) csv << value(r, 0) << "," << value(r, 1) << "," << label(r) << "\n";
+  csv.close();
+  write_npy(path("soft.npy"), rows, 2, false, value);
+  ASSERT_EQ(run("forest train " + path("soft.csv").string() + " --labels label --model " + path("soft.model").string() +
+                " --trees 7 --depth 3 --quiet").status, 0);
+  const Model model = load_model(path("soft.model"));
+  FeatureMatrix x(rows, 2);
+  for (std::size_t r = 0; r < rows; ++r)
+    for (std::size_t c = 0; c < 2; ++c) x.column(c)[r] = static_cast<float>(value(r, c));
+  const std::vector<float> expected = model.forest.probabilities(x);
+  EXPECT_TRUE(std::any_of(expected.begin(), expected.end(), [](float p) { return p > 0.f && p < 1.f; }));
+
+  Outcome r = run("forest predict " + path("soft.model").string() + " " + path("soft.csv").string() + " --out " +
+                  path("soft_p.csv").string() + " --probabilities");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream written(path("soft_p.csv"));
+  std::string line;
+  std::getline(written, line);
+  EXPECT_EQ(line, "probability");
+  std::vector<float> from_csv;
+  while (std::getline(written, line)) from_csv.push_back(std::stof(line));
+  EXPECT_EQ(from_csv, expected) << "the CSV's digits read back as the same floats";
+
+  r = run("forest predict " + path("soft.model").string() + " " + path("soft.npy").string() + " --out " +
+          path("soft_p.npy").string() + " --probabilities");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(path("soft_p.npy"), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 10u);
+  const std::size_t header = 10 + static_cast<unsigned char>(bytes[8]) + (static_cast<unsigned char>(bytes[9]) << 8);
+  EXPECT_TRUE(has(bytes.substr(0, header), "'descr': '<f4'"));
+  ASSERT_EQ(bytes.size(), header + 4 * rows);
+  std::vector<float> from_npy(rows);
+  std::memcpy(from_npy.data(), bytes.data() + header, 4 * rows);
+  EXPECT_EQ(from_npy, expected);
 }
 
 TEST_F(Cli, TabularForestRoundTrip) {

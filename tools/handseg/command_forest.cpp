@@ -69,18 +69,27 @@ int train(const Arguments& a) {
 
 int predict(const Arguments& a) {
   if (a.positional().size() != 3) throw UsageError("give a model and the data: handseg forest predict MODEL DATA");
-  if (!a.has("out")) throw UsageError("give --out VOTES.csv or --out VOTES.npy");
+  if (!a.has("out")) throw UsageError("give --out VOTES.csv or --out VOTES.npy (or PROBABILITIES with --probabilities)");
   const Model model = load_model(a.positional()[1]);
   if (model.features.kind != FeatureSpace::Kind::Tabular)
     throw Error(a.positional()[1] + ": this model segments RGB-D frames; use 'handseg segment'");
   const std::string data = a.positional()[2];
   const int threads = static_cast<int>(a.integer("threads", 0));
+  const bool soft = a.has("probabilities");
   FeatureMatrix x;
   if (is_npy(data)) {  // streamed: rows straight from the file to the trees, never transposed
     const NpyInfo info = read_npy_header(data);
     if (info.cols != model.forest.feature_count())
       throw Error(data + ": " + std::to_string(info.cols) + " columns, the model was trained on " +
                   std::to_string(model.forest.feature_count()));
+    if (soft) {
+      std::vector<float> probabilities(info.rows, 0.f);
+      for_npy_chunks(data, 1 << 16, [&](std::size_t first, std::size_t count, const float* rows) {
+        model.forest.probabilities_of_rows(rows, count, probabilities.data() + first, threads);
+      }, threads);
+      write_probabilities(a.get("out"), probabilities);
+      return 0;
+    }
     std::vector<std::uint8_t> votes(info.rows, 0);
     for_npy_chunks(data, 1 << 16, [&](std::size_t first, std::size_t count, const float* rows) {
       model.forest.votes_of_rows(rows, count, votes.data() + first, threads);
@@ -104,7 +113,10 @@ int predict(const Arguments& a) {
     throw Error(data + ": " + std::to_string(x.cols) + " columns, the model was trained on " +
                 std::to_string(model.forest.feature_count()));
   validate_training_data(x, Labels(x.rows, 0), data);
-  write_votes(a.get("out"), model.forest.votes(x, threads));
+  if (soft)
+    write_probabilities(a.get("out"), model.forest.probabilities(x, threads));
+  else
+    write_votes(a.get("out"), model.forest.votes(x, threads));
   return 0;
 }
 
@@ -124,7 +136,7 @@ int importance(const Arguments& a) {
 }  // namespace
 
 int run_forest(const std::vector<std::string>& args) {
-  Arguments a(args, {"importance", "replacement", "quiet"});
+  Arguments a(args, {"importance", "replacement", "quiet", "probabilities"});
   if (a.positional().empty()) throw UsageError("give a subcommand: train, predict or importance");
   const std::string what = a.positional()[0];
   if (what == "train") {
@@ -133,7 +145,7 @@ int run_forest(const std::vector<std::string>& args) {
     return train(a);
   }
   if (what == "predict") {
-    a.allow_only({"out", "threads"});
+    a.allow_only({"out", "threads", "probabilities"});
     return predict(a);
   }
   if (what == "importance") {

@@ -383,24 +383,47 @@ Labels read_labels(const std::string& path, std::size_t expected) {
   return labels;
 }
 
+namespace {
+
+bool is_npy_path(const std::string& path) { return path.size() > 4 && path.substr(path.size() - 4) == ".npy"; }
+
+// A 1-D NumPy array of `count` items of type `descr` (little-endian), header padded to 64 bytes.
+std::string npy_bytes(const std::string& descr, const void* data, std::size_t count, std::size_t item_size) {
+  std::string header = "{'descr': '" + descr + "', 'fortran_order': False, 'shape': (" + std::to_string(count) + ",), }";
+  while ((10 + header.size() + 1) % 64 != 0) header += ' ';
+  header += '\n';
+  std::string bytes("\x93NUMPY\x01\x00", 8);
+  bytes += static_cast<char>(header.size() & 0xFF);
+  bytes += static_cast<char>(header.size() >> 8);
+  bytes += header;
+  bytes.append(static_cast<const char*>(data), count * item_size);
+  return bytes;
+}
+
+}  // namespace
+
 void write_votes(const std::string& path, const std::vector<std::uint8_t>& votes) {
-  std::string bytes;
-  if (path.size() > 4 && path.substr(path.size() - 4) == ".npy") {
-    std::string header = "{'descr': '|u1', 'fortran_order': False, 'shape': (" + std::to_string(votes.size()) + ",), }";
-    while ((10 + header.size() + 1) % 64 != 0) header += ' ';
-    header += '\n';
-    bytes = std::string("\x93NUMPY\x01\x00", 8);
-    bytes += static_cast<char>(header.size() & 0xFF);
-    bytes += static_cast<char>(header.size() >> 8);
-    bytes += header;
-    bytes.append(reinterpret_cast<const char*>(votes.data()), votes.size());
-  } else {
-    std::ostringstream out;
-    out << "votes\n";
-    for (auto v : votes) out << int(v) << "\n";
-    bytes = out.str();
+  if (is_npy_path(path)) {
+    write_file_atomically(path, npy_bytes("|u1", votes.data(), votes.size(), 1));
+    return;
   }
-  write_file_atomically(path, bytes);
+  std::ostringstream out;
+  out << "votes\n";
+  for (auto v : votes) out << int(v) << "\n";
+  write_file_atomically(path, out.str());
+}
+
+void write_probabilities(const std::string& path, const std::vector<float>& probabilities) {
+  static_assert(sizeof(float) == 4, "probabilities are written as float32");
+  if (is_npy_path(path)) {
+    write_file_atomically(path, npy_bytes("<f4", probabilities.data(), probabilities.size(), 4));
+    return;
+  }
+  std::ostringstream out;
+  out.precision(9);  // enough digits to read the same float back
+  out << "probability\n";
+  for (float p : probabilities) out << p << "\n";
+  write_file_atomically(path, out.str());
 }
 
 }  // namespace handseg::cli

@@ -49,5 +49,7 @@ BinnedMatrix read_npy_binned(const std::string& path, const BinningParameters& b
 Labels read_labels(const std::string& path, std::size_t expected);
 
 void write_votes(const std::string& path, const std::vector<std::uint8_t>& votes);
+/// Soft votes (Forest::probabilities) as float32 .npy or a CSV column named "probability".
+void write_probabilities(const std::string& path, const std::vector<float>& probabilities);
 
 }  // namespace handseg::cli

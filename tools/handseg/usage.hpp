@@ -51,7 +51,7 @@ Options:
 )";
 
 constexpr const char* forest = R"(Usage: handseg forest train DATA --labels COLUMN|LABELS.npy --model MODEL [OPTIONS]
-       handseg forest predict MODEL DATA --out VOTES
+       handseg forest predict MODEL DATA --out VOTES [--probabilities] [--threads N]
        handseg forest importance MODEL
 
 The random forest of handseg on any table of numbers (docs/forest.md). DATA is a CSV file with
@@ -71,7 +71,11 @@ train options:
   --quiet               no progress output
 
 predict writes one vote count (0..trees) per row: VOTES.csv (a "votes" column) or VOTES.npy
-(uint8). importance prints each feature's normalised and scaled importance and spread.
+(uint8); a row is class 1 by the thesis's rule with votes > trees / 2. With --probabilities it
+writes soft votes instead: per row the mean over the trees of the share of class-1 training
+points in the leaf it reaches (0..1; a "probability" column or float32 .npy), the estimate
+scikit-learn's predict_proba gives. importance prints each feature's normalised and scaled
+importance and spread.
 )";
 
 #define HANDSEG_SOURCE_OPTIONS \

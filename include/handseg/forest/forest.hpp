@@ -66,19 +66,12 @@ class Forest {
 
   /// Votes of every row of `x`. Thread-safe; `threads` <= 0 uses every core.
   std::vector<std::uint8_t> votes(const FeatureMatrix& x, int threads = 0) const {
-    if (x.cols != feature_count_)
-      detail::fail("the data has ", x.cols, " features but the forest was trained on ", feature_count_);
+    check_columns(x);
     check_vote_width();
     std::vector<std::uint8_t> out(x.rows, 0);
-    // Tiles of 64 points, column-major (feature f of point i at tile[f * 64 + i]): the tile walk
-    // reads a feature's values with contiguous loads, the lock-step walk's gathers share lines.
-    // (Reading the matrix's columns in place was 1.5x slower on unrelated rows: the walk then
-    // waits on their first reads, which the copy streams.)
     parallel_for((x.rows + kTile - 1) / kTile, threads, [&](std::size_t t) {
       const std::size_t first = t * kTile, m = std::min(kTile, x.rows - first);
-      float* tile = scratch_tile();
-      for (std::size_t c = 0; c < x.cols; ++c) std::copy_n(x.column(c) + first, m, tile + c * kTile);
-      walk_all(tile, 1, m, out.data() + first, kTileShift);
+      walk_all(tile_of_columns(x, first, m), 1, m, out.data() + first, kTileShift);
     });
     return out;
   }
@@ -87,22 +80,32 @@ class Forest {
   /// written to out[0..n). Values must be finite. Thread-safe.
   void votes_of_rows(const float* rows, std::size_t n, std::uint8_t* out, int threads = 0) const {
     check_vote_width();
-    const std::size_t cols = feature_count_;
     std::fill(out, out + n, std::uint8_t{0});
     parallel_for((n + kTile - 1) / kTile, threads, [&](std::size_t t) {
       const std::size_t first = t * kTile, m = std::min(kTile, n - first);
-      float* tile = scratch_tile();
-      // Transposed 16 features at a time: their 16 tile columns stay in the L1 cache while the
-      // 64 points' rows are read a cache line each (the plain loop was about a third of the votes).
-      constexpr std::size_t block = 16;
-      for (std::size_t c0 = 0; c0 < cols; c0 += block) {
-        const std::size_t b = std::min(block, cols - c0);
-        for (std::size_t i = 0; i < m; ++i) {
-          const float* point = rows + (first + i) * cols + c0;
-          for (std::size_t c = 0; c < b; ++c) tile[(c0 + c) * kTile + i] = point[c];
-        }
-      }
-      walk_all(tile, 1, m, out + first, kTileShift);
+      walk_all(tile_of_rows(rows, first, m), 1, m, out + first, kTileShift);
+    });
+  }
+
+  /// Soft votes, an option beside the thesis's rule: for every row of `x`, the mean over the
+  /// trees of the skin share of the leaf it reaches (TreeNode::skin_share), the class probability
+  /// of scikit-learn's and ranger's probability forests. [probability > 0.5] can differ from
+  /// [votes > T/2] (docs/forest.md). Thread-safe; `threads` <= 0 uses every core.
+  std::vector<float> probabilities(const FeatureMatrix& x, int threads = 0) const {
+    check_columns(x);
+    std::vector<float> out(x.rows, 0.f);
+    parallel_for((x.rows + kTile - 1) / kTile, threads, [&](std::size_t t) {
+      const std::size_t first = t * kTile, m = std::min(kTile, x.rows - first);
+      skin_shares(tile_of_columns(x, first, m), m, out.data() + first);
+    });
+    return out;
+  }
+
+  /// probabilities() of n points stored row-major, written to out[0..n). Values must be finite.
+  void probabilities_of_rows(const float* rows, std::size_t n, float* out, int threads = 0) const {
+    parallel_for((n + kTile - 1) / kTile, threads, [&](std::size_t t) {
+      const std::size_t first = t * kTile, m = std::min(kTile, n - first);
+      skin_shares(tile_of_rows(rows, first, m), m, out + first);
     });
   }
 
@@ -162,6 +165,53 @@ class Forest {
     thread_local std::vector<float> tile;
     tile.resize(kTile * feature_count_);
     return tile.data();
+  }
+
+  void check_columns(const FeatureMatrix& x) const {
+    if (x.cols != feature_count_)
+      detail::fail("the data has ", x.cols, " features but the forest was trained on ", feature_count_);
+  }
+
+  // Points first..first+m (m <= 64) of `x` as this thread's column-major tile (feature f of point
+  // i at tile[f * 64 + i]): the tile walk reads a feature's values with contiguous loads, the
+  // lock-step walk's gathers share lines. (Reading the matrix's columns in place was 1.5x slower
+  // on unrelated rows: the walk then waits on their first reads, which the copy streams.)
+  const float* tile_of_columns(const FeatureMatrix& x, std::size_t first, std::size_t m) const {
+    float* tile = scratch_tile();
+    for (std::size_t c = 0; c < x.cols; ++c) std::copy_n(x.column(c) + first, m, tile + c * kTile);
+    return tile;
+  }
+
+  // The same tile from row-major points, transposed 16 features at a time: their 16 tile columns
+  // stay in the L1 cache while the 64 points' rows are read a cache line each (the plain loop was
+  // about a third of the votes).
+  const float* tile_of_rows(const float* rows, std::size_t first, std::size_t m) const {
+    float* tile = scratch_tile();
+    const std::size_t cols = feature_count_;
+    constexpr std::size_t block = 16;
+    for (std::size_t c0 = 0; c0 < cols; c0 += block) {
+      const std::size_t b = std::min(block, cols - c0);
+      for (std::size_t i = 0; i < m; ++i) {
+        const float* point = rows + (first + i) * cols + c0;
+        for (std::size_t c = 0; c < b; ++c) tile[(c0 + c) * kTile + i] = point[c];
+      }
+    }
+    return tile;
+  }
+
+  // out[i] = mean over the trees of the skin share of point i's leaf, for a column-major tile of
+  // m <= 64 points. Summed in double in tree order, so every kernel and thread count agrees.
+  void skin_shares(const float* tile, std::size_t m, float* out) const {
+    std::uint32_t ids[kTile], leaves[kTile];
+    double sum[kTile] = {};
+    for (std::size_t i = 0; i < m; ++i) ids[i] = static_cast<std::uint32_t>(i);
+    for (std::size_t t = 0; t < spans_.size(); ++t) {
+      leaves_of_tree(t, tile, 1, kTileShift, ids, m, leaves);
+      const TreeNode* nodes = trees_[t].nodes.data();
+      for (std::size_t i = 0; i < m; ++i) sum[i] += nodes[leaves[i]].skin_share();
+    }
+    const double trees = static_cast<double>(std::max<std::size_t>(spans_.size(), 1));
+    for (std::size_t i = 0; i < m; ++i) out[i] = static_cast<float>(sum[i] / trees);
   }
   // A column-major tile of m <= 64 points: with threshold < 0 adds every tree's vote to
   // out[0..m), else out[i] = [votes > threshold] with exact early exit, as decide(). The tile walk
@@ -240,13 +290,30 @@ class Forest {
                  std::size_t m, std::uint8_t* votes) const {
     const TreeSpan& span = spans_[t];
     if (!packable_) {
-      walk_scalar(WideNodes{wide_nodes_.data() + span.first}, span.depth, rows, stride, shift, ids, m, votes);
+      const WideNodes nodes{wide_nodes_.data() + span.first};
+      walk_scalar(nodes, span.depth, rows, stride, shift, ids, m, VoteInto<WideNodes>{nodes, votes});
     } else if (simd_ == detail::SimdWalk::None) {
-      walk_scalar(PackedNodes{packed_nodes_.data() + span.first, leaf_class_.data() + span.first, feature_bits_},
-                  span.depth, rows, stride, shift, ids, m, votes);
+      const PackedNodes nodes{packed_nodes_.data() + span.first, leaf_class_.data() + span.first, feature_bits_};
+      walk_scalar(nodes, span.depth, rows, stride, shift, ids, m, VoteInto<PackedNodes>{nodes, votes});
     } else {
       detail::simd_walk(simd_, packed_nodes_.data() + span.first, leaf_class_.data() + span.first, &top_levels_[t],
                         span.depth, feature_bits_, rows, stride, shift, ids, m, votes);
+    }
+  }
+
+  /// Writes the leaf of tree t (its index in the tree) that point ids[i] reaches to leaves[ids[i]].
+  void leaves_of_tree(std::size_t t, const float* rows, std::size_t stride, unsigned shift, const std::uint32_t* ids,
+                      std::size_t m, std::uint32_t* leaves) const {
+    const TreeSpan& span = spans_[t];
+    const auto to_leaf = [leaves](std::uint32_t id, std::uint32_t leaf) { leaves[id] = leaf; };
+    if (!packable_) {
+      walk_scalar(WideNodes{wide_nodes_.data() + span.first}, span.depth, rows, stride, shift, ids, m, to_leaf);
+    } else if (simd_ == detail::SimdWalk::None) {
+      walk_scalar(PackedNodes{packed_nodes_.data() + span.first, leaf_class_.data() + span.first, feature_bits_},
+                  span.depth, rows, stride, shift, ids, m, to_leaf);
+    } else {
+      detail::simd_walk_to_leaves(simd_, packed_nodes_.data() + span.first, &top_levels_[t], span.depth,
+                                  feature_bits_, rows, stride, shift, ids, m, leaves);
     }
   }
 
@@ -254,9 +321,16 @@ class Forest {
   // no data-dependent branch and the node loads of a group overlap; a group stops once none of
   // its points moved (all at leaves), at most the tree's depth. (Refilling a lane with the next
   // point as soon as it reaches a leaf was measured slower: the leaf test is a branch.)
+  // at_leaf(id, leaf) takes each point's leaf: VoteInto adds its class to the point's votes.
   template <class Nodes>
+  struct VoteInto {
+    Nodes nodes;
+    std::uint8_t* votes;
+    void operator()(std::uint32_t id, std::uint32_t leaf) const { votes[id] += nodes.leaf_class(leaf); }
+  };
+  template <class Nodes, class AtLeaf>
   static void walk_scalar(const Nodes& nodes, int depth, const float* rows, std::size_t stride, unsigned shift,
-                          const std::uint32_t* ids, std::size_t m, std::uint8_t* votes) {
+                          const std::uint32_t* ids, std::size_t m, const AtLeaf& at_leaf) {
     constexpr std::size_t group = 8;
     for (std::size_t first = 0; first < m; first += group) {
       const std::size_t k = std::min(group, m - first);
@@ -275,7 +349,7 @@ class Forest {
         }
         if (moved == 0) break;
       }
-      for (std::size_t j = 0; j < k; ++j) votes[ids[first + j]] += nodes.leaf_class(at[j]);
+      for (std::size_t j = 0; j < k; ++j) at_leaf(ids[first + j], at[j]);
     }
   }
 

@@ -43,6 +43,12 @@ void simd_walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* lea
                int depth, unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift,
                const std::uint32_t* ids, std::size_t m, std::uint8_t* votes);
 
+/// The same walk, writing the leaf each point reaches (its index in `nodes`) to leaves[ids[i]]
+/// instead of adding votes (Forest::probabilities reads the leaves' skin shares).
+void simd_walk_to_leaves(SimdWalk kernel, const PackedNode* nodes, const TopLevels* top, int depth,
+                         unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift,
+                         const std::uint32_t* ids, std::size_t m, std::uint32_t* leaves);
+
 /// Where a tree's nodes start in a forest's node buffer (child indices count from there), and its depth.
 struct TreeSpan {
   std::size_t first = 0;
