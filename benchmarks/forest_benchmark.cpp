@@ -84,6 +84,15 @@ void BM_Votes307200_LockStep(benchmark::State& state) {
 }
 BENCHMARK(BM_Votes307200_LockStep)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Soft votes (Forest::probabilities) of the same rows: the lock-step walk writing leaves.
+void BM_Probabilities307200_handseg(benchmark::State& state) {
+  const Forest& forest = our_forest();
+  held_out();  // made outside the timing
+  for (auto _ : state) benchmark::DoNotOptimize(forest.probabilities(held_out().x).data());
+  state.SetItemsProcessed(state.iterations() * 307200);
+}
+BENCHMARK(BM_Probabilities307200_handseg)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // Loading the 200k-point forest's model file (1.25M nodes, 15 MB), as `forest predict` does.
 void BM_LoadModel(benchmark::State& state) {
   Model model;
