@@ -18,7 +18,18 @@
 namespace handseg {
 namespace {
 
-constexpr std::uint32_t kIntegerProperty = 3;
+constexpr std::uint32_t kIntegerProperty = 3, kNodeDataBegin = 8;
+
+// The first 4 MiB of `path` (empty if it cannot be read). The property records come first and
+// the frames after them: 4 MiB holds them in any recording.
+std::vector<unsigned char> head_of(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  std::vector<unsigned char> data(4 << 20);
+  in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(data.size()));
+  data.resize(static_cast<std::size_t>(in.gcount()));
+  return data;
+}
 
 std::uint32_t u32(const unsigned char* p) {
   std::uint32_t v;
@@ -55,12 +66,8 @@ std::optional<IntegerProperty> parse_integer_property(const unsigned char* p, co
 }  // namespace
 
 OniRecordingInfo read_oni_recording_info(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) detail::fail(path.string(), ": cannot open the recording");
-  // The property records come first; the frames after them. 4 MiB holds them in any recording.
-  std::vector<unsigned char> data(4 << 20);
-  in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(data.size()));
-  data.resize(static_cast<std::size_t>(in.gcount()));
+  if (!std::ifstream(path, std::ios::binary)) detail::fail(path.string(), ": cannot open the recording");
+  const std::vector<unsigned char> data = head_of(path);
   if (data.size() < 4 || std::memcmp(data.data(), "NI10", 4) != 0)
     detail::fail(path.string(), ": not an OpenNI recording (an .oni file starts with 'NI10')");
   OniRecordingInfo info;
@@ -77,6 +84,15 @@ OniRecordingInfo read_oni_recording_info(const std::filesystem::path& path) {
     if (key.second == "Mirror") info.mirrored = info.mirrored.value_or(false) || value != 0;
   }
   return info;
+}
+
+std::size_t oni_streams_begun(const std::filesystem::path& path) {
+  const std::vector<unsigned char> data = head_of(path);
+  std::size_t begun = 0;
+  // A record header: "NIR\0", type, node id, fields size, payload size (then the undo position).
+  for (std::size_t at = 0; at + 20 <= data.size(); ++at)
+    begun += std::memcmp(data.data() + at, "NIR", 4) == 0 && u32(data.data() + at + 4) == kNodeDataBegin;
+  return begun;
 }
 
 }  // namespace handseg

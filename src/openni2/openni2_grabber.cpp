@@ -9,8 +9,10 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <mutex>
+#include <thread>
 
 #include "handseg/camera/oni_recording_info.hpp"
 
@@ -60,6 +62,7 @@ const char* pixel_format_name(openni::PixelFormat f) {
 struct OpenNI2Grabber::Impl {
   OpenNI2Options options;
   bool is_file = false;
+  bool streams_started = false;
   std::string name;
   openni::Device device;
   openni::VideoStream depth, color;
@@ -113,8 +116,16 @@ struct OpenNI2Grabber::Impl {
     if (is_file) configure_playback(info);
     else configure_camera();
     set_intrinsics();
+  }
+
+  // The streams start at the first next(), not in open(): a recording started before it
+  // (start_recording) then gets every frame. Started in open(), a file's first frame could
+  // pass before the recorder was attached, and the copy lost it (1 run in 15 under load).
+  void start_streams() {
+    if (streams_started) return;
     if (depth.start() != openni::STATUS_OK) detail::fail(name, ": cannot start the depth stream: ", last_error());
     if (color.start() != openni::STATUS_OK) detail::fail(name, ": cannot start the color stream: ", last_error());
+    streams_started = true;
   }
 
   void configure_playback(const OniRecordingInfo& info) {
@@ -244,6 +255,7 @@ struct OpenNI2Grabber::Impl {
   }
 
   std::optional<GrabbedFrame> next(std::chrono::milliseconds timeout) {
+    start_streams();
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     openni::VideoStream* streams[2] = {&depth, &color};
     for (;;) {
@@ -335,6 +347,18 @@ void OpenNI2Grabber::start_recording(const std::filesystem::path& oni_file) {
     impl_->recorder.destroy();
     detail::fail(oni_file.string(), ": cannot record: ", why);
   }
+  // OpenNI2's recorder starts on a thread of its own and drops every frame that arrives before it
+  // has: wait until it has written both streams' "data begin" records. It sets its started flag
+  // right after writing them, hence the short pause after.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (oni_streams_begun(impl_->recording_temporary) < 2) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      impl_->recorder.destroy();
+      detail::fail(oni_file.string(), ": the recorder did not start within 10 s");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
 }
 
 void OpenNI2Grabber::stop_recording() { impl_->stop_recording(); }

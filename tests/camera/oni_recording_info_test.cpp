@@ -76,6 +76,22 @@ TEST(OniRecordingInfo, RejectsWhatIsNoRecording) {
   EXPECT_THROW(read_oni_recording_info(folder.path() / "missing.oni"), Error);
 }
 
+TEST(OniRecordingInfo, CountsTheStreamsWhoseDataHasBegun) {
+  testing::TemporaryFolder folder("oni_begun");
+  auto record = [](std::uint32_t type, std::uint32_t node) {
+    std::string r = std::string("NIR") + '\0';
+    for (const std::uint32_t v : {type, node, 28u, 0u, 0u, 0u}) r.append(reinterpret_cast<const char*>(&v), 4);
+    return r;
+  };
+  const std::string header = std::string("NI10") + std::string(20, '\0');
+  EXPECT_EQ(oni_streams_begun(folder.path() / "missing.oni"), 0u);
+  EXPECT_EQ(oni_streams_begun(write(folder.path(), "empty.oni", "")), 0u);
+  // Properties (3) and "node state ready" (9) are not "node data begin" (8).
+  const std::string started_one = header + integer_property(1, "Mirror", 1) + record(9, 1) + record(8, 1);
+  EXPECT_EQ(oni_streams_begun(write(folder.path(), "one.oni", started_one)), 1u);
+  EXPECT_EQ(oni_streams_begun(write(folder.path(), "two.oni", started_one + record(9, 2) + record(8, 2))), 2u);
+}
+
 TEST(OniRecordingInfo, TheKinectRecordingIsMirroredAndRegistered) {
   const fs::path oni = fs::path(HANDSEG_SHARED_DATA) / "oni" / "Captured.oni";
   if (!fs::exists(oni)) GTEST_SKIP() << "real recording not found at " << oni << ": skipped";
@@ -83,6 +99,7 @@ TEST(OniRecordingInfo, TheKinectRecordingIsMirroredAndRegistered) {
   const OniRecordingInfo info = read_oni_recording_info(oni);
   EXPECT_EQ(info.mirrored, true);
   EXPECT_EQ(info.depth_registered, true);
+  EXPECT_EQ(oni_streams_begun(oni), 2u);  // its depth and color streams
 }
 
 }  // namespace

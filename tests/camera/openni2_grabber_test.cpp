@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include <fstream>
 
 #include "handseg/camera/openni2_grabber.hpp"
@@ -80,10 +82,18 @@ TEST(OpenNI2Grabber, FlipsAMirroredRecordingBackUnlessAskedNotTo) {
   REQUIRE_RECORDING();
   OpenNI2Options o;
   o.uri = recording().string();
-  OpenNI2Grabber corrected(o);
+  // One grabber after the other: two open at once on one file share OpenNI2's player, and the
+  // second would start where the first's streams left it.
+  std::optional<GrabbedFrame> a, b;
+  {
+    OpenNI2Grabber corrected(o);
+    a = corrected.next();
+  }
   o.recording_mirrored = false;  // "as recorded"
-  OpenNI2Grabber raw(o);
-  const auto a = corrected.next(), b = raw.next();
+  {
+    OpenNI2Grabber raw(o);
+    b = raw.next();
+  }
   ASSERT_TRUE(a && b);
   cv::Mat flipped;
   cv::flip(b->frame.color, flipped, 1);

@@ -5,6 +5,7 @@
 // camera-level properties ("AlternativeViewPoint", "Mirror") are in the file, but OpenNI2 only
 // maps its own ("xnMirror", registration off).
 
+#include <cstddef>
 #include <filesystem>
 #include <optional>
 
@@ -18,5 +19,10 @@ struct OniRecordingInfo {
 /// Reads the property records of `path`. Throws naming the file when it cannot be read or is
 /// not an OpenNI recording; fields stay empty when the file does not record them.
 OniRecordingInfo read_oni_recording_info(const std::filesystem::path& path);
+
+/// How many streams of the recording being written at `path` have begun their data (its
+/// "node data begin" records, which OpenNI2's recorder writes for every stream when it has
+/// started); 0 for a file that is missing or still empty.
+std::size_t oni_streams_begun(const std::filesystem::path& path);
 
 }  // namespace handseg

@@ -58,8 +58,10 @@ class OpenNI2Grabber : public Grabber {
   /// recording, intrinsics from the default focal length...), for the caller to log.
   std::vector<std::string> notes() const;
 
-  /// Records both streams to an .oni file from now on (OpenNI2's Recorder, lossless). The file
-  /// is written under a temporary name and renamed by `stop_recording()` or the destructor.
+  /// Records both streams to an .oni file from now on (OpenNI2's Recorder, lossless): it returns
+  /// once the recorder runs, and the streams start at the first next(), so a recording started
+  /// before that holds every frame from the first. The file is written under a temporary name
+  /// and renamed by `stop_recording()` or the destructor.
   void start_recording(const std::filesystem::path& oni_file);
   void stop_recording();
 
