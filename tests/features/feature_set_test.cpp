@@ -85,27 +85,30 @@ TEST(FeatureSet, BulkAndLazyAreBitIdentical) {
 }
 
 // The color planes come through a cache of converted colors: every pixel must still hold its
-// own color's conversion, with colors that repeat and colors that collide in the cache.
+// own color's conversion, with colors that repeat and colors that collide in the cache, also in
+// a second frame whose workspace keeps the first frame's caches (with other blocks of rows).
 TEST(FeatureSet, ColorPlanesHoldEachPixelsConversion) {
   const HandFeatures features = make_hand_features();
-  Frame frame = testing::random_frame(40, 64, 9);
-  Random random(3);
-  for (int y = 0; y < 40; ++y)
-    for (int x = 0; x < 64; ++x)
-      if (random.below(2) == 0) frame.color.at<cv::Vec3b>(y, x) = frame.color.at<cv::Vec3b>(static_cast<int>(random.below(40)), static_cast<int>(random.below(8)));
   PreparedFrame prepared;
-  features.prepare(frame, features.planes_needed(features.all()), prepared, 2);
-  for (int y = 0; y < 40; ++y)
-    for (int x = 0; x < 64; ++x) {
-      const cv::Vec3b c = frame.color.at<cv::Vec3b>(y, x);
-      const auto rgb = ColorPatch<RgbSpace>::converted(c), hsv = ColorPatch<HsvSpace>::converted(c),
-                 lab = ColorPatch<LabSpace>::converted(c);
-      for (int k = 0; k < 3; ++k) {
-        ASSERT_EQ(prepared.planes[plane::rgb + k].at<float>(y, x), rgb[k]) << x << ", " << y;
-        ASSERT_EQ(prepared.planes[plane::hsv + k].at<float>(y, x), hsv[k]) << x << ", " << y;
-        ASSERT_EQ(prepared.planes[plane::lab + k].at<float>(y, x), lab[k]) << x << ", " << y;
+  for (const int threads : {2, 1}) {
+    Frame frame = testing::random_frame(40, 64, static_cast<std::uint64_t>(9 + threads));
+    Random random(3);
+    for (int y = 0; y < 40; ++y)
+      for (int x = 0; x < 64; ++x)
+        if (random.below(2) == 0) frame.color.at<cv::Vec3b>(y, x) = frame.color.at<cv::Vec3b>(static_cast<int>(random.below(40)), static_cast<int>(random.below(8)));
+    features.prepare(frame, features.planes_needed(features.all()), prepared, threads);
+    for (int y = 0; y < 40; ++y)
+      for (int x = 0; x < 64; ++x) {
+        const cv::Vec3b c = frame.color.at<cv::Vec3b>(y, x);
+        const auto rgb = ColorPatch<RgbSpace>::converted(c), hsv = ColorPatch<HsvSpace>::converted(c),
+                   lab = ColorPatch<LabSpace>::converted(c);
+        for (int k = 0; k < 3; ++k) {
+          ASSERT_EQ(prepared.planes[plane::rgb + k].at<float>(y, x), rgb[k]) << x << ", " << y;
+          ASSERT_EQ(prepared.planes[plane::hsv + k].at<float>(y, x), hsv[k]) << x << ", " << y;
+          ASSERT_EQ(prepared.planes[plane::lab + k].at<float>(y, x), lab[k]) << x << ", " << y;
+        }
       }
-    }
+  }
 }
 
 // The traversal reads a plane sample's neighbour outside the frame from the planes' border,

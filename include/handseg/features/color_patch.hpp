@@ -3,10 +3,12 @@
 
 #include <opencv2/core.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "handseg/core/parallel.hpp"
 #include "handseg/features/color_space.hpp"
@@ -63,8 +65,15 @@ class ColorPatch {
     cv::Mat* planes = &out.planes[first];
     for (int c = 0; c < 3; ++c) create_plane(out, static_cast<std::uint16_t>(first + c), frame.color.size());
     const cv::Rect a = area_to_prepare(frame, area);
-    parallel_ranges(static_cast<std::size_t>(a.height), threads, [&](std::size_t begin, std::size_t end) {
-      ColorCache cache;
+    // Blocks of rows, each with a cache of its own in the workspace (no allocation after the
+    // first frame, none on the caller's stack).
+    const auto rows = static_cast<std::size_t>(a.height);
+    const std::size_t blocks = std::max<std::size_t>(1, std::min<std::size_t>(rows, 4 * static_cast<std::size_t>(resolve_threads(threads))));
+    std::vector<std::vector<ConvertedColor>>& caches = out.color_caches[first / 3];
+    if (Space::costly && caches.size() < blocks) caches.resize(blocks, std::vector<ConvertedColor>(ColorCache::kEntries));
+    parallel_for(blocks, threads, [&](std::size_t b) {
+      const std::size_t begin = rows * b / blocks, end = rows * (b + 1) / blocks;
+      ColorCache cache(Space::costly ? caches[b].data() : nullptr);
       for (int y = a.y + static_cast<int>(begin); y < a.y + static_cast<int>(end); ++y) {
         const cv::Vec3b* bgr = frame.color.ptr<cv::Vec3b>(y);
         float* p0 = planes[0].ptr<float>(y);
@@ -83,17 +92,22 @@ class ColorPatch {
 
  private:
   // Neighbouring pixels often share a color: on two Kinect frames 56 and 59 % of the pixels
-  // found theirs among the last 4096 distinct ones. A direct-mapped cache of converted colors
-  // skips the conversion (CIELAB's three cube roots, HSV's divisions) and gives the same values.
-  // RGB's conversion is a division: no cache.
+  // found theirs among the last 4096 distinct ones; with 16384 entries 58 % of a generated
+  // frame's (41 % with 4096; it has 44,478 distinct colors). A direct-mapped cache of converted
+  // colors skips the conversion (CIELAB's three cube roots, HSV's divisions) and gives the same
+  // values. RGB's conversion is a division: no cache.
   class ColorCache {
    public:
+    static constexpr int kBits = 14;
+    static constexpr std::size_t kEntries = std::size_t{1} << kBits;
+    explicit ColorCache(ConvertedColor* entries) : entries_(entries) {}
+
     std::array<float, 3> of(const cv::Vec3b& bgr) {
       if constexpr (!Space::costly) {
         return converted(bgr);
       } else {
         const std::uint32_t key = std::uint32_t{bgr[0]} | std::uint32_t{bgr[1]} << 8 | std::uint32_t{bgr[2]} << 16;
-        Entry& e = entries_[(key * 2654435761u) >> (32 - kBits)];  // Knuth's multiplicative hash
+        ConvertedColor& e = entries_[(key * 2654435761u) >> (32 - kBits)];  // Knuth's multiplicative hash
         if (e.key != key) {
           e.key = key;
           e.value = converted(bgr);
@@ -103,12 +117,7 @@ class ColorPatch {
     }
 
    private:
-    static constexpr int kBits = 12;
-    struct Entry {
-      std::uint32_t key = ~std::uint32_t{0};  // no 24-bit color
-      std::array<float, 3> value{};
-    };
-    std::array<Entry, (Space::costly ? std::size_t{1} << kBits : 1)> entries_{};  // none used for RGB
+    ConvertedColor* entries_;  // kEntries of them; unused for RGB
   };
 };
 
