@@ -6,6 +6,7 @@
 #include "benchmark_data.hpp"
 #include "handseg/features/complex_dft.hpp"
 #include "handseg/features/feature_set.hpp"
+#include "handseg/synth/scene.hpp"
 
 namespace handseg::bench {
 namespace {
@@ -43,6 +44,24 @@ void BM_PrepareAllPlanes(benchmark::State& state) {
   state.counters["planes"] = static_cast<double>(all.count());
 }
 BENCHMARK(BM_PrepareAllPlanes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The HSV and CIELAB planes of a VGA frame on one thread, through the workspace's caches of
+// converted colors (kept from frame to frame, as in a live loop): 0 the noise frame above, where
+// nearly every pixel has a color of its own (no cache helps), 1 a generated desk scene.
+void BM_ColorPlanesHsvLab(benchmark::State& state) {
+  const Frame frame = state.range(0) == 0 ? vga_frame() : generate_session(SceneParameters(), 1, 999).frames[0].frame;
+  PlaneMask needed;
+  for (std::uint16_t c = 0; c < 3; ++c) needed.set(plane::hsv + c).set(plane::lab + c);
+  PreparedFrame prepared;
+  const ColorPatch<HsvSpace> hsv;
+  const ColorPatch<LabSpace> lab;
+  for (auto _ : state) {
+    hsv.prepare(frame, needed, prepared, 1);
+    lab.prepare(frame, needed, prepared, 1);
+    benchmark::DoNotOptimize(prepared.planes[plane::lab].data);
+  }
+}
+BENCHMARK(BM_ColorPlanesHsvLab)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_BulkExtract2000x229(benchmark::State& state) {
   const Frame frame = vga_frame();

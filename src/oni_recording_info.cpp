@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <vector>
 
 #include "handseg/core/error.hpp"
@@ -20,11 +21,11 @@ namespace {
 
 constexpr std::uint32_t kIntegerProperty = 3, kNodeDataBegin = 8;
 
-// The first 4 MiB of `path` (empty if it cannot be read). The property records come first and
+// The first 4 MiB of `path`, none if it cannot be opened. The property records come first and
 // the frames after them: 4 MiB holds them in any recording.
-std::vector<unsigned char> head_of(const std::filesystem::path& path) {
+std::optional<std::vector<unsigned char>> head_of(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
+  if (!in) return std::nullopt;
   std::vector<unsigned char> data(4 << 20);
   in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(data.size()));
   data.resize(static_cast<std::size_t>(in.gcount()));
@@ -66,8 +67,9 @@ std::optional<IntegerProperty> parse_integer_property(const unsigned char* p, co
 }  // namespace
 
 OniRecordingInfo read_oni_recording_info(const std::filesystem::path& path) {
-  if (!std::ifstream(path, std::ios::binary)) detail::fail(path.string(), ": cannot open the recording");
-  const std::vector<unsigned char> data = head_of(path);
+  const std::optional<std::vector<unsigned char>> head = head_of(path);
+  if (!head) detail::fail(path.string(), ": cannot open the recording");
+  const std::vector<unsigned char>& data = *head;
   if (data.size() < 4 || std::memcmp(data.data(), "NI10", 4) != 0)
     detail::fail(path.string(), ": not an OpenNI recording (an .oni file starts with 'NI10')");
   OniRecordingInfo info;
@@ -87,7 +89,7 @@ OniRecordingInfo read_oni_recording_info(const std::filesystem::path& path) {
 }
 
 std::size_t oni_streams_begun(const std::filesystem::path& path) {
-  const std::vector<unsigned char> data = head_of(path);
+  const std::vector<unsigned char> data = head_of(path).value_or(std::vector<unsigned char>{});
   std::size_t begun = 0;
   // A record header: "NIR\0", type, node id, fields size, payload size (then the undo position).
   for (std::size_t at = 0; at + 20 <= data.size(); ++at)

@@ -288,14 +288,13 @@ class Forest {
   /// votes[id].
   void walk_tree(std::size_t t, const float* rows, std::size_t stride, unsigned shift, const std::uint32_t* ids,
                  std::size_t m, std::uint8_t* votes) const {
-    const TreeSpan& span = spans_[t];
-    if (!packable_) {
-      const WideNodes nodes{wide_nodes_.data() + span.first};
-      walk_scalar(nodes, span.depth, rows, stride, shift, ids, m, VoteInto<WideNodes>{nodes, votes});
-    } else if (simd_ == detail::SimdWalk::None) {
-      const PackedNodes nodes{packed_nodes_.data() + span.first, leaf_class_.data() + span.first, feature_bits_};
-      walk_scalar(nodes, span.depth, rows, stride, shift, ids, m, VoteInto<PackedNodes>{nodes, votes});
+    if (!packable_ || simd_ == detail::SimdWalk::None) {
+      with_scalar_nodes(t, [&](const auto& nodes) {
+        walk_scalar(nodes, spans_[t].depth, rows, stride, shift, ids, m,
+                    [&nodes, votes](std::uint32_t id, std::uint32_t leaf) { votes[id] += nodes.leaf_class(leaf); });
+      });
     } else {
+      const TreeSpan& span = spans_[t];
       detail::simd_walk(simd_, packed_nodes_.data() + span.first, leaf_class_.data() + span.first, &top_levels_[t],
                         span.depth, feature_bits_, rows, stride, shift, ids, m, votes);
     }
@@ -304,30 +303,34 @@ class Forest {
   /// Writes the leaf of tree t (its index in the tree) that point ids[i] reaches to leaves[ids[i]].
   void leaves_of_tree(std::size_t t, const float* rows, std::size_t stride, unsigned shift, const std::uint32_t* ids,
                       std::size_t m, std::uint32_t* leaves) const {
-    const TreeSpan& span = spans_[t];
-    const auto to_leaf = [leaves](std::uint32_t id, std::uint32_t leaf) { leaves[id] = leaf; };
-    if (!packable_) {
-      walk_scalar(WideNodes{wide_nodes_.data() + span.first}, span.depth, rows, stride, shift, ids, m, to_leaf);
-    } else if (simd_ == detail::SimdWalk::None) {
-      walk_scalar(PackedNodes{packed_nodes_.data() + span.first, leaf_class_.data() + span.first, feature_bits_},
-                  span.depth, rows, stride, shift, ids, m, to_leaf);
+    if (!packable_ || simd_ == detail::SimdWalk::None) {
+      with_scalar_nodes(t, [&](const auto& nodes) {
+        walk_scalar(nodes, spans_[t].depth, rows, stride, shift, ids, m,
+                    [leaves](std::uint32_t id, std::uint32_t leaf) { leaves[id] = leaf; });
+      });
     } else {
+      const TreeSpan& span = spans_[t];
       detail::simd_walk_to_leaves(simd_, packed_nodes_.data() + span.first, &top_levels_[t], span.depth,
                                   feature_bits_, rows, stride, shift, ids, m, leaves);
     }
+  }
+
+  // f(nodes) with tree t's nodes as the scalar walk reads them: 12-byte ones where the forest is
+  // not packable, else the packed ones.
+  template <class F>
+  void with_scalar_nodes(std::size_t t, F&& f) const {
+    const std::size_t first = spans_[t].first;
+    if (!packable_)
+      f(WideNodes{wide_nodes_.data() + first});
+    else
+      f(PackedNodes{packed_nodes_.data() + first, leaf_class_.data() + first, feature_bits_});
   }
 
   // Groups of 8 points walk the tree in lock-step, leaves looping on themselves, so the walk has
   // no data-dependent branch and the node loads of a group overlap; a group stops once none of
   // its points moved (all at leaves), at most the tree's depth. (Refilling a lane with the next
   // point as soon as it reaches a leaf was measured slower: the leaf test is a branch.)
-  // at_leaf(id, leaf) takes each point's leaf: VoteInto adds its class to the point's votes.
-  template <class Nodes>
-  struct VoteInto {
-    Nodes nodes;
-    std::uint8_t* votes;
-    void operator()(std::uint32_t id, std::uint32_t leaf) const { votes[id] += nodes.leaf_class(leaf); }
-  };
+  // at_leaf(id, leaf) takes each point's leaf (walk_tree adds its class to the point's votes).
   template <class Nodes, class AtLeaf>
   static void walk_scalar(const Nodes& nodes, int depth, const float* rows, std::size_t stride, unsigned shift,
                           const std::uint32_t* ids, std::size_t m, const AtLeaf& at_leaf) {
