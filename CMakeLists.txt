@@ -52,6 +52,8 @@ add_library(handseg
   src/spectrum_product.cpp
   src/model_file.cpp
   src/dataset.cpp
+  src/default_model.cpp
+  src/nearest_labeling.cpp
   src/reference_labeling.cpp
   src/roi.cpp
   src/training_points.cpp
@@ -74,6 +76,10 @@ target_include_directories(handseg PUBLIC
 target_link_libraries(handseg PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs
                                      Threads::Threads)
 handseg_warnings(handseg)
+# The default model (docs/default-model.md): installed under share/handseg/models; a build that
+# is not installed finds it in the source tree.
+set_source_files_properties(src/default_model.cpp PROPERTIES COMPILE_DEFINITIONS
+  "HANDSEG_INSTALLED_MODEL_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/handseg/models\";HANDSEG_SOURCE_MODEL_DIR=\"${PROJECT_SOURCE_DIR}/models\"")
 
 # FFTW for the Gabor bank's transforms, 2.6-3.7x faster than cv::dft here (docs/performance.md).
 # FFTW is GPL-2+: a program linking a handseg built with it is bound by the GPL. OFF keeps
@@ -150,6 +156,7 @@ if(HANDSEG_INSTALL)
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
           INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(DIRECTORY include/handseg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(FILES models/default.model DESTINATION ${CMAKE_INSTALL_DATADIR}/handseg/models)
   install(EXPORT handsegTargets NAMESPACE handseg:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handseg)
   if(HANDSEG_HAS_OPENNI2)
     install(TARGETS handseg_openni2 EXPORT handsegOpenNI2Targets

@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
     const cv::Mat mask = segmenter.mask(votes);  // the model's chosen threshold
 
     // 4. Score it against the exact mask and write images a person can look at.
-    const handseg::VoteHistogram counts = handseg::count_votes(votes, unseen.frames[0].exact_mask, frame.depth, segmenter.trees());
+    const handseg::VoteHistogram counts = handseg::count_votes(votes, unseen.frames[0].exact_mask, segmenter.trees());
     std::printf("F1 on an unseen frame: %.1f %%\n", 100 * counts.f1(model.skin_threshold));
     handseg::write_image_atomically(out / "overlay.png", handseg::tint_overlay(frame.color, mask));
     handseg::write_image_atomically(out / "votes.png", handseg::votes_image(votes, segmenter.trees()));

@@ -33,7 +33,13 @@ void validate_mask(const cv::Mat& mask, const cv::Size& size, const std::string&
 fs::path Session::reference_depth(int capture) const {
   return folder / (capture == 0 ? std::string("reference_depth.png") : "reference_depth_" + std::to_string(capture) + ".png");
 }
-fs::path Session::color(const std::string& id) const { return folder / "frames" / (id + "_color.png"); }
+fs::path Session::color(const std::string& id) const {
+  const fs::path png = folder / "frames" / (id + "_color.png");
+  if (fs::exists(png)) return png;
+  const fs::path jpg = folder / "frames" / (id + "_color.jpg");  // e.g. as a camera's SDK saved it
+  return fs::exists(jpg) ? jpg : png;
+}
+bool Session::has_reference() const { return fs::exists(reference_color()); }
 fs::path Session::depth(const std::string& id, int capture) const {
   return folder / "frames" / (capture == 0 ? id + "_depth.png" : id + "_depth_" + std::to_string(capture) + ".png");
 }
@@ -132,21 +138,26 @@ Session open_session(const fs::path& folder) {
     detail::fail(camera.string(), ": cannot parse the camera file: ", e.what());
   }
   if (!(s.intrinsics.fx > 0) || !(s.intrinsics.fy > 0)) detail::fail(camera.string(), ": fx and fy must be positive");
-  if (!fs::exists(s.reference_color())) detail::fail(s.reference_color().string(), ": the reference color image is missing");
-  if (!fs::exists(s.reference_depth())) detail::fail(s.reference_depth().string(), ": the reference depth image is missing");
+  // The reference frame is optional (only reference labeling reads it), but never half there.
+  if (fs::exists(s.reference_color()) != fs::exists(s.reference_depth()))
+    detail::fail((fs::exists(s.reference_color()) ? s.reference_depth() : s.reference_color()).string(),
+                 ": missing (a reference frame is a color and a depth image)");
   const fs::path frames = folder / "frames";
   if (!fs::is_directory(frames)) detail::fail(frames.string(), ": the session has no frames folder");
   for (const auto& entry : fs::directory_iterator(frames)) {
     const std::string name = entry.path().filename().string();
-    const std::string suffix = "_color.png";
-    if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
-      const std::string id = name.substr(0, name.size() - suffix.size());
-      if (!fs::exists(s.depth(id))) detail::fail(s.depth(id).string(), ": missing (the frame has a color image)");
-      s.frames.push_back(id);
-    }
+    for (const std::string suffix : {"_color.png", "_color.jpg"})
+      if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+        const std::string id = name.substr(0, name.size() - suffix.size());
+        if (!fs::exists(s.depth(id))) detail::fail(s.depth(id).string(), ": missing (the frame has a color image)");
+        s.frames.push_back(id);
+      }
   }
-  if (s.frames.empty()) detail::fail(frames.string(), ": the session has no frames (NNNNNN_color.png + NNNNNN_depth.png)");
+  if (s.frames.empty())
+    detail::fail(frames.string(), ": the session has no frames (NNNNNN_color.png or .jpg + NNNNNN_depth.png)");
   std::sort(s.frames.begin(), s.frames.end());
+  if (const auto twice = std::adjacent_find(s.frames.begin(), s.frames.end()); twice != s.frames.end())
+    detail::fail((frames / (*twice + "_color.jpg")).string(), ": the frame also has a _color.png; keep one of them");
   return s;
 }
 

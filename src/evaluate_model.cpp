@@ -43,13 +43,13 @@ Evaluation evaluate_model(const Segmenter& segmenter, const std::vector<Session>
     const bool empty_area = area && area->area() == 0;
     VoteHistogram h = empty_area ? VoteHistogram{std::vector<std::uint64_t>(static_cast<std::size_t>(segmenter.trees()) + 1, 0),
                                                  std::vector<std::uint64_t>(static_cast<std::size_t>(segmenter.trees()) + 1, 0), ""}
-                                 : count_votes(votes, truth, frame.depth, segmenter.trees(), scored);
+                                 : count_votes(votes, truth, segmenter.trees(), scored);
     h.name = s.name + "/" + id;
     e.plain.images.push_back(h);
     cv::Mat filtered;
     if (options.post_filter) {
       filtered = segmenter.filtered(frame, votes, area);
-      VoteHistogram hf = empty_area ? h : count_votes(filtered, truth, frame.depth, segmenter.trees(), scored);
+      VoteHistogram hf = empty_area ? h : count_votes(filtered, truth, segmenter.trees(), scored);
       hf.name = h.name;
       e.filtered.images.push_back(hf);
     }

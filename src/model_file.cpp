@@ -158,6 +158,7 @@ std::string serialize_model(const Model& m) {
     w.put<std::uint64_t>(m.features.probe_pairs.size());
     for (const auto& p : m.features.probe_pairs)
       for (float c : {p.u[0], p.u[1], p.v[0], p.v[1]}) w.put<float>(c);
+    w.put<double>(m.features.reference_focal_px);
   } else {
     w.put<std::uint64_t>(m.features.column_names.size());
     for (const auto& name : m.features.column_names) w.put_string(name);
@@ -206,8 +207,9 @@ Model deserialize_model(const std::string& bytes, const std::string& what) {
     detail::fail(what, ": truncated: ", bytes.size(), " bytes is shorter than the header");
   Reader header(bytes, 8, kHeaderBytes, what);
   const auto version = header.get<std::uint32_t>("version");
-  if (version != kModelVersion)
-    detail::fail(what, ": model file version ", version, " is not supported (this build reads version ",
+  // Version 2 differs only in lacking the reference focal length: its probes apply at 525 px.
+  if (version != kModelVersion && version != 2)
+    detail::fail(what, ": model file version ", version, " is not supported (this build reads versions 2 and ",
                  kModelVersion, ")");
   const auto payload = header.get<std::uint64_t>("payload size");
   if (bytes.size() < kHeaderBytes + kChecksumBytes || payload > bytes.size() - kHeaderBytes - kChecksumBytes)
@@ -239,6 +241,11 @@ Model deserialize_model(const std::string& bytes, const std::string& what) {
     for (auto& p : m.features.probe_pairs)
       for (float* c : {&p.u[0], &p.u[1], &p.v[0], &p.v[1]}) *c = r.get<float>("probe pair");
     if (m.features.probe_pairs.size() != m.features.depth.count) r.fail_at("probe pair count differs from depth.count");
+    if (version >= 3) {
+      m.features.reference_focal_px = r.get<double>("depth.reference_focal_px");
+      if (!(m.features.reference_focal_px >= 1.0 && m.features.reference_focal_px <= 1e5))
+        r.fail_at("the probes' reference focal length is not in [1, 100000] px");
+    }
   } else {
     m.features.column_names.resize(r.get_count("column names", 4, 1u << 16));
     for (auto& name : m.features.column_names) name = r.get_string("column name");
@@ -315,7 +322,8 @@ std::string describe_model(const Model& m, std::size_t top_features) {
         << m.features.gabor.gamma << ", kernel " << 2 * m.features.gabor.half_size + 1 << "x"
         << 2 * m.features.gabor.half_size + 1 << "\n";
     out << "  depth: " << m.features.depth.count << " probe pairs, " << to_string(m.features.depth.distribution)
-        << ", seed " << m.features.depth.seed << "\n";
+        << ", seed " << m.features.depth.seed << ", offsets at a focal length of " << std::setprecision(1)
+        << m.features.reference_focal_px << " px (scaled to each frame's)\n";
   } else {
     out << "features: " << m.selected.size() << " of " << m.features.size() << " tabular columns\n";
   }

@@ -5,9 +5,11 @@
 #include "handseg/synth/scene.hpp"
 
 #include <Eigen/Geometry>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -22,6 +24,7 @@ const char* to_string(SceneFamily family) {
     case SceneFamily::Mixed: return "mixed";
     case SceneFamily::ColorFavoured: return "ec1";
     case SceneFamily::DepthFavoured: return "ec2";
+    case SceneFamily::Person: return "person";
   }
   return "?";
 }
@@ -30,7 +33,8 @@ SceneFamily scene_family_from_string(const std::string& name) {
   if (name == "mixed") return SceneFamily::Mixed;
   if (name == "ec1" || name == "color") return SceneFamily::ColorFavoured;
   if (name == "ec2" || name == "depth") return SceneFamily::DepthFavoured;
-  detail::fail("scene family '", name, "' is unknown (use mixed, ec1 or ec2)");
+  if (name == "person") return SceneFamily::Person;
+  detail::fail("scene family '", name, "' is unknown (use mixed, ec1, ec2 or person)");
 }
 
 const char* to_string(HandPose pose) {
@@ -196,6 +200,7 @@ struct Ellipsoid : Shape {
     h.t = t;
     const Vec unit = lo + t * ld;
     h.normal = (axes * unit.cwiseQuotient(radii)).normalized();
+    h.local = unit.cwiseProduct(radii);
     return h;
   }
 };
@@ -287,6 +292,15 @@ struct Placed {
   double u, v, radius, height;  // footprint on the table and height, for the hand to use
 };
 
+// A person facing the camera (SceneFamily::Person): where the raised arm's elbow is, and what
+// the forearm wears.
+struct Person {
+  Vec elbow, shoulder;
+  double distance = 1.0;   // of the torso's front, metres
+  Material forearm;        // a sleeve, or bare skin (not hand)
+  double side = 1.0;       // +1: the hand on the image's right, -1: left
+};
+
 struct StaticScene {
   TableFrame table;
   std::vector<Placed> objects;
@@ -295,6 +309,7 @@ struct StaticScene {
   Vec light;
   double ambient, diffuse;
   Vec tint;
+  Person person;
 };
 
 StaticScene build_static_scene(SceneFamily family, Random& r) {
@@ -390,6 +405,157 @@ StaticScene build_static_scene(SceneFamily family, Random& r) {
   return s;
 }
 
+Material plain(const Vec& albedo) {
+  Material m;
+  m.albedo = albedo;
+  return m;
+}
+
+std::unique_ptr<Capsule> capsule(const Vec& a, const Vec& b, double radius, const Material& m) {
+  auto c = std::make_unique<Capsule>();
+  c->a = a;
+  c->b = b;
+  c->radius = radius;
+  c->material = m;
+  return c;
+}
+
+std::unique_ptr<Ellipsoid> ellipsoid(const Vec& centre, const Vec& radii, const Material& m) {
+  auto e = std::make_unique<Ellipsoid>();
+  e->centre = centre;
+  e->axes = Eigen::Matrix3d::Identity();
+  e->radii = radii;
+  e->material = m;
+  return e;
+}
+
+// A person seated 0.75-1.25 m in front of the camera in an office or a room: a wall and furniture
+// behind, a desk edge below; the face, neck and (with short sleeves) the forearms in skin tones,
+// like the hand; one upper arm raised toward the camera (its forearm and hand come per frame).
+StaticScene build_person_scene(Random& r) {
+  StaticScene s;
+  s.skin = skin_tone(r);
+  const double distance = r.uniform(0.75, 1.25), x0 = r.uniform(-0.12, 0.12), head_y = r.uniform(-0.2, -0.06);
+  // The room: a wall, a ceiling, furniture (cubicle panels, cabinets, shelves; some wood-colored).
+  auto wall = std::make_unique<Plane>();
+  wall->point = Vec(0, 0, r.uniform(2.2, 3.6));
+  wall->normal = Vec(0, 0, -1);
+  wall->u_axis = Vec(1, 0, 0);
+  wall->v_axis = Vec(0, 1, 0);
+  wall->material.albedo = Vec::Constant(r.uniform(0.55, 0.9)).cwiseProduct(Vec(r.uniform(0.9, 1.1), 1, r.uniform(0.85, 1.1)));
+  s.shapes.push_back(std::move(wall));
+  auto ceiling = std::make_unique<Plane>();
+  ceiling->point = Vec(0, -r.uniform(0.9, 1.4), 0);
+  ceiling->normal = Vec(0, 1, 0);
+  ceiling->u_axis = Vec(1, 0, 0);
+  ceiling->v_axis = Vec(0, 0, 1);
+  ceiling->material.albedo = Vec::Constant(r.uniform(0.7, 0.95));
+  s.shapes.push_back(std::move(ceiling));
+  const int furniture = 3 + static_cast<int>(r.below(5));
+  for (int i = 0; i < furniture; ++i) {
+    auto b = std::make_unique<Box>();
+    b->half = Vec(r.uniform(0.1, 0.5), r.uniform(0.1, 0.5), r.uniform(0.05, 0.3));
+    b->axes = Eigen::Matrix3d::Identity();
+    b->centre = Vec(r.uniform(-1.3, 1.3), r.uniform(-0.3, 0.7), r.uniform(distance + 0.6, 3.0));
+    b->material.albedo = r.uniform() < 0.3 ? skin_tone(r) : random_color(r);  // wood looks like skin
+    if (r.uniform() < 0.3) {
+      b->material.texture = Texture::Stripes;
+      b->material.second = random_color(r);
+    }
+    s.shapes.push_back(std::move(b));
+  }
+  auto desk = std::make_unique<Box>();
+  desk->half = Vec(0.9, 0.02, 0.3);
+  desk->axes = Eigen::Matrix3d::Identity();
+  desk->centre = Vec(r.uniform(-0.2, 0.2), head_y + r.uniform(0.62, 0.8), distance - r.uniform(0.1, 0.3));
+  desk->material.albedo = r.below(2) ? skin_tone(r) : random_color(r);
+  desk->material.texture = r.below(2) ? Texture::Wood : Texture::Plain;
+  s.shapes.push_back(std::move(desk));
+  // The person. Skin that is not the hand is labelled non-hand.
+  Material skin = plain(s.skin);
+  Material shirt = plain(random_color(r));
+  if (r.uniform() < 0.35) {
+    shirt.texture = Texture::Stripes;
+    shirt.second = random_color(r);
+  }
+  if (r.uniform() < 0.1) {
+    shirt.albedo = Vec(0.04, 0.04, 0.05);  // black clothes lose the pattern
+    shirt.dark = 0.5;
+  }
+  const bool short_sleeves = r.uniform() < 0.5;
+  const Material sleeve = short_sleeves ? skin : shirt;
+  s.shapes.push_back(ellipsoid(Vec(x0, head_y, distance + 0.06), Vec(0.075, 0.1, 0.09), skin));  // head
+  s.shapes.push_back(ellipsoid(Vec(x0, head_y - 0.035, distance + 0.085), Vec(0.082, 0.085, 0.09),
+                               plain(Vec::Constant(r.uniform(0.03, 0.3)))));  // hair
+  s.shapes.push_back(capsule(Vec(x0, head_y + 0.07, distance + 0.08), Vec(x0, head_y + 0.16, distance + 0.08), 0.048, skin));
+  s.shapes.push_back(ellipsoid(Vec(x0, head_y + 0.42, distance + 0.12), Vec(0.2, 0.3, 0.12), shirt));  // torso
+  s.person.side = r.below(2) ? 1.0 : -1.0;
+  s.person.distance = distance;
+  s.person.forearm = short_sleeves ? skin : shirt;
+  s.person.shoulder = Vec(x0 + 0.17 * s.person.side, head_y + 0.2, distance + 0.1);
+  s.person.elbow = Vec(x0 + s.person.side * r.uniform(0.17, 0.27), head_y + r.uniform(0.38, 0.5), distance - r.uniform(0.0, 0.12));
+  s.shapes.push_back(capsule(s.person.shoulder, s.person.elbow, 0.045, shirt));
+  // The other arm hangs down, its forearm forward and out of the image.
+  const Vec idle_shoulder(x0 - 0.17 * s.person.side, head_y + 0.2, distance + 0.1);
+  const Vec idle_elbow(x0 - 0.21 * s.person.side, head_y + 0.48, distance + 0.08);
+  s.shapes.push_back(capsule(idle_shoulder, idle_elbow, 0.045, shirt));
+  s.shapes.push_back(capsule(idle_elbow, idle_elbow + Vec(0.1 * s.person.side, 0.3, -0.3), 0.035, sleeve));
+  // Light from above and in front, so that faces are lit.
+  s.light = Vec(r.uniform(-0.5, 0.5), r.uniform(0.3, 0.9), r.uniform(0.3, 0.9)).normalized();
+  s.ambient = r.uniform(0.4, 0.6);
+  s.diffuse = r.uniform(0.5, 0.8);
+  s.tint = Vec(r.uniform(0.85, 1.15), 1.0, r.uniform(0.8, 1.15));
+  return s;
+}
+
+// How a hand's fingers bend: per finger (index to little) and the thumb, radians over the
+// finger's three parts; how far the fingers fan out.
+struct HandShape {
+  std::array<double, 4> curl{};
+  double thumb_curl = 0.2;
+  double spread = 0.03;
+};
+
+// A hand at `wrist`: fingers along `forward`, the thumb on the `side` side, fingers curling
+// toward the palm (side x forward); the palm, then `forearm`, then the palm and the fingers.
+void add_hand_shape(const Vec& wrist, const Vec& forward, const Vec& side, std::unique_ptr<Shape> forearm,
+                    const HandShape& shape, const Material& skin, Random& r, std::vector<std::unique_ptr<Shape>>& shapes) {
+  const Vec palm_side = side.cross(forward).normalized();
+  auto palm = std::make_unique<Ellipsoid>();
+  palm->centre = wrist + 0.045 * forward;
+  palm->axes.col(0) = forward;
+  palm->axes.col(1) = side;
+  palm->axes.col(2) = -palm_side;
+  palm->radii = Vec(0.05, 0.042, 0.016);
+  palm->material = skin;
+  shapes.push_back(std::move(palm));
+  shapes.push_back(std::move(forearm));
+
+  auto finger = [&](const Vec& base, const Vec& direction, double length, double radius, double bend) {
+    Vec at = base, dir = direction;
+    const double parts[3] = {0.45, 0.32, 0.23};
+    for (double part : parts) {
+      dir = (std::cos(bend) * dir + std::sin(bend) * palm_side).normalized();
+      auto c = std::make_unique<Capsule>();
+      c->a = at;
+      c->b = at + part * length * dir;
+      c->radius = radius;
+      c->material = skin;
+      at = c->b;
+      shapes.push_back(std::move(c));
+      radius *= 0.92;
+    }
+  };
+  const double offsets[4] = {0.027, 0.009, -0.009, -0.026};
+  const double lengths[4] = {0.075, 0.085, 0.08, 0.065};
+  for (int f = 0; f < 4; ++f) {
+    const Vec base = wrist + 0.088 * forward + offsets[f] * side;
+    const Vec direction = (forward + (1.5 - f) * shape.spread * side).normalized();
+    finger(base, direction, lengths[f], 0.0085, shape.curl[static_cast<std::size_t>(f)] / 3.0 * (0.9 + 0.2 * r.uniform()));
+  }
+  finger(wrist + 0.03 * forward + 0.035 * side, (forward + 1.1 * side).normalized(), 0.065, 0.0105, shape.thumb_curl / 3.0);
+}
+
 // Adds the right hand and forearm: palm down, fingers forward and to the left, the forearm
 // leaving the image at the bottom right.
 void add_hand(const StaticScene& s, HandPose pose, Random& r, std::vector<std::unique_ptr<Shape>>& shapes) {
@@ -429,49 +595,18 @@ void add_hand(const StaticScene& s, HandPose pose, Random& r, std::vector<std::u
   const double yaw = r.uniform(1.9, 2.5);  // fingers pointing forward-left
   const Vec forward = std::cos(yaw) * s.table.x + std::sin(yaw) * s.table.forward;
   const Vec side = s.table.up.cross(forward).normalized();  // thumb side for a right hand, palm down
-  const Vec down = -s.table.up;
   const Vec wrist = s.table.at(u, v, height);
-
-  auto palm = std::make_unique<Ellipsoid>();
-  palm->centre = wrist + 0.045 * forward;
-  palm->axes.col(0) = forward;
-  palm->axes.col(1) = side;
-  palm->axes.col(2) = s.table.up;
-  palm->radii = Vec(0.05, 0.042, 0.016);
-  palm->material = skin;
-  shapes.push_back(std::move(palm));
 
   auto forearm = std::make_unique<Capsule>();
   forearm->a = wrist - 0.01 * forward;
   forearm->b = wrist - 0.6 * forward + 0.12 * s.table.up;  // leaves the image
   forearm->radius = 0.028;
   forearm->material = skin;
-  shapes.push_back(std::move(forearm));
-
-  auto finger = [&](const Vec& base, const Vec& direction, double length, double radius, double bend) {
-    Vec at = base, dir = direction;
-    const double parts[3] = {0.45, 0.32, 0.23};
-    for (double part : parts) {
-      dir = (std::cos(bend) * dir + std::sin(bend) * down).normalized();
-      auto c = std::make_unique<Capsule>();
-      c->a = at;
-      c->b = at + part * length * dir;
-      c->radius = radius;
-      c->material = skin;
-      at = c->b;
-      shapes.push_back(std::move(c));
-      radius *= 0.92;
-    }
-  };
-  const double offsets[4] = {0.027, 0.009, -0.009, -0.026};
-  const double lengths[4] = {0.075, 0.085, 0.08, 0.065};
-  const double spread = pose == HandPose::Open ? 0.12 : 0.03;
-  for (int f = 0; f < 4; ++f) {
-    const Vec base = wrist + 0.088 * forward + offsets[f] * side;
-    const Vec direction = (forward + (1.5 - f) * spread * side).normalized();
-    finger(base, direction, lengths[f], 0.0085, (f == 0 ? index_curl : curl) / 3.0 * (0.9 + 0.2 * r.uniform()));
-  }
-  finger(wrist + 0.03 * forward + 0.035 * side, (forward + 1.1 * side).normalized(), 0.065, 0.0105, thumb_curl / 3.0);
+  HandShape shape;
+  shape.curl = {index_curl, curl, curl, curl};
+  shape.thumb_curl = thumb_curl;
+  shape.spread = pose == HandPose::Open ? 0.12 : 0.03;
+  add_hand_shape(wrist, forward, side, std::move(forearm), shape, skin, r, shapes);
 
   if (pose == HandPose::Occluded) {  // an object in front of the hand, between it and the camera
     auto b = std::make_unique<Box>();
@@ -481,6 +616,70 @@ void add_hand(const StaticScene& s, HandPose pose, Random& r, std::vector<std::u
     b->material.albedo = random_color(r);
     shapes.push_back(std::move(b));
   }
+}
+
+// The raised forearm and hand of a person facing the camera, in front of the body: open, pointing,
+// a V, or a fist that sometimes holds an object.
+void add_raised_hand(const StaticScene& s, HandPose pose, Random& r, std::vector<std::unique_ptr<Shape>>& shapes) {
+  const Person& person = s.person;
+  Material skin = plain(s.skin);
+  skin.hand = true;
+  const Vec wrist(person.elbow.x() - person.side * r.uniform(-0.04, 0.14), person.elbow.y() - r.uniform(0.12, 0.3),
+                  person.distance - r.uniform(0.12, 0.32));
+  const Vec forward = ((wrist - person.elbow).normalized() + Vec(r.uniform(-0.3, 0.3), -r.uniform(0.2, 0.8), 0)).normalized();
+  Vec side = forward.cross(Vec(0, 0, 1)).normalized();
+  if (r.below(2)) side = -side;  // palm or back of the hand toward the camera
+  HandShape shape;
+  switch (pose) {
+    case HandPose::Pointing:
+      shape.curl = {0.1, 1.4, 1.4, 1.4};
+      shape.thumb_curl = 0.9;
+      break;
+    case HandPose::Touching:  // a V
+      shape.curl = {0.1, 0.1, 1.4, 1.4};
+      shape.thumb_curl = 0.9;
+      shape.spread = 0.1;
+      break;
+    case HandPose::Grasping:
+      shape.curl = {1.5, 1.5, 1.5, 1.5};
+      shape.thumb_curl = 1.0;
+      break;
+    default:
+      shape.curl = {0.15, 0.15, 0.15, 0.15};
+      shape.spread = r.uniform(0.03, 0.15);
+  }
+  add_hand_shape(wrist, forward, side, capsule(person.elbow, wrist - 0.01 * forward, 0.03, person.forearm), shape, skin, r,
+                 shapes);
+  if (pose == HandPose::Grasping && r.below(2)) {  // a pen, a phone, a cup's handle: through the fist
+    const Vec centre = wrist + 0.06 * forward;
+    Material held = plain(r.uniform() < 0.3 ? skin_tone(r) : random_color(r));
+    shapes.push_back(capsule(centre - 0.08 * side, centre + 0.08 * side, r.uniform(0.01, 0.025), held));
+  }
+}
+
+// What a Kinect-like camera adds to a person scene's frame: depth registered a few pixels off
+// the color (`shift`), exposure, motion blur and JPEG compression of the color.
+void camera_artifacts(Frame& frame, std::vector<cv::Mat>& extra_depths, const cv::Point& shift, Random& r) {
+  auto shifted = [&](const cv::Mat& depth) {
+    cv::Mat out(depth.size(), depth.type(), cv::Scalar(0));
+    const cv::Rect all(0, 0, depth.cols, depth.rows);
+    const cv::Rect to = (all + shift) & all;
+    depth(to - shift).copyTo(out(to));
+    return out;
+  };
+  frame.depth = shifted(frame.depth);
+  for (cv::Mat& d : extra_depths) d = shifted(d);
+  frame.color.convertTo(frame.color, -1, r.uniform(0.75, 1.25), r.uniform(-12, 12));
+  if (r.uniform() < 0.25) {  // the hand or the camera moved during the exposure
+    const int length = 3 + 2 * static_cast<int>(r.below(3));
+    cv::Mat kernel = cv::Mat::zeros(length, length, CV_32F);
+    if (r.below(2)) kernel.row(length / 2).setTo(1.0f / length);
+    else kernel.col(length / 2).setTo(1.0f / length);
+    cv::filter2D(frame.color, frame.color, -1, kernel);
+  }
+  std::vector<std::uint8_t> jpeg;
+  cv::imencode(".jpg", frame.color, jpeg, {cv::IMWRITE_JPEG_QUALITY, 60 + static_cast<int>(r.below(36))});
+  frame.color = cv::imdecode(jpeg, cv::IMREAD_COLOR);
 }
 
 struct Render {
@@ -551,7 +750,7 @@ Render render(const std::vector<const Shape*>& shapes_view, const StaticScene& s
     for (int y = 0; y < p.rows; ++y)
       for (int x = 0; x < p.cols; ++x) {
         const double zz = z.at<double>(y, x);
-        if (zz <= 0 || lost.at<std::uint8_t>(y, x)) continue;
+        if (zz <= 0 || zz > 4.5 || lost.at<std::uint8_t>(y, x)) continue;  // beyond a Kinect's range
         if (r.uniform() < dark.at<double>(y, x)) continue;
         if (edges.at<std::uint8_t>(y, x) && r.uniform() < 0.35) continue;
         if (r.uniform() < 0.004) continue;  // speckle
@@ -572,7 +771,13 @@ SyntheticSession generate_session(const SceneParameters& p, int frames, std::uin
   if (frames < 0) detail::fail("generated scenes: the frame count must not be negative");
   if (p.captures < 1) detail::fail("generated scenes: at least one capture per frame");
   Random r(seed);
-  const StaticScene s = build_static_scene(p.family, r);
+  const bool person = p.family == SceneFamily::Person;
+  const StaticScene s = person ? build_person_scene(r) : build_static_scene(p.family, r);
+  // Person scenes: depth registered up to 3 px off the color (scaled with the image).
+  const double px = p.cols / 640.0;
+  const cv::Point shift = person ? cv::Point(static_cast<int>(std::lround(r.uniform(-3, 3) * px)),
+                                             static_cast<int>(std::lround(r.uniform(-3, 3) * px)))
+                                 : cv::Point(0, 0);
   Intrinsics intrinsics;
   intrinsics.fx = intrinsics.fy = p.focal_length * p.cols / 640.0;
   intrinsics.cx = (p.cols - 1) / 2.0;
@@ -591,12 +796,15 @@ SyntheticSession generate_session(const SceneParameters& p, int frames, std::uin
   const HandPose mixed[] = {HandPose::Open, HandPose::Pointing, HandPose::Grasping, HandPose::Touching, HandPose::Occluded};
   const HandPose color_favoured[] = {HandPose::Touching, HandPose::Grasping, HandPose::Occluded};
   const HandPose depth_favoured[] = {HandPose::Open, HandPose::Pointing};
+  const HandPose raised[] = {HandPose::Open, HandPose::Pointing, HandPose::Grasping, HandPose::Touching};
   for (int i = 0; i < frames; ++i) {
     HandPose pose = mixed[i % 5];
     if (p.family == SceneFamily::ColorFavoured) pose = color_favoured[i % 3];
     if (p.family == SceneFamily::DepthFavoured) pose = depth_favoured[i % 2];
+    if (person) pose = raised[i % 4];
     std::vector<std::unique_ptr<Shape>> hand;
-    add_hand(s, pose, r, hand);
+    if (person) add_raised_hand(s, pose, r, hand);
+    else add_hand(s, pose, r, hand);
     std::vector<const Shape*> all = fixed;
     for (const auto& shape : hand) all.push_back(shape.get());
     Render frame = render(all, s, p, p.captures, r);
@@ -605,6 +813,7 @@ SyntheticSession generate_session(const SceneParameters& p, int frames, std::uin
     out.frame.depth = frame.depths[0];
     out.frame.intrinsics = intrinsics;
     out.extra_depth_captures.assign(frame.depths.begin() + 1, frame.depths.end());
+    if (person) camera_artifacts(out.frame, out.extra_depth_captures, shift, r);
     out.exact_mask = frame.exact_mask.clone();
     out.exact_mask.setTo(0, out.frame.depth <= kInvalidDepthMm);
     out.pose = pose;

@@ -42,11 +42,9 @@ double VoteHistogram::recall(int t) const {
   return c.tp + c.fn > 0 ? c.tp / (c.tp + c.fn) : 1.0;
 }
 
-VoteHistogram count_votes(const cv::Mat& votes, const cv::Mat& mask, const cv::Mat& depth, int trees, const cv::Rect& area) {
+VoteHistogram count_votes(const cv::Mat& votes, const cv::Mat& mask, int trees, const cv::Rect& area) {
   if (votes.type() != CV_8UC1 || mask.type() != CV_8UC1 || votes.size() != mask.size())
     detail::fail("evaluation: votes and mask must be CV_8U of the same size");
-  if (!depth.empty() && (depth.type() != CV_16UC1 || depth.size() != mask.size()))
-    detail::fail("evaluation: depth must be CV_16U of the mask's size");
   const cv::Rect full(0, 0, mask.cols, mask.rows);
   const cv::Rect r = area.area() > 0 ? (area & full) : full;
   VoteHistogram h;
@@ -56,8 +54,7 @@ VoteHistogram count_votes(const cv::Mat& votes, const cv::Mat& mask, const cv::M
     for (int x = r.x; x < r.x + r.width; ++x) {
       const std::uint8_t m = mask.at<std::uint8_t>(y, x);
       if (m == 0) continue;
-      int v = std::min<int>(votes.at<std::uint8_t>(y, x), trees);
-      if (!depth.empty() && !is_valid_depth(depth.at<std::uint16_t>(y, x))) v = 0;
+      const int v = std::min<int>(votes.at<std::uint8_t>(y, x), trees);
       (m == 128 ? h.skin : h.non_skin)[static_cast<std::size_t>(v)] += 1;
     }
   return h;

@@ -38,6 +38,10 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   if (o.subset > chosen.size()) detail::fail("training: a subset of ", o.subset, " of ", chosen.size(), " features");
   const auto descriptors = set.descriptors(chosen);
   const PlaneMask planes = set.planes_needed(chosen);
+  bool uses_depth = false;
+  for (auto i : chosen) uses_depth |= set.uses_depth(i);
+  if (!(o.reference_focal_px >= 1.0 && o.reference_focal_px <= 1e5))
+    detail::fail("training: the reference focal length ", o.reference_focal_px, " px is not in [1, 100000]");
   const int threads = resolve_threads(o.forest.threads);
 
   // 1. Training points of every image (masks only: cheap), so that the row count is known.
@@ -59,7 +63,9 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
       const auto roi = roi_from_mask(truth, depth, image.session->intrinsics.fx);
       area = roi ? roi->rect : cv::Rect(0, 0, 0, 0);
     }
-    TrainingPoints points = draw_training_points(truth, depth, o.points, derive_seed(o.seed, i), area);
+    // Color-only models also learn from pixels whose depth is invalid, as they segment them.
+    TrainingPoints points =
+        draw_training_points(truth, uses_depth ? depth : cv::Mat(), o.points, derive_seed(o.seed, i), area);
     image.pixels = std::move(points.pixels);
     image_labels[i] = std::move(points.labels);
     if (points.skin_available < o.points.skin || points.non_skin_available < o.points.non_skin) {
@@ -80,7 +86,14 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   for (auto l : labels) report.skin_points += l;
   report.images = images.size();
   report.points = rows;
-  if (rows == 0) detail::fail("training: no labelled pixel with valid depth in any image");
+  const std::string data_set = sessions.size() == 1 ? sessions[0].folder.string()
+                                                      : sessions[0].folder.parent_path().string();
+  if (rows == 0)
+    detail::fail("training: ", data_set, ": no labelled pixel", uses_depth ? " with valid depth" : "", " in any image");
+  if (report.skin_points == 0 || report.skin_points == rows)
+    detail::fail("training: ", data_set, ": every one of the ", rows, " training points is ",
+                 report.skin_points == 0 ? "non-skin" : "skin",
+                 "; a model needs both classes (check the masks or labels, --ground-truth)");
   if (report.short_images > 0) {
     std::ostringstream m;
     m << report.short_images << " of " << images.size() << " images had fewer labelled pixels than "
@@ -92,9 +105,11 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   //    features straight into bins: the float matrix is never held whole.
   auto extract = [&](const ImagePoints& image, PreparedFrame& prepared, std::vector<float>& values) {
     const Frame frame = image.session->read_frame(image.id);
-    set.prepare(frame, planes, prepared, 1, image.session->color(image.id).string());
+    const std::string what = image.session->color(image.id).string();
+    set.prepare(frame, planes, prepared, 1, what);
     values.resize(descriptors.size() * image.pixels.size());
-    HandFeatures::extract(prepared, descriptors, image.pixels, values.data(), image.pixels.size());
+    HandFeatures::extract(prepared, depth_probes_for_camera(descriptors, frame.intrinsics, o.reference_focal_px, what),
+                          image.pixels, values.data(), image.pixels.size());
   };
   const std::size_t edge_images = std::min<std::size_t>(64, images.size());
   std::vector<std::vector<float>> sample_values(edge_images);
@@ -135,6 +150,7 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   const ForestTrainer trainer(o.forest, log, progress);
   Model model;
   model.features = FeatureSpace::hand(set);
+  model.features.reference_focal_px = o.reference_focal_px;
   TrainingResult result;
   if (o.subset > 0) {
     std::vector<std::uint16_t> top;
@@ -162,8 +178,12 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
     model.training.description = d.str();
   }
 
-  // 4. The skin threshold: the best mean F1 on the training set (SPEC §5).
-  if (o.choose_threshold) {
+  // 4. The skin threshold: given, or the best mean F1 on the training set (§4).
+  if (o.skin_threshold >= 0) {
+    if (o.skin_threshold >= o.forest.trees)
+      detail::fail("training: a skin threshold of ", o.skin_threshold, " votes of ", o.forest.trees, " trees marks no pixel");
+    model.skin_threshold = o.skin_threshold;
+  } else if (o.choose_threshold) {
     start = std::chrono::steady_clock::now();
     Segmenter segmenter(model, o.forest.threads);
     EvaluationOptions e;

@@ -16,11 +16,13 @@ add_executable(handseg_tests
   forest/walk_kernel_test.cpp
   io/model_file_test.cpp
   io/dataset_test.cpp
+  labeling/nearest_labeling_test.cpp
   labeling/reference_labeling_test.cpp
   labeling/roi_test.cpp
   labeling/training_points_test.cpp
   eval/threshold_sweep_test.cpp
   synth/scene_test.cpp
+  pipeline/camera_independence_test.cpp
   pipeline/train_and_segment_test.cpp
   tools/cli_test.cpp
   tools/camera_cli_test.cpp

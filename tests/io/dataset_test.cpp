@@ -69,6 +69,29 @@ TEST(Dataset, ClearErrorsNamingTheFile) {
   EXPECT_NE(error_of([&] { open_session(s); }).find("camera.yml"), std::string::npos);
 }
 
+// Recordings without a reference frame, with JPEG color as cameras' tools save it.
+TEST(Dataset, SessionsWithoutAReferenceAndWithJpegColor) {
+  testing::TemporaryFolder dir("dataset_no_reference");
+  small_dataset(dir.path(), 1);
+  const auto s = dir.path() / "s0";
+  std::filesystem::remove(s / "reference_color.png");
+  EXPECT_NE(error_of([&] { open_session(s); }).find("reference_color.png: missing"), std::string::npos)
+      << "a reference frame is never half there";
+  std::filesystem::remove(s / "reference_depth.png");
+  const cv::Mat color = cv::imread((s / "frames" / "000001_color.png").string());
+  ASSERT_TRUE(cv::imwrite((s / "frames" / "000001_color.jpg").string(), color));
+  EXPECT_NE(error_of([&] { open_session(s); }).find("000001_color.jpg: the frame also has a _color.png"), std::string::npos);
+  std::filesystem::remove(s / "frames" / "000001_color.png");
+  const Session session = open_session(s);
+  EXPECT_FALSE(session.has_reference());
+  EXPECT_EQ(session.frames, (std::vector<std::string>{"000000", "000001"}));
+  EXPECT_EQ(session.color("000001").filename(), "000001_color.jpg");
+  const Frame frame = session.read_frame("000001");
+  EXPECT_EQ(frame.color.size(), color.size());
+  EXPECT_LT(cv::norm(frame.color, color, cv::NORM_L1) / color.total(), 12.0) << "the JPEG's pixels were read";
+  EXPECT_NE(error_of([&] { session.read_reference(); }).find("reference_color.png"), std::string::npos);
+}
+
 TEST(Dataset, AveragesOnlyValidMeasurements) {
   const cv::Mat a = (cv::Mat_<std::uint16_t>(1, 3) << 1000, 0, 0);
   const cv::Mat b = (cv::Mat_<std::uint16_t>(1, 3) << 1002, 900, 0);

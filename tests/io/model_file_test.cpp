@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 
 #include "handseg/forest/forest_trainer.hpp"
@@ -93,6 +94,32 @@ TEST(ModelFile, SavesAtomicallyAndLoads) {
   std::filesystem::remove_all(dir);
 }
 
+// The probes' reference focal length is kept; a version-2 file, which lacks it, reads as 525 px.
+TEST(ModelFile, KeepsTheReferenceFocalLengthAndReadsVersion2) {
+  Model m = trained_model();
+  m.features.reference_focal_px = 612.5;
+  const std::string bytes = serialize_model(m);
+  EXPECT_EQ(deserialize_model(bytes).features.reference_focal_px, 612.5);
+  // Version 2: the same payload without the 8 bytes after the 100 probe pairs.
+  const std::size_t focal_at = 20 + 1 + (8 + 8 + 4) + (8 + 1 + 8) + 8 + 100 * 16;
+  double stored = 0;
+  std::memcpy(&stored, bytes.data() + focal_at, 8);
+  ASSERT_EQ(stored, 612.5) << "the field's place in the file";
+  std::string v2 = bytes.substr(0, focal_at) + bytes.substr(focal_at + 8, bytes.size() - 8 - focal_at - 8);
+  v2[8] = 2;
+  const std::uint64_t payload = v2.size() - 20;
+  std::memcpy(v2.data() + 12, &payload, 8);
+  std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a, as docs/model-format.md gives it
+  for (char c : v2) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
+  v2.append(reinterpret_cast<const char*>(&h), 8);
+  const Model old = deserialize_model(v2);
+  EXPECT_EQ(old.features.reference_focal_px, 525.0);
+  EXPECT_EQ(old.forest.node_count(), m.forest.node_count());
+  // A reference focal length that no camera has is refused.
+  m.features.reference_focal_px = 0.0;
+  EXPECT_NE(error_of(serialize_model(m)).find("reference focal length"), std::string::npos);
+}
+
 TEST(ModelFile, RejectsWrongMagicVersionTruncationAndCorruption) {
   const std::string bytes = serialize_model(trained_model());
   EXPECT_NE(error_of("PK\x03\x04 not a model").find("wrong magic"), std::string::npos);
@@ -100,7 +127,7 @@ TEST(ModelFile, RejectsWrongMagicVersionTruncationAndCorruption) {
   version[8] = 9;
   EXPECT_NE(error_of(version).find("version 9 is not supported"), std::string::npos);
   version[8] = 1;  // before leaves held their skin share
-  EXPECT_NE(error_of(version).find("version 1 is not supported (this build reads version 2)"), std::string::npos);
+  EXPECT_NE(error_of(version).find("version 1 is not supported (this build reads versions 2 and 3)"), std::string::npos);
   for (std::size_t keep : {std::size_t{10}, std::size_t{30}, bytes.size() / 2, bytes.size() - 1}) {
     const std::string message = error_of(bytes.substr(0, keep));
     EXPECT_NE(message.find("truncated"), std::string::npos) << keep << ": " << message;

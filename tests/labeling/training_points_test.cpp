@@ -32,6 +32,10 @@ TEST(TrainingPoints, DrawsTheAskedNumbersAmongValidLabelledPixels) {
   int upper = 0;
   for (std::size_t i = 0; i < 1000; ++i) upper += t.pixels[i].y < 50;
   EXPECT_NEAR(upper, 500, 80);
+  // Without a depth image (color-only models), invalid-depth pixels are drawn too.
+  const TrainingPoints color_only = draw_training_points(mask, cv::Mat(), p, 1);
+  EXPECT_EQ(color_only.non_skin_available, 5000u);
+  EXPECT_EQ(color_only.skin_available, 5000u - 100u);
 }
 
 TEST(TrainingPoints, FewerAvailableTakesAllAndRoiRestricts) {

@@ -62,6 +62,12 @@ class Pipeline : public ::testing::Test {
     delete sessions_;
     delete folder_;
   }
+  // The model's features with its depth probes at the frame's focal length, as training and the
+  // segmenter apply them.
+  static std::vector<FeatureDescriptor> descriptors_at(const Frame& frame) {
+    return depth_probes_for_camera(model_->features.hand_features().descriptors(model_->selected), frame.intrinsics,
+                                   model_->features.reference_focal_px, "frame");
+  }
   static testing::TemporaryFolder* folder_;
   static std::vector<Session>* sessions_;
   static ModelTrainingReport* report_;
@@ -100,7 +106,7 @@ TEST_F(Pipeline, SegmenterVotesEqualTheStraightforwardPath) {
       if (prepared.depth_valid(x, y)) valid.emplace_back(x, y);
       else EXPECT_EQ(votes.at<std::uint8_t>(y, x), 0) << "invalid depth gets no votes";
   FeatureMatrix x(valid.size(), model_->selected.size());
-  HandFeatures::extract(prepared, set.descriptors(model_->selected), valid, x.values.data(), valid.size());
+  HandFeatures::extract(prepared, descriptors_at(frame), valid, x.values.data(), valid.size());
   const auto expected = naive_votes(model_->forest, x);
   for (std::size_t i = 0; i < valid.size(); ++i) ASSERT_EQ(votes.at<std::uint8_t>(valid[i]), expected[i]) << valid[i];
   const auto matrix_votes = model_->forest.votes(x, 1);
@@ -118,7 +124,7 @@ TEST_F(Pipeline, SegmenterVotesEqualTheStraightforwardPath) {
   for (const Pixel& p : valid)
     if (roi.contains(p)) roi_pixels.push_back(p);
   FeatureMatrix roi_x(roi_pixels.size(), model_->selected.size());
-  HandFeatures::extract(roi_prepared, set.descriptors(model_->selected), roi_pixels, roi_x.values.data(), roi_pixels.size());
+  HandFeatures::extract(roi_prepared, descriptors_at(frame), roi_pixels, roi_x.values.data(), roi_pixels.size());
   const auto roi_expected = naive_votes(model_->forest, roi_x);
   for (std::size_t i = 0; i < roi_pixels.size(); ++i)
     ASSERT_EQ(in_roi.at<std::uint8_t>(roi_pixels[i]), roi_expected[i]) << "RoI pixel " << roi_pixels[i];
@@ -156,7 +162,10 @@ TEST_F(Pipeline, EarlyExitMaskEqualsTheFullVote) {
 TEST_F(Pipeline, FastPathsAreExactOnRealFrames) {
   const std::filesystem::path ntu = std::filesystem::path(HANDSEG_SHARED_DATA) / "ntu";
   if (!std::filesystem::exists(ntu / "P01_G01_01_color.jpg")) GTEST_SKIP() << "real recordings not found in " << ntu << ": skipped";
-  const Frame frame = read_frame(ntu / "P01_G01_01_color.jpg", ntu / "P01_G01_01_depth.png");
+  Intrinsics kinect;  // the data set's generic Kinect v1 focal length
+  kinect.fx = 529;
+  kinect.fy = 526;
+  const Frame frame = read_frame(ntu / "P01_G01_01_color.jpg", ntu / "P01_G01_01_depth.png", kinect);
   const Segmenter segmenter(*model_, 2);
   expect_early_exit_mask_equals_votes(segmenter, frame);
   const cv::Mat votes = segmenter.votes(frame);
@@ -168,7 +177,7 @@ TEST_F(Pipeline, FastPathsAreExactOnRealFrames) {
     for (int x = 0; x < frame.cols(); ++x)
       if (prepared.depth_valid(x, y)) valid.emplace_back(x, y);
   FeatureMatrix x(valid.size(), model_->selected.size());
-  HandFeatures::extract(prepared, set.descriptors(model_->selected), valid, x.values.data(), valid.size());
+  HandFeatures::extract(prepared, descriptors_at(frame), valid, x.values.data(), valid.size());
   const auto expected = naive_votes(model_->forest, x);
   for (std::size_t i = 0; i < valid.size(); ++i) ASSERT_EQ(votes.at<std::uint8_t>(valid[i]), expected[i]) << valid[i];
 }
@@ -202,7 +211,7 @@ TEST_F(Pipeline, ReferenceLabelsAgreeWithExactMasks) {
       const LabelingResult r = label_from_reference(reference.depth, s.read_frame(id).depth);
       cv::Mat predicted = r.mask == 128;
       predicted.setTo(1, predicted);
-      sum += count_votes(predicted, s.read_mask(id), cv::Mat(), 1).f1(0);
+      sum += count_votes(predicted, s.read_mask(id), 1).f1(0);
       ++n;
     }
   }
@@ -272,4 +281,30 @@ TEST(PostFilter, EqualsTheFormulaOnEveryPixel) {
 }
 
 }  // namespace
+// Data with one class only cannot make a model: an error naming the data set, not a model
+// that calls everything hand.
+TEST(Training, OneClassDataIsAnErrorNamingTheDataSet) {
+  testing::TemporaryFolder dir("one_class");
+  SceneParameters p;
+  p.cols = 64;
+  p.rows = 48;
+  write_session(generate_session(p, 2, 5), dir.path() / "s0");
+  const auto sessions = open_dataset(dir.path());
+  for (const auto& id : sessions[0].frames) {
+    cv::Mat mask = sessions[0].read_mask(id);
+    mask.setTo(mask_value::non_skin, mask == mask_value::skin);
+    ASSERT_TRUE(cv::imwrite(sessions[0].mask(id).string(), mask));
+  }
+  ModelTrainingOptions o;
+  o.forest.trees = 2;
+  try {
+    train_model(sessions, o);
+    ADD_FAILURE() << "a model was trained on non-skin points only";
+  } catch (const Error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(sessions[0].folder.string()), std::string::npos) << message;
+    EXPECT_NE(message.find("is non-skin"), std::string::npos) << message;
+  }
+}
+
 }  // namespace handseg

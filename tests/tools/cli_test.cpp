@@ -16,7 +16,9 @@
 #include "handseg/core/atomic_file.hpp"
 #include "handseg/features/feature_set.hpp"
 #include "handseg/io/frame_io.hpp"
+#include "handseg/eval/threshold_sweep.hpp"
 #include "handseg/io/model_file.hpp"
+#include "handseg/labeling/nearest_labeling.hpp"
 #include "support/run_cli.hpp"
 #include "support/temporary_folder.hpp"
 
@@ -332,6 +334,50 @@ TEST_F(Cli, SegmentsRealRecordings) {
   ASSERT_EQ(r.status, 0) << r.output;
   const cv::Mat mask = cv::imread((path("real") / "P01_G01_01_color_mask.png").string(), cv::IMREAD_UNCHANGED);
   ASSERT_EQ(mask.size(), cv::Size(640, 480));
+}
+
+// Without a model, segment uses the installed default model, trained on real Kinect frames of
+// people: on a real frame it marks the hand that nearest-object labeling finds.
+TEST_F(Cli, TheDefaultModelFindsTheHandOnARealFrame) {
+  const fs::path ntu = fs::path(HANDSEG_SHARED_DATA) / "ntu";
+  if (!fs::exists(ntu / "P03_G05_06_color.jpg")) GTEST_SKIP() << "real recordings not found in " << ntu << ": skipped";
+  const Outcome r = run("segment " + (ntu / "P03_G05_06_color.jpg").string() + " " + (ntu / "P03_G05_06_depth.png").string() +
+                        " --out " + path("default").string() + " --focal 529 --quiet");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(has(r.output, "segmented 1 frames")) << r.output;
+  const cv::Mat mask = cv::imread((path("default") / "P03_G05_06_color_mask.png").string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat depth = cv::imread((ntu / "P03_G05_06_depth.png").string(), cv::IMREAD_UNCHANGED);
+  Intrinsics kinect;
+  kinect.fx = 529;
+  kinect.fy = 526;
+  const cv::Mat truth = label_nearest(depth, kinect).mask;
+  cv::Mat as_votes = mask > 0;
+  as_votes.setTo(1, as_votes);
+  EXPECT_GT(count_votes(as_votes, truth, 1).f1(0), 0.8);
+  // Without a focal length the frame is refused: the model reads depth.
+  const Outcome unknown = run("segment " + (ntu / "P03_G05_06_color.jpg").string() + " " + (ntu / "P03_G05_06_depth.png").string() +
+                              " --out " + path("default2").string() + " --quiet");
+  EXPECT_EQ(unknown.status, 1);
+  EXPECT_TRUE(has(unknown.output, "focal length is unknown")) << unknown.output;
+}
+
+// Recordings without a reference frame: label --nearest on generated scenes of a person facing
+// the camera, whose exact masks it is measured against.
+TEST_F(Cli, LabelsTheNearestObjectWithoutAReference) {
+  ASSERT_EQ(run("generate " + path("people").string() + " --family person --sessions 1 --frames 4 --size 320x240 --seed 4 --quiet").status, 0);
+  fs::remove(path("people/session000/reference_color.png"));
+  fs::remove(path("people/session000/reference_depth.png"));
+  const Outcome plain = run("label " + path("people").string() + " --quiet");
+  EXPECT_EQ(plain.status, 1);
+  EXPECT_TRUE(has(plain.output, "reference_color.png")) << plain.output;
+  const Outcome r = run("label " + path("people").string() + " --nearest --quiet");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(path("people/session000/frames/000003_label.png")));
+  EXPECT_TRUE(fs::exists(path("people/session000/review/000003_review.png")));
+  const auto at = r.output.find("agreement with the existing masks: mean F1 ");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  EXPECT_GT(std::stod(r.output.substr(at + 43)), 60.0) << r.output;
+  EXPECT_EQ(run("label " + path("people").string() + " --band 50").status, 2) << "--band needs --nearest";
 }
 
 }  // namespace

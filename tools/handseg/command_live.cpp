@@ -68,9 +68,10 @@ int run_live(const std::vector<std::string>& args) {
                                     "no-display", "threads", "quiet", "timeout", "full-every"};
   for (const auto& o : frame_source_options()) known.push_back(o);
   a.allow_only(known);
-  if (a.positional().size() != 1) throw UsageError("give one model file");
-  const auto [model, threshold, post_filter] =
-      load_segmentation_model(a, a.positional()[0], "it cannot segment frames");
+  std::vector<std::string> positional = a.positional();
+  const std::string model_path = take_model_path(positional);
+  if (!positional.empty()) throw UsageError("'" + positional[0] + "' is not a model file (give one model file, or none for the default model)");
+  const auto [model, threshold, post_filter] = load_segmentation_model(a, model_path, "it cannot segment frames");
   const bool display = a.has("display") || (!a.has("no-display") && display_available());
   if (a.has("display") && !display_available())
     throw Error("--display: no display (DISPLAY is not set, or this handseg was built without OpenCV's highgui)");
@@ -112,12 +113,12 @@ int run_live(const std::vector<std::string>& args) {
     segment_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     roi_frames += area ? 1 : 0;
     if (!g->mask.empty()) {
-      f1_sum += count_votes(votes, g->mask, frame.depth, segmenter.trees()).f1(threshold);
+      f1_sum += count_votes(votes, g->mask, segmenter.trees()).f1(threshold);
       ++scored;
       // The thesis's RoI experiment (Tab. 4.2) scores the RoI of the true mask: the hand without
       // the forearm, which a RoI that follows the hand leaves out on purpose.
       if (const auto hand = roi_from_mask(g->mask, frame.depth, frame.intrinsics.fx)) {
-        roi_f1_sum += count_votes(votes, g->mask, frame.depth, segmenter.trees(), hand->rect).f1(threshold);
+        roi_f1_sum += count_votes(votes, g->mask, segmenter.trees(), hand->rect).f1(threshold);
         ++roi_scored;
       }
     }

@@ -69,13 +69,13 @@ std::vector<Input> collect_inputs(const std::vector<std::string>& items, const I
 int run_segment(const std::vector<std::string>& args) {
   Arguments a(args, {"post-filter", "quiet"});
   a.allow_only({"out", "threshold", "post-filter", "focal", "threads", "quiet"});
-  if (a.positional().size() < 2) throw UsageError("give a model and at least one input");
+  std::vector<std::string> items = a.positional();
+  const std::string model_path = take_model_path(items);
+  if (items.empty()) throw UsageError("give at least one input");
   if (!a.has("out")) throw UsageError("give --out FOLDER for the images");
-  const auto [model, threshold, post_filter] =
-      load_segmentation_model(a, a.positional()[0], "use 'handseg forest predict'");
-  Intrinsics intrinsics;
-  intrinsics.fx = intrinsics.fy = a.number("focal", 525.0);
-  const std::vector<std::string> items(a.positional().begin() + 1, a.positional().end());
+  const auto [model, threshold, post_filter] = load_segmentation_model(a, model_path, "use 'handseg forest predict'");
+  // Files and plain folders carry no intrinsics: --focal gives them (sessions have camera.yml).
+  const Intrinsics intrinsics = a.has("focal") ? Intrinsics::with_focal_length(a.number("focal", 0.0)) : Intrinsics{};
   const auto inputs = collect_inputs(items, intrinsics);
   for (const Input& in : inputs)  // every input is there before anything is written
     for (const fs::path& f : {in.color, in.depth})

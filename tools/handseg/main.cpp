@@ -38,7 +38,7 @@ const std::vector<Command>& commands() {
       {"experiment", "the thesis's experiments on a data set, as a Markdown report", usage::experiment, HANDSEG_IMAGE_COMMAND(run_experiment)},
       {"live", "segment a camera, recording or folder frame by frame, with fps", usage::live, HANDSEG_IMAGE_COMMAND(run_live)},
       {"capture", "collect a training session from a camera or recording, then label it", usage::capture, HANDSEG_IMAGE_COMMAND(run_capture)},
-      {"label", "ground truth from a session's reference frame, with review images", usage::label, HANDSEG_IMAGE_COMMAND(run_label)},
+      {"label", "ground truth from a reference frame or the nearest object, with review images", usage::label, HANDSEG_IMAGE_COMMAND(run_label)},
       {"features", "print the feature values of a frame at given pixels (CSV)", usage::features, HANDSEG_IMAGE_COMMAND(run_features)},
       {"forest", "train, apply and inspect a forest on tabular data (CSV / .npy)", usage::forest, run_forest},
       {"generate", "write a data set of generated RGB-D desk scenes with exact masks", usage::generate, HANDSEG_IMAGE_COMMAND(run_generate)},

@@ -10,7 +10,7 @@ namespace handseg::cli {
 inline std::vector<std::string> model_training_option_names() {
   return {"features", "subset", "roi", "post-filter", "trees", "depth", "min-split", "mtry", "fraction",
           "replacement", "seed", "threads", "points", "ground-truth", "threshold-images", "depth-seed",
-          "depth-distribution"};
+          "depth-distribution", "threshold", "reference-focal"};
 }
 
 inline ModelTrainingOptions model_training_options(const Arguments& a) {
@@ -36,6 +36,8 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
   o.points.skin = o.points.non_skin = per_class;
   o.ground_truth = a.get("ground-truth", "mask");
   o.threshold_images = static_cast<std::size_t>(a.integer("threshold-images", 0));
+  o.skin_threshold = static_cast<int>(a.integer("threshold", -1));
+  o.reference_focal_px = a.number("reference-focal", o.reference_focal_px);
   o.depth.seed = static_cast<std::uint64_t>(a.integer("depth-seed", static_cast<long long>(o.depth.seed)));
   if (a.has("depth-distribution")) o.depth.distribution = offset_distribution_from_string(a.get("depth-distribution"));
   return o;

@@ -1,9 +1,12 @@
 #pragma once
 // The segmentation model named on a command line and the threshold to apply to its votes.
 
+#include <cstring>
+#include <fstream>
 #include <string>
 
 #include "cli.hpp"
+#include "handseg/io/default_model.hpp"
 #include "handseg/io/model_file.hpp"
 
 namespace handseg::cli {
@@ -13,6 +16,27 @@ struct SegmentationModel {
   int threshold = -1;  // votes above it are hand
   bool post_filter = false;
 };
+
+/// Whether `path` names a model file: it ends in ".model" or starts with the format's magic
+/// number. Commands whose model is optional tell it from their inputs (images, folders) so.
+inline bool is_model_file(const std::string& path) {
+  const std::string suffix = ".model";
+  if (path.size() > suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0) return true;
+  std::ifstream in(path, std::ios::binary);
+  char magic[sizeof(kModelMagic)] = {};
+  return in.read(magic, sizeof magic) && std::memcmp(magic, kModelMagic, sizeof magic) == 0;
+}
+
+/// The model path among the positional arguments: the first when it is a model file (removed
+/// from `positional`), else the installed default model (docs/default-model.md).
+inline std::string take_model_path(std::vector<std::string>& positional) {
+  if (!positional.empty() && is_model_file(positional.front())) {
+    const std::string path = positional.front();
+    positional.erase(positional.begin());
+    return path;
+  }
+  return default_model_path().string();
+}
 
 /// Loads a hand model; the threshold is --threshold, else the model's chosen one (the
 /// post-filter's with --post-filter). `tabular_hint` says what to use for a tabular model.

@@ -12,6 +12,10 @@
   "  --points N            training points per class and image (default 1000)\n" \
   "  --ground-truth G      mask (NNNNNN_mask.png, default) | label (NNNNNN_label.png)\n" \
   "  --threshold-images N  images scored to choose the threshold (default: all)\n" \
+  "  --threshold T         the model's skin threshold, given instead of chosen on the training\n" \
+  "                        set (e.g. the best on held-out people: scripts/cross-validate-sessions.sh)\n" \
+  "  --reference-focal F   the focal length, px, at which the model stores its depth probes\n" \
+  "                        (default 525); each session's are scaled to its camera.yml's\n" \
   "  --trees N --depth N --min-split N --mtry N --fraction F --replacement --seed N\n" \
   "                        the forest (defaults: Tab. 3.6: 60, 20, 10, sqrt(d), 0.6, no, 1)\n" \
   "  --depth-seed N --depth-distribution normal35|normal70|uniform210\n" \
@@ -91,8 +95,10 @@ importance and spread.
   "  --recording-registered yes|no  override what a recording says about depth registration\n" \
   "  --timeout MS          the longest wait for a frame before it is an error (5000)\n"
 
-constexpr const char* live = "Usage: handseg live MODEL SOURCE [--out DIR] [--video FILE.avi] [OPTIONS]\n"
+constexpr const char* live = "Usage: handseg live [MODEL] SOURCE [--out DIR] [--video FILE.avi] [OPTIONS]\n"
 "\n"
+"Without MODEL, the installed default model (trained on real Kinect frames of people,\n"
+"docs/default-model.md).\n"
 "Segments frames as they come: each frame's votes inside the region of interest around the\n"
 "hand found in the previous frame (the whole frame when there was none), then [votes > T].\n"
 "Shows a window where there is a display (q or Esc stops); else writes overlays to DIR\n"
@@ -157,7 +163,8 @@ Options:
   --sessions N          sessions (default 4)
   --frames M            frames per session (default 10)
   --seed S              seed (default 1): the same seed writes the same files
-  --family F            mixed (default) | ec1 (color is the better cue) | ec2 (depth is)
+  --family F            mixed (default) | ec1 (color is the better cue) | ec2 (depth is) |
+                        person (a person facing the camera, one hand raised, camera artifacts)
   --size WxH            image size (default 640x480)
   --captures K          depth captures per frame and reference (default 1), for averaging
   --quiet               no progress output
@@ -188,17 +195,19 @@ Model options:
 Example: handseg train data/training --features both --model both.model
 )";
 
-constexpr const char* segment = R"(Usage: handseg segment MODEL INPUTS... --out DIR [--threshold T] [--post-filter]
+constexpr const char* segment = R"(Usage: handseg segment [MODEL] INPUTS... --out DIR [--threshold T] [--post-filter]
 
 Segments frames and writes, per frame, NAME_votes.png (the votes map as a color map),
 NAME_mask.png (255 skin) and NAME_overlay.png (the hand tinted on the color image).
+Without MODEL (a model file), the installed default model (docs/default-model.md).
 INPUTS are data-set or session folders, folders of NAME_color.png|jpg + NAME_depth.png pairs,
 or COLOR DEPTH file pairs.
 
 Options:
   --threshold T   votes > T is skin (default: the model's chosen threshold)
   --post-filter   filter the votes first (joint bilateral, §4.4) and use its threshold
-  --focal F       focal length of folder and file inputs, pixels (default 525)
+  --focal F       focal length of folder and file inputs, pixels (needed by models that read
+                  depth; sessions give theirs in camera.yml; Kinect v1 at 640x480: 525)
   --threads N     threads (default: every core)
 )";
 
@@ -215,9 +224,9 @@ Options:
   --max-images N    score at most N images, spread over the data set
 )";
 
-constexpr const char* label = R"(Usage: handseg label SESSION|DATASET [--average] [--write-masks]
+constexpr const char* label = R"(Usage: handseg label SESSION|DATASET [--nearest] [--average] [--write-masks]
 
-Ground truth from each session's reference frame (SPEC §6): pixels at least 9.9 mm in front of
+Ground truth from each session's reference frame (§3.1): pixels at least 9.9 mm in front of
 the reference, the blob nearest and largest by inverse-depth area, and blobs of >= 50 px within
 50 px of it. Writes NNNNNN_label.png per frame (0 invalid, 128 hand, 255 other) and a review
 image per frame in SESSION/review/; flags frames whose nearest blob is not the largest or whose
@@ -230,6 +239,10 @@ Options:
   --write-masks    write NNNNNN_mask.png instead (for recordings without masks)
   --no-review      no review images
   --difference MM --min-area PX --max-distance PX   the rule's parameters
+  --nearest        no reference frame: the hand is the object nearest the camera (people
+                   facing it, gesture recordings): the valid pixels within --band MM (100) of
+                   the nearest depth and within --radius M (0.11) in 3-D of the nearest
+                   pixels' centre, their connected blob. Weaker labels (docs/labeling.md).
 )";
 
 constexpr const char* experiment = R"(Usage: handseg experiment DATASET --out DIR [OPTIONS]

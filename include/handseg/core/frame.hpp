@@ -15,14 +15,23 @@ constexpr std::uint16_t kInvalidDepthMm = 10;
 
 inline bool is_valid_depth(std::uint16_t depth_mm) { return depth_mm > kInvalidDepthMm; }
 
-/// Pinhole intrinsics of the color camera, in pixels. The default focal length is the
-/// Kinect / Xtion VGA value the thesis uses (§3.2.2); the principal point defaults to the
+/// Pinhole intrinsics of the color camera, in pixels. A focal length of 0 means unknown: models
+/// that read depth features need it, because their probes reach a metric distance (§3.2.2
+/// (3.19)); the grabbers and a session's camera.yml give it. The principal point defaults to the
 /// image centre when negative.
 struct Intrinsics {
-  double fx = 525.0;
-  double fy = 525.0;
+  double fx = 0.0;
+  double fy = 0.0;
   double cx = -1.0;
   double cy = -1.0;
+
+  bool has_focal_length() const { return fx > 0.0 && fy > 0.0; }
+  /// Square pixels of focal length f (e.g. the Kinect v1's 525 px at 640x480).
+  static Intrinsics with_focal_length(double f) {
+    Intrinsics i;
+    i.fx = i.fy = f;
+    return i;
+  }
 };
 
 /// Color `CV_8UC3` in OpenCV's BGR order, depth `CV_16UC1` in millimetres registered to it.
@@ -49,8 +58,10 @@ inline void validate(const Frame& frame, const std::string& what = "frame") {
   if (frame.color.size() != frame.depth.size())
     detail::fail(what, ": color is ", frame.color.cols, "x", frame.color.rows, " but depth is ",
                  frame.depth.cols, "x", frame.depth.rows, " (they must be registered, same size)");
-  if (!(frame.intrinsics.fx > 0.0) || !(frame.intrinsics.fy > 0.0))
-    detail::fail(what, ": the focal length must be positive");
+  const Intrinsics& k = frame.intrinsics;
+  const bool unknown = k.fx == 0.0 && k.fy == 0.0;
+  if (!unknown && !(k.has_focal_length() && k.fx < 1e6 && k.fy < 1e6))
+    detail::fail(what, ": the focal length (", k.fx, ", ", k.fy, ") must be positive and finite, or 0 for unknown");
 }
 
 }  // namespace handseg

@@ -22,10 +22,10 @@ struct VoteHistogram {
   double recall(int t) const;
 };
 
-/// Counts the valid ground-truth pixels (mask != 0) of `votes` (CV_8U, 0..trees) by vote value.
-/// A pixel with invalid depth counts as predicted non-skin (SPEC §5).
-VoteHistogram count_votes(const cv::Mat& votes, const cv::Mat& mask, const cv::Mat& depth, int trees,
-                          const cv::Rect& area = cv::Rect());
+/// Counts the labelled ground-truth pixels (mask != 0) of `votes` (CV_8U, 0..trees) by vote
+/// value, as the votes are: what the segmenter outputs is what is scored (a model that reads
+/// depth gives invalid-depth pixels 0 votes itself).
+VoteHistogram count_votes(const cv::Mat& votes, const cv::Mat& mask, int trees, const cv::Rect& area = cv::Rect());
 
 /// A data set's scores for t = 0..trees.
 struct ThresholdSweep {

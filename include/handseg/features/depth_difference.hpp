@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "handseg/core/error.hpp"
+#include "handseg/core/frame.hpp"
 #include "handseg/core/random.hpp"
 #include "handseg/features/prepared_frame.hpp"
 
@@ -35,7 +36,37 @@ inline OffsetDistribution offset_distribution_from_string(const std::string& s) 
   detail::fail("offset distribution '", s, "' is unknown (use normal35, normal70 or uniform210)");
 }
 
-/// One probe pair in pixel*metre, (column, row) components.
+/// The focal length, in pixels, at which probe offsets are drawn and at which a model stores
+/// them unless trained otherwise: the Kinect / Xtion VGA value of the thesis's offsets (§3.2.2).
+constexpr double kReferenceFocalPx = 525.0;
+
+/// The depth probes (3.19) among `features` for a camera of focal length (fx, fy): offsets in
+/// pixel x metre at `reference_focal_px` scale by f / reference_focal_px (columns by fx, rows
+/// by fy), so that a probe reaches the same metric distance at any camera and resolution. Other
+/// features, and a scale of exactly 1, stay as they are (the same values bit for bit). Throws
+/// naming `what` when a depth feature is among them and the focal length is unknown.
+inline std::vector<FeatureDescriptor> depth_probes_for_camera(std::vector<FeatureDescriptor> features,
+                                                              const Intrinsics& camera, double reference_focal_px,
+                                                              const std::string& what) {
+  bool any = false;
+  for (const FeatureDescriptor& d : features) any |= d.kind == FeatureDescriptor::Kind::DepthDifference;
+  if (!any) return features;
+  if (!camera.has_focal_length())
+    detail::fail(what, ": the camera's focal length is unknown, and the depth features need it (their probes reach a "
+                 "metric distance); give the frame's intrinsics (camera.yml, --focal)");
+  const double sx = camera.fx / reference_focal_px, sy = camera.fy / reference_focal_px;
+  if (sx == 1.0 && sy == 1.0) return features;
+  for (FeatureDescriptor& d : features) {
+    if (d.kind != FeatureDescriptor::Kind::DepthDifference) continue;
+    d.u[0] = static_cast<float>(d.u[0] * sx);
+    d.v[0] = static_cast<float>(d.v[0] * sx);
+    d.u[1] = static_cast<float>(d.u[1] * sy);
+    d.v[1] = static_cast<float>(d.v[1] * sy);
+  }
+  return features;
+}
+
+/// One probe pair in pixel*metre at the reference focal length, (column, row) components.
 struct ProbePair {
   float u[2] = {0.f, 0.f};
   float v[2] = {0.f, 0.f};

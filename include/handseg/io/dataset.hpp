@@ -1,6 +1,6 @@
 #pragma once
-// Data-set folders (docs/dataset.md): sessions, each with a camera file, a reference frame
-// without the hand, and frames with optional masks (0 invalid, 128 skin, 255 non-skin).
+// Data-set folders (docs/dataset.md): sessions, each with a camera file, an optional reference
+// frame without the hand, and frames with optional masks (0 invalid, 128 skin, 255 non-skin).
 
 #include <cstdint>
 #include <filesystem>
@@ -27,8 +27,11 @@ struct Session {
   Intrinsics intrinsics;
   std::vector<std::string> frames;  // frame ids ("000003"), sorted
 
+  /// Whether the session has a reference frame (optional: only reference labeling needs it).
+  bool has_reference() const;
   std::filesystem::path reference_color() const { return folder / "reference_color.png"; }
   std::filesystem::path reference_depth(int capture = 0) const;
+  /// NNNNNN_color.png, or NNNNNN_color.jpg where only that exists.
   std::filesystem::path color(const std::string& id) const;
   std::filesystem::path depth(const std::string& id, int capture = 0) const;
   std::filesystem::path mask(const std::string& id) const { return folder / "frames" / (id + "_mask.png"); }

@@ -21,6 +21,9 @@ struct FeatureSpace {
   GaborBank::Parameters gabor;
   DepthDifference::Parameters depth;
   std::vector<ProbePair> probe_pairs;
+  // The focal length (pixels) at which probe_pairs' offsets apply; a frame of another camera
+  // or resolution scales them by its own focal length over this (depth_probes_for_camera).
+  double reference_focal_px = kReferenceFocalPx;
   // Kind::Tabular: one name per column of the training data.
   std::vector<std::string> column_names;
 

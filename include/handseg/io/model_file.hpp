@@ -12,7 +12,8 @@
 namespace handseg {
 
 constexpr char kModelMagic[8] = {'H', 'A', 'N', 'D', 'S', 'E', 'G', '\x1a'};
-constexpr std::uint32_t kModelVersion = 2;  // 2: a leaf's threshold field holds its skin share
+// 2: a leaf's threshold field holds its skin share; 3: the probes' reference focal length.
+constexpr std::uint32_t kModelVersion = 3;
 
 /// The model's bytes; the same model gives the same bytes.
 std::string serialize_model(const Model& model);

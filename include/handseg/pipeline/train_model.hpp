@@ -24,8 +24,14 @@ struct ModelTrainingOptions {
   ForestParameters forest;        // Tab. 3.6
   GaborBank::Parameters gabor;
   DepthDifference::Parameters depth;
+  // Every session's depth probes are applied at its own focal length, normalised to this one
+  // (the model stores it), so sessions of different cameras and resolutions train one model.
+  double reference_focal_px = kReferenceFocalPx;
   std::string ground_truth = "mask";
-  bool choose_threshold = true;   // score the training set to choose the skin threshold (SPEC §5)
+  bool choose_threshold = true;   // score the training set to choose the skin threshold (§4)
+  // >= 0: the model's skin threshold, given (e.g. the best on held-out people, found by
+  // scripts/cross-validate-sessions.sh), instead of one chosen on the training set.
+  int skin_threshold = -1;
   bool post_filter = false;       // also choose the post-filter's threshold
   std::size_t threshold_images = 0;  // images scored to choose it (0: all)
   std::uint64_t seed = 1;         // training points

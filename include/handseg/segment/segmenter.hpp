@@ -72,7 +72,9 @@ class Segmenter {
   int trees() const { return static_cast<int>(model_.forest.tree_count()); }
 
   /// Votes of every pixel of the frame, or of the RoI only (0 outside). Pixels with invalid
-  /// depth get 0 votes when the model uses depth features (§3.3.1).
+  /// depth get 0 votes when the model uses depth features (§3.3.1); color-only models vote on
+  /// every pixel. Depth probes are scaled to the frame's focal length (an error when the frame's
+  /// intrinsics do not give one and the model reads depth).
   cv::Mat votes(const Frame& frame, const std::optional<cv::Rect>& roi = std::nullopt) const {
     Workspace w;
     return votes(frame, w, roi);
@@ -110,7 +112,7 @@ class Segmenter {
         detail::fail("segmenter: plane ", id, " of the workspace is missing or was not made by prepare(); prepare() it");
     }
     cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
-    traverse(frame, w, roi, -1, out);
+    traverse(frame, w, roi, -1, out, "frame");
     return out;
   }
 
@@ -155,8 +157,14 @@ class Segmenter {
   // before the next tree, so its hot nodes stay in cache.
   void run(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, const std::string& what,
            int threshold, cv::Mat& out) const {
+    if (uses_depth_ && !frame.intrinsics.has_focal_length()) depth_probes_at(frame, what);  // fails before the planes' work
     prepare(frame, w, what, roi);
-    traverse(frame, w, roi, threshold, out);
+    traverse(frame, w, roi, threshold, out, what);
+  }
+
+  // The depth features the forest reads, at the frame's camera.
+  std::vector<FeatureDescriptor> depth_probes_at(const Frame& frame, const std::string& what) const {
+    return depth_probes_for_camera(depth_descriptors_, frame.intrinsics, model_.features.reference_focal_px, what);
   }
 
   // Where the pixels of a RoI read planes: the RoI and its plane-sample neighbours.
@@ -166,7 +174,8 @@ class Segmenter {
                                            roi->height + 2 * margin_));
   }
 
-  void traverse(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, int threshold, cv::Mat& out) const {
+  void traverse(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, int threshold, cv::Mat& out,
+                const std::string& what) const {
     const cv::Rect area = area_to_prepare(frame, roi);
     if (area.empty()) return;
     const PreparedFrame& prepared = w.prepared;
@@ -184,7 +193,7 @@ class Segmenter {
       planes.push_back({f, plane.ptr<float>(0), stride, descriptors_[f].dy * stride + descriptors_[f].dx});
     }
     DepthProbeTable& depth_probes = w.depth_probes;
-    if (!used_depths_.empty()) depth_probes.prepare(prepared, depth_descriptors_, area, threads_);
+    if (!used_depths_.empty()) depth_probes.prepare(prepared, depth_probes_at(frame, what), area, threads_);
     const std::size_t band_rows = 8;
     const std::size_t bands = (static_cast<std::size_t>(area.height) + band_rows - 1) / band_rows;
     if (w.bands.size() < bands) w.bands.resize(bands);

@@ -1,7 +1,9 @@
 #pragma once
-// Procedural ego-centric desk scenes with exact ground truth (tests, the demo, experiments).
-// A session is a static camera over a table with objects, lit one way; its frames add a right
-// hand with forearm entering from the bottom right in different poses. Deterministic from a seed.
+// Procedural scenes with exact ground truth (tests, the demo, experiments, training). A desk
+// session is a static camera over a table with objects, lit one way; its frames add a right
+// hand with forearm entering from the bottom right in different poses. A person session is a
+// person facing the camera in a room; its frames raise one hand in front of the body.
+// Deterministic from a seed.
 
 #include <cstdint>
 #include <string>
@@ -16,6 +18,7 @@ enum class SceneFamily : std::uint8_t {
   Mixed = 0,          // everything below, in turn
   ColorFavoured = 1,  // EC1: fingers on surfaces, objects in front of the hand, no skin-colored objects
   DepthFavoured = 2,  // EC2: skin-colored objects and a printed hand photo, the hand in the air
+  Person = 3,         // a person facing the camera, one hand raised, in a room; camera artifacts
 };
 
 enum class HandPose : std::uint8_t { Open = 0, Pointing = 1, Grasping = 2, Touching = 3, Occluded = 4 };
