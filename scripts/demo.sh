@@ -7,4 +7,10 @@ out=${1:-handseg-demo}
 bash scripts/install-dependencies.sh
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build/release -j "$(nproc)"
-./build/release/tools/handseg/handseg demo --out "$out"
+# The default model on real Kinect frames too, where the project's shared recordings are.
+real=()
+if [ -d ../shared/data/ntu ]; then
+  bash scripts/ntu-dataset.sh ../shared/data/ntu "$out/real-data" >/dev/null
+  real=(--real "$out/real-data")
+fi
+./build/release/tools/handseg/handseg demo --out "$out" "${real[@]}"

@@ -272,7 +272,8 @@ TrainingResult ForestTrainer::train(const BinnedMatrix& x, const Labels& y, bool
   if (x.rows() >= (std::size_t{1} << 31)) detail::fail("training data: more than 2^31 points");
   if (x.cols() >= TreeNode::kLeaf) detail::fail("training data: at most 65534 features are supported");
   if (p.trees < 1 || p.trees > 255) detail::fail("forest: the number of trees must be 1..255, not ", p.trees);
-  if (p.max_depth < 0) detail::fail("forest: the maximum depth must not be negative");
+  if (p.max_depth < 0 || p.max_depth > kMaxTreeDepth)
+    detail::fail("forest: the maximum depth must be 0..", kMaxTreeDepth, " (the model file's limit), not ", p.max_depth);
   if (!(p.sample_fraction > 0.0) || (p.sample_fraction > 1.0 && !p.with_replacement))
     detail::fail("forest: the sample fraction must be in (0, 1] without replacement, not ", p.sample_fraction);
   for (std::size_t r = 0; r < y.size(); ++r)

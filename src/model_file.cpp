@@ -2,6 +2,7 @@
 
 #include "handseg/io/model_file.hpp"
 
+#include <cmath>
 #include <cstddef>
 #include <cstring>
 #include <fstream>
@@ -230,8 +231,15 @@ Model deserialize_model(const std::string& bytes, const std::string& what) {
   m.features.kind = static_cast<FeatureSpace::Kind>(kind);
   if (m.features.kind == FeatureSpace::Kind::Hand) {
     m.features.gabor.sigma_start = r.get<double>("gabor.sigma_start");
+    if (!(m.features.gabor.sigma_start > 0 && m.features.gabor.sigma_start <= kMaxGaborSigmaStart))
+      r.fail_at("gabor.sigma_start is not in (0, " + std::to_string(kMaxGaborSigmaStart) + "]");
     m.features.gabor.gamma = r.get<double>("gabor.gamma");
+    if (!(m.features.gabor.gamma > 0 && m.features.gabor.gamma <= kMaxGaborGamma))
+      r.fail_at("gabor.gamma is not in (0, " + std::to_string(kMaxGaborGamma) + "]");
     m.features.gabor.half_size = r.get<std::int32_t>("gabor.half_size");
+    if (m.features.gabor.half_size < 1 || m.features.gabor.half_size > kMaxGaborHalfSize)
+      r.fail_at("gabor.half_size " + std::to_string(m.features.gabor.half_size) + " is not in [1, " +
+                std::to_string(kMaxGaborHalfSize) + "]");
     m.features.depth.count = r.get<std::uint64_t>("depth.count");
     const auto distribution = r.get<std::uint8_t>("depth.distribution");
     if (distribution > 2) r.fail_at("unknown offset distribution " + std::to_string(distribution));
@@ -239,7 +247,10 @@ Model deserialize_model(const std::string& bytes, const std::string& what) {
     m.features.depth.seed = r.get<std::uint64_t>("depth.seed");
     m.features.probe_pairs.resize(r.get_count("probe pairs", 16, 1u << 16));
     for (auto& p : m.features.probe_pairs)
-      for (float* c : {&p.u[0], &p.u[1], &p.v[0], &p.v[1]}) *c = r.get<float>("probe pair");
+      for (float* c : {&p.u[0], &p.u[1], &p.v[0], &p.v[1]}) {
+        *c = r.get<float>("probe pair");
+        if (!(std::abs(*c) <= kMaxProbeOffset)) r.fail_at("a probe pair's offset is not a number within +-100000 px*m");
+      }
     if (m.features.probe_pairs.size() != m.features.depth.count) r.fail_at("probe pair count differs from depth.count");
     if (version >= 3) {
       m.features.reference_focal_px = r.get<double>("depth.reference_focal_px");
@@ -252,6 +263,7 @@ Model deserialize_model(const std::string& bytes, const std::string& what) {
   }
   const std::size_t space_size = m.features.size();
   m.selected.resize(r.get_count("selected features", 2, 1u << 16));
+  if (m.selected.empty()) r.fail_at("the model selects no features");
   for (auto& i : m.selected) {
     i = r.get<std::uint16_t>("selected feature");
     if (i >= space_size) r.fail_at("selected feature " + std::to_string(i) + " is outside the feature space");
@@ -264,24 +276,52 @@ Model deserialize_model(const std::string& bytes, const std::string& what) {
     nodes.resize(r.get_count("tree nodes", 12, 1u << 30));
     if (nodes.empty()) r.fail_at("tree " + std::to_string(t) + " has no nodes");
     r.get_bytes(nodes.data(), nodes.size() * sizeof(TreeNode), "tree nodes");
-    // Every child must point forward inside the tree, so traversal always ends.
-    for (std::size_t i = 0; i < nodes.size(); ++i) {
+    // The nodes must be one tree in depth-first order (left child i + 1, the right child where
+    // the left subtree ends): walked in that order, every node is reached once, in index order,
+    // and no deeper than the format's limit. Linear, and it rules out shared subtrees and cycles.
+    const std::string tree = "tree " + std::to_string(t);
+    std::vector<std::pair<std::uint32_t, int>> stack{{0u, 0}};
+    std::size_t expected = 0;
+    while (!stack.empty()) {
+      const auto [i, depth] = stack.back();
+      stack.pop_back();
+      const std::string node = tree + " node " + std::to_string(i);
+      if (i != expected) r.fail_at(node + " is reached out of depth-first order: the nodes are not a tree");
+      ++expected;
+      if (depth > kMaxTreeDepth) r.fail_at(node + " lies deeper than " + std::to_string(kMaxTreeDepth));
       const TreeNode& n = nodes[i];
       if (n.is_leaf()) {
-        if (n.right > 1) r.fail_at("tree " + std::to_string(t) + " node " + std::to_string(i) + ": leaf class is not 0 or 1");
-        if (!(n.skin_share() >= 0.f && n.skin_share() <= 1.f))
-          r.fail_at("tree " + std::to_string(t) + " node " + std::to_string(i) + ": leaf skin share is not in [0, 1]");
-      } else if (n.feature >= feature_count || i + 1 >= nodes.size() || n.right <= i + 1 || n.right >= nodes.size()) {
-        r.fail_at("tree " + std::to_string(t) + " node " + std::to_string(i) + " has an invalid feature or child");
+        if (n.right > 1) r.fail_at(node + ": leaf class is not 0 or 1");
+        if (!(n.skin_share() >= 0.f && n.skin_share() <= 1.f)) r.fail_at(node + ": leaf skin share is not in [0, 1]");
+        continue;
       }
+      if (n.feature >= feature_count || i + 1 >= nodes.size() || n.right <= i + 1 || n.right >= nodes.size() ||
+          !std::isfinite(n.threshold))
+        r.fail_at(node + " has an invalid feature, threshold or child");
+      stack.push_back({n.right, depth + 1});
+      stack.push_back({i + 1, depth + 1});
     }
+    if (expected != nodes.size())
+      r.fail_at(tree + ": " + std::to_string(nodes.size() - expected) + " of its nodes are not reached from the root");
   }
   m.forest = Forest(std::move(trees), static_cast<std::size_t>(feature_count));
   m.skin_threshold = r.get<std::int32_t>("skin threshold");
   m.filtered_skin_threshold = r.get<std::int32_t>("filtered skin threshold");
+  for (const int threshold : {m.skin_threshold, m.filtered_skin_threshold})
+    if (threshold < -1 || threshold > 255)  // votes are 8 bits
+      r.fail_at("a skin threshold of " + std::to_string(threshold) + " votes is outside [-1, 255]");
   m.importance.normalized = get_doubles(r, "importance");
   m.importance.scaled = get_doubles(r, "scaled importance");
   m.importance.spread = get_doubles(r, "importance spread");
+  for (const auto* list : {&m.importance.normalized, &m.importance.scaled, &m.importance.spread}) {
+    if (!list->empty() && list->size() != m.selected.size())
+      r.fail_at("an importance list has " + std::to_string(list->size()) + " values for " +
+                std::to_string(m.selected.size()) + " selected features");
+    for (double v : *list)
+      if (!std::isfinite(v)) r.fail_at("an importance value is not a finite number");
+  }
+  if (m.importance.normalized.size() != m.importance.scaled.size() || m.importance.scaled.size() != m.importance.spread.size())
+    r.fail_at("the importance lists differ in length");
   m.training.parameters = get_parameters(r);
   m.training.points = r.get<std::uint64_t>("training points");
   m.training.skin_points = r.get<std::uint64_t>("training skin points");
@@ -317,7 +357,8 @@ std::string describe_model(const Model& m, std::size_t top_features) {
   out << "handseg model, format version " << kModelVersion << "\n";
   if (m.features.kind == FeatureSpace::Kind::Hand) {
     out << "features: " << m.selected.size() << " of the " << m.features.size() << "-feature RGB-D layout";
-    out << (m.uses_depth() ? " (uses depth)" : " (color only)") << "\n";
+    out << (m.uses_depth() ? " (uses depth: pixels of invalid depth get 0 votes)"
+                           : " (color only: every pixel is classified, whatever its depth)") << "\n";
     out << "  gabor: sigma_start " << std::setprecision(3) << m.features.gabor.sigma_start << ", gamma "
         << m.features.gabor.gamma << ", kernel " << 2 * m.features.gabor.half_size + 1 << "x"
         << 2 * m.features.gabor.half_size + 1 << "\n";

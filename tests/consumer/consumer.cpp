@@ -19,5 +19,9 @@ int main() {
   std::size_t correct = 0;
   for (std::size_t i = 0; i < 200; ++i) correct += (votes[i] > 2) == (y[i] == 1);
   std::printf("handseg consumer: %zu features, %zu/200 points right\n", features.size(), correct);
-  return correct == 200 && features.size() == 229 ? 0 : 1;
+  // The default model is found where the package put it.
+  const handseg::Model model = handseg::load_default_model();
+  std::printf("handseg consumer: default model %s, %zu trees\n", handseg::default_model_path().string().c_str(),
+              model.forest.tree_count());
+  return correct == 200 && features.size() == 229 && model.forest.tree_count() > 0 ? 0 : 1;
 }

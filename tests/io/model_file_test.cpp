@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <filesystem>
 
 #include "handseg/forest/forest_trainer.hpp"
@@ -73,6 +75,76 @@ TEST(ModelFile, RejectsALeafSkinShareOutsideZeroToOne) {
   const std::string message = error_of(serialize_model(m));
   EXPECT_NE(message.find("node " + std::to_string(leaf) + ": leaf skin share is not in [0, 1]"), std::string::npos)
       << message;
+}
+
+// Files whose checksum is valid but whose fields disagree, crafted as an attacker would: each is
+// refused by name, before anything runs on it.
+TEST(ModelFile, RefusesFieldsThatDisagreeOrExceedTheLimits) {
+  auto refused = [](const Model& m, const std::string& expected) {
+    const std::string message = error_of(serialize_model(m));
+    EXPECT_NE(message.find(expected), std::string::npos) << "expected '" << expected << "', got: " << message;
+  };
+  Model m = trained_model();
+  m.selected.clear();
+  m.forest = Forest(m.forest.trees(), 0);
+  refused(m, "selects no features");
+  for (int half_size : {0, -5, 1000, 2147483647}) {
+    m = trained_model();
+    m.features.gabor.half_size = half_size;
+    refused(m, "gabor.half_size " + std::to_string(half_size) + " is not in [1, 64]");
+  }
+  m = trained_model();
+  m.features.gabor.sigma_start = std::nan("");
+  refused(m, "gabor.sigma_start is not in");
+  m = trained_model();
+  m.features.gabor.gamma = -1;
+  refused(m, "gabor.gamma is not in");
+  m = trained_model();
+  m.features.probe_pairs[3].v[1] = std::numeric_limits<float>::infinity();
+  refused(m, "probe pair's offset is not a number");
+  m = trained_model();
+  m.importance.scaled.pop_back();
+  refused(m, "an importance list has 5 values for 6 selected features");
+  m = trained_model();
+  m.importance.spread.push_back(1.0);
+  refused(m, "an importance list has 7 values");
+  m = trained_model();
+  m.skin_threshold = 999;
+  refused(m, "a skin threshold of 999 votes is outside [-1, 255]");
+  // Trees that are not trees: a right child that shares the left subtree's nodes (a DAG, which
+  // made an 8 KB file take exponential time), nodes nothing reaches, a chain deeper than the limit.
+  TreeNode split;
+  split.feature = 0;
+  TreeNode leaf;
+  leaf.threshold = 1.0f;
+  leaf.right = 1;
+  std::vector<TreeNode> dag(5, leaf);
+  dag[0] = split;
+  dag[0].right = 2;  // shares node 2 with node 1's subtree
+  dag[1] = split;
+  dag[1].right = 3;
+  m = trained_model();
+  m.forest = Forest({Tree{dag}}, m.forest.feature_count());
+  refused(m, "tree 0 node 2 is reached out of depth-first order: the nodes are not a tree");
+  std::vector<TreeNode> unreached{split, leaf, leaf, leaf};
+  unreached[0].right = 2;
+  m.forest = Forest({Tree{unreached}}, m.forest.feature_count());
+  refused(m, "tree 0: 1 of its nodes are not reached from the root");
+  // A chain: node 2i splits into leaf 2i+1 (left) and node 2i+2 (right), 100 levels deep.
+  std::vector<TreeNode> chain;
+  for (std::uint32_t i = 0; i < 100; ++i) {
+    chain.push_back(split);
+    chain.back().right = 2 * i + 2;
+    chain.push_back(leaf);
+  }
+  chain.push_back(leaf);
+  m.forest = Forest({Tree{chain}}, m.forest.feature_count());
+  refused(m, "lies deeper than 64");
+  chain.resize(2 * 30 + 1);  // 30 levels: a tree
+  chain.back() = leaf;
+  m.forest = Forest({Tree{chain}}, m.forest.feature_count());
+  m.importance = Importance{};
+  EXPECT_EQ(deserialize_model(serialize_model(m)).forest.node_count(), chain.size());
 }
 
 TEST(ModelFile, SavesAtomicallyAndLoads) {

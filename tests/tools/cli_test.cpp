@@ -242,6 +242,47 @@ TEST_F(Cli, NpyTablesPredictLikeCsv) {
   EXPECT_FALSE(fs::exists(path("npy_never.npy")));
 }
 
+// Damaged and crafted tables: a clear error naming the file and the field, at once, without
+// allocating what the header claims.
+TEST_F(Cli, HostileTablesGiveClearErrors) {
+  auto predict = [&](const std::string& name, const std::string& bytes) {
+    std::ofstream(path(name), std::ios::binary) << bytes;
+    return run("forest predict " + path("hostile.model").string() + " " + path(name).string() + " --out " + path("never.npy").string());
+  };
+  std::ofstream(path("hostile.csv")) << "c0,c1,c2,label\n0,1,2,0\n1,2,3,1\n2,3,4,0\n3,4,5,1\n";
+  ASSERT_EQ(run("forest train " + path("hostile.csv").string() + " --labels label --model " + path("hostile.model").string() +
+                " --trees 3 --quiet").status, 0);
+  auto npy = [](const std::string& dict, std::size_t data_bytes) {
+    std::string header = dict;
+    while ((10 + header.size() + 1) % 64 != 0) header += ' ';
+    header += '\n';
+    std::string bytes("\x93NUMPY\x01\x00", 8);
+    bytes += static_cast<char>(header.size() & 0xFF);
+    bytes += static_cast<char>(header.size() >> 8);
+    return bytes + header + std::string(data_bytes, '\0');
+  };
+  const struct {
+    const char* name;
+    std::string bytes;
+    const char* expected;
+  } cases[] = {
+      {"huge_header.npy", std::string("\x93NUMPY\x02\x00\xff\xff\xff\xff", 12), "header length 4294967295 is larger than 64 KiB"},
+      {"overflow.npy", npy("{'descr': '<f4', 'fortran_order': False, 'shape': (4294967296, 4294967296), }", 64), "truncated"},
+      {"negative.npy", npy("{'descr': '<f4', 'fortran_order': False, 'shape': (-3, 3), }", 64), "'-3' is not a non-negative integer"},
+      {"short.npy", npy("{'descr': '<f4', 'fortran_order': False, 'shape': (1000000, 3), }", 64), "values of 4 bytes announced"},
+      {"garbage_type.npy", npy("{'descr': '<fXYZ', 'fortran_order': False, 'shape': (2, 3), }", 24), ".npy type '<fXYZ' is not supported"},
+      {"binary.csv", std::string("c0,c1,c2\n1,\x1b[2J\x07,3\n", 19), "'\\x1b[2J\\x07' is not a number"},
+  };
+  for (const auto& c : cases) {
+    const Outcome r = predict(c.name, c.bytes);
+    EXPECT_EQ(r.status, 1) << c.name << ": " << r.output;
+    EXPECT_TRUE(has(r.output, c.name)) << c.name << ": " << r.output;
+    EXPECT_TRUE(has(r.output, c.expected)) << c.name << ": expected '" << c.expected << "' in " << r.output;
+    EXPECT_FALSE(has(r.output, "\x1b")) << "no control bytes reach the terminal";
+  }
+  EXPECT_FALSE(fs::exists(path("never.npy")));
+}
+
 TEST_F(Cli, PredictWritesTheLibrarysSoftVotes) {
   // Noisy labels and shallow trees: leaves mix both classes, so soft votes fall between 0 and 1.
   const std::size_t rows = 500;

@@ -10,7 +10,10 @@
 #include "cli.hpp"
 #include "evaluation_report.hpp"
 #include "handseg/core/atomic_file.hpp"
+#include "handseg/eval/threshold_sweep.hpp"
+#include "handseg/io/default_model.hpp"
 #include "handseg/io/model_file.hpp"
+#include "handseg/labeling/nearest_labeling.hpp"
 #include "handseg/report/images.hpp"
 #include "handseg/synth/scene.hpp"
 #include "model_options.hpp"
@@ -22,10 +25,52 @@ void generate_dataset(const std::filesystem::path& out, int sessions, int frames
 SceneParameters scene_parameters(const Arguments& a);
 extern const char* kScoreTableHeader;
 
+namespace {
+
+// The default model on up to 8 real frames spread over `dataset`: a grid of color, votes and
+// segmentation, and the mean F1 against nearest-object labels (docs/labeling.md).
+std::string show_default_model(const std::filesystem::path& dataset, const std::filesystem::path& out, Terminal& terminal) {
+  const Segmenter segmenter(load_default_model());
+  std::vector<std::pair<const Session*, std::string>> frames;
+  const auto sessions = open_dataset(dataset);
+  for (const Session& s : sessions)
+    for (const auto& id : s.frames) frames.emplace_back(&s, id);
+  const std::size_t shown = std::min<std::size_t>(8, frames.size());
+  std::vector<cv::Mat> cells;
+  double f1_sum = 0;
+  Segmenter::Workspace workspace;
+  auto progress = terminal.progress();
+  for (std::size_t k = 0; k < shown; ++k) {
+    const auto& [s, id] = frames[k * frames.size() / shown];
+    const Frame frame = s->read_frame(id);
+    const cv::Mat votes = segmenter.votes(frame, workspace, std::nullopt, s->color(id).string());
+    const cv::Mat mask = segmenter.mask(votes);
+    cv::Mat as_votes = mask > 0;
+    as_votes.setTo(1, as_votes);
+    f1_sum += count_votes(as_votes, label_nearest(frame.depth, frame.intrinsics).mask, 1).f1(0);
+    cells.push_back(captioned(frame.color, s->name + "/" + id));
+    cells.push_back(captioned(votes_image(votes, segmenter.trees()), "votes of the default model"));
+    cells.push_back(captioned(tint_overlay(frame.color, mask), "segmented"));
+    progress(k + 1, shown, "real frames");
+  }
+  write_image_atomically(out / "real_examples.png", grid(cells, 3));
+  std::ostringstream md;
+  md.setf(std::ios::fixed);
+  md.precision(1);
+  md << "\n## The default model on real frames\n\n"
+     << "The installed default model (docs/default-model.md), trained on nothing of this demo, on " << shown
+     << " real frames of `" << dataset.string() << "`: mean per-image F1 " << 100 * f1_sum / static_cast<double>(shown)
+     << " % against nearest-object labels (`handseg label --nearest`; these frames may be among the model's "
+        "training frames).\n\n![real frames](real_examples.png)\n";
+  return md.str();
+}
+
+}  // namespace
+
 int run_demo(const std::vector<std::string>& args) {
   Arguments a(args, {"roi", "replacement", "quiet"});
   auto known = model_training_option_names();
-  known.insert(known.end(), {"out", "sessions", "frames", "size", "quiet", "family", "captures"});
+  known.insert(known.end(), {"out", "sessions", "frames", "size", "quiet", "family", "captures", "real"});
   a.allow_only(known);
   namespace fs = std::filesystem;
   const fs::path out = a.get("out", "handseg-demo");
@@ -86,7 +131,12 @@ int run_demo(const std::vector<std::string>& args) {
                            std::string(choice) + " features, post-filtered");
     write_importance_plot(model, out, prefix, std::string("scaled importance, ") + choice + " features");
   }
-  std::fprintf(stderr, "4/4 writing the report\n");
+  std::string real;
+  if (a.has("real")) {
+    std::fprintf(stderr, "4/4 the default model on the real frames of %s\n", a.get("real").c_str());
+    real = show_default_model(a.get("real"), out, terminal);
+  }
+  std::fprintf(stderr, "writing the report\n");
   write_image_atomically(out / "examples.png", grid(examples, 4));
   const double minutes = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60.0;
   std::ostringstream report;
@@ -98,7 +148,7 @@ int run_demo(const std::vector<std::string>& args) {
          << table << "\nModels:\n" << notes.str()
          << "\n## F1 over the threshold (verification set)\n\n![both](both_f1.png)\n\n![depth](depth_f1.png)\n\n![color](color_f1.png)\n"
          << "\n## Importance of the features (both)\n\n![importance](both_importance.png)\n"
-         << "\n## Verification frames: color, exact mask, votes, segmentation\n\n![examples](examples.png)\n"
+         << "\n## Verification frames: color, exact mask, votes, segmentation\n\n![examples](examples.png)\n" << real
          << "\nDone in " << static_cast<int>(minutes * 10) / 10.0 << " minutes.\n";
   write_file_atomically(out / "report.md", report.str());
   std::printf("\n%s\nThe demo is done. Look at:\n  %s   the report (tables, plots)\n  %s   verification frames: color, exact mask, votes, segmentation\n  %s   F1 over the threshold\n",

@@ -47,13 +47,44 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   return cells;
 }
 
+// A cell as an error message may show it: bytes that are not printable ASCII as \xNN, at most
+// 40 characters, so that a binary file does not write control bytes to the terminal.
+std::string printable(const std::string& cell) {
+  std::string out;
+  for (std::size_t i = 0; i < cell.size() && out.size() < 40; ++i) {
+    const auto c = static_cast<unsigned char>(cell[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  return out.size() < 40 ? out : out + "...";
+}
+
+// A non-negative decimal integer of a .npy header, with overflow checked.
+std::size_t parse_count(std::string text, const std::string& path, const char* field) {
+  while (!text.empty() && text.front() == ' ') text.erase(text.begin());
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
+    detail::fail(path, ": .npy header: ", field, " '", printable(text), "' is not a non-negative integer");
+  std::size_t v = 0;
+  for (char c : text)
+    if (__builtin_mul_overflow(v, std::size_t{10}, &v) || __builtin_add_overflow(v, static_cast<std::size_t>(c - '0'), &v))
+      detail::fail(path, ": .npy header: ", field, " ", text, " is too large");
+  return v;
+}
+
 double parse_number(const std::string& cell, const std::string& path, std::size_t line, std::size_t column) {
   const char* begin = cell.c_str();
   char* end = nullptr;
   const double v = std::strtod(begin, &end);
   while (end && (*end == ' ' || *end == '\t')) ++end;
   if (end == begin || *end != '\0')
-    detail::fail(path, ": line ", line, ", column ", column + 1, ": '", cell, "' is not a number");
+    detail::fail(path, ": line ", line, ", column ", column + 1, ": '", printable(cell), "' is not a number");
   return v;
 }
 
@@ -104,18 +135,23 @@ Table read_csv(const std::string& path, const std::string& label_column) {
 NpyInfo read_npy_header(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) detail::fail(path, ": cannot open the .npy file");
+  in.seekg(0, std::ios::end);
+  const auto file_size = static_cast<std::size_t>(in.tellg());
+  in.seekg(0);
   char magic[8];
   if (!in.read(magic, 8) || std::memcmp(magic, "\x93NUMPY", 6) != 0) detail::fail(path, ": not a NumPy .npy file");
+  if (magic[6] < 1 || magic[6] > 3) detail::fail(path, ": .npy format version ", int(magic[6]), " is not 1, 2 or 3");
   std::size_t header_length = 0;
-  if (magic[6] == 1) {
-    unsigned char b[2];
-    in.read(reinterpret_cast<char*>(b), 2);
-    header_length = b[0] | (b[1] << 8);
-  } else {
-    unsigned char b[4];
-    in.read(reinterpret_cast<char*>(b), 4);
-    header_length = b[0] | (b[1] << 8) | (b[2] << 16) | (static_cast<std::size_t>(b[3]) << 24);
-  }
+  unsigned char b[4] = {0, 0, 0, 0};
+  const std::streamsize length_bytes = magic[6] == 1 ? 2 : 4;
+  if (!in.read(reinterpret_cast<char*>(b), length_bytes)) detail::fail(path, ": truncated .npy header");
+  header_length = b[0] | (b[1] << 8) | (b[2] << 16) | (static_cast<std::size_t>(b[3]) << 24);
+  // NumPy writes headers of a few hundred bytes; a larger length is a damaged file, not a reason
+  // to allocate gigabytes.
+  constexpr std::size_t kMaxHeader = 1 << 16;
+  if (header_length > kMaxHeader || header_length > file_size - 8 - static_cast<std::size_t>(length_bytes))
+    detail::fail(path, ": .npy header length ", header_length, " is larger than ",
+                 header_length > kMaxHeader ? "64 KiB" : "the file");
   std::string header(header_length, ' ');
   if (!in.read(&header[0], static_cast<std::streamsize>(header_length))) detail::fail(path, ": truncated .npy header");
   NpyInfo info;
@@ -127,30 +163,37 @@ NpyInfo read_npy_header(const std::string& path) {
   };
   const std::string descr = value_of("descr");
   const auto quote = descr.find('\'');
-  const std::string type = descr.substr(quote + 1, descr.find('\'', quote + 1) - quote - 1);
-  if (type.size() < 3 || (type[0] != '<' && type[0] != '|')) detail::fail(path, ": .npy type '", type, "' is not little-endian");
+  const auto end_quote = quote == std::string::npos ? std::string::npos : descr.find('\'', quote + 1);
+  if (end_quote == std::string::npos) detail::fail(path, ": .npy header: 'descr' is not a quoted type");
+  const std::string type = descr.substr(quote + 1, end_quote - quote - 1);
+  if (type.size() < 3 || (type[0] != '<' && type[0] != '|'))
+    detail::fail(path, ": .npy type '", printable(type), "' is not little-endian");
   info.type = type[1];
-  info.item = std::stoul(type.substr(2));
+  info.item = type.size() <= 4 ? parse_count(type.substr(2), path, "the item size") : 0;
   const bool known = (info.type == 'f' && (info.item == 4 || info.item == 8)) ||
                      ((info.type == 'i' || info.type == 'u') && (info.item == 1 || info.item == 2 || info.item == 4 || info.item == 8)) ||
                      (info.type == 'b' && info.item == 1);
-  if (!known) detail::fail(path, ": .npy type '", type, "' is not supported (use float32, float64 or integers)");
+  if (!known) detail::fail(path, ": .npy type '", printable(type), "' is not supported (use float32, float64 or integers)");
   if (info.type == 'b') info.type = 'u';
   info.fortran = value_of("fortran_order").find("True") < value_of("fortran_order").find(',');
   const std::string shape_text = value_of("shape");
-  const std::string dims = shape_text.substr(shape_text.find('(') + 1, shape_text.find(')') - shape_text.find('(') - 1);
+  const auto open = shape_text.find('('), close = shape_text.find(')');
+  if (open == std::string::npos || close == std::string::npos || close < open)
+    detail::fail(path, ": .npy header: 'shape' is not a tuple");
+  const std::string dims = shape_text.substr(open + 1, close - open - 1);
   std::vector<std::size_t> shape;
   std::istringstream dims_in(dims);
   std::string dim;
   while (std::getline(dims_in, dim, ','))
-    if (dim.find_first_of("0123456789") != std::string::npos) shape.push_back(std::stoul(dim));
+    if (dim.find_first_not_of(' ') != std::string::npos) shape.push_back(parse_count(dim, path, "a shape dimension"));
   if (shape.empty() || shape.size() > 2) detail::fail(path, ": .npy must hold a vector or a matrix");
   info.rows = shape[0];
   info.cols = shape.size() == 2 ? shape[1] : 1;
-  in.seekg(0, std::ios::end);
-  const std::size_t size = static_cast<std::size_t>(in.tellg());
-  if (size < info.data_offset + info.rows * info.cols * info.item)
-    detail::fail(path, ": truncated: ", info.rows, "x", info.cols, " values announced, the file is ", size, " bytes");
+  std::size_t bytes = 0;
+  if (__builtin_mul_overflow(info.rows, info.cols, &bytes) || __builtin_mul_overflow(bytes, info.item, &bytes) ||
+      file_size < info.data_offset || bytes > file_size - info.data_offset)
+    detail::fail(path, ": truncated: ", info.rows, "x", info.cols, " values of ", info.item, " bytes announced, the file is ",
+                 file_size, " bytes");
   return info;
 }
 

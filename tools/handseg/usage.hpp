@@ -275,6 +275,8 @@ Options:
   --seed S       seed of the scenes (default 7)
   --trees N      trees per forest (default 60)
   --threads N    threads (default: every core)
+  --real DATASET also show the installed default model on 8 real frames of this data set
+                 (sessions with camera.yml; scripts/ntu-dataset.sh makes one of the NTU frames)
 
 )" HANDSEG_MODEL_OPTIONS;
 

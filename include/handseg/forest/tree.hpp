@@ -7,6 +7,9 @@
 
 namespace handseg {
 
+/// The deepest a tree may grow (the root is depth 0): the model file's limit.
+constexpr int kMaxTreeDepth = 64;
+
 struct TreeNode {
   static constexpr std::uint16_t kLeaf = 0xFFFF;
   float threshold = 0.f;       // split (2.13): right child when value > threshold; for a leaf,

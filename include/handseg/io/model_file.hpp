@@ -15,6 +15,14 @@ constexpr char kModelMagic[8] = {'H', 'A', 'N', 'D', 'S', 'E', 'G', '\x1a'};
 // 2: a leaf's threshold field holds its skin share; 3: the probes' reference focal length.
 constexpr std::uint32_t kModelVersion = 3;
 
+/// Limits a model file's fields must keep (docs/model-format.md), so that a loaded model is
+/// always safe to run: larger Gabor kernels take minutes and gigabytes per frame. Trees are at
+/// most kMaxTreeDepth deep.
+constexpr int kMaxGaborHalfSize = 64;
+constexpr double kMaxGaborSigmaStart = 64.0;
+constexpr double kMaxGaborGamma = 16.0;
+constexpr double kMaxProbeOffset = 1e5;
+
 /// The model's bytes; the same model gives the same bytes.
 std::string serialize_model(const Model& model);
 /// Parses bytes; `what` names the source in error messages.
