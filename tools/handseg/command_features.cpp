@@ -87,7 +87,7 @@ void emit(const Arguments& a, const std::string& text) {
 
 int run_features(const std::vector<std::string>& args) {
   Arguments a(args, {"list"});
-  a.allow_only({"pixels", "pixels-file", "features", "model", "depth-seed", "depth-distribution", "list", "out"});
+  a.allow_only({"pixels", "pixels-file", "features", "model", "depth-seed", "depth-distribution", "list", "out", "focal"});
   const HandFeatures set = feature_set(a);
   if (a.has("list")) {
     emit(a, list_features(set));
@@ -113,7 +113,12 @@ int run_features(const std::vector<std::string>& args) {
   const auto chosen = parse_feature_choice(set, a.get("features", "both"));
   PreparedFrame prepared;
   set.prepare(frame, set.planes_needed(chosen), prepared, 0, a.positional()[0]);
-  const auto descriptors = set.descriptors(chosen);
+  // Depth probes at the frame's focal length when given (docs/features.md), else as stored.
+  const double reference = a.has("model") ? load_model(a.get("model")).features.reference_focal_px : kReferenceFocalPx;
+  const auto descriptors = a.has("focal") ? depth_probes_for_camera(set.descriptors(chosen),
+                                                                    Intrinsics::with_focal_length(a.number("focal", 0.0)),
+                                                                    reference, a.positional()[0])
+                                          : set.descriptors(chosen);
   std::vector<float> values(descriptors.size() * pixels.size());
   HandFeatures::extract(prepared, descriptors, pixels, values.data(), pixels.size());
   std::ostringstream out;

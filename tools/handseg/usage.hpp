@@ -50,6 +50,9 @@ Options:
   --model MODEL         use the feature parameters (Gabor, depth offsets) of a model file
   --depth-seed N        seed of the depth probe pairs (default 2017)
   --depth-distribution  normal35 (default) | normal70 | uniform210
+  --focal F             the frame's focal length, px: depth probes are scaled to it from the
+                        model's reference focal length (525 px without --model); without
+                        --focal they apply as stored
   --list                print index, name, group and parameters of every feature instead
   --out FILE            write the CSV to FILE instead of standard output
 )";

@@ -157,7 +157,6 @@ class Segmenter {
   // before the next tree, so its hot nodes stay in cache.
   void run(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, const std::string& what,
            int threshold, cv::Mat& out) const {
-    if (uses_depth_ && !frame.intrinsics.has_focal_length()) depth_probes_at(frame, what);  // fails before the planes' work
     prepare(frame, w, what, roi);
     traverse(frame, w, roi, threshold, out, what);
   }
