@@ -147,10 +147,11 @@ HANDSEG_SOURCE_OPTIONS
 "\n"
 "Example: handseg capture --device --out sessions/desk01 --reference-captures 3\n";
 
-constexpr const char* inspect = R"(Usage: handseg inspect MODEL [--top N]
+constexpr const char* inspect = R"(Usage: handseg inspect [MODEL] [--top N]
 
 Prints what a model file holds: the features, the forest's size, how it was trained, the
-chosen thresholds and the N (default 20) most important features.
+chosen thresholds and the N (default 20) most important features. Without MODEL, the installed
+default model (its path first).
 )";
 
 constexpr const char* generate = R"(Usage: handseg generate OUT [--sessions N] [--frames M] [--seed S] [OPTIONS]
