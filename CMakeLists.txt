@@ -43,6 +43,7 @@ endif()
 
 # The library: headers, plus a compiled part for file formats, training and data generation.
 add_library(handseg
+  src/atomic_file.cpp
   src/forest_trainer.cpp
   src/simd_tile_walk.cpp
   src/simd_walk.cpp
@@ -52,6 +53,7 @@ add_library(handseg
   src/spectrum_product.cpp
   src/model_file.cpp
   src/dataset.cpp
+  src/frame_io.cpp
   src/default_model.cpp
   src/nearest_labeling.cpp
   src/reference_labeling.cpp

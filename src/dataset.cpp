@@ -3,8 +3,10 @@
 #include "handseg/io/dataset.hpp"
 
 #include <opencv2/core/persistence.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 
 #include "handseg/core/atomic_file.hpp"
@@ -68,13 +70,11 @@ cv::Mat average_valid_depth(const std::vector<cv::Mat>& captures) {
 namespace {
 
 cv::Mat read_depth_captures(const std::function<fs::path(int)>& path, bool average) {
-  cv::Mat first = read_image(path(0), cv::IMREAD_ANYDEPTH, "depth");
-  if (first.type() != CV_16UC1)
-    detail::fail(path(0).string(), ": the depth image must be 16-bit, one channel (mm); got ", cv::typeToString(first.type()));
+  cv::Mat first = read_depth_image(path(0));
   if (!average) return first;
   std::vector<cv::Mat> all{first};
   for (int k = 1; fs::exists(path(k)); ++k) {
-    all.push_back(read_image(path(k), cv::IMREAD_ANYDEPTH, "depth"));
+    all.push_back(read_depth_image(path(k)));
     if (all.back().size() != first.size() || all.back().type() != CV_16UC1)
       detail::fail(path(k).string(), ": this capture differs in size or type from ", path(0).string());
   }
@@ -128,10 +128,22 @@ Session open_session(const fs::path& folder) {
   try {
     cv::FileStorage file(camera.string(), cv::FileStorage::READ);
     if (!file.isOpened()) detail::fail(camera.string(), ": cannot read the camera file");
-    s.intrinsics.fx = static_cast<double>(file["fx"]);
-    s.intrinsics.fy = static_cast<double>(file["fy"]);
-    s.intrinsics.cx = static_cast<double>(file["cx"]);
-    s.intrinsics.cy = static_cast<double>(file["cy"]);
+    // Each a finite number: cv::FileStorage reads "abc" as 0 and ".inf" as infinity.
+    auto number = [&](const char* key, bool required, double otherwise) {
+      const cv::FileNode node = file[key];
+      if (node.empty() || node.isNone()) {
+        if (required) detail::fail(camera.string(), ": ", key, " is missing");
+        return otherwise;
+      }
+      if (!node.isReal() && !node.isInt()) detail::fail(camera.string(), ": ", key, " is not a number");
+      const double v = static_cast<double>(node);
+      if (!std::isfinite(v)) detail::fail(camera.string(), ": ", key, " is ", v, ", not a finite number");
+      return v;
+    };
+    s.intrinsics.fx = number("fx", true, 0);
+    s.intrinsics.fy = number("fy", true, 0);
+    s.intrinsics.cx = number("cx", false, -1);
+    s.intrinsics.cy = number("cy", false, -1);
     const double unit = file["depth_unit_mm"].empty() ? 1.0 : static_cast<double>(file["depth_unit_mm"]);
     if (unit != 1.0) detail::fail(camera.string(), ": depth_unit_mm is ", unit, "; only millimetre depth (1) is supported");
   } catch (const cv::Exception& e) {
@@ -165,8 +177,12 @@ std::vector<Session> open_dataset(const fs::path& folder) {
   if (!fs::is_directory(folder)) detail::fail(folder.string(), ": the data set folder does not exist");
   if (fs::exists(folder / "camera.yml")) return {open_session(folder)};
   std::vector<fs::path> candidates;
-  for (const auto& entry : fs::directory_iterator(folder))
-    if (entry.is_directory() && fs::exists(entry.path() / "camera.yml")) candidates.push_back(entry.path());
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (!entry.is_directory()) continue;
+    if (fs::exists(entry.path() / "camera.yml")) candidates.push_back(entry.path());
+    else if (fs::is_directory(entry.path() / "frames"))  // a session that lost its camera file: not skipped unseen
+      detail::fail((entry.path() / "camera.yml").string(), ": the session's camera file is missing (it has frames/)");
+  }
   std::sort(candidates.begin(), candidates.end());
   std::vector<Session> sessions;
   for (const auto& c : candidates) sessions.push_back(open_session(c));
@@ -175,13 +191,10 @@ std::vector<Session> open_dataset(const fs::path& folder) {
 }
 
 void write_camera_file(const fs::path& session_folder, const Intrinsics& intrinsics) {
-  const fs::path path = session_folder / "camera.yml";
-  write_atomically(path, [&](const fs::path& temporary) {
-    cv::FileStorage file(temporary.string(), cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
-    file << "fx" << intrinsics.fx << "fy" << intrinsics.fy << "cx" << intrinsics.cx << "cy" << intrinsics.cy
-         << "depth_unit_mm" << 1.0;
-    file.release();
-  });
+  cv::FileStorage file(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
+  file << "fx" << intrinsics.fx << "fy" << intrinsics.fy << "cx" << intrinsics.cx << "cy" << intrinsics.cy
+       << "depth_unit_mm" << 1.0;
+  write_file_atomically(session_folder / "camera.yml", file.releaseAndGetString());
 }
 
 void split_sessions(const std::vector<Session>& sessions, double verification_fraction, std::uint64_t seed,

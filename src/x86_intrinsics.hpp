@@ -6,8 +6,12 @@
 #define HANDSEG_X86_SIMD 1
 // GCC 12's AVX-512 headers start some intrinsics from an undefined register and warn about it
 // (GCC bug 105593, fixed in 13); the warning is about the header, not this code.
+#if defined(__clang__)
+#include <immintrin.h>
+#else
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
 #pragma GCC diagnostic pop
+#endif
 #endif

@@ -1,10 +1,13 @@
 #include "handseg/io/dataset.hpp"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include <fstream>
+#include <iterator>
 
 #include "handseg/core/atomic_file.hpp"
+#include "handseg/io/frame_io.hpp"
 #include "handseg/synth/scene.hpp"
 #include "support/temporary_folder.hpp"
 
@@ -90,6 +93,44 @@ TEST(Dataset, SessionsWithoutAReferenceAndWithJpegColor) {
   EXPECT_EQ(frame.color.size(), color.size());
   EXPECT_LT(cv::norm(frame.color, color, cv::NORM_L1) / color.total(), 12.0) << "the JPEG's pixels were read";
   EXPECT_NE(error_of([&] { session.read_reference(); }).find("reference_color.png"), std::string::npos);
+}
+
+// Damaged and crafted inputs: each a clear error naming the file.
+TEST(Dataset, DamagedImagesAndCameraFilesAreRefusedByName) {
+  testing::TemporaryFolder dir("dataset_hostile");
+  small_dataset(dir.path(), 1);
+  const auto s = dir.path() / "s0";
+  const Session session = open_session(s);
+  auto truncate_to = [](const std::filesystem::path& p, double fraction) {
+    std::ifstream in(p, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(p, std::ios::binary) << bytes.substr(0, static_cast<std::size_t>(bytes.size() * fraction));
+  };
+  // A PNG and a JPEG cut short.
+  truncate_to(session.depth("000000"), 0.6);
+  EXPECT_NE(error_of([&] { session.read_frame("000000"); }).find("000000_depth.png: the depth image is truncated"), std::string::npos);
+  const cv::Mat color = cv::imread(session.color("000001").string());
+  ASSERT_TRUE(cv::imwrite((dir.path() / "cut.jpg").string(), color));
+  truncate_to(dir.path() / "cut.jpg", 0.7);
+  EXPECT_NE(error_of([&] { read_image(dir.path() / "cut.jpg", cv::IMREAD_COLOR, "color"); }).find("cut.jpg: the color image is truncated"),
+            std::string::npos);
+  // A 16-bit three-channel PNG is no depth image.
+  ASSERT_TRUE(cv::imwrite(session.depth("000001").string(), cv::Mat(72, 96, CV_16UC3, cv::Scalar(800, 800, 800))));
+  EXPECT_NE(error_of([&] { session.read_frame("000001"); }).find("must be 16-bit with one channel"), std::string::npos);
+  // camera.yml fields that are not finite numbers.
+  for (const char* fx : {"abc", ".inf", ".nan", "-3"}) {
+    std::ofstream(s / "camera.yml") << "%YAML:1.0\n---\nfx: " << fx << "\nfy: 525.\ncx: -1.\ncy: -1.\ndepth_unit_mm: 1.\n";
+    const std::string message = error_of([&] { open_session(s); });
+    EXPECT_NE(message.find("camera.yml: fx"), std::string::npos) << fx << ": " << message;
+  }
+  std::ofstream(s / "camera.yml") << "%YAML:1.0\n---\nfy: 525.\n";
+  EXPECT_NE(error_of([&] { open_session(s); }).find("camera.yml: fx is missing"), std::string::npos);
+  // A session folder without its camera file is an error, not skipped.
+  std::filesystem::remove(s / "camera.yml");
+  small_dataset(dir.path() / "more", 1);
+  std::filesystem::rename(s, dir.path() / "more" / "lost");
+  EXPECT_NE(error_of([&] { open_dataset(dir.path() / "more"); }).find("lost/camera.yml: the session's camera file is missing"),
+            std::string::npos);
 }
 
 TEST(Dataset, AveragesOnlyValidMeasurements) {

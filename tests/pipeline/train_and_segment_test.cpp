@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "handseg/eval/threshold_sweep.hpp"
 #include "handseg/io/dataset.hpp"

@@ -2,6 +2,7 @@
 // clear message and a non-zero exit, and leaves no partial output behind.
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <array>
@@ -281,6 +282,28 @@ TEST_F(Cli, HostileTablesGiveClearErrors) {
     EXPECT_FALSE(has(r.output, "\x1b")) << "no control bytes reach the terminal";
   }
   EXPECT_FALSE(fs::exists(path("never.npy")));
+}
+
+// A small JPEG that declares 30000 x 30000 pixels is refused before it is decoded (the tool
+// sets OpenCV's documented pixel limit), not decoded to 2.6 GB.
+TEST_F(Cli, AnImageDeclaringHugeSizeIsRefusedBeforeDecoding) {
+  std::vector<std::uint8_t> jpeg;
+  ASSERT_TRUE(cv::imencode(".jpg", cv::Mat(16, 16, CV_8UC3, cv::Scalar(10, 20, 30)), jpeg));
+  std::size_t sof = 0;
+  while (sof + 9 < jpeg.size() && !(jpeg[sof] == 0xFF && jpeg[sof + 1] == 0xC0)) ++sof;
+  ASSERT_LT(sof + 9, jpeg.size()) << "a baseline JPEG has a start-of-frame marker";
+  for (std::size_t at : {sof + 5, sof + 7}) {  // height, then width, big-endian
+    jpeg[at] = 30000 >> 8;
+    jpeg[at + 1] = 30000 & 0xFF;
+  }
+  std::ofstream(path("bomb_color.jpg"), std::ios::binary).write(reinterpret_cast<const char*>(jpeg.data()),
+                                                                 static_cast<std::streamsize>(jpeg.size()));
+  write_image_atomically(path("bomb_depth.png"), cv::Mat(16, 16, CV_16U, cv::Scalar(800)));
+  const Outcome r = run("segment " + model() + " " + path("bomb_color.jpg").string() + " " + path("bomb_depth.png").string() +
+                        " --focal 525 --out " + path("bomb").string() + " --quiet");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_TRUE(has(r.output, "bomb_color.jpg: cannot decode the color image")) << r.output;
+  EXPECT_FALSE(fs::exists(path("bomb") / "bomb_color_mask.png"));
 }
 
 TEST_F(Cli, PredictWritesTheLibrarysSoftVotes) {

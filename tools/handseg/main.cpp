@@ -76,6 +76,10 @@ int run_image_tool(const char* command, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace handseg::cli;
+  // OpenCV's documented cap on the pixels an image may declare, checked before decoding: 2^26
+  // (8192 x 8192) instead of its 2^30, so that a small crafted file cannot make the tool decode
+  // gigabytes. A value the user set is kept.
+  setenv("OPENCV_IO_MAX_IMAGE_PIXELS", "67108864", 0);
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     print_overview();
