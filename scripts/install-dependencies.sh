@@ -6,7 +6,7 @@ SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends \
-  ca-certificates cmake ninja-build g++ make pkg-config \
+  ca-certificates cmake ninja-build g++ clang libclang-rt-14-dev make pkg-config \
   libopencv-dev libeigen3-dev libfftw3-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
   libopenni2-dev >/dev/null

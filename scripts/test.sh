@@ -29,10 +29,12 @@ cmake -S tests/consumer/subdirectory -B build/consumer-subdirectory -G Ninja \
 cmake --build build/consumer-subdirectory
 ./build/consumer-subdirectory/consumer
 
-# Built without OpenNI2 and FFTW, which also shows that everything but the camera component works
+# Built with clang (the Release build is gcc's: the headers must build and link with both), and
+# without OpenNI2 and FFTW, which also shows that everything but the camera component works
 # without them, and tests OpenCV's transform for the Gabor bank.
-echo "== AddressSanitizer + UndefinedBehaviorSanitizer build, without OpenNI2 and FFTW =="
-cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHANDSEG_SANITIZE=ON -DHANDSEG_WITH_OPENNI2=OFF -DHANDSEG_WITH_FFTW=OFF \
+echo "== clang, AddressSanitizer + UndefinedBehaviorSanitizer build (warnings are errors), without OpenNI2 and FFTW =="
+CC=clang CXX=clang++ cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHANDSEG_SANITIZE=ON \
+  -DHANDSEG_WARNINGS_AS_ERRORS=ON -DHANDSEG_WITH_OPENNI2=OFF -DHANDSEG_WITH_FFTW=OFF \
   -DHANDSEG_BUILD_BENCHMARKS=OFF -DHANDSEG_BUILD_EXAMPLES=OFF >/dev/null
 cmake --build build/sanitize -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \

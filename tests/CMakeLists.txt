@@ -48,5 +48,8 @@ if(OpenCV_videoio_FOUND)
   target_link_libraries(handseg_tests PRIVATE opencv_videoio)
   target_compile_definitions(handseg_tests PRIVATE HANDSEG_TEST_VIDEOIO)
 endif()
+if(HANDSEG_SANITIZE)
+  target_compile_definitions(handseg_tests PRIVATE HANDSEG_SANITIZED)  # a few heavy tests run in optimised builds only
+endif()
 handseg_warnings(handseg_tests)
 gtest_discover_tests(handseg_tests DISCOVERY_TIMEOUT 60)

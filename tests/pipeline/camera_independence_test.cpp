@@ -37,6 +37,9 @@ double best_mean_f1(const Model& model, const std::vector<Session>& sessions) {
 // The same scenes rendered at 320x240 (focal length 262.5 px) and 640x480 (525 px): a depth model
 // trained on the small frames segments the large ones as well as one trained on the large ones.
 TEST(CameraIndependence, AModelTrainedAt320x240SegmentsAt640x480) {
+#ifdef HANDSEG_SANITIZED
+  GTEST_SKIP() << "rendering and training at 640x480 take minutes under the sanitizers: this test runs in the optimised build";
+#endif
   testing::TemporaryFolder dir("camera_independence");
   const auto small = generated(dir.path() / "train320", 320, 240, 40, 4);
   const auto large = generated(dir.path() / "train640", 640, 480, 40, 4);

@@ -17,13 +17,13 @@
 namespace handseg {
 
 template <class Space>
-constexpr std::uint16_t first_plane_of = 0;
+inline constexpr std::uint16_t first_plane_of = 0;
 template <>
-constexpr std::uint16_t first_plane_of<RgbSpace> = plane::rgb;
+inline constexpr std::uint16_t first_plane_of<RgbSpace> = plane::rgb;
 template <>
-constexpr std::uint16_t first_plane_of<HsvSpace> = plane::hsv;
+inline constexpr std::uint16_t first_plane_of<HsvSpace> = plane::hsv;
 template <>
-constexpr std::uint16_t first_plane_of<LabSpace> = plane::lab;
+inline constexpr std::uint16_t first_plane_of<LabSpace> = plane::lab;
 
 /// Order (3.11): rows m-1, m, m+1; within a row columns n-1, n, n+1; per pixel the three
 /// channels. Pixels outside the image replicate the border (SPEC §2.1).
