@@ -15,6 +15,7 @@ option(HANDSEG_BUILD_BENCHMARKS "Build the benchmarks" ${HANDSEG_TOP_LEVEL})
 option(HANDSEG_INSTALL "Generate the install target" ${HANDSEG_TOP_LEVEL})
 option(HANDSEG_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(HANDSEG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HANDSEG_FUZZ "Build the libFuzzer targets in fuzz/ (clang, with HANDSEG_SANITIZE)" OFF)
 set(HANDSEG_WITH_OPENNI2 AUTO CACHE STRING "Build the OpenNI2 camera component: AUTO (when libopenni2-dev is found), ON, OFF")
 set_property(CACHE HANDSEG_WITH_OPENNI2 PROPERTY STRINGS AUTO ON OFF)
 set(HANDSEG_WITH_FFTW AUTO CACHE STRING "Gabor DFTs by FFTW (GPL-2+) instead of OpenCV's cv::dft: AUTO (when libfftw3-dev is found), ON, OFF")
@@ -39,6 +40,9 @@ endfunction()
 if(HANDSEG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(HANDSEG_FUZZ)  # coverage for libFuzzer's guidance in everything the targets call
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # The library: headers, plus a compiled part for file formats, training and data generation.
@@ -139,6 +143,13 @@ endif()
 
 if(HANDSEG_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+
+if(HANDSEG_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "handseg: HANDSEG_FUZZ needs clang (libFuzzer): CXX=clang++")
+  endif()
+  add_subdirectory(fuzz)
 endif()
 
 if(HANDSEG_BUILD_BENCHMARKS)

@@ -40,4 +40,7 @@ cmake --build build/sanitize -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build/sanitize --output-on-failure -j "$jobs"
 
+echo "== Fuzzing: the model, table and camera file readers, 20000 inputs each from a fixed seed =="
+RUNS=20000 bash scripts/fuzz.sh
+
 echo "all tests passed"

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Rebuilds models/default.model (docs/default-model.md) from the real NTU Kinect frames: one
-# session per person, labelled with `handseg label --nearest`, plus generated person scenes;
+# session per person, labelled with `handseg label --nearest`, plus generated scenes of people
+# and desks;
 # leave-one-person-out cross-validation picks the threshold; the final forest is trained on
 # every person. Usage: bash scripts/train-default-model.sh [NTU_FOLDER] [WORK]
-# (defaults ../shared/data/ntu and /tmp/handseg-default-model). About 25 minutes on 2 cores.
+# (defaults ../shared/data/ntu and /tmp/handseg-default-model). About 35 minutes on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ntu=${1:-../shared/data/ntu}
@@ -13,11 +14,14 @@ handseg=build/release/tools/handseg/handseg
 rm -rf "$work" && mkdir -p "$work"
 bash scripts/ntu-dataset.sh "$ntu" "$work/ntu"
 "$handseg" label "$work/ntu" --nearest --write-masks --quiet
-"$handseg" generate "$work/generated" --family person --sessions 30 --frames 4 --seed 11 --quiet
+"$handseg" generate "$work/people" --family person --sessions 30 --frames 4 --seed 11 --quiet
+"$handseg" generate "$work/desks" --family mixed --sessions 30 --frames 4 --seed 21 --quiet
+mkdir -p "$work/generated"
+for s in "$work"/people/*/ "$work"/desks/*/; do ln -s "$s" "$work/generated/$(basename "$(dirname "$s")")_$(basename "$s")"; done
 EXTRA="$work/generated" bash scripts/cross-validate-sessions.sh "$handseg" "$work/ntu" "$work/cv" --features both \
   | tee "$work/cross-validation.txt"
 threshold=$(sed -n 's/^best threshold over all folds: \([0-9]*\) votes.*/\1/p' "$work/cross-validation.txt")
 mkdir -p "$work/all"
-for s in "$work"/ntu/*/ "$work"/generated/*/; do ln -s "$s" "$work/all/$(basename "$(dirname "$s")")_$(basename "$s")"; done
+for s in "$work"/ntu/*/ "$work"/generated/*/; do ln -s "$(cd "$s" && pwd -P)" "$work/all/$(basename "$(dirname "$s")")_$(basename "$s")"; done
 "$handseg" train "$work/all" --features both --threshold "$threshold" --model models/default.model
 "$handseg" inspect models/default.model
