@@ -1,4 +1,4 @@
-// Ground truth from a reference frame (§3.1, SPEC §6).
+// Ground truth from a reference frame (§3.1).
 
 #include "handseg/labeling/reference_labeling.hpp"
 

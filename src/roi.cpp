@@ -1,4 +1,4 @@
-// RoI extraction (§3.4, SPEC §7).
+// RoI extraction (§3.4).
 
 #include "handseg/labeling/roi.hpp"
 

@@ -1,4 +1,4 @@
-// Threshold evaluation (SPEC §5).
+// Threshold evaluation (§4, (4.2)-(4.7)).
 
 #include "handseg/eval/threshold_sweep.hpp"
 

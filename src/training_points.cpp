@@ -1,4 +1,4 @@
-// Training points per image (§3.3.1, SPEC §4).
+// Training points per image (§3.3.1).
 
 #include "handseg/labeling/training_points.hpp"
 

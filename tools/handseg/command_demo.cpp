@@ -143,8 +143,8 @@ int run_demo(const std::vector<std::string>& args) {
   report << "# handseg demo\n\n"
          << "Generated desk scenes (`data/training`, `data/verification`, " << scene.cols << "x" << scene.rows
          << "), three forests of " << model_training_options(a).forest.trees
-         << " trees trained on depth, color and both feature types (SPEC §2), each threshold chosen on the "
-            "training set and scored on the verification set (mean per-image F1, SPEC §5).\n\n"
+         << " trees trained on depth, color and both feature types (§3.2), each threshold chosen on the "
+            "training set and scored on the verification set (mean per-image F1, §4).\n\n"
          << table << "\nModels:\n" << notes.str()
          << "\n## F1 over the threshold (verification set)\n\n![both](both_f1.png)\n\n![depth](depth_f1.png)\n\n![color](color_f1.png)\n"
          << "\n## Importance of the features (both)\n\n![importance](both_importance.png)\n"

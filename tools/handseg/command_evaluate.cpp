@@ -1,4 +1,4 @@
-// handseg evaluate MODEL DATASET --out DIR: the threshold evaluation of SPEC §5.
+// handseg evaluate MODEL DATASET --out DIR: the threshold evaluation of §4.
 
 #include <cstdio>
 

@@ -96,7 +96,7 @@ int run_experiment(const std::vector<std::string>& args) {
      << verification.size() << " verification sessions ("
      << [&] { std::size_t n = 0; for (auto& s : verification) n += s.frames.size(); return n; }()
      << " frames). Scores are the mean per-image F1 on the verification set; *chosen* at the threshold "
-        "chosen on the training set, *optimal* at the verification set's best threshold (SPEC §5). "
+        "chosen on the training set, *optimal* at the verification set's best threshold (§4). "
         "`subset` is the " << subset_size << " most important features of a forest on all 229, retrained.\n\n";
   auto row = [&](const std::string& name, const std::string& area) {
     const EvaluationSummary& s = results[name].scores[area];

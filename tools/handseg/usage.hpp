@@ -217,7 +217,7 @@ Options:
 
 constexpr const char* evaluate = R"(Usage: handseg evaluate MODEL DATASET --out DIR [--roi] [--post-filter]
 
-The threshold evaluation of SPEC §5: for every threshold the mean per-image F1 and the pooled F1,
+The threshold evaluation of §4: for every threshold the mean per-image F1 and the pooled F1,
 the chosen (the model's) and the optimal F1, precision and recall. Writes thresholds.csv,
 images.csv (per image at the chosen threshold), f1.png and importance.png to DIR.
 

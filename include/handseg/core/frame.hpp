@@ -1,5 +1,5 @@
 #pragma once
-// An RGB-D frame: color, depth registered to it, and the camera's intrinsics (SPEC §1).
+// An RGB-D frame: color, depth registered to it, and the camera's intrinsics (§1, §2.3).
 
 #include <opencv2/core.hpp>
 

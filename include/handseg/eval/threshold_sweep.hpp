@@ -1,5 +1,5 @@
 #pragma once
-// Scores of a votes map against ground truth for every threshold (§4, (4.2)-(4.7), SPEC §5).
+// Scores of a votes map against ground truth for every threshold (§4, (4.2)-(4.7)).
 
 #include <opencv2/core.hpp>
 

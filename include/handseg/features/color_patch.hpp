@@ -26,7 +26,7 @@ template <>
 inline constexpr std::uint16_t first_plane_of<LabSpace> = plane::lab;
 
 /// Order (3.11): rows m-1, m, m+1; within a row columns n-1, n, n+1; per pixel the three
-/// channels. Pixels outside the image replicate the border (SPEC §2.1).
+/// channels. Pixels outside the image replicate the border (docs/features.md).
 template <class Space>
 class ColorPatch {
  public:

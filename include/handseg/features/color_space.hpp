@@ -1,5 +1,5 @@
 #pragma once
-// The three color spaces of the feature vector, per the thesis's formulas (§2.1, SPEC §2.1).
+// The three color spaces of the feature vector, per the thesis's formulas (§2.1; docs/features.md).
 // Written out rather than taken from cv::cvtColor: OpenCV's 8-bit HSV quantises hue to 0..180
 // and its BGR2Lab applies sRGB gamma, while the thesis applies M_RGB to the stored values.
 
@@ -58,7 +58,7 @@ inline Eigen::Vector3d rgb_to_xyz(double r, double g, double b) {
 }
 
 /// CIELAB (2.7)-(2.9) without gamma, D65 white; L* uses f(Y/Yn) (the thesis's (2.9) prints
-/// f(X/Xn), a typo: SPEC §2.1).
+/// f(X/Xn), a typo: docs/method.md).
 struct LabSpace {
   static constexpr const char* name = "lab";
   static constexpr bool costly = true;

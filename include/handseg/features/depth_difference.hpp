@@ -1,6 +1,6 @@
 #pragma once
 // DepthDifference: depth-normalised probe pairs f_k = d(x + u_k/d(x)) - d(x + v_k/d(x))
-// (§3.2.2, (3.19)-(3.20), Shotton et al. 2013; SPEC §2.3).
+// (§3.2.2, (3.19)-(3.20), Shotton et al. 2013; docs/features.md).
 
 #include <cstdint>
 #include <string>

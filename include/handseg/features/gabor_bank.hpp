@@ -1,6 +1,6 @@
 #pragma once
 // GaborBank: 3 scales x 8 orientations x (Re, Im) = 48 texture features (§2.2, §3.2.1,
-// (2.10), (3.13)-(3.18), SPEC §2.2).
+// (2.10), (3.13)-(3.18); docs/features.md).
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -48,7 +48,7 @@ class GaborBank {
   bool uses_depth() const { return false; }
   const char* group_name() const { return "gabor"; }
 
-  /// lambda_min of (3.14), read as the half-peak derivation it describes (SPEC §2.2).
+  /// lambda_min of (3.14), read as the half-peak derivation it describes (docs/method.md).
   double lambda_min() const {
     const double pi = 3.14159265358979323846;
     return 1.0 / (0.5 - std::sqrt(std::log(2.0)) / (std::sqrt(2.0) * pi * parameters_.sigma_start));

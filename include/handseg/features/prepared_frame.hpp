@@ -1,6 +1,6 @@
 #pragma once
 // The per-frame planes that features read: color-space channels, Gabor responses, depth.
-// Only the planes the chosen features need are computed (DESIGN: never 229 planes per frame).
+// Only the planes the chosen features need are computed (never 229 planes per frame).
 
 #include <opencv2/core.hpp>
 
@@ -32,7 +32,7 @@ constexpr std::uint16_t count = gabor + 48;
 using PlaneMask = std::bitset<plane::count>;
 
 /// What a feature reads at a pixel. Plain data, so that one evaluation routine serves both
-/// training extraction and lazy evaluation during tree traversal (DESIGN "one feature code path").
+/// training extraction and lazy evaluation during tree traversal (docs/features.md, "One code path").
 struct FeatureDescriptor {
   enum class Kind : std::uint8_t { PlaneSample, DepthDifference };
   Kind kind = Kind::PlaneSample;

@@ -26,7 +26,7 @@ struct FeatureMatrix {
   float at(std::size_t r, std::size_t c) const { return values[c * rows + r]; }
 };
 
-/// Class labels: 0 non-skin, 1 skin (SPEC §3).
+/// Class labels: 0 non-skin, 1 skin.
 using Labels = std::vector<std::uint8_t>;
 
 /// Throws naming the first problem: a non-finite value, a label other than 0/1, a length mismatch.

@@ -1,5 +1,5 @@
 #pragma once
-// Training parameters; the defaults are the thesis's (Tab. 3.6, SPEC §3).
+// Training parameters; the defaults are the thesis's (Tab. 3.6).
 
 #include <cmath>
 #include <cstdint>
@@ -12,7 +12,7 @@ struct ForestParameters {
   std::size_t min_samples_split = 10; // a node with fewer points is a leaf
   int features_per_node = 0;          // mtry; 0 means floor(sqrt(d))
   double sample_fraction = 0.6;       // points per tree
-  bool with_replacement = false;      // false: drawn without replacement (SPEC §3)
+  bool with_replacement = false;      // false: drawn without replacement (docs/method.md)
   std::uint64_t seed = 1;
   int threads = 0;                    // 0: every core
   std::size_t max_bins = 256;

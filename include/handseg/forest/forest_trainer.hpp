@@ -1,5 +1,5 @@
 #pragma once
-// Training a random forest on binned points (§2.4, §3.3, SPEC §3): per node mtry distinct
+// Training a random forest on binned points (§2.4, §3.3; docs/forest.md): per node mtry distinct
 // features, each with its optimal threshold by information gain (Shannon entropy), the best
 // kept; stop at the maximum depth, below the minimum split size, or when pure.
 

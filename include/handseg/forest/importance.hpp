@@ -1,5 +1,5 @@
 #pragma once
-// Out-of-bag permutation importance (§2.4.2, (2.20), SPEC §3).
+// Out-of-bag permutation importance (§2.4.2, (2.20)).
 
 #include <algorithm>
 #include <cmath>

@@ -17,7 +17,7 @@ namespace handseg {
 struct FeatureSpace {
   enum class Kind : std::uint8_t { Hand = 0, Tabular = 1 };
   Kind kind = Kind::Hand;
-  // Kind::Hand: the parameters of the 229 layout (SPEC §2).
+  // Kind::Hand: the parameters of the 229 layout (3.21).
   GaborBank::Parameters gabor;
   DepthDifference::Parameters depth;
   std::vector<ProbePair> probe_pairs;
@@ -69,11 +69,11 @@ struct Model {
   std::vector<std::uint16_t> selected;  // forest column j is feature selected[j] of the space
   Forest forest;
   int skin_threshold = -1;              // a pixel is skin when votes > threshold; -1: not chosen
-  int filtered_skin_threshold = -1;     // the same after the post-filter (SPEC §8)
+  int filtered_skin_threshold = -1;     // the same after the post-filter (§4.4)
   Importance importance;                // per forest column; may be empty
   TrainingInfo training;
 
-  /// Whether the forest reads depth features (then invalid-depth pixels get 0 votes, SPEC §2.3).
+  /// Whether the forest reads depth features (then invalid-depth pixels get 0 votes, §3.3.1).
   bool uses_depth() const {
     if (features.kind != FeatureSpace::Kind::Hand) return false;
     const HandFeatures set = features.hand_features();

@@ -1,5 +1,5 @@
 #pragma once
-// Ground truth from a reference frame without the hand (§3.1, (3.1)-(3.8), Tab. 3.1, SPEC §6).
+// Ground truth from a reference frame without the hand (§3.1, (3.1)-(3.8), Tab. 3.1; docs/labeling.md).
 
 #include <opencv2/core.hpp>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Regions of interest around the hand (§3.4, SPEC §7): from a labelled mask by the thesis's
+// Regions of interest around the hand (§3.4): from a labelled mask by the thesis's
 // two-step scheme, or at run time from a hand position.
 
 #include <opencv2/core.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// Training points of one image (§3.3.1, SPEC §4): a number of skin and non-skin pixels drawn
+// Training points of one image (§3.3.1): a number of skin and non-skin pixels drawn
 // uniformly among the labelled pixels (with valid depth, when a depth image is given: models
 // that read depth never vote on invalid depth), from the whole image or a RoI.
 

@@ -1,5 +1,5 @@
 #pragma once
-// Training a segmentation model on data-set sessions (SPEC §3-§5): training points per image,
+// Training a segmentation model on data-set sessions (§3.3, §4; docs/forest.md): training points per image,
 // their features, the forest, the importance, the 60-feature subset, and the threshold chosen
 // on the training set.
 

@@ -1,5 +1,5 @@
 #pragma once
-// The post-filter of §4.4, (4.8)-(4.11), SPEC §8: a joint bilateral filter of the votes map
+// The post-filter of §4.4, (4.8)-(4.11): a joint bilateral filter of the votes map
 // guided by the color image in CIELAB. Our own: cv::ximgproc::jointBilateralFilter uses the L1
 // color distance and a round window, the thesis the Euclidean CIELAB distance and a square one.
 

@@ -1,6 +1,6 @@
 #pragma once
 // Segmenter: frame (optionally with a RoI) -> votes map (CV_8U, 0..T) -> mask, with the optional
-// post-filter (SPEC §3-§5, §8). const and thread-safe; pass a Workspace to reuse buffers.
+// post-filter (§3.3, §4, §4.4). const and thread-safe; pass a Workspace to reuse buffers.
 
 #include <opencv2/core.hpp>
 
