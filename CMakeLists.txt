@@ -56,6 +56,7 @@ add_library(handseg
   src/complex_dft.cpp
   src/spectrum_product.cpp
   src/model_file.cpp
+  src/camera_file.cpp
   src/dataset.cpp
   src/frame_io.cpp
   src/default_model.cpp

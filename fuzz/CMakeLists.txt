@@ -1,6 +1,7 @@
-# libFuzzer targets (clang only): the model loader, the table readers, the camera file reader.
+# libFuzzer targets (clang only): the model loader, the table readers, the camera file reader,
+# the .oni property reader.
 # Built with -DHANDSEG_FUZZ=ON; scripts/fuzz.sh runs each for a while on its seed corpus.
-foreach(target model_file camera_file)
+foreach(target model_file camera_file oni_recording)
   add_executable(${target}_fuzzer ${target}_fuzzer.cpp)
   target_link_libraries(${target}_fuzzer PRIVATE handseg::handseg)
   target_compile_options(${target}_fuzzer PRIVATE -fsanitize=fuzzer)

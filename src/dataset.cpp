@@ -2,7 +2,6 @@
 
 #include "handseg/io/dataset.hpp"
 
-#include <opencv2/core/persistence.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
@@ -125,31 +124,7 @@ Session open_session(const fs::path& folder) {
   if (!fs::is_directory(folder)) detail::fail(folder.string(), ": not a folder");
   const fs::path camera = folder / "camera.yml";
   if (!fs::exists(camera)) detail::fail(camera.string(), ": the session's camera file is missing");
-  try {
-    cv::FileStorage file(camera.string(), cv::FileStorage::READ);
-    if (!file.isOpened()) detail::fail(camera.string(), ": cannot read the camera file");
-    // Each a finite number: cv::FileStorage reads "abc" as 0 and ".inf" as infinity.
-    auto number = [&](const char* key, bool required, double otherwise) {
-      const cv::FileNode node = file[key];
-      if (node.empty() || node.isNone()) {
-        if (required) detail::fail(camera.string(), ": ", key, " is missing");
-        return otherwise;
-      }
-      if (!node.isReal() && !node.isInt()) detail::fail(camera.string(), ": ", key, " is not a number");
-      const double v = static_cast<double>(node);
-      if (!std::isfinite(v)) detail::fail(camera.string(), ": ", key, " is ", v, ", not a finite number");
-      return v;
-    };
-    s.intrinsics.fx = number("fx", true, 0);
-    s.intrinsics.fy = number("fy", true, 0);
-    s.intrinsics.cx = number("cx", false, -1);
-    s.intrinsics.cy = number("cy", false, -1);
-    const double unit = file["depth_unit_mm"].empty() ? 1.0 : static_cast<double>(file["depth_unit_mm"]);
-    if (unit != 1.0) detail::fail(camera.string(), ": depth_unit_mm is ", unit, "; only millimetre depth (1) is supported");
-  } catch (const cv::Exception& e) {
-    detail::fail(camera.string(), ": cannot parse the camera file: ", e.what());
-  }
-  if (!(s.intrinsics.fx > 0) || !(s.intrinsics.fy > 0)) detail::fail(camera.string(), ": fx and fy must be positive");
+  s.intrinsics = read_camera_file(camera);
   // The reference frame is optional (only reference labeling reads it), but never half there.
   if (fs::exists(s.reference_color()) != fs::exists(s.reference_depth()))
     detail::fail((fs::exists(s.reference_color()) ? s.reference_depth() : s.reference_color()).string(),
@@ -188,13 +163,6 @@ std::vector<Session> open_dataset(const fs::path& folder) {
   for (const auto& c : candidates) sessions.push_back(open_session(c));
   if (sessions.empty()) detail::fail(folder.string(), ": no session in the data set (a session folder holds camera.yml)");
   return sessions;
-}
-
-void write_camera_file(const fs::path& session_folder, const Intrinsics& intrinsics) {
-  cv::FileStorage file(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
-  file << "fx" << intrinsics.fx << "fy" << intrinsics.fy << "cx" << intrinsics.cx << "cy" << intrinsics.cy
-       << "depth_unit_mm" << 1.0;
-  write_file_atomically(session_folder / "camera.yml", file.releaseAndGetString());
 }
 
 void split_sessions(const std::vector<Session>& sessions, double verification_fraction, std::uint64_t seed,

@@ -125,6 +125,9 @@ TEST(Dataset, DamagedImagesAndCameraFilesAreRefusedByName) {
   }
   std::ofstream(s / "camera.yml") << "%YAML:1.0\n---\nfy: 525.\n";
   EXPECT_NE(error_of([&] { open_session(s); }).find("camera.yml: fx is missing"), std::string::npos);
+  // 42 bytes on which OpenCV 4.6's YAML parser never returns (found by fuzz/camera_file_fuzzer).
+  std::ofstream(s / "camera.yml") << "%YAML:1.0\n---%YAML:1.0\n--\n-\nfx: 504fx: 5.0";
+  EXPECT_NE(error_of([&] { open_session(s); }).find("camera.yml: line 2: not a 'key: number' line"), std::string::npos);
   // A session folder without its camera file is an error, not skipped.
   std::filesystem::remove(s / "camera.yml");
   small_dataset(dir.path() / "more", 1);

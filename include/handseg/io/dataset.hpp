@@ -57,6 +57,10 @@ Session open_session(const std::filesystem::path& folder);
 /// that are sessions, sorted by name. Throws when there is none.
 std::vector<Session> open_dataset(const std::filesystem::path& folder);
 
+/// Reads a camera file: fx and fy (positive), cx and cy (optional), depth_unit_mm (1 if given);
+/// throws naming the file and the field for anything else.
+Intrinsics read_camera_file(const std::filesystem::path& path);
+
 /// Writes the camera file (intrinsics, depth unit).
 void write_camera_file(const std::filesystem::path& session_folder, const Intrinsics& intrinsics);
 
