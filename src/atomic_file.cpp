@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <vector>
 
@@ -35,6 +36,22 @@ int write_all(int fd, const char* bytes, std::size_t size) {
   return 0;
 }
 
+// Removes the temporaries of `path` that writers killed mid-write left behind: `.NAME.partial-*`
+// not modified for an hour (a live writer's is younger), so that they do not pile up unseen.
+void remove_stale_temporaries(const std::filesystem::path& folder, const std::string& name) {
+  namespace fs = std::filesystem;
+  const std::string prefix = "." + name + ".partial-";
+  std::error_code ec;
+  const auto cutoff = fs::file_time_type::clock::now() - std::chrono::hours(1);
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string entry = it->path().filename().string();
+    if (entry.size() != prefix.size() + 6 || entry.compare(0, prefix.size(), prefix) != 0) continue;
+    std::error_code ignored;
+    if (it->is_regular_file(ignored) && !it->is_symlink(ignored) && fs::last_write_time(it->path(), ignored) < cutoff)
+      fs::remove(it->path(), ignored);
+  }
+}
+
 }  // namespace
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& bytes) {
@@ -43,6 +60,7 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) detail::fail(path.string(), ": the folder ", folder.string(), " does not exist");
   if (path.filename().empty()) detail::fail(path.string(), ": not a file name");
+  remove_stale_temporaries(folder, path.filename().string());
   std::string name = (folder / ("." + path.filename().string() + ".partial-XXXXXX")).string();
   std::vector<char> buffer(name.begin(), name.end());
   buffer.push_back('\0');

@@ -14,7 +14,7 @@ namespace handseg {
 /// replaced, not followed), and the folder flushed. On any error the temporary is removed and
 /// the error names `path` and the reason (e.g. "No space left on device"); the old file, if
 /// any, is untouched. A writer killed mid-write leaves its hidden temporary behind, never a
-/// partial `path`.
+/// partial `path`; the next write of `path` removes such temporaries once they are an hour old.
 void write_file_atomically(const std::filesystem::path& path, const std::string& bytes);
 
 /// Encodes `image` in the format of `path`'s extension (.png, .jpg, ...) and writes it atomically.
