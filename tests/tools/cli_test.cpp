@@ -18,6 +18,7 @@
 #include "handseg/features/feature_set.hpp"
 #include "handseg/io/frame_io.hpp"
 #include "handseg/eval/threshold_sweep.hpp"
+#include "handseg/io/dataset.hpp"
 #include "handseg/io/model_file.hpp"
 #include "handseg/labeling/nearest_labeling.hpp"
 #include "support/run_cli.hpp"
@@ -423,6 +424,15 @@ TEST_F(Cli, TheDefaultModelFindsTheHandOnARealFrame) {
                               " --out " + path("default2").string() + " --quiet");
   EXPECT_EQ(unknown.status, 1);
   EXPECT_TRUE(has(unknown.output, "focal length is unknown")) << unknown.output;
+}
+
+// Other cameras: the focal length given is the camera file's, at the size given.
+TEST_F(Cli, GeneratesScenesOfOtherCameras) {
+  ASSERT_EQ(run("generate " + path("azure").string() + " --sessions 1 --frames 1 --size 160x90 --focal 75.6 --quiet").status, 0);
+  const Session s = open_session(path("azure") / "session000");
+  EXPECT_DOUBLE_EQ(s.intrinsics.fx, 75.6);
+  EXPECT_EQ(s.read_frame(s.frames[0]).color.size(), cv::Size(160, 90));
+  EXPECT_EQ(run("generate " + path("bad").string() + " --focal 0").status, 2);
 }
 
 // Recordings without a reference frame: label --nearest on generated scenes of a person facing

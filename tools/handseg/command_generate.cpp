@@ -23,6 +23,11 @@ SceneParameters scene_parameters(const Arguments& a) {
     }
   }
   if (a.has("family")) p.family = scene_family_from_string(a.get("family"));
+  if (a.has("focal")) {  // the camera's focal length at the chosen size; the scenes keep it at 640 px of width
+    const double f = a.number("focal", 0.0);
+    if (!(f >= 10.0 && f <= 100000.0)) throw UsageError("--focal needs a focal length in pixels, 10 to 100000");
+    p.focal_length = f * 640.0 / p.cols;
+  }
   p.captures = static_cast<int>(a.integer("captures", 1));
   return p;
 }
@@ -45,7 +50,7 @@ void generate_dataset(const std::filesystem::path& out, int sessions, int frames
 
 int run_generate(const std::vector<std::string>& args) {
   Arguments a(args, {"quiet"});
-  a.allow_only({"sessions", "frames", "seed", "family", "size", "captures", "quiet"});
+  a.allow_only({"sessions", "frames", "seed", "family", "size", "captures", "quiet", "focal"});
   if (a.positional().size() != 1) throw UsageError("give the output folder");
   const int sessions = static_cast<int>(a.integer("sessions", 4));
   const int frames = static_cast<int>(a.integer("frames", 10));

@@ -170,6 +170,9 @@ Options:
   --family F            mixed (default) | ec1 (color is the better cue) | ec2 (depth is) |
                         person (a person facing the camera, one hand raised, camera artifacts)
   --size WxH            image size (default 640x480)
+  --focal F             focal length in pixels at that size (default 525 at 640x480, scaled
+                        with the width): e.g. a RealSense D435 --size 640x480 --focal 615, an
+                        Azure Kinect --size 1280x720 --focal 605
   --captures K          depth captures per frame and reference (default 1), for averaging
   --quiet               no progress output
 )";
