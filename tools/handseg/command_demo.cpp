@@ -58,7 +58,7 @@ std::string show_default_model(const std::filesystem::path& dataset, const std::
   md.setf(std::ios::fixed);
   md.precision(1);
   md << "\n## The default model on real frames\n\n"
-     << "The installed default model (docs/default-model.md), trained on nothing of this demo, on " << shown
+     << "The installed default model (docs/default-model.md), which this demo did not train, on " << shown
      << " real frames of `" << dataset.string() << "`: mean per-image F1 " << 100 * f1_sum / static_cast<double>(shown)
      << " % against nearest-object labels (`handseg label --nearest`; these frames may be among the model's "
         "training frames).\n\n![real frames](real_examples.png)\n";
