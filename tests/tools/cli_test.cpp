@@ -120,6 +120,14 @@ TEST_F(Cli, FeaturesMatchTheLibrary) {
                 double(evaluate(prepared, set.descriptor(60), 50, 40)), double(evaluate(prepared, set.descriptor(100), 50, 40)));
   EXPECT_TRUE(has(r.output, expected)) << r.output << "\nexpected " << expected;
   EXPECT_TRUE(has(r.output, "x,y,\"rgb[-1,-1].r\",\"lab[-1,1].l\""));
+  // With --focal, depth probes at that focal length, as the segmenter applies them.
+  const Outcome scaled = run("features " + (frames / "000000_color.png").string() + " " + (frames / "000000_depth.png").string() +
+                             " --pixels '50,40' --features 130,140 --focal 262.5");
+  ASSERT_EQ(scaled.status, 0) << scaled.output;
+  const auto at_half = depth_probes_for_camera(set.descriptors({130, 140}), Intrinsics::with_focal_length(262.5), 525.0, "f");
+  std::snprintf(expected, sizeof expected, "50,40,%.9g,%.9g", double(evaluate(prepared, at_half[0], 50, 40)),
+                double(evaluate(prepared, at_half[1], 50, 40)));
+  EXPECT_TRUE(has(scaled.output, expected)) << scaled.output << "\nexpected " << expected;
 }
 
 TEST_F(Cli, SegmentEvaluateInspectLabel) {

@@ -45,12 +45,13 @@ std::string format_value(float v) {
   return buffer;
 }
 
-HandFeatures feature_set(const Arguments& a) {
-  if (a.has("model")) return load_model(a.get("model")).features.hand_features();
+// The feature space: a model's (with its probes' reference focal length), or the default layout.
+FeatureSpace feature_space(const Arguments& a) {
+  if (a.has("model")) return load_model(a.get("model")).features;
   DepthDifference::Parameters depth;
   depth.seed = static_cast<std::uint64_t>(a.integer("depth-seed", static_cast<long long>(depth.seed)));
   if (a.has("depth-distribution")) depth.distribution = offset_distribution_from_string(a.get("depth-distribution"));
-  return make_hand_features({}, DepthDifference(depth));
+  return FeatureSpace::hand(make_hand_features({}, DepthDifference(depth)));
 }
 
 std::string list_features(const HandFeatures& set) {
@@ -88,7 +89,8 @@ void emit(const Arguments& a, const std::string& text) {
 int run_features(const std::vector<std::string>& args) {
   Arguments a(args, {"list"});
   a.allow_only({"pixels", "pixels-file", "features", "model", "depth-seed", "depth-distribution", "list", "out", "focal"});
-  const HandFeatures set = feature_set(a);
+  const FeatureSpace space = feature_space(a);
+  const HandFeatures set = space.hand_features();
   if (a.has("list")) {
     emit(a, list_features(set));
     return 0;
@@ -114,10 +116,9 @@ int run_features(const std::vector<std::string>& args) {
   PreparedFrame prepared;
   set.prepare(frame, set.planes_needed(chosen), prepared, 0, a.positional()[0]);
   // Depth probes at the frame's focal length when given (docs/features.md), else as stored.
-  const double reference = a.has("model") ? load_model(a.get("model")).features.reference_focal_px : kReferenceFocalPx;
   const auto descriptors = a.has("focal") ? depth_probes_for_camera(set.descriptors(chosen),
                                                                     Intrinsics::with_focal_length(a.number("focal", 0.0)),
-                                                                    reference, a.positional()[0])
+                                                                    space.reference_focal_px, a.positional()[0])
                                           : set.descriptors(chosen);
   std::vector<float> values(descriptors.size() * pixels.size());
   HandFeatures::extract(prepared, descriptors, pixels, values.data(), pixels.size());
