@@ -48,6 +48,7 @@ endif()
 # The library: headers, plus a compiled part for file formats, training and data generation.
 add_library(handseg
   src/atomic_file.cpp
+  src/core/frame_buffers.cpp
   src/forest_trainer.cpp
   src/simd_tile_walk.cpp
   src/simd_walk.cpp

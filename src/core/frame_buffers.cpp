@@ -1,0 +1,95 @@
+// frame_from_buffers: camera SDK buffers to the library's BGR + millimetre frame.
+
+#include "handseg/core/frame_buffers.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace handseg {
+namespace {
+
+std::size_t checked_stride(std::size_t stride, int width, std::size_t pixel_bytes, const std::string& what,
+                           const char* image) {
+  const std::size_t row = static_cast<std::size_t>(width) * pixel_bytes;
+  if (stride == 0) return row;
+  if (stride < row)
+    detail::fail(what, ": the ", image, " stride of ", stride, " bytes is shorter than a row (", width, " pixels of ",
+                 pixel_bytes, " bytes)");
+  return stride;
+}
+
+// Whole millimetres of a depth in metres; 0 (invalid) for NaN, infinity, <= 0 and beyond 16 bits.
+std::uint16_t millimetres(double metres) {
+  if (!(metres > 0.0) || !std::isfinite(metres)) return 0;
+  const double mm = std::round(metres * 1000.0);
+  return mm > std::numeric_limits<std::uint16_t>::max() ? 0 : static_cast<std::uint16_t>(mm);
+}
+
+cv::Mat bgr_of(const ColorBuffer& c, const std::string& what) {
+  const int channels = c.format == ColorFormat::Bgr8 || c.format == ColorFormat::Rgb8 ? 3 : 4;
+  const std::size_t stride = checked_stride(c.stride_bytes, c.width, static_cast<std::size_t>(channels), what, "color");
+  const cv::Mat view(c.height, c.width, CV_8UC(channels), const_cast<void*>(c.data), stride);
+  cv::Mat bgr;
+  switch (c.format) {
+    case ColorFormat::Bgr8: return view;  // the library's layout: no copy
+    case ColorFormat::Rgb8: cv::cvtColor(view, bgr, cv::COLOR_RGB2BGR); break;
+    case ColorFormat::Bgra8: cv::cvtColor(view, bgr, cv::COLOR_BGRA2BGR); break;
+    case ColorFormat::Rgba8: cv::cvtColor(view, bgr, cv::COLOR_RGBA2BGR); break;
+  }
+  return bgr;
+}
+
+cv::Mat millimetres_of(const DepthBuffer& d, const std::string& what) {
+  if (d.format == DepthFormat::F32Metres) {
+    const std::size_t stride = checked_stride(d.stride_bytes, d.width, sizeof(float), what, "depth");
+    cv::Mat mm(d.height, d.width, CV_16UC1);
+    for (int y = 0; y < d.height; ++y) {
+      const auto* row = reinterpret_cast<const float*>(static_cast<const unsigned char*>(d.data) + y * stride);
+      auto* out = mm.ptr<std::uint16_t>(y);
+      for (int x = 0; x < d.width; ++x) out[x] = millimetres(static_cast<double>(row[x]));
+    }
+    return mm;
+  }
+  if (!(d.metres_per_unit > 0.0) || !std::isfinite(d.metres_per_unit))
+    detail::fail(what, ": the depth scale must be a positive number of metres per unit; got ", d.metres_per_unit);
+  const std::size_t stride = checked_stride(d.stride_bytes, d.width, sizeof(std::uint16_t), what, "depth");
+  const cv::Mat view(d.height, d.width, CV_16UC1, const_cast<void*>(d.data), stride);
+  // Millimetres already: no copy. SDKs hand the scale over as a float (RealSense's 0.001f is
+  // 0.0010000000475), which converts every 16-bit value to the same millimetres.
+  if (std::abs(d.metres_per_unit - 0.001) < 1e-9) return view;
+  cv::Mat mm(d.height, d.width, CV_16UC1);
+  for (int y = 0; y < d.height; ++y) {
+    const auto* row = view.ptr<std::uint16_t>(y);
+    auto* out = mm.ptr<std::uint16_t>(y);
+    for (int x = 0; x < d.width; ++x) out[x] = row[x] == 0 ? 0 : millimetres(row[x] * d.metres_per_unit);
+  }
+  return mm;
+}
+
+}  // namespace
+
+Frame frame_from_buffers(const ColorBuffer& color, const DepthBuffer& depth, const Intrinsics& intrinsics,
+                         const std::string& what) {
+  if (color.data == nullptr) detail::fail(what, ": the color buffer is null");
+  if (depth.data == nullptr) detail::fail(what, ": the depth buffer is null");
+  if (color.width <= 0 || color.height <= 0)
+    detail::fail(what, ": the color image's size ", color.width, "x", color.height, " is not positive");
+  if (depth.width != color.width || depth.height != color.height)
+    detail::fail(what, ": color is ", color.width, "x", color.height, " but depth is ", depth.width, "x", depth.height,
+                 " (depth must be registered to the color image, same size)");
+  if (!depth.registered_to_color)
+    detail::fail(what, ": the depth is not registered to the color image; align it to the color camera first "
+                       "(RealSense rs2::align, Azure Kinect's transformation, OAK-D's setDepthAlign; docs/camera-sdks.md) "
+                       "and set registered_to_color");
+  Frame frame;
+  frame.color = bgr_of(color, what);
+  frame.depth = millimetres_of(depth, what);
+  frame.intrinsics = intrinsics;
+  validate(frame, what);
+  return frame;
+}
+
+}  // namespace handseg
