@@ -20,6 +20,8 @@ set(HANDSEG_WITH_OPENNI2 AUTO CACHE STRING "Build the OpenNI2 camera component: 
 set_property(CACHE HANDSEG_WITH_OPENNI2 PROPERTY STRINGS AUTO ON OFF)
 set(HANDSEG_WITH_FFTW AUTO CACHE STRING "Gabor DFTs by FFTW (GPL-2+) instead of OpenCV's cv::dft: AUTO (when libfftw3-dev is found), ON, OFF")
 set_property(CACHE HANDSEG_WITH_FFTW PROPERTY STRINGS AUTO ON OFF)
+set(HANDSEG_WITH_PYTHON AUTO CACHE STRING "Build the Python module: AUTO (when pybind11-dev is found), ON, OFF")
+set_property(CACHE HANDSEG_WITH_PYTHON PROPERTY STRINGS AUTO ON OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -141,6 +143,27 @@ endif()
 if(HANDSEG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# The optional Python module (docs/python.md), with pybind11 from Debian's pybind11-dev.
+set(HANDSEG_HAS_PYTHON OFF)
+if(NOT HANDSEG_WITH_PYTHON STREQUAL "OFF")
+  set(PYBIND11_FINDPYTHON ON)  # CMake's FindPython, for Python_EXECUTABLE below
+  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)  # Debian's, where python3-numpy and python3-sklearn live
+  endif()
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(pybind11_FOUND)
+    set(HANDSEG_HAS_PYTHON ON)
+  elseif(HANDSEG_WITH_PYTHON STREQUAL "ON")
+    message(FATAL_ERROR "handseg: HANDSEG_WITH_PYTHON=ON but pybind11 is not found (apt-get install pybind11-dev python3-dev)")
+  endif()
+endif()
+if(HANDSEG_HAS_PYTHON)
+  add_subdirectory(python)
+  message(STATUS "handseg: building the Python module for ${Python_EXECUTABLE}")
+else()
+  message(STATUS "handseg: Python module not built (HANDSEG_WITH_PYTHON=${HANDSEG_WITH_PYTHON}); it needs pybind11-dev")
 endif()
 
 if(HANDSEG_BUILD_EXAMPLES)

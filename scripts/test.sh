@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian 12 machine and runs every test: the Release build with warnings as
-# errors, an AddressSanitizer + UBSan build, and two consumer projects (find_package and
+# errors (with the Python module and its tests), an AddressSanitizer + UBSan build, and two
+# consumer projects (find_package and
 # add_subdirectory). Usage: bash scripts/test.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,7 +12,7 @@ bash scripts/install-dependencies.sh
 
 echo "== Release build (warnings are errors) =="
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DHANDSEG_WARNINGS_AS_ERRORS=ON -DHANDSEG_WITH_OPENNI2=ON \
-  -DHANDSEG_WITH_FFTW=ON -DCMAKE_INSTALL_PREFIX="$root/build/install" >/dev/null
+  -DHANDSEG_WITH_FFTW=ON -DHANDSEG_WITH_PYTHON=ON -DCMAKE_INSTALL_PREFIX="$root/build/install" >/dev/null
 cmake --build build/release -j "$jobs"
 ctest --test-dir build/release --output-on-failure -j "$jobs"
 
@@ -24,6 +25,9 @@ cmake --build build/consumer-installed
 ./build/consumer-installed/consumer_openni2
 oni="$root/../shared/data/oni/Captured.oni"
 if [ -f "$oni" ]; then ./build/consumer-installed/consumer_openni2 "$oni"; else echo "real recording not found at $oni: skipped"; fi
+python_dir=$(/usr/bin/python3 -c 'import sys; print(f"lib/python{sys.version_info[0]}.{sys.version_info[1]}/dist-packages")')
+PYTHONPATH="$root/build/install/$python_dir" /usr/bin/python3 -c \
+  'import handseg; s = handseg.Segmenter(); print("installed Python module:", handseg.__file__, "default model of", s.trees, "trees")'
 cmake -S tests/consumer/subdirectory -B build/consumer-subdirectory -G Ninja \
   -DHANDSEG_SOURCE_DIR="$root" >/dev/null
 cmake --build build/consumer-subdirectory
@@ -34,7 +38,7 @@ cmake --build build/consumer-subdirectory
 # without them, and tests OpenCV's transform for the Gabor bank.
 echo "== clang, AddressSanitizer + UndefinedBehaviorSanitizer build (warnings are errors), without OpenNI2 and FFTW =="
 CC=clang CXX=clang++ cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHANDSEG_SANITIZE=ON \
-  -DHANDSEG_WARNINGS_AS_ERRORS=ON -DHANDSEG_WITH_OPENNI2=OFF -DHANDSEG_WITH_FFTW=OFF \
+  -DHANDSEG_WARNINGS_AS_ERRORS=ON -DHANDSEG_WITH_OPENNI2=OFF -DHANDSEG_WITH_FFTW=OFF -DHANDSEG_WITH_PYTHON=OFF \
   -DHANDSEG_BUILD_BENCHMARKS=OFF -DHANDSEG_BUILD_EXAMPLES=OFF >/dev/null
 cmake --build build/sanitize -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \

@@ -1,0 +1,110 @@
+// handseg.Frame: a frame from numpy arrays, viewed without copying where the layout allows.
+
+#include <pybind11/stl.h>
+
+#include <optional>
+#include <string>
+
+#include "bindings.hpp"
+#include "handseg/core/frame_buffers.hpp"
+
+namespace handseg::python {
+namespace {
+
+ColorFormat color_format(const std::string& order) {
+  if (order == "bgr") return ColorFormat::Bgr8;
+  if (order == "rgb") return ColorFormat::Rgb8;
+  if (order == "bgra") return ColorFormat::Bgra8;
+  if (order == "rgba") return ColorFormat::Rgba8;
+  throw Error("color_order must be 'bgr', 'rgb', 'bgra' or 'rgba'; got '" + order + "'");
+}
+
+std::string shape_of(const py::array& a) {
+  std::string out = "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) out += (i ? ", " : "") + std::to_string(a.shape(i));
+  return out + ")";
+}
+
+// Pixels must be packed within a row (any row stride is fine); other layouts are copied once.
+py::array row_strided(py::array a, std::size_t pixel_bytes) {
+  const bool packed = a.ndim() >= 2 && a.strides(0) > 0 && a.strides(1) == static_cast<py::ssize_t>(pixel_bytes) &&
+                      (a.ndim() == 2 || a.strides(2) == static_cast<py::ssize_t>(a.itemsize()));
+  if (packed) return a;
+  return py::module_::import("numpy").attr("ascontiguousarray")(a);
+}
+
+PyFrame make_frame(py::array color, py::array depth, std::optional<double> fx, std::optional<double> fy,
+                   std::optional<double> cx, std::optional<double> cy, const std::string& color_order,
+                   double depth_scale) {
+  const ColorFormat format = color_format(color_order);
+  const int channels = format == ColorFormat::Bgr8 || format == ColorFormat::Rgb8 ? 3 : 4;
+  if (color.ndim() != 3 || color.shape(2) != channels || !color.dtype().is(py::dtype::of<std::uint8_t>()))
+    throw Error("color must be an H x W x " + std::to_string(channels) + " uint8 array for color_order '" +
+                color_order + "'; got shape " + shape_of(color) + " of " + std::string(py::str(color.dtype())));
+  const bool metres = depth.dtype().is(py::dtype::of<float>());
+  if (depth.ndim() != 2 || !(metres || depth.dtype().is(py::dtype::of<std::uint16_t>())))
+    throw Error("depth must be an H x W uint16 array (units of depth_scale metres) or float32 array (metres); got " +
+                std::to_string(depth.ndim()) + " dimensions of " + std::string(py::str(depth.dtype())));
+  color = row_strided(color, static_cast<std::size_t>(channels));
+  depth = row_strided(depth, static_cast<std::size_t>(depth.itemsize()));
+  ColorBuffer c;
+  c.data = color.data();
+  c.width = static_cast<int>(color.shape(1));
+  c.height = static_cast<int>(color.shape(0));
+  c.stride_bytes = static_cast<std::size_t>(color.strides(0));
+  c.format = format;
+  DepthBuffer d;
+  d.data = depth.data();
+  d.width = static_cast<int>(depth.shape(1));
+  d.height = static_cast<int>(depth.shape(0));
+  d.stride_bytes = static_cast<std::size_t>(depth.strides(0));
+  d.format = metres ? DepthFormat::F32Metres : DepthFormat::U16;
+  d.metres_per_unit = depth_scale;
+  d.registered_to_color = true;  // documented: numpy frames must be registered
+  Intrinsics k;
+  if (fx) {
+    k.fx = *fx;
+    k.fy = fy.value_or(*fx);
+  } else if (fy) {
+    throw Error("give fx with fy");
+  }
+  k.cx = cx.value_or(-1.0);
+  k.cy = cy.value_or(-1.0);
+  PyFrame out{frame_from_buffers(c, d, k, "frame"), py::none(), py::none()};
+  // Keep what the frame views alive; converted images own their pixels.
+  if (out.frame.color.data == c.data) out.color_owner = color;
+  if (out.frame.depth.data == d.data) out.depth_owner = depth;
+  return out;
+}
+
+}  // namespace
+
+void bind_frames(py::module_& m) {
+  py::class_<PyFrame>(m, "Frame", R"doc(
+An RGB-D frame: color, depth registered to it, and the color camera's focal length.
+
+Frame(color, depth, fx=None, fy=None, cx=None, cy=None, *, color_order, depth_scale=0.001)
+
+color: H x W x 3 (or x 4 for 'bgra'/'rgba') uint8 array; color_order says which: 'bgr' (OpenCV),
+       'rgb' (PIL, matplotlib, most SDKs), 'bgra', 'rgba'.
+depth: H x W uint16 in units of depth_scale metres (0.001: millimetres; 0 invalid), or float32
+       in metres (NaN, inf and <= 0 invalid). Must be registered to the color image.
+fx, fy: focal length in pixels (fy defaults to fx); needed by models that read depth.
+BGR color and millimetre depth are viewed without copying; other layouts are converted.)doc")
+      .def(py::init(&make_frame), py::arg("color"), py::arg("depth"), py::arg("fx") = py::none(),
+           py::arg("fy") = py::none(), py::arg("cx") = py::none(), py::arg("cy") = py::none(), py::kw_only(),
+           py::arg("color_order"), py::arg("depth_scale") = 0.001)
+      .def_property_readonly("color", [](py::object self) { return to_numpy(self.cast<const PyFrame&>().frame.color, self); },
+                             "the color image as the library holds it: H x W x 3 uint8, BGR")
+      .def_property_readonly("depth", [](py::object self) { return to_numpy(self.cast<const PyFrame&>().frame.depth, self); },
+                             "the depth as the library holds it: H x W uint16 millimetres, 0 invalid")
+      .def_property_readonly("shape", [](const PyFrame& f) { return py::make_tuple(f.frame.rows(), f.frame.cols()); })
+      .def_property_readonly("fx", [](const PyFrame& f) { return f.frame.intrinsics.fx; })
+      .def_property_readonly("fy", [](const PyFrame& f) { return f.frame.intrinsics.fy; })
+      .def("__repr__", [](const PyFrame& f) {
+        return "<handseg.Frame " + std::to_string(f.frame.cols()) + "x" + std::to_string(f.frame.rows()) +
+               " fx=" + std::to_string(f.frame.intrinsics.fx) + ">";
+      });
+}
+
+}  // namespace handseg::python

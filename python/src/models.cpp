@@ -1,0 +1,171 @@
+// handseg.Model, load_model, Segmenter and the features of a frame's pixels.
+
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bindings.hpp"
+#include "handseg/io/default_model.hpp"
+#include "handseg/io/model_file.hpp"
+#include "handseg/segment/segmenter.hpp"
+
+namespace handseg::python {
+namespace {
+
+std::optional<cv::Rect> roi_of(const std::optional<std::tuple<int, int, int, int>>& roi) {
+  if (!roi) return std::nullopt;
+  const auto [x, y, w, h] = *roi;
+  return cv::Rect(x, y, w, h);
+}
+
+// The Segmenter with a pool of workspaces, so that calls from several Python threads (the GIL
+// released) each get their own buffers and one thread's calls reuse them frame after frame.
+class PySegmenter {
+ public:
+  PySegmenter(Model model, int threads) : segmenter_(std::move(model), threads) {}
+
+  const Segmenter& segmenter() const { return segmenter_; }
+
+  template <class F>
+  cv::Mat with_workspace(F&& f) {
+    std::unique_ptr<Segmenter::Workspace> w;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      if (!free_.empty()) {
+        w = std::move(free_.back());
+        free_.pop_back();
+      }
+    }
+    if (!w) w = std::make_unique<Segmenter::Workspace>();
+    cv::Mat out;
+    {
+      py::gil_scoped_release release;
+      out = f(*w);
+    }
+    const std::lock_guard<std::mutex> lock(mutex_);
+    free_.push_back(std::move(w));
+    return out;
+  }
+
+ private:
+  Segmenter segmenter_;
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<Segmenter::Workspace>> free_;
+};
+
+using Roi = std::optional<std::tuple<int, int, int, int>>;
+
+py::array_t<float> feature_values(const Model& model, const PyFrame& f, py::array_t<int, py::array::c_style | py::array::forcecast> pixels) {
+  if (pixels.ndim() != 2 || pixels.shape(1) != 2)
+    throw Error("pixels must be an N x 2 array of (x, y) pixel coordinates");
+  const HandFeatures set = model.features.hand_features();
+  std::vector<Pixel> points;
+  for (py::ssize_t i = 0; i < pixels.shape(0); ++i) {
+    const Pixel p(pixels.at(i, 0), pixels.at(i, 1));
+    if (p.x < 0 || p.y < 0 || p.x >= f.frame.cols() || p.y >= f.frame.rows())
+      throw Error("pixel (" + std::to_string(p.x) + ", " + std::to_string(p.y) + ") is outside the " +
+                  std::to_string(f.frame.cols()) + "x" + std::to_string(f.frame.rows()) + " frame");
+    points.push_back(p);
+  }
+  std::vector<float> values(model.selected.size() * points.size());
+  {
+    py::gil_scoped_release release;
+    PreparedFrame prepared;
+    set.prepare(f.frame, set.planes_needed(model.selected), prepared, 0, "frame");
+    auto descriptors = set.descriptors(model.selected);
+    if (model.uses_depth())
+      descriptors = depth_probes_for_camera(descriptors, f.frame.intrinsics, model.features.reference_focal_px, "frame");
+    HandFeatures::extract(prepared, descriptors, points, values.data(), points.size());
+  }
+  // Column-major from the library to the N x F rows numpy users expect.
+  py::array_t<float> out({static_cast<py::ssize_t>(points.size()), static_cast<py::ssize_t>(model.selected.size())});
+  auto o = out.mutable_unchecked<2>();
+  for (std::size_t j = 0; j < model.selected.size(); ++j)
+    for (std::size_t p = 0; p < points.size(); ++p) o(static_cast<py::ssize_t>(p), static_cast<py::ssize_t>(j)) = values[j * points.size() + p];
+  return out;
+}
+
+}  // namespace
+
+void bind_models(py::module_& m) {
+  py::class_<Model>(m, "Model", "A trained model: its features, forest, chosen thresholds and importance.")
+      .def_property_readonly("kind", [](const Model& model) {
+        return model.features.kind == FeatureSpace::Kind::Hand ? "hand" : "tabular";
+      }, "'hand' for a model of RGB-D frames, 'tabular' for one trained on a table")
+      .def_property_readonly("threshold", [](const Model& model) -> py::object {
+        return model.skin_threshold < 0 ? py::object(py::none()) : py::int_(model.skin_threshold);
+      }, "the chosen threshold: votes > threshold is skin (None when not chosen)")
+      .def_property_readonly("filtered_threshold", [](const Model& model) -> py::object {
+        return model.filtered_skin_threshold < 0 ? py::object(py::none()) : py::int_(model.filtered_skin_threshold);
+      }, "the chosen threshold after the post-filter (None when not chosen)")
+      .def_property_readonly("trees", [](const Model& model) { return model.forest.tree_count(); })
+      .def_property_readonly("nodes", [](const Model& model) { return model.forest.node_count(); })
+      .def_property_readonly("uses_depth", &Model::uses_depth)
+      .def_property_readonly("oob_accuracy", [](const Model& model) { return model.training.oob_accuracy; },
+                             "the out-of-bag accuracy of the majority vote, measured in training")
+      .def_property_readonly("feature_names", [](const Model& model) {
+        std::vector<std::string> names;
+        for (auto i : model.selected) names.push_back(model.features.name(i));
+        return names;
+      }, "the name of each forest column, in order")
+      .def_property_readonly("importance", [](const Model& model) -> py::object {
+        if (model.importance.empty()) return py::none();
+        return py::array_t<double>(static_cast<py::ssize_t>(model.importance.normalized.size()),
+                                   model.importance.normalized.data());
+      }, "the out-of-bag permutation importance (2.20) per forest column, or None")
+      .def("to_bytes", [](const Model& model) { return py::bytes(serialize_model(model)); })
+      .def_static("from_bytes", [](py::bytes b) { return deserialize_model(std::string(b), "bytes"); })
+      .def("save", [](const Model& model, const std::string& path) { save_model(model, path); }, py::arg("path"),
+           "writes the model file (to a temporary name, then renamed)")
+      .def("describe", [](const Model& model) { return describe_model(model); })
+      .def("feature_values", &feature_values, py::arg("frame"), py::arg("pixels"),
+           "the values of the forest's columns at pixels (N x 2 of x, y): N x F float32")
+      .def(py::pickle([](const Model& model) { return py::bytes(serialize_model(model)); },
+                      [](py::bytes b) { return deserialize_model(std::string(b), "pickle"); }));
+
+  m.def("load_model", [](std::optional<std::string> path) {
+    py::gil_scoped_release release;
+    return path ? load_model(*path) : load_default_model();
+  }, py::arg("path") = py::none(), "loads a model file; without a path, the installed default model");
+  m.def("default_model_path", []() { return default_model_path().string(); },
+        "where the default model is (HANDSEG_DEFAULT_MODEL, the installed one, the source tree's)");
+
+  py::class_<PySegmenter>(m, "Segmenter", R"doc(
+Segments frames with a model. Segmenter(model=None, threads=0): without a model, the default
+model; threads=0 uses every core. Calls release the GIL and may come from several threads.)doc")
+      .def(py::init([](std::optional<Model> model, int threads) {
+        return std::make_unique<PySegmenter>(model ? std::move(*model) : load_default_model(), threads);
+      }), py::arg("model") = py::none(), py::arg("threads") = 0)
+      .def_property_readonly("trees", [](const PySegmenter& s) { return s.segmenter().trees(); })
+      .def_property_readonly("model", [](const PySegmenter& s) { return s.segmenter().model(); })
+      .def("votes", [](PySegmenter& s, const PyFrame& f, const Roi& roi) {
+        return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) { return s.segmenter().votes(f.frame, w, roi_of(roi)); }));
+      }, py::arg("frame"), py::arg("roi") = py::none(),
+           "votes per pixel (H x W uint8, 0..trees); roi=(x, y, w, h) segments only that rectangle")
+      .def("mask", [](PySegmenter& s, const PyFrame& f, std::optional<int> threshold, const Roi& roi) {
+        return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) {
+          return s.segmenter().mask(f.frame, w, roi_of(roi), threshold.value_or(-1));
+        }));
+      }, py::arg("frame"), py::arg("threshold") = py::none(), py::arg("roi") = py::none(),
+           "255 where votes > threshold (default: the model's chosen one), else 0 (H x W uint8)")
+      .def("probabilities", [](PySegmenter& s, const PyFrame& f, const Roi& roi) {
+        const int trees = s.segmenter().trees();
+        return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) {
+          cv::Mat p;
+          s.segmenter().votes(f.frame, w, roi_of(roi)).convertTo(p, CV_32F, 1.0 / trees);
+          return p;
+        }));
+      }, py::arg("frame"), py::arg("roi") = py::none(), "votes / trees (H x W float32)")
+      .def("filtered", [](PySegmenter& s, const PyFrame& f, py::array_t<std::uint8_t, py::array::c_style> votes) {
+        if (votes.ndim() != 2 || votes.shape(0) != f.frame.rows() || votes.shape(1) != f.frame.cols())
+          throw Error("votes must be the frame's H x W uint8 votes");
+        const cv::Mat v(f.frame.rows(), f.frame.cols(), CV_8U, const_cast<std::uint8_t*>(votes.data()));
+        return to_numpy(s.with_workspace([&](Segmenter::Workspace&) { return s.segmenter().filtered(f.frame, v); }));
+      }, py::arg("frame"), py::arg("votes"), "the post-filtered votes (§4.4; compare with model.filtered_threshold)");
+}
+
+}  // namespace handseg::python

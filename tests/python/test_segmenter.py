@@ -1,0 +1,93 @@
+"""handseg.Segmenter from Python against the library's own tool on the same frame."""
+
+import pathlib
+import subprocess
+import threading
+
+import cv2
+import numpy as np
+import pytest
+
+import handseg
+
+
+@pytest.fixture(scope="module")
+def segmenter():
+    return handseg.Segmenter(threads=2)
+
+
+def test_the_mask_equals_the_tools_mask_for_the_same_frame(scene, cli, segmenter, tmp_path):
+    color, depth, focal, color_path, depth_path = scene
+    subprocess.run([cli, "segment", str(color_path), str(depth_path), "--focal", str(focal), "--out", str(tmp_path)],
+                   check=True, capture_output=True)
+    tool_mask = cv2.imread(str(next(tmp_path.glob("*_mask.png"))), cv2.IMREAD_UNCHANGED)
+    mask = segmenter.mask(handseg.Frame(color, depth, fx=focal, color_order="bgr"))
+    assert mask.dtype == np.uint8 and mask.shape == depth.shape
+    assert np.count_nonzero(mask) > 0, "a test that can fail: the default model marks part of the hand"
+    np.testing.assert_array_equal(mask, tool_mask)
+
+
+def test_votes_mask_and_probabilities_agree(scene, segmenter):
+    color, depth, focal, _, _ = scene
+    frame = handseg.Frame(color, depth, fx=focal, color_order="bgr")
+    votes = segmenter.votes(frame)
+    threshold = segmenter.model.threshold
+    assert votes.max() <= segmenter.trees and np.count_nonzero(votes) > 0
+    np.testing.assert_array_equal(segmenter.mask(frame), np.where(votes > threshold, 255, 0).astype(np.uint8))
+    np.testing.assert_array_equal(segmenter.mask(frame, threshold=10), np.where(votes > 10, 255, 0).astype(np.uint8))
+    np.testing.assert_allclose(segmenter.probabilities(frame), votes / np.float32(segmenter.trees), rtol=1e-6)
+    roi = (40, 30, 60, 50)
+    roi_votes = segmenter.votes(frame, roi=roi)
+    assert np.count_nonzero(roi_votes[:30]) == 0 and np.count_nonzero(roi_votes[:, :40]) == 0
+    np.testing.assert_array_equal(roi_votes[30:80, 40:100], votes[30:80, 40:100])
+
+
+def test_threads_calling_one_segmenter_get_the_same_votes(scene, segmenter):
+    color, depth, focal, _, _ = scene
+    frame = handseg.Frame(color, depth, fx=focal, color_order="bgr")
+    expected = segmenter.votes(frame)
+    results = [None] * 4
+
+    def run(i):
+        results[i] = segmenter.votes(frame)
+
+    threads = [threading.Thread(target=run, args=(i,)) for i in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for r in results:
+        np.testing.assert_array_equal(r, expected)
+
+
+def test_feature_values_are_the_models_columns(scene, segmenter):
+    color, depth, focal, _, _ = scene
+    frame = handseg.Frame(color, depth, fx=focal, color_order="bgr")
+    model = segmenter.model
+    values = model.feature_values(frame, np.array([[80, 60], [10, 5]]))
+    assert values.shape == (2, len(model.feature_names)) and values.dtype == np.float32
+    # A color feature of the thesis's layout (3.21) is the pixel's own value: R of RGB at (0, 0).
+    names = model.feature_names
+    if "RGB R (0,0)" in names:
+        assert values[0, names.index("RGB R (0,0)")] == pytest.approx(color[60, 80, 2])
+    with pytest.raises(handseg.Error, match=r"pixel \(200, 5\) is outside the 160x120 frame"):
+        model.feature_values(frame, np.array([[200, 5]]))
+
+
+def test_a_depth_model_needs_the_focal_length(scene, segmenter):
+    color, depth, _, _, _ = scene
+    with pytest.raises(handseg.Error, match="focal length is unknown"):
+        segmenter.votes(handseg.Frame(color, depth, color_order="bgr"))
+
+
+def test_models_load_save_and_pickle(tmp_path, segmenter):
+    import pickle
+    model = handseg.load_model()
+    assert pathlib.Path(handseg.default_model_path()).exists()
+    assert model.kind == "hand" and model.uses_depth and model.trees == segmenter.trees
+    path = tmp_path / "copy.model"
+    model.save(str(path))
+    assert handseg.load_model(str(path)).to_bytes() == model.to_bytes()
+    assert pickle.loads(pickle.dumps(model)).to_bytes() == model.to_bytes()
+    with pytest.raises(handseg.Error, match="missing.model"):
+        handseg.load_model(str(tmp_path / "missing.model"))
