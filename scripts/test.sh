@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian 12 machine and runs every test: the Release build with warnings as
-# errors (with the Python module and its tests), an AddressSanitizer + UBSan build, and two
-# consumer projects (find_package and
-# add_subdirectory). Usage: bash scripts/test.sh
+# errors (with the Python module and its tests), an AddressSanitizer + UBSan build, and the
+# consumer projects (find_package, add_subdirectory, pkg-config). Usage: bash scripts/test.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -28,6 +27,12 @@ if [ -f "$oni" ]; then ./build/consumer-installed/consumer_openni2 "$oni"; else 
 python_dir=$(/usr/bin/python3 -c 'import sys; print(f"lib/python{sys.version_info[0]}.{sys.version_info[1]}/dist-packages")')
 PYTHONPATH="$root/build/install/$python_dir" /usr/bin/python3 -c \
   'import handseg; s = handseg.Segmenter(); print("installed Python module:", handseg.__file__, "default model of", s.trees, "trees")'
+# pkg-config users: the same consumers, compiled and linked by the flags handseg.pc gives.
+export PKG_CONFIG_PATH="$root/build/install/lib/pkgconfig${PKG_CONFIG_PATH:+:$PKG_CONFIG_PATH}"
+g++ tests/consumer/consumer.cpp -o build/consumer-pkgconfig $(pkg-config --cflags --libs handseg)
+./build/consumer-pkgconfig
+g++ tests/consumer/consumer_openni2.cpp -o build/consumer-pkgconfig-openni2 $(pkg-config --cflags --libs handseg-openni2)
+./build/consumer-pkgconfig-openni2
 cmake -S tests/consumer/subdirectory -B build/consumer-subdirectory -G Ninja \
   -DHANDSEG_SOURCE_DIR="$root" >/dev/null
 cmake --build build/consumer-subdirectory
