@@ -51,6 +51,7 @@ endif()
 add_library(handseg
   src/atomic_file.cpp
   src/core/frame_buffers.cpp
+  src/core/thread_pool.cpp
   src/forest_trainer.cpp
   src/simd_tile_walk.cpp
   src/simd_walk.cpp

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(handseg_tests
   core/atomic_file_test.cpp
   core/frame_buffers_test.cpp
+  core/thread_pool_test.cpp
   core/random_test.cpp
   features/color_space_test.cpp
   features/gabor_bank_test.cpp
