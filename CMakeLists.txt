@@ -52,6 +52,7 @@ add_library(handseg
   src/atomic_file.cpp
   src/core/frame_buffers.cpp
   src/core/thread_pool.cpp
+  src/core/huge_page_allocator.cpp
   src/forest_trainer.cpp
   src/simd_tile_walk.cpp
   src/simd_walk.cpp
@@ -84,8 +85,8 @@ set_target_properties(handseg PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAM
 target_include_directories(handseg PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(handseg PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs
-                                     Threads::Threads)
+target_link_libraries(handseg PUBLIC opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads
+                              PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)  # the scene generator's geometry only
 handseg_warnings(handseg)
 # The default model (docs/default-model.md): installed under share/handseg/models; a build that
 # is not installed finds it in the source tree.

@@ -38,15 +38,16 @@ TEST(LabSpace, XyzMatchesTableA2) {
       {1, 1, 1, 0.9505, 1.0000, 1.0888, 0.3127, 0.3290},
   };
   for (const Row& row : rows) {
-    const Eigen::Vector3d xyz = rgb_to_xyz(row.r, row.g, row.b);
-    EXPECT_NEAR(xyz.x(), row.X, 6e-5);
-    EXPECT_NEAR(xyz.y(), row.Y, 6e-5);
-    EXPECT_NEAR(xyz.z(), row.Z, 6e-5);
-    EXPECT_NEAR(xyz.x() / xyz.sum(), row.x, 6e-5);
-    EXPECT_NEAR(xyz.y() / xyz.sum(), row.y, 6e-5);
+    const ColorTriplet xyz = rgb_to_xyz(row.r, row.g, row.b);
+    const double sum = xyz[0] + xyz[1] + xyz[2];
+    EXPECT_NEAR(xyz[0], row.X, 6e-5);
+    EXPECT_NEAR(xyz[1], row.Y, 6e-5);
+    EXPECT_NEAR(xyz[2], row.Z, 6e-5);
+    EXPECT_NEAR(xyz[0] / sum, row.x, 6e-5);
+    EXPECT_NEAR(xyz[1] / sum, row.y, 6e-5);
   }
-  const Eigen::Vector3d black = rgb_to_xyz(0, 0, 0);
-  EXPECT_EQ(black.norm(), 0.0);
+  const ColorTriplet black = rgb_to_xyz(0, 0, 0);
+  EXPECT_EQ(black[0] + black[1] + black[2], 0.0);
 }
 
 TEST(LabSpace, KnownValuesAndLStarFromY) {

@@ -8,11 +8,11 @@
 #include <cstdlib>
 #include <new>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-
 namespace handseg::detail {
+
+/// Offers [p, p + bytes) to the kernel for transparent huge pages (madvise on Linux; nothing
+/// elsewhere). Advice only: without huge pages it is ordinary memory.
+void advise_huge_pages(void* p, std::size_t bytes) noexcept;
 
 template <class T>
 struct HugePageAllocator {
@@ -29,9 +29,7 @@ struct HugePageAllocator {
     if (bytes < kHugePage) return static_cast<T*>(::operator new(bytes));
     void* p = std::aligned_alloc(kHugePage, (bytes + kHugePage - 1) / kHugePage * kHugePage);
     if (!p) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    ::madvise(p, bytes, MADV_HUGEPAGE);  // advice only: without huge pages it is ordinary memory
-#endif
+    advise_huge_pages(p, bytes);
     return static_cast<T*>(p);
   }
   void deallocate(T* p, std::size_t n) noexcept {

@@ -3,7 +3,6 @@
 // Written out rather than taken from cv::cvtColor: OpenCV's 8-bit HSV quantises hue to 0..180
 // and its BGR2Lab applies sRGB gamma, while the thesis applies M_RGB to the stored values.
 
-#include <Eigen/Core>
 
 #include <algorithm>
 #include <array>
@@ -48,13 +47,14 @@ struct HsvSpace {
   }
 };
 
-/// CIEXYZ of linear RGB in [0, 1], by M_RGB of (2.7).
-inline Eigen::Vector3d rgb_to_xyz(double r, double g, double b) {
-  static const Eigen::Matrix3d m_rgb = (Eigen::Matrix3d() << 0.412453, 0.357580, 0.180423,  //
-                                        0.212671, 0.715160, 0.072169,                       //
-                                        0.019334, 0.119193, 0.950227)
-                                           .finished();
-  return m_rgb * Eigen::Vector3d(r, g, b);
+/// CIEXYZ of linear RGB in [0, 1], by M_RGB of (2.7): X, Y, Z in the triplet's three channels.
+/// The sums keep the order in which every existing model's CIELAB features were computed (Z
+/// adds its last two terms first), so the planes stay the same to the last bit for all 2^24
+/// colors and trained models keep their votes.
+inline ColorTriplet rgb_to_xyz(double r, double g, double b) {
+  return {0.412453 * r + 0.357580 * g + 0.180423 * b,  //
+          0.212671 * r + 0.715160 * g + 0.072169 * b,  //
+          0.019334 * r + (0.119193 * g + 0.950227 * b)};
 }
 
 /// CIELAB (2.7)-(2.9) without gamma, D65 white; L* uses f(Y/Yn) (the thesis's (2.9) prints
@@ -70,8 +70,8 @@ struct LabSpace {
   static double f(double c) { return c > epsilon ? std::cbrt(c) : (kappa * c + 16.0) / 116.0; }  // (2.8)
 
   static ColorTriplet convert(double r, double g, double b) {
-    const Eigen::Vector3d xyz = rgb_to_xyz(r, g, b);
-    const double fx = f(xyz.x() / white_x), fy = f(xyz.y() / white_y), fz = f(xyz.z() / white_z);
+    const ColorTriplet xyz = rgb_to_xyz(r, g, b);
+    const double fx = f(xyz[0] / white_x), fy = f(xyz[1] / white_y), fz = f(xyz[2] / white_z);
     return {116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz)};
   }
 };
