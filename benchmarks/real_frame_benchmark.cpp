@@ -9,6 +9,7 @@
 
 #include "handseg/io/default_model.hpp"
 #include "handseg/io/frame_io.hpp"
+#include "handseg/labeling/roi.hpp"
 #include "handseg/segment/segmenter.hpp"
 
 namespace handseg::bench {
@@ -55,6 +56,24 @@ void BM_RealFrameMask_DefaultModel(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(default_segmenter().mask(real_frame(), w));
 }
 BENCHMARK(BM_RealFrameMask_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Live tracking's step (§3.4): the votes of the thesis's 0.2 m RoI around the hand the default
+// model finds on the frame (the RoI of its mask), planes included.
+void BM_RealFrameVotesRoi_DefaultModel(benchmark::State& state) {
+  if (skip_without_frame(state)) return;
+  Segmenter::Workspace w;
+  const Frame& frame = real_frame();
+  const cv::Mat labelled = default_segmenter().mask(frame, w) / 255 * 128;  // 128 = skin, as labels
+  const auto roi = roi_from_mask(labelled, frame.depth, frame.intrinsics.fx);
+  if (!roi) {
+    state.SkipWithError("the default model finds no hand on the frame: no RoI");
+    return;
+  }
+  default_segmenter().votes(frame, w, roi->rect);
+  for (auto _ : state) benchmark::DoNotOptimize(default_segmenter().votes(frame, w, roi->rect));
+  state.counters["roi_pixels"] = roi->rect.area();
+}
+BENCHMARK(BM_RealFrameVotesRoi_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The segmenter's stages on the real frame: the planes alone.
 void BM_RealFramePlanes_DefaultModel(benchmark::State& state) {
