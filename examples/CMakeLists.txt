@@ -1,8 +1,13 @@
-foreach(example feature_planes train_and_segment segment_folder)
+foreach(example feature_planes train_and_segment segment_folder time_segmenter)
   add_executable(${example} ${example}.cpp)
   target_link_libraries(${example} PRIVATE handseg::handseg)
   handseg_warnings(${example})
 endforeach()
+# The same program unoptimised, as robot code built in Debug would be (docs/performance.md).
+add_executable(time_segmenter_O0 time_segmenter.cpp)
+target_link_libraries(time_segmenter_O0 PRIVATE handseg::handseg)
+target_compile_options(time_segmenter_O0 PRIVATE -O0)
+handseg_warnings(time_segmenter_O0)
 
 if(HANDSEG_BUILD_TESTS)
   # The examples run as tests, so that they keep working.
@@ -15,4 +20,10 @@ if(HANDSEG_BUILD_TESTS)
            COMMAND feature_planes ${example_out}/training/session0/frames/000000_color.png
                    ${example_out}/training/session0/frames/000000_depth.png ${example_out}/planes)
   set_tests_properties(example.feature_planes PROPERTIES DEPENDS example.train_and_segment)
+  foreach(build time_segmenter time_segmenter_O0)
+    add_test(NAME example.${build}
+             COMMAND ${build} ${example_out}/training/session0/frames/000000_color.png
+                     ${example_out}/training/session0/frames/000000_depth.png 525 2)
+    set_tests_properties(example.${build} PROPERTIES DEPENDS example.train_and_segment)
+  endforeach()
 endif()
