@@ -9,6 +9,6 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   ca-certificates cmake ninja-build g++ clang libclang-rt-14-dev make pkg-config \
   libopencv-dev libeigen3-dev libfftw3-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
-  libopenni2-dev \
+  libopenni2-dev libfreenect-dev libfreenect-bin \
   pybind11-dev python3-dev python3-numpy python3-opencv python3-pytest python3-sklearn python3-pandas >/dev/null
 echo "dependencies installed"

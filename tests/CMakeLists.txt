@@ -55,3 +55,23 @@ if(HANDSEG_SANITIZE)
 endif()
 handseg_warnings(handseg_tests)
 gtest_discover_tests(handseg_tests DISCOVERY_TIMEOUT 60)
+
+# The libfreenect grabber, played back through fakenect (Debian's libfreenect-bin) in place of
+# libfreenect, so that no Kinect is needed.
+if(TARGET handseg::freenect)
+  add_executable(handseg_freenect_tests camera/freenect_grabber_test.cpp)
+  target_include_directories(handseg_freenect_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(handseg_freenect_tests PRIVATE handseg::freenect GTest::gtest_main)
+  target_compile_definitions(handseg_freenect_tests PRIVATE HANDSEG_CLI="$<TARGET_FILE:handseg_cli>")
+  handseg_warnings(handseg_freenect_tests)
+  get_filename_component(freenect_dir "${FREENECT_LIBRARY}" DIRECTORY)
+  find_file(FAKENECT_LIBRARY libfreenect.so.0.5 PATHS "${freenect_dir}/fakenect" NO_DEFAULT_PATH)
+  if(FAKENECT_LIBRARY)
+    get_filename_component(fakenect_dir "${FAKENECT_LIBRARY}" DIRECTORY)
+    add_test(NAME freenect.fakenect_playback COMMAND handseg_freenect_tests)
+    set_tests_properties(freenect.fakenect_playback PROPERTIES
+      ENVIRONMENT "LD_LIBRARY_PATH=${fakenect_dir};HANDSEG_UNDER_FAKENECT=1")
+  else()
+    message(STATUS "handseg: fakenect not found (apt-get install libfreenect-bin): the freenect grabber's playback test is not run")
+  endif()
+endif()

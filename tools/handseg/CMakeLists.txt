@@ -25,6 +25,10 @@ if(TARGET handseg::openni2)
   target_link_libraries(handseg_images_cli PRIVATE handseg::openni2)
   target_compile_definitions(handseg_images_cli PRIVATE HANDSEG_HAS_OPENNI2)
 endif()
+if(TARGET handseg::freenect)
+  target_link_libraries(handseg_images_cli PRIVATE handseg::freenect)
+  target_compile_definitions(handseg_images_cli PRIVATE HANDSEG_HAS_FREENECT)
+endif()
 # A window for `handseg live`, where OpenCV has one (the library needs none). Videos are written
 # without OpenCV's videoio (mjpeg_avi_writer.hpp): it would load 101 more libraries at every start.
 find_package(OpenCV QUIET COMPONENTS highgui)

@@ -58,7 +58,7 @@ class KeyPresses {
 }  // namespace
 
 int run_capture(const std::vector<std::string>& args) {
-  Arguments a(args, {"keys", "no-label", "overwrite", "quiet", "synthetic", "device"});
+  Arguments a(args, {"keys", "no-label", "overwrite", "quiet", "synthetic", "device", "freenect"});
   std::vector<std::string> known = {"out", "every", "frames", "reference-captures", "skip", "keys",
                                     "no-label", "overwrite", "record", "quiet", "timeout"};
   for (const auto& o : frame_source_options()) known.push_back(o);

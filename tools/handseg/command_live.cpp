@@ -62,7 +62,7 @@ std::optional<cv::Rect> next_area(const cv::Mat& mask, const cv::Mat& depth, dou
 }  // namespace
 
 int run_live(const std::vector<std::string>& args) {
-  std::vector<std::string> flags = {"post-filter", "no-roi", "display", "no-display", "quiet", "synthetic", "device"};
+  std::vector<std::string> flags = {"post-filter", "no-roi", "display", "no-display", "quiet", "synthetic", "device", "freenect"};
   Arguments a(args, flags);
   std::vector<std::string> known = {"out", "video", "frames", "threshold", "post-filter", "no-roi", "display",
                                     "no-display", "threads", "quiet", "timeout", "full-every"};

@@ -7,11 +7,14 @@
 #ifdef HANDSEG_HAS_OPENNI2
 #include "handseg/camera/openni2_grabber.hpp"
 #endif
+#ifdef HANDSEG_HAS_FREENECT
+#include "handseg/camera/freenect_grabber.hpp"
+#endif
 
 namespace handseg::cli {
 
 const std::vector<std::string>& frame_source_options() {
-  static const std::vector<std::string> options = {"device", "oni", "folder", "synthetic", "synthetic-frames",
+  static const std::vector<std::string> options = {"device", "oni", "freenect", "folder", "synthetic", "synthetic-frames",
                                                    "seed", "mirror", "recording-mirrored", "recording-registered",
                                                    "width", "height", "fps"};
   return options;
@@ -34,9 +37,9 @@ std::optional<bool> yes_no(const Arguments& a, const std::string& name) {
 
 std::unique_ptr<Grabber> open_frame_source(const Arguments& a, const LogCallback& log, bool allow_folder) {
   int given = 0;
-  for (const char* o : {"device", "oni", "folder", "synthetic"}) given += a.has(o) ? 1 : 0;
+  for (const char* o : {"device", "oni", "freenect", "folder", "synthetic"}) given += a.has(o) ? 1 : 0;
   if (given != 1)
-    throw UsageError(std::string("give exactly one frame source: --device[=URI], --oni FILE, ") +
+    throw UsageError(std::string("give exactly one frame source: --device[=URI], --oni FILE, --freenect[=N], ") +
                      (allow_folder ? "--folder SESSION, " : "") + "or --synthetic");
   if (a.has("folder")) {
     if (!allow_folder) throw UsageError("--folder is not a capture source; use --oni, --device or --synthetic");
@@ -48,6 +51,20 @@ std::unique_ptr<Grabber> open_frame_source(const Arguments& a, const LogCallback
     scene.cols = static_cast<int>(a.integer("width", 640));
     return std::make_unique<SyntheticGrabber>(scene, static_cast<int>(a.integer("synthetic-frames", 30)),
                                               static_cast<std::uint64_t>(a.integer("seed", 1)));
+  }
+  if (a.has("freenect")) {
+#ifdef HANDSEG_HAS_FREENECT
+    FreenectOptions o;
+    const long long n = a.integer("freenect", 1);  // the n-th Kinect, from 1; alone: the first
+    if (n < 1) throw UsageError("--freenect=N counts Kinects from 1");
+    o.device_index = static_cast<int>(n - 1);
+    auto grabber = std::make_unique<FreenectGrabber>(o);
+    for (const std::string& note : grabber->notes()) log(LogLevel::Info, note);
+    return grabber;
+#else
+    throw Error("this handseg was built without libfreenect, so --freenect is not available; install "
+                "libfreenect-dev and build again (docs/cameras.md)");
+#endif
   }
 #ifdef HANDSEG_HAS_OPENNI2
   OpenNI2Options o;

@@ -89,6 +89,8 @@ importance and spread.
   "Frame source (exactly one):\n" \
   "  --device[=URI]        an OpenNI2 camera (Kinect v1, Xtion, Carmine, Orbbec); alone: the first found\n" \
   "  --oni FILE            an OpenNI .oni recording, read as fast as it is processed\n" \
+  "  --freenect[=N]        the N-th Kinect v1 (from 1; alone: the first) through libfreenect, without\n" \
+  "                        OpenNI2: registered depth; under fakenect (FAKENECT_PATH), its recording\n" \
   "  --synthetic           generated desk scenes (frame 0 without the hand); --synthetic-frames N (30),\n" \
   "                        --seed S (1), --width W --height H (640x480)\n" \
   "Camera and recording options:\n" \
