@@ -56,6 +56,7 @@ add_library(handseg
   src/core/thread_pool.cpp
   src/core/huge_page_allocator.cpp
   src/segment/segmenter.cpp
+  src/segment/hand_tracker.cpp
   src/forest_trainer.cpp
   src/simd_tile_walk.cpp
   src/simd_walk.cpp

@@ -22,5 +22,6 @@
 #include "handseg/pipeline/evaluate_model.hpp"
 #include "handseg/pipeline/train_model.hpp"
 #include "handseg/report/images.hpp"
+#include "handseg/segment/hand_tracker.hpp"
 #include "handseg/segment/segmenter.hpp"
 #include "handseg/synth/scene.hpp"

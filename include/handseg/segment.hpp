@@ -10,4 +10,5 @@
 #include "handseg/io/frame_io.hpp"
 #include "handseg/io/model_file.hpp"
 #include "handseg/labeling/roi.hpp"
+#include "handseg/segment/hand_tracker.hpp"
 #include "handseg/segment/segmenter.hpp"

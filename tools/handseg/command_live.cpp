@@ -21,7 +21,7 @@
 #include "handseg/io/dataset.hpp"
 #include "handseg/labeling/roi.hpp"
 #include "handseg/report/images.hpp"
-#include "handseg/segment/segmenter.hpp"
+#include "handseg/segment/hand_tracker.hpp"
 
 namespace handseg::cli {
 namespace {
@@ -35,28 +35,6 @@ bool display_available() {
 #else
   return false;
 #endif
-}
-
-// The area to segment next: the RoI of the previous mask's largest skin region, grown by half
-// its side so a moving hand stays inside; the whole frame when the hand was lost.
-std::optional<cv::Rect> next_area(const cv::Mat& mask, const cv::Mat& depth, double focal_length) {
-  if (mask.empty() || cv::countNonZero(mask) == 0) return std::nullopt;
-  // Only the largest skin region, the arm and hand: §3.4 starts at the lowest skin row and ends
-  // at the skin pixel farthest from it, so one false positive on a skin-colored object far from
-  // the hand would pull the RoI onto that object.
-  cv::Mat labels, stats, centroids;
-  const int regions = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
-  int largest = 1;
-  for (int i = 2; i < regions; ++i)
-    if (stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(largest, cv::CC_STAT_AREA)) largest = i;
-  cv::Mat coded(mask.size(), CV_8U, cv::Scalar(mask_value::non_skin));
-  coded.setTo(mask_value::skin, labels == largest);
-  const auto roi = roi_from_mask(coded, depth, focal_length);
-  if (!roi) return std::nullopt;
-  const cv::Rect r = roi->rect;
-  const int grow_x = r.width / 4, grow_y = r.height / 4;
-  return cv::Rect(r.x - grow_x, r.y - grow_y, r.width + 2 * grow_x, r.height + 2 * grow_y) &
-         cv::Rect(0, 0, mask.cols, mask.rows);
 }
 
 }  // namespace
@@ -85,13 +63,17 @@ int run_live(const std::vector<std::string>& args) {
   Terminal terminal(a.has("quiet"));
   const LogCallback log = terminal.log();
   std::unique_ptr<Grabber> grabber = open_frame_source(a, log, /*allow_folder=*/true);
-  const Segmenter segmenter(model, static_cast<int>(a.integer("threads", 0)));
-  Segmenter::Workspace workspace;
+  const auto segmenter_ptr = std::make_shared<const Segmenter>(model, static_cast<int>(a.integer("threads", 0)));
+  const Segmenter& segmenter = *segmenter_ptr;
+  HandTrackerOptions tracking;
+  tracking.threshold = threshold;
+  tracking.post_filter = post_filter;
+  tracking.track_roi = !a.has("no-roi");
+  tracking.full_every = static_cast<int>(full_every);
+  HandTracker tracker(segmenter_ptr, tracking);
   std::unique_ptr<MjpegAviWriter> video;  // written under a temporary name, renamed when complete
   log(LogLevel::Info, "segmenting " + grabber->description() + (display ? " (press q or Esc in the window to stop)" : ""));
 
-  cv::Mat previous_mask, previous_depth;
-  double previous_focal = 0;
   long long frames = 0, roi_frames = 0;
   double segment_seconds = 0, f1_sum = 0, roi_f1_sum = 0;
   long long scored = 0, roi_scored = 0;
@@ -103,13 +85,10 @@ int run_live(const std::vector<std::string>& args) {
     if (!g) break;
     const Frame& frame = g->frame;
     const auto t0 = Clock::now();
-    // The whole frame every `full_every` frames, so a hand that left the RoI is found again.
-    const bool whole = a.has("no-roi") || previous_mask.size() != frame.color.size() ||
-                       (full_every > 0 && frames % full_every == 0);
-    const std::optional<cv::Rect> area = whole ? std::nullopt : next_area(previous_mask, previous_depth, previous_focal);
-    cv::Mat votes = segmenter.votes(frame, workspace, area, grabber->description() + ", frame " + std::to_string(g->index));
-    if (post_filter) votes = segmenter.filtered(frame, votes, area);
-    const cv::Mat mask = votes > threshold;
+    const TrackedFrame tracked = tracker.track(frame, grabber->description() + ", frame " + std::to_string(g->index));
+    const cv::Mat& votes = tracked.votes;
+    const cv::Mat& mask = tracked.mask;
+    const std::optional<cv::Rect>& area = tracked.area;
     segment_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     roi_frames += area ? 1 : 0;
     if (!g->mask.empty()) {
@@ -122,9 +101,6 @@ int run_live(const std::vector<std::string>& args) {
         ++roi_scored;
       }
     }
-    previous_mask = mask;
-    previous_depth = frame.depth;
-    previous_focal = frame.intrinsics.fx;
     ++frames;
 
     cv::Mat view = tint_overlay(frame.color, mask);

@@ -1,0 +1,62 @@
+#pragma once
+// Segmenting a stream of frames, as a camera node does: each frame is segmented inside the
+// region of interest around the hand of the previous frame (§3.4 at run time), the whole frame
+// when there was none and every N-th frame. The logic of `handseg live` and of the ROS node,
+// free of any framework, so that another (a ROS 2 node) wraps it in a few lines.
+
+#include <opencv2/core.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "handseg/core/frame.hpp"
+#include "handseg/labeling/roi.hpp"
+#include "handseg/segment/segmenter.hpp"
+
+namespace handseg {
+
+struct HandTrackerOptions {
+  int threshold = -1;       // votes > threshold is hand; -1: the model's chosen one
+  bool post_filter = false; // the joint bilateral post-filter first (§4.4); then -1 takes its threshold
+  bool track_roi = true;    // segment the previous frame's hand RoI only
+  int full_every = 15;      // and the whole frame every N-th frame, to find a lost hand (0: never)
+};
+
+struct TrackedFrame {
+  cv::Mat votes;                 // CV_8U, 0..trees (post-filtered when asked); 0 outside `area`
+  cv::Mat mask;                  // CV_8U, 255 hand
+  std::optional<cv::Rect> area;  // what was segmented; nothing: the whole frame
+  std::optional<Roi> hand;       // the RoI (§3.4) of the largest hand region of `mask`, if any
+};
+
+/// One per stream (it keeps the previous frame's hand); not to be shared between threads.
+class HandTracker {
+ public:
+  /// Throws `Error` when the threshold is -1 and the model has none chosen.
+  explicit HandTracker(std::shared_ptr<const Segmenter> segmenter, HandTrackerOptions options = {});
+
+  /// Segments the next frame of the stream. `what` names it in error messages.
+  TrackedFrame track(const Frame& frame, const std::string& what = "frame");
+
+  /// Forgets the previous frame: the next one is segmented whole.
+  void reset();
+
+  const Segmenter& segmenter() const { return *segmenter_; }
+  int threshold() const { return threshold_; }
+
+ private:
+  std::shared_ptr<const Segmenter> segmenter_;
+  HandTrackerOptions options_;
+  int threshold_ = 0;
+  Segmenter::Workspace workspace_;
+  std::optional<Roi> previous_hand_;
+  cv::Size previous_size_;
+  long long frames_ = 0;
+};
+
+/// The RoI (§3.4) of the largest connected region of a 255-hand mask, with its depth; nothing
+/// when the mask is empty or the region has no valid depth.
+std::optional<Roi> hand_roi(const cv::Mat& mask, const cv::Mat& depth, double focal_length);
+
+}  // namespace handseg
