@@ -10,5 +10,6 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libopencv-dev libeigen3-dev libfftw3-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
   libopenni2-dev libfreenect-dev libfreenect-bin \
-  pybind11-dev python3-dev python3-numpy python3-opencv python3-pytest python3-sklearn python3-pandas >/dev/null
+  pybind11-dev python3-dev python3-numpy python3-opencv python3-pytest python3-sklearn python3-pandas \
+  ros-core-dev libroscpp-dev libsensor-msgs-dev libmessage-filters-dev libnodeletlib-dev libnodeletlib-tools >/dev/null
 echo "dependencies installed"

@@ -11,7 +11,7 @@ bash scripts/install-dependencies.sh
 
 echo "== Release build (warnings are errors) =="
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DHANDSEG_WARNINGS_AS_ERRORS=ON -DHANDSEG_WITH_OPENNI2=ON \
-  -DHANDSEG_WITH_FFTW=ON -DHANDSEG_WITH_PYTHON=ON -DHANDSEG_WITH_FREENECT=ON -DCMAKE_INSTALL_PREFIX="$root/build/install" >/dev/null
+  -DHANDSEG_WITH_FFTW=ON -DHANDSEG_WITH_PYTHON=ON -DHANDSEG_WITH_FREENECT=ON -DHANDSEG_WITH_ROS=ON -DCMAKE_INSTALL_PREFIX="$root/build/install" >/dev/null
 cmake --build build/release -j "$jobs"
 ctest --test-dir build/release --output-on-failure -j "$jobs"
 
@@ -42,11 +42,11 @@ cmake --build build/consumer-subdirectory
 ./build/consumer-subdirectory/consumer
 
 # Built with clang (the Release build is gcc's: the headers must build and link with both), and
-# without OpenNI2, libfreenect, FFTW and Python, which also shows that everything but the camera components works
+# without OpenNI2, libfreenect, FFTW, Python and ROS, which also shows that everything but the camera components works
 # without them, and tests OpenCV's transform for the Gabor bank.
-echo "== clang, AddressSanitizer + UndefinedBehaviorSanitizer build (warnings are errors), without OpenNI2, libfreenect, FFTW, Python =="
+echo "== clang, AddressSanitizer + UndefinedBehaviorSanitizer build (warnings are errors), without OpenNI2, libfreenect, FFTW, Python, ROS =="
 CC=clang CXX=clang++ cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHANDSEG_SANITIZE=ON \
-  -DHANDSEG_WARNINGS_AS_ERRORS=ON -DHANDSEG_WITH_OPENNI2=OFF -DHANDSEG_WITH_FFTW=OFF -DHANDSEG_WITH_PYTHON=OFF -DHANDSEG_WITH_FREENECT=OFF \
+  -DHANDSEG_WARNINGS_AS_ERRORS=ON -DHANDSEG_WITH_OPENNI2=OFF -DHANDSEG_WITH_FFTW=OFF -DHANDSEG_WITH_PYTHON=OFF -DHANDSEG_WITH_FREENECT=OFF -DHANDSEG_WITH_ROS=OFF \
   -DHANDSEG_BUILD_BENCHMARKS=OFF -DHANDSEG_BUILD_EXAMPLES=OFF >/dev/null
 cmake --build build/sanitize -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \

@@ -92,4 +92,18 @@ Frame frame_from_buffers(const ColorBuffer& color, const DepthBuffer& depth, con
   return frame;
 }
 
+ColorFormat color_format_of_encoding(const std::string& encoding, const std::string& what) {
+  if (encoding == "bgr8") return ColorFormat::Bgr8;
+  if (encoding == "rgb8") return ColorFormat::Rgb8;
+  if (encoding == "bgra8") return ColorFormat::Bgra8;
+  if (encoding == "rgba8") return ColorFormat::Rgba8;
+  detail::fail(what, ": the encoding '", encoding, "' is not a color image of 8-bit channels (bgr8, rgb8, bgra8, rgba8)");
+}
+
+DepthFormat depth_format_of_encoding(const std::string& encoding, const std::string& what) {
+  if (encoding == "16UC1" || encoding == "mono16") return DepthFormat::U16;
+  if (encoding == "32FC1") return DepthFormat::F32Metres;
+  detail::fail(what, ": the encoding '", encoding, "' is not a depth image (16UC1 millimetres or 32FC1 metres, REP 118)");
+}
+
 }  // namespace handseg

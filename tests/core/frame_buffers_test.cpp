@@ -170,5 +170,21 @@ TEST(FrameBuffers, BadBuffersAreErrorsNamingTheFrame) {
   EXPECT_NE(message(bgr_color(f), d).find("depth scale must be a positive"), std::string::npos);
 }
 
+TEST(FrameBuffers, RosEncodingsMapOntoFormats) {
+  EXPECT_EQ(color_format_of_encoding("bgr8"), ColorFormat::Bgr8);
+  EXPECT_EQ(color_format_of_encoding("rgb8"), ColorFormat::Rgb8);
+  EXPECT_EQ(color_format_of_encoding("bgra8"), ColorFormat::Bgra8);
+  EXPECT_EQ(color_format_of_encoding("rgba8"), ColorFormat::Rgba8);
+  EXPECT_EQ(depth_format_of_encoding("16UC1"), DepthFormat::U16);
+  EXPECT_EQ(depth_format_of_encoding("32FC1"), DepthFormat::F32Metres);
+  EXPECT_THROW(color_format_of_encoding("mono8"), Error);
+  try {
+    depth_format_of_encoding("8UC1", "/camera/depth");
+    ADD_FAILURE() << "8UC1 is not depth";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/camera/depth: the encoding '8UC1' is not a depth image"), std::string::npos);
+  }
+}
+
 }  // namespace
 }  // namespace handseg

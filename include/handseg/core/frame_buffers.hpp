@@ -44,4 +44,13 @@ struct DepthBuffer {
 Frame frame_from_buffers(const ColorBuffer& color, const DepthBuffer& depth, const Intrinsics& intrinsics,
                          const std::string& what = "frame");
 
+/// The color format of an image encoding as ROS's sensor_msgs/Image (ROS 1 and 2) and
+/// OpenCV's cv_bridge name them: "bgr8", "rgb8", "bgra8", "rgba8". Throws `Error` naming
+/// `what` for any other.
+ColorFormat color_format_of_encoding(const std::string& encoding, const std::string& what = "color image");
+
+/// The depth format of an encoding per REP 118: "16UC1" (and "mono16") are millimetres,
+/// "32FC1" is metres. Throws `Error` naming `what` for any other.
+DepthFormat depth_format_of_encoding(const std::string& encoding, const std::string& what = "depth image");
+
 }  // namespace handseg
