@@ -22,9 +22,16 @@ set(HANDSEG_WITH_FFTW AUTO CACHE STRING "Gabor DFTs by FFTW (GPL-2+) instead of 
 set_property(CACHE HANDSEG_WITH_FFTW PROPERTY STRINGS AUTO ON OFF)
 set(HANDSEG_WITH_FREENECT AUTO CACHE STRING "Build the libfreenect camera component (Kinect v1): AUTO (when libfreenect-dev is found), ON, OFF")
 set_property(CACHE HANDSEG_WITH_FREENECT PROPERTY STRINGS AUTO ON OFF)
-set(HANDSEG_WITH_ROS AUTO CACHE STRING "Build the ROS 1 node and nodelet: AUTO (when Debian's ROS packages are found), ON, OFF")
+# The Python module and the ROS node are for a top-level build; a project that adds handseg
+# with add_subdirectory gets the library (and its camera components) unless it asks for them.
+if(HANDSEG_TOP_LEVEL)
+  set(handseg_integrations_default AUTO)
+else()
+  set(handseg_integrations_default OFF)
+endif()
+set(HANDSEG_WITH_ROS ${handseg_integrations_default} CACHE STRING "Build the ROS 1 node and nodelet: AUTO (when Debian's ROS packages are found), ON, OFF")
 set_property(CACHE HANDSEG_WITH_ROS PROPERTY STRINGS AUTO ON OFF)
-set(HANDSEG_WITH_PYTHON AUTO CACHE STRING "Build the Python module: AUTO (when pybind11-dev is found), ON, OFF")
+set(HANDSEG_WITH_PYTHON ${handseg_integrations_default} CACHE STRING "Build the Python module: AUTO (when pybind11-dev is found), ON, OFF")
 set_property(CACHE HANDSEG_WITH_PYTHON PROPERTY STRINGS AUTO ON OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -51,39 +58,40 @@ if(HANDSEG_FUZZ)  # coverage for libFuzzer's guidance in everything the targets 
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
-# The library: headers, plus a compiled part for file formats, training and data generation.
+# The library: the API in include/handseg/<component>/, the engine compiled from
+# src/<component>/ with its private headers beside it.
 add_library(handseg
-  src/atomic_file.cpp
+  src/core/atomic_file.cpp
   src/core/frame_buffers.cpp
   src/core/thread_pool.cpp
   src/core/huge_page_allocator.cpp
   src/segment/segmenter.cpp
   src/segment/hand_tracker.cpp
-  src/forest_trainer.cpp
-  src/simd_tile_walk.cpp
-  src/simd_walk.cpp
-  src/simd_binning.cpp
-  src/simd_depth_features.cpp
-  src/complex_dft.cpp
-  src/spectrum_product.cpp
-  src/model_file.cpp
-  src/camera_file.cpp
-  src/dataset.cpp
-  src/frame_io.cpp
-  src/default_model.cpp
-  src/nearest_labeling.cpp
-  src/reference_labeling.cpp
-  src/roi.cpp
-  src/training_points.cpp
-  src/threshold_sweep.cpp
-  src/evaluate_model.cpp
-  src/train_model.cpp
-  src/synth_scene.cpp
-  src/synth_writer.cpp
-  src/session_writer.cpp
-  src/folder_grabber.cpp
-  src/synthetic_grabber.cpp
-  src/oni_recording_info.cpp
+  src/forest/forest_trainer.cpp
+  src/forest/simd_tile_walk.cpp
+  src/forest/simd_walk.cpp
+  src/forest/simd_binning.cpp
+  src/features/simd_depth_features.cpp
+  src/features/complex_dft.cpp
+  src/features/spectrum_product.cpp
+  src/io/model_file.cpp
+  src/io/camera_file.cpp
+  src/io/dataset.cpp
+  src/io/frame_io.cpp
+  src/io/default_model.cpp
+  src/labeling/nearest_labeling.cpp
+  src/labeling/reference_labeling.cpp
+  src/labeling/roi.cpp
+  src/labeling/training_points.cpp
+  src/eval/threshold_sweep.cpp
+  src/pipeline/evaluate_model.cpp
+  src/pipeline/train_model.cpp
+  src/synth/scene.cpp
+  src/synth/scene_writer.cpp
+  src/io/session_writer.cpp
+  src/camera/folder_grabber.cpp
+  src/camera/synthetic_grabber.cpp
+  src/camera/oni_recording_info.cpp
 )
 add_library(handseg::handseg ALIAS handseg)
 target_compile_features(handseg PUBLIC cxx_std_17)
@@ -91,12 +99,13 @@ set_target_properties(handseg PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAM
 target_include_directories(handseg PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(handseg PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the engine's private headers
 target_link_libraries(handseg PUBLIC opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads
                               PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)  # the scene generator's geometry only
 handseg_warnings(handseg)
 # The default model (docs/default-model.md): installed under share/handseg/models; a build that
 # is not installed finds it in the source tree.
-set_source_files_properties(src/default_model.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(src/io/default_model.cpp PROPERTIES COMPILE_DEFINITIONS
   "HANDSEG_INSTALLED_MODEL_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/handseg/models\";HANDSEG_SOURCE_MODEL_DIR=\"${PROJECT_SOURCE_DIR}/models\"")
 
 # FFTW for the Gabor bank's transforms, 2.6-3.7x faster than cv::dft here (docs/performance.md).
@@ -115,7 +124,7 @@ endif()
 if(HANDSEG_HAS_FFTW)
   target_include_directories(handseg SYSTEM PRIVATE ${FFTW3_INCLUDE_DIR})
   target_link_libraries(handseg PRIVATE ${FFTW3F_LIBRARY})
-  set_source_files_properties(src/complex_dft.cpp PROPERTIES COMPILE_DEFINITIONS HANDSEG_HAVE_FFTW=1)
+  set_source_files_properties(src/features/complex_dft.cpp PROPERTIES COMPILE_DEFINITIONS HANDSEG_HAVE_FFTW=1)
   message(STATUS "handseg: Gabor transforms by FFTW (GPL-2+; -DHANDSEG_WITH_FFTW=OFF for OpenCV's)")
 else()
   message(STATUS "handseg: Gabor transforms by OpenCV's cv::dft (HANDSEG_WITH_FFTW=${HANDSEG_WITH_FFTW})")
@@ -133,7 +142,7 @@ if(NOT HANDSEG_WITH_OPENNI2 STREQUAL "OFF")
   endif()
 endif()
 if(HANDSEG_HAS_OPENNI2)
-  add_library(handseg_openni2 src/openni2/openni2_grabber.cpp)
+  add_library(handseg_openni2 src/camera/openni2/openni2_grabber.cpp)
   add_library(handseg::openni2 ALIAS handseg_openni2)
   set_target_properties(handseg_openni2 PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME openni2)
   target_include_directories(handseg_openni2 SYSTEM PRIVATE ${OPENNI2_INCLUDE_DIR})
@@ -156,7 +165,7 @@ if(NOT HANDSEG_WITH_FREENECT STREQUAL "OFF")
   endif()
 endif()
 if(HANDSEG_HAS_FREENECT)
-  add_library(handseg_freenect src/freenect/freenect_grabber.cpp)
+  add_library(handseg_freenect src/camera/freenect/freenect_grabber.cpp)
   add_library(handseg::freenect ALIAS handseg_freenect)
   set_target_properties(handseg_freenect PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME freenect)
   target_include_directories(handseg_freenect SYSTEM PRIVATE ${FREENECT_INCLUDE_DIR})

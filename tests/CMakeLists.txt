@@ -29,13 +29,16 @@ add_executable(handseg_tests
   pipeline/train_and_segment_test.cpp
   tools/cli_test.cpp
   tools/camera_cli_test.cpp
+  tools/cli_options_test.cpp
+  ${PROJECT_SOURCE_DIR}/tools/handseg/option_declarations.cpp
   camera/grabber_test.cpp
   camera/oni_recording_info_test.cpp
 )
-target_include_directories(handseg_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(handseg_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tools/handseg)
 target_link_libraries(handseg_tests PRIVATE handseg::handseg GTest::gtest_main)
 target_compile_definitions(handseg_tests PRIVATE
   HANDSEG_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  HANDSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HANDSEG_CLI="$<TARGET_FILE:handseg_cli>")
 if(TARGET handseg::openni2)
   target_sources(handseg_tests PRIVATE camera/openni2_grabber_test.cpp)

@@ -13,6 +13,7 @@ add_executable(handseg_images_cli
   command_experiment.cpp
   command_live.cpp
   command_capture.cpp
+  option_declarations.cpp
   frame_source.cpp
   evaluation_report.cpp
   table_io.cpp
@@ -41,7 +42,7 @@ handseg_warnings(handseg_images_cli)
 # `handseg`: the commands on tables and model files itself, the others by starting
 # handseg-images beside it. --as-needed leaves out the libraries its code does not call
 # (imgcodecs above all), which is what makes its start fast.
-add_executable(handseg_cli main.cpp command_forest.cpp command_inspect.cpp table_io.cpp)
+add_executable(handseg_cli main.cpp command_forest.cpp command_inspect.cpp table_io.cpp option_declarations.cpp)
 set_target_properties(handseg_cli PROPERTIES OUTPUT_NAME handseg)
 target_link_libraries(handseg_cli PRIVATE handseg::handseg)
 target_link_options(handseg_cli PRIVATE LINKER:--as-needed)

@@ -10,6 +10,7 @@
 
 #include "handseg/core/error.hpp"
 #include "handseg/core/log.hpp"
+#include "option_declarations.hpp"
 
 namespace handseg::cli {
 
@@ -21,6 +22,15 @@ struct UsageError : Error {
 /// Options as `--name value` or `--flag`; everything else is positional.
 class Arguments {
  public:
+  /// The options a command's --help text declares (option_declarations.hpp): its flags, and
+  /// no option it does not declare.
+  Arguments(const std::vector<std::string>& args, const std::string& usage)
+      : Arguments(args, flags_of(options_declared_in(usage))) {
+    std::vector<std::string> known;
+    for (const auto& d : options_declared_in(usage)) known.push_back(d.name);
+    allow_only(known);
+  }
+
   Arguments(const std::vector<std::string>& args, const std::vector<std::string>& flags) {
     for (std::size_t i = 0; i < args.size(); ++i) {
       const std::string& a = args[i];
@@ -81,6 +91,13 @@ class Arguments {
   }
 
  private:
+  static std::vector<std::string> flags_of(const std::vector<OptionDeclaration>& declared) {
+    std::vector<std::string> flags;
+    for (const auto& d : declared)
+      if (!d.takes_value) flags.push_back(d.name);
+    return flags;
+  }
+
   std::vector<std::string> positional_;
   std::map<std::string, std::string> options_;
 };

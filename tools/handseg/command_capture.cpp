@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "cli.hpp"
+#include "usage.hpp"
 #include "frame_source.hpp"
 #include "handseg/io/session_writer.hpp"
 #ifdef HANDSEG_HAS_OPENNI2
@@ -58,11 +59,7 @@ class KeyPresses {
 }  // namespace
 
 int run_capture(const std::vector<std::string>& args) {
-  Arguments a(args, {"keys", "no-label", "overwrite", "quiet", "synthetic", "device", "freenect"});
-  std::vector<std::string> known = {"out", "every", "frames", "reference-captures", "skip", "keys",
-                                    "no-label", "overwrite", "record", "quiet", "timeout"};
-  for (const auto& o : frame_source_options()) known.push_back(o);
-  a.allow_only(known);
+  const Arguments a(args, usage::capture);
   if (!a.positional().empty()) throw UsageError("unexpected argument '" + a.positional()[0] + "'");
   if (!a.has("out")) throw UsageError("give --out SESSION_FOLDER");
   const long long reference_captures = a.integer("reference-captures", 1);

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "usage.hpp"
 #include "evaluation_report.hpp"
 #include "handseg/core/atomic_file.hpp"
 #include "handseg/eval/threshold_sweep.hpp"
@@ -68,10 +69,7 @@ std::string show_default_model(const std::filesystem::path& dataset, const std::
 }  // namespace
 
 int run_demo(const std::vector<std::string>& args) {
-  Arguments a(args, {"roi", "replacement", "quiet"});
-  auto known = model_training_option_names();
-  known.insert(known.end(), {"out", "sessions", "frames", "size", "quiet", "family", "captures", "real"});
-  a.allow_only(known);
+  const Arguments a(args, usage::demo);
   namespace fs = std::filesystem;
   const fs::path out = a.get("out", "handseg-demo");
   const auto start = std::chrono::steady_clock::now();

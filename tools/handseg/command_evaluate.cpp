@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "cli.hpp"
+#include "usage.hpp"
 #include "evaluation_report.hpp"
 #include "handseg/io/model_file.hpp"
 
@@ -13,8 +14,7 @@ const char* kScoreTableHeader =
     "|---|---|---|---|---|---|---|---|\n";
 
 int run_evaluate(const std::vector<std::string>& args) {
-  Arguments a(args, {"roi", "post-filter", "quiet"});
-  a.allow_only({"out", "roi", "post-filter", "ground-truth", "threads", "quiet", "max-images"});
+  const Arguments a(args, usage::evaluate);
   if (a.positional().size() != 2) throw UsageError("give a model and a data set");
   if (!a.has("out")) throw UsageError("give --out FOLDER for the tables and plots");
   const Model model = load_model(a.positional()[0]);

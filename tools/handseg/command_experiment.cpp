@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "usage.hpp"
 #include "evaluation_report.hpp"
 #include "handseg/core/atomic_file.hpp"
 #include "handseg/io/model_file.hpp"
@@ -33,10 +34,7 @@ struct Trained {
 }  // namespace
 
 int run_experiment(const std::vector<std::string>& args) {
-  Arguments a(args, {"roi", "replacement", "quiet", "post-filter"});
-  auto known = model_training_option_names();
-  known.insert(known.end(), {"out", "verify-fraction", "extreme", "subset-size", "quiet"});
-  a.allow_only(known);
+  const Arguments a(args, usage::experiment);
   if (a.positional().size() != 1) throw UsageError("give the data set folder");
   if (!a.has("out")) throw UsageError("give --out FOLDER for the report");
   namespace fs = std::filesystem;

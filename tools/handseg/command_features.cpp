@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "usage.hpp"
 #include "handseg/core/atomic_file.hpp"
 #include "handseg/features/feature_set.hpp"
 #include "handseg/io/frame_io.hpp"
@@ -87,8 +88,7 @@ void emit(const Arguments& a, const std::string& text) {
 }  // namespace
 
 int run_features(const std::vector<std::string>& args) {
-  Arguments a(args, {"list"});
-  a.allow_only({"pixels", "pixels-file", "features", "model", "depth-seed", "depth-distribution", "list", "out", "focal"});
+  const Arguments a(args, usage::features);
   const FeatureSpace space = feature_space(a);
   const HandFeatures set = space.hand_features();
   if (a.has("list")) {

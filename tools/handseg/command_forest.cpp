@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "cli.hpp"
+#include "usage.hpp"
 #include "handseg/forest/forest_trainer.hpp"
 #include "handseg/io/model_file.hpp"
 #include "table_io.hpp"
@@ -136,7 +137,7 @@ int importance(const Arguments& a) {
 }  // namespace
 
 int run_forest(const std::vector<std::string>& args) {
-  Arguments a(args, {"importance", "replacement", "quiet", "probabilities"});
+  const Arguments a(args, usage::forest);  // every subcommand's options; each allows its own below
   if (a.positional().empty()) throw UsageError("give a subcommand: train, predict or importance");
   const std::string what = a.positional()[0];
   if (what == "train") {

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "cli.hpp"
+#include "usage.hpp"
 #include "handseg/core/parallel.hpp"
 #include "handseg/core/random.hpp"
 #include "handseg/synth/scene.hpp"
@@ -49,8 +50,7 @@ void generate_dataset(const std::filesystem::path& out, int sessions, int frames
 }
 
 int run_generate(const std::vector<std::string>& args) {
-  Arguments a(args, {"quiet"});
-  a.allow_only({"sessions", "frames", "seed", "family", "size", "captures", "quiet", "focal"});
+  const Arguments a(args, usage::generate);
   if (a.positional().size() != 1) throw UsageError("give the output folder");
   const int sessions = static_cast<int>(a.integer("sessions", 4));
   const int frames = static_cast<int>(a.integer("frames", 10));

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "cli.hpp"
+#include "usage.hpp"
 #include "handseg/core/atomic_file.hpp"
 #include "handseg/eval/threshold_sweep.hpp"
 #include "handseg/io/dataset.hpp"
@@ -15,9 +16,7 @@
 namespace handseg::cli {
 
 int run_label(const std::vector<std::string>& args) {
-  Arguments a(args, {"average", "write-masks", "no-review", "quiet", "nearest"});
-  a.allow_only({"average", "write-masks", "no-review", "quiet", "difference", "min-area", "max-distance", "nearest",
-                "band", "radius"});
+  const Arguments a(args, usage::label);
   if (a.positional().size() != 1) throw UsageError("give a session or data set folder");
   const bool nearest = a.has("nearest");
   for (const char* o : {"difference", "min-area", "max-distance"})

@@ -13,6 +13,7 @@
 #endif
 
 #include "cli.hpp"
+#include "usage.hpp"
 #include "frame_source.hpp"
 #include "mjpeg_avi_writer.hpp"
 #include "segmentation_model.hpp"
@@ -40,12 +41,7 @@ bool display_available() {
 }  // namespace
 
 int run_live(const std::vector<std::string>& args) {
-  std::vector<std::string> flags = {"post-filter", "no-roi", "display", "no-display", "quiet", "synthetic", "device", "freenect"};
-  Arguments a(args, flags);
-  std::vector<std::string> known = {"out", "video", "frames", "threshold", "post-filter", "no-roi", "display",
-                                    "no-display", "threads", "quiet", "timeout", "full-every"};
-  for (const auto& o : frame_source_options()) known.push_back(o);
-  a.allow_only(known);
+  const Arguments a(args, usage::live);
   std::vector<std::string> positional = a.positional();
   const std::string model_path = take_model_path(positional);
   if (!positional.empty()) throw UsageError("'" + positional[0] + "' is not a model file (give one model file, or none for the default model)");

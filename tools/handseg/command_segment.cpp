@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "cli.hpp"
+#include "usage.hpp"
 #include "handseg/core/atomic_file.hpp"
 #include "handseg/io/dataset.hpp"
 #include "handseg/io/frame_io.hpp"
@@ -67,8 +68,7 @@ std::vector<Input> collect_inputs(const std::vector<std::string>& items, const I
 }  // namespace
 
 int run_segment(const std::vector<std::string>& args) {
-  Arguments a(args, {"post-filter", "quiet"});
-  a.allow_only({"out", "threshold", "post-filter", "focal", "threads", "quiet"});
+  const Arguments a(args, usage::segment);
   std::vector<std::string> items = a.positional();
   const std::string model_path = take_model_path(items);
   if (items.empty()) throw UsageError("give at least one input");

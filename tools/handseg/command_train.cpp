@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "usage.hpp"
 #include "handseg/io/model_file.hpp"
 #include "model_options.hpp"
 
@@ -30,10 +31,7 @@ std::string training_summary(const Model& model, const ModelTrainingReport& r) {
 }
 
 int run_train(const std::vector<std::string>& args) {
-  Arguments a(args, {"roi", "post-filter", "replacement", "quiet"});
-  auto known = model_training_option_names();
-  known.insert(known.end(), {"model", "quiet"});
-  a.allow_only(known);
+  const Arguments a(args, usage::train);
   if (a.positional().size() != 1) throw UsageError("give the data set folder");
   if (!a.has("model")) throw UsageError("give --model FILE to write the model to");
   Terminal terminal(a.has("quiet"));

@@ -13,13 +13,6 @@
 
 namespace handseg::cli {
 
-const std::vector<std::string>& frame_source_options() {
-  static const std::vector<std::string> options = {"device", "oni", "freenect", "folder", "synthetic", "synthetic-frames",
-                                                   "seed", "mirror", "recording-mirrored", "recording-registered",
-                                                   "width", "height", "fps"};
-  return options;
-}
-
 #ifdef HANDSEG_HAS_OPENNI2
 namespace {
 

@@ -11,9 +11,6 @@
 
 namespace handseg::cli {
 
-/// The options every frame source understands (for Arguments::allow_only).
-const std::vector<std::string>& frame_source_options();
-
 /// Opens the source the arguments name (exactly one of them); logs what the source assumed.
 /// `allow_folder` is false for capture, which makes a session folder rather than reading one.
 std::unique_ptr<Grabber> open_frame_source(const Arguments& a, const LogCallback& log, bool allow_folder);

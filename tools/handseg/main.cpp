@@ -57,6 +57,15 @@ void print_overview() {
   std::printf("\nRun 'handseg COMMAND --help' for a command's options.\n");
 }
 
+// docs/cli-reference.md: every command's --help, made from the same texts (the options are
+// declared there once; tests/tools/cli_test.cpp checks that the file is up to date).
+void print_reference() {
+  std::printf("# Command reference\n\nEvery command's `--help`, as the tool prints it; made by `handseg help --markdown`\n"
+              "(`scripts/cli-reference.sh`). docs/cli.md has examples.\n");
+  for (const auto& c : handseg::cli::commands())
+    std::printf("\n## handseg %s\n\n%s.\n\n```\n%s```\n", c.name, c.summary, c.usage);
+}
+
 #if defined(HANDSEG_IMAGE_TOOL)
 // Runs `handseg-images` from this program's folder with the same arguments; returns only when
 // it cannot be started.
@@ -81,6 +90,10 @@ int main(int argc, char** argv) {
   // gigabytes. A value the user set is kept.
   setenv("OPENCV_IO_MAX_IMAGE_PIXELS", "67108864", 0);
   std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.size() == 2 && args[0] == "help" && args[1] == "--markdown") {
+    print_reference();
+    return 0;
+  }
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     print_overview();
     return args.empty() ? 2 : 0;

@@ -7,12 +7,6 @@
 namespace handseg::cli {
 
 /// The option names read by model_training_options.
-inline std::vector<std::string> model_training_option_names() {
-  return {"features", "subset", "roi", "post-filter", "trees", "depth", "min-split", "mtry", "fraction",
-          "replacement", "seed", "threads", "points", "ground-truth", "threshold-images", "depth-seed",
-          "depth-distribution", "threshold", "reference-focal"};
-}
-
 inline ModelTrainingOptions model_training_options(const Arguments& a) {
   ModelTrainingOptions o;
   o.features = a.get("features", "both");

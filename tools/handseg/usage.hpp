@@ -49,7 +49,7 @@ Options:
   --features CHOICE     depth | color | both (default) | index list "0-26,81" | names
   --model MODEL         use the feature parameters (Gabor, depth offsets) of a model file
   --depth-seed N        seed of the depth probe pairs (default 2017)
-  --depth-distribution  normal35 (default) | normal70 | uniform210
+  --depth-distribution D    normal35 (default) | normal70 | uniform210
   --focal F             the frame's focal length, px: depth probes are scaled to it from the
                         model's reference focal length (525 px without --model); without
                         --focal they apply as stored
@@ -66,6 +66,8 @@ a header of column names, or a NumPy .npy float32/float64 matrix (points x featu
 are 0 or 1: a CSV column (dropped from the features) or a second .npy vector.
 
 train options:
+  --labels L            the labels: a CSV column's name, or a .npy vector of 0 and 1
+  --model MODEL         the model file to write
   --trees N             trees (default 60)
   --depth N             maximum depth (default 20)
   --min-split N         nodes with fewer points become leaves (default 10)
@@ -76,6 +78,11 @@ train options:
   --threads N           threads (default: every core)
   --importance          also compute the out-of-bag permutation importance
   --quiet               no progress output
+
+predict options:
+  --out VOTES           votes (or probabilities) to write: .csv or .npy
+  --probabilities       the soft votes instead of the vote counts
+  --threads N           threads (default: every core)
 
 predict writes one vote count (0..trees) per row: VOTES.csv (a "votes" column) or VOTES.npy
 (uint8); a row is class 1 by the thesis's rule with votes > trees / 2. With --probabilities it
@@ -91,8 +98,9 @@ importance and spread.
   "  --oni FILE            an OpenNI .oni recording, read as fast as it is processed\n" \
   "  --freenect[=N]        the N-th Kinect v1 (from 1; alone: the first) through libfreenect, without\n" \
   "                        OpenNI2: registered depth; under fakenect (FAKENECT_PATH), its recording\n" \
-  "  --synthetic           generated desk scenes (frame 0 without the hand); --synthetic-frames N (30),\n" \
-  "                        --seed S (1), --width W --height H (640x480)\n" \
+  "  --synthetic           generated desk scenes (frame 0 without the hand), of --width W --height H\n" \
+  "  --synthetic-frames N  frames of --synthetic (30)\n" \
+  "  --seed S              the seed of --synthetic's scenes (1)\n" \
   "Camera and recording options:\n" \
   "  --width W --height H --fps F   the camera's mode (640x480 at 30)\n" \
   "  --mirror yes|no       mirrored images (no: the true view, whatever the camera's default)\n" \
@@ -154,6 +162,9 @@ constexpr const char* inspect = R"(Usage: handseg inspect [MODEL] [--top N]
 Prints what a model file holds: the features, the forest's size, how it was trained, the
 chosen thresholds and the N (default 20) most important features. Without MODEL, the installed
 default model (its path first).
+
+Options:
+  --top N               the most important features to list (default 20)
 )";
 
 constexpr const char* generate = R"(Usage: handseg generate OUT [--sessions N] [--frames M] [--seed S] [OPTIONS]
@@ -187,20 +198,10 @@ Trains a segmentation model on every session of DATASET (docs/dataset.md): 1000 
 1000 non-skin points per image, their features, a forest with the thesis's parameters, the
 out-of-bag importance, and the skin threshold with the best mean F1 on the training set.
 
-Model options:
-  --features F          depth | color | both (default) | subset:N | index or name list
-  --subset N            train on the chosen features, keep the N most important, retrain
-  --roi                 draw the training points inside each image's RoI (§3.4)
-  --post-filter         also choose a threshold for the post-filtered votes (§4.4)
-  --points N            training points per class and image (default 1000)
-  --ground-truth G      mask (NNNNNN_mask.png, default) | label (NNNNNN_label.png)
-  --threshold-images N  images scored to choose the threshold (default: all)
-  --trees N --depth N --min-split N --mtry N --fraction F --replacement --seed N
-                        the forest (defaults: Tab. 3.6: 60, 20, 10, sqrt(d), 0.6, no, 1)
-  --depth-seed N --depth-distribution normal35|normal70|uniform210
-                        the depth probe pairs
-  --threads N           threads (default: every core)
-
+Options:
+  --model MODEL         the model file to write
+  --quiet               no progress output
+)" HANDSEG_MODEL_OPTIONS R"(
 Example: handseg train data/training --features both --model both.model
 )";
 
@@ -213,11 +214,13 @@ INPUTS are data-set or session folders, folders of NAME_color.png|jpg + NAME_dep
 or COLOR DEPTH file pairs.
 
 Options:
+  --out DIR       the folder to write the images to
   --threshold T   votes > T is skin (default: the model's chosen threshold)
   --post-filter   filter the votes first (joint bilateral, §4.4) and use its threshold
   --focal F       focal length of folder and file inputs, pixels (needed by models that read
                   depth; sessions give theirs in camera.yml; Kinect v1 at 640x480: 525)
   --threads N     threads (default: every core)
+  --quiet         no progress output
 )";
 
 constexpr const char* evaluate = R"(Usage: handseg evaluate MODEL DATASET --out DIR [--roi] [--post-filter]
@@ -227,10 +230,13 @@ the chosen (the model's) and the optimal F1, precision and recall. Writes thresh
 images.csv (per image at the chosen threshold), f1.png and importance.png to DIR.
 
 Options:
+  --out DIR         the folder to write the tables and plots to
   --roi             score inside each image's RoI (§3.4) instead of the entire image
   --post-filter     also score the post-filtered votes (filtered_*)
   --ground-truth G  mask (default) | label
   --max-images N    score at most N images, spread over the data set
+  --threads N       threads (default: every core)
+  --quiet           no progress output
 )";
 
 constexpr const char* label = R"(Usage: handseg label SESSION|DATASET [--nearest] [--average] [--write-masks]
@@ -249,9 +255,11 @@ Options:
   --no-review      no review images
   --difference MM --min-area PX --max-distance PX   the rule's parameters
   --nearest        no reference frame: the hand is the object nearest the camera (people
-                   facing it, gesture recordings): the valid pixels within --band MM (100) of
-                   the nearest depth and within --radius M (0.11) in 3-D of the nearest
-                   pixels' centre, their connected blob. Weaker labels (docs/labeling.md).
+                   facing it, gesture recordings): the valid pixels within --band of the
+                   nearest depth and within --radius in 3-D of the nearest pixels' centre,
+                   their connected blob. Weaker labels (docs/labeling.md).
+  --band MM --radius M   --nearest's parameters (100 mm, 0.11 m)
+  --quiet          no progress output
 )";
 
 constexpr const char* experiment = R"(Usage: handseg experiment DATASET --out DIR [OPTIONS]
@@ -267,8 +275,9 @@ Options:
   --verify-fraction F   sessions for verification (default 0.25)
   --subset-size N       features in the subset (default 60)
   --extreme DATASET     also score the RoI models on a data set of extreme cases (Tab. 4.4)
-  plus the forest options of 'handseg train' (--trees, --depth, --points, --threads, ...)
-)";
+  --out DIR             the folder to write the report to
+  --quiet               no progress output
+)" HANDSEG_MODEL_OPTIONS;
 
 constexpr const char* demo = R"(Usage: handseg demo [--out DIR] [OPTIONS]
 
@@ -278,14 +287,18 @@ training set, scores them on the verification set, and writes DIR/report.md with
 and an image grid of verification frames (default DIR: handseg-demo). A few minutes on 2 cores.
 
 Options:
+  --out DIR      the report's folder (default handseg-demo)
   --sessions N   sessions (default 8, a quarter of them for verification)
   --frames M     frames per session (default 6)
   --size WxH     image size (default 320x240)
   --seed S       seed of the scenes (default 7)
   --trees N      trees per forest (default 60)
   --threads N    threads (default: every core)
-  --real DATASET also show the installed default model on 8 real frames of this data set
+  --real DATASET  also show the installed default model on 8 real frames of this data set
                  (sessions with camera.yml; scripts/ntu-dataset.sh makes one of the NTU frames)
+  --family F     the scenes' family, as 'handseg generate --family' (default mixed)
+  --captures K   depth captures per frame, as 'handseg generate --captures' (default 1)
+  --quiet        no progress output
 
 )" HANDSEG_MODEL_OPTIONS;
 

@@ -1,6 +1,6 @@
 #include "handseg/forest/simd_binning.hpp"
 
-#include "x86_intrinsics.hpp"
+#include "core/x86_intrinsics.hpp"
 
 namespace handseg::detail {
 namespace {

@@ -1,7 +1,7 @@
 #include "handseg/features/spectrum_product.hpp"
 
 #include "handseg/core/error.hpp"
-#include "x86_intrinsics.hpp"
+#include "core/x86_intrinsics.hpp"
 
 namespace handseg {
 namespace {

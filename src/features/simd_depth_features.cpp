@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "x86_intrinsics.hpp"
+#include "core/x86_intrinsics.hpp"
 
 namespace handseg::detail {
 
