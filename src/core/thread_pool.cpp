@@ -9,6 +9,7 @@
 namespace handseg {
 namespace {
 thread_local const ThreadPool* pool_of_this_thread = nullptr;  // set on the pool's workers
+thread_local Executor* executor_of_this_thread = nullptr;     // an ExecutorScope's, or a worker's pool
 }  // namespace
 
 struct ThreadPool::Job {
@@ -48,6 +49,7 @@ void ThreadPool::run_tasks(Job& job) {
 
 void ThreadPool::work() {
   pool_of_this_thread = this;
+  executor_of_this_thread = this;  // a task's own parallel calls stay on this pool
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
     Job* job = nullptr;
@@ -93,6 +95,16 @@ void ThreadPool::run(std::size_t count, int limit, const std::function<void(std:
 ThreadPool& default_thread_pool() {
   static ThreadPool pool(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   return pool;
+}
+
+ExecutorScope::ExecutorScope(Executor& executor) : previous_(executor_of_this_thread) {
+  executor_of_this_thread = &executor;
+}
+
+ExecutorScope::~ExecutorScope() { executor_of_this_thread = previous_; }
+
+Executor& current_executor() {
+  return executor_of_this_thread ? *executor_of_this_thread : default_thread_pool();
 }
 
 }  // namespace handseg

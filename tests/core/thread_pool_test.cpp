@@ -62,5 +62,35 @@ TEST(ThreadPool, ParallelForRunsOnTheDefaultPool) {
   EXPECT_GE(default_thread_pool().size(), 1);
 }
 
+// A program's own executor: here one that runs every task on the calling thread and counts.
+class CountingExecutor : public Executor {
+ public:
+  int size() const override { return 1; }
+  void run(std::size_t count, int, const std::function<void(std::size_t)>& task) override {
+    ++calls;
+    for (std::size_t i = 0; i < count; ++i) task(i);
+  }
+  int calls = 0;
+};
+
+TEST(ThreadPool, AnExecutorScopeRunsTheLibrarysStagesOnTheCallersExecutor) {
+  CountingExecutor mine;
+  std::vector<int> seen(64, 0);
+  {
+    const ExecutorScope scope(mine);
+    EXPECT_EQ(&current_executor(), &mine);
+    parallel_for(seen.size(), 4, [&](std::size_t i) { ++seen[i]; });
+    ThreadPool inner(2);
+    {
+      const ExecutorScope nested(inner);
+      EXPECT_EQ(&current_executor(), &inner);
+    }
+    EXPECT_EQ(&current_executor(), &mine);  // restored
+  }
+  EXPECT_EQ(mine.calls, 1);
+  for (int v : seen) EXPECT_EQ(v, 1);
+  EXPECT_EQ(&current_executor(), &default_thread_pool());
+}
+
 }  // namespace
 }  // namespace handseg

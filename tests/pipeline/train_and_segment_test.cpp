@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "handseg/core/thread_pool.hpp"
 #include "handseg/eval/threshold_sweep.hpp"
 #include "handseg/io/dataset.hpp"
 #include "handseg/io/frame_io.hpp"
@@ -157,6 +158,17 @@ TEST_F(Pipeline, EarlyExitMaskEqualsTheFullVote) {
   Segmenter::Workspace w;
   EXPECT_THROW(Segmenter(without_threshold, 1).mask((*sessions_)[0].read_frame("000001"), w), Error)
       << "no chosen threshold and none given";
+}
+
+// A program's own pool, installed for a scope, runs the segmenter's stages: the same votes.
+TEST_F(Pipeline, ACallersThreadPoolGivesTheSameVotes) {
+  const Segmenter segmenter(*model_, 0);
+  const Frame frame = (*sessions_)[0].read_frame("000001");
+  const cv::Mat on_default = segmenter.votes(frame);
+  ThreadPool mine(3);
+  const ExecutorScope scope(mine);
+  EXPECT_EQ(cv::norm(segmenter.votes(frame), on_default, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::countNonZero(on_default), 0) << "a test that can fail: some pixel has votes";
 }
 
 // The same on real Kinect frames: noise, holes in the depth, real skin.

@@ -18,9 +18,9 @@ inline int resolve_threads(int threads) {
   return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
-/// Runs task(i) for every i in [0, count) on up to `threads` threads of the library's pool
-/// (default_thread_pool()), tasks taken in order. The first exception thrown by a task is
-/// rethrown here.
+/// Runs task(i) for every i in [0, count) on up to `threads` threads of the current executor
+/// (current_executor(): the library's pool unless an ExecutorScope says otherwise), tasks taken
+/// in order. The first exception thrown by a task is rethrown here.
 template <class Task>
 void parallel_for(std::size_t count, int threads, Task&& task) {
   const int wanted = resolve_threads(threads);
@@ -29,7 +29,7 @@ void parallel_for(std::size_t count, int threads, Task&& task) {
     return;
   }
   const std::function<void(std::size_t)> each = [&task](std::size_t i) { task(i); };
-  default_thread_pool().run(count, wanted, each);
+  current_executor().run(count, wanted, each);
 }
 
 /// Runs body(begin, end) over [0, count) split into about `blocks` contiguous ranges.
