@@ -11,6 +11,7 @@ The scikit-learn estimator is handseg.sklearn.RandomForestClassifier.
 from ._handseg import (  # noqa: F401
     Error,
     Frame,
+    HandTracker,
     Model,
     Segmenter,
     default_model_path,
@@ -18,4 +19,4 @@ from ._handseg import (  # noqa: F401
     train_forest,
 )
 
-__all__ = ["Error", "Frame", "Model", "Segmenter", "default_model_path", "load_model", "train_forest"]
+__all__ = ["Error", "Frame", "HandTracker", "Model", "Segmenter", "default_model_path", "load_model", "train_forest"]

@@ -11,6 +11,7 @@
 #include "bindings.hpp"
 #include "handseg/io/default_model.hpp"
 #include "handseg/io/model_file.hpp"
+#include "handseg/segment/hand_tracker.hpp"
 #include "handseg/segment/segmenter.hpp"
 
 namespace handseg::python {
@@ -26,9 +27,10 @@ std::optional<cv::Rect> roi_of(const std::optional<std::tuple<int, int, int, int
 // released) each get their own buffers and one thread's calls reuse them frame after frame.
 class PySegmenter {
  public:
-  PySegmenter(Model model, int threads) : segmenter_(std::move(model), threads) {}
+  PySegmenter(Model model, int threads) : segmenter_(std::make_shared<const Segmenter>(std::move(model), threads)) {}
 
-  const Segmenter& segmenter() const { return segmenter_; }
+  const Segmenter& segmenter() const { return *segmenter_; }
+  std::shared_ptr<const Segmenter> shared() const { return segmenter_; }
 
   template <class F>
   cv::Mat with_workspace(F&& f) {
@@ -52,7 +54,7 @@ class PySegmenter {
   }
 
  private:
-  Segmenter segmenter_;
+  std::shared_ptr<const Segmenter> segmenter_;
   std::mutex mutex_;
   std::vector<std::unique_ptr<Segmenter::Workspace>> free_;
 };
@@ -166,6 +168,40 @@ model; threads=0 uses every core. Calls release the GIL and may come from severa
         const cv::Mat v(f.frame.rows(), f.frame.cols(), CV_8U, const_cast<std::uint8_t*>(votes.data()));
         return to_numpy(s.with_workspace([&](Segmenter::Workspace&) { return s.segmenter().filtered(f.frame, v); }));
       }, py::arg("frame"), py::arg("votes"), "the post-filtered votes (§4.4; compare with model.filtered_threshold)");
+
+  py::class_<HandTracker>(m, "HandTracker", R"doc(
+Segments a stream of frames as `handseg live` and the ROS node do: each frame inside the RoI of
+the previous frame's hand (§3.4), the whole frame every full_every frames. One per stream.
+
+HandTracker(segmenter, threshold=None, post_filter=False, track_roi=True, full_every=15)
+track(frame) -> dict(votes, mask, area, hand): area is (x, y, w, h) of what was segmented or
+None (the whole frame); hand is the (x, y, w, h) RoI of the hand found, or None.)doc")
+      .def(py::init([](const PySegmenter& s, std::optional<int> threshold, bool post_filter, bool track_roi,
+                       int full_every) {
+        HandTrackerOptions o;
+        o.threshold = threshold.value_or(-1);
+        o.post_filter = post_filter;
+        o.track_roi = track_roi;
+        o.full_every = full_every;
+        return std::make_unique<HandTracker>(s.shared(), o);
+      }), py::arg("segmenter"), py::arg("threshold") = py::none(), py::arg("post_filter") = false,
+           py::arg("track_roi") = true, py::arg("full_every") = 15)
+      .def_property_readonly("threshold", &HandTracker::threshold)
+      .def("reset", &HandTracker::reset, "forget the previous frame: the next is segmented whole")
+      .def("track", [](HandTracker& t, const PyFrame& f) {
+        TrackedFrame r;
+        {
+          py::gil_scoped_release release;
+          r = t.track(f.frame);
+        }
+        auto rect = [](const cv::Rect& x) { return py::make_tuple(x.x, x.y, x.width, x.height); };
+        py::dict out;
+        out["votes"] = to_numpy(r.votes);
+        out["mask"] = to_numpy(r.mask);
+        out["area"] = r.area ? py::object(rect(*r.area)) : py::object(py::none());
+        out["hand"] = r.hand ? py::object(rect(r.hand->rect)) : py::object(py::none());
+        return out;
+      }, py::arg("frame"));
 }
 
 }  // namespace handseg::python

@@ -91,3 +91,21 @@ def test_models_load_save_and_pickle(tmp_path, segmenter):
     assert pickle.loads(pickle.dumps(model)).to_bytes() == model.to_bytes()
     with pytest.raises(handseg.Error, match="missing.model"):
         handseg.load_model(str(tmp_path / "missing.model"))
+
+
+def test_the_hand_tracker_segments_the_previous_hands_roi(scene, segmenter):
+    color, depth, focal, _, _ = scene
+    frame = handseg.Frame(color, depth, fx=focal, color_order="bgr")
+    tracker = handseg.HandTracker(segmenter, full_every=0)
+    first = tracker.track(frame)
+    assert first["area"] is None, "the first frame is segmented whole"
+    np.testing.assert_array_equal(first["mask"], segmenter.mask(frame))
+    assert first["hand"] is not None, "a test that can fail: the default model finds the hand"
+    second = tracker.track(frame)
+    x, y, w, h = second["area"]
+    hx, hy, hw, hh = first["hand"]
+    assert x <= hx and y <= hy and x + w >= hx + hw and y + h >= hy + hh, "the area holds the last hand's RoI"
+    np.testing.assert_array_equal(second["votes"][y:y + h, x:x + w], segmenter.votes(frame)[y:y + h, x:x + w])
+    assert np.count_nonzero(second["votes"][:y]) == 0
+    tracker.reset()
+    assert tracker.track(frame)["area"] is None
