@@ -111,37 +111,56 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
     HandFeatures::extract(prepared, depth_probes_for_camera(descriptors, frame.intrinsics, o.reference_focal_px, what),
                           image.pixels, values.data(), image.pixels.size());
   };
+  // Images are dealt to the workers in turn, each with one PreparedFrame kept from image to
+  // image: its Gabor kernel spectra are made once per transform size, not once per image.
+  const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(threads), images.size());
+  std::vector<PreparedFrame> prepared(workers);
+  auto for_each_image = [&](const std::vector<std::size_t>& which, const auto& body) {
+    parallel_for(workers, threads, [&](std::size_t w) {
+      for (std::size_t k = w; k < which.size(); k += workers) body(which[k], prepared[w]);
+    });
+  };
   const std::size_t edge_images = std::min<std::size_t>(64, images.size());
-  std::vector<std::vector<float>> sample_values(edge_images);
-  parallel_for(edge_images, threads, [&](std::size_t k) {
-    PreparedFrame prepared;
-    extract(images[k * images.size() / edge_images], prepared, sample_values[k]);
-  });
+  std::vector<std::size_t> sampled, rest;
+  std::vector<std::vector<float>> values_of(images.size());  // kept for the sampled images only
+  for (std::size_t k = 0; k < edge_images; ++k) sampled.push_back(k * images.size() / edge_images);
+  for (std::size_t i = 0, k = 0; i < images.size(); ++i) {
+    if (k < sampled.size() && sampled[k] == i) ++k;
+    else rest.push_back(i);
+  }
+  for_each_image(sampled, [&](std::size_t i, PreparedFrame& p) { extract(images[i], p, values_of[i]); });
   std::size_t sample_rows = 0;
-  for (std::size_t k = 0; k < edge_images; ++k) sample_rows += images[k * images.size() / edge_images].pixels.size();
+  for (std::size_t i : sampled) sample_rows += images[i].pixels.size();
   FeatureMatrix sample(sample_rows, descriptors.size());
-  for (std::size_t k = 0, at = 0; k < edge_images; ++k) {
-    const std::size_t n = images[k * images.size() / edge_images].pixels.size();
+  std::size_t at = 0;
+  for (std::size_t i : sampled) {
+    const std::size_t n = images[i].pixels.size();
     for (std::size_t j = 0; j < descriptors.size(); ++j)
-      std::copy(sample_values[k].begin() + static_cast<std::ptrdiff_t>(j * n),
-                sample_values[k].begin() + static_cast<std::ptrdiff_t>((j + 1) * n), sample.column(j) + at);
+      std::copy(values_of[i].begin() + static_cast<std::ptrdiff_t>(j * n),
+                values_of[i].begin() + static_cast<std::ptrdiff_t>((j + 1) * n), sample.column(j) + at);
     at += n;
   }
-  sample_values.clear();
   BinnedMatrix x(rows, quantile_edges(sample, o.forest.max_bins, threads));
   sample = FeatureMatrix();
   std::size_t done = 0;
   std::mutex progress_mutex;
-  parallel_for(images.size(), threads, [&](std::size_t i) {
-    PreparedFrame prepared;
-    std::vector<float> values;
-    extract(images[i], prepared, values);
+  // Every image's features into bins; the sampled images' were extracted for the edges already.
+  auto bin_image = [&](std::size_t i, const std::vector<float>& values) {
     const std::size_t n = images[i].pixels.size();
     for (float v : values)
       if (std::isnan(v)) detail::fail(images[i].session->color(images[i].id).string(), ": a NaN feature value");
     x.set_rows(images[i].first_row, n, [&](std::size_t r, std::size_t j) { return values[j * n + r]; });
     std::lock_guard<std::mutex> lock(progress_mutex);
     if (progress) progress(++done, images.size(), "images extracted");
+  };
+  for_each_image(sampled, [&](std::size_t i, PreparedFrame&) {
+    bin_image(i, values_of[i]);
+    std::vector<float>().swap(values_of[i]);
+  });
+  for_each_image(rest, [&](std::size_t i, PreparedFrame& p) {
+    std::vector<float> values;
+    extract(images[i], p, values);
+    bin_image(i, values);
   });
   report.extract_seconds = seconds_since(start);
 
