@@ -2,6 +2,8 @@
 
 #include "handseg/pipeline/evaluate_model.hpp"
 
+#include <future>
+
 #include "handseg/labeling/roi.hpp"
 
 namespace handseg {
@@ -27,11 +29,18 @@ Evaluation evaluate_model(const Segmenter& segmenter, const std::vector<Session>
   Evaluation e;
   e.plain.trees = e.filtered.trees = segmenter.trees();
   Segmenter::Workspace workspace;
+  // The next image is read and decoded while this one is segmented (decoding is serial, the
+  // segmenter parallel), in the same order, so the result is the same.
+  auto read = [&](std::size_t i) {
+    const Session& s = *images[i].first;
+    return std::make_pair(s.read_frame(images[i].second), read_ground_truth(s, images[i].second, options.ground_truth));
+  };
+  std::future<std::pair<Frame, cv::Mat>> next = std::async(std::launch::async, read, 0);
   for (std::size_t i = 0; i < images.size(); ++i) {
     const Session& s = *images[i].first;
     const std::string& id = images[i].second;
-    const Frame frame = s.read_frame(id);
-    const cv::Mat truth = read_ground_truth(s, id, options.ground_truth);
+    auto [frame, truth] = next.get();
+    if (i + 1 < images.size()) next = std::async(std::launch::async, read, i + 1);
     if (truth.size() != frame.color.size()) detail::fail(s.mask(id).string(), ": the ground truth's size differs from the frame's");
     std::optional<cv::Rect> area;
     if (options.roi) {
