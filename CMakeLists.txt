@@ -243,7 +243,7 @@ if(HANDSEG_INSTALL)
   # A camera component's header is installed with its component only.
   install(DIRECTORY include/handseg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
           PATTERN openni2_grabber.hpp EXCLUDE PATTERN freenect_grabber.hpp EXCLUDE)
-  install(FILES models/default.model DESTINATION ${CMAKE_INSTALL_DATADIR}/handseg/models)
+  install(FILES models/default.model models/realtime.model DESTINATION ${CMAKE_INSTALL_DATADIR}/handseg/models)
   install(EXPORT handsegTargets NAMESPACE handseg:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handseg)
   if(HANDSEG_HAS_OPENNI2)
     install(TARGETS handseg_openni2 EXPORT handsegOpenNI2Targets

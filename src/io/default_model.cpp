@@ -30,4 +30,25 @@ std::filesystem::path default_model_path() {
 
 Model load_default_model() { return load_model(default_model_path()); }
 
+std::vector<std::string> installed_model_names() { return {"default", "realtime"}; }
+
+std::filesystem::path installed_model_path(const std::string& name) {
+  if (name == "default") return default_model_path();
+  bool known = false;
+  for (const auto& n : installed_model_names()) known |= n == name;
+  if (!known) {
+    std::string names;
+    for (const auto& n : installed_model_names()) names += (names.empty() ? "" : ", ") + n;
+    detail::fail("'", name, "' is not an installed model (", names, ")");
+  }
+  const std::filesystem::path candidates[] = {std::filesystem::path(HANDSEG_INSTALLED_MODEL_DIR) / (name + ".model"),
+                                              std::filesystem::path(HANDSEG_SOURCE_MODEL_DIR) / (name + ".model")};
+  for (const auto& c : candidates) {
+    std::error_code error;
+    if (std::filesystem::is_regular_file(c, error)) return c;
+  }
+  detail::fail("the installed model '", name, "' is not there (looked at ", candidates[0].string(), ", ",
+               candidates[1].string(), ")");
+}
+
 }  // namespace handseg

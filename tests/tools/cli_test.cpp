@@ -434,6 +434,31 @@ TEST_F(Cli, TheDefaultModelFindsTheHandOnARealFrame) {
   EXPECT_TRUE(has(unknown.output, "focal length is unknown")) << unknown.output;
 }
 
+// The installed real-time model by name: it finds the same hand, with 30 trees on 60 features.
+TEST_F(Cli, TheRealtimeModelByNameFindsTheHandOnARealFrame) {
+  const Outcome inspected = run("inspect realtime");
+  ASSERT_EQ(inspected.status, 0) << inspected.output;
+  EXPECT_TRUE(has(inspected.output, "realtime.model")) << inspected.output;
+  EXPECT_TRUE(has(inspected.output, "features: 60 of the 229")) << inspected.output;
+  EXPECT_TRUE(has(inspected.output, "forest: 30 trees")) << inspected.output;
+  const Outcome typo = run("inspect realtim");
+  EXPECT_EQ(typo.status, 2);
+  EXPECT_TRUE(has(typo.output, "'realtim' is not a model file, nor an installed model")) << typo.output;
+  const fs::path ntu = fs::path(HANDSEG_SHARED_DATA) / "ntu";
+  if (!fs::exists(ntu / "P03_G05_06_color.jpg")) GTEST_SKIP() << "real recordings not found in " << ntu << ": skipped";
+  const Outcome r = run("segment realtime " + (ntu / "P03_G05_06_color.jpg").string() + " " +
+                        (ntu / "P03_G05_06_depth.png").string() + " --out " + path("realtime").string() + " --focal 529 --quiet");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const cv::Mat mask = cv::imread((path("realtime") / "P03_G05_06_color_mask.png").string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat depth = cv::imread((ntu / "P03_G05_06_depth.png").string(), cv::IMREAD_UNCHANGED);
+  Intrinsics kinect;
+  kinect.fx = 529;
+  kinect.fy = 526;
+  cv::Mat as_votes = mask > 0;
+  as_votes.setTo(1, as_votes);
+  EXPECT_GT(count_votes(as_votes, label_nearest(depth, kinect).mask, 1).f1(0), 0.8);
+}
+
 // Other cameras: the focal length given is the camera file's, at the size given.
 TEST_F(Cli, GeneratesScenesOfOtherCameras) {
   ASSERT_EQ(run("generate " + path("azure").string() + " --sessions 1 --frames 1 --size 160x90 --focal 75.6 --quiet").status, 0);

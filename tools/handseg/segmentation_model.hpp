@@ -1,9 +1,12 @@
 #pragma once
 // The segmentation model named on a command line and the threshold to apply to its votes.
 
+#include <algorithm>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "cli.hpp"
 #include "handseg/io/default_model.hpp"
@@ -27,13 +30,20 @@ inline bool is_model_file(const std::string& path) {
   return in.read(magic, sizeof magic) && std::memcmp(magic, kModelMagic, sizeof magic) == 0;
 }
 
-/// The model path among the positional arguments: the first when it is a model file (removed
-/// from `positional`), else the installed default model (docs/default-model.md).
+/// The model path among the positional arguments: the first when it is a model file or the name
+/// of an installed model ("realtime"; not a file or folder of that name) (removed from
+/// `positional`), else the installed default model (docs/default-model.md).
 inline std::string take_model_path(std::vector<std::string>& positional) {
-  if (!positional.empty() && is_model_file(positional.front())) {
-    const std::string path = positional.front();
-    positional.erase(positional.begin());
-    return path;
+  if (!positional.empty()) {
+    const std::string first = positional.front();
+    std::error_code error;
+    const std::vector<std::string> names = installed_model_names();
+    const bool installed_name =
+        !std::filesystem::exists(first, error) && std::find(names.begin(), names.end(), first) != names.end();
+    if (installed_name || is_model_file(first)) {
+      positional.erase(positional.begin());
+      return installed_name ? installed_model_path(first).string() : first;
+    }
   }
   return default_model_path().string();
 }

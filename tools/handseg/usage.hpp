@@ -111,7 +111,7 @@ importance and spread.
 constexpr const char* live = "Usage: handseg live [MODEL] SOURCE [--out DIR] [--video FILE.avi] [OPTIONS]\n"
 "\n"
 "Without MODEL, the installed default model (trained on real Kinect frames of people,\n"
-"docs/default-model.md).\n"
+"docs/default-model.md); MODEL 'realtime' is the installed one of a third of its time per frame.\n"
 "Segments frames as they come: each frame's votes inside the region of interest around the\n"
 "hand found in the previous frame (the whole frame when there was none), then [votes > T].\n"
 "Shows a window where there is a display (q or Esc stops); else writes overlays to DIR\n"
@@ -161,7 +161,7 @@ constexpr const char* inspect = R"(Usage: handseg inspect [MODEL] [--top N]
 
 Prints what a model file holds: the features, the forest's size, how it was trained, the
 chosen thresholds and the N (default 20) most important features. Without MODEL, the installed
-default model (its path first).
+default model (its path first); MODEL 'realtime' is the installed real-time model.
 
 Options:
   --top N               the most important features to list (default 20)
@@ -209,7 +209,8 @@ constexpr const char* segment = R"(Usage: handseg segment [MODEL] INPUTS... --ou
 
 Segments frames and writes, per frame, NAME_votes.png (the votes map as a color map),
 NAME_mask.png (255 skin) and NAME_overlay.png (the hand tinted on the color image).
-Without MODEL (a model file), the installed default model (docs/default-model.md).
+Without MODEL (a model file), the installed default model (docs/default-model.md); MODEL
+'realtime' is the installed real-time model, a third of the default's time per frame.
 INPUTS are data-set or session folders, folders of NAME_color.png|jpg + NAME_depth.png pairs,
 or COLOR DEPTH file pairs.
 

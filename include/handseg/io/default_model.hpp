@@ -3,6 +3,7 @@
 // real Kinect frames of people, for users who have trained nothing yet.
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "handseg/io/model.hpp"
@@ -19,5 +20,14 @@ std::filesystem::path default_model_path();
 
 /// load_model(default_model_path()).
 Model load_default_model();
+
+/// The installed models by name (docs/default-model.md): "default", and "realtime", a forest of
+/// 30 trees on the 60 most important features, about a third of the default's time per frame.
+std::vector<std::string> installed_model_names();
+
+/// Where the installed model `name` is: for "default", default_model_path(); otherwise the
+/// installed share/handseg/models/NAME.model, then the source tree's models/NAME.model.
+/// Throws naming the places looked at, or the names there are.
+std::filesystem::path installed_model_path(const std::string& name);
 
 }  // namespace handseg
