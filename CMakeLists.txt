@@ -72,6 +72,8 @@ add_library(handseg
   src/forest/simd_walk.cpp
   src/forest/simd_binning.cpp
   src/features/simd_depth_features.cpp
+  src/features/gabor_bank.cpp
+  src/features/depth_probe_table.cpp
   src/features/complex_dft.cpp
   src/features/spectrum_product.cpp
   src/io/model_file.cpp

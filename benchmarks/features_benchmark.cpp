@@ -4,7 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "benchmark_data.hpp"
-#include "handseg/features/complex_dft.hpp"
+#include "features/complex_dft.hpp"
 #include "handseg/features/feature_set.hpp"
 #include "handseg/synth/scene.hpp"
 

@@ -34,7 +34,8 @@ add_executable(handseg_tests
   camera/grabber_test.cpp
   camera/oni_recording_info_test.cpp
 )
-target_include_directories(handseg_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tools/handseg)
+target_include_directories(handseg_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tools/handseg
+                                                 ${PROJECT_SOURCE_DIR}/src)  # the engine's private headers, for their tests
 target_link_libraries(handseg_tests PRIVATE handseg::handseg GTest::gtest_main)
 target_compile_definitions(handseg_tests PRIVATE
   HANDSEG_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"

@@ -1,4 +1,4 @@
-#include "handseg/features/complex_dft.hpp"
+#include "features/complex_dft.hpp"
 
 #include <algorithm>
 #include <string>

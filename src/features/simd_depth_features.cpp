@@ -1,4 +1,4 @@
-#include "handseg/features/simd_depth_features.hpp"
+#include "features/simd_depth_features.hpp"
 
 #include <algorithm>
 

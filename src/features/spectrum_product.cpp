@@ -1,4 +1,4 @@
-#include "handseg/features/spectrum_product.hpp"
+#include "features/spectrum_product.hpp"
 
 #include "handseg/core/error.hpp"
 #include "core/x86_intrinsics.hpp"

@@ -1,4 +1,4 @@
-#include "handseg/features/spectrum_product.hpp"
+#include "features/spectrum_product.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,8 @@
 // pixel shift round(u / d(x)) is computed once per distinct depth (by probe_shift itself) and
 // read from a table; out-of-image and invalid probes read a copy of the depth with a one-pixel
 // border in which both already hold the frame's maximum (§3.2.2), so a probe is clamp and load.
-// values_of_row() computes a row's pixels with SIMD gathers where the CPU has them.
+// values_of_row() computes a row's pixels with SIMD gathers where the CPU has them
+// (src/features/depth_probe_table.cpp).
 
 #include <opencv2/core.hpp>
 
@@ -16,7 +17,7 @@
 #include "handseg/core/error.hpp"
 #include "handseg/core/parallel.hpp"
 #include "handseg/features/prepared_frame.hpp"
-#include "handseg/features/simd_depth_features.hpp"
+#include "handseg/forest/simd_walk.hpp"
 
 namespace handseg {
 
@@ -92,25 +93,8 @@ class DepthProbeTable {
   /// depth (depth_row is that row of the frame's depth): out[out_rows[k] * out_stride + i] =
   /// value(k, xs[i], y, ...). Thread-safe.
   void values_of_row(const std::int32_t* xs, std::size_t n, int y, const std::uint16_t* depth_row,
-                     const std::uint16_t* out_rows, float* out, std::size_t out_stride) const {
-    constexpr std::size_t chunk = 64;
-    std::int32_t rows[chunk];
-    for (std::size_t first = 0; first < n; first += chunk) {
-      const std::size_t m = std::min(chunk, n - first);
-      for (std::size_t i = 0; i < m; ++i)
-        rows[i] = static_cast<std::int32_t>(row_of_[depth_row[xs[first + i]]] * feature_count_ * 2);
-      if (simd_ != detail::SimdWalk::None) {
-        const detail::ProbeTableView view{probes_.data(), stride_, cols_, rows_, shifts_.data(), own_.data()};
-        detail::simd_depth_features(simd_, view, feature_count_, rows, xs + first, y, m, out_rows, out + first,
-                                    out_stride);
-        continue;
-      }
-      for (std::size_t k = 0; k < feature_count_; ++k) {
-        float* o = out + out_rows[k] * out_stride + first;
-        for (std::size_t i = 0; i < m; ++i) o[i] = value(k, xs[first + i], y, shifts_.data() + rows[i]);
-      }
-    }
-  }
+                     const std::uint16_t* out_rows, float* out, std::size_t out_stride) const;
+
 
   std::size_t distinct_depths() const { return depths_.size(); }
 

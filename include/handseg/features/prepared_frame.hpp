@@ -15,9 +15,10 @@
 #include <vector>
 
 #include "handseg/core/frame.hpp"
-#include "handseg/features/complex_dft.hpp"
 
 namespace handseg {
+
+class ComplexDft;  // the Gabor bank's transform (src/features/complex_dft.hpp)
 
 /// Float planes of a prepared frame, by id. Three per color space, then 48 Gabor responses in
 /// the feature order of (3.17): scale, orientation, (Re, Im).
