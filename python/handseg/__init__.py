@@ -15,8 +15,10 @@ from ._handseg import (  # noqa: F401
     Model,
     Segmenter,
     default_model_path,
+    installed_model_names,
     load_model,
     train_forest,
 )
 
-__all__ = ["Error", "Frame", "HandTracker", "Model", "Segmenter", "default_model_path", "load_model", "train_forest"]
+__all__ = ["Error", "Frame", "HandTracker", "Model", "Segmenter", "default_model_path", "installed_model_names",
+           "load_model", "train_forest"]

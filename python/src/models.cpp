@@ -2,6 +2,8 @@
 
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -131,8 +133,15 @@ void bind_models(py::module_& m) {
 
   m.def("load_model", [](std::optional<std::string> path) {
     py::gil_scoped_release release;
-    return path ? load_model(*path) : load_default_model();
-  }, py::arg("path") = py::none(), "loads a model file; without a path, the installed default model");
+    if (!path) return load_default_model();
+    std::error_code error;
+    const auto names = installed_model_names();
+    if (!std::filesystem::exists(*path, error) && std::find(names.begin(), names.end(), *path) != names.end())
+      return load_model(installed_model_path(*path));
+    return load_model(*path);
+  }, py::arg("path") = py::none(),
+     "loads a model file, or an installed model by name ('default', 'realtime'); without one, the default model");
+  m.def("installed_model_names", &installed_model_names, "the names load_model() takes besides files");
   m.def("default_model_path", []() { return default_model_path().string(); },
         "where the default model is (HANDSEG_DEFAULT_MODEL, the installed one, the source tree's)");
 

@@ -109,3 +109,14 @@ def test_the_hand_tracker_segments_the_previous_hands_roi(scene, segmenter):
     assert np.count_nonzero(second["votes"][:y]) == 0
     tracker.reset()
     assert tracker.track(frame)["area"] is None
+
+
+def test_installed_models_load_by_name(scene):
+    color, depth, focal, _, _ = scene
+    assert handseg.installed_model_names() == ["default", "realtime"]
+    realtime = handseg.load_model("realtime")
+    assert realtime.trees == 30 and len(realtime.feature_names) == 60
+    frame = handseg.Frame(color, depth, fx=focal, color_order="bgr")
+    assert np.count_nonzero(handseg.Segmenter(realtime).mask(frame)) > 0
+    with pytest.raises(handseg.Error, match="realtim"):
+        handseg.load_model("realtim")
