@@ -4,9 +4,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-handseg-demo}
-bash scripts/install-dependencies.sh
+bash scripts/install-dependencies.sh --core
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build/release -j "$(nproc)"
+cmake --build build/release -j "$(nproc)" --target handseg_cli   # the tool (and handseg-images)
 # The default model on real Kinect frames too, where the project's shared recordings are.
 real=()
 if [ -d ../shared/data/ntu ]; then

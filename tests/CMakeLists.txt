@@ -1,4 +1,8 @@
-find_package(GTest REQUIRED)
+find_package(GTest QUIET)
+if(NOT GTest_FOUND)
+  message(STATUS "handseg: GoogleTest not found (apt-get install libgtest-dev libgmock-dev): the tests are not built")
+  return()
+endif()
 include(GoogleTest)
 
 add_executable(handseg_tests
