@@ -88,6 +88,7 @@ add_library(handseg
   src/eval/threshold_sweep.cpp
   src/pipeline/evaluate_model.cpp
   src/pipeline/train_model.cpp
+  src/pipeline/tabular_model.cpp
   src/synth/scene.cpp
   src/synth/scene_writer.cpp
   src/io/session_writer.cpp

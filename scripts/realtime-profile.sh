@@ -40,16 +40,25 @@ for p in $profiles; do
   "$handseg" evaluate "$model" "$work/test" --out "$work/$p.eval" --quiet >"$work/$p.evaluate.log" 2>&1
   chosen=$(sed -n 's/^| votes, entire image | \([0-9]*\) | \([0-9.]*\) %.*/\1 \2/p' "$work/$p.evaluate.log")
   nodes=$("$handseg" inspect "$model" | sed -n 's/^forest: [0-9]* trees, \([0-9]*\) nodes.*/\1/p')
-  # Whole frames (no RoI), the held-out people's frames; reading and writing are not counted.
-  ms=0 n=0
-  for h in "${held[@]}"; do
-    t=$("$handseg" live "$model" --folder "$work/test/$h" --no-roi --no-display --quiet --out "$work/live" |
-        sed -n 's/.*; \([0-9.]*\) ms segmenting per frame.*/\1/p')
-    ms=$(awk -v a="$ms" -v b="$t" 'BEGIN { print a + b }') n=$((n + 1))
-  done
-  ms=$(awk -v a="$ms" -v n="$n" 'BEGIN { printf "%.0f", a / n }')
-  echo "$p,$features,$trees,$nodes,${chosen% *},${chosen#* },$ms" | tee -a "$work/profile.csv"
+  echo "$p,$features,$trees,$nodes,${chosen% *},${chosen#* }" >> "$work/scores.csv"
 done
+# Time after all training, ROUNDS (2) rounds over every model and held-out person, interleaved,
+# so that the machine's drift hits every model alike: whole frames (no RoI), reading and writing
+# not counted; a model's figure is the median of its runs.
+for round in $(seq "${ROUNDS:-2}"); do
+  for p in $profiles; do
+    for h in "${held[@]}"; do
+      t=$("$handseg" live "$work/$p.model" --folder "$work/test/$h" --no-roi --no-display --quiet --out "$work/live" |
+          sed -n 's/.*; \([0-9.]*\) ms segmenting per frame.*/\1/p')
+      echo "$p $t" >> "$work/times.txt"
+    done
+  done
+done
+while IFS=, read -r p rest; do
+  ms=$(awk -v p="$p" '$1 == p { print $2 }' "$work/times.txt" | sort -n |
+       awk '{ v[NR] = $1 } END { printf "%.0f", NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }')
+  echo "$p,$rest,$ms" | tee -a "$work/profile.csv"
+done < "$work/scores.csv"
 /usr/bin/python3 - "$work" "$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)" <<'PLOT'
 import csv, sys
 import matplotlib

@@ -8,7 +8,7 @@
 
 #include "bindings.hpp"
 #include "handseg/forest/forest_trainer.hpp"
-#include "handseg/io/model.hpp"
+#include "handseg/pipeline/tabular_model.hpp"
 
 namespace handseg::python {
 namespace {
@@ -59,19 +59,10 @@ Model train_forest(Rows x, py::array_t<std::uint8_t, py::array::c_style | py::ar
       if (labels[r] > 1) throw Error("y must be 0 or 1 (the forest is binary); row " + std::to_string(r) + " is " +
                                      std::to_string(int{labels[r]}));
     validate_training_data(matrix, labels, "X");
-    TrainingResult result = ForestTrainer(p).train(matrix, labels, importance);
     std::vector<std::string> column_names;
     for (std::size_t c = 0; c < d; ++c) column_names.push_back(names ? (*names)[c] : "c" + std::to_string(c));
-    model.features = FeatureSpace::tabular(column_names);
-    for (std::size_t c = 0; c < d; ++c) model.selected.push_back(static_cast<std::uint16_t>(c));
-    model.forest = std::move(result.forest);
-    model.importance = result.importance;
-    model.training.parameters = p;
-    model.training.parameters.threads = 0;  // not a property of the model
-    model.training.points = result.points;
-    model.training.skin_points = result.skin_points;
-    model.training.oob_accuracy = result.oob_accuracy;
-    model.training.description = "handseg.train_forest";
+    model = tabular_model(ForestTrainer(p).train(matrix, labels, importance), std::move(column_names), p,
+                          "handseg.train_forest");
   }
   return model;
 }

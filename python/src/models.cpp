@@ -2,7 +2,6 @@
 
 #include <pybind11/stl.h>
 
-#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -134,11 +133,7 @@ void bind_models(py::module_& m) {
   m.def("load_model", [](std::optional<std::string> path) {
     py::gil_scoped_release release;
     if (!path) return load_default_model();
-    std::error_code error;
-    const auto names = installed_model_names();
-    if (!std::filesystem::exists(*path, error) && std::find(names.begin(), names.end(), *path) != names.end())
-      return load_model(installed_model_path(*path));
-    return load_model(*path);
+    return load_model(is_installed_model_name(*path) ? installed_model_path(*path) : std::filesystem::path(*path));
   }, py::arg("path") = py::none(),
      "loads a model file, or an installed model by name ('default', 'realtime'); without one, the default model");
   m.def("installed_model_names", &installed_model_names, "the names load_model() takes besides files");

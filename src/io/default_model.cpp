@@ -2,6 +2,7 @@
 
 #include "handseg/io/default_model.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 
 #include "handseg/core/error.hpp"
@@ -31,6 +32,12 @@ std::filesystem::path default_model_path() {
 Model load_default_model() { return load_model(default_model_path()); }
 
 std::vector<std::string> installed_model_names() { return {"default", "realtime"}; }
+
+bool is_installed_model_name(const std::string& argument) {
+  const auto names = installed_model_names();
+  std::error_code error;
+  return std::find(names.begin(), names.end(), argument) != names.end() && !std::filesystem::exists(argument, error);
+}
 
 std::filesystem::path installed_model_path(const std::string& name) {
   if (name == "default") return default_model_path();

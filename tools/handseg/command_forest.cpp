@@ -6,6 +6,7 @@
 #include "usage.hpp"
 #include "handseg/forest/forest_trainer.hpp"
 #include "handseg/io/model_file.hpp"
+#include "handseg/pipeline/tabular_model.hpp"
 #include "table_io.hpp"
 
 namespace handseg::cli {
@@ -34,8 +35,8 @@ int train(const Arguments& a) {
   Terminal terminal(a.has("quiet"));
   const ForestParameters p = forest_parameters(a);
   const ForestTrainer trainer(p, terminal.log(), terminal.progress());
-  Model model;
   TrainingResult result;
+  std::vector<std::string> names;
   if (is_npy(data)) {
     BinningParameters binning;
     binning.max_bins = p.max_bins;
@@ -43,28 +44,20 @@ int train(const Arguments& a) {
     binning.seed = derive_seed(p.seed, 0xB1B1);
     const BinnedMatrix x = read_npy_binned(data, binning, p.threads);
     const Labels y = read_labels(a.get("labels"), x.rows());
-    std::vector<std::string> names;
     for (std::size_t c = 0; c < x.cols(); ++c) names.push_back("c" + std::to_string(c));
-    model.features = FeatureSpace::tabular(names);
     result = trainer.train(x, y, a.has("importance"));
   } else {
     Table table = read_csv(data, a.get("labels"));
-    model.features = FeatureSpace::tabular(table.names);
+    names = table.names;
     result = trainer.train(table.values, table.labels, a.has("importance"));
   }
-  for (std::size_t c = 0; c < result.forest.feature_count(); ++c) model.selected.push_back(static_cast<std::uint16_t>(c));
-  model.forest = std::move(result.forest);
-  model.importance = result.importance;
-  model.training.parameters = p;
-  model.training.parameters.threads = 0;  // not a property of the model: keeps files identical
-  model.training.points = result.points;
-  model.training.skin_points = result.skin_points;
-  model.training.oob_accuracy = result.oob_accuracy;
-  model.training.description = "handseg forest train " + data;
+  const std::size_t points = result.points;
+  const double seconds = result.seconds;
+  const Model model = tabular_model(std::move(result), std::move(names), p, "handseg forest train " + data);
   save_model(model, a.get("model"));
   std::fprintf(stderr, "trained %zu trees (%zu nodes) on %zu points in %.1f s; out-of-bag accuracy %.2f %%\nwrote %s\n",
-               model.forest.tree_count(), model.forest.node_count(), result.points, result.seconds,
-               100.0 * result.oob_accuracy, a.get("model").c_str());
+               model.forest.tree_count(), model.forest.node_count(), points, seconds,
+               100.0 * model.training.oob_accuracy, a.get("model").c_str());
   return 0;
 }
 

@@ -1,9 +1,7 @@
 #pragma once
 // The segmentation model named on a command line and the threshold to apply to its votes.
 
-#include <algorithm>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -36,10 +34,7 @@ inline bool is_model_file(const std::string& path) {
 inline std::string take_model_path(std::vector<std::string>& positional) {
   if (!positional.empty()) {
     const std::string first = positional.front();
-    std::error_code error;
-    const std::vector<std::string> names = installed_model_names();
-    const bool installed_name =
-        !std::filesystem::exists(first, error) && std::find(names.begin(), names.end(), first) != names.end();
+    const bool installed_name = is_installed_model_name(first);
     if (installed_name || is_model_file(first)) {
       positional.erase(positional.begin());
       return installed_name ? installed_model_path(first).string() : first;

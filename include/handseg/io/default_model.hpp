@@ -25,6 +25,10 @@ Model load_default_model();
 /// 30 trees on the 60 most important features, about a third of the default's time per frame.
 std::vector<std::string> installed_model_names();
 
+/// Whether `argument` names an installed model rather than a file: one of the names, and no file
+/// or folder of that name exists (a path always wins).
+bool is_installed_model_name(const std::string& argument);
+
 /// Where the installed model `name` is: for "default", default_model_path(); otherwise the
 /// installed share/handseg/models/NAME.model, then the source tree's models/NAME.model.
 /// Throws naming the places looked at, or the names there are.
