@@ -76,6 +76,8 @@ add_library(handseg
   src/features/depth_probe_table.cpp
   src/features/complex_dft.cpp
   src/features/spectrum_product.cpp
+  src/features/custom_extractors.cpp
+  src/features/extractor_catalog.cpp
   src/io/model_file.cpp
   src/io/camera_file.cpp
   src/io/dataset.cpp

@@ -1,4 +1,4 @@
-foreach(example feature_planes train_and_segment segment_folder time_segmenter)
+foreach(example feature_planes train_and_segment segment_folder time_segmenter custom_features)
   add_executable(${example} ${example}.cpp)
   target_link_libraries(${example} PRIVATE handseg::handseg)
   handseg_warnings(${example})
@@ -13,6 +13,7 @@ if(HANDSEG_BUILD_TESTS)
   # The examples run as tests, so that they keep working.
   set(example_out ${CMAKE_CURRENT_BINARY_DIR}/example_output)
   add_test(NAME example.train_and_segment COMMAND train_and_segment ${example_out} 128)
+  add_test(NAME example.custom_features COMMAND custom_features ${example_out}/custom 128)
   add_test(NAME example.segment_folder
            COMMAND segment_folder ${example_out}/model.handseg ${example_out}/training ${example_out}/masks)
   set_tests_properties(example.segment_folder PROPERTIES DEPENDS example.train_and_segment)

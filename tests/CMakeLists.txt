@@ -31,6 +31,7 @@ add_executable(handseg_tests
   synth/scene_test.cpp
   pipeline/camera_independence_test.cpp
   pipeline/train_and_segment_test.cpp
+  pipeline/custom_extractor_test.cpp
   tools/cli_test.cpp
   tools/camera_cli_test.cpp
   tools/cli_options_test.cpp
@@ -39,7 +40,8 @@ add_executable(handseg_tests
   camera/oni_recording_info_test.cpp
 )
 target_include_directories(handseg_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tools/handseg
-                                                 ${PROJECT_SOURCE_DIR}/src)  # the engine's private headers, for their tests
+                                                 ${PROJECT_SOURCE_DIR}/src  # the engine's private headers, for their tests
+                                                 ${PROJECT_SOURCE_DIR}/examples)  # the example's extractors
 target_link_libraries(handseg_tests PRIVATE handseg::handseg GTest::gtest_main)
 target_compile_definitions(handseg_tests PRIVATE
   HANDSEG_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"

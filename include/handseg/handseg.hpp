@@ -7,6 +7,8 @@
 #include "handseg/core/frame_buffers.hpp"
 #include "handseg/core/log.hpp"
 #include "handseg/core/thread_pool.hpp"
+#include "handseg/features/extractor.hpp"
+#include "handseg/features/extractor_catalog.hpp"
 #include "handseg/features/feature_set.hpp"
 #include "handseg/forest/forest.hpp"
 #include "handseg/forest/forest_trainer.hpp"

@@ -160,6 +160,16 @@ std::string serialize_model(const Model& m) {
     for (const auto& p : m.features.probe_pairs)
       for (float c : {p.u[0], p.u[1], p.v[0], p.v[1]}) w.put<float>(c);
     w.put<double>(m.features.reference_focal_px);
+    if (!m.features.extractors.empty()) {
+      w.put<std::uint64_t>(m.features.extractors.size());
+      for (const SavedExtractor& e : m.features.extractors) {
+        w.put_string(e.name);
+        w.put<std::uint32_t>(e.version);
+        w.put_string(e.parameters);
+        w.put<std::uint64_t>(e.features);
+        w.put<std::uint8_t>(e.uses_depth ? 1 : 0);
+      }
+    }
   } else {
     w.put<std::uint64_t>(m.features.column_names.size());
     for (const auto& name : m.features.column_names) w.put_string(name);
@@ -191,7 +201,7 @@ std::string serialize_model(const Model& m) {
 
   std::string file(kModelMagic, 8);
   Writer header;
-  header.put<std::uint32_t>(kModelVersion);
+  header.put<std::uint32_t>(m.features.extractors.empty() ? 3 : kModelVersion);
   header.put<std::uint64_t>(w.bytes().size());
   file += header.bytes();
   file += w.bytes();
@@ -201,7 +211,7 @@ std::string serialize_model(const Model& m) {
   return file;
 }
 
-Model deserialize_model(const std::string& bytes, const std::string& what) {
+Model deserialize_model(const std::string& bytes, const std::string& what, const ExtractorCatalog& catalog) {
   if (bytes.size() < 8 || std::memcmp(bytes.data(), kModelMagic, 8) != 0)
     detail::fail(what, ": not a handseg model file (wrong magic number)");
   if (bytes.size() < kHeaderBytes + kChecksumBytes)
@@ -209,8 +219,8 @@ Model deserialize_model(const std::string& bytes, const std::string& what) {
   Reader header(bytes, 8, kHeaderBytes, what);
   const auto version = header.get<std::uint32_t>("version");
   // Version 2 differs only in lacking the reference focal length: its probes apply at 525 px.
-  if (version != kModelVersion && version != 2)
-    detail::fail(what, ": model file version ", version, " is not supported (this build reads versions 2 and ",
+  if (version < 2 || version > kModelVersion)
+    detail::fail(what, ": model file version ", version, " is not supported (this build reads versions 2 to ",
                  kModelVersion, ")");
   const auto payload = header.get<std::uint64_t>("payload size");
   if (bytes.size() < kHeaderBytes + kChecksumBytes || payload > bytes.size() - kHeaderBytes - kChecksumBytes)
@@ -256,6 +266,28 @@ Model deserialize_model(const std::string& bytes, const std::string& what) {
       m.features.reference_focal_px = r.get<double>("depth.reference_focal_px");
       if (!(m.features.reference_focal_px >= 1.0 && m.features.reference_focal_px <= 1e5))
         r.fail_at("the probes' reference focal length is not in [1, 100000] px");
+    }
+    if (version >= 4) {
+      m.features.extractors.resize(r.get_count("extractors", 21, 64));
+      if (m.features.extractors.empty()) r.fail_at("a version 4 model lists no extractor");
+      std::size_t features = m.features.built_in_size();
+      for (SavedExtractor& e : m.features.extractors) {
+        e.name = r.get_string("extractor name");
+        if (!is_valid_extractor_name(e.name)) r.fail_at("an extractor's name is not 1 to 64 letters, digits and '_'");
+        e.version = r.get<std::uint32_t>("extractor version");
+        e.parameters = r.get_string("extractor parameters");
+        e.features = r.get_count("extractor features", 0, 65536);
+        if (e.features == 0) r.fail_at("extractor '" + e.name + "' has no features");
+        features += e.features;
+        if (features > 65536) r.fail_at("the extractors' features exceed 65536 in all");
+        const auto depth = r.get<std::uint8_t>("extractor uses depth");
+        if (depth > 1) r.fail_at("extractor '" + e.name + "': its depth flag is not 0 or 1");
+        e.uses_depth = depth == 1;
+      }
+      for (std::size_t a = 0; a < m.features.extractors.size(); ++a)
+        for (std::size_t b = 0; b < a; ++b)
+          if (m.features.extractors[a].name == m.features.extractors[b].name)
+            r.fail_at("extractor '" + m.features.extractors[a].name + "' is listed twice");
     }
   } else {
     m.features.column_names.resize(r.get_count("column names", 4, 1u << 16));
@@ -329,6 +361,7 @@ Model deserialize_model(const std::string& bytes, const std::string& what) {
   m.training.oob_accuracy = r.get<double>("oob accuracy");
   m.training.description = r.get_string("description");
   if (!r.done()) r.fail_at("unexpected bytes after the last field");
+  for (SavedExtractor& e : m.features.extractors) catalog.make(e, what);
   return m;
 }
 
@@ -336,7 +369,7 @@ void save_model(const Model& model, const std::filesystem::path& path) {
   write_file_atomically(path, serialize_model(model));
 }
 
-Model load_model(const std::filesystem::path& path) {
+Model load_model(const std::filesystem::path& path, const ExtractorCatalog& extractors) {
   std::error_code error;
   if (std::filesystem::is_directory(path, error)) detail::fail(path.string(), ": is a directory, not a model file");
   std::ifstream in(path, std::ios::binary | std::ios::ate);
@@ -348,7 +381,7 @@ Model load_model(const std::filesystem::path& path) {
   in.seekg(0);
   if (!in.read(contents.data(), static_cast<std::streamsize>(contents.size())))
     detail::fail(path.string(), ": cannot read the model file");
-  return deserialize_model(contents, path.string());
+  return deserialize_model(contents, path.string(), extractors);
 }
 
 std::string describe_model(const Model& m, std::size_t top_features) {
@@ -365,6 +398,9 @@ std::string describe_model(const Model& m, std::size_t top_features) {
     out << "  depth: " << m.features.depth.count << " probe pairs, " << to_string(m.features.depth.distribution)
         << ", seed " << m.features.depth.seed << ", offsets at a focal length of " << std::setprecision(1)
         << m.features.reference_focal_px << " px (scaled to each frame's)\n";
+    for (const SavedExtractor& e : m.features.extractors)
+      out << "  extractor " << e.name << " version " << e.version << ": " << e.features << " features"
+          << (e.uses_depth ? " reading depth" : "") << (e.extractor ? "" : " (not provided by this program)") << "\n";
   } else {
     out << "features: " << m.selected.size() << " of " << m.features.size() << " tabular columns\n";
   }

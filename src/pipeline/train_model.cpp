@@ -32,7 +32,7 @@ struct ImagePoints {
 Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptions& o, const LogCallback& log,
                   const ProgressCallback& progress, ModelTrainingReport* report_out) {
   ModelTrainingReport report;
-  const HandFeatures set = make_hand_features(o.gabor, DepthDifference(o.depth));
+  const HandFeatures set = make_hand_features(o.gabor, DepthDifference(o.depth), o.extractors);
   const std::vector<std::uint16_t> chosen = parse_feature_choice(set, o.features);
   if (chosen.empty()) detail::fail("training: no features chosen");
   if (o.subset > chosen.size()) detail::fail("training: a subset of ", o.subset, " of ", chosen.size(), " features");

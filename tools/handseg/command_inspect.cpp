@@ -19,7 +19,8 @@ int run_inspect(const std::vector<std::string>& args) {
   if (!positional.empty())
     throw UsageError("'" + positional[0] + "' is not a model file, nor an installed model (default, realtime)");
   if (installed) std::printf("%s\n", path.string().c_str());
-  const Model model = load_model(path);
+  // A model with extractors of a program of its own is described, though this tool cannot make them.
+  const Model model = load_model(path, ExtractorCatalog().keep_unknown());
   std::printf("%s", describe_model(model, static_cast<std::size_t>(a.integer("top", 20))).c_str());
   return 0;
 }

@@ -32,8 +32,8 @@ class ColorPatch {
  public:
   static constexpr std::size_t kSize = 27;
   std::size_t size() const { return kSize; }
-  bool uses_depth() const { return false; }
-  const char* group_name() const { return Space::name; }
+  bool uses_depth(std::size_t = 0) const { return false; }
+  const char* group_name(std::size_t = 0) const { return Space::name; }
 
   FeatureDescriptor descriptor(std::size_t i) const {
     FeatureDescriptor d;

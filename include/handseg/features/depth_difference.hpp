@@ -95,8 +95,8 @@ class DepthDifference {
   const std::vector<ProbePair>& pairs() const { return pairs_; }
 
   std::size_t size() const { return pairs_.size(); }
-  bool uses_depth() const { return true; }
-  const char* group_name() const { return "depth"; }
+  bool uses_depth(std::size_t = 0) const { return true; }
+  const char* group_name(std::size_t = 0) const { return "depth"; }
 
   FeatureDescriptor descriptor(std::size_t k) const {
     FeatureDescriptor d;

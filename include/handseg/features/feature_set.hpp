@@ -5,7 +5,9 @@
 
 #include <opencv2/core.hpp>
 
+#include <algorithm>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <tuple>
@@ -16,6 +18,7 @@
 #include "handseg/core/frame.hpp"
 #include "handseg/core/parallel.hpp"
 #include "handseg/features/color_patch.hpp"
+#include "handseg/features/custom_extractors.hpp"
 #include "handseg/features/depth_difference.hpp"
 #include "handseg/features/gabor_bank.hpp"
 #include "handseg/features/prepared_frame.hpp"
@@ -51,12 +54,12 @@ class FeatureSet {
   std::string name(std::size_t index) const {
     return visit(index, [](const auto& e, std::size_t local) { return e.name(local); });
   }
-  /// "rgb", "hsv", "lab", "gabor" or "depth".
+  /// "rgb", "hsv", "lab", "gabor", "depth", or the name of an extractor written outside the library.
   std::string group_name(std::size_t index) const {
-    return visit(index, [](const auto& e, std::size_t) { return std::string(e.group_name()); });
+    return visit(index, [](const auto& e, std::size_t local) { return std::string(e.group_name(local)); });
   }
   bool uses_depth(std::size_t index) const {
-    return visit(index, [](const auto& e, std::size_t) { return e.uses_depth(); });
+    return visit(index, [](const auto& e, std::size_t local) { return e.uses_depth(local); });
   }
 
   /// The index of a feature by its name; throws when no feature has it.
@@ -71,13 +74,15 @@ class FeatureSet {
   std::vector<std::uint16_t> depth_only() const { return where([](bool depth) { return depth; }); }
   std::vector<std::uint16_t> color_only() const { return where([](bool depth) { return !depth; }); }
 
-  /// The planes that these features read.
+  /// The planes that these features read, and the built-in planes from which an extractor
+  /// written outside the library computes its own.
   PlaneMask planes_needed(const std::vector<std::uint16_t>& indices) const {
     PlaneMask mask;
     for (auto i : indices) {
       const FeatureDescriptor d = descriptor(check(i));
       if (d.kind == FeatureDescriptor::Kind::PlaneSample) mask.set(d.plane);
     }
+    std::apply([&](const auto&... e) { (add_inputs_of(e, mask), ...); }, extractors_);
     return mask;
   }
 
@@ -86,8 +91,14 @@ class FeatureSet {
   /// plane-sample neighbours inside it). Gabor planes over an area come from a transform of the
   /// area alone: equal to the whole frame's up to the transform's rounding (both 1e-5 from (3.18)).
   void prepare(const Frame& frame, const PlaneMask& needed, PreparedFrame& out, int threads = 0,
-               const std::string& what = "frame", const std::optional<cv::Rect>& area = std::nullopt) const {
+               const std::string& what = "frame", std::optional<cv::Rect> area = std::nullopt) const {
     validate(frame, what);
+    // An extractor that reads around a pixel (Extractor::reach) gets the area grown by it, so
+    // that its values in the area equal the whole frame's.
+    int reach = 0;
+    std::apply([&](const auto&... e) { ((reach = std::max(reach, reach_of(e, needed))), ...); }, extractors_);
+    if (area && reach > 0)
+      area = cv::Rect(area->x - reach, area->y - reach, area->width + 2 * reach, area->height + 2 * reach);
     out.ready.reset();
     out.area = area_to_prepare(frame, area);
     out.rows = frame.rows();
@@ -117,6 +128,14 @@ class FeatureSet {
   }
 
  private:
+  // Only CustomExtractors reads built-in planes or around the pixel.
+  template <class Extractor>
+  static void add_inputs_of(const Extractor&, PlaneMask&) {}
+  static void add_inputs_of(const CustomExtractors& e, PlaneMask& mask) { e.add_inputs(mask); }
+  template <class Extractor>
+  static int reach_of(const Extractor&, const PlaneMask&) { return 0; }
+  static int reach_of(const CustomExtractors& e, const PlaneMask& needed) { return e.reach(needed); }
+
   template <class Function, std::size_t... I>
   auto visit_impl(std::size_t index, Function&& f, std::index_sequence<I...>) const {
     using Result = decltype(f(std::get<0>(extractors_), std::size_t{0}));
@@ -150,15 +169,17 @@ class FeatureSet {
   std::tuple<Extractors...> extractors_;
 };
 
-/// The thesis's 229-feature layout (3.21): RGB, HSV, CIELAB patches, Gabor bank, depth pairs.
+/// The thesis's 229-feature layout (3.21): RGB, HSV, CIELAB patches, Gabor bank, depth pairs;
+/// then the features of extractors written outside the library, if any (features/extractor.hpp).
 using HandFeatures = FeatureSet<ColorPatch<RgbSpace>, ColorPatch<HsvSpace>, ColorPatch<LabSpace>,
-                                GaborBank, DepthDifference>;
+                                GaborBank, DepthDifference, CustomExtractors>;
 
-/// The layout with given Gabor and depth parameters.
+/// The layout with given Gabor and depth parameters, and extractors of one's own after the 229.
 inline HandFeatures make_hand_features(const GaborBank::Parameters& gabor = {},
-                                       const DepthDifference& depth = DepthDifference()) {
+                                       const DepthDifference& depth = DepthDifference(),
+                                       std::vector<std::shared_ptr<const Extractor>> extractors = {}) {
   return HandFeatures(ColorPatch<RgbSpace>(), ColorPatch<HsvSpace>(), ColorPatch<LabSpace>(),
-                      GaborBank(gabor), depth);
+                      GaborBank(gabor), depth, CustomExtractors(std::move(extractors)));
 }
 
 /// Parses a feature choice: "depth", "color", "both" (or "all"), or a list of indices and

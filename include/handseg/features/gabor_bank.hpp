@@ -43,8 +43,8 @@ class GaborBank {
   const Parameters& parameters() const { return parameters_; }
 
   std::size_t size() const { return kSize; }
-  bool uses_depth() const { return false; }
-  const char* group_name() const { return "gabor"; }
+  bool uses_depth(std::size_t = 0) const { return false; }
+  const char* group_name(std::size_t = 0) const { return "gabor"; }
 
   /// lambda_min of (3.14), read as the half-peak derivation it describes (docs/method.md).
   double lambda_min() const {

@@ -21,16 +21,18 @@ namespace handseg {
 class ComplexDft;  // the Gabor bank's transform (src/features/complex_dft.hpp)
 
 /// Float planes of a prepared frame, by id. Three per color space, then 48 Gabor responses in
-/// the feature order of (3.17): scale, orientation, (Re, Im).
+/// the feature order of (3.17): scale, orientation, (Re, Im); then the planes of extractors
+/// written outside the library (features/extractor.hpp), up to `capacity` planes in all.
 namespace plane {
 constexpr std::uint16_t rgb = 0;
 constexpr std::uint16_t hsv = 3;
 constexpr std::uint16_t lab = 6;
 constexpr std::uint16_t gabor = 9;
-constexpr std::uint16_t count = gabor + 48;
+constexpr std::uint16_t count = gabor + 48;  // the built-in planes
+constexpr std::uint16_t capacity = 512;
 }  // namespace plane
 
-using PlaneMask = std::bitset<plane::count>;
+using PlaneMask = std::bitset<plane::capacity>;
 
 /// What a feature reads at a pixel. Plain data, so that one evaluation routine serves both
 /// training extraction and lazy evaluation during tree traversal (docs/features.md, "One code path").
@@ -64,8 +66,10 @@ struct ConvertedColor {
 
 /// A frame's planes. Reusable: `prepare` keeps the buffers of an earlier frame of the same size.
 struct PreparedFrame {
-  std::array<cv::Mat, plane::count> planes;  // CV_32F, frame size; empty when not prepared
-  std::array<cv::Mat, plane::count> bordered;  // each plane's buffer, kPlaneBorder pixels wider on every side
+  // By plane id: CV_32F, frame size; empty when not prepared. Built-in planes first, an
+  // extractor's own planes after them (create_plane makes room).
+  std::vector<cv::Mat> planes = std::vector<cv::Mat>(plane::count);
+  std::vector<cv::Mat> bordered = std::vector<cv::Mat>(plane::count);  // each plane's buffer, kPlaneBorder pixels wider on every side
   PlaneMask ready;
   cv::Rect area;                 // where the planes hold values (the whole frame unless asked less)
   cv::Mat depth;                 // CV_16U millimetres (shares the frame's data)
@@ -87,6 +91,10 @@ struct PreparedFrame {
 /// Makes plane `id` of `out` a CV_32F plane of `size` inside a buffer with kPlaneBorder pixels
 /// around it, keeping the buffer of an earlier frame of the same size.
 inline cv::Mat& create_plane(PreparedFrame& out, std::uint16_t id, const cv::Size& size) {
+  if (id >= out.planes.size()) {
+    out.planes.resize(std::size_t{id} + 1);
+    out.bordered.resize(std::size_t{id} + 1);
+  }
   out.bordered[id].create(size.height + 2 * kPlaneBorder, size.width + 2 * kPlaneBorder, CV_32F);
   out.planes[id] = out.bordered[id](cv::Rect(kPlaneBorder, kPlaneBorder, size.width, size.height));
   return out.planes[id];
@@ -98,7 +106,7 @@ inline void fill_plane_borders(PreparedFrame& out) {
   const cv::Rect a = out.area;
   if (a.empty()) return;
   constexpr int b = kPlaneBorder;
-  for (std::size_t id = 0; id < plane::count; ++id) {
+  for (std::size_t id = 0; id < out.planes.size(); ++id) {
     if (!out.ready[id]) continue;
     cv::Mat& buffer = out.bordered[id];  // pixel (x, y) of the plane is (x + b, y + b) here
     const int cols = buffer.cols - 2 * b, rows = buffer.rows - 2 * b;

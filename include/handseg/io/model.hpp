@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "handseg/features/extractor_catalog.hpp"
 #include "handseg/features/feature_set.hpp"
 #include "handseg/forest/forest.hpp"
 #include "handseg/forest/forest_parameters.hpp"
@@ -24,6 +25,8 @@ struct FeatureSpace {
   // The focal length (pixels) at which probe_pairs' offsets apply; a frame of another camera
   // or resolution scales them by its own focal length over this (depth_probes_for_camera).
   double reference_focal_px = kReferenceFocalPx;
+  // Kind::Hand: extractors written outside the library, whose features follow the 229.
+  std::vector<SavedExtractor> extractors;
   // Kind::Tabular: one name per column of the training data.
   std::vector<std::string> column_names;
 
@@ -33,6 +36,7 @@ struct FeatureSpace {
     space.gabor = set.get<GaborBank>().parameters();
     space.depth = set.get<DepthDifference>().parameters();
     space.probe_pairs = set.get<DepthDifference>().pairs();
+    for (const auto& e : set.get<CustomExtractors>().extractors()) space.extractors.push_back(SavedExtractor::of(e));
     return space;
   }
   static FeatureSpace tabular(std::vector<std::string> names) {
@@ -42,15 +46,52 @@ struct FeatureSpace {
     return space;
   }
 
-  /// The 229 layout of a Kind::Hand space.
+  /// The 229 layout of a Kind::Hand space, and its extractors written outside the library
+  /// (an error naming one that the program loading the model did not provide).
   HandFeatures hand_features() const {
     if (kind != Kind::Hand) detail::fail("the model was trained on tabular data, not on RGB-D frames");
-    return make_hand_features(gabor, DepthDifference(depth, probe_pairs));
+    std::vector<std::shared_ptr<const Extractor>> made;
+    for (const SavedExtractor& e : extractors) {
+      if (!e.extractor)
+        detail::fail("the model's features include the extractor '", e.name, "' (version ", e.version,
+                     "), which this program does not provide: load the model with an ExtractorCatalog that has it");
+      made.push_back(e.extractor);
+    }
+    return make_hand_features(gabor, DepthDifference(depth, probe_pairs), std::move(made));
   }
 
-  std::size_t size() const { return kind == Kind::Hand ? hand_features().size() : column_names.size(); }
+  /// The number of built-in features: the 229 of (3.21) with the default probe count.
+  std::size_t built_in_size() const { return 3 * ColorPatch<RgbSpace>::kSize + GaborBank::kSize + probe_pairs.size(); }
+
+  std::size_t size() const {
+    if (kind == Kind::Tabular) return column_names.size();
+    std::size_t n = built_in_size();
+    for (const SavedExtractor& e : extractors) n += e.features;
+    return n;
+  }
+  /// A feature's name; "extractor.k" for a feature of an extractor that the program lacks.
   std::string name(std::size_t index) const {
-    return kind == Kind::Hand ? hand_features().name(index) : column_names.at(index);
+    if (kind == Kind::Tabular) return column_names.at(index);
+    if (index < built_in_size()) return make_hand_features(gabor, DepthDifference(depth, probe_pairs)).name(index);
+    const auto [e, k] = saved_extractor_of(index);
+    return e->extractor ? e->extractor->feature_name(k) : e->name + "." + std::to_string(k);
+  }
+  /// Whether a feature reads depth (the depth pairs, and an extractor's that says so).
+  bool uses_depth(std::size_t index) const {
+    if (kind == Kind::Tabular) return false;
+    if (index < built_in_size()) return index >= 3 * ColorPatch<RgbSpace>::kSize + GaborBank::kSize;
+    return saved_extractor_of(index).first->uses_depth;
+  }
+
+ private:
+  // The saved extractor of a feature after the built-in ones, and the feature's index in it.
+  std::pair<const SavedExtractor*, std::size_t> saved_extractor_of(std::size_t index) const {
+    std::size_t first = built_in_size();
+    for (const SavedExtractor& e : extractors) {
+      if (index < first + e.features) return {&e, index - first};
+      first += e.features;
+    }
+    detail::fail("feature index ", index, " is out of range (", size(), " features)");
   }
 };
 
@@ -75,10 +116,8 @@ struct Model {
 
   /// Whether the forest reads depth features (then invalid-depth pixels get 0 votes, §3.3.1).
   bool uses_depth() const {
-    if (features.kind != FeatureSpace::Kind::Hand) return false;
-    const HandFeatures set = features.hand_features();
     for (auto i : selected)
-      if (set.uses_depth(i)) return true;
+      if (features.uses_depth(i)) return true;
     return false;
   }
 };

@@ -7,13 +7,16 @@
 #include <filesystem>
 #include <string>
 
+#include "handseg/features/extractor_catalog.hpp"
 #include "handseg/io/model.hpp"
 
 namespace handseg {
 
 constexpr char kModelMagic[8] = {'H', 'A', 'N', 'D', 'S', 'E', 'G', '\x1a'};
-// 2: a leaf's threshold field holds its skin share; 3: the probes' reference focal length.
-constexpr std::uint32_t kModelVersion = 3;
+// 2: a leaf's threshold field holds its skin share; 3: the probes' reference focal length;
+// 4: extractors written outside the library. A model without such extractors is written as
+// version 3, so that builds that read version 3 read it.
+constexpr std::uint32_t kModelVersion = 4;
 
 /// Limits a model file's fields must keep (docs/model-format.md), so that a loaded model is
 /// always safe to run: larger Gabor kernels take minutes and gigabytes per frame. Trees are at
@@ -25,12 +28,15 @@ constexpr double kMaxProbeOffset = 1e5;
 
 /// The model's bytes; the same model gives the same bytes.
 std::string serialize_model(const Model& model);
-/// Parses bytes; `what` names the source in error messages.
-Model deserialize_model(const std::string& bytes, const std::string& what = "model");
+/// Parses bytes; `what` names the source in error messages. A model whose features include
+/// extractors written outside the library needs them in `extractors` (an error naming the
+/// missing one otherwise, unless the catalog keeps unknown ones).
+Model deserialize_model(const std::string& bytes, const std::string& what = "model",
+                        const ExtractorCatalog& extractors = {});
 
 /// Writes to a temporary file and renames it into place.
 void save_model(const Model& model, const std::filesystem::path& path);
-Model load_model(const std::filesystem::path& path);
+Model load_model(const std::filesystem::path& path, const ExtractorCatalog& extractors = {});
 
 /// A readable summary (for `handseg inspect`).
 std::string describe_model(const Model& model, std::size_t top_features = 20);

@@ -3,6 +3,7 @@
 // their features, the forest, the importance, the 60-feature subset, and the threshold chosen
 // on the training set.
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,9 @@ struct ModelTrainingOptions {
   ForestParameters forest;        // Tab. 3.6
   GaborBank::Parameters gabor;
   DepthDifference::Parameters depth;
+  // Extractors written outside the library (docs/custom-features.md): their features follow
+  // the 229, are chosen like them ("both" takes them too) and are saved with the model.
+  std::vector<std::shared_ptr<const Extractor>> extractors;
   // Every session's depth probes are applied at its own focal length, normalised to this one
   // (the model stores it), so sessions of different cameras and resolutions train one model.
   double reference_focal_px = kReferenceFocalPx;
