@@ -65,12 +65,15 @@ add_library(handseg
   src/core/frame_buffers.cpp
   src/core/thread_pool.cpp
   src/core/huge_page_allocator.cpp
+  src/core/simd_level.cpp
   src/segment/segmenter.cpp
   src/segment/hand_tracker.cpp
+  src/forest/forest.cpp
   src/forest/forest_trainer.cpp
   src/forest/simd_tile_walk.cpp
   src/forest/simd_walk.cpp
   src/forest/simd_binning.cpp
+  src/forest/binned_matrix.cpp
   src/features/simd_depth_features.cpp
   src/features/gabor_bank.cpp
   src/features/depth_probe_table.cpp

@@ -16,7 +16,7 @@ void DepthProbeTable::values_of_row(const std::int32_t* xs, std::size_t n, int y
     const std::size_t m = std::min(chunk, n - first);
     for (std::size_t i = 0; i < m; ++i)
       rows[i] = static_cast<std::int32_t>(row_of_[depth_row[xs[first + i]]] * feature_count_ * 2);
-    if (simd_ != detail::SimdWalk::None) {
+    if (simd_ != detail::SimdLevel::None) {
       const detail::ProbeTableView view{probes_.data(), stride_,        cols_,
                                         rows_,          shifts_.data(), own_.data()};
       detail::simd_depth_features(simd_, view, feature_count_, rows, xs + first, y, m, out_rows,

@@ -136,18 +136,18 @@ __attribute__((target("avx2"))) void depth_avx2(const ProbeTableView& t, std::si
 
 }  // namespace
 
-void simd_depth_features(SimdWalk kernel, const ProbeTableView& table, std::size_t features,
+void simd_depth_features(SimdLevel kernel, const ProbeTableView& table, std::size_t features,
                          const std::int32_t* shift_rows, const std::int32_t* xs, int y, std::size_t n,
                          const std::uint16_t* out_rows, float* out, std::size_t out_stride) {
-  if (kernel == SimdWalk::Avx512)
+  if (kernel == SimdLevel::Avx512)
     depth_avx512(table, features, shift_rows, xs, y, n, out_rows, out, out_stride);
-  else if (kernel == SimdWalk::Avx2)
+  else if (kernel == SimdLevel::Avx2)
     depth_avx2(table, features, shift_rows, xs, y, n, out_rows, out, out_stride);
 }
 
 #else
 
-void simd_depth_features(SimdWalk, const ProbeTableView&, std::size_t, const std::int32_t*, const std::int32_t*, int,
+void simd_depth_features(SimdLevel, const ProbeTableView&, std::size_t, const std::int32_t*, const std::int32_t*, int,
                          std::size_t, const std::uint16_t*, float*, std::size_t) {}
 
 #endif

@@ -9,7 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "handseg/forest/simd_walk.hpp"
+#include "handseg/core/simd_level.hpp"
 
 namespace handseg::detail {
 
@@ -24,7 +24,7 @@ struct ProbeTableView {
 /// For i < n and each of `features` features k: out[out_rows[k] * out_stride + i] = the depth
 /// feature k of pixel (xs[i], y), whose row of shifts starts at shift_rows[i]. `kernel` must not
 /// be None and must run on this CPU.
-void simd_depth_features(SimdWalk kernel, const ProbeTableView& table, std::size_t features,
+void simd_depth_features(SimdLevel kernel, const ProbeTableView& table, std::size_t features,
                          const std::int32_t* shift_rows, const std::int32_t* xs, int y, std::size_t n,
                          const std::uint16_t* out_rows, float* out, std::size_t out_stride);
 

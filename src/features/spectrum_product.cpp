@@ -39,11 +39,11 @@ __attribute__((target("avx2"))) void multiply_avx2(const float* a, const float* 
 
 }  // namespace
 
-void multiply_by_real_spectrum(const cv::Mat& a, const cv::Mat& k, cv::Mat& out, detail::SimdWalk kernel) {
+void multiply_by_real_spectrum(const cv::Mat& a, const cv::Mat& k, cv::Mat& out, detail::SimdLevel kernel) {
   if (a.type() != CV_32FC2 || k.type() != CV_32F || a.size() != k.size() || !a.isContinuous() || !k.isContinuous())
     throw Error("multiply_by_real_spectrum: the spectrum must be a continuous CV_32FC2 matrix and the factor a "
                 "continuous CV_32F one of the same size");
-  if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_walk()))
+  if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_level()))
     throw Error("multiply_by_real_spectrum: this CPU cannot run the requested SIMD kernel");
   out.create(a.size(), CV_32FC2);
   const auto* x = a.ptr<float>();
@@ -51,8 +51,8 @@ void multiply_by_real_spectrum(const cv::Mat& a, const cv::Mat& k, cv::Mat& out,
   auto* z = out.ptr<float>();
   const std::size_t n = a.total();
 #ifdef HANDSEG_X86_SIMD
-  if (kernel == detail::SimdWalk::Avx512) return multiply_avx512(x, y, z, n);
-  if (kernel == detail::SimdWalk::Avx2) return multiply_avx2(x, y, z, n);
+  if (kernel == detail::SimdLevel::Avx512) return multiply_avx512(x, y, z, n);
+  if (kernel == detail::SimdLevel::Avx2) return multiply_avx2(x, y, z, n);
 #endif
   multiply_scalar(x, y, z, 0, n);
 }

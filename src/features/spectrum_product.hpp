@@ -8,7 +8,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "handseg/forest/simd_walk.hpp"
+#include "handseg/core/simd_level.hpp"
 
 namespace handseg {
 
@@ -17,6 +17,6 @@ namespace handseg {
 /// CPU runs by default); throws handseg::Error for inputs of another type or size, or a kernel
 /// this CPU cannot run.
 void multiply_by_real_spectrum(const cv::Mat& a, const cv::Mat& k, cv::Mat& out,
-                               detail::SimdWalk kernel = detail::best_simd_walk());
+                               detail::SimdLevel kernel = detail::best_simd_level());
 
 }  // namespace handseg

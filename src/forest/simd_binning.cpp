@@ -1,4 +1,4 @@
-#include "handseg/forest/simd_binning.hpp"
+#include "forest/simd_binning.hpp"
 
 #include "core/x86_intrinsics.hpp"
 
@@ -43,11 +43,11 @@ __attribute__((target("avx2,popcnt"))) void bin_row_avx2(const float* last, cons
 
 }  // namespace
 
-void bin_row(SimdWalk kernel, const float* last, const float* padded, std::size_t cols, const float* values,
+void bin_row(SimdLevel kernel, const float* last, const float* padded, std::size_t cols, const float* values,
              std::uint8_t* out) {
 #ifdef HANDSEG_X86_SIMD
-  if (kernel == SimdWalk::Avx512) return bin_row_avx512(last, padded, cols, values, out);
-  if (kernel == SimdWalk::Avx2) return bin_row_avx2(last, padded, cols, values, out);
+  if (kernel == SimdLevel::Avx512) return bin_row_avx512(last, padded, cols, values, out);
+  if (kernel == SimdLevel::Avx2) return bin_row_avx2(last, padded, cols, values, out);
 #endif
   bin_row_scalar(last, padded, cols, values, out);
 }

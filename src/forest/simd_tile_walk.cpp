@@ -1,4 +1,4 @@
-#include "handseg/forest/simd_tile_walk.hpp"
+#include "forest/simd_tile_walk.hpp"
 
 #include "core/x86_intrinsics.hpp"
 
@@ -180,20 +180,20 @@ __attribute__((target("avx2"), flatten)) TileWalkResult tile_walk_avx2(
 
 }  // namespace
 
-TileWalkResult simd_tile_walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* leaf_class,
+TileWalkResult simd_tile_walk(SimdLevel kernel, const PackedNode* nodes, const std::uint8_t* leaf_class,
                               const TreeSpan* spans, std::size_t trees, std::size_t later_trees, unsigned feature_bits,
                               const float* tile, std::uint64_t points, int threshold,
                               std::uint8_t votes[kTileWalkPoints]) {
-  if (kernel == SimdWalk::Avx512)
+  if (kernel == SimdLevel::Avx512)
     return tile_walk_avx512(nodes, leaf_class, spans, trees, later_trees, feature_bits, tile, points, threshold, votes);
-  if (kernel == SimdWalk::Avx2)
+  if (kernel == SimdLevel::Avx2)
     return tile_walk_avx2(nodes, leaf_class, spans, trees, later_trees, feature_bits, tile, points, threshold, votes);
   return {points, 0};
 }
 
 #else
 
-TileWalkResult simd_tile_walk(SimdWalk, const PackedNode*, const std::uint8_t*, const TreeSpan*, std::size_t,
+TileWalkResult simd_tile_walk(SimdLevel, const PackedNode*, const std::uint8_t*, const TreeSpan*, std::size_t,
                               std::size_t, unsigned, const float*, std::uint64_t points, int,
                               std::uint8_t[kTileWalkPoints]) {
   return {points, 0};

@@ -1,4 +1,4 @@
-#include "handseg/forest/simd_walk.hpp"
+#include "forest/simd_walk.hpp"
 
 #include <algorithm>
 
@@ -176,26 +176,20 @@ __attribute__((target("avx2"))) void walk_avx2(const PackedNode* nodes, const st
 
 }  // namespace
 
-SimdWalk best_simd_walk() {
-  if (__builtin_cpu_supports("avx512f")) return SimdWalk::Avx512;
-  if (__builtin_cpu_supports("avx2")) return SimdWalk::Avx2;
-  return SimdWalk::None;
-}
-
 namespace {
 
 // Votes when `leaves` is null, else each point's leaf (simd_walk, simd_walk_to_leaves).
-void walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* leaf_class, const TopLevels* top, int depth,
+void walk(SimdLevel kernel, const PackedNode* nodes, const std::uint8_t* leaf_class, const TopLevels* top, int depth,
           unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift, const std::uint32_t* ids,
           std::size_t m, std::uint8_t* votes, std::uint32_t* leaves) {
   // Four registers in flight where there are enough points (64 measured faster than 32 on
   // large blocks), two for the rest.
-  const std::size_t wide = kernel == SimdWalk::Avx512 ? 64 : 32, bulk = m / wide * wide;
-  if (kernel == SimdWalk::Avx512) {
+  const std::size_t wide = kernel == SimdLevel::Avx512 ? 64 : 32, bulk = m / wide * wide;
+  if (kernel == SimdLevel::Avx512) {
     walk_avx512<4>(nodes, leaf_class, top, depth, feature_bits, rows, stride, feature_shift, ids, bulk, votes, leaves);
     walk_avx512<2>(nodes, leaf_class, top, depth, feature_bits, rows, stride, feature_shift, ids + bulk, m - bulk, votes,
                    leaves);
-  } else if (kernel == SimdWalk::Avx2) {
+  } else if (kernel == SimdLevel::Avx2) {
     walk_avx2<4>(nodes, leaf_class, top, depth, feature_bits, rows, stride, feature_shift, ids, bulk, votes, leaves);
     walk_avx2<2>(nodes, leaf_class, top, depth, feature_bits, rows, stride, feature_shift, ids + bulk, m - bulk, votes,
                  leaves);
@@ -204,13 +198,13 @@ void walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* leaf_cla
 
 }  // namespace
 
-void simd_walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* leaf_class, const TopLevels* top,
+void simd_walk(SimdLevel kernel, const PackedNode* nodes, const std::uint8_t* leaf_class, const TopLevels* top,
                int depth, unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift,
                const std::uint32_t* ids, std::size_t m, std::uint8_t* votes) {
   walk(kernel, nodes, leaf_class, top, depth, feature_bits, rows, stride, feature_shift, ids, m, votes, nullptr);
 }
 
-void simd_walk_to_leaves(SimdWalk kernel, const PackedNode* nodes, const TopLevels* top, int depth,
+void simd_walk_to_leaves(SimdLevel kernel, const PackedNode* nodes, const TopLevels* top, int depth,
                          unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift,
                          const std::uint32_t* ids, std::size_t m, std::uint32_t* leaves) {
   walk(kernel, nodes, nullptr, top, depth, feature_bits, rows, stride, feature_shift, ids, m, nullptr, leaves);
@@ -218,10 +212,9 @@ void simd_walk_to_leaves(SimdWalk kernel, const PackedNode* nodes, const TopLeve
 
 #else
 
-SimdWalk best_simd_walk() { return SimdWalk::None; }
-void simd_walk(SimdWalk, const PackedNode*, const std::uint8_t*, const TopLevels*, int, unsigned, const float*,
+void simd_walk(SimdLevel, const PackedNode*, const std::uint8_t*, const TopLevels*, int, unsigned, const float*,
                std::size_t, unsigned, const std::uint32_t*, std::size_t, std::uint8_t*) {}
-void simd_walk_to_leaves(SimdWalk, const PackedNode*, const TopLevels*, int, unsigned, const float*, std::size_t,
+void simd_walk_to_leaves(SimdLevel, const PackedNode*, const TopLevels*, int, unsigned, const float*, std::size_t,
                          unsigned, const std::uint32_t*, std::size_t, std::uint32_t*) {}
 
 #endif

@@ -74,8 +74,8 @@ TEST(DepthProbeTable, EveryKernelsRowsEqualValue) {
   const cv::Rect area(0, 0, 80, 60);
   table.prepare(prepared, features, area, 2);
   int kernels = 0;
-  for (const auto kernel : {detail::SimdWalk::None, detail::SimdWalk::Avx2, detail::SimdWalk::Avx512}) {
-    if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_walk())) continue;
+  for (const auto kernel : {detail::SimdLevel::None, detail::SimdLevel::Avx2, detail::SimdLevel::Avx512}) {
+    if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_level())) continue;
     table.select_simd(kernel);
     ++kernels;
     for (int y = 0; y < area.height; ++y) {

@@ -25,8 +25,8 @@ TEST(SpectrumProduct, EveryKernelEqualsOpenCvWithARealFactor) {
   cv::merge(std::vector<cv::Mat>{k, cv::Mat::zeros(k.size(), CV_32F)}, factor);
   cv::mulSpectrums(a, factor, want, 0);
   int kernels = 0;
-  for (const auto kernel : {detail::SimdWalk::None, detail::SimdWalk::Avx2, detail::SimdWalk::Avx512}) {
-    if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_walk())) continue;
+  for (const auto kernel : {detail::SimdLevel::None, detail::SimdLevel::Avx2, detail::SimdLevel::Avx512}) {
+    if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_level())) continue;
     ++kernels;
     cv::Mat got;
     multiply_by_real_spectrum(a, k, got, kernel);

@@ -241,8 +241,8 @@ TEST(Binning, EveryKernelCountsTheEdgesBelowEachValue) {
       values[r * cols + c] = v;
     }
   int kernels = 0;
-  for (const auto kernel : {detail::SimdWalk::None, detail::SimdWalk::Avx2, detail::SimdWalk::Avx512}) {
-    if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_walk())) continue;
+  for (const auto kernel : {detail::SimdLevel::None, detail::SimdLevel::Avx2, detail::SimdLevel::Avx512}) {
+    if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_level())) continue;
     ++kernels;
     BinnedMatrix m(rows, edges);
     m.set_rows(0, rows, [&](std::size_t r, std::size_t c) { return values[r * cols + c]; }, kernel);

@@ -17,7 +17,7 @@
 #include "handseg/core/error.hpp"
 #include "handseg/core/parallel.hpp"
 #include "handseg/features/prepared_frame.hpp"
-#include "handseg/forest/simd_walk.hpp"
+#include "handseg/core/simd_level.hpp"
 
 namespace handseg {
 
@@ -82,9 +82,9 @@ class DepthProbeTable {
   }
 
   /// Which SIMD kernel values_of_row() uses (the widest this CPU runs unless chosen, for tests).
-  detail::SimdWalk simd() const { return simd_; }
-  void select_simd(detail::SimdWalk kernel) {
-    if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_walk()))
+  detail::SimdLevel simd() const { return simd_; }
+  void select_simd(detail::SimdLevel kernel) {
+    if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_level()))
       detail::fail("depth probe table: this CPU cannot run the requested SIMD kernel");
     simd_ = kernel;
   }
@@ -124,7 +124,7 @@ class DepthProbeTable {
   std::vector<std::uint16_t> depths_;     // row -> depth
   std::vector<std::int32_t> shifts_;      // row-major: per feature u then v, each dx | dy << 16
   std::vector<std::uint8_t> own_;         // per feature: bit 0 (u), bit 1 (v): shift 0 at every depth
-  detail::SimdWalk simd_ = detail::best_simd_walk();
+  detail::SimdLevel simd_ = detail::best_simd_level();
 };
 
 }  // namespace handseg

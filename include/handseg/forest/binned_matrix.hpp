@@ -15,7 +15,7 @@
 #include "handseg/core/parallel.hpp"
 #include "handseg/core/random.hpp"
 #include "handseg/forest/feature_matrix.hpp"
-#include "handseg/forest/simd_binning.hpp"
+#include "handseg/core/simd_level.hpp"
 
 namespace handseg {
 
@@ -146,22 +146,22 @@ class BinnedMatrix {
   /// CPU; all give the same bins.
   template <class Value>
   void set_rows(std::size_t first_row, std::size_t count, Value&& value,
-                detail::SimdWalk kernel = detail::best_simd_walk()) {
-    if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_walk()))
+                detail::SimdLevel kernel = detail::best_simd_level()) {
+    if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_level()))
       detail::fail("binning: this CPU cannot run the requested SIMD kernel");
     std::vector<float> values(cols_);
     for (std::size_t r = 0; r < count; ++r) {
       for (std::size_t c = 0; c < cols_; ++c) values[c] = value(r, c);
-      detail::bin_row(kernel, block_last_.data(), padded_.data(), cols_, values.data(), bins_.data() + (first_row + r) * cols_);
+      bin_row(kernel, values.data(), bins_.data() + (first_row + r) * cols_);
     }
   }
 
   /// The bin of v in column c: the number of edges below v, so bin > b exactly when v > edges[b].
   /// Two searches over the column's edges padded with +inf to 256: first among the last edges of
   /// its 16 blocks of 16 (one cache line per column, which stays in L1 while rows are binned),
-  /// then inside the one block that holds the answer (detail::bin_of, and detail::bin_row's SIMD
-  /// compares for whole rows).
-  std::uint8_t bin(std::size_t c, float v) const { return detail::bin_of(block_last_.data() + c * 16, padded_.data() + c * 256, v); }
+  /// then inside the one block that holds the answer (and, for whole rows, SIMD compares of 16
+  /// edges at a time: src/forest/simd_binning.hpp).
+  std::uint8_t bin(std::size_t c, float v) const;
 
   /// A copy holding only the given columns, in that order.
   BinnedMatrix select_columns(const std::vector<std::uint16_t>& columns) const {
@@ -184,6 +184,9 @@ class BinnedMatrix {
   std::size_t bytes() const { return bins_.size(); }
 
  private:
+  // out[c] = the bin of values[c] for every column (src/forest/binned_matrix.cpp).
+  void bin_row(detail::SimdLevel kernel, const float* values, std::uint8_t* out) const;
+
   std::size_t rows_ = 0;
   std::size_t cols_ = 0;
   std::vector<std::uint8_t, detail::HugePageAllocator<std::uint8_t>> bins_;  // 1.57 GB at the thesis's scale

@@ -9,7 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "handseg/forest/simd_walk.hpp"
+#include "forest/simd_walk.hpp"
 
 namespace handseg::detail {
 
@@ -38,7 +38,7 @@ inline std::uint64_t points_of(std::size_t m) {
 /// counting `later_trees` more trees to come after these (exact early exit: its votes stop
 /// there, its side is final).
 /// Leaf classes must be 0 or 1, trees at most kTileWalkMaxDepth deep, and `kernel` not None.
-TileWalkResult simd_tile_walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* leaf_class,
+TileWalkResult simd_tile_walk(SimdLevel kernel, const PackedNode* nodes, const std::uint8_t* leaf_class,
                               const TreeSpan* spans, std::size_t trees, std::size_t later_trees, unsigned feature_bits,
                               const float* tile, std::uint64_t points, int threshold,
                               std::uint8_t votes[kTileWalkPoints]);

@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "handseg/core/simd_level.hpp"
+
 namespace handseg::detail {
 
 /// A node packed for the gathers: a split's feature in the low `feature_bits` of `packed` and its
@@ -30,22 +32,17 @@ struct TopLevels {
   std::uint32_t exit8[8];
 };
 
-enum class SimdWalk : std::uint8_t { None, Avx2, Avx512 };
-
-/// The widest kernel this CPU runs (None off x86-64 or without AVX2).
-SimdWalk best_simd_walk();
-
 /// For i < m: walks point ids[i] (its feature f at rows[ids[i] * stride + (f << feature_shift)])
 /// from the root of `nodes` to a leaf in at most `depth` steps and adds that leaf's class
 /// (leaf_class[node]) to votes[ids[i]]. `top` (may be null) is the tree's first levels. `kernel` must not be None and must run on this CPU; every index into `rows`
 /// < 2^31.
-void simd_walk(SimdWalk kernel, const PackedNode* nodes, const std::uint8_t* leaf_class, const TopLevels* top,
+void simd_walk(SimdLevel kernel, const PackedNode* nodes, const std::uint8_t* leaf_class, const TopLevels* top,
                int depth, unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift,
                const std::uint32_t* ids, std::size_t m, std::uint8_t* votes);
 
 /// The same walk, writing the leaf each point reaches (its index in `nodes`) to leaves[ids[i]]
 /// instead of adding votes (Forest::probabilities reads the leaves' skin shares).
-void simd_walk_to_leaves(SimdWalk kernel, const PackedNode* nodes, const TopLevels* top, int depth,
+void simd_walk_to_leaves(SimdLevel kernel, const PackedNode* nodes, const TopLevels* top, int depth,
                          unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift,
                          const std::uint32_t* ids, std::size_t m, std::uint32_t* leaves);
 
