@@ -201,7 +201,7 @@ std::string serialize_model(const Model& m) {
 
   std::string file(kModelMagic, 8);
   Writer header;
-  header.put<std::uint32_t>(m.features.extractors.empty() ? 3 : kModelVersion);
+  header.put<std::uint32_t>(model_file_version(m));
   header.put<std::uint64_t>(w.bytes().size());
   file += header.bytes();
   file += w.bytes();
@@ -387,7 +387,7 @@ Model load_model(const std::filesystem::path& path, const ExtractorCatalog& extr
 std::string describe_model(const Model& m, std::size_t top_features) {
   std::ostringstream out;
   out << std::fixed;
-  out << "handseg model, format version " << kModelVersion << "\n";
+  out << "handseg model, format version " << model_file_version(m) << "\n";
   if (m.features.kind == FeatureSpace::Kind::Hand) {
     out << "features: " << m.selected.size() << " of the " << m.features.size() << "-feature RGB-D layout";
     out << (m.uses_depth() ? " (uses depth: pixels of invalid depth get 0 votes)"

@@ -149,12 +149,15 @@ TEST_F(CustomModel, SavesLoadsThroughACatalogAndSegmentsAsBefore) {
   EXPECT_EQ(cv::countNonZero(before != after), 0);
   EXPECT_GT(cv::countNonZero(before), 0) << "a test that can fail: some pixel has votes";
   EXPECT_NE(describe_model(loaded).find("extractor color_statistics version 1: 6 features"), std::string::npos);
+  EXPECT_NE(describe_model(loaded).find("handseg model, format version 4\n"), std::string::npos);
   // A model without extractors of its own stays version 3.
   Model plain = *own_only_;
   plain.features.extractors.clear();
   plain.selected = {0};
+  plain.importance = {};
   std::memcpy(&version, serialize_model(plain).data() + 8, 4);
   EXPECT_EQ(version, 3u);
+  EXPECT_NE(describe_model(plain).find("handseg model, format version 3\n"), std::string::npos);
 }
 
 TEST_F(CustomModel, ARoiVotesAsTheWholeFrameOnTheNewFeatures) {

@@ -26,6 +26,9 @@ constexpr double kMaxGaborSigmaStart = 64.0;
 constexpr double kMaxGaborGamma = 16.0;
 constexpr double kMaxProbeOffset = 1e5;
 
+/// The format version `model` is written in: 4 with extractors of its own, else 3.
+inline std::uint32_t model_file_version(const Model& model) { return model.features.extractors.empty() ? 3 : kModelVersion; }
+
 /// The model's bytes; the same model gives the same bytes.
 std::string serialize_model(const Model& model);
 /// Parses bytes; `what` names the source in error messages. A model whose features include
