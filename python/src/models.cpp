@@ -177,19 +177,21 @@ model; threads=0 uses every core. Calls release the GIL and may come from severa
 Segments a stream of frames as `handseg live` and the ROS node do: each frame inside the RoI of
 the previous frame's hand (§3.4), the whole frame every full_every frames. One per stream.
 
-HandTracker(segmenter, threshold=None, post_filter=False, track_roi=True, full_every=15)
+HandTracker(segmenter, threshold=None, post_filter=False, track_roi=True, full_every=15, votes=True)
 track(frame) -> dict(votes, mask, area, hand): area is (x, y, w, h) of what was segmented or
-None (the whole frame); hand is the (x, y, w, h) RoI of the hand found, or None.)doc")
+None (the whole frame); hand is the (x, y, w, h) RoI of the hand found, or None. With
+votes=False, votes is None and the mask comes from the exact early exit (the same mask, faster).)doc")
       .def(py::init([](const PySegmenter& s, std::optional<int> threshold, bool post_filter, bool track_roi,
-                       int full_every) {
+                       int full_every, bool votes) {
         HandTrackerOptions o;
         o.threshold = threshold.value_or(-1);
         o.post_filter = post_filter;
         o.track_roi = track_roi;
         o.full_every = full_every;
+        o.votes = votes;
         return std::make_unique<HandTracker>(s.shared(), o);
       }), py::arg("segmenter"), py::arg("threshold") = py::none(), py::arg("post_filter") = false,
-           py::arg("track_roi") = true, py::arg("full_every") = 15)
+           py::arg("track_roi") = true, py::arg("full_every") = 15, py::arg("votes") = true)
       .def_property_readonly("threshold", &HandTracker::threshold)
       .def("reset", &HandTracker::reset, "forget the previous frame: the next is segmented whole")
       .def("track", [](HandTracker& t, const PyFrame& f) {
@@ -200,7 +202,7 @@ None (the whole frame); hand is the (x, y, w, h) RoI of the hand found, or None.
         }
         auto rect = [](const cv::Rect& x) { return py::make_tuple(x.x, x.y, x.width, x.height); };
         py::dict out;
-        out["votes"] = to_numpy(r.votes);
+        out["votes"] = r.votes.empty() ? py::object(py::none()) : py::object(to_numpy(r.votes));
         out["mask"] = to_numpy(r.mask);
         out["area"] = r.area ? py::object(rect(*r.area)) : py::object(py::none());
         out["hand"] = r.hand ? py::object(rect(r.hand->rect)) : py::object(py::none());

@@ -47,6 +47,8 @@ SegmentationNode::SegmentationNode(ros::NodeHandle nh, ros::NodeHandle private_n
   private_nh.param("post_filter", options.post_filter, false);
   private_nh.param("track_roi", options.track_roi, true);
   private_nh.param("full_every", options.full_every, 15);
+  // Without ~votes the node segments by the segmenter's exact early exit: the same mask, faster.
+  private_nh.param("publish_votes", options.votes, true);
   int threads = 0;
   private_nh.param("threads", threads, 0);
   int queue = 5;
@@ -58,7 +60,7 @@ SegmentationNode::SegmentationNode(ros::NodeHandle nh, ros::NodeHandle private_n
 
   // Outputs in the node's own namespace (/handseg/mask, ...); inputs as remapped.
   mask_ = private_nh.advertise<sensor_msgs::Image>("mask", 2);
-  votes_ = private_nh.advertise<sensor_msgs::Image>("votes", 2);
+  if (options.votes) votes_ = private_nh.advertise<sensor_msgs::Image>("votes", 2);
   roi_ = private_nh.advertise<sensor_msgs::RegionOfInterest>("roi", 2);
   color_.subscribe(nh, "color", static_cast<std::uint32_t>(queue));
   depth_.subscribe(nh, "depth", static_cast<std::uint32_t>(queue));
@@ -94,7 +96,7 @@ void SegmentationNode::on_frame(const sensor_msgs::ImageConstPtr& color, const s
     const Frame frame = frame_from_buffers(c, d, k, "color + depth");
     const TrackedFrame tracked = tracker_->track(frame, "frame " + std::to_string(color->header.seq));
     mask_.publish(mono8(tracked.mask, color->header));
-    votes_.publish(mono8(tracked.votes, color->header));
+    if (!tracked.votes.empty()) votes_.publish(mono8(tracked.votes, color->header));
     sensor_msgs::RegionOfInterest roi;
     if (tracked.hand) {  // an empty RoI (all zero) when no hand was found
       roi.x_offset = static_cast<std::uint32_t>(tracked.hand->rect.x);

@@ -50,9 +50,13 @@ TrackedFrame HandTracker::track(const Frame& frame, const std::string& what) {
     out.area = cv::Rect(r.x - grow_x, r.y - grow_y, r.width + 2 * grow_x, r.height + 2 * grow_y) &
                cv::Rect(0, 0, frame.cols(), frame.rows());
   }
-  out.votes = segmenter_->votes(frame, workspace_, out.area, what);
-  if (options_.post_filter) out.votes = segmenter_->filtered(frame, out.votes, out.area);
-  out.mask = out.votes > threshold_;
+  if (!options_.votes && !options_.post_filter) {
+    out.mask = segmenter_->mask(frame, workspace_, out.area, threshold_, what);
+  } else {
+    out.votes = segmenter_->votes(frame, workspace_, out.area, what);
+    if (options_.post_filter) out.votes = segmenter_->filtered(frame, out.votes, out.area);
+    out.mask = out.votes > threshold_;
+  }
   out.hand = hand_roi(out.mask, frame.depth, frame.intrinsics.fx);
   previous_hand_ = out.hand;
   previous_size_ = frame.color.size();

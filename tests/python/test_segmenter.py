@@ -109,6 +109,12 @@ def test_the_hand_tracker_segments_the_previous_hands_roi(scene, segmenter):
     assert np.count_nonzero(second["votes"][:y]) == 0
     tracker.reset()
     assert tracker.track(frame)["area"] is None
+    mask_only = handseg.HandTracker(segmenter, full_every=0, votes=False)
+    for expected in (first, second):
+        out = mask_only.track(frame)
+        assert out["votes"] is None
+        assert out["area"] == expected["area"]
+        np.testing.assert_array_equal(out["mask"], expected["mask"])
 
 
 def test_installed_models_load_by_name(scene):

@@ -60,12 +60,12 @@ int run_live(const std::vector<std::string>& args) {
   const LogCallback log = terminal.log();
   std::unique_ptr<Grabber> grabber = open_frame_source(a, log, /*allow_folder=*/true);
   const auto segmenter_ptr = std::make_shared<const Segmenter>(model, static_cast<int>(a.integer("threads", 0)));
-  const Segmenter& segmenter = *segmenter_ptr;
   HandTrackerOptions tracking;
   tracking.threshold = threshold;
   tracking.post_filter = post_filter;
   tracking.track_roi = !a.has("no-roi");
   tracking.full_every = static_cast<int>(full_every);
+  tracking.votes = false;  // the mask alone is shown, written and scored: exact early exit
   HandTracker tracker(segmenter_ptr, tracking);
   std::unique_ptr<MjpegAviWriter> video;  // written under a temporary name, renamed when complete
   log(LogLevel::Info, "segmenting " + grabber->description() + (display ? " (press q or Esc in the window to stop)" : ""));
@@ -82,18 +82,18 @@ int run_live(const std::vector<std::string>& args) {
     const Frame& frame = g->frame;
     const auto t0 = Clock::now();
     const TrackedFrame tracked = tracker.track(frame, grabber->description() + ", frame " + std::to_string(g->index));
-    const cv::Mat& votes = tracked.votes;
     const cv::Mat& mask = tracked.mask;
+    const cv::Mat skin = mask / 255;  // scored as votes 0/1 of one tree: [votes > threshold] is the mask
     const std::optional<cv::Rect>& area = tracked.area;
     segment_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     roi_frames += area ? 1 : 0;
     if (!g->mask.empty()) {
-      f1_sum += count_votes(votes, g->mask, segmenter.trees()).f1(threshold);
+      f1_sum += count_votes(skin, g->mask, 1).f1(0);
       ++scored;
       // The thesis's RoI experiment (Tab. 4.2) scores the RoI of the true mask: the hand without
       // the forearm, which a RoI that follows the hand leaves out on purpose.
       if (const auto hand = roi_from_mask(g->mask, frame.depth, frame.intrinsics.fx)) {
-        roi_f1_sum += count_votes(votes, g->mask, segmenter.trees(), hand->rect).f1(threshold);
+        roi_f1_sum += count_votes(skin, g->mask, 1, hand->rect).f1(0);
         ++roi_scored;
       }
     }

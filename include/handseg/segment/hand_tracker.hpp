@@ -21,10 +21,12 @@ struct HandTrackerOptions {
   bool post_filter = false; // the joint bilateral post-filter first (§4.4); then -1 takes its threshold
   bool track_roi = true;    // segment the previous frame's hand RoI only
   int full_every = 15;      // and the whole frame every N-th frame, to find a lost hand (0: never)
+  bool votes = true;        // also the votes map; false: the mask alone, by the segmenter's exact
+                            // early exit (the same mask, faster; the post-filter needs the votes)
 };
 
 struct TrackedFrame {
-  cv::Mat votes;                 // CV_8U, 0..trees (post-filtered when asked); 0 outside `area`
+  cv::Mat votes;                 // CV_8U, 0..trees (post-filtered when asked); 0 outside `area`; empty without options.votes
   cv::Mat mask;                  // CV_8U, 255 hand
   std::optional<cv::Rect> area;  // what was segmented; nothing: the whole frame
   std::optional<Roi> hand;       // the RoI (§3.4) of the largest hand region of `mask`, if any
