@@ -34,12 +34,17 @@ class RatioReporter : public benchmark::ConsoleReporter {
       header = true;
       std::printf("  %-40s %8.1fx\n", name.c_str(), it->second / ours);
     }
-    // Our trees on RTrees's precomputed features against RTrees: the ratio target.
-    const auto ours = seconds_.find("BM_FramePrecomputedVotes/real_time");
-    const auto theirs = seconds_.find("BM_FrameVotes_OpenCvRTrees/real_time");
-    if (ours != seconds_.end() && theirs != seconds_.end()) {
+    // Our trees on RTrees's precomputed features against RTrees (generated frame, forests trained
+    // alike; real frame, the same forest in both): the ratio target.
+    const std::pair<const char*, const char*> same_rows[] = {
+        {"BM_FramePrecomputedVotes/real_time", "BM_FrameVotes_OpenCvRTrees/real_time"},
+        {"BM_RealFramePrecomputed_handseg/real_time", "BM_RealFramePrecomputed_OpenCvRTrees/real_time"}};
+    for (const auto& [our_name, their_name] : same_rows) {
+      const auto ours = seconds_.find(our_name);
+      const auto theirs = seconds_.find(their_name);
+      if (ours == seconds_.end() || theirs == seconds_.end()) continue;
       const double ratio = theirs->second / ours->second;
-      std::printf("\nour trees on RTrees's precomputed features: %.1fx RTrees  target >= 20x: %s\n", ratio,
+      std::printf("\n%s: %.1fx RTrees on the same precomputed features  target >= 20x: %s\n", our_name, ratio,
                   ratio >= 20.0 ? "met" : "NOT met");
     }
     // The per-frame targets (640x480, the thesis's forest, planes included).

@@ -1,16 +1,19 @@
 // Per-frame speed on what users run: a real 640x480 Kinect frame of the NTU gesture data (from
 // ../shared/data/ntu; skipped with a message when absent) and the installed default model, a
 // forest of real size (60 trees, about 489,000 nodes, trained on 759,000 points of real and
-// generated frames).
+// generated frames); and the same forest in cv::ml::RTrees on the frame's precomputed features.
 
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 
+#include <opencv2/ml.hpp>
+
 #include "handseg/io/default_model.hpp"
 #include "handseg/io/frame_io.hpp"
 #include "handseg/labeling/roi.hpp"
 #include "handseg/segment/segmenter.hpp"
+#include "rtrees_of_forest.hpp"
 
 namespace handseg::bench {
 namespace {
@@ -83,6 +86,64 @@ void BM_RealFramePlanes_DefaultModel(benchmark::State& state) {
   for (auto _ : state) default_segmenter().prepare(real_frame(), w);
 }
 BENCHMARK(BM_RealFramePlanes_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The real frame's valid pixels with all their features, row-major (made once, not timed), and
+// the default model's forest as a cv::ml::RTrees (rtrees_of_forest.hpp): the two forests are
+// the same trees, so the ratio is the traversal's alone, on a forest of real size.
+struct PrecomputedRealFrame {
+  cv::Mat rows;          // CV_32F, one row of the model's features per pixel of valid depth
+  cv::Ptr<cv::ml::RTrees> rtrees;
+  std::vector<std::uint8_t> votes;  // ours, for the agreement check
+};
+const PrecomputedRealFrame& precomputed_real_frame() {
+  static const PrecomputedRealFrame p = [] {
+    PrecomputedRealFrame out;
+    const Model& model = default_segmenter().model();
+    const Frame& frame = real_frame();
+    const HandFeatures set = model.features.hand_features();
+    std::vector<Pixel> pixels;
+    for (int y = 0; y < frame.rows(); ++y)
+      for (int x = 0; x < frame.cols(); ++x)
+        if (is_valid_depth(frame.depth.at<std::uint16_t>(y, x))) pixels.emplace_back(x, y);
+    PreparedFrame prepared;
+    set.prepare(frame, set.planes_needed(model.selected), prepared);
+    cv::Mat columns(static_cast<int>(model.selected.size()), static_cast<int>(pixels.size()), CV_32F);
+    HandFeatures::extract(prepared,
+                          depth_probes_for_camera(set.descriptors(model.selected), frame.intrinsics,
+                                                  model.features.reference_focal_px, "frame"),
+                          pixels, columns.ptr<float>(0), pixels.size());
+    cv::transpose(columns, out.rows);
+    out.rtrees = rtrees_of_forest(model.forest);
+    out.votes.resize(pixels.size());
+    model.forest.votes_of_rows(out.rows.ptr<float>(0), pixels.size(), out.votes.data());
+    return out;
+  }();
+  return p;
+}
+
+void BM_RealFramePrecomputed_handseg(benchmark::State& state) {
+  if (skip_without_frame(state)) return;
+  const PrecomputedRealFrame& p = precomputed_real_frame();
+  std::vector<std::uint8_t> votes(static_cast<std::size_t>(p.rows.rows));
+  for (auto _ : state) default_segmenter().model().forest.votes_of_rows(p.rows.ptr<float>(0), votes.size(), votes.data());
+  state.counters["pixels"] = p.rows.rows;
+}
+BENCHMARK(BM_RealFramePrecomputed_handseg)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RealFramePrecomputed_OpenCvRTrees(benchmark::State& state) {
+  if (skip_without_frame(state)) return;
+  const PrecomputedRealFrame& p = precomputed_real_frame();
+  cv::Mat predicted;
+  for (auto _ : state) p.rtrees->predict(p.rows, predicted);
+  // The same trees: RTrees's class is our [votes > T / 2] on every pixel.
+  const int half = static_cast<int>(default_segmenter().model().forest.tree_count()) / 2;
+  std::size_t agreeing = 0;
+  for (int i = 0; i < predicted.rows; ++i)
+    agreeing += (predicted.at<float>(i) > 0.5f) == (p.votes[static_cast<std::size_t>(i)] > half);
+  state.counters["agreeing_percent"] = 100.0 * static_cast<double>(agreeing) / std::max(1, predicted.rows);
+  if (agreeing != static_cast<std::size_t>(predicted.rows)) state.SkipWithError("RTrees's forest is not ours: classes differ");
+}
+BENCHMARK(BM_RealFramePrecomputed_OpenCvRTrees)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace handseg::bench
