@@ -9,19 +9,13 @@
 #include "handseg/core/atomic_file.hpp"
 #include "handseg/io/frame_io.hpp"
 #include "handseg/synth/scene.hpp"
+#include "support/error_of.hpp"
 #include "support/temporary_folder.hpp"
 
 namespace handseg {
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::error_of;
 
 void small_dataset(const std::filesystem::path& root, int sessions) {
   SceneParameters p;

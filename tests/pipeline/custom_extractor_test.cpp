@@ -13,6 +13,7 @@
 #include "handseg/pipeline/train_model.hpp"
 #include "handseg/segment/segmenter.hpp"
 #include "handseg/synth/scene.hpp"
+#include "support/error_of.hpp"
 #include "support/run_cli.hpp"
 #include "support/temporary_folder.hpp"
 
@@ -23,14 +24,7 @@ std::vector<std::shared_ptr<const Extractor>> future_work_extractors(int half_si
   return {std::make_shared<future_work::GaborEnergy>(), std::make_shared<future_work::ColorStatistics>(half_size)};
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using testing::error_of;
 
 Frame small_frame(std::uint64_t seed = 5) {
   SceneParameters p;
@@ -248,7 +242,7 @@ TEST(CustomExtractors, WrongDeclarationsFailNamingTheExtractor) {
   EXPECT_NE(error_with([](Misdeclared& e) { e.plane_ = 1; }).find("feature 0 reads plane 1 of its 1"), std::string::npos);
   EXPECT_NE(error_with([](Misdeclared& e) { e.planes_ = plane::capacity; }).find("the extractors' planes exceed"),
             std::string::npos);
-  EXPECT_EQ(error_with([](Misdeclared&) {}), "no error");
+  EXPECT_EQ(error_with([](Misdeclared&) {}), "");
   const auto twice = std::make_shared<Misdeclared>();
   EXPECT_NE(error_of([&] { make_hand_features({}, DepthDifference(), {twice, twice}); }).find("'misdeclared' is given twice"),
             std::string::npos);
