@@ -399,7 +399,7 @@ std::string describe_model(const Model& m, std::size_t top_features) {
         << ", seed " << m.features.depth.seed << ", offsets at a focal length of " << std::setprecision(1)
         << m.features.reference_focal_px << " px (scaled to each frame's)\n";
     for (const SavedExtractor& e : m.features.extractors)
-      out << "  extractor " << e.name << " version " << e.version << ": " << e.features << " features"
+      out << "  extractor " << e.name << " version " << e.version << ": " << e.features << (e.features == 1 ? " feature" : " features")
           << (e.uses_depth ? " reading depth" : "") << (e.extractor ? "" : " (not provided by this program)") << "\n";
   } else {
     out << "features: " << m.selected.size() << " of " << m.features.size() << " tabular columns\n";
