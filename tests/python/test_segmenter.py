@@ -117,6 +117,12 @@ def test_the_hand_tracker_segments_the_previous_hands_roi(scene, segmenter):
         np.testing.assert_array_equal(out["mask"], expected["mask"])
 
 
+def test_a_model_with_extractors_of_another_program_is_refused_naming_them():
+    seed = pathlib.Path(__file__).resolve().parents[2] / "fuzz" / "corpus" / "model" / "hand_with_extractor.model"
+    with pytest.raises(handseg.Error, match="the extractor 'brightness' \\(version 1\\), which this program does not provide"):
+        handseg.load_model(str(seed))
+
+
 def test_installed_models_load_by_name(scene):
     color, depth, focal, _, _ = scene
     assert handseg.installed_model_names() == ["default", "realtime"]
