@@ -20,17 +20,8 @@ held=("$@")
 handseg=build/release/tools/handseg/handseg
 [ -x "$handseg" ] || { echo "$handseg: build the project first (scripts/test.sh)" >&2; exit 1; }
 profiles=${PROFILES:-"both:60 subset:100:60 subset:60:60 subset:30:60 subset:60:30 subset:30:20"}
-rm -rf "$work" && mkdir -p "$work/train" "$work/test"
-bash scripts/ntu-dataset.sh "$ntu" "$work/ntu" >/dev/null
-"$handseg" label "$work/ntu" --nearest --write-masks --quiet >/dev/null
-"$handseg" generate "$work/people" --family person --sessions 15 --frames 4 --seed 11 --quiet
-"$handseg" generate "$work/desks" --family mixed --sessions 15 --frames 4 --seed 21 --quiet
-for s in "$work"/ntu/*/; do
-  name=$(basename "$s") target=train
-  for h in "${held[@]}"; do [ "$name" = "$h" ] && target=test; done
-  ln -s "$(cd "$s" && pwd)" "$work/$target/$name"
-done
-for s in "$work"/people/*/ "$work"/desks/*/; do ln -s "$(cd "$s" && pwd)" "$work/train/$(basename "$(dirname "$s")")_$(basename "$s")"; done
+rm -rf "$work"
+bash scripts/held-out-split.sh "$ntu" "$work" "${held[@]}"
 echo "profile,features,trees,nodes,threshold,mean_f1_percent,ms_per_frame" > "$work/profile.csv"
 for p in $profiles; do
   IFS=: read -r kind a b <<<"$p"

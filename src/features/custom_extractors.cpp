@@ -41,8 +41,7 @@ CustomExtractors::CustomExtractors(std::vector<std::shared_ptr<const Extractor>>
     if (e->size() == 0) detail::fail(what, " has no features");
     if (e->plane_count() == 0) detail::fail(what, " prepares no planes");
     if (e->reach() < 0 || e->reach() > 1024) detail::fail(what, ": its reach ", e->reach(), " is not in [0, 1024] pixels");
-    for (std::size_t id = plane::count; id < plane::capacity; ++id)
-      if (e->inputs()[id]) detail::fail(what, ": its inputs() may list built-in planes only");
+    if ((e->inputs() >> plane::count).any()) detail::fail(what, ": its inputs() may list built-in planes only");
     for (std::size_t k = 0; k < e->size(); ++k) {
       const ExtractorFeature f = e->feature(k);
       if (f.plane >= e->plane_count())

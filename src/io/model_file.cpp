@@ -268,7 +268,8 @@ Model deserialize_model(const std::string& bytes, const std::string& what, const
         r.fail_at("the probes' reference focal length is not in [1, 100000] px");
     }
     if (version >= 4) {
-      m.features.extractors.resize(r.get_count("extractors", 21, 64));
+      // The smallest record: a 1-byte name, the version, empty parameters, the count, the flag.
+      m.features.extractors.resize(r.get_count("extractors", 4 + 1 + 4 + 4 + 8 + 1, 64));
       if (m.features.extractors.empty()) r.fail_at("a version 4 model lists no extractor");
       std::size_t features = m.features.built_in_size();
       for (SavedExtractor& e : m.features.extractors) {

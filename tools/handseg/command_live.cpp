@@ -83,11 +83,11 @@ int run_live(const std::vector<std::string>& args) {
     const auto t0 = Clock::now();
     const TrackedFrame tracked = tracker.track(frame, grabber->description() + ", frame " + std::to_string(g->index));
     const cv::Mat& mask = tracked.mask;
-    const cv::Mat skin = mask / 255;  // scored as votes 0/1 of one tree: [votes > threshold] is the mask
     const std::optional<cv::Rect>& area = tracked.area;
     segment_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     roi_frames += area ? 1 : 0;
     if (!g->mask.empty()) {
+      const cv::Mat skin = mask / 255;  // scored as votes 0/1 of one tree: [votes > threshold] is the mask
       f1_sum += count_votes(skin, g->mask, 1).f1(0);
       ++scored;
       // The thesis's RoI experiment (Tab. 4.2) scores the RoI of the true mask: the hand without
