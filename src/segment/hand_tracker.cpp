@@ -9,17 +9,22 @@
 namespace handseg {
 
 std::optional<Roi> hand_roi(const cv::Mat& mask, const cv::Mat& depth, double focal_length) {
-  if (mask.empty() || cv::countNonZero(mask) == 0) return std::nullopt;
+  if (mask.empty() || mask.type() != CV_8UC1)
+    detail::fail("hand RoI: the mask must be a non-empty CV_8U image");
+  // Regions are labelled inside the box of the mask's hand pixels only: a tracked frame's mask
+  // is zero outside its area, and labelling the whole frame was most of this function's time.
+  const cv::Rect box = cv::boundingRect(mask);
+  if (box.empty()) return std::nullopt;
   // Only the largest region, the arm and hand: §3.4 starts at the lowest skin row and ends at
   // the skin pixel farthest from it, so one false positive on a skin-colored object far from
   // the hand would pull the RoI onto that object.
   cv::Mat labels, stats, centroids;
-  const int regions = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  const int regions = cv::connectedComponentsWithStats(mask(box), labels, stats, centroids, 8, CV_32S);
   int largest = 1;
   for (int i = 2; i < regions; ++i)
     if (stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(largest, cv::CC_STAT_AREA)) largest = i;
   cv::Mat coded(mask.size(), CV_8U, cv::Scalar(mask_value::non_skin));
-  coded.setTo(mask_value::skin, labels == largest);
+  coded(box).setTo(mask_value::skin, labels == largest);
   return roi_from_mask(coded, depth, focal_length);
 }
 

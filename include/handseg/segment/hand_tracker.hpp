@@ -58,7 +58,7 @@ class HandTracker {
 };
 
 /// The RoI (§3.4) of the largest connected region of a 255-hand mask, with its depth; nothing
-/// when the mask is empty or the region has no valid depth.
+/// when the mask is empty or the region has no valid depth; an error when the mask is not CV_8U.
 std::optional<Roi> hand_roi(const cv::Mat& mask, const cv::Mat& depth, double focal_length);
 
 }  // namespace handseg
