@@ -87,6 +87,34 @@ void BM_RealFramePlanes_DefaultModel(benchmark::State& state) {
 }
 BENCHMARK(BM_RealFramePlanes_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The trees alone on the frame's prepared planes: the tile walk (the default) against the
+// lock-step walk on a forest of real size (docs/performance.md, "What bounds it").
+void time_traversal(benchmark::State& state, const Segmenter& segmenter) {
+  Segmenter::Workspace w;
+  segmenter.prepare(real_frame(), w);
+  segmenter.prepared_votes(real_frame(), w);
+  for (auto _ : state) benchmark::DoNotOptimize(segmenter.prepared_votes(real_frame(), w).data);
+}
+
+void BM_RealFrameTraversal_DefaultModel(benchmark::State& state) {
+  if (skip_without_frame(state)) return;
+  time_traversal(state, default_segmenter());
+}
+BENCHMARK(BM_RealFrameTraversal_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+Model lock_step_default_model() {
+  Model model = default_segmenter().model();
+  model.forest.select_tile_walk(false);
+  return model;
+}
+
+void BM_RealFrameTraversalLockStep_DefaultModel(benchmark::State& state) {
+  if (skip_without_frame(state)) return;
+  static const Segmenter lock_step(lock_step_default_model(), 0);
+  time_traversal(state, lock_step);
+}
+BENCHMARK(BM_RealFrameTraversalLockStep_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // The real frame's valid pixels with all their features, row-major (made once, not timed), and
 // the default model's forest as a cv::ml::RTrees (rtrees_of_forest.hpp): the two forests are
 // the same trees, so the ratio is the traversal's alone, on a forest of real size.
