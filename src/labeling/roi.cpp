@@ -2,6 +2,8 @@
 
 #include "handseg/labeling/roi.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 #include <cmath>
 #include <vector>
 
@@ -63,11 +65,14 @@ std::optional<Roi> roi_from_mask(const cv::Mat& mask, const cv::Mat& depth, doub
   const bool mirror = p.hand == Handedness::Left;
   const int w = mask.cols;
   std::vector<SkinPixel> skin;
-  for (int y = 0; y < mask.rows; ++y)
-    for (int x = 0; x < mask.cols; ++x) {
-      const std::uint16_t d = depth.at<std::uint16_t>(y, x);
-      if (mask.at<std::uint8_t>(y, x) == 128 && is_valid_depth(d)) skin.push_back({mirror ? w - 1 - x : x, y, d / 1000.0});
-    }
+  // Only the box of the skin pixels is read (a hand's box is a small part of a frame).
+  const cv::Rect box = cv::boundingRect(mask == 128);
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+    const std::uint16_t* z = depth.ptr<std::uint16_t>(y);
+    for (int x = box.x; x < box.x + box.width; ++x)
+      if (m[x] == 128 && is_valid_depth(z[x])) skin.push_back({mirror ? w - 1 - x : x, y, z[x] / 1000.0});
+  }
   const auto first = step(skin, focal, p.half_side_m);
   if (!first) return std::nullopt;
   // Step 2: the skin pixels in the rectangle from the origin to centroid + r (1, 1).
