@@ -10,6 +10,7 @@
 #include "handseg/io/frame_io.hpp"
 #include "handseg/synth/scene.hpp"
 #include "support/error_of.hpp"
+#include "support/generated_sessions.hpp"
 #include "support/temporary_folder.hpp"
 
 namespace handseg {
@@ -18,10 +19,7 @@ namespace {
 using testing::error_of;
 
 void small_dataset(const std::filesystem::path& root, int sessions) {
-  SceneParameters p;
-  p.cols = 96;
-  p.rows = 72;
-  for (int s = 0; s < sessions; ++s) write_session(generate_session(p, 2, static_cast<std::uint64_t>(s)), root / ("s" + std::to_string(s)));
+  testing::write_generated_sessions(root, sessions, 2, 0, 96, 72);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "handseg/pipeline/evaluate_model.hpp"
 #include "handseg/pipeline/train_model.hpp"
 #include "handseg/synth/scene.hpp"
+#include "support/generated_sessions.hpp"
 #include "support/temporary_folder.hpp"
 
 namespace handseg {
@@ -16,11 +17,7 @@ namespace {
 
 std::vector<Session> generated(const std::filesystem::path& folder, int cols, int rows, std::uint64_t first_seed,
                                int sessions) {
-  SceneParameters p;
-  p.cols = cols;
-  p.rows = rows;
-  for (int s = 0; s < sessions; ++s)
-    write_session(generate_session(p, 3, first_seed + static_cast<std::uint64_t>(s)), folder / ("s" + std::to_string(s)));
+  testing::write_generated_sessions(folder, sessions, 3, first_seed, cols, rows);
   return open_dataset(folder);
 }
 

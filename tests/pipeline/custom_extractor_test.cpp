@@ -14,6 +14,7 @@
 #include "handseg/segment/segmenter.hpp"
 #include "handseg/synth/scene.hpp"
 #include "support/error_of.hpp"
+#include "support/generated_sessions.hpp"
 #include "support/run_cli.hpp"
 #include "support/temporary_folder.hpp"
 
@@ -93,11 +94,7 @@ class CustomModel : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     folder_ = new testing::TemporaryFolder("custom-extractors");
-    SceneParameters p;
-    p.cols = 128;
-    p.rows = 96;
-    for (int s = 0; s < 2; ++s)
-      write_session(generate_session(p, 3, 300 + static_cast<std::uint64_t>(s)), folder_->path() / ("s" + std::to_string(s)));
+    testing::write_generated_sessions(folder_->path(), 2, 3, 300, 128, 96);
     ModelTrainingOptions o;
     o.forest.trees = 10;
     o.forest.max_depth = 12;

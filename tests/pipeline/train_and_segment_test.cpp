@@ -9,6 +9,7 @@
 #include "handseg/pipeline/train_model.hpp"
 #include "handseg/segment/segmenter.hpp"
 #include "handseg/synth/scene.hpp"
+#include "support/generated_sessions.hpp"
 #include "support/temporary_folder.hpp"
 
 namespace handseg {
@@ -45,11 +46,7 @@ class Pipeline : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     folder_ = new testing::TemporaryFolder("pipeline");
-    SceneParameters p;
-    p.cols = 128;
-    p.rows = 96;
-    for (int s = 0; s < 3; ++s)
-      write_session(generate_session(p, 3, 100 + static_cast<std::uint64_t>(s)), folder_->path() / ("s" + std::to_string(s)));
+    testing::write_generated_sessions(folder_->path(), 3, 3, 100, 128, 96);
     sessions_ = new std::vector<Session>(open_dataset(folder_->path()));
     ModelTrainingOptions o;
     o.forest.trees = 12;
