@@ -7,11 +7,7 @@
 #   (defaults ../shared/data/ntu, /tmp/handseg-custom-features, P06 P07). About 4 minutes on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-ntu=${1:-../shared/data/ntu}
-work=${2:-/tmp/handseg-custom-features}
-shift $(( $# > 2 ? 2 : $# ))
-held=("$@")
-[ ${#held[@]} -gt 0 ] || held=(P06 P07)
+source scripts/held-out-arguments.sh /tmp/handseg-custom-features "$@"
 example=build/release/examples/custom_features
 [ -x "$example" ] || { echo "$example: build the project first (scripts/test.sh)" >&2; exit 1; }
 rm -rf "$work"

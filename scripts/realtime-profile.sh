@@ -12,11 +12,7 @@
 # About 10 minutes on 2 cores. Time it on a quiet machine: the figures are this machine's.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-ntu=${1:-../shared/data/ntu}
-work=${2:-/tmp/handseg-realtime-profile}
-shift $(( $# > 2 ? 2 : $# ))
-held=("$@")
-[ ${#held[@]} -gt 0 ] || held=(P06 P07)
+source scripts/held-out-arguments.sh /tmp/handseg-realtime-profile "$@"
 handseg=build/release/tools/handseg/handseg
 [ -x "$handseg" ] || { echo "$handseg: build the project first (scripts/test.sh)" >&2; exit 1; }
 profiles=${PROFILES:-"both:60 subset:100:60 subset:60:60 subset:30:60 subset:60:30 subset:30:20"}
