@@ -58,7 +58,8 @@ class HandTracker {
 };
 
 /// The RoI (§3.4) of the largest connected region of a 255-hand mask, with its depth; nothing
-/// when the mask is empty or the region has no valid depth; an error when the mask is not CV_8U.
+/// when the mask has no hand pixel or the region has no valid depth; an error when the mask is
+/// not a non-empty CV_8U image.
 std::optional<Roi> hand_roi(const cv::Mat& mask, const cv::Mat& depth, double focal_length);
 
 }  // namespace handseg
