@@ -94,6 +94,7 @@ add_library(handseg
   src/pipeline/evaluate_model.cpp
   src/pipeline/train_model.cpp
   src/pipeline/tabular_model.cpp
+  src/pipeline/frame_changes.cpp
   src/synth/scene.cpp
   src/synth/scene_writer.cpp
   src/io/session_writer.cpp

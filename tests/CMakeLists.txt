@@ -32,8 +32,10 @@ add_executable(handseg_tests
   pipeline/camera_independence_test.cpp
   pipeline/train_and_segment_test.cpp
   pipeline/custom_extractor_test.cpp
+  pipeline/frame_changes_test.cpp
   segment/hand_tracker_test.cpp
   tools/cli_test.cpp
+  tools/cli_first_hour_test.cpp
   tools/camera_cli_test.cpp
   tools/cli_options_test.cpp
   ${PROJECT_SOURCE_DIR}/tools/handseg/option_declarations.cpp

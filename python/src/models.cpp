@@ -175,23 +175,31 @@ model; threads=0 uses every core. Calls release the GIL and may come from severa
 
   py::class_<HandTracker>(m, "HandTracker", R"doc(
 Segments a stream of frames as `handseg live` and the ROS node do: each frame inside the RoI of
-the previous frame's hand (§3.4), the whole frame every full_every frames. One per stream.
+the previous frame's confident hand (§3.4); the whole frame every full_every frames, when no
+confident hand was found, and after lost_after frames whose RoI held none. One per stream.
 
-HandTracker(segmenter, threshold=None, post_filter=False, track_roi=True, full_every=15, votes=True)
-track(frame) -> dict(votes, mask, area, hand): area is (x, y, w, h) of what was segmented or
-None (the whole frame); hand is the (x, y, w, h) RoI of the hand found, or None. With
-votes=False, votes is None and the mask comes from the exact early exit (the same mask, faster).)doc")
+HandTracker(segmenter, threshold=None, post_filter=False, track_roi=True, full_every=15, votes=True,
+            lost_after=1, min_hand_cm2=15.0)
+track(frame) -> dict(votes, mask, area, hand, hand_cm2, confident, valid_depth, depth_missing):
+area is (x, y, w, h) of what was segmented or None (the whole frame); hand is the (x, y, w, h)
+RoI of the hand found, or None; hand_cm2 its region's area at its depth, confident whether that
+is at least min_hand_cm2; valid_depth the share of the area with depth, depth_missing whether
+that is under a half (too close to the camera, sunlight: a depth model sees no hand there).
+With votes=False, votes is None and the mask comes from the exact early exit (the same mask, faster).)doc")
       .def(py::init([](const PySegmenter& s, std::optional<int> threshold, bool post_filter, bool track_roi,
-                       int full_every, bool votes) {
+                       int full_every, bool votes, int lost_after, double min_hand_cm2) {
         HandTrackerOptions o;
         o.threshold = threshold.value_or(-1);
         o.post_filter = post_filter;
         o.track_roi = track_roi;
         o.full_every = full_every;
         o.votes = votes;
+        o.lost_after = lost_after;
+        o.min_hand_cm2 = min_hand_cm2;
         return std::make_unique<HandTracker>(s.shared(), o);
       }), py::arg("segmenter"), py::arg("threshold") = py::none(), py::arg("post_filter") = false,
-           py::arg("track_roi") = true, py::arg("full_every") = 15, py::arg("votes") = true)
+           py::arg("track_roi") = true, py::arg("full_every") = 15, py::arg("votes") = true,
+           py::arg("lost_after") = 1, py::arg("min_hand_cm2") = 15.0)
       .def_property_readonly("threshold", &HandTracker::threshold)
       .def("reset", &HandTracker::reset, "forget the previous frame: the next is segmented whole")
       .def("track", [](HandTracker& t, const PyFrame& f) {
@@ -206,6 +214,10 @@ votes=False, votes is None and the mask comes from the exact early exit (the sam
         out["mask"] = to_numpy(r.mask);
         out["area"] = r.area ? py::object(rect(*r.area)) : py::object(py::none());
         out["hand"] = r.hand ? py::object(rect(r.hand->rect)) : py::object(py::none());
+        out["hand_cm2"] = r.hand_cm2;
+        out["confident"] = r.confident;
+        out["valid_depth"] = r.valid_depth;
+        out["depth_missing"] = r.depth_missing;
         return out;
       }, py::arg("frame"));
 }

@@ -47,6 +47,8 @@ SegmentationNode::SegmentationNode(ros::NodeHandle nh, ros::NodeHandle private_n
   private_nh.param("post_filter", options.post_filter, false);
   private_nh.param("track_roi", options.track_roi, true);
   private_nh.param("full_every", options.full_every, 15);
+  private_nh.param("lost_after", options.lost_after, 1);
+  private_nh.param("min_hand_cm2", options.min_hand_cm2, 15.0);
   // Without ~votes the node segments by the segmenter's exact early exit: the same mask, faster.
   private_nh.param("publish_votes", options.votes, true);
   int threads = 0;
@@ -105,6 +107,10 @@ void SegmentationNode::on_frame(const sensor_msgs::ImageConstPtr& color, const s
       roi.height = static_cast<std::uint32_t>(tracked.hand->rect.height);
     }
     roi_.publish(roi);
+    if (tracked.depth_missing)
+      ROS_WARN_THROTTLE(5.0, "handseg: %.0f %% of the %s has no depth (too close to the camera? sunlight?): "
+                        "a model that reads depth sees no hand there", 100 * (1 - tracked.valid_depth),
+                        tracked.area ? "RoI" : "frame");
   } catch (const Error& e) {
     ROS_ERROR_THROTTLE(1.0, "handseg: %s", e.what());
   }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 
 #include "handseg/core/atomic_file.hpp"
 #include "handseg/core/error.hpp"
@@ -116,15 +117,22 @@ cv::Mat Session::read_label(const std::string& id) const {
   return m;
 }
 
-Session open_session(const fs::path& folder) {
+namespace {
+
+Session open_session_with(const fs::path& folder, const std::optional<Intrinsics>& given) {
   Session s;
   s.folder = folder;
   s.name = folder.filename().string();
   if (s.name.empty()) s.name = folder.parent_path().filename().string();
+  if (!fs::exists(folder)) detail::fail(folder.string(), ": no such folder");
   if (!fs::is_directory(folder)) detail::fail(folder.string(), ": not a folder");
-  const fs::path camera = folder / "camera.yml";
-  if (!fs::exists(camera)) detail::fail(camera.string(), ": the session's camera file is missing");
-  s.intrinsics = read_camera_file(camera);
+  if (given) {
+    s.intrinsics = *given;
+  } else {
+    const fs::path camera = folder / "camera.yml";
+    if (!fs::exists(camera)) detail::fail(camera.string(), ": the session's camera file is missing");
+    s.intrinsics = read_camera_file(camera);
+  }
   // The reference frame is optional (only reference labeling reads it), but never half there.
   if (fs::exists(s.reference_color()) != fs::exists(s.reference_depth()))
     detail::fail((fs::exists(s.reference_color()) ? s.reference_depth() : s.reference_color()).string(),
@@ -146,6 +154,16 @@ Session open_session(const fs::path& folder) {
   if (const auto twice = std::adjacent_find(s.frames.begin(), s.frames.end()); twice != s.frames.end())
     detail::fail((frames / (*twice + "_color.jpg")).string(), ": the frame also has a _color.png; keep one of them");
   return s;
+}
+
+}  // namespace
+
+Session open_session(const fs::path& folder) { return open_session_with(folder, std::nullopt); }
+
+Session open_session(const fs::path& folder, const Intrinsics& intrinsics) {
+  if (!(intrinsics.has_focal_length() && intrinsics.fx < 1e6 && intrinsics.fy < 1e6))
+    detail::fail(folder.string(), ": the given focal length (", intrinsics.fx, ", ", intrinsics.fy, ") must be positive and finite");
+  return open_session_with(folder, intrinsics);
 }
 
 std::vector<Session> open_dataset(const fs::path& folder) {

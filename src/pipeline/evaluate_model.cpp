@@ -4,6 +4,7 @@
 
 #include <future>
 
+#include "handseg/core/random.hpp"
 #include "handseg/labeling/roi.hpp"
 
 namespace handseg {
@@ -33,7 +34,9 @@ Evaluation evaluate_model(const Segmenter& segmenter, const std::vector<Session>
   // segmenter parallel), in the same order, so the result is the same.
   auto read = [&](std::size_t i) {
     const Session& s = *images[i].first;
-    return std::make_pair(s.read_frame(images[i].second), read_ground_truth(s, images[i].second, options.ground_truth));
+    Frame frame = s.read_frame(images[i].second);
+    if (options.perturbation) perturb(frame, *options.perturbation, derive_seed(1, i));
+    return std::make_pair(std::move(frame), read_ground_truth(s, images[i].second, options.ground_truth));
   };
   std::future<std::pair<Frame, cv::Mat>> next = std::async(std::launch::async, read, 0);
   for (std::size_t i = 0; i < images.size(); ++i) {

@@ -25,7 +25,18 @@ struct ImagePoints {
   std::string id;
   std::vector<Pixel> pixels;
   std::size_t first_row = 0;
+  std::size_t copy = 0;             // 0: the image as recorded; k > 0: its k-th augmented copy
+  std::uint64_t augment_seed = 0;
 };
+
+// The frame and ground truth of a training image, changed as its copy says.
+void read_training_image(const ImagePoints& image, const ModelTrainingOptions& o, Frame* frame, cv::Mat* truth) {
+  Frame f = image.session->read_frame(image.id);
+  cv::Mat t = truth ? read_ground_truth(*image.session, image.id, o.ground_truth) : cv::Mat();
+  if (image.copy > 0) augment(f, t, o.augment, image.augment_seed);
+  if (frame) *frame = std::move(f);
+  if (truth) *truth = std::move(t);
+}
 
 }  // namespace
 
@@ -49,14 +60,25 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   std::vector<ImagePoints> images;
   Labels labels;
   for (const auto& s : sessions)
-    for (const auto& id : s.frames) images.push_back({&s, id, {}, 0});
+    for (const auto& id : s.frames) {
+      const std::uint64_t image_seed = derive_seed(o.augment.seed, images.size());
+      for (std::size_t copy = 0; copy <= o.augment.copies; ++copy)
+        images.push_back({&s, id, {}, 0, copy, derive_seed(image_seed, copy)});
+    }
   if (images.empty()) detail::fail("training: the data set has no frames");
   std::vector<std::vector<std::uint8_t>> image_labels(images.size());
   std::mutex log_mutex;
   parallel_for(images.size(), threads, [&](std::size_t i) {
     ImagePoints& image = images[i];
-    const cv::Mat truth = read_ground_truth(*image.session, image.id, o.ground_truth);
-    const cv::Mat depth = image.session->read_depth(image.id);
+    cv::Mat truth, depth;
+    if (image.copy == 0) {  // masks and depth only: cheap
+      truth = read_ground_truth(*image.session, image.id, o.ground_truth);
+      depth = image.session->read_depth(image.id);
+    } else {
+      Frame changed;
+      read_training_image(image, o, &changed, &truth);
+      depth = changed.depth;
+    }
     if (truth.size() != depth.size()) detail::fail(image.session->mask(image.id).string(), ": size differs from the frame's");
     std::optional<cv::Rect> area;
     if (o.roi) {
@@ -72,7 +94,8 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
       std::lock_guard<std::mutex> lock(log_mutex);
       ++report.short_images;
       std::ostringstream m;
-      m << image.session->name << "/" << image.id << ": " << points.skin_available << " skin and "
+      m << image.session->name << "/" << image.id << (image.copy ? " (copy " + std::to_string(image.copy) + ")" : "")
+        << ": " << points.skin_available << " skin and "
         << points.non_skin_available << " non-skin pixels available; took all of the smaller";
       detail::log(log, LogLevel::Debug, m.str());
     }
@@ -104,7 +127,8 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   // 2. Bin edges from the features of up to 64 images spread over the set, then every image's
   //    features straight into bins: the float matrix is never held whole.
   auto extract = [&](const ImagePoints& image, PreparedFrame& prepared, std::vector<float>& values) {
-    const Frame frame = image.session->read_frame(image.id);
+    Frame frame;
+    read_training_image(image, o, &frame, nullptr);
     const std::string what = image.session->color(image.id).string();
     set.prepare(frame, planes, prepared, 1, what);
     values.resize(descriptors.size() * image.pixels.size());
@@ -194,6 +218,10 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
     std::ostringstream d;
     d << "features " << o.features << (o.subset ? " subset " + std::to_string(o.subset) : std::string()) << ", points "
       << (o.roi ? "from the RoI" : "from the entire image") << ", " << sessions.size() << " sessions";
+    if (o.augment.copies > 0)
+      d << ", " << o.augment.copies << " augmented copies per image (seed " << o.augment.seed << ":"
+        << (o.augment.photometric ? " photometric" : "") << (o.augment.sensor ? " sensor" : "")
+        << (o.augment.mirror ? " mirror" : "") << ")";
     model.training.description = d.str();
   }
 

@@ -8,7 +8,8 @@
 
 namespace handseg {
 
-std::optional<Roi> hand_roi(const cv::Mat& mask, const cv::Mat& depth, double focal_length) {
+std::optional<Roi> hand_roi(const cv::Mat& mask, const cv::Mat& depth, double focal_length, double* area_cm2) {
+  if (area_cm2) *area_cm2 = 0;
   if (mask.empty() || mask.type() != CV_8UC1)
     detail::fail("hand RoI: the mask must be a non-empty CV_8U image");
   // Regions are labelled inside the box of the mask's hand pixels only: a tracked frame's mask
@@ -23,9 +24,18 @@ std::optional<Roi> hand_roi(const cv::Mat& mask, const cv::Mat& depth, double fo
   int largest = 1;
   for (int i = 2; i < regions; ++i)
     if (stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(largest, cv::CC_STAT_AREA)) largest = i;
+  const cv::Mat region = labels == largest;
   cv::Mat coded(mask.size(), CV_8U, cv::Scalar(mask_value::non_skin));
-  coded(box).setTo(mask_value::skin, labels == largest);
-  return roi_from_mask(coded, depth, focal_length);
+  coded(box).setTo(mask_value::skin, region);
+  std::optional<Roi> roi = roi_from_mask(coded, depth, focal_length);
+  if (roi && area_cm2) {
+    // A pixel at depth z covers (z / f)^2 of the surface facing the camera.
+    const cv::Mat valid = region & (depth(box) > kInvalidDepthMm);
+    const double z_mm = cv::mean(depth(box), valid)[0];
+    const double pixel_mm = z_mm / focal_length;
+    *area_cm2 = stats.at<int>(largest, cv::CC_STAT_AREA) * pixel_mm * pixel_mm / 100.0;
+  }
+  return roi;
 }
 
 HandTracker::HandTracker(std::shared_ptr<const Segmenter> segmenter, HandTrackerOptions options)
@@ -42,13 +52,16 @@ HandTracker::HandTracker(std::shared_ptr<const Segmenter> segmenter, HandTracker
 void HandTracker::reset() {
   previous_hand_.reset();
   frames_ = 0;
+  unconfident_ = 0;
 }
 
 TrackedFrame HandTracker::track(const Frame& frame, const std::string& what) {
   TrackedFrame out;
   // The whole frame every `full_every` frames, so a hand that left the RoI is found again.
+  // The whole frame too when the RoI has held no confident hand for `lost_after` frames.
   const bool whole = !options_.track_roi || frame.color.size() != previous_size_ ||
-                     (options_.full_every > 0 && frames_ % options_.full_every == 0);
+                     (options_.full_every > 0 && frames_ % options_.full_every == 0) ||
+                     (options_.lost_after > 0 && unconfident_ >= options_.lost_after);
   if (!whole && previous_hand_) {
     const cv::Rect r = previous_hand_->rect;
     const int grow_x = r.width / 4, grow_y = r.height / 4;
@@ -62,8 +75,21 @@ TrackedFrame HandTracker::track(const Frame& frame, const std::string& what) {
     if (options_.post_filter) out.votes = segmenter_->filtered(frame, out.votes, out.area);
     out.mask = out.votes > threshold_;
   }
-  out.hand = hand_roi(out.mask, frame.depth, frame.intrinsics.fx);
-  previous_hand_ = out.hand;
+  out.hand = hand_roi(out.mask, frame.depth, frame.intrinsics.fx, &out.hand_cm2);
+  out.confident = out.hand && out.hand_cm2 >= options_.min_hand_cm2;
+  const cv::Mat depth_area = out.area ? frame.depth(*out.area) : frame.depth;
+  out.valid_depth = depth_area.empty() ? 0.0
+                                       : cv::countNonZero(depth_area > kInvalidDepthMm) / static_cast<double>(depth_area.total());
+  out.depth_missing = out.valid_depth < options_.min_valid_depth;
+  if (out.confident) {
+    previous_hand_ = out.hand;
+    unconfident_ = 0;
+  } else if (!out.area) {
+    previous_hand_.reset();  // nothing worth following: the next frame is searched whole too
+    unconfident_ = 0;
+  } else {
+    ++unconfident_;  // the hand may be hidden for a moment: the same RoI, until it is lost
+  }
   previous_size_ = frame.color.size();
   ++frames_;
   return out;

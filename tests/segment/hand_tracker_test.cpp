@@ -3,6 +3,7 @@
 // hand's RoI is that of the mask's largest region.
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "handseg/core/error.hpp"
 #include "handseg/io/dataset.hpp"
@@ -49,7 +50,7 @@ TEST(HandTracker, SegmentsThePreviousHandsGrownRoiAndTheWholeFrameEveryNth) {
                 cv::countNonZero(t.mask)) << "nothing outside the RoI";
       ++tracked_in_roi;
     }
-    previous = t.hand;
+    previous = t.confident ? t.hand : std::nullopt;  // a blob too small for a hand is not followed
   }
   EXPECT_GT(tracked_in_roi, 0) << "a test that can fail: the default model finds the generated hand";
 }
@@ -80,6 +81,94 @@ TEST(HandTracker, ResetSegmentsTheNextFrameWhole) {
   EXPECT_FALSE(tracker.track(frames[1]).area);
 }
 
+// A generated session's reference frame (no hand) with a small square of its first frame's hand
+// pasted in on the other side of the image: a false blob far from where the hand then is.
+struct FalseBlobThenHand {
+  Frame false_blob, hand;
+  FalseBlobThenHand() {
+    SceneParameters p;
+    p.cols = 160;
+    p.rows = 120;
+    const SyntheticSession s = generate_session(p, 2, 41);
+    const cv::Mat skin = s.frames[0].exact_mask == mask_value::skin;
+    cv::Mat inside;
+    cv::distanceTransform(skin, inside, cv::DIST_L2, 3);
+    cv::Point deepest;
+    cv::minMaxLoc(inside, nullptr, nullptr, nullptr, &deepest);
+    const int x = std::clamp(deepest.x - 3, 0, p.cols - 7), y = std::clamp(deepest.y - 3, 0, p.rows - 7);
+    const cv::Rect from(x, y, 7, 7), to(p.cols - 7 - x, y, 7, 7);
+    false_blob = s.reference;
+    false_blob.color = s.reference.color.clone();
+    false_blob.depth = s.reference.depth.clone();
+    s.frames[0].frame.color(from).copyTo(false_blob.color(to));
+    s.frames[0].frame.depth(from).copyTo(false_blob.depth(to));
+    hand = s.frames[1].frame;
+  }
+};
+
+TEST(HandTracker, AFalseBlobTooSmallForAHandIsNotFollowed) {
+  const FalseBlobThenHand f;
+  HandTrackerOptions o;
+  o.votes = false;
+  o.full_every = 0;  // only the confidence rule sends it back to the whole frame
+  HandTracker probe(default_segmenter(), o);
+  const TrackedFrame blob = probe.track(f.false_blob);
+  probe.reset();
+  const TrackedFrame whole = probe.track(f.hand);
+  ASSERT_TRUE(blob.hand) << "the default model marks the pasted square of hand";
+  ASSERT_TRUE(whole.hand) << "and the hand of the next frame";
+  ASSERT_LT(2 * blob.hand_cm2, whole.hand_cm2);
+  o.min_hand_cm2 = (blob.hand_cm2 + whole.hand_cm2) / 2;
+
+  HandTracker tracker(default_segmenter(), o);
+  const TrackedFrame first = tracker.track(f.false_blob);
+  EXPECT_FALSE(first.confident);
+  const TrackedFrame next = tracker.track(f.hand);
+  EXPECT_FALSE(next.area) << "the whole frame is searched, not the false blob's RoI";
+  EXPECT_EQ(cv::countNonZero(next.mask != whole.mask), 0);
+  EXPECT_TRUE(next.confident);
+
+  // A test that can fail: following every blob (no size rule) misses the hand in its RoI.
+  o.min_hand_cm2 = 0;
+  HandTracker follower(default_segmenter(), o);
+  follower.track(f.false_blob);
+  const TrackedFrame followed = follower.track(f.hand);
+  EXPECT_TRUE(followed.area);
+  EXPECT_LT(cv::countNonZero(followed.mask), cv::countNonZero(whole.mask) / 2);
+}
+
+TEST(HandTracker, TheWholeFrameAgainAfterLostAfterFramesWithoutAHand) {
+  const FalseBlobThenHand f;
+  Frame empty = f.false_blob;
+  empty.color = f.hand.color.clone();
+  empty.depth = f.hand.depth.clone();
+  empty.color.setTo(cv::Scalar(40, 40, 40));  // a dark, flat frame: no hand anywhere
+  HandTrackerOptions o;
+  o.votes = false;
+  o.full_every = 0;
+  o.lost_after = 2;
+  HandTracker tracker(default_segmenter(), o);
+  ASSERT_TRUE(tracker.track(f.hand).confident);
+  EXPECT_TRUE(tracker.track(empty).area) << "lost once: the same RoI";
+  EXPECT_TRUE(tracker.track(empty).area) << "lost twice: the same RoI";
+  EXPECT_FALSE(tracker.track(empty).area) << "then the whole frame";
+}
+
+TEST(HandTracker, SaysWhenMostOfTheFrameHasNoDepth) {
+  const FalseBlobThenHand f;
+  HandTracker tracker(default_segmenter());
+  const TrackedFrame with_depth = tracker.track(f.hand);
+  EXPECT_FALSE(with_depth.depth_missing);
+  EXPECT_GT(with_depth.valid_depth, 0.5);
+  Frame no_depth = f.hand;
+  no_depth.depth = cv::Mat::zeros(f.hand.depth.size(), CV_16U);
+  no_depth.depth(cv::Rect(0, 0, 160, 30)).setTo(900);  // a quarter of the frame keeps its depth
+  tracker.reset();
+  const TrackedFrame without = tracker.track(no_depth);
+  EXPECT_TRUE(without.depth_missing);
+  EXPECT_NEAR(without.valid_depth, 0.25, 1e-9);
+}
+
 // A 255-mask of a 40x40 hand and a 4x4 false positive near the top-left corner, at 0.8 m.
 struct TwoRegions {
   cv::Mat mask = cv::Mat(120, 160, CV_8U, cv::Scalar(0));
@@ -107,6 +196,14 @@ TEST(HandRoi, IsTheRoiOfTheLargestRegionAlone) {
   EXPECT_EQ(roi->centre, hand->centre);
   EXPECT_DOUBLE_EQ(roi->radius_px, hand->radius_px);
   EXPECT_NE(both->rect, hand->rect) << "a test that can fail: the false positive would move the RoI";
+}
+
+TEST(HandRoi, TheAreaIsTheLargestRegionsAtItsDepth) {
+  const TwoRegions m;
+  double cm2 = -1;
+  ASSERT_TRUE(hand_roi(m.mask, m.depth, 525, &cm2));
+  const double pixel_mm = 800.0 / 525;
+  EXPECT_NEAR(cm2, 40 * 40 * pixel_mm * pixel_mm / 100, 1e-9);
 }
 
 TEST(HandRoi, NothingForAnEmptyMaskAndAnErrorForAWrongOne) {

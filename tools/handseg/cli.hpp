@@ -10,6 +10,7 @@
 
 #include "handseg/core/error.hpp"
 #include "handseg/core/log.hpp"
+#include "closest_name.hpp"
 #include "option_declarations.hpp"
 
 namespace handseg::cli {
@@ -86,7 +87,9 @@ class Arguments {
     for (const auto& [name, value] : options_) {
       bool ok = false;
       for (const auto& k : known) ok |= k == name;
-      if (!ok) throw UsageError("unknown option --" + name);
+      if (ok) continue;
+      const std::optional<std::string> near = closest_name(name, known);
+      throw UsageError("unknown option --" + name + (near ? " (did you mean --" + *near + "?)" : ""));
     }
   }
 

@@ -5,6 +5,7 @@
 #include "cli.hpp"
 #include "usage.hpp"
 #include "evaluation_report.hpp"
+#include "segmentation_model.hpp"
 #include "handseg/io/model_file.hpp"
 
 namespace handseg::cli {
@@ -17,7 +18,12 @@ int run_evaluate(const std::vector<std::string>& args) {
   const Arguments a(args, usage::evaluate);
   if (a.positional().size() != 2) throw UsageError("give a model and a data set");
   if (!a.has("out")) throw UsageError("give --out FOLDER for the tables and plots");
-  const Model model = load_model(a.positional()[0]);
+  std::vector<std::string> model_argument{a.positional()[0]};
+  const std::string model_path = take_model_path(model_argument);  // a file, or an installed model's name
+  if (!model_argument.empty()) throw UsageError("'" + model_argument[0] + "' is not a model file or an installed model's name");
+  const std::vector<Perturbation> perturbations =
+      a.has("perturb") ? perturbations_named(a.get("perturb")) : std::vector<Perturbation>{};
+  const Model model = load_model(model_path);
   if (model.features.kind != FeatureSpace::Kind::Hand) throw Error(a.positional()[0] + ": a tabular model cannot segment frames");
   const auto sessions = open_dataset(a.positional()[1]);
   EvaluationOptions options;
@@ -40,6 +46,24 @@ int run_evaluate(const std::vector<std::string>& args) {
   std::printf("%zu images of %zu sessions\n\n%s\n", e.plain.images.size(), sessions.size(), table.c_str());
   std::printf("wrote thresholds.csv, images.csv, f1.png%s%s to %s\n", options.post_filter ? ", filtered_*" : "",
               model.importance.empty() ? "" : ", importance.png", out.string().c_str());
+  if (perturbations.empty()) return 0;
+
+  // The robustness report: the same scoring with every frame changed, each change in turn.
+  std::vector<RobustnessRow> rows{{"none", summarize(e.plain, model.skin_threshold)}};
+  for (const Perturbation p : perturbations) {
+    const std::string name = perturbation_name(p);
+    EvaluationOptions changed = options;
+    changed.post_filter = false;
+    changed.perturbation = p;
+    if (!a.has("quiet")) std::fprintf(stderr, "perturbation %s\n", name.c_str());
+    const Evaluation pe = evaluate_model(segmenter, sessions, changed, terminal.progress());
+    const std::filesystem::path dir = out / ("perturb-" + name);
+    std::filesystem::create_directories(dir);
+    write_sweep(pe.plain, model.skin_threshold, dir, "", "votes, " + where + ", " + name);
+    rows.push_back({name, summarize(pe.plain, model.skin_threshold)});
+  }
+  std::printf("\n%s\nwrote robustness.csv, robustness.png and perturb-NAME/ to %s\n",
+              write_robustness(rows, out).c_str(), out.string().c_str());
   return 0;
 }
 

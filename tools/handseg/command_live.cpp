@@ -65,12 +65,14 @@ int run_live(const std::vector<std::string>& args) {
   tracking.post_filter = post_filter;
   tracking.track_roi = !a.has("no-roi");
   tracking.full_every = static_cast<int>(full_every);
+  tracking.lost_after = static_cast<int>(a.integer("lost-after", tracking.lost_after));
+  tracking.min_hand_cm2 = a.number("min-hand", tracking.min_hand_cm2);
   tracking.votes = false;  // the mask alone is shown, written and scored: exact early exit
   HandTracker tracker(segmenter_ptr, tracking);
   std::unique_ptr<MjpegAviWriter> video;  // written under a temporary name, renamed when complete
   log(LogLevel::Info, "segmenting " + grabber->description() + (display ? " (press q or Esc in the window to stop)" : ""));
 
-  long long frames = 0, roi_frames = 0;
+  long long frames = 0, roi_frames = 0, depth_missing_frames = 0;
   double segment_seconds = 0, f1_sum = 0, roi_f1_sum = 0;
   long long scored = 0, roi_scored = 0;
   const auto start = Clock::now();
@@ -86,6 +88,17 @@ int run_live(const std::vector<std::string>& args) {
     const std::optional<cv::Rect>& area = tracked.area;
     segment_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     roi_frames += area ? 1 : 0;
+    if (tracked.depth_missing) {
+      // Said on the first such frame and then every 30th, not on every frame.
+      if (depth_missing_frames++ % 30 == 0) {
+        char note[200];
+        std::snprintf(note, sizeof note,
+                      "frame %lld: %.0f %% of the %s has no depth (too close to the camera? sunlight? docs/cameras.md): "
+                      "a model that reads depth sees no hand there",
+                      static_cast<long long>(g->index), 100 * (1 - tracked.valid_depth), area ? "RoI" : "frame");
+        log(LogLevel::Warning, note);
+      }
+    }
     if (!g->mask.empty()) {
       const cv::Mat skin = mask / 255;  // scored as votes 0/1 of one tree: [votes > threshold] is the mask
       f1_sum += count_votes(skin, g->mask, 1).f1(0);
@@ -144,6 +157,9 @@ int run_live(const std::vector<std::string>& args) {
   if (roi_scored > 0)
     std::printf("F1 inside the true hand's RoI (the thesis's RoI experiment): %.2f %% (mean over the %lld frames with a hand)\n",
                 100 * roi_f1_sum / static_cast<double>(roi_scored), roi_scored);
+  if (depth_missing_frames > 0)
+    std::printf("%lld frames had no depth on most of what was segmented (docs/cameras.md: each camera's minimum range)\n",
+                depth_missing_frames);
   if (!out.empty()) std::printf("overlays: %s/NNNNNN_overlay.png\n", out.string().c_str());
   if (a.has("video")) std::printf("video: %s\n", a.get("video").c_str());
   if (frames == 0) throw Error(grabber->description() + ": gave no frame");

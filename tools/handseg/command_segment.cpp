@@ -33,6 +33,7 @@ std::vector<Input> collect_inputs(const std::vector<std::string>& items, const I
   std::vector<Input> inputs;
   for (std::size_t i = 0; i < items.size(); ++i) {
     const fs::path p = items[i];
+    if (!fs::exists(p)) detail::fail(p.string(), ": no such file or folder");
     if (fs::is_directory(p)) {
       const bool is_dataset = fs::exists(p / "camera.yml") || [&] {
         for (const auto& e : fs::directory_iterator(p))
@@ -42,6 +43,14 @@ std::vector<Input> collect_inputs(const std::vector<std::string>& items, const I
       if (is_dataset) {
         for (const auto& s : open_dataset(p))
           for (const auto& id : s.frames) inputs.push_back({s.name + "_" + id, s.color(id), s.depth(id), s.intrinsics});
+        continue;
+      }
+      if (fs::is_directory(p / "frames")) {  // a session without its camera file
+        if (!intrinsics.has_focal_length())
+          detail::fail((p / "camera.yml").string(), ": the session's camera file is missing; write one "
+                       "(docs/dataset.md) or give the camera's --focal");
+        const Session s = open_session(p, intrinsics);
+        for (const auto& id : s.frames) inputs.push_back({s.name + "_" + id, s.color(id), s.depth(id), s.intrinsics});
         continue;
       }
       std::vector<fs::path> colors;

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "handseg/io/model.hpp"
 #include "handseg/pipeline/evaluate_model.hpp"
@@ -22,6 +23,16 @@ EvaluationSummary summarize(const ThresholdSweep& sweep, int chosen_threshold);
 /// Markdown table of the scores.
 std::string write_sweep(const ThresholdSweep& sweep, int chosen_threshold, const std::filesystem::path& dir,
                         const std::string& prefix, const std::string& title);
+
+/// One line of a robustness report: a perturbation ("none": the frames as they are) and its scores.
+struct RobustnessRow {
+  std::string change;
+  EvaluationSummary scores;
+};
+
+/// Writes DIR/robustness.csv and DIR/robustness.png (F1 at the chosen threshold per change, the
+/// unchanged frames first); returns a Markdown table with each change's loss in points.
+std::string write_robustness(const std::vector<RobustnessRow>& rows, const std::filesystem::path& dir);
 
 /// Writes DIR/PREFIXimportance.png (scaled importance by feature, colored by group); false when
 /// the model has no importance.

@@ -36,6 +36,7 @@ std::unique_ptr<Grabber> open_frame_source(const Arguments& a, const LogCallback
                      (allow_folder ? "--folder SESSION, " : "") + "or --synthetic");
   if (a.has("folder")) {
     if (!allow_folder) throw UsageError("--folder is not a capture source; use --oni, --device or --synthetic");
+    if (a.has("focal")) return std::make_unique<FolderGrabber>(a.get("folder"), Intrinsics::with_focal_length(a.number("focal", 0)));
     return std::make_unique<FolderGrabber>(a.get("folder"));
   }
   if (a.has("synthetic")) {

@@ -116,14 +116,18 @@ int main(int argc, char** argv) {
     try {
       return c.run(rest);
     } catch (const UsageError& e) {
-      std::fprintf(stderr, "handseg %s: %s\n\n%s", c.name, e.what(), c.usage);
+      // The error alone, last: the usage text would bury it.
+      std::fprintf(stderr, "handseg %s: %s\nRun 'handseg %s --help' for its options.\n", c.name, e.what(), c.name);
       return 2;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "handseg %s: error: %s\n", c.name, e.what());
       return 1;
     }
   }
-  std::fprintf(stderr, "handseg: unknown command '%s'\n\n", args[0].c_str());
-  print_overview();
+  std::vector<std::string> names;
+  for (const auto& c : commands()) names.push_back(c.name);
+  const std::optional<std::string> near = closest_name(args[0], names);
+  std::fprintf(stderr, "handseg: unknown command '%s'%s\nRun 'handseg --help' for the commands.\n", args[0].c_str(),
+               near ? (" (did you mean " + *near + "?)").c_str() : "");
   return 2;
 }

@@ -1,6 +1,9 @@
 #pragma once
 // Options shared by the commands that train segmentation models.
 
+#include <sstream>
+#include <string>
+
 #include "cli.hpp"
 #include "handseg/pipeline/train_model.hpp"
 
@@ -34,6 +37,22 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
   o.reference_focal_px = a.number("reference-focal", o.reference_focal_px);
   o.depth.seed = static_cast<std::uint64_t>(a.integer("depth-seed", static_cast<long long>(o.depth.seed)));
   if (a.has("depth-distribution")) o.depth.distribution = offset_distribution_from_string(a.get("depth-distribution"));
+  const long long copies = a.integer("augment", 0);
+  if (copies < 0 || copies > 64) throw UsageError("--augment " + std::to_string(copies) + ": give 0 to 64 copies per image");
+  o.augment.copies = static_cast<std::size_t>(copies);
+  o.augment.seed = static_cast<std::uint64_t>(a.integer("augment-seed", 1));
+  if (a.has("augment-changes")) {
+    const std::string list = a.get("augment-changes");
+    o.augment.photometric = o.augment.sensor = o.augment.mirror = false;
+    std::stringstream in(list);
+    std::string kind;
+    while (std::getline(in, kind, ',')) {
+      if (kind == "photometric") o.augment.photometric = true;
+      else if (kind == "sensor") o.augment.sensor = true;
+      else if (kind == "mirror") o.augment.mirror = true;
+      else throw UsageError("--augment-changes: '" + kind + "' is unknown (use photometric, sensor, mirror)");
+    }
+  }
   return o;
 }
 

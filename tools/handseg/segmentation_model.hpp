@@ -52,6 +52,10 @@ inline SegmentationModel load_segmentation_model(const Arguments& a, const std::
     throw Error(path + ": this model was trained on tabular data; " + tabular_hint);
   s.post_filter = a.has("post-filter");
   s.threshold = static_cast<int>(a.integer("threshold", -1));
+  const int trees = static_cast<int>(s.model.forest.tree_count());
+  if (a.has("threshold") && (s.threshold < 0 || s.threshold >= trees))
+    throw UsageError("--threshold " + a.get("threshold") + ": the model has " + std::to_string(trees) +
+                     " trees; give 0 to " + std::to_string(trees - 1) + " (votes > T is hand)");
   if (s.threshold < 0) s.threshold = s.post_filter ? s.model.filtered_skin_threshold : s.model.skin_threshold;
   if (s.threshold < 0)
     throw Error(path + ": the model has no chosen threshold" + (s.post_filter ? " for the post-filter" : "") +

@@ -20,6 +20,12 @@
   "                        the forest (defaults: Tab. 3.6: 60, 20, 10, sqrt(d), 0.6, no, 1)\n" \
   "  --depth-seed N --depth-distribution normal35|normal70|uniform210\n" \
   "                        the depth probe pairs\n" \
+  "  --augment N           also train on N changed copies of each image: light (gain 0.25-2,\n" \
+  "                        gamma), white balance, camera noise, blur, JPEG, depth noise and\n" \
+  "                        holes, misregistration, missing near depth, mirror (default 0;\n" \
+  "                        docs/augmentation.md); training takes about N+1 times as long\n" \
+  "  --augment-seed S      the copies' seed (default 1)\n" \
+  "  --augment-changes L   photometric,sensor,mirror (default: all three)\n" \
   "  --threads N           threads (default: every core)\n"
 
 namespace handseg::cli::usage {
@@ -120,6 +126,8 @@ constexpr const char* live = "Usage: handseg live [MODEL] SOURCE [--out DIR] [--
 "\n"
 HANDSEG_SOURCE_OPTIONS
 "  --folder SESSION      a session folder of the data-set format (docs/dataset.md)\n"
+"  --focal F             --folder's focal length, px, instead of its camera.yml (which it then\n"
+"                        need not have)\n"
 "Options:\n"
 "  --out DIR             write NNNNNN_overlay.png per frame (hand tinted green, RoI in orange)\n"
 "  --video FILE.avi      write the overlays as an MJPG video\n"
@@ -128,6 +136,9 @@ HANDSEG_SOURCE_OPTIONS
 "  --post-filter         smooth the votes with the joint bilateral post-filter first\n"
 "  --no-roi              segment every whole frame\n"
 "  --full-every N        segment the whole frame every N-th frame to find a lost hand (15; 0 never)\n"
+"  --lost-after K        the whole frame after K frames whose RoI held no confident hand (1; 0 never)\n"
+"  --min-hand CM2        a region smaller than this at its depth is no confident hand: it is not\n"
+"                        followed, the whole frame is searched again (15)\n"
 "  --display | --no-display   force the window on or off\n"
 "  --threads N           threads for one frame (0 = all cores)\n"
 "  --quiet               no progress lines\n"
@@ -224,11 +235,16 @@ Options:
   --quiet         no progress output
 )";
 
-constexpr const char* evaluate = R"(Usage: handseg evaluate MODEL DATASET --out DIR [--roi] [--post-filter]
+constexpr const char* evaluate = R"(Usage: handseg evaluate MODEL DATASET --out DIR [--roi] [--post-filter] [--perturb LIST]
 
 The threshold evaluation of §4: for every threshold the mean per-image F1 and the pooled F1,
 the chosen (the model's) and the optimal F1, precision and recall. Writes thresholds.csv,
-images.csv (per image at the chosen threshold), f1.png and importance.png to DIR.
+images.csv (per image at the chosen threshold), f1.png and importance.png to DIR. MODEL is a
+model file or an installed model's name (default, realtime).
+
+With --perturb, also a robustness report: the same scoring with every frame changed the way
+other rooms and cameras change it, one change at a time, and the F1 each change costs
+(robustness.csv, robustness.png, perturb-NAME/; docs/augmentation.md).
 
 Options:
   --out DIR         the folder to write the tables and plots to
@@ -236,6 +252,8 @@ Options:
   --post-filter     also score the post-filtered votes (filtered_*)
   --ground-truth G  mask (default) | label
   --max-images N    score at most N images, spread over the data set
+  --perturb LIST    dark, bright, warm, cool, blur, jpeg, depth-noise, shift, holes (comma-
+                    separated), or all
   --threads N       threads (default: every core)
   --quiet           no progress output
 )";

@@ -52,6 +52,8 @@ struct Session {
 
 /// Reads one session folder; throws naming the file that is missing or inconsistent.
 Session open_session(const std::filesystem::path& folder);
+/// The same with the camera's intrinsics given: camera.yml, if there is one, is not read.
+Session open_session(const std::filesystem::path& folder, const Intrinsics& intrinsics);
 
 /// The sessions of a data set: the folder itself when it is a session, else its sub-folders
 /// that are sessions, sorted by name. Throws when there is none.

@@ -3,12 +3,14 @@
 // threshold, on the entire image or inside each image's RoI, with and without the post-filter.
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "handseg/core/log.hpp"
 #include "handseg/eval/threshold_sweep.hpp"
 #include "handseg/io/dataset.hpp"
+#include "handseg/pipeline/frame_changes.hpp"
 #include "handseg/segment/segmenter.hpp"
 
 namespace handseg {
@@ -21,6 +23,8 @@ struct EvaluationOptions {
   bool post_filter = false;    // also score the post-filtered votes
   std::string ground_truth = "mask";
   std::size_t max_images = 0;  // 0: every image
+  // Every frame changed so before it is segmented (a robustness report); the ground truth stays.
+  std::optional<Perturbation> perturbation;
 };
 
 struct Evaluation {

@@ -14,6 +14,7 @@
 #include "handseg/io/model.hpp"
 #include "handseg/labeling/training_points.hpp"
 #include "handseg/pipeline/evaluate_model.hpp"
+#include "handseg/pipeline/frame_changes.hpp"
 
 namespace handseg {
 
@@ -39,10 +40,13 @@ struct ModelTrainingOptions {
   bool post_filter = false;       // also choose the post-filter's threshold
   std::size_t threshold_images = 0;  // images scored to choose it (0: all)
   std::uint64_t seed = 1;         // training points
+  // Changed copies of every training image (light, white balance, camera noise, depth holes,
+  // misregistration, mirror; docs/augmentation.md), each with its own training points.
+  AugmentationOptions augment;
 };
 
 struct ModelTrainingReport {
-  std::size_t images = 0;
+  std::size_t images = 0;         // training images, augmented copies included
   std::size_t points = 0;
   std::size_t skin_points = 0;
   std::size_t short_images = 0;   // images with fewer points than asked

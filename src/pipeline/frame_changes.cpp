@@ -1,0 +1,220 @@
+// Changes of RGB-D frames: fixed perturbations for robustness reports, random ones for training.
+
+#include "handseg/pipeline/frame_changes.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <functional>
+#include <sstream>
+
+#include "handseg/core/random.hpp"
+
+namespace handseg {
+namespace {
+
+struct NamedPerturbation {
+  Perturbation perturbation;
+  const char* name;
+};
+
+constexpr std::array<NamedPerturbation, 9> kPerturbations{{{Perturbation::Dark, "dark"},
+                                                           {Perturbation::Bright, "bright"},
+                                                           {Perturbation::Warm, "warm"},
+                                                           {Perturbation::Cool, "cool"},
+                                                           {Perturbation::Blur, "blur"},
+                                                           {Perturbation::Jpeg, "jpeg"},
+                                                           {Perturbation::DepthNoise, "depth-noise"},
+                                                           {Perturbation::Shift, "shift"},
+                                                           {Perturbation::Holes, "holes"}}};
+
+// The color through a curve per channel (B, G, R) of the value in [0, 1], by a lookup table.
+void apply_curves(cv::Mat& color, const std::array<std::function<double(double)>, 3>& curve) {
+  cv::Mat lut(1, 256, CV_8UC3);
+  for (int v = 0; v < 256; ++v)
+    for (int c = 0; c < 3; ++c)
+      lut.at<cv::Vec3b>(0, v)[c] = cv::saturate_cast<std::uint8_t>(255.0 * curve[static_cast<std::size_t>(c)](v / 255.0));
+  cv::LUT(color, lut, color);
+}
+
+void scale_channels(cv::Mat& color, double blue, double green, double red) {
+  apply_curves(color, {[=](double x) { return x * blue; }, [=](double x) { return x * green; },
+                       [=](double x) { return x * red; }});
+}
+
+// Sensor noise of the color: Gaussian, `sigma` 8-bit levels, from OpenCV's RNG (the same on
+// every machine for a seed).
+void add_color_noise(cv::Mat& color, double sigma, std::uint64_t seed) {
+  if (sigma <= 0) return;
+  cv::Mat noise(color.size(), CV_16SC3);
+  cv::RNG rng(seed);
+  rng.fill(noise, cv::RNG::NORMAL, 0.0, sigma);
+  cv::Mat noisy;
+  cv::add(color, noise, noisy, cv::noArray(), CV_8UC3);
+  color = noisy;
+}
+
+void through_jpeg(cv::Mat& color, int quality) {
+  std::vector<std::uint8_t> bytes;
+  cv::imencode(".jpg", color, bytes, {cv::IMWRITE_JPEG_QUALITY, quality});
+  color = cv::imdecode(bytes, cv::IMREAD_COLOR);
+}
+
+// Depth noise that grows with the square of the distance, as structured-light and stereo
+// depth does: sigma = k z^2 (z in mm). Valid pixels stay valid, invalid ones stay invalid.
+void add_depth_noise(cv::Mat& depth, double k, std::uint64_t seed) {
+  if (k <= 0) return;
+  cv::Mat noise(depth.size(), CV_32F);
+  cv::RNG rng(seed);
+  rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
+  for (int y = 0; y < depth.rows; ++y) {
+    auto* d = depth.ptr<std::uint16_t>(y);
+    const float* n = noise.ptr<float>(y);
+    for (int x = 0; x < depth.cols; ++x) {
+      if (!is_valid_depth(d[x])) continue;
+      const double z = d[x];
+      const double noisy = std::round(z + k * z * z * n[x]);
+      d[x] = static_cast<std::uint16_t>(std::clamp(noisy, double(kInvalidDepthMm + 1), 65535.0));
+    }
+  }
+}
+
+// The depth moved by (dx, dy) pixels against the color; what comes in from the border has none.
+void shift_depth(cv::Mat& depth, int dx, int dy) {
+  if (dx == 0 && dy == 0) return;
+  const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, dx, 0, 1, dy);
+  cv::Mat shifted;
+  cv::warpAffine(depth, shifted, m, depth.size(), cv::INTER_NEAREST, cv::BORDER_CONSTANT, cv::Scalar(0));
+  depth = shifted;
+}
+
+// No depth within `radius` px of a jump of more than `jump_mm` between valid neighbours: the
+// holes structured-light and time-of-flight cameras leave at object edges.
+void edge_holes(cv::Mat& depth, int radius, int jump_mm) {
+  cv::Mat edges = cv::Mat::zeros(depth.size(), CV_8U);
+  for (int y = 0; y < depth.rows; ++y) {
+    const auto* d = depth.ptr<std::uint16_t>(y);
+    const auto* below = y + 1 < depth.rows ? depth.ptr<std::uint16_t>(y + 1) : nullptr;
+    auto* e = edges.ptr<std::uint8_t>(y);
+    for (int x = 0; x < depth.cols; ++x) {
+      if (!is_valid_depth(d[x])) continue;
+      if (x + 1 < depth.cols && is_valid_depth(d[x + 1]) && std::abs(int(d[x]) - int(d[x + 1])) > jump_mm) e[x] = 255;
+      if (below && is_valid_depth(below[x]) && std::abs(int(d[x]) - int(below[x])) > jump_mm) e[x] = 255;
+    }
+  }
+  cv::dilate(edges, edges, cv::getStructuringElement(cv::MORPH_RECT, {2 * radius + 1, 2 * radius + 1}));
+  depth.setTo(0, edges);
+}
+
+void mirror(Frame& frame, cv::Mat& truth) {
+  cv::flip(frame.color, frame.color, 1);
+  cv::flip(frame.depth, frame.depth, 1);
+  if (!truth.empty()) cv::flip(truth, truth, 1);
+  if (frame.intrinsics.cx >= 0) frame.intrinsics.cx = frame.cols() - 1 - frame.intrinsics.cx;
+}
+
+}  // namespace
+
+const std::vector<Perturbation>& all_perturbations() {
+  static const std::vector<Perturbation> all = [] {
+    std::vector<Perturbation> v;
+    for (const auto& p : kPerturbations) v.push_back(p.perturbation);
+    return v;
+  }();
+  return all;
+}
+
+std::string perturbation_name(Perturbation p) {
+  for (const auto& n : kPerturbations)
+    if (n.perturbation == p) return n.name;
+  detail::fail("perturbation ", static_cast<int>(p), " is unknown");
+}
+
+Perturbation perturbation_named(const std::string& name) {
+  for (const auto& n : kPerturbations)
+    if (name == n.name) return n.perturbation;
+  std::ostringstream allowed;
+  for (const auto& n : kPerturbations) allowed << (&n == kPerturbations.data() ? "" : ", ") << n.name;
+  detail::fail("perturbation '", name, "' is unknown (use ", allowed.str(), ", or all)");
+}
+
+std::vector<Perturbation> perturbations_named(const std::string& list) {
+  if (list == "all") return all_perturbations();
+  std::vector<Perturbation> out;
+  std::stringstream in(list);
+  std::string name;
+  while (std::getline(in, name, ',')) {
+    const Perturbation p = perturbation_named(name);
+    if (std::find(out.begin(), out.end(), p) != out.end()) detail::fail("perturbation '", name, "' is given twice");
+    out.push_back(p);
+  }
+  if (out.empty()) detail::fail("no perturbation given (use names such as dark,warm,shift, or all)");
+  return out;
+}
+
+void perturb(Frame& frame, Perturbation p, std::uint64_t seed) {
+  validate(frame, "perturbed frame");
+  frame.color = frame.color.clone();  // never the caller's shared pixels
+  frame.depth = frame.depth.clone();
+  switch (p) {
+    case Perturbation::Dark: scale_channels(frame.color, 0.3, 0.3, 0.3); break;
+    case Perturbation::Bright: scale_channels(frame.color, 1.6, 1.6, 1.6); break;
+    case Perturbation::Warm: scale_channels(frame.color, 0.8, 1.0, 1.15); break;
+    case Perturbation::Cool: scale_channels(frame.color, 1.15, 1.0, 0.8); break;
+    case Perturbation::Blur: cv::GaussianBlur(frame.color, frame.color, {0, 0}, 1.5); break;
+    case Perturbation::Jpeg: through_jpeg(frame.color, 30); break;
+    case Perturbation::DepthNoise: add_depth_noise(frame.depth, 2.85e-6, seed); break;
+    case Perturbation::Shift: shift_depth(frame.depth, 4, 0); break;
+    case Perturbation::Holes: edge_holes(frame.depth, 2, 40); break;
+  }
+}
+
+void augment(Frame& frame, cv::Mat& truth, const AugmentationOptions& o, std::uint64_t seed) {
+  validate(frame, "augmented frame");
+  frame.color = frame.color.clone();
+  frame.depth = frame.depth.clone();
+  truth = truth.clone();
+  Random random(seed);
+  // Every draw is made whatever is enabled, so a copy's photometric change does not depend on
+  // whether the sensor changes are on.
+  const double gain = std::exp(random.uniform(std::log(0.25), std::log(2.0)));
+  const double gamma = std::exp(random.uniform(std::log(0.7), std::log(1.4)));
+  const double red = std::exp(random.uniform(-0.2, 0.2)), blue = std::exp(random.uniform(-0.2, 0.2));
+  const double color_noise = random.uniform(0.0, 5.0);
+  const bool blur = random.uniform() < 0.3;
+  const double blur_sigma = random.uniform(0.6, 1.5);
+  const bool jpeg = random.uniform() < 0.3;
+  const int quality = 30 + static_cast<int>(random.below(61));
+  const bool shift = random.uniform() < 0.5;
+  const int dx = static_cast<int>(random.below(9)) - 4, dy = static_cast<int>(random.below(9)) - 4;
+  const bool depth_noise = random.uniform() < 0.5;
+  const double depth_k = random.uniform(0.0, 4e-6);
+  const bool holes = random.uniform() < 0.3;
+  const int hole_radius = 1 + static_cast<int>(random.below(3));
+  const bool near_missing = random.uniform() < 0.25;
+  const double near_mm = random.uniform(400.0, 800.0);
+  const bool mirrored = random.uniform() < 0.5;
+  const std::uint64_t noise_seed = random.next();
+
+  if (o.photometric) {
+    const std::array<double, 3> gains{gain * blue, gain, gain * red};
+    apply_curves(frame.color, {[&](double x) { return gains[0] * std::pow(x, gamma); },
+                               [&](double x) { return gains[1] * std::pow(x, gamma); },
+                               [&](double x) { return gains[2] * std::pow(x, gamma); }});
+    add_color_noise(frame.color, color_noise, noise_seed);
+    if (blur) cv::GaussianBlur(frame.color, frame.color, {0, 0}, blur_sigma);
+    if (jpeg) through_jpeg(frame.color, quality);
+  }
+  if (o.sensor) {
+    if (shift) shift_depth(frame.depth, dx, dy);
+    if (depth_noise) add_depth_noise(frame.depth, depth_k, noise_seed + 1);
+    if (holes) edge_holes(frame.depth, hole_radius, 40);
+    if (near_missing) frame.depth.setTo(0, frame.depth < near_mm);
+  }
+  if (o.mirror && mirrored) mirror(frame, truth);
+}
+
+}  // namespace handseg

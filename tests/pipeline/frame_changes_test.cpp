@@ -1,0 +1,158 @@
+// Frame changes: each fixed perturbation does what its name says and nothing else; augmented
+// copies are the same for a seed, change the truth with the frame only when mirrored, and train
+// on twice the points with one copy per image.
+
+#include <gtest/gtest.h>
+
+#include "handseg/io/dataset.hpp"
+#include "handseg/pipeline/frame_changes.hpp"
+#include "handseg/pipeline/train_model.hpp"
+#include "handseg/synth/scene.hpp"
+#include "support/error_of.hpp"
+#include "support/generated_sessions.hpp"
+#include "support/temporary_folder.hpp"
+
+namespace handseg {
+namespace {
+
+struct Generated {
+  Frame frame;
+  cv::Mat truth;
+};
+
+Generated generated_frame() {
+  SceneParameters p;
+  p.cols = 160;
+  p.rows = 120;
+  const SyntheticSession s = generate_session(p, 1, 5);
+  return {s.frames[0].frame, s.frames[0].exact_mask};
+}
+
+bool same(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() && cv::countNonZero(cv::Mat(a != b).reshape(1)) == 0;
+}
+
+TEST(FrameChanges, NamesRoundTripAndUnknownOnesAreRefusedWithTheList) {
+  for (const Perturbation p : all_perturbations()) EXPECT_EQ(perturbation_named(perturbation_name(p)), p);
+  EXPECT_EQ(perturbations_named("all").size(), all_perturbations().size());
+  EXPECT_EQ(perturbations_named("dark,shift"), (std::vector<Perturbation>{Perturbation::Dark, Perturbation::Shift}));
+  const std::string unknown = testing::error_of([] { perturbation_named("darker"); });
+  EXPECT_NE(unknown.find("'darker' is unknown"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("depth-noise"), std::string::npos) << "the message lists the names: " << unknown;
+  EXPECT_NE(testing::error_of([] { perturbations_named("dark,dark"); }).find("twice"), std::string::npos);
+}
+
+TEST(FrameChanges, DarkScalesTheColorAndLeavesTheDepth) {
+  const Generated g = generated_frame();
+  Frame f = g.frame;
+  perturb(f, Perturbation::Dark);
+  const cv::Vec3b before = g.frame.color.at<cv::Vec3b>(60, 80), after = f.color.at<cv::Vec3b>(60, 80);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(after[c], 0.3 * before[c], 0.51);
+  EXPECT_TRUE(same(f.depth, g.frame.depth));
+  EXPECT_FALSE(same(f.color, g.frame.color)) << "a test that can fail";
+}
+
+TEST(FrameChanges, WarmAndCoolMoveRedAndBlueOppositeWays) {
+  const Generated g = generated_frame();
+  Frame warm = g.frame, cool = g.frame;
+  perturb(warm, Perturbation::Warm);
+  perturb(cool, Perturbation::Cool);
+  const cv::Scalar base = cv::mean(g.frame.color), w = cv::mean(warm.color), c = cv::mean(cool.color);
+  EXPECT_LT(w[0], base[0]);  // blue
+  EXPECT_GT(w[2], base[2]);  // red
+  EXPECT_GT(c[0], base[0]);
+  EXPECT_LT(c[2], base[2]);
+}
+
+TEST(FrameChanges, ShiftMovesTheDepthAgainstTheColor) {
+  const Generated g = generated_frame();
+  Frame f = g.frame;
+  perturb(f, Perturbation::Shift);
+  EXPECT_TRUE(same(f.color, g.frame.color));
+  EXPECT_TRUE(same(f.depth(cv::Rect(4, 0, 156, 120)), g.frame.depth(cv::Rect(0, 0, 156, 120))));
+  EXPECT_EQ(cv::countNonZero(f.depth(cv::Rect(0, 0, 4, 120))), 0) << "no depth comes in from the border";
+}
+
+TEST(FrameChanges, DepthNoiseKeepsInvalidPixelsInvalidAndIsTheSameForASeed) {
+  const Generated g = generated_frame();
+  Frame a = g.frame, b = g.frame, c = g.frame;
+  perturb(a, Perturbation::DepthNoise, 3);
+  perturb(b, Perturbation::DepthNoise, 3);
+  perturb(c, Perturbation::DepthNoise, 4);
+  EXPECT_TRUE(same(a.depth, b.depth));
+  EXPECT_FALSE(same(a.depth, c.depth));
+  EXPECT_FALSE(same(a.depth, g.frame.depth));
+  const cv::Mat valid_before = g.frame.depth > kInvalidDepthMm, valid_after = a.depth > kInvalidDepthMm;
+  EXPECT_TRUE(same(valid_before, valid_after));
+}
+
+TEST(FrameChanges, HolesRemoveDepthAtDepthEdgesOnly) {
+  Frame f;
+  f.color = cv::Mat(40, 40, CV_8UC3, cv::Scalar(90, 120, 200));
+  f.depth = cv::Mat(40, 40, CV_16U, cv::Scalar(900));
+  f.depth(cv::Rect(20, 0, 20, 40)).setTo(600);  // an edge at column 20
+  perturb(f, Perturbation::Holes);
+  EXPECT_EQ(f.depth.at<std::uint16_t>(10, 19), 0);
+  EXPECT_EQ(f.depth.at<std::uint16_t>(10, 21), 0);
+  EXPECT_EQ(f.depth.at<std::uint16_t>(10, 5), 900);
+  EXPECT_EQ(f.depth.at<std::uint16_t>(10, 35), 600);
+}
+
+TEST(FrameChanges, AnAugmentedCopyIsTheSameForASeedAndItsTruthFollowsTheMirror) {
+  const Generated g = generated_frame();
+  AugmentationOptions o;
+  Frame a = g.frame, b = g.frame;
+  cv::Mat ta = g.truth, tb = g.truth;
+  augment(a, ta, o, 77);
+  augment(b, tb, o, 77);
+  EXPECT_TRUE(same(a.color, b.color));
+  EXPECT_TRUE(same(a.depth, b.depth));
+  EXPECT_TRUE(same(ta, tb));
+  EXPECT_FALSE(same(a.color, g.frame.color)) << "a copy differs from the original";
+
+  // The mirror alone: the truth is mirrored exactly when the frame is, so it stays on the hand.
+  AugmentationOptions mirror_only;
+  mirror_only.photometric = mirror_only.sensor = false;
+  cv::Mat flipped;
+  cv::flip(g.truth, flipped, 1);
+  int mirrored = 0, kept = 0;
+  for (std::uint64_t seed = 0; seed < 16; ++seed) {
+    Frame f = g.frame;
+    cv::Mat t = g.truth;
+    augment(f, t, mirror_only, seed);
+    if (same(f.color, g.frame.color)) {
+      EXPECT_TRUE(same(t, g.truth));
+      ++kept;
+    } else {
+      cv::Mat color;
+      cv::flip(g.frame.color, color, 1);
+      EXPECT_TRUE(same(f.color, color));
+      EXPECT_TRUE(same(t, flipped));
+      ++mirrored;
+    }
+  }
+  EXPECT_GT(mirrored, 0);
+  EXPECT_GT(kept, 0);
+}
+
+TEST(FrameChanges, TrainingWithOneCopyPerImageTrainsOnTwiceThePoints) {
+  testing::TemporaryFolder folder("augment");
+  testing::write_generated_sessions(folder.path(), 2, 2, 300, 128, 96);
+  const std::vector<Session> sessions = open_dataset(folder.path());
+  ModelTrainingOptions o;
+  o.forest.trees = 4;
+  o.forest.max_depth = 8;
+  o.points.skin = o.points.non_skin = 100;
+  o.choose_threshold = false;
+  ModelTrainingReport plain, augmented;
+  const Model a = train_model(sessions, o, {}, {}, &plain);
+  o.augment.copies = 1;
+  const Model b = train_model(sessions, o, {}, {}, &augmented);
+  EXPECT_EQ(augmented.images, 2 * plain.images);
+  EXPECT_GT(augmented.points, plain.points * 3 / 2);
+  EXPECT_NE(b.training.description.find("1 augmented copies"), std::string::npos) << b.training.description;
+  EXPECT_NE(a.forest.node_count(), b.forest.node_count()) << "the copies changed what was learnt";
+}
+
+}  // namespace
+}  // namespace handseg
