@@ -25,7 +25,11 @@ class RandomForestClassifier(ClassifierMixin, BaseEstimator):
     max_samples : float, the share of the points each tree is trained on (0.6).
     bootstrap : bool, draw them with replacement (False: without, as the thesis).
     oob_importance : bool, compute feature_importances_ as the out-of-bag permutation
-        importance (2.20) while fitting (True).
+        importance (2.20) while fitting (True). Unlike scikit-learn's impurity importance it
+        is not a share that sums to 1: a feature's entry is the accuracy lost when its values
+        are permuted, normalised by the sum of the absolute losses; a feature that does not
+        help can lose less than nothing, so entries may be slightly negative and the sum a
+        little under 1.
     random_state : None, an int or a RandomState; the same seed gives the same forest.
     n_jobs : int or None, threads; None or -1 use every core. Results do not depend on it.
 

@@ -2,6 +2,8 @@
 
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -33,9 +35,38 @@ py::array row_strided(py::array a, std::size_t pixel_bytes) {
   return py::module_::import("numpy").attr("ascontiguousarray")(a);
 }
 
-PyFrame make_frame(py::array color, py::array depth, std::optional<double> fx, std::optional<double> fy,
-                   std::optional<double> cx, std::optional<double> cy, const std::string& color_order,
+// An image argument as an array; None (what cv2.imread returns for a file it cannot read) and
+// other objects are a TypeError that names them, instead of pybind11's list of overloads.
+py::array image_argument(const py::object& image, const char* name) {
+  if (image.is_none())
+    throw py::type_error(std::string(name) + " is None (did cv2.imread fail to read the file? it returns None for a missing one)");
+  if (!py::isinstance<py::array>(image))
+    throw py::type_error(std::string(name) + " must be a numpy array; got " + std::string(py::str(py::type::of(image).attr("__name__"))));
+  return py::reinterpret_borrow<py::array>(image);
+}
+
+// Float depth is metres. Depth in millimetres given as float32 (a common slip) would put every
+// pixel beyond any camera's range and segment nothing, silently: values past 20 m are refused.
+void check_float_depth_is_metres(const py::array& depth) {
+  const auto rows = depth.shape(0), cols = depth.shape(1);
+  float largest = 0;
+  for (py::ssize_t y = 0; y < rows; ++y) {
+    const auto* row = reinterpret_cast<const float*>(static_cast<const char*>(depth.data()) + y * depth.strides(0));
+    for (py::ssize_t x = 0; x < cols; ++x)
+      if (std::isfinite(row[x])) largest = std::max(largest, row[x]);
+  }
+  if (largest > 20.0f)
+    throw Error("depth is float32, which is read as metres, but its values reach " + std::to_string(largest) +
+                ": that looks like millimetres; divide by 1000, or give uint16 millimetres");
+}
+
+PyFrame make_frame(py::object color_object, py::object depth_object, std::optional<double> fx, std::optional<double> fy,
+                   std::optional<double> cx, std::optional<double> cy, const std::optional<std::string>& color_order_given,
                    double depth_scale) {
+  py::array color = image_argument(color_object, "color"), depth = image_argument(depth_object, "depth");
+  if (!color_order_given)
+    throw py::type_error("color_order is required: 'bgr' (cv2.imread), 'rgb' (PIL, matplotlib, most camera SDKs), 'bgra' or 'rgba'");
+  const std::string& color_order = *color_order_given;
   const ColorFormat format = color_format(color_order);
   const int channels = format == ColorFormat::Bgr8 || format == ColorFormat::Rgb8 ? 3 : 4;
   if (color.ndim() != 3 || color.shape(2) != channels || !color.dtype().is(py::dtype::of<std::uint8_t>()))
@@ -47,6 +78,7 @@ PyFrame make_frame(py::array color, py::array depth, std::optional<double> fx, s
                 std::to_string(depth.ndim()) + " dimensions of " + std::string(py::str(depth.dtype())));
   color = row_strided(color, static_cast<std::size_t>(channels));
   depth = row_strided(depth, static_cast<std::size_t>(depth.itemsize()));
+  if (metres) check_float_depth_is_metres(depth);
   ColorBuffer c;
   c.data = color.data();
   c.width = static_cast<int>(color.shape(1));
@@ -89,11 +121,12 @@ color: H x W x 3 (or x 4 for 'bgra'/'rgba') uint8 array; color_order says which:
        'rgb' (PIL, matplotlib, most SDKs), 'bgra', 'rgba'.
 depth: H x W uint16 in units of depth_scale metres (0.001: millimetres; 0 invalid), or float32
        in metres (NaN, inf and <= 0 invalid). Must be registered to the color image.
+       Float depth past 20 m is refused: it is millimetres given as float32.
 fx, fy: focal length in pixels (fy defaults to fx); needed by models that read depth.
 BGR color and millimetre depth are viewed without copying; other layouts are converted.)doc")
       .def(py::init(&make_frame), py::arg("color"), py::arg("depth"), py::arg("fx") = py::none(),
            py::arg("fy") = py::none(), py::arg("cx") = py::none(), py::arg("cy") = py::none(), py::kw_only(),
-           py::arg("color_order"), py::arg("depth_scale") = 0.001)
+           py::arg("color_order") = py::none(), py::arg("depth_scale") = 0.001)
       .def_property_readonly("color", [](py::object self) { return to_numpy(self.cast<const PyFrame&>().frame.color, self); },
                              "the color image as the library holds it: H x W x 3 uint8, BGR")
       .def_property_readonly("depth", [](py::object self) { return to_numpy(self.cast<const PyFrame&>().frame.depth, self); },

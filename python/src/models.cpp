@@ -62,6 +62,31 @@ class PySegmenter {
 
 using Roi = std::optional<std::tuple<int, int, int, int>>;
 
+// A model file's path or an installed model's name; nothing: the default model.
+Model load_named_model(const std::optional<std::string>& path) {
+  if (!path) return load_default_model();
+  return load_model(is_installed_model_name(*path) ? installed_model_path(*path) : std::filesystem::path(*path));
+}
+
+// What Python code passes where a model is meant: a Model, a path (str or os.PathLike) or an
+// installed model's name, or None for the default model.
+Model model_argument(const py::object& model) {
+  if (model.is_none()) return load_default_model();
+  if (py::isinstance<Model>(model)) return model.cast<Model>();
+  const py::object path_like = py::module_::import("os").attr("PathLike");
+  if (py::isinstance<py::str>(model) || py::isinstance(model, path_like)) {
+    const std::string path = py::str(py::module_::import("os").attr("fspath")(model));
+    py::gil_scoped_release release;
+    return load_named_model(path);
+  }
+  throw Error("model must be a handseg.Model, a model file's path or an installed model's name (" +
+              [] {
+                std::string names;
+                for (const auto& n : installed_model_names()) names += (names.empty() ? "'" : ", '") + n + "'";
+                return names;
+              }() + "); got " + std::string(py::str(py::type::of(model).attr("__name__"))));
+}
+
 py::array_t<float> feature_values(const Model& model, const PyFrame& f, py::array_t<int, py::array::c_style | py::array::forcecast> pixels) {
   if (pixels.ndim() != 2 || pixels.shape(1) != 2)
     throw Error("pixels must be an N x 2 array of (x, y) pixel coordinates");
@@ -132,8 +157,7 @@ void bind_models(py::module_& m) {
 
   m.def("load_model", [](std::optional<std::string> path) {
     py::gil_scoped_release release;
-    if (!path) return load_default_model();
-    return load_model(is_installed_model_name(*path) ? installed_model_path(*path) : std::filesystem::path(*path));
+    return load_named_model(path);
   }, py::arg("path") = py::none(),
      "loads a model file, or an installed model by name ('default', 'realtime'); without one, the default model");
   m.def("installed_model_names", &installed_model_names, "the names load_model() takes besides files");
@@ -141,10 +165,11 @@ void bind_models(py::module_& m) {
         "where the default model is (HANDSEG_DEFAULT_MODEL, the installed one, the source tree's)");
 
   py::class_<PySegmenter>(m, "Segmenter", R"doc(
-Segments frames with a model. Segmenter(model=None, threads=0): without a model, the default
-model; threads=0 uses every core. Calls release the GIL and may come from several threads.)doc")
-      .def(py::init([](std::optional<Model> model, int threads) {
-        return std::make_unique<PySegmenter>(model ? std::move(*model) : load_default_model(), threads);
+Segments frames with a model. Segmenter(model=None, threads=0): model is a handseg.Model, a model
+file's path or an installed model's name ('default', 'realtime'); without one, the default model;
+threads=0 uses every core. Calls release the GIL and may come from several threads.)doc")
+      .def(py::init([](const py::object& model, int threads) {
+        return std::make_unique<PySegmenter>(model_argument(model), threads);
       }), py::arg("model") = py::none(), py::arg("threads") = 0)
       .def_property_readonly("trees", [](const PySegmenter& s) { return s.segmenter().trees(); })
       .def_property_readonly("model", [](const PySegmenter& s) { return s.segmenter().model(); })

@@ -55,3 +55,28 @@ def test_bad_arrays_are_errors_that_say_what_is_wrong(scene):
     with pytest.raises(TypeError):
         handseg.Frame(color, depth)  # the color order is never guessed
     assert issubclass(handseg.Error, ValueError)
+
+
+def test_what_a_new_user_gets_wrong_is_said_in_a_line(scene):
+    color, depth, focal, _, _ = scene
+    with pytest.raises(TypeError, match=r"color is None \(did cv2.imread fail"):
+        handseg.Frame(None, depth, fx=focal, color_order="bgr")
+    with pytest.raises(TypeError, match=r"depth is None"):
+        handseg.Frame(color, None, fx=focal, color_order="bgr")
+    with pytest.raises(TypeError, match="color_order is required: 'bgr'"):
+        handseg.Frame(color, depth, fx=focal)
+    with pytest.raises(TypeError, match="color must be a numpy array; got list"):
+        handseg.Frame([[1, 2]], depth, fx=focal, color_order="bgr")
+    for call in (lambda: handseg.Frame(None, depth, color_order="bgr"), lambda: handseg.Frame(color, depth)):
+        with pytest.raises(TypeError) as e:
+            call()
+        assert len(str(e.value).splitlines()) == 1, "one line, not pybind11's list of overloads"
+
+
+def test_float_depth_in_millimetres_is_refused(scene):
+    color, depth, focal, _, _ = scene
+    millimetres = depth.astype(np.float32)
+    with pytest.raises(handseg.Error, match="looks like millimetres; divide by 1000"):
+        handseg.Frame(color, millimetres, fx=focal, color_order="bgr")
+    metres = handseg.Frame(color, millimetres / 1000.0, fx=focal, color_order="bgr")
+    np.testing.assert_array_equal(metres.depth, depth)

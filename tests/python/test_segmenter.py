@@ -132,3 +132,28 @@ def test_installed_models_load_by_name(scene):
     assert np.count_nonzero(handseg.Segmenter(realtime).mask(frame)) > 0
     with pytest.raises(handseg.Error, match="realtim"):
         handseg.load_model("realtim")
+
+
+def test_a_segmenter_takes_a_model_name_or_path_wherever_a_model_goes(scene, tmp_path):
+    color, depth, focal, _, _ = scene
+    frame = handseg.Frame(color, depth, fx=focal, color_order="bgr")
+    by_name = handseg.Segmenter("realtime")
+    assert by_name.trees == 30
+    path = tmp_path / "realtime.model"
+    handseg.load_model("realtime").save(str(path))
+    np.testing.assert_array_equal(handseg.Segmenter(path).mask(frame), by_name.mask(frame))  # os.PathLike
+    np.testing.assert_array_equal(handseg.Segmenter(str(path)).mask(frame), by_name.mask(frame))
+    with pytest.raises(handseg.Error, match=r"model must be a handseg.Model, a model file's path or an installed "
+                                             r"model's name \('default', 'realtime'\); got int"):
+        handseg.Segmenter(5)
+
+
+def test_the_tracker_does_not_follow_a_region_too_small_for_a_hand(scene, segmenter):
+    color, depth, focal, _, _ = scene
+    frame = handseg.Frame(color, depth, fx=focal, color_order="bgr")
+    first = handseg.HandTracker(segmenter, full_every=0).track(frame)
+    assert first["hand"] is not None and first["confident"] and first["hand_cm2"] > 0
+    assert 0.5 < first["valid_depth"] <= 1 and not first["depth_missing"]
+    picky = handseg.HandTracker(segmenter, full_every=0, min_hand_cm2=first["hand_cm2"] * 2)
+    assert not picky.track(frame)["confident"]
+    assert picky.track(frame)["area"] is None, "nothing confident to follow: the whole frame again"
