@@ -34,6 +34,7 @@ add_executable(handseg_tests
   pipeline/custom_extractor_test.cpp
   pipeline/frame_changes_test.cpp
   segment/hand_tracker_test.cpp
+  segment/no_depth_forest_test.cpp
   tools/cli_test.cpp
   tools/cli_first_hour_test.cpp
   tools/camera_cli_test.cpp

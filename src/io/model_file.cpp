@@ -140,6 +140,73 @@ std::vector<double> get_doubles(Reader& r, const char* field) {
   return v;
 }
 
+void put_selection(Writer& w, const std::vector<std::uint16_t>& selected) {
+  w.put<std::uint64_t>(selected.size());
+  for (auto i : selected) w.put<std::uint16_t>(i);
+}
+
+void put_forest(Writer& w, const Forest& forest) {
+  w.put<std::uint64_t>(forest.feature_count());
+  w.put<std::uint64_t>(forest.tree_count());
+  for (const auto& tree : forest.trees()) {
+    w.put<std::uint64_t>(tree.nodes.size());
+    w.put_bytes(tree.nodes.data(), tree.nodes.size() * sizeof(TreeNode));
+  }
+}
+
+// A forest's selected features; `which` ("" or "no-depth ") names it in messages.
+std::vector<std::uint16_t> get_selection(Reader& r, std::size_t space_size, const std::string& which) {
+  const std::string field = which + "selected features";
+  std::vector<std::uint16_t> selected(r.get_count(field.c_str(), 2, 1u << 16));
+  if (selected.empty()) r.fail_at("the model's " + which + "forest selects no features");
+  for (auto& i : selected) {
+    i = r.get<std::uint16_t>("selected feature");
+    if (i >= space_size) r.fail_at(which + "selected feature " + std::to_string(i) + " is outside the feature space");
+  }
+  return selected;
+}
+
+// A forest on `columns` columns; `which` ("" or "no-depth ") names it in messages.
+Forest get_forest(Reader& r, std::size_t columns, const std::string& which) {
+  const auto feature_count = r.get<std::uint64_t>("forest feature count");
+  if (feature_count != columns) r.fail_at("the " + which + "forest's feature count differs from the selection");
+  std::vector<Tree> trees(r.get_count("trees", 8, 255));
+  for (std::size_t t = 0; t < trees.size(); ++t) {
+    auto& nodes = trees[t].nodes;
+    nodes.resize(r.get_count("tree nodes", 12, 1u << 30));
+    if (nodes.empty()) r.fail_at(which + "tree " + std::to_string(t) + " has no nodes");
+    r.get_bytes(nodes.data(), nodes.size() * sizeof(TreeNode), "tree nodes");
+    // The nodes must be one tree in depth-first order (left child i + 1, the right child where
+    // the left subtree ends): walked in that order, every node is reached once, in index order,
+    // and no deeper than the format's limit. Linear, and it rules out shared subtrees and cycles.
+    const std::string tree = which + "tree " + std::to_string(t);
+    std::vector<std::pair<std::uint32_t, int>> stack{{0u, 0}};
+    std::size_t expected = 0;
+    while (!stack.empty()) {
+      const auto [i, depth] = stack.back();
+      stack.pop_back();
+      const std::string node = tree + " node " + std::to_string(i);
+      if (i != expected) r.fail_at(node + " is reached out of depth-first order: the nodes are not a tree");
+      ++expected;
+      if (depth > kMaxTreeDepth) r.fail_at(node + " lies deeper than " + std::to_string(kMaxTreeDepth));
+      const TreeNode& n = nodes[i];
+      if (n.is_leaf()) {
+        if (n.right > 1) r.fail_at(node + ": leaf class is not 0 or 1");
+        if (!(n.skin_share() >= 0.f && n.skin_share() <= 1.f)) r.fail_at(node + ": leaf skin share is not in [0, 1]");
+        continue;
+      }
+      if (n.feature >= feature_count || i + 1 >= nodes.size() || n.right <= i + 1 || n.right >= nodes.size() ||
+          !std::isfinite(n.threshold))
+        r.fail_at(node + " has an invalid feature, threshold or child");
+      stack.push_back({n.right, depth + 1});
+      stack.push_back({i + 1, depth + 1});
+    }
+    if (expected != nodes.size())
+      r.fail_at(tree + ": " + std::to_string(nodes.size() - expected) + " of its nodes are not reached from the root");
+  }
+  return Forest(std::move(trees), static_cast<std::size_t>(feature_count));
+}
+
 constexpr std::size_t kHeaderBytes = 8 + 4 + 8;
 constexpr std::size_t kChecksumBytes = 8;
 
@@ -160,7 +227,7 @@ std::string serialize_model(const Model& m) {
     for (const auto& p : m.features.probe_pairs)
       for (float c : {p.u[0], p.u[1], p.v[0], p.v[1]}) w.put<float>(c);
     w.put<double>(m.features.reference_focal_px);
-    if (!m.features.extractors.empty()) {
+    if (model_file_version(m) >= 4) {  // version 5 lists them even when there is none
       w.put<std::uint64_t>(m.features.extractors.size());
       for (const SavedExtractor& e : m.features.extractors) {
         w.put_string(e.name);
@@ -174,16 +241,8 @@ std::string serialize_model(const Model& m) {
     w.put<std::uint64_t>(m.features.column_names.size());
     for (const auto& name : m.features.column_names) w.put_string(name);
   }
-  // Selected features.
-  w.put<std::uint64_t>(m.selected.size());
-  for (auto i : m.selected) w.put<std::uint16_t>(i);
-  // Forest.
-  w.put<std::uint64_t>(m.forest.feature_count());
-  w.put<std::uint64_t>(m.forest.tree_count());
-  for (const auto& tree : m.forest.trees()) {
-    w.put<std::uint64_t>(tree.nodes.size());
-    w.put_bytes(tree.nodes.data(), tree.nodes.size() * sizeof(TreeNode));
-  }
+  put_selection(w, m.selected);
+  put_forest(w, m.forest);
   // Thresholds.
   w.put<std::int32_t>(m.skin_threshold);
   w.put<std::int32_t>(m.filtered_skin_threshold);
@@ -198,6 +257,11 @@ std::string serialize_model(const Model& m) {
   w.put<std::uint64_t>(m.training.images);
   w.put<double>(m.training.oob_accuracy);
   w.put_string(m.training.description);
+  if (m.no_depth) {  // version 5
+    put_selection(w, m.no_depth->selected);
+    put_forest(w, m.no_depth->forest);
+    w.put<std::int32_t>(m.no_depth->skin_threshold);
+  }
 
   std::string file(kModelMagic, 8);
   Writer header;
@@ -270,7 +334,7 @@ Model deserialize_model(const std::string& bytes, const std::string& what, const
     if (version >= 4) {
       // The smallest record: a 1-byte name, the version, empty parameters, the count, the flag.
       m.features.extractors.resize(r.get_count("extractors", 4 + 1 + 4 + 4 + 8 + 1, 64));
-      if (m.features.extractors.empty()) r.fail_at("a version 4 model lists no extractor");
+      if (version == 4 && m.features.extractors.empty()) r.fail_at("a version 4 model lists no extractor");
       std::size_t features = m.features.built_in_size();
       for (SavedExtractor& e : m.features.extractors) {
         e.name = r.get_string("extractor name");
@@ -295,49 +359,8 @@ Model deserialize_model(const std::string& bytes, const std::string& what, const
     for (auto& name : m.features.column_names) name = r.get_string("column name");
   }
   const std::size_t space_size = m.features.size();
-  m.selected.resize(r.get_count("selected features", 2, 1u << 16));
-  if (m.selected.empty()) r.fail_at("the model selects no features");
-  for (auto& i : m.selected) {
-    i = r.get<std::uint16_t>("selected feature");
-    if (i >= space_size) r.fail_at("selected feature " + std::to_string(i) + " is outside the feature space");
-  }
-  const auto feature_count = r.get<std::uint64_t>("forest feature count");
-  if (feature_count != m.selected.size()) r.fail_at("the forest's feature count differs from the selection");
-  std::vector<Tree> trees(r.get_count("trees", 8, 255));
-  for (std::size_t t = 0; t < trees.size(); ++t) {
-    auto& nodes = trees[t].nodes;
-    nodes.resize(r.get_count("tree nodes", 12, 1u << 30));
-    if (nodes.empty()) r.fail_at("tree " + std::to_string(t) + " has no nodes");
-    r.get_bytes(nodes.data(), nodes.size() * sizeof(TreeNode), "tree nodes");
-    // The nodes must be one tree in depth-first order (left child i + 1, the right child where
-    // the left subtree ends): walked in that order, every node is reached once, in index order,
-    // and no deeper than the format's limit. Linear, and it rules out shared subtrees and cycles.
-    const std::string tree = "tree " + std::to_string(t);
-    std::vector<std::pair<std::uint32_t, int>> stack{{0u, 0}};
-    std::size_t expected = 0;
-    while (!stack.empty()) {
-      const auto [i, depth] = stack.back();
-      stack.pop_back();
-      const std::string node = tree + " node " + std::to_string(i);
-      if (i != expected) r.fail_at(node + " is reached out of depth-first order: the nodes are not a tree");
-      ++expected;
-      if (depth > kMaxTreeDepth) r.fail_at(node + " lies deeper than " + std::to_string(kMaxTreeDepth));
-      const TreeNode& n = nodes[i];
-      if (n.is_leaf()) {
-        if (n.right > 1) r.fail_at(node + ": leaf class is not 0 or 1");
-        if (!(n.skin_share() >= 0.f && n.skin_share() <= 1.f)) r.fail_at(node + ": leaf skin share is not in [0, 1]");
-        continue;
-      }
-      if (n.feature >= feature_count || i + 1 >= nodes.size() || n.right <= i + 1 || n.right >= nodes.size() ||
-          !std::isfinite(n.threshold))
-        r.fail_at(node + " has an invalid feature, threshold or child");
-      stack.push_back({n.right, depth + 1});
-      stack.push_back({i + 1, depth + 1});
-    }
-    if (expected != nodes.size())
-      r.fail_at(tree + ": " + std::to_string(nodes.size() - expected) + " of its nodes are not reached from the root");
-  }
-  m.forest = Forest(std::move(trees), static_cast<std::size_t>(feature_count));
+  m.selected = get_selection(r, space_size, "");
+  m.forest = get_forest(r, m.selected.size(), "");
   m.skin_threshold = r.get<std::int32_t>("skin threshold");
   m.filtered_skin_threshold = r.get<std::int32_t>("filtered skin threshold");
   for (const int threshold : {m.skin_threshold, m.filtered_skin_threshold})
@@ -361,6 +384,21 @@ Model deserialize_model(const std::string& bytes, const std::string& what, const
   m.training.images = r.get<std::uint64_t>("training images");
   m.training.oob_accuracy = r.get<double>("oob accuracy");
   m.training.description = r.get_string("description");
+  if (version >= 5) {
+    if (m.features.kind != FeatureSpace::Kind::Hand) r.fail_at("a tabular model with a no-depth forest");
+    NoDepthForest n;
+    n.selected = get_selection(r, space_size, "no-depth ");
+    for (const auto i : n.selected)
+      if (m.features.uses_depth(i)) r.fail_at("the no-depth forest selects feature " + std::to_string(i) + ", which reads depth");
+    n.forest = get_forest(r, n.selected.size(), "no-depth ");
+    n.skin_threshold = r.get<std::int32_t>("no-depth skin threshold");
+    const int trees = static_cast<int>(m.forest.tree_count());
+    if (n.forest.tree_count() != m.forest.tree_count()) r.fail_at("the no-depth forest's tree count differs from the forest's");
+    if (n.skin_threshold < 0 || n.skin_threshold >= trees || m.skin_threshold < 0 || m.skin_threshold >= trees)
+      r.fail_at("a model with a no-depth forest needs both skin thresholds within 0.." + std::to_string(trees - 1));
+    if (!m.uses_depth()) r.fail_at("a no-depth forest beside a forest that reads no depth");
+    m.no_depth = std::move(n);
+  }
   if (!r.done()) r.fail_at("unexpected bytes after the last field");
   for (SavedExtractor& e : m.features.extractors) catalog.make(e, what);
   return m;
@@ -391,8 +429,9 @@ std::string describe_model(const Model& m, std::size_t top_features) {
   out << "handseg model, format version " << model_file_version(m) << "\n";
   if (m.features.kind == FeatureSpace::Kind::Hand) {
     out << "features: " << m.selected.size() << " of the " << m.features.size() << "-feature RGB-D layout";
-    out << (m.uses_depth() ? " (uses depth: pixels of invalid depth get 0 votes)"
-                           : " (color only: every pixel is classified, whatever its depth)") << "\n";
+    out << (!m.uses_depth() ? " (color only: every pixel is classified, whatever its depth)"
+            : m.no_depth      ? " (uses depth; pixels of invalid depth are voted on by the no-depth forest)"
+                              : " (uses depth: pixels of invalid depth get 0 votes)") << "\n";
     out << "  gabor: sigma_start " << std::setprecision(3) << m.features.gabor.sigma_start << ", gamma "
         << m.features.gabor.gamma << ", kernel " << 2 * m.features.gabor.half_size + 1 << "x"
         << 2 * m.features.gabor.half_size + 1 << "\n";
@@ -421,6 +460,10 @@ std::string describe_model(const Model& m, std::size_t top_features) {
       << (p.with_replacement ? "with" : "without") << " replacement, seed " << p.seed << "\n";
   out << std::setprecision(4) << "  out-of-bag accuracy " << m.training.oob_accuracy * 100 << " %\n";
   if (!m.training.description.empty()) out << "  " << m.training.description << "\n";
+  if (m.no_depth)
+    out << "no-depth forest: " << m.no_depth->forest.tree_count() << " trees, " << m.no_depth->forest.node_count()
+        << " nodes on " << m.no_depth->selected.size() << " color and texture features; threshold "
+        << m.no_depth->skin_threshold << " votes, its votes put on the forest's scale\n";
   out << "skin threshold: " << (m.skin_threshold >= 0 ? std::to_string(m.skin_threshold) + " votes" : "not chosen");
   out << "; after post-filter: "
       << (m.filtered_skin_threshold >= 0 ? std::to_string(m.filtered_skin_threshold) + " votes" : "not chosen") << "\n";

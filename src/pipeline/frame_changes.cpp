@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "handseg/core/random.hpp"
+#include "handseg/io/dataset.hpp"
 
 namespace handseg {
 namespace {
@@ -21,7 +22,7 @@ struct NamedPerturbation {
   const char* name;
 };
 
-constexpr std::array<NamedPerturbation, 9> kPerturbations{{{Perturbation::Dark, "dark"},
+constexpr std::array<NamedPerturbation, 10> kPerturbations{{{Perturbation::Dark, "dark"},
                                                            {Perturbation::Bright, "bright"},
                                                            {Perturbation::Warm, "warm"},
                                                            {Perturbation::Cool, "cool"},
@@ -29,7 +30,8 @@ constexpr std::array<NamedPerturbation, 9> kPerturbations{{{Perturbation::Dark, 
                                                            {Perturbation::Jpeg, "jpeg"},
                                                            {Perturbation::DepthNoise, "depth-noise"},
                                                            {Perturbation::Shift, "shift"},
-                                                           {Perturbation::Holes, "holes"}}};
+                                                           {Perturbation::Holes, "holes"},
+                                                           {Perturbation::Range, "range"}}};
 
 // The color through a curve per channel (B, G, R) of the value in [0, 1], by a lookup table.
 void apply_curves(cv::Mat& color, const std::array<std::function<double(double)>, 3>& curve) {
@@ -109,6 +111,26 @@ void edge_holes(cv::Mat& depth, int radius, int jump_mm) {
   depth.setTo(0, edges);
 }
 
+// The q-quantile of the valid depths (0 when there is none).
+double valid_depth_quantile(const cv::Mat& depth, const cv::Mat& where, double q) {
+  std::vector<std::uint16_t> values;
+  for (int y = 0; y < depth.rows; ++y) {
+    const auto* d = depth.ptr<std::uint16_t>(y);
+    const auto* w = where.empty() ? nullptr : where.ptr<std::uint8_t>(y);
+    for (int x = 0; x < depth.cols; ++x)
+      if (is_valid_depth(d[x]) && (!w || w[x])) values.push_back(d[x]);
+  }
+  if (values.empty()) return 0;
+  const auto k = static_cast<std::ptrdiff_t>(q * static_cast<double>(values.size() - 1));
+  std::nth_element(values.begin(), values.begin() + k, values.end());
+  return values[static_cast<std::size_t>(k)];
+}
+
+// No depth farther than `cut_mm`: what a range (threshold) filter leaves.
+void cut_far_depth(cv::Mat& depth, double cut_mm) {
+  if (cut_mm > 0) depth.setTo(0, depth > cut_mm);
+}
+
 void mirror(Frame& frame, cv::Mat& truth) {
   cv::flip(frame.color, frame.color, 1);
   cv::flip(frame.depth, frame.depth, 1);
@@ -169,6 +191,7 @@ void perturb(Frame& frame, Perturbation p, std::uint64_t seed) {
     case Perturbation::DepthNoise: add_depth_noise(frame.depth, 2.85e-6, seed); break;
     case Perturbation::Shift: shift_depth(frame.depth, 4, 0); break;
     case Perturbation::Holes: edge_holes(frame.depth, 2, 40); break;
+    case Perturbation::Range: cut_far_depth(frame.depth, valid_depth_quantile(frame.depth, cv::Mat(), 0.05) + 300); break;
   }
 }
 
@@ -182,7 +205,7 @@ void augment(Frame& frame, cv::Mat& truth, const AugmentationOptions& o, std::ui
   // whether the sensor changes are on.
   const double gain = std::exp(random.uniform(std::log(0.25), std::log(2.0)));
   const double gamma = std::exp(random.uniform(std::log(0.7), std::log(1.4)));
-  const double red = std::exp(random.uniform(-0.2, 0.2)), blue = std::exp(random.uniform(-0.2, 0.2));
+  const double red = std::exp(random.uniform(-0.3, 0.3)), blue = std::exp(random.uniform(-0.3, 0.3));
   const double color_noise = random.uniform(0.0, 5.0);
   const bool blur = random.uniform() < 0.3;
   const double blur_sigma = random.uniform(0.6, 1.5);
@@ -198,6 +221,8 @@ void augment(Frame& frame, cv::Mat& truth, const AugmentationOptions& o, std::ui
   const double near_mm = random.uniform(400.0, 800.0);
   const bool mirrored = random.uniform() < 0.5;
   const std::uint64_t noise_seed = random.next();
+  const bool far_cut = random.uniform() < 0.2;
+  const double behind_mm = random.uniform(100.0, 600.0);
 
   if (o.photometric) {
     const std::array<double, 3> gains{gain * blue, gain, gain * red};
@@ -213,6 +238,12 @@ void augment(Frame& frame, cv::Mat& truth, const AugmentationOptions& o, std::ui
     if (depth_noise) add_depth_noise(frame.depth, depth_k, noise_seed + 1);
     if (holes) edge_holes(frame.depth, hole_radius, 40);
     if (near_missing) frame.depth.setTo(0, frame.depth < near_mm);
+    if (far_cut) {
+      // Behind the hand (the median depth of its pixels; the nearest surfaces without one).
+      const double hand_mm = truth.empty() ? 0 : valid_depth_quantile(frame.depth, truth == mask_value::skin, 0.5);
+      const double from_mm = hand_mm > 0 ? hand_mm : valid_depth_quantile(frame.depth, cv::Mat(), 0.05);
+      if (from_mm > 0) cut_far_depth(frame.depth, from_mm + behind_mm);
+    }
   }
   if (o.mirror && mirrored) mirror(frame, truth);
 }

@@ -32,7 +32,9 @@ struct ImagePoints {
 // The frame and ground truth of a training image, changed as its copy says.
 void read_training_image(const ImagePoints& image, const ModelTrainingOptions& o, Frame* frame, cv::Mat* truth) {
   Frame f = image.session->read_frame(image.id);
-  cv::Mat t = truth ? read_ground_truth(*image.session, image.id, o.ground_truth) : cv::Mat();
+  // A copy reads its truth even when only the frame is wanted: some changes depend on it (the
+  // range filter cuts behind the hand), and the frame must be the one its points were drawn on.
+  cv::Mat t = truth || image.copy > 0 ? read_ground_truth(*image.session, image.id, o.ground_truth) : cv::Mat();
   if (image.copy > 0) augment(f, t, o.augment, image.augment_seed);
   if (frame) *frame = std::move(f);
   if (truth) *truth = std::move(t);
@@ -243,6 +245,34 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
     report.training_f1 = report.training_evaluation.plain.mean_f1()[static_cast<std::size_t>(model.skin_threshold)];
     if (o.post_filter) model.filtered_skin_threshold = report.training_evaluation.filtered.best_threshold();
     report.threshold_seconds = seconds_since(start);
+  }
+
+  // 5. The no-depth forest: the same recipe on the color and texture features alone.
+  if (o.no_depth_forest && uses_depth) {
+    start = std::chrono::steady_clock::now();
+    if (model.skin_threshold < 0)
+      detail::fail("training: a no-depth forest needs the model's threshold (chosen or given) to put its votes on");
+    ModelTrainingOptions c = o;
+    c.no_depth_forest = false;
+    c.features.clear();
+    std::size_t color_features = 0;
+    for (const auto i : chosen)
+      if (!set.uses_depth(i)) {
+        c.features += (c.features.empty() ? "" : ",") + std::to_string(i);
+        ++color_features;
+      }
+    if (color_features == 0) detail::fail("training: a no-depth forest needs color or texture features among the chosen ones");
+    c.subset = std::min(o.subset, color_features);
+    c.skin_threshold = -1;
+    c.choose_threshold = true;
+    c.post_filter = false;
+    c.forest.seed = derive_seed(o.forest.seed, 0x4e6f4465707468ull);  // its own trees, not the main forest's
+    detail::log(log, LogLevel::Info, "the no-depth forest, on " + std::to_string(color_features) + " color and texture features");
+    Model color = train_model(sessions, c, log, progress);
+    model.no_depth = NoDepthForest{std::move(color.selected), std::move(color.forest), color.skin_threshold};
+    model.training.description += ", no-depth forest on " + std::to_string(model.no_depth->selected.size()) +
+                                  " color and texture features";
+    report.no_depth_seconds = seconds_since(start);
   }
   if (report_out) *report_out = std::move(report);
   return model;

@@ -13,32 +13,61 @@ namespace handseg {
 
 Segmenter::Segmenter(Model model, int threads)
     : model_(std::move(model)), threads_(threads), features_(model_.features.hand_features()) {
-  descriptors_ = features_.descriptors(model_.selected);
-  planes_ = features_.planes_needed(model_.selected);
+  if (model_.forest.tree_count() == 0) detail::fail("segmenter: the model has no trees");
+  if (model_.forest.feature_count() != model_.selected.size())
+    detail::fail("segmenter: the model's forest and feature selection disagree");
   uses_depth_ = model_.uses_depth();
-  for (const FeatureDescriptor& d : descriptors_)
-    if (d.kind == FeatureDescriptor::Kind::PlaneSample)
-      margin_ = std::max({margin_, std::abs(int{d.dx}), std::abs(int{d.dy})});
+  main_ = make_walk(model_.selected, model_.forest, false);
+  planes_ = features_.planes_needed(model_.selected);
+  margin_ = main_.margin;
+  if (model_.no_depth) {
+    const NoDepthForest& n = *model_.no_depth;
+    if (!uses_depth_) detail::fail("segmenter: a no-depth forest beside a forest that reads no depth");
+    if (n.forest.tree_count() != model_.forest.tree_count() || n.forest.feature_count() != n.selected.size())
+      detail::fail("segmenter: the no-depth forest has ", n.forest.tree_count(), " trees on ", n.forest.feature_count(),
+                   " columns for ", n.selected.size(), " features; it must have the model's ", model_.forest.tree_count());
+    for (const auto i : n.selected)
+      if (i >= model_.features.size() || model_.features.uses_depth(i))
+        detail::fail("segmenter: the no-depth forest reads feature ", i, ", which is not a color or texture feature");
+    const int trees = static_cast<int>(model_.forest.tree_count());
+    if (model_.skin_threshold < 0 || model_.skin_threshold >= trees || n.skin_threshold < 0 || n.skin_threshold >= trees)
+      detail::fail("segmenter: a model with a no-depth forest needs both forests' thresholds chosen within 0..",
+                   trees - 1, " (", model_.skin_threshold, ", ", n.skin_threshold, ")");
+    no_depth_ = make_walk(n.selected, n.forest, true);
+    planes_ |= features_.planes_needed(n.selected);
+    margin_ = std::max(margin_, no_depth_->margin);
+    for (int v = 0; v <= trees; ++v)
+      no_depth_scale_[static_cast<std::size_t>(v)] =
+          no_depth_votes_on_main_scale(v, n.skin_threshold, model_.skin_threshold, trees);
+  }
   // The traversal reads a plane sample's neighbours outside the frame from the planes' border.
   if (margin_ > kPlaneBorder)
     detail::fail("segmenter: a plane sample ", margin_, " pixels away; the planes' border holds ", kPlaneBorder);
-  std::vector<bool> used(descriptors_.size(), false);
+}
+
+Segmenter::Walk Segmenter::make_walk(const std::vector<std::uint16_t>& selected, const Forest& forest,
+                                     bool no_depth) const {
+  Walk walk;
+  walk.no_depth = no_depth;
+  walk.descriptors = features_.descriptors(selected);
+  for (const FeatureDescriptor& d : walk.descriptors)
+    if (d.kind == FeatureDescriptor::Kind::PlaneSample)
+      walk.margin = std::max({walk.margin, std::abs(int{d.dx}), std::abs(int{d.dy})});
+  std::vector<bool> used(walk.descriptors.size(), false);
   if (!used.empty()) used[0] = true;  // leaves test column 0 against -inf
-  for (const Tree& tree : model_.forest.trees())
+  for (const Tree& tree : forest.trees())
     for (const TreeNode& node : tree.nodes)
       if (!node.is_leaf() && node.feature < used.size()) used[node.feature] = true;
   for (std::size_t f = 0; f < used.size(); ++f) {
     if (!used[f]) continue;
-    if (descriptors_[f].kind == FeatureDescriptor::Kind::PlaneSample) {
-      used_planes_.push_back(static_cast<std::uint16_t>(f));
+    if (walk.descriptors[f].kind == FeatureDescriptor::Kind::PlaneSample) {
+      walk.used_planes.push_back(static_cast<std::uint16_t>(f));
     } else {
-      used_depths_.push_back(static_cast<std::uint16_t>(f));
-      depth_descriptors_.push_back(descriptors_[f]);
+      walk.used_depths.push_back(static_cast<std::uint16_t>(f));
+      walk.depth_descriptors.push_back(walk.descriptors[f]);
     }
   }
-  if (model_.forest.tree_count() == 0) detail::fail("segmenter: the model has no trees");
-  if (model_.forest.feature_count() != model_.selected.size())
-    detail::fail("segmenter: the model's forest and feature selection disagree");
+  return walk;
 }
 
 cv::Mat Segmenter::votes(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi,
@@ -60,14 +89,17 @@ cv::Mat Segmenter::prepared_votes(const Frame& frame, Workspace& w, const std::o
   if ((needed & w.prepared.area) != needed)
     detail::fail("segmenter: the workspace holds the planes of a smaller area than the RoI; prepare() it");
   // The traversal reads a plane sample's neighbours outside the frame from the planes' border.
-  for (const std::uint16_t f : used_planes_) {
-    const std::uint16_t id = descriptors_[f].plane;
+  for (const Walk* walk : {&main_, no_depth_ ? &*no_depth_ : nullptr}) {
+   if (!walk) continue;
+   for (const std::uint16_t f : walk->used_planes) {
+    const std::uint16_t id = walk->descriptors[f].plane;
     const cv::Mat& plane = w.prepared.planes[id];
     const cv::Mat& bordered = w.prepared.bordered[id];
     if (!w.prepared.ready[id] || plane.size() != frame.color.size() || bordered.empty() ||
         plane.step1() != bordered.step1() ||
         plane.data != bordered.ptr<std::uint8_t>(kPlaneBorder) + kPlaneBorder * sizeof(float))
       detail::fail("segmenter: plane ", id, " of the workspace is missing or was not made by prepare(); prepare() it");
+   }
   }
   cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
   traverse(frame, w, roi, -1, out, "frame");
@@ -110,7 +142,7 @@ void Segmenter::run(const Frame& frame, Workspace& w, const std::optional<cv::Re
 }
 
 std::vector<FeatureDescriptor> Segmenter::depth_probes_at(const Frame& frame, const std::string& what) const {
-  return depth_probes_for_camera(depth_descriptors_, frame.intrinsics, model_.features.reference_focal_px, what);
+  return depth_probes_for_camera(main_.depth_descriptors, frame.intrinsics, model_.features.reference_focal_px, what);
 }
 
 std::optional<cv::Rect> Segmenter::planes_area(const Frame& frame, const std::optional<cv::Rect>& roi) const {
@@ -123,7 +155,18 @@ void Segmenter::traverse(const Frame& frame, Workspace& w, const std::optional<c
                 const std::string& what) const {
   const cv::Rect area = area_to_prepare(frame, roi);
   if (area.empty()) return;
+  DepthProbeTable& depth_probes = w.depth_probes;
+  if (!main_.used_depths.empty()) depth_probes.prepare(w.prepared, depth_probes_at(frame, what), area, threads_);
+  traverse_walk(main_, frame, w, area, threshold, out);
+  if (no_depth_) traverse_walk(*no_depth_, frame, w, area, threshold, out);
+}
+
+void Segmenter::traverse_walk(const Walk& walk, const Frame& frame, Workspace& w, const cv::Rect& area, int threshold,
+                              cv::Mat& out) const {
   const PreparedFrame& prepared = w.prepared;
+  const Forest& forest = forest_of(walk);
+  // The no-depth forest votes in full (no early exit): its votes go onto the main scale first.
+  const int walk_threshold = walk.no_depth ? -1 : threshold;
   // Pre-decoded features: a plane sample is one load at a fixed offset from the pixel; the
   // planes' border (kPlaneBorder) holds the neighbours outside the frame.
   struct Decoded {
@@ -132,13 +175,12 @@ void Segmenter::traverse(const Frame& frame, Workspace& w, const std::optional<c
     std::ptrdiff_t stride, offset;
   };
   std::vector<Decoded> planes;
-  for (const std::uint16_t f : used_planes_) {
-    const cv::Mat& plane = prepared.planes[descriptors_[f].plane];
+  for (const std::uint16_t f : walk.used_planes) {
+    const cv::Mat& plane = prepared.planes[walk.descriptors[f].plane];
     const auto stride = static_cast<std::ptrdiff_t>(plane.step1());
-    planes.push_back({f, plane.ptr<float>(0), stride, descriptors_[f].dy * stride + descriptors_[f].dx});
+    planes.push_back({f, plane.ptr<float>(0), stride, walk.descriptors[f].dy * stride + walk.descriptors[f].dx});
   }
-  DepthProbeTable& depth_probes = w.depth_probes;
-  if (!used_depths_.empty()) depth_probes.prepare(prepared, depth_probes_at(frame, what), area, threads_);
+  const DepthProbeTable& depth_probes = w.depth_probes;
   const std::size_t band_rows = 8;
   const std::size_t bands = (static_cast<std::size_t>(area.height) + band_rows - 1) / band_rows;
   if (w.bands.size() < bands) w.bands.resize(bands);
@@ -149,13 +191,16 @@ void Segmenter::traverse(const Frame& frame, Workspace& w, const std::optional<c
       std::vector<std::int32_t>& columns = scratch.columns;
       columns.clear();
       const std::uint16_t* depth = frame.depth.ptr<std::uint16_t>(y);
+      // The model's forest votes where depth is valid (everywhere for a color-only model), the
+      // no-depth forest where it is not.
       for (int x = area.x; x < area.x + area.width; ++x)
-        if (!uses_depth_ || is_valid_depth(depth[x])) columns.push_back(x);
+        if (walk.no_depth ? !is_valid_depth(depth[x]) : (!uses_depth_ || is_valid_depth(depth[x]))) columns.push_back(x);
       const std::size_t n = columns.size();
+      if (n == 0) continue;
       scratch.votes.assign(n, 0);
       scratch.active.resize(n);
       scratch.skin.resize(n);
-      const std::size_t F = descriptors_.size();
+      const std::size_t F = walk.descriptors.size();
       std::uint8_t* o = out.ptr<std::uint8_t>(y);
       // Tiles of pixels: first every feature the forest uses into a small column-major table
       // (feature f of pixel i at tile[f * 64 + i]; 64 x 229 floats stay in the L2 cache; 64 measured
@@ -189,17 +234,23 @@ void Segmenter::traverse(const Frame& frame, Workspace& w, const std::optional<c
             for (std::size_t i = 0; i < k; ++i) column[i] = at[xs[i]];
           }
         }
-        if (!used_depths_.empty()) depth_probes.values_of_row(xs, k, y, depth, used_depths_.data(), values, tile);
-        if (threshold < 0)
-          model_.forest.walk_all(values, 1, k, scratch.votes.data() + first, tile_shift);
+        if (!walk.used_depths.empty()) depth_probes.values_of_row(xs, k, y, depth, walk.used_depths.data(), values, tile);
+        if (walk_threshold < 0)
+          forest.walk_all(values, 1, k, scratch.votes.data() + first, tile_shift);
         else
-          model_.forest.decide(k, threshold, scratch.skin.data() + first, scratch.votes.data() + first,
-                               scratch.active.data() + first, values, 1, tile_shift);
+          forest.decide(k, walk_threshold, scratch.skin.data() + first, scratch.votes.data() + first,
+                        scratch.active.data() + first, values, 1, tile_shift);
       }
-      if (threshold < 0)
+      if (walk.no_depth) {
+        for (std::size_t i = 0; i < n; ++i) {
+          const std::uint8_t v = no_depth_scale_[scratch.votes[i]];
+          o[columns[i]] = threshold < 0 ? v : (v > threshold ? 255 : 0);
+        }
+      } else if (threshold < 0) {
         for (std::size_t i = 0; i < n; ++i) o[columns[i]] = scratch.votes[i];
-      else
+      } else {
         for (std::size_t i = 0; i < n; ++i) o[columns[i]] = scratch.skin[i] ? 255 : 0;
+      }
     }
   });
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <vector>
 
 #include "handseg/core/frame_buffers.hpp"
 #include "handseg/io/default_model.hpp"
@@ -168,6 +169,55 @@ TEST(FrameBuffers, BadBuffersAreErrorsNamingTheFrame) {
   d = millimetre_depth(f);
   d.metres_per_unit = -0.001;
   EXPECT_NE(message(bgr_color(f), d).find("depth scale must be a positive"), std::string::npos);
+}
+
+TEST(FrameBuffers, AGivenBufferSizeIsCheckedAgainstTheRows) {
+  const Frame f = scene();
+  DepthBuffer d = millimetre_depth(f);
+  d.size_bytes = f.depth.total() * 2;
+  ColorBuffer c = bgr_color(f);
+  c.size_bytes = f.color.total() * 3;
+  EXPECT_NO_THROW(frame_from_buffers(c, d, {}));
+  // A width that does not match the buffer (656 for a 640-wide depth vector, as a user wrote it).
+  d.width = c.width = 168;
+  d.stride_bytes = c.stride_bytes = 0;
+  try {
+    frame_from_buffers(c, d, {}, "camera 2");
+    FAIL() << "rows past the buffer's end were read";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("camera 2: the color buffer holds 57600 bytes, but 120 rows of 168 pixels"),
+              std::string::npos) << e.what();
+  }
+  c = bgr_color(f);
+  d = millimetre_depth(f);
+  c.width = d.width = 20000;
+  c.stride_bytes = d.stride_bytes = 0;
+  EXPECT_THROW(frame_from_buffers(c, d, {}), Error) << "a side beyond kMaxBufferSide";
+}
+
+TEST(FrameBuffers, AnyAlignmentAndStrideIsReadExactly) {
+  const Frame f = scene();
+  // Depth rows at an odd stride from an odd address, as a ROS message may hold them.
+  const std::size_t stride = 2 * static_cast<std::size_t>(f.cols()) + 3;
+  std::vector<unsigned char> u16(1 + stride * static_cast<std::size_t>(f.rows()));
+  std::vector<unsigned char> f32(1 + (4 * static_cast<std::size_t>(f.cols()) + 1) * static_cast<std::size_t>(f.rows()));
+  for (int y = 0; y < f.rows(); ++y)
+    for (int x = 0; x < f.cols(); ++x) {
+      const std::uint16_t mm = f.depth.at<std::uint16_t>(y, x);
+      const float metres = mm == 0 ? 0.0f : static_cast<float>(mm) / 1000.0f;
+      std::memcpy(u16.data() + 1 + y * stride + 2 * x, &mm, 2);
+      std::memcpy(f32.data() + 1 + y * (4 * f.cols() + 1) + 4 * x, &metres, 4);
+    }
+  DepthBuffer d = millimetre_depth(f);
+  d.data = u16.data() + 1;
+  d.stride_bytes = stride;
+  d.size_bytes = u16.size() - 1;
+  expect_same_images(frame_from_buffers(bgr_color(f), d, {}), f, "odd U16 stride and address");
+  d.data = f32.data() + 1;
+  d.stride_bytes = 4 * static_cast<std::size_t>(f.cols()) + 1;
+  d.size_bytes = f32.size() - 1;
+  d.format = DepthFormat::F32Metres;
+  expect_same_images(frame_from_buffers(bgr_color(f), d, {}), f, "odd F32 stride and address");
 }
 
 TEST(FrameBuffers, RosEncodingsMapOntoFormats) {

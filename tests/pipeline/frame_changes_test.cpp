@@ -98,6 +98,18 @@ TEST(FrameChanges, HolesRemoveDepthAtDepthEdgesOnly) {
   EXPECT_EQ(f.depth.at<std::uint16_t>(10, 35), 600);
 }
 
+TEST(FrameChanges, RangeCutsTheDepthFarBehindTheNearestSurfaces) {
+  Frame f;
+  f.color = cv::Mat(40, 40, CV_8UC3, cv::Scalar(90, 120, 200));
+  f.depth = cv::Mat(40, 40, CV_16U, cv::Scalar(1500));
+  f.depth(cv::Rect(0, 0, 40, 10)).setTo(600);   // the nearest quarter: a hand in front
+  f.depth(cv::Rect(0, 10, 40, 10)).setTo(850);  // within 0.3 m behind it
+  perturb(f, Perturbation::Range);
+  EXPECT_EQ(f.depth.at<std::uint16_t>(5, 5), 600);
+  EXPECT_EQ(f.depth.at<std::uint16_t>(15, 5), 850);
+  EXPECT_EQ(f.depth.at<std::uint16_t>(30, 5), 0) << "1.5 m, 0.9 m behind: cut";
+}
+
 TEST(FrameChanges, AnAugmentedCopyIsTheSameForASeedAndItsTruthFollowsTheMirror) {
   const Generated g = generated_frame();
   AugmentationOptions o;

@@ -18,7 +18,13 @@ std::string training_summary(const Model& model, const ModelTrainingReport& r) {
       << model.selected.size() << " features, " << model.forest.tree_count() << " trees, " << model.forest.node_count()
       << " nodes\n";
   out << "  time: features " << r.extract_seconds << " s, forest " << r.train_seconds << " s, threshold "
-      << r.threshold_seconds << " s\n";
+      << r.threshold_seconds << " s";
+  if (model.no_depth) out << ", no-depth forest " << r.no_depth_seconds << " s";
+  out << "\n";
+  if (model.no_depth)
+    out << "  no-depth forest: " << model.no_depth->selected.size() << " color and texture features, "
+        << model.no_depth->forest.node_count() << " nodes, threshold " << model.no_depth->skin_threshold
+        << " votes; it votes on the pixels without valid depth\n";
   out.precision(2);
   out << "  out-of-bag accuracy " << 100 * r.oob_accuracy << " %";
   if (model.skin_threshold >= 0 && r.training_evaluation.plain.images.empty())

@@ -37,6 +37,7 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
   o.reference_focal_px = a.number("reference-focal", o.reference_focal_px);
   o.depth.seed = static_cast<std::uint64_t>(a.integer("depth-seed", static_cast<long long>(o.depth.seed)));
   if (a.has("depth-distribution")) o.depth.distribution = offset_distribution_from_string(a.get("depth-distribution"));
+  o.no_depth_forest = a.has("no-depth-forest");
   const long long copies = a.integer("augment", 0);
   if (copies < 0 || copies > 64) throw UsageError("--augment " + std::to_string(copies) + ": give 0 to 64 copies per image");
   o.augment.copies = static_cast<std::size_t>(copies);

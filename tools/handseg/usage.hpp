@@ -26,6 +26,9 @@
   "                        docs/augmentation.md); training takes about N+1 times as long\n" \
   "  --augment-seed S      the copies' seed (default 1)\n" \
   "  --augment-changes L   photometric,sensor,mirror (default: all three)\n" \
+  "  --no-depth-forest     also a forest on the color and texture features alone, which votes\n" \
+  "                        on the pixels without valid depth (too near the camera, sunlight,\n" \
+  "                        dark skin); training takes about twice as long\n" \
   "  --threads N           threads (default: every core)\n"
 
 namespace handseg::cli::usage {
@@ -252,8 +255,8 @@ Options:
   --post-filter     also score the post-filtered votes (filtered_*)
   --ground-truth G  mask (default) | label
   --max-images N    score at most N images, spread over the data set
-  --perturb LIST    dark, bright, warm, cool, blur, jpeg, depth-noise, shift, holes (comma-
-                    separated), or all
+  --perturb LIST    dark, bright, warm, cool, blur, jpeg, depth-noise, shift, holes, range
+                    (comma-separated), or all
   --threads N       threads (default: every core)
   --quiet           no progress output
 )";

@@ -12,12 +12,17 @@ namespace handseg {
 
 enum class ColorFormat { Bgr8, Rgb8, Bgra8, Rgba8 };
 
+/// The largest width or height a buffer may declare: a wrong size read from a message or SDK
+/// is an error, not gigabytes allocated.
+constexpr int kMaxBufferSide = 16384;
+
 struct ColorBuffer {
   const void* data = nullptr;
   int width = 0;
   int height = 0;
   std::size_t stride_bytes = 0;  // bytes from one row to the next; 0: rows are packed
   ColorFormat format = ColorFormat::Bgr8;
+  std::size_t size_bytes = 0;    // the bytes `data` holds, checked against the rows; 0: unknown
 };
 
 enum class DepthFormat {
@@ -33,14 +38,19 @@ struct DepthBuffer {
   DepthFormat format = DepthFormat::U16;
   double metres_per_unit = 0.001;    // U16 only: the SDK's depth scale (RealSense's depth_scale)
   bool registered_to_color = false;  // true once the SDK has aligned depth to the color camera
+  std::size_t size_bytes = 0;        // the bytes `data` holds, checked against the rows; 0: unknown
 };
 
 /// Builds a frame of the buffers. Where their layout is the library's own (Bgr8 color, U16
-/// depth in millimetres) the frame views them without copying: keep them alive and unchanged
-/// while the frame is used, or clone its images. Otherwise it converts: color to BGR, depth to
-/// whole millimetres rounded to nearest, values beyond 65.535 m and invalid ones to 0.
-/// Throws `Error` naming `what` for null data, sizes that differ or are not positive, a stride
-/// shorter than a row, a depth scale that is not positive, and depth not registered to color.
+/// depth in millimetres, 2-byte aligned with an even stride) the frame views them without
+/// copying: keep them alive and unchanged while the frame is used, or clone its images.
+/// Otherwise it converts: color to BGR, depth to whole millimetres rounded to nearest, values
+/// beyond 65.535 m and invalid ones to 0; any alignment and stride is read byte-wise.
+/// Throws `Error` naming `what` and the buffer for null data, sizes that differ, are not
+/// positive or exceed kMaxBufferSide, a stride shorter than a row, rows that do not fit a given
+/// `size_bytes`, a depth scale that is not positive, depth not registered to color, and memory
+/// that cannot be had. What cannot be checked: the rows of a buffer whose `size_bytes` is 0
+/// must really be there (a width that does not match the buffer reads past its end).
 Frame frame_from_buffers(const ColorBuffer& color, const DepthBuffer& depth, const Intrinsics& intrinsics,
                          const std::string& what = "frame");
 

@@ -3,6 +3,7 @@
 // importance and how it was trained. Saved and loaded by io/model_file.hpp.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -105,6 +106,17 @@ struct TrainingInfo {
   std::string description;  // free text: data set, feature choice, command line
 };
 
+/// The forest that votes where a depth model cannot: on pixels without valid depth (nearer than
+/// the camera's minimum range, sunlight, dark or shiny skin, edges). It reads color and texture
+/// features of the model's space only and has as many trees as the model's forest; its votes
+/// are put on that forest's scale (no_depth_votes_on_main_scale), so one threshold segments
+/// every pixel (docs/model-format.md).
+struct NoDepthForest {
+  std::vector<std::uint16_t> selected;  // forest column j is feature selected[j]; none reads depth
+  Forest forest;
+  int skin_threshold = -1;              // votes > threshold is hand, on its own votes
+};
+
 struct Model {
   FeatureSpace features;
   std::vector<std::uint16_t> selected;  // forest column j is feature selected[j] of the space
@@ -113,13 +125,28 @@ struct Model {
   int filtered_skin_threshold = -1;     // the same after the post-filter (§4.4)
   Importance importance;                // per forest column; may be empty
   TrainingInfo training;
+  // A depth model's votes on pixels without valid depth; without it they get 0 votes (§3.3.1).
+  std::optional<NoDepthForest> no_depth;
 
-  /// Whether the forest reads depth features (then invalid-depth pixels get 0 votes, §3.3.1).
+  /// Whether the forest reads depth features (then invalid-depth pixels get 0 votes, §3.3.1,
+  /// or the no-depth forest's).
   bool uses_depth() const {
     for (auto i : selected)
       if (features.uses_depth(i)) return true;
     return false;
   }
 };
+
+/// The no-depth forest's votes `v` on the main forest's scale of `trees` votes: monotone, 0 and
+/// `trees` kept, and v > its threshold exactly when the result is > the main threshold, so the
+/// model's mask is the same whichever forest voted. Both thresholds must be chosen (>= 0).
+inline std::uint8_t no_depth_votes_on_main_scale(int v, int no_depth_threshold, int main_threshold, int trees) {
+  if (v >= trees) return static_cast<std::uint8_t>(trees);
+  if (v <= no_depth_threshold)
+    return static_cast<std::uint8_t>(no_depth_threshold == 0 ? 0 : v * main_threshold / no_depth_threshold);
+  const int above = trees - no_depth_threshold - 1;  // votes above the threshold but the first
+  const int scaled = above == 0 ? 0 : (v - no_depth_threshold - 1) * (trees - main_threshold - 1) / above;
+  return static_cast<std::uint8_t>(main_threshold + 1 + scaled);
+}
 
 }  // namespace handseg

@@ -26,6 +26,8 @@ enum class Perturbation : std::uint8_t {
   DepthNoise,  // Gaussian depth noise of sigma 2.85e-6 z^2 mm (z in mm): 2.9 mm at 1 m
   Shift,       // depth moved 4 px right against the color (misregistration)
   Holes,       // no depth within 2 px of a depth edge (> 40 mm between neighbours)
+  Range,       // a range filter: no depth farther than 0.3 m behind the nearest surface (the
+               // valid depths' 5th percentile), as a camera's threshold filter cuts the background
 };
 
 /// Every perturbation, in the order reports list them.
@@ -44,7 +46,8 @@ void perturb(Frame& frame, Perturbation p, std::uint64_t seed = 1);
 struct AugmentationOptions {
   std::size_t copies = 0;   // changed copies of each training image beside the original (0: none)
   bool photometric = true;  // gain 0.25-2, gamma 0.7-1.4, white balance, sensor noise, blur, JPEG
-  bool sensor = true;       // depth noise, edge holes, misregistration up to 4 px, no depth near the camera
+  bool sensor = true;       // depth noise, edge holes, misregistration up to 4 px, no depth near the
+                            // camera, no depth far behind the hand (a range filter)
   bool mirror = true;       // half of the copies mirrored (right hands become left hands)
   std::uint64_t seed = 1;
 };

@@ -43,6 +43,9 @@ struct ModelTrainingOptions {
   // Changed copies of every training image (light, white balance, camera noise, depth holes,
   // misregistration, mirror; docs/augmentation.md), each with its own training points.
   AugmentationOptions augment;
+  // A depth model also gets a forest for the pixels without valid depth (Model::no_depth): the
+  // same recipe on the chosen color and texture features alone, trained on every labelled pixel.
+  bool no_depth_forest = false;
 };
 
 struct ModelTrainingReport {
@@ -56,6 +59,7 @@ struct ModelTrainingReport {
   Importance full_importance;     // importance of every chosen feature before the subset
   std::vector<std::uint16_t> full_selection;
   double extract_seconds = 0, train_seconds = 0, threshold_seconds = 0;
+  double no_depth_seconds = 0;    // the no-depth forest, all its steps
 };
 
 Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptions& options,

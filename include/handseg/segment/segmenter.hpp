@@ -43,8 +43,9 @@ class Segmenter {
   int trees() const { return static_cast<int>(model_.forest.tree_count()); }
 
   /// Votes of every pixel of the frame, or of the RoI only (0 outside). Pixels with invalid
-  /// depth get 0 votes when the model uses depth features (§3.3.1); color-only models vote on
-  /// every pixel. Depth probes are scaled to the frame's focal length (an error when the frame's
+  /// depth get 0 votes when the model uses depth features (§3.3.1), or its no-depth forest's
+  /// votes put on the main forest's scale when it has one (Model::no_depth); color-only models
+  /// vote on every pixel. Depth probes are scaled to the frame's focal length (an error when the frame's
   /// intrinsics do not give one and the model reads depth).
   cv::Mat votes(const Frame& frame, const std::optional<cv::Rect>& roi = std::nullopt) const {
     Workspace w;
@@ -65,6 +66,7 @@ class Segmenter {
   /// The mask [votes > threshold] (255 skin, 0 elsewhere) straight from the frame, with exact
   /// early exit: a pixel stops voting once no remaining tree can change its side. Identical to
   /// mask(votes(frame), threshold), faster. A negative threshold takes the model's chosen one.
+  /// Pixels without depth of a model with a no-depth forest are walked in full.
   cv::Mat mask(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi = std::nullopt,
                int threshold = -1, const std::string& what = "frame") const;
 
@@ -85,6 +87,19 @@ class Segmenter {
   void run(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, const std::string& what,
            int threshold, cv::Mat& out) const;
 
+  // One forest's walk over the pixels it votes on: the model's forest on the pixels with valid
+  // depth (all pixels for a color-only model), or the no-depth forest on those without.
+  struct Walk {
+    bool no_depth = false;  // which forest: the model's or its no-depth forest
+    std::vector<FeatureDescriptor> descriptors;
+    // The forest columns some split reads (and column 0, which leaves read), by kind.
+    std::vector<std::uint16_t> used_planes, used_depths;
+    std::vector<FeatureDescriptor> depth_descriptors;  // of used_depths
+    int margin = 0;  // the largest plane-sample offset
+  };
+  Walk make_walk(const std::vector<std::uint16_t>& selected, const Forest& forest, bool no_depth) const;
+  const Forest& forest_of(const Walk& walk) const { return walk.no_depth ? model_.no_depth->forest : model_.forest; }
+
   // The depth features the forest reads, at the frame's camera.
   std::vector<FeatureDescriptor> depth_probes_at(const Frame& frame, const std::string& what) const;
 
@@ -93,17 +108,18 @@ class Segmenter {
 
   void traverse(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, int threshold, cv::Mat& out,
                 const std::string& what) const;
+  void traverse_walk(const Walk& walk, const Frame& frame, Workspace& w, const cv::Rect& area, int threshold,
+                     cv::Mat& out) const;
 
   Model model_;
   int threads_;
   HandFeatures features_;
-  std::vector<FeatureDescriptor> descriptors_;
-  PlaneMask planes_;
+  PlaneMask planes_;  // of both walks
   bool uses_depth_ = false;
-  int margin_ = 0;  // the largest plane-sample offset
-  // The forest columns some split reads (and column 0, which leaves read), by kind.
-  std::vector<std::uint16_t> used_planes_, used_depths_;
-  std::vector<FeatureDescriptor> depth_descriptors_;  // of used_depths_
+  int margin_ = 0;    // of both walks
+  Walk main_;
+  std::optional<Walk> no_depth_;
+  std::array<std::uint8_t, 256> no_depth_scale_{};  // the no-depth forest's votes on the main scale
 };
 
 }  // namespace handseg

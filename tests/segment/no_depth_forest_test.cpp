@@ -1,0 +1,142 @@
+// The no-depth forest: trained on the color and texture features alone, it votes on the pixels
+// without valid depth, its votes put on the main forest's scale so that one threshold gives the
+// same mask; saved as model format version 5 and checked when loaded.
+
+#include <gtest/gtest.h>
+
+#include "handseg/io/dataset.hpp"
+#include "handseg/io/model_file.hpp"
+#include "handseg/pipeline/train_model.hpp"
+#include "handseg/segment/segmenter.hpp"
+#include "handseg/synth/scene.hpp"
+#include "support/error_of.hpp"
+#include "support/generated_sessions.hpp"
+#include "support/temporary_folder.hpp"
+
+namespace handseg {
+namespace {
+
+TEST(NoDepthVotes, KeepTheEndsAndTheThresholdsSide) {
+  for (int trees : {1, 2, 30, 60})
+    for (int tc = 0; tc < trees; ++tc)
+      for (int tm = 0; tm < trees; ++tm) {
+        int previous = -1;
+        for (int v = 0; v <= trees; ++v) {
+          const int mapped = no_depth_votes_on_main_scale(v, tc, tm, trees);
+          ASSERT_GE(mapped, previous) << "monotone";
+          ASSERT_LE(mapped, trees);
+          ASSERT_EQ(mapped > tm, v > tc) << trees << " trees, thresholds " << tc << " / " << tm << ", votes " << v;
+          previous = mapped;
+        }
+        ASSERT_EQ(no_depth_votes_on_main_scale(0, tc, tm, trees), 0);
+        ASSERT_EQ(no_depth_votes_on_main_scale(trees, tc, tm, trees), trees);
+      }
+}
+
+class NoDepthForestTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    folder_ = new testing::TemporaryFolder("no-depth");
+    testing::write_generated_sessions(folder_->path(), 2, 2, 500, 128, 96);
+    const std::vector<Session> sessions = open_dataset(folder_->path());
+    ModelTrainingOptions o;
+    o.forest.trees = 8;
+    o.forest.max_depth = 10;
+    o.points.skin = o.points.non_skin = 200;
+    o.no_depth_forest = true;
+    model_ = new Model(train_model(sessions, o));
+    frame_ = new Frame(sessions[0].read_frame(sessions[0].frames[0]));
+  }
+  static void TearDownTestSuite() {
+    delete model_;
+    delete frame_;
+    delete folder_;
+  }
+  // The frame with no depth on its left half: where a hand is too near the camera.
+  static Frame half_without_depth() {
+    Frame f = *frame_;
+    f.depth = frame_->depth.clone();
+    f.depth(cv::Rect(0, 0, f.cols() / 2, f.rows())).setTo(0);
+    return f;
+  }
+  inline static testing::TemporaryFolder* folder_ = nullptr;
+  inline static Model* model_ = nullptr;
+  inline static Frame* frame_ = nullptr;
+};
+
+TEST_F(NoDepthForestTest, ReadsOnlyColorAndTextureWithTheModelsTreeCount) {
+  ASSERT_TRUE(model_->no_depth);
+  EXPECT_EQ(model_->no_depth->forest.tree_count(), model_->forest.tree_count());
+  for (const auto i : model_->no_depth->selected) EXPECT_FALSE(model_->features.uses_depth(i)) << i;
+  EXPECT_GE(model_->no_depth->skin_threshold, 0);
+  EXPECT_NE(model_->training.description.find("no-depth forest"), std::string::npos);
+}
+
+TEST_F(NoDepthForestTest, VotesOnPixelsWithoutDepthAndLeavesTheOthersAsTheyWere) {
+  const Frame f = half_without_depth();
+  Model main_only = *model_;
+  main_only.no_depth.reset();
+  Model color_only = *model_;
+  color_only.no_depth.reset();
+  color_only.selected = model_->no_depth->selected;
+  color_only.forest = model_->no_depth->forest;
+  color_only.skin_threshold = model_->no_depth->skin_threshold;
+  const cv::Mat both = Segmenter(*model_, 2).votes(f), main = Segmenter(main_only, 2).votes(f),
+                color = Segmenter(color_only, 2).votes(f);
+  const int trees = static_cast<int>(model_->forest.tree_count());
+  int voted_without_depth = 0;
+  for (int y = 0; y < f.rows(); ++y)
+    for (int x = 0; x < f.cols(); ++x) {
+      const int v = both.at<std::uint8_t>(y, x);
+      if (is_valid_depth(f.depth.at<std::uint16_t>(y, x))) {
+        ASSERT_EQ(v, main.at<std::uint8_t>(y, x)) << x << "," << y;
+      } else {
+        ASSERT_EQ(main.at<std::uint8_t>(y, x), 0);
+        ASSERT_EQ(v, no_depth_votes_on_main_scale(color.at<std::uint8_t>(y, x), color_only.skin_threshold,
+                                                  model_->skin_threshold, trees)) << x << "," << y;
+        voted_without_depth += v > 0;
+      }
+    }
+  EXPECT_GT(voted_without_depth, 0) << "a test that can fail: some pixel without depth gets votes";
+}
+
+TEST_F(NoDepthForestTest, TheEarlyExitMaskIsTheMaskOfTheVotes) {
+  const Frame f = half_without_depth();
+  const Segmenter s(*model_, 2);
+  Segmenter::Workspace w;
+  const cv::Mat votes = s.votes(f, w);
+  const cv::Rect roi(10, 10, 80, 60);
+  const cv::Mat roi_votes = s.votes(f, w, roi);
+  for (int t = 0; t < s.trees(); ++t) {
+    ASSERT_EQ(cv::countNonZero(s.mask(f, w, std::nullopt, t) != (votes > t)), 0) << t;
+    ASSERT_EQ(cv::countNonZero(s.mask(f, w, roi, t) != (roi_votes > t)), 0) << t;
+  }
+}
+
+TEST_F(NoDepthForestTest, SavesAsVersion5AndLoadsTheSame) {
+  const std::string bytes = serialize_model(*model_);
+  EXPECT_EQ(model_file_version(*model_), 5u);
+  const Model loaded = deserialize_model(bytes, "m");
+  ASSERT_TRUE(loaded.no_depth);
+  EXPECT_EQ(serialize_model(loaded), bytes);
+  EXPECT_NE(describe_model(loaded).find("no-depth forest: 8 trees"), std::string::npos) << describe_model(loaded);
+  Model without = *model_;
+  without.no_depth.reset();
+  EXPECT_EQ(model_file_version(without), 3u) << "models without one keep the older bytes";
+}
+
+TEST_F(NoDepthForestTest, AFileOrModelThatBreaksItsRulesIsRefused) {
+  Model reads_depth = *model_;
+  reads_depth.no_depth->selected.back() = reads_depth.selected.back();  // a depth feature (the layout's last)
+  ASSERT_TRUE(reads_depth.features.uses_depth(reads_depth.no_depth->selected.back()));
+  EXPECT_NE(testing::error_of([&] { deserialize_model(serialize_model(reads_depth), "m"); }).find("which reads depth"),
+            std::string::npos);
+  EXPECT_NE(testing::error_of([&] { Segmenter s(reads_depth); }).find("not a color or texture feature"), std::string::npos);
+  Model no_threshold = *model_;
+  no_threshold.no_depth->skin_threshold = -1;
+  EXPECT_NE(testing::error_of([&] { deserialize_model(serialize_model(no_threshold), "m"); }).find("both skin thresholds"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace handseg
