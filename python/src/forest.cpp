@@ -3,6 +3,7 @@
 #include <pybind11/stl.h>
 
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -28,13 +29,16 @@ const Forest& tabular_forest(const Model& model) {
   return model.forest;
 }
 
-Model train_forest(Rows x, py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast> y, int trees,
+Model train_forest(Rows x, py::array_t<double, py::array::c_style | py::array::forcecast> y, int trees,
                    int max_depth, std::size_t min_samples_split, int features_per_node, double sample_fraction,
                    bool with_replacement, std::uint64_t seed, int threads, bool importance,
                    std::optional<std::vector<std::string>> names) {
   check_rows(x, 0, "X");
   const std::size_t n = static_cast<std::size_t>(x.shape(0)), d = static_cast<std::size_t>(x.shape(1));
-  if (y.ndim() != 1 || static_cast<std::size_t>(y.shape(0)) != n)
+  if (y.ndim() != 1)
+    throw Error("y must be a vector of one label per row of X (" + std::to_string(n) + " rows); got " +
+                std::to_string(y.ndim()) + " dimensions");
+  if (static_cast<std::size_t>(y.shape(0)) != n)
     throw Error("y must hold one label per row of X (" + std::to_string(n) + "); got " + std::to_string(y.size()));
   if (names && names->size() != d)
     throw Error("names must name every column of X (" + std::to_string(d) + "); got " + std::to_string(names->size()));
@@ -54,10 +58,17 @@ Model train_forest(Rows x, py::array_t<std::uint8_t, py::array::c_style | py::ar
     const float* rows = x.data();
     for (std::size_t r = 0; r < n; ++r)
       for (std::size_t c = 0; c < d; ++c) matrix.column(c)[r] = rows[r * d + c];
-    Labels labels(y.data(), y.data() + n);
-    for (std::size_t r = 0; r < n; ++r)
-      if (labels[r] > 1) throw Error("y must be 0 or 1 (the forest is binary); row " + std::to_string(r) + " is " +
-                                     std::to_string(int{labels[r]}));
+    // Exactly 0 or 1, read as numbers: 256 or 0.3 are not labels of a binary forest, NaN is none.
+    Labels labels(n);
+    const double* given = y.data();
+    for (std::size_t r = 0; r < n; ++r) {
+      if (given[r] != 0.0 && given[r] != 1.0) {
+        std::ostringstream v;
+        v << given[r];
+        throw Error("y must be 0 or 1 (the forest is binary); row " + std::to_string(r) + " is " + v.str());
+      }
+      labels[r] = given[r] == 1.0 ? 1 : 0;
+    }
     validate_training_data(matrix, labels, "X");
     std::vector<std::string> column_names;
     for (std::size_t c = 0; c < d; ++c) column_names.push_back(names ? (*names)[c] : "c" + std::to_string(c));

@@ -76,6 +76,11 @@ PyFrame make_frame(py::object color_object, py::object depth_object, std::option
   if (depth.ndim() != 2 || !(metres || depth.dtype().is(py::dtype::of<std::uint16_t>())))
     throw Error("depth must be an H x W uint16 array (units of depth_scale metres) or float32 array (metres); got " +
                 std::to_string(depth.ndim()) + " dimensions of " + std::string(py::str(depth.dtype())));
+  for (const py::array* a : {&color, &depth})
+    for (py::ssize_t k = 0; k < 2; ++k)
+      if (a->shape(k) > kMaxBufferSide)
+        throw Error(std::string(a == &color ? "color" : "depth") + ": the frame's size " + shape_of(*a) + " exceeds " +
+                    std::to_string(kMaxBufferSide) + " pixels a side");
   color = row_strided(color, static_cast<std::size_t>(channels));
   depth = row_strided(depth, static_cast<std::size_t>(depth.itemsize()));
   if (metres) check_float_depth_is_metres(depth);
@@ -109,6 +114,15 @@ PyFrame make_frame(py::object color_object, py::object depth_object, std::option
   return out;
 }
 
+// The frame's color or depth as a read-only numpy view: the frame may view the caller's array
+// (a bytes object, a read-only mmap), and a frame is not for writing into.
+py::array view_of(const py::object& self, bool color) {
+  const PyFrame& f = self.cast<const PyFrame&>();
+  py::array view = to_numpy(color ? f.frame.color : f.frame.depth, self);
+  view.attr("flags").attr("writeable") = false;
+  return view;
+}
+
 }  // namespace
 
 void bind_frames(py::module_& m) {
@@ -127,10 +141,10 @@ BGR color and millimetre depth are viewed without copying; other layouts are con
       .def(py::init(&make_frame), py::arg("color"), py::arg("depth"), py::arg("fx") = py::none(),
            py::arg("fy") = py::none(), py::arg("cx") = py::none(), py::arg("cy") = py::none(), py::kw_only(),
            py::arg("color_order") = py::none(), py::arg("depth_scale") = 0.001)
-      .def_property_readonly("color", [](py::object self) { return to_numpy(self.cast<const PyFrame&>().frame.color, self); },
-                             "the color image as the library holds it: H x W x 3 uint8, BGR")
-      .def_property_readonly("depth", [](py::object self) { return to_numpy(self.cast<const PyFrame&>().frame.depth, self); },
-                             "the depth as the library holds it: H x W uint16 millimetres, 0 invalid")
+      .def_property_readonly("color", [](py::object self) { return view_of(self, true); },
+                             "the color image as the library holds it: H x W x 3 uint8, BGR (read-only)")
+      .def_property_readonly("depth", [](py::object self) { return view_of(self, false); },
+                             "the depth as the library holds it: H x W uint16 millimetres, 0 invalid (read-only)")
       .def_property_readonly("shape", [](const PyFrame& f) { return py::make_tuple(f.frame.rows(), f.frame.cols()); })
       .def_property_readonly("fx", [](const PyFrame& f) { return f.frame.intrinsics.fx; })
       .def_property_readonly("fy", [](const PyFrame& f) { return f.frame.intrinsics.fy; })

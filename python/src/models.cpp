@@ -26,6 +26,15 @@ std::optional<cv::Rect> roi_of(const std::optional<std::tuple<int, int, int, int
 
 // The Segmenter with a pool of workspaces, so that calls from several Python threads (the GIL
 // released) each get their own buffers and one thread's calls reuse them frame after frame.
+// A HandTracker holds one stream's state: calls from several Python threads (the GIL released
+// while it segments) take turns instead of racing on it.
+struct PyHandTracker {
+  PyHandTracker(std::shared_ptr<const Segmenter> segmenter, HandTrackerOptions options)
+      : tracker(std::move(segmenter), options) {}
+  HandTracker tracker;
+  std::mutex mutex;
+};
+
 class PySegmenter {
  public:
   PySegmenter(Model model, int threads) : segmenter_(std::make_shared<const Segmenter>(std::move(model), threads)) {}
@@ -62,6 +71,16 @@ class PySegmenter {
 
 using Roi = std::optional<std::tuple<int, int, int, int>>;
 
+// The frame a call segments. Its depth is read more than once (the depth probes' table is sized
+// from its largest value, then indexed by its values), so depth viewed in the caller's numpy
+// array, which another Python thread may rewrite meanwhile, is copied first (0.6 MB at 640x480);
+// color is read once per pixel and needs no copy.
+Frame frame_to_segment(const PyFrame& f) {
+  Frame frame = f.frame;
+  if (!f.depth_owner.is_none()) frame.depth = f.frame.depth.clone();
+  return frame;
+}
+
 // A model file's path or an installed model's name; nothing: the default model.
 Model load_named_model(const std::optional<std::string>& path) {
   if (!path) return load_default_model();
@@ -87,17 +106,18 @@ Model model_argument(const py::object& model) {
               }() + "); got " + std::string(py::str(py::type::of(model).attr("__name__"))));
 }
 
-py::array_t<float> feature_values(const Model& model, const PyFrame& f, py::array_t<int, py::array::c_style | py::array::forcecast> pixels) {
+py::array_t<float> feature_values(const Model& model, const PyFrame& f,
+                                  py::array_t<long long, py::array::c_style | py::array::forcecast> pixels) {
   if (pixels.ndim() != 2 || pixels.shape(1) != 2)
     throw Error("pixels must be an N x 2 array of (x, y) pixel coordinates");
   const HandFeatures set = model.features.hand_features();
   std::vector<Pixel> points;
   for (py::ssize_t i = 0; i < pixels.shape(0); ++i) {
-    const Pixel p(pixels.at(i, 0), pixels.at(i, 1));
-    if (p.x < 0 || p.y < 0 || p.x >= f.frame.cols() || p.y >= f.frame.rows())
-      throw Error("pixel (" + std::to_string(p.x) + ", " + std::to_string(p.y) + ") is outside the " +
+    const long long x = pixels.at(i, 0), y = pixels.at(i, 1);  // checked before they narrow to int
+    if (x < 0 || y < 0 || x >= f.frame.cols() || y >= f.frame.rows())
+      throw Error("pixel (" + std::to_string(x) + ", " + std::to_string(y) + ") is outside the " +
                   std::to_string(f.frame.cols()) + "x" + std::to_string(f.frame.rows()) + " frame");
-    points.push_back(p);
+    points.emplace_back(static_cast<int>(x), static_cast<int>(y));
   }
   std::vector<float> values(model.selected.size() * points.size());
   {
@@ -174,20 +194,23 @@ threads=0 uses every core. Calls release the GIL and may come from several threa
       .def_property_readonly("trees", [](const PySegmenter& s) { return s.segmenter().trees(); })
       .def_property_readonly("model", [](const PySegmenter& s) { return s.segmenter().model(); })
       .def("votes", [](PySegmenter& s, const PyFrame& f, const Roi& roi) {
-        return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) { return s.segmenter().votes(f.frame, w, roi_of(roi)); }));
+        const Frame frame = frame_to_segment(f);
+        return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) { return s.segmenter().votes(frame, w, roi_of(roi)); }));
       }, py::arg("frame"), py::arg("roi") = py::none(),
            "votes per pixel (H x W uint8, 0..trees); roi=(x, y, w, h) segments only that rectangle")
       .def("mask", [](PySegmenter& s, const PyFrame& f, std::optional<int> threshold, const Roi& roi) {
+        const Frame frame = frame_to_segment(f);
         return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) {
-          return s.segmenter().mask(f.frame, w, roi_of(roi), threshold.value_or(-1));
+          return s.segmenter().mask(frame, w, roi_of(roi), threshold.value_or(-1));
         }));
       }, py::arg("frame"), py::arg("threshold") = py::none(), py::arg("roi") = py::none(),
            "255 where votes > threshold (default: the model's chosen one), else 0 (H x W uint8)")
       .def("probabilities", [](PySegmenter& s, const PyFrame& f, const Roi& roi) {
         const int trees = s.segmenter().trees();
+        const Frame frame = frame_to_segment(f);
         return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) {
           cv::Mat p;
-          s.segmenter().votes(f.frame, w, roi_of(roi)).convertTo(p, CV_32F, 1.0 / trees);
+          s.segmenter().votes(frame, w, roi_of(roi)).convertTo(p, CV_32F, 1.0 / trees);
           return p;
         }));
       }, py::arg("frame"), py::arg("roi") = py::none(), "votes / trees (H x W float32)")
@@ -195,10 +218,15 @@ threads=0 uses every core. Calls release the GIL and may come from several threa
         if (votes.ndim() != 2 || votes.shape(0) != f.frame.rows() || votes.shape(1) != f.frame.cols())
           throw Error("votes must be the frame's H x W uint8 votes");
         const cv::Mat v(f.frame.rows(), f.frame.cols(), CV_8U, const_cast<std::uint8_t*>(votes.data()));
+        double most = 0;
+        cv::minMaxLoc(v, nullptr, &most);
+        if (most > s.segmenter().trees())
+          throw Error("votes reach " + std::to_string(static_cast<int>(most)) + ", more than the model's " +
+                      std::to_string(s.segmenter().trees()) + " trees: they are not this segmenter's votes");
         return to_numpy(s.with_workspace([&](Segmenter::Workspace&) { return s.segmenter().filtered(f.frame, v); }));
       }, py::arg("frame"), py::arg("votes"), "the post-filtered votes (§4.4; compare with model.filtered_threshold)");
 
-  py::class_<HandTracker>(m, "HandTracker", R"doc(
+  py::class_<PyHandTracker>(m, "HandTracker", R"doc(
 Segments a stream of frames as `handseg live` and the ROS node do: each frame inside the RoI of
 the previous frame's confident hand (§3.4); the whole frame every full_every frames, when no
 confident hand was found, and after lost_after frames whose RoI held none. One per stream.
@@ -221,17 +249,23 @@ With votes=False, votes is None and the mask comes from the exact early exit (th
         o.votes = votes;
         o.lost_after = lost_after;
         o.min_hand_cm2 = min_hand_cm2;
-        return std::make_unique<HandTracker>(s.shared(), o);
+        return std::make_unique<PyHandTracker>(s.shared(), o);
       }), py::arg("segmenter"), py::arg("threshold") = py::none(), py::arg("post_filter") = false,
            py::arg("track_roi") = true, py::arg("full_every") = 15, py::arg("votes") = true,
            py::arg("lost_after") = 1, py::arg("min_hand_cm2") = 15.0)
-      .def_property_readonly("threshold", &HandTracker::threshold)
-      .def("reset", &HandTracker::reset, "forget the previous frame: the next is segmented whole")
-      .def("track", [](HandTracker& t, const PyFrame& f) {
+      .def_property_readonly("threshold", [](PyHandTracker& t) { return t.tracker.threshold(); })
+      .def("reset", [](PyHandTracker& t) {
+        py::gil_scoped_release release;
+        const std::lock_guard<std::mutex> lock(t.mutex);
+        t.tracker.reset();
+      }, "forget the previous frame: the next is segmented whole")
+      .def("track", [](PyHandTracker& t, const PyFrame& f) {
         TrackedFrame r;
+        const Frame frame = frame_to_segment(f);
         {
           py::gil_scoped_release release;
-          r = t.track(f.frame);
+          const std::lock_guard<std::mutex> lock(t.mutex);  // one stream: calls from two threads take turns
+          r = t.tracker.track(frame);
         }
         auto rect = [](const cv::Rect& x) { return py::make_tuple(x.x, x.y, x.width, x.height); };
         py::dict out;

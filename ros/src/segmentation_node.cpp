@@ -18,6 +18,8 @@ void check_layout(const sensor_msgs::Image& image, const char* topic) {
   if (image.is_bigendian && image.encoding != "bgr8" && image.encoding != "rgb8" && image.encoding != "bgra8" &&
       image.encoding != "rgba8")
     throw Error(std::string(topic) + ": big-endian " + image.encoding + " depth is not supported");
+  if (image.step == 0 && image.width > 0)
+    throw Error(std::string(topic) + ": the image's step is 0 (bytes from one row to the next; at least width * bytes per pixel)");
   if (image.data.size() < static_cast<std::size_t>(image.step) * image.height)
     throw Error(std::string(topic) + ": the image holds " + std::to_string(image.data.size()) + " bytes, less than " +
                 std::to_string(image.height) + " rows of " + std::to_string(image.step));
@@ -83,6 +85,7 @@ void SegmentationNode::on_frame(const sensor_msgs::ImageConstPtr& color, const s
     c.height = static_cast<int>(color->height);
     c.stride_bytes = color->step;
     c.format = color_format_of_encoding(color->encoding, "color");
+    c.size_bytes = color->data.size();
     DepthBuffer d;
     d.data = depth->data.data();
     d.width = static_cast<int>(depth->width);
@@ -90,11 +93,15 @@ void SegmentationNode::on_frame(const sensor_msgs::ImageConstPtr& color, const s
     d.stride_bytes = depth->step;
     d.format = depth_format_of_encoding(depth->encoding, "depth");
     d.registered_to_color = true;  // the topics must be registered (docs/ros.md)
+    d.size_bytes = depth->data.size();
     Intrinsics k;                   // K = [fx 0 cx; 0 fy cy; 0 0 1]
     k.fx = info->K[0];
     k.fy = info->K[4];
     k.cx = info->K[2];
     k.cy = info->K[5];
+    if (!k.has_focal_length() && tracker_->segmenter().model().uses_depth())
+      throw Error("camera_info: K gives no focal length (fx " + std::to_string(k.fx) + ", fy " + std::to_string(k.fy) +
+                  "), and the model's depth features need it: publish the camera's calibration in camera_info K");
     const Frame frame = frame_from_buffers(c, d, k, "color + depth");
     const TrackedFrame tracked = tracker_->track(frame, "frame " + std::to_string(color->header.seq));
     mask_.publish(mono8(tracked.mask, color->header));
@@ -111,7 +118,7 @@ void SegmentationNode::on_frame(const sensor_msgs::ImageConstPtr& color, const s
       ROS_WARN_THROTTLE(5.0, "handseg: %.0f %% of the %s has no depth (too close to the camera? sunlight?): "
                         "a model that reads depth sees no hand there", 100 * (1 - tracked.valid_depth),
                         tracked.area ? "RoI" : "frame");
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {  // no exception leaves a callback: the frame is skipped
     ROS_ERROR_THROTTLE(1.0, "handseg: %s", e.what());
   }
 }

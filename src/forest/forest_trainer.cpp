@@ -274,8 +274,9 @@ TrainingResult ForestTrainer::train(const BinnedMatrix& x, const Labels& y, bool
   if (p.trees < 1 || p.trees > 255) detail::fail("forest: the number of trees must be 1..255, not ", p.trees);
   if (p.max_depth < 0 || p.max_depth > kMaxTreeDepth)
     detail::fail("forest: the maximum depth must be 0..", kMaxTreeDepth, " (the model file's limit), not ", p.max_depth);
-  if (!(p.sample_fraction > 0.0) || (p.sample_fraction > 1.0 && !p.with_replacement))
-    detail::fail("forest: the sample fraction must be in (0, 1] without replacement, not ", p.sample_fraction);
+  if (!(p.sample_fraction > 0.0) || !(p.sample_fraction <= (p.with_replacement ? 16.0 : 1.0)))
+    detail::fail("forest: the sample fraction must be a number in (0, 1] without replacement, (0, 16] with it; not ",
+                 p.sample_fraction);
   for (std::size_t r = 0; r < y.size(); ++r)
     if (y[r] > 1) detail::fail("training data: label of point ", r, " is ", int(y[r]), " (labels are 0 or 1)");
 

@@ -147,8 +147,9 @@ std::vector<FeatureDescriptor> Segmenter::depth_probes_at(const Frame& frame, co
 
 std::optional<cv::Rect> Segmenter::planes_area(const Frame& frame, const std::optional<cv::Rect>& roi) const {
   if (!roi) return std::nullopt;
-  return area_to_prepare(frame, cv::Rect(roi->x - margin_, roi->y - margin_, roi->width + 2 * margin_,
-                                         roi->height + 2 * margin_));
+  const cv::Rect r = area_to_prepare(frame, roi);  // within the frame first: no int overflow below
+  if (r.empty()) return r;
+  return area_to_prepare(frame, cv::Rect(r.x - margin_, r.y - margin_, r.width + 2 * margin_, r.height + 2 * margin_));
 }
 
 void Segmenter::traverse(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, int threshold, cv::Mat& out,

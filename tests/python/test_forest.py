@@ -82,3 +82,17 @@ def test_more_than_two_classes_is_an_error_that_says_binary():
     X, y = data()
     with pytest.raises(ValueError, match="needs 2 classes in y; got 3 classes"):
         RandomForestClassifier().fit(X, np.arange(len(y)) % 3)
+
+
+def test_train_forest_takes_only_labels_of_exactly_0_or_1_and_a_finite_fraction():
+    X, y = data(n=100)
+    for wrong, shown in ((np.where(y == 1, 257, 256), "25[67]"), (np.where(y == 1, 0.9, 0.3), "0.[39]"),
+                         (np.where(y == 1, 1.0, np.nan), "nan")):
+        with pytest.raises(handseg.Error, match=f"y must be 0 or 1 \\(the forest is binary\\); row \\d+ is {shown}"):
+            handseg.train_forest(X, wrong)
+    with pytest.raises(handseg.Error, match="y must be a vector of one label per row of X \\(100 rows\\); got 2"):
+        handseg.train_forest(X, y.reshape(-1, 1))
+    for fraction in (float("inf"), float("nan"), 0.0, 20.0):
+        with pytest.raises(handseg.Error, match="sample fraction must be a number in"):
+            handseg.train_forest(X, y, trees=2, sample_fraction=fraction, with_replacement=True)
+    assert handseg.train_forest(X, y.astype(np.float64), trees=2).trees == 2, "0.0 and 1.0 as floats are labels"

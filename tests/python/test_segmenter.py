@@ -157,3 +157,74 @@ def test_the_tracker_does_not_follow_a_region_too_small_for_a_hand(scene, segmen
     picky = handseg.HandTracker(segmenter, full_every=0, min_hand_cm2=first["hand_cm2"] * 2)
     assert not picky.track(frame)["confident"]
     assert picky.track(frame)["area"] is None, "nothing confident to follow: the whole frame again"
+
+
+def test_another_thread_rewriting_the_depth_cannot_crash_a_call(scene, segmenter):
+    import threading
+    color, depth, focal, _, _ = scene
+    mine = depth.copy()
+    frame = handseg.Frame(color, mine, fx=focal, color_order="bgr")
+    assert np.shares_memory(frame.depth, mine), "the frame views the array another thread rewrites"
+    stop = threading.Event()
+
+    def rewrite():
+        rng = np.random.default_rng(1)
+        while not stop.is_set():
+            mine[:] = rng.integers(0, 65535, size=mine.shape, dtype=np.uint16)
+    writer = threading.Thread(target=rewrite)
+    writer.start()
+    try:
+        for _ in range(20):
+            assert segmenter.votes(frame).shape == depth.shape
+    finally:
+        stop.set()
+        writer.join()
+
+
+def test_one_tracker_called_from_two_threads_takes_turns(scene, segmenter):
+    import threading
+    color, depth, focal, _, _ = scene
+    frame = handseg.Frame(color, depth, fx=focal, color_order="bgr")
+    tracker = handseg.HandTracker(segmenter, votes=False)
+    masks, errors = [], []
+
+    def track():
+        try:
+            for _ in range(6):
+                masks.append(tracker.track(frame)["mask"])
+        except Exception as e:  # noqa: BLE001 - the test reports whatever went wrong
+            errors.append(e)
+    threads = [threading.Thread(target=track) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors and len(masks) == 12
+    whole = segmenter.mask(frame)
+    assert all(np.count_nonzero(m) <= np.count_nonzero(whole) for m in masks)
+
+
+def test_hostile_arguments_are_clear_errors(scene, segmenter):
+    color, depth, focal, _, _ = scene
+    frame = handseg.Frame(color, depth, fx=focal, color_order="bgr")
+    huge = (0, 0, 2**31 - 1, 2**31 - 1)
+    np.testing.assert_array_equal(segmenter.votes(frame, roi=huge), segmenter.votes(frame))
+    np.testing.assert_array_equal(segmenter.mask(frame, roi=huge), segmenter.mask(frame))
+    realtime = handseg.Segmenter("realtime")
+    with pytest.raises(handseg.Error, match="more than the model's 30 trees"):
+        realtime.filtered(frame, np.full(depth.shape, 255, np.uint8))
+    with pytest.raises(handseg.Error, match=r"pixel \(4294967301, 5\) is outside"):
+        segmenter.model.feature_values(frame, np.array([[2**32 + 5, 5]], dtype=np.int64))
+
+
+def test_frames_of_read_only_or_impossible_arrays(scene):
+    color, depth, focal, _, _ = scene
+    frozen = np.frombuffer(color.tobytes(), dtype=np.uint8).reshape(color.shape)  # a bytes object's memory
+    frame = handseg.Frame(frozen, depth, fx=focal, color_order="bgr")
+    assert not frame.color.flags.writeable and not frame.depth.flags.writeable
+    with pytest.raises(ValueError, match="read-only"):
+        frame.color[0, 0, 0] = 1
+    tall = np.lib.stride_tricks.as_strided(np.zeros((1, 1, 3), np.uint8), shape=(2**32 + 2, 1, 3), strides=(0, 3, 1))
+    tall_depth = np.lib.stride_tricks.as_strided(np.zeros((1, 1), np.uint16), shape=(2**32 + 2, 1), strides=(0, 2))
+    with pytest.raises(handseg.Error, match="exceeds 16384 pixels a side"):
+        handseg.Frame(tall, tall_depth, fx=focal, color_order="bgr")

@@ -1,6 +1,7 @@
 // Publishes RGB-D frames to a running handseg_node and checks that every mask, votes image and
 // RoI it publishes equals what the library's HandTracker gives for the same frames: real
-// Kinect frames from ../shared/data/ntu where they are, generated scenes otherwise. Run by
+// Kinect frames from ../shared/data/ntu where they are, generated scenes otherwise; malformed
+// messages before them (step 0, short data, K all zeros) are skipped without a mask or a crash. Run by
 // run_node_test.sh, which starts a ROS master and the node.
 
 #include <gtest/gtest.h>
@@ -93,20 +94,54 @@ TEST(RosNode, PublishesTheLibrarysMasksVotesAndRois) {
   const std::vector<Frame> frames = frames_to_publish(source);
   std::printf("publishing %zu frames: %s\n", frames.size(), source.c_str());
   HandTracker expected(std::make_shared<const Segmenter>(load_default_model(), 0));  // the node's defaults
-  for (std::uint32_t i = 0; i < frames.size(); ++i) {
-    const Frame& f = frames[i];
-    cv::Mat rgb;
-    cv::cvtColor(f.color, rgb, cv::COLOR_BGR2RGB);  // as most camera drivers publish it
-    sensor_msgs::Image color = message_of(rgb, "rgb8", i), depth = message_of(f.depth, "16UC1", i);
+  auto info_of = [](const Frame& f, const sensor_msgs::Image& color) {
     sensor_msgs::CameraInfo info;
     info.header = color.header;
     info.width = color.width;
     info.height = color.height;
     info.K = {f.intrinsics.fx, 0, (f.cols() - 1) / 2.0, 0, f.intrinsics.fy, (f.rows() - 1) / 2.0, 0, 0, 1};
+    return info;
+  };
+  // Malformed messages first (seq 0..2): each is logged and skipped, none crashes the node or
+  // gives a mask; the good frames after them are still segmented.
+  {
+    const Frame& f = frames[0];
+    sensor_msgs::Image color = message_of(f.color, "bgr8", 0), depth = message_of(f.depth, "16UC1", 0);
+    color.step = 0;
+    color.data.resize(16);  // step 0 and 16 bytes for a whole image
     color_pub.publish(color);
     depth_pub.publish(depth);
-    info_pub.publish(info);
-    const std::uint32_t stamp = 1000 + i;
+    info_pub.publish(info_of(f, color));
+    color = message_of(f.color, "bgr8", 1), depth = message_of(f.depth, "16UC1", 1);
+    depth.data.resize(depth.data.size() / 2);  // short data
+    color_pub.publish(color);
+    depth_pub.publish(depth);
+    info_pub.publish(info_of(f, color));
+    color = message_of(f.color, "bgr8", 2), depth = message_of(f.depth, "16UC1", 2);
+    sensor_msgs::CameraInfo zeros = info_of(f, color);
+    zeros.K = {0, 0, 0, 0, 0, 0, 0, 0, 0};  // an uncalibrated driver
+    color_pub.publish(color);
+    depth_pub.publish(depth);
+    info_pub.publish(zeros);
+  }
+  for (std::uint32_t i = 0; i < frames.size(); ++i) {
+    const Frame& f = frames[i];
+    cv::Mat rgb;
+    cv::cvtColor(f.color, rgb, cv::COLOR_BGR2RGB);  // as most camera drivers publish it
+    const std::uint32_t seq = 10 + i;
+    sensor_msgs::Image color = message_of(rgb, "rgb8", seq), depth = message_of(f.depth, "16UC1", seq);
+    if (i == 1) {  // depth rows at an odd step, as some drivers pad them: read as they are
+      sensor_msgs::Image padded = depth;
+      padded.step = depth.step + 1;
+      padded.data.assign(static_cast<std::size_t>(padded.step) * padded.height, 0);
+      for (std::uint32_t y = 0; y < depth.height; ++y)
+        std::memcpy(&padded.data[y * padded.step], &depth.data[y * depth.step], depth.step);
+      depth = padded;
+    }
+    color_pub.publish(color);
+    depth_pub.publish(depth);
+    info_pub.publish(info_of(f, color));
+    const std::uint32_t stamp = 1000 + seq;
     const ros::WallTime wait_until = ros::WallTime::now() + ros::WallDuration(60);
     while (ros::ok() && !(masks.count(stamp) && votes.count(stamp) && rois.size() > i)) {
       ASSERT_LT(ros::WallTime::now(), wait_until) << "no mask for frame " << i << " within 60 s";
@@ -121,6 +156,8 @@ TEST(RosNode, PublishesTheLibrarysMasksVotesAndRois) {
     EXPECT_EQ(got, want.hand ? want.hand->rect : cv::Rect()) << "RoI of frame " << i;
     EXPECT_EQ(masks[stamp].header.frame_id, "camera_rgb_optical_frame");
   }
+  for (std::uint32_t stamp = 1000; stamp < 1003; ++stamp)
+    EXPECT_EQ(masks.count(stamp), 0u) << "a malformed message of stamp " << stamp << " gave a mask";
   int hand_frames = 0;
   for (const auto& [stamp, m] : masks) hand_frames += cv::countNonZero(mat_of(m)) > 0 ? 1 : 0;
   EXPECT_GT(hand_frames, 0) << "a test that can fail: some frame has a hand";

@@ -432,6 +432,7 @@ TEST_F(Cli, TheDefaultModelFindsTheHandOnARealFrame) {
                               " --out " + path("default2").string() + " --quiet");
   EXPECT_EQ(unknown.status, 1);
   EXPECT_TRUE(has(unknown.output, "focal length is unknown")) << unknown.output;
+  EXPECT_TRUE(has(unknown.output, "give --focal F")) << "the tool names its own option: " << unknown.output;
 }
 
 // The installed real-time model by name: it finds the same hand, with 30 trees on 60 features.

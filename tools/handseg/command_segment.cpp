@@ -86,9 +86,13 @@ int run_segment(const std::vector<std::string>& args) {
   // Files and plain folders carry no intrinsics: --focal gives them (sessions have camera.yml).
   const Intrinsics intrinsics = a.has("focal") ? Intrinsics::with_focal_length(a.number("focal", 0.0)) : Intrinsics{};
   const auto inputs = collect_inputs(items, intrinsics);
-  for (const Input& in : inputs)  // every input is there before anything is written
+  for (const Input& in : inputs) {  // every input is there before anything is written
     for (const fs::path& f : {in.color, in.depth})
       if (!fs::exists(f)) throw Error(f.string() + ": the file does not exist");
+    if (model.uses_depth() && !in.intrinsics.has_focal_length())
+      throw Error(in.color.string() + ": the camera's focal length is unknown, and the model's depth features need it: "
+                  "give --focal F (the color camera's focal length in pixels; a Kinect v1 at 640x480: 525)");
+  }
   const fs::path out = a.get("out");
   fs::create_directories(out);
   const Segmenter segmenter(model, static_cast<int>(a.integer("threads", 0)));

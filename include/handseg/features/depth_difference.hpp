@@ -53,7 +53,7 @@ inline std::vector<FeatureDescriptor> depth_probes_for_camera(std::vector<Featur
   if (!any) return features;
   if (!camera.has_focal_length())
     detail::fail(what, ": the camera's focal length is unknown, and the depth features need it (their probes reach a "
-                 "metric distance); give the frame's intrinsics (camera.yml, --focal)");
+                 "metric distance); give the frame's intrinsics (Frame::intrinsics: the color camera's focal length in pixels)");
   const double sx = camera.fx / reference_focal_px, sy = camera.fy / reference_focal_px;
   if (sx == 1.0 && sy == 1.0) return features;
   for (FeatureDescriptor& d : features) {

@@ -128,10 +128,17 @@ inline void fill_plane_borders(PreparedFrame& out) {
   }
 }
 
-/// The pixels an extractor computes: `area` within the frame, or the whole frame.
+/// The pixels an extractor computes: `area` within the frame (empty when they do not meet), or
+/// the whole frame. Any rectangle is taken, in 64 bits: cv::Rect's own intersection overflows for
+/// one reaching past INT_MAX.
 inline cv::Rect area_to_prepare(const Frame& frame, const std::optional<cv::Rect>& area) {
-  const cv::Rect full(0, 0, frame.cols(), frame.rows());
-  return area ? (*area & full) : full;
+  if (!area) return cv::Rect(0, 0, frame.cols(), frame.rows());
+  if (area->width <= 0 || area->height <= 0) return cv::Rect();
+  const long long x0 = std::max<long long>(area->x, 0), y0 = std::max<long long>(area->y, 0);
+  const long long x1 = std::min<long long>(static_cast<long long>(area->x) + area->width, frame.cols());
+  const long long y1 = std::min<long long>(static_cast<long long>(area->y) + area->height, frame.rows());
+  if (x1 <= x0 || y1 <= y0) return cv::Rect();
+  return cv::Rect(static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(x1 - x0), static_cast<int>(y1 - y0));
 }
 
 /// Depth read by a probe: the frame's maximum where the probe is outside or invalid (§3.2.2).
