@@ -49,6 +49,13 @@ if(HANDSEG_INSTALL)
   install(FILES package.xml nodelet_plugins.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/handseg)
   install(DIRECTORY ${ros_prefix}/share/ament_index DESTINATION ${CMAKE_INSTALL_DATADIR})
   install(DIRECTORY launch DESTINATION ${CMAKE_INSTALL_DATADIR}/handseg)
+  # roslaunch finds a node in the package's folder (share/handseg) or in a catkin prefix's
+  # lib/handseg, which it only searches where the prefix holds catkin's .catkin marker: a link in
+  # share/handseg lets `roslaunch handseg handseg.launch` run with PREFIX/share on ROS_PACKAGE_PATH.
+  file(RELATIVE_PATH node_from_share "${CMAKE_INSTALL_FULL_DATADIR}/handseg"
+       "${CMAKE_INSTALL_FULL_LIBDIR}/handseg/handseg_node")
+  install(CODE "execute_process(COMMAND \"${CMAKE_COMMAND}\" -E create_symlink \"${node_from_share}\"
+                \"\$ENV{DESTDIR}${CMAKE_INSTALL_FULL_DATADIR}/handseg/handseg_node\")")
 endif()
 
 find_package(GTest QUIET)

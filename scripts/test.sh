@@ -25,11 +25,16 @@ cmake --build build/consumer-installed
 ./build/consumer-installed/consumer_freenect
 oni="$root/../shared/data/oni/Captured.oni"
 if [ -f "$oni" ]; then ./build/consumer-installed/consumer_openni2 "$oni"; else echo "real recording not found at $oni: skipped"; fi
+# The ROS node from the install prefix, through roslaunch, as docs/ros.md sets it up.
+bash tests/ros/run_launch_test.sh build/release/ros/handseg_ros_node_test "$root/build/install"
 python_dir=$(/usr/bin/python3 -c 'import sys; print(f"lib/python{sys.version_info[0]}.{sys.version_info[1]}/dist-packages")')
 PYTHONPATH="$root/build/install/$python_dir" /usr/bin/python3 -c \
   'import handseg; s = handseg.Segmenter(); print("installed Python module:", handseg.__file__, "default model of", s.trees, "trees")'
 # pkg-config users: the same consumers, compiled and linked by the flags handseg.pc gives.
 export PKG_CONFIG_PATH="$root/build/install/lib/pkgconfig${PKG_CONFIG_PATH:+:$PKG_CONFIG_PATH}"
+# handseg.pc links the OpenCV modules the library uses, not every module opencv4.pc lists.
+handseg_libs=$(pkg-config --libs handseg)
+case "$handseg_libs" in *opencv_dnn*|*opencv_ml*|*opencv_videoio*) echo "handseg.pc links OpenCV modules the library does not use: $handseg_libs" >&2; exit 1;; esac
 g++ tests/consumer/consumer.cpp -o build/consumer-pkgconfig $(pkg-config --cflags --libs handseg)
 ./build/consumer-pkgconfig
 g++ tests/consumer/consumer_openni2.cpp -o build/consumer-pkgconfig-openni2 $(pkg-config --cflags --libs handseg-openni2)

@@ -191,6 +191,13 @@ threads=0 uses every core. Calls release the GIL and may come from several threa
       .def(py::init([](const py::object& model, int threads) {
         return std::make_unique<PySegmenter>(model_argument(model), threads);
       }), py::arg("model") = py::none(), py::arg("threads") = 0)
+      .def("warm_up", [](PySegmenter& s, int width, int height) {
+        s.with_workspace([&](Segmenter::Workspace& w) {
+          s.segmenter().warm_up(w, cv::Size(width, height));
+          return cv::Mat();
+        });
+      }, py::arg("width"), py::arg("height"),
+         "does the one-off work of a first frame of that size now (about three frames' time), so the first real one is fast")
       .def_property_readonly("trees", [](const PySegmenter& s) { return s.segmenter().trees(); })
       .def_property_readonly("model", [](const PySegmenter& s) { return s.segmenter().model(); })
       .def("votes", [](PySegmenter& s, const PyFrame& f, const Roi& roi) {
@@ -254,6 +261,12 @@ With votes=False, votes is None and the mask comes from the exact early exit (th
            py::arg("track_roi") = true, py::arg("full_every") = 15, py::arg("votes") = true,
            py::arg("lost_after") = 1, py::arg("min_hand_cm2") = 15.0)
       .def_property_readonly("threshold", [](PyHandTracker& t) { return t.tracker.threshold(); })
+      .def("warm_up", [](PyHandTracker& t, int width, int height) {
+        py::gil_scoped_release release;
+        const std::lock_guard<std::mutex> lock(t.mutex);
+        t.tracker.warm_up(cv::Size(width, height));
+      }, py::arg("width"), py::arg("height"),
+         "does the one-off work of the stream's first frame of that size now, so that it is as fast as the next")
       .def("reset", [](PyHandTracker& t) {
         py::gil_scoped_release release;
         const std::lock_guard<std::mutex> lock(t.mutex);

@@ -61,6 +61,11 @@ SegmentationNode::SegmentationNode(ros::NodeHandle nh, ros::NodeHandle private_n
   ROS_INFO("handseg: %s, %zu trees, threshold %d", model_path.empty() ? default_model_path().c_str() : model_path.c_str(),
            model.forest.tree_count(), options.threshold >= 0 ? options.threshold : model.skin_threshold);
   tracker_ = std::make_unique<HandTracker>(std::make_shared<const Segmenter>(std::move(model), threads), options);
+  // The first frame's one-off work now, at the camera's expected size, not on the first frame.
+  int warm_width = 640, warm_height = 480;
+  private_nh.param("warm_up_width", warm_width, 640);
+  private_nh.param("warm_up_height", warm_height, 480);
+  if (warm_width > 0 && warm_height > 0) tracker_->warm_up(cv::Size(warm_width, warm_height));
 
   // Outputs in the node's own namespace (/handseg/mask, ...); inputs as remapped.
   mask_ = private_nh.advertise<sensor_msgs::Image>("mask", 2);

@@ -114,6 +114,16 @@ cv::Mat Segmenter::mask(const Frame& frame, Workspace& w, const std::optional<cv
   return out;
 }
 
+void Segmenter::warm_up(Workspace& w, cv::Size size) const {
+  if (size.width <= 0 || size.height <= 0)
+    detail::fail("segmenter: warm-up for a ", size.width, "x", size.height, " frame; give its positive size");
+  Frame blank;
+  blank.color = cv::Mat(size, CV_8UC3, cv::Scalar(128, 128, 128));
+  blank.depth = cv::Mat(size, CV_16UC1, cv::Scalar(1000));
+  blank.intrinsics = Intrinsics::with_focal_length(kReferenceFocalPx * size.width / 640.0);
+  votes(blank, w, std::nullopt, "warm-up frame");
+}
+
 cv::Mat Segmenter::filtered(const Frame& frame, const cv::Mat& votes, const std::optional<cv::Rect>& roi,
                    const PostFilterParameters& p) const {
   PreparedFrame lab;

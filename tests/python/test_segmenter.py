@@ -228,3 +228,16 @@ def test_frames_of_read_only_or_impossible_arrays(scene):
     tall_depth = np.lib.stride_tricks.as_strided(np.zeros((1, 1), np.uint16), shape=(2**32 + 2, 1), strides=(0, 2))
     with pytest.raises(handseg.Error, match="exceeds 16384 pixels a side"):
         handseg.Frame(tall, tall_depth, fx=focal, color_order="bgr")
+
+
+def test_a_warmed_up_tracker_segments_its_first_frame_as_the_next(scene, segmenter):
+    color, depth, focal, _, _ = scene
+    frame = handseg.Frame(color, depth, fx=focal, color_order="bgr")
+    cold = handseg.HandTracker(segmenter, votes=False)
+    warm = handseg.HandTracker(segmenter, votes=False)
+    warm.warm_up(160, 120)
+    first = warm.track(frame)
+    np.testing.assert_array_equal(first["mask"], cold.track(frame)["mask"])
+    assert first["area"] is None, "the warm-up is no frame of the stream: the first is still segmented whole"
+    with pytest.raises(handseg.Error, match="warm-up for a 0x120 frame"):
+        warm.warm_up(0, 120)

@@ -56,6 +56,10 @@ class HandTracker {
   /// Forgets the previous frame: the next one is segmented whole.
   void reset();
 
+  /// Does the one-off work of the first frame of `size` now (Segmenter::warm_up), so that the
+  /// stream's first frame is as fast as the next: call it when the camera's size is known.
+  void warm_up(cv::Size size) { segmenter_->warm_up(workspace_, size); }
+
   const Segmenter& segmenter() const { return *segmenter_; }
   int threshold() const { return threshold_; }
 

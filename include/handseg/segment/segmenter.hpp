@@ -70,6 +70,11 @@ class Segmenter {
   cv::Mat mask(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi = std::nullopt,
                int threshold = -1, const std::string& what = "frame") const;
 
+  /// Does the one-off work of a workspace's first frame of `size` (the Gabor kernels' spectra
+  /// and transform plans, the traversal's buffers; about three times a frame's time) now, by
+  /// segmenting a blank frame of that size, so that the first real frame is as fast as the next.
+  void warm_up(Workspace& w, cv::Size size) const;
+
   /// The post-filtered votes (ceil of the filtered value, CV_8U), guided by the frame's CIELAB.
   cv::Mat filtered(const Frame& frame, const cv::Mat& votes, const std::optional<cv::Rect>& roi = std::nullopt,
                    const PostFilterParameters& p = {}) const;
