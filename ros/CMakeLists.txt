@@ -11,7 +11,7 @@ foreach(package ${ros_packages})
   list(APPEND ros_libraries ${${package}_LIBRARIES})
 endforeach()
 
-add_library(handseg_ros_node_core STATIC src/segmentation_node.cpp)
+add_library(handseg_ros_node_core STATIC src/segmentation_node.cpp src/image_message.cpp)
 set_target_properties(handseg_ros_node_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(handseg_ros_node_core SYSTEM PUBLIC ${ros_include_dirs})
 target_link_libraries(handseg_ros_node_core PUBLIC handseg::handseg ${ros_libraries})

@@ -13,13 +13,15 @@ build=build/fuzz
 CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHANDSEG_SANITIZE=ON \
   -DHANDSEG_FUZZ=ON -DHANDSEG_WITH_OPENNI2=OFF -DHANDSEG_WITH_FFTW=OFF -DHANDSEG_BUILD_TESTS=OFF \
   -DHANDSEG_BUILD_TOOLS=OFF -DHANDSEG_BUILD_EXAMPLES=OFF -DHANDSEG_BUILD_BENCHMARKS=OFF -DHANDSEG_INSTALL=OFF >/dev/null
-cmake --build "$build" -j "$(nproc)" --target model_file_fuzzer table_fuzzer camera_file_fuzzer oni_recording_fuzzer
-for target in model_file table camera_file oni_recording; do
+cmake --build "$build" -j "$(nproc)" --target model_file_fuzzer table_fuzzer camera_file_fuzzer oni_recording_fuzzer \
+  frame_buffers_fuzzer image_message_fuzzer
+for target in model_file table camera_file oni_recording frame_buffers image_message; do
   corpus=$build/corpus/$target
   rm -rf "$corpus" && mkdir -p "$corpus"
   case $target in
     model_file) seeds=fuzz/corpus/model ;; table) seeds=fuzz/corpus/table ;; camera_file) seeds=fuzz/corpus/camera ;;
-    oni_recording) seeds=fuzz/corpus/oni ;;
+    oni_recording) seeds=fuzz/corpus/oni ;; frame_buffers) seeds=fuzz/corpus/frame_buffers ;;
+    image_message) seeds=fuzz/corpus/image_message ;;
   esac
   cp "$seeds"/* "$corpus"/
   echo "== $target: $what =="

@@ -4,15 +4,17 @@
 # and desks;
 # leave-one-person-out cross-validation picks the threshold; the final forest is trained on
 # every person. Usage: bash scripts/train-default-model.sh [NTU_FOLDER] [WORK]
-# (defaults ../shared/data/ntu and /tmp/handseg-default-model). About 35 minutes on 2 cores.
-# OPTIONS (default "--features both") and MODEL (default models/default.model) make another
-# model the same way: OPTIONS="--features subset:60 --trees 30" MODEL=models/realtime.model.
+# (defaults ../shared/data/ntu and /tmp/handseg-default-model). About an hour on 2 cores.
+# OPTIONS (default "--features both --augment 1": one changed copy of every image,
+# docs/augmentation.md) and MODEL (default models/default.model) make another model the same way:
+# OPTIONS="--features subset:60 --trees 30 --augment 1" MODEL=models/realtime.model.
+# THRESHOLD=T skips the cross-validation and trains the final model at T votes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ntu=${1:-../shared/data/ntu}
 work=${2:-/tmp/handseg-default-model}
 handseg=build/release/tools/handseg/handseg
-read -r -a options <<<"${OPTIONS:---features both}"
+read -r -a options <<<"${OPTIONS:---features both --augment 1}"
 model=${MODEL:-models/default.model}
 [ -x "$handseg" ] || { echo "$handseg: build the project first (cmake --preset release, or scripts/test.sh)" >&2; exit 1; }
 rm -rf "$work" && mkdir -p "$work"
@@ -22,9 +24,13 @@ bash scripts/ntu-dataset.sh "$ntu" "$work/ntu"
 "$handseg" generate "$work/desks" --family mixed --sessions 30 --frames 4 --seed 21 --quiet
 mkdir -p "$work/generated"
 for s in "$work"/people/*/ "$work"/desks/*/; do ln -s "$s" "$work/generated/$(basename "$(dirname "$s")")_$(basename "$s")"; done
-EXTRA="$work/generated" bash scripts/cross-validate-sessions.sh "$handseg" "$work/ntu" "$work/cv" "${options[@]}" \
-  | tee "$work/cross-validation.txt"
-threshold=$(sed -n 's/^best threshold over all folds: \([0-9]*\) votes.*/\1/p' "$work/cross-validation.txt")
+if [ -n "${THRESHOLD:-}" ]; then
+  threshold=$THRESHOLD
+else
+  EXTRA="$work/generated" bash scripts/cross-validate-sessions.sh "$handseg" "$work/ntu" "$work/cv" "${options[@]}" \
+    | tee "$work/cross-validation.txt"
+  threshold=$(sed -n 's/^best threshold over all folds: \([0-9]*\) votes.*/\1/p' "$work/cross-validation.txt")
+fi
 mkdir -p "$work/all"
 for s in "$work"/ntu/*/ "$work"/generated/*/; do ln -s "$(cd "$s" && pwd -P)" "$work/all/$(basename "$(dirname "$s")")_$(basename "$s")"; done
 "$handseg" train "$work/all" "${options[@]}" --threshold "$threshold" --model "$model"

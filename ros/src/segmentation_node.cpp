@@ -10,19 +10,21 @@
 #include "handseg/core/frame_buffers.hpp"
 #include "handseg/io/default_model.hpp"
 #include "handseg/io/model_file.hpp"
+#include "image_message.hpp"
 
 namespace handseg::ros1 {
 namespace {
 
-void check_layout(const sensor_msgs::Image& image, const char* topic) {
-  if (image.is_bigendian && image.encoding != "bgr8" && image.encoding != "rgb8" && image.encoding != "bgra8" &&
-      image.encoding != "rgba8")
-    throw Error(std::string(topic) + ": big-endian " + image.encoding + " depth is not supported");
-  if (image.step == 0 && image.width > 0)
-    throw Error(std::string(topic) + ": the image's step is 0 (bytes from one row to the next; at least width * bytes per pixel)");
-  if (image.data.size() < static_cast<std::size_t>(image.step) * image.height)
-    throw Error(std::string(topic) + ": the image holds " + std::to_string(image.data.size()) + " bytes, less than " +
-                std::to_string(image.height) + " rows of " + std::to_string(image.step));
+ImageFields fields_of(const sensor_msgs::Image& m) {
+  ImageFields f;
+  f.width = m.width;
+  f.height = m.height;
+  f.step = m.step;
+  f.encoding = m.encoding;
+  f.is_bigendian = m.is_bigendian != 0;
+  f.data = m.data.data();
+  f.size = m.data.size();
+  return f;
 }
 
 // A mono8 image message of a CV_8U Mat, with the color image's header (stamp and frame).
@@ -82,32 +84,10 @@ SegmentationNode::SegmentationNode(ros::NodeHandle nh, ros::NodeHandle private_n
 void SegmentationNode::on_frame(const sensor_msgs::ImageConstPtr& color, const sensor_msgs::ImageConstPtr& depth,
                                 const sensor_msgs::CameraInfoConstPtr& info) {
   try {
-    check_layout(*color, "color");
-    check_layout(*depth, "depth");
-    ColorBuffer c;
-    c.data = color->data.data();
-    c.width = static_cast<int>(color->width);
-    c.height = static_cast<int>(color->height);
-    c.stride_bytes = color->step;
-    c.format = color_format_of_encoding(color->encoding, "color");
-    c.size_bytes = color->data.size();
-    DepthBuffer d;
-    d.data = depth->data.data();
-    d.width = static_cast<int>(depth->width);
-    d.height = static_cast<int>(depth->height);
-    d.stride_bytes = depth->step;
-    d.format = depth_format_of_encoding(depth->encoding, "depth");
-    d.registered_to_color = true;  // the topics must be registered (docs/ros.md)
-    d.size_bytes = depth->data.size();
-    Intrinsics k;                   // K = [fx 0 cx; 0 fy cy; 0 0 1]
-    k.fx = info->K[0];
-    k.fy = info->K[4];
-    k.cx = info->K[2];
-    k.cy = info->K[5];
-    if (!k.has_focal_length() && tracker_->segmenter().model().uses_depth())
-      throw Error("camera_info: K gives no focal length (fx " + std::to_string(k.fx) + ", fy " + std::to_string(k.fy) +
-                  "), and the model's depth features need it: publish the camera's calibration in camera_info K");
-    const Frame frame = frame_from_buffers(c, d, k, "color + depth");
+    double k[9];
+    for (int i = 0; i < 9; ++i) k[i] = info->K[static_cast<std::size_t>(i)];
+    const Frame frame = frame_of_messages(fields_of(*color), fields_of(*depth), k,
+                                          tracker_->segmenter().model().uses_depth());
     const TrackedFrame tracked = tracker_->track(frame, "frame " + std::to_string(color->header.seq));
     mask_.publish(mono8(tracked.mask, color->header));
     if (!tracked.votes.empty()) votes_.publish(mono8(tracked.votes, color->header));

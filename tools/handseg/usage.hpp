@@ -28,7 +28,8 @@
   "  --augment-changes L   photometric,sensor,mirror (default: all three)\n" \
   "  --no-depth-forest     also a forest on the color and texture features alone, which votes\n" \
   "                        on the pixels without valid depth (too near the camera, sunlight,\n" \
-  "                        dark skin); training takes about twice as long\n" \
+  "                        dark skin), also where skin that is no hand has lost its depth;\n" \
+  "                        training takes two to four times as long (docs/model-format.md)\n" \
   "  --threads N           threads (default: every core)\n"
 
 namespace handseg::cli::usage {
