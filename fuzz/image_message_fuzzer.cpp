@@ -2,6 +2,7 @@
 // ros/src/image_message.hpp) on any message fields: sizes, steps, encodings, endianness, K and
 // data of any length, as a publisher on the network may send them.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -30,7 +31,9 @@ handseg::ros1::ImageFields message(Bytes& in, std::vector<std::uint8_t>& storage
   m.step = shape % 8 == 2 ? in.next32() : (shape >> 3) % 2 ? in.next() % 200 : m.width * (in.next() % 5);
   m.encoding = kEncodings[in.next() % 10];
   m.is_bigendian = in.next() % 8 == 0;
-  storage.resize(in.next() % 2 ? static_cast<std::size_t>(in.next()) * 37 : std::size_t{m.step} * (m.height % 41));
+  // At most 1 MiB of data, whatever the fields say (a publisher's message holds what it holds).
+  const std::size_t declared = std::size_t{m.step} * (m.height % 41);
+  storage.resize(in.next() % 2 ? static_cast<std::size_t>(in.next()) * 37 : std::min<std::size_t>(declared, 1u << 20));
   for (auto& b : storage) b = in.next();
   m.data = storage.data();
   m.size = storage.size();

@@ -85,7 +85,7 @@ cv::Mat read_depth_captures(const std::function<fs::path(int)>& path, bool avera
 
 Frame Session::read_reference(bool average_captures) const {
   Frame f;
-  f.color = read_image(reference_color(), cv::IMREAD_COLOR, "reference color");
+  f.color = read_color_image(reference_color());
   f.depth = read_depth_captures([&](int k) { return reference_depth(k); }, average_captures);
   f.intrinsics = intrinsics;
   validate(f, reference_color().string());
@@ -94,7 +94,7 @@ Frame Session::read_reference(bool average_captures) const {
 
 Frame Session::read_frame(const std::string& id, bool average_captures) const {
   Frame f;
-  f.color = read_image(color(id), cv::IMREAD_COLOR, "color");
+  f.color = read_color_image(color(id));
   f.depth = read_depth(id, average_captures);
   f.intrinsics = intrinsics;
   validate(f, color(id).string());

@@ -3,6 +3,7 @@
 #include "handseg/io/frame_io.hpp"
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cstring>
@@ -72,10 +73,23 @@ cv::Mat read_depth_image(const std::filesystem::path& path) {
   return depth;
 }
 
+// The color image as 8-bit BGR. A grayscale image is refused (the color features would read
+// gray as color and segment nothing right); 16 bits a channel are scaled to 8, alpha dropped.
+cv::Mat read_color_image(const std::filesystem::path& path) {
+  cv::Mat image = read_image(path, cv::IMREAD_ANYCOLOR | cv::IMREAD_ANYDEPTH, "color");
+  if (image.channels() == 1)
+    detail::fail(path.string(), ": the color image is grayscale (one channel); the color features need a color image");
+  if (image.depth() == CV_16U) image.convertTo(image, CV_8U, 1.0 / 257.0);
+  if (image.depth() != CV_8U)
+    detail::fail(path.string(), ": the color image must have 8 or 16 bits a channel; got ", cv::typeToString(image.type()));
+  if (image.channels() == 4) cv::cvtColor(image, image, cv::COLOR_BGRA2BGR);
+  return image;
+}
+
 Frame read_frame(const std::filesystem::path& color_path, const std::filesystem::path& depth_path,
                  const Intrinsics& intrinsics) {
   Frame frame;
-  frame.color = read_image(color_path, cv::IMREAD_COLOR, "color");
+  frame.color = read_color_image(color_path);
   frame.depth = read_depth_image(depth_path);
   frame.intrinsics = intrinsics;
   validate(frame, color_path.string() + " + " + depth_path.string());

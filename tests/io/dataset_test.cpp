@@ -106,6 +106,15 @@ TEST(Dataset, DamagedImagesAndCameraFilesAreRefusedByName) {
   truncate_to(dir.path() / "cut.jpg", 0.7);
   EXPECT_NE(error_of([&] { read_image(dir.path() / "cut.jpg", cv::IMREAD_COLOR, "color"); }).find("cut.jpg: the color image is truncated"),
             std::string::npos);
+  // A grayscale color image is refused; 16 bits a channel read as 8.
+  const cv::Mat gray(72, 96, CV_8U, cv::Scalar(90));
+  ASSERT_TRUE(cv::imwrite((dir.path() / "gray.png").string(), gray));
+  EXPECT_NE(error_of([&] { read_color_image(dir.path() / "gray.png"); }).find("gray.png: the color image is grayscale"),
+            std::string::npos);
+  cv::Mat wide;
+  color.convertTo(wide, CV_16U, 257.0);
+  ASSERT_TRUE(cv::imwrite((dir.path() / "wide.png").string(), wide));
+  EXPECT_EQ(cv::norm(read_color_image(dir.path() / "wide.png"), color, cv::NORM_INF), 0.0);
   // A 16-bit three-channel PNG is no depth image.
   ASSERT_TRUE(cv::imwrite(session.depth("000001").string(), cv::Mat(72, 96, CV_16UC3, cv::Scalar(800, 800, 800))));
   EXPECT_NE(error_of([&] { session.read_frame("000001"); }).find("must be 16-bit with one channel"), std::string::npos);
