@@ -4,17 +4,17 @@
 # and desks;
 # leave-one-person-out cross-validation picks the threshold; the final forest is trained on
 # every person. Usage: bash scripts/train-default-model.sh [NTU_FOLDER] [WORK]
-# (defaults ../shared/data/ntu and /tmp/handseg-default-model). About an hour on 2 cores.
-# OPTIONS (default "--features both --augment 1": one changed copy of every image,
-# docs/augmentation.md) and MODEL (default models/default.model) make another model the same way:
-# OPTIONS="--features subset:60 --trees 30 --augment 1" MODEL=models/realtime.model.
-# THRESHOLD=T skips the cross-validation and trains the final model at T votes.
+# (defaults ../shared/data/ntu and /tmp/handseg-default-model). About 35 minutes on 2 cores.
+# OPTIONS (default "--features both") and MODEL (default models/default.model) make another
+# model the same way: OPTIONS="--features subset:60 --trees 30" MODEL=models/realtime.model, or
+# with "--augment 1" (docs/augmentation.md). THRESHOLD=T skips the cross-validation and trains
+# the final model at T votes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ntu=${1:-../shared/data/ntu}
 work=${2:-/tmp/handseg-default-model}
 handseg=build/release/tools/handseg/handseg
-read -r -a options <<<"${OPTIONS:---features both --augment 1}"
+read -r -a options <<<"${OPTIONS:---features both}"
 model=${MODEL:-models/default.model}
 [ -x "$handseg" ] || { echo "$handseg: build the project first (cmake --preset release, or scripts/test.sh)" >&2; exit 1; }
 rm -rf "$work" && mkdir -p "$work"
