@@ -75,7 +75,10 @@ using Roi = std::optional<std::tuple<int, int, int, int>>;
 // from its largest value, then indexed by its values), so depth viewed in the caller's numpy
 // array, which another Python thread may rewrite meanwhile, is copied first (0.6 MB at 640x480);
 // color is read once per pixel and needs no copy.
-Frame frame_to_segment(const PyFrame& f) {
+Frame frame_to_segment(const PyFrame& f, const Segmenter& segmenter) {
+  if (segmenter.model().uses_depth() && !f.frame.intrinsics.has_focal_length())
+    throw Error("frame: the camera's focal length is unknown, and the model's depth features need it: give "
+                "handseg.Frame(color, depth, fx=...) the color camera's focal length in pixels");
   Frame frame = f.frame;
   if (!f.depth_owner.is_none()) frame.depth = f.frame.depth.clone();
   return frame;
@@ -201,12 +204,12 @@ threads=0 uses every core. Calls release the GIL and may come from several threa
       .def_property_readonly("trees", [](const PySegmenter& s) { return s.segmenter().trees(); })
       .def_property_readonly("model", [](const PySegmenter& s) { return s.segmenter().model(); })
       .def("votes", [](PySegmenter& s, const PyFrame& f, const Roi& roi) {
-        const Frame frame = frame_to_segment(f);
+        const Frame frame = frame_to_segment(f, s.segmenter());
         return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) { return s.segmenter().votes(frame, w, roi_of(roi)); }));
       }, py::arg("frame"), py::arg("roi") = py::none(),
            "votes per pixel (H x W uint8, 0..trees); roi=(x, y, w, h) segments only that rectangle")
       .def("mask", [](PySegmenter& s, const PyFrame& f, std::optional<int> threshold, const Roi& roi) {
-        const Frame frame = frame_to_segment(f);
+        const Frame frame = frame_to_segment(f, s.segmenter());
         return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) {
           return s.segmenter().mask(frame, w, roi_of(roi), threshold.value_or(-1));
         }));
@@ -214,7 +217,7 @@ threads=0 uses every core. Calls release the GIL and may come from several threa
            "255 where votes > threshold (default: the model's chosen one), else 0 (H x W uint8)")
       .def("probabilities", [](PySegmenter& s, const PyFrame& f, const Roi& roi) {
         const int trees = s.segmenter().trees();
-        const Frame frame = frame_to_segment(f);
+        const Frame frame = frame_to_segment(f, s.segmenter());
         return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) {
           cv::Mat p;
           s.segmenter().votes(frame, w, roi_of(roi)).convertTo(p, CV_32F, 1.0 / trees);
@@ -274,7 +277,7 @@ With votes=False, votes is None and the mask comes from the exact early exit (th
       }, "forget the previous frame: the next is segmented whole")
       .def("track", [](PyHandTracker& t, const PyFrame& f) {
         TrackedFrame r;
-        const Frame frame = frame_to_segment(f);
+        const Frame frame = frame_to_segment(f, t.tracker.segmenter());
         {
           py::gil_scoped_release release;
           const std::lock_guard<std::mutex> lock(t.mutex);  // one stream: calls from two threads take turns

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include <limits>
+
 #include "handseg/core/thread_pool.hpp"
 #include "handseg/eval/threshold_sweep.hpp"
 #include "handseg/io/dataset.hpp"
@@ -155,6 +157,21 @@ TEST_F(Pipeline, EarlyExitMaskEqualsTheFullVote) {
   Segmenter::Workspace w;
   EXPECT_THROW(Segmenter(without_threshold, 1).mask((*sessions_)[0].read_frame("000001"), w), Error)
       << "no chosen threshold and none given";
+}
+
+// A RoI reaching past INT_MAX is clamped to the frame (its sides overflowed int before): the
+// whole frame's votes, and none of a RoI beside the frame.
+TEST_F(Pipeline, ARoiOfAnySizeIsClampedToTheFrame) {
+  const Segmenter segmenter(*model_, 2);
+  const Frame frame = (*sessions_)[0].read_frame("000001");
+  Segmenter::Workspace w;
+  const cv::Mat whole = segmenter.votes(frame, w);
+  const int most = std::numeric_limits<int>::max();
+  EXPECT_EQ(cv::norm(segmenter.votes(frame, w, cv::Rect(0, 0, most, most)), whole, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(segmenter.mask(frame, w, cv::Rect(5, 5, most, most)), segmenter.mask(frame, w, cv::Rect(5, 5, 500, 500)),
+                     cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::countNonZero(segmenter.votes(frame, w, cv::Rect(most - 10, 0, 10, 10))), 0);
+  EXPECT_GT(cv::countNonZero(whole), 0) << "a test that can fail: some pixel has votes";
 }
 
 // A program's own pool, installed for a scope, runs the segmenter's stages: the same votes.

@@ -76,7 +76,7 @@ def test_feature_values_are_the_models_columns(scene, segmenter):
 
 def test_a_depth_model_needs_the_focal_length(scene, segmenter):
     color, depth, _, _, _ = scene
-    with pytest.raises(handseg.Error, match="focal length is unknown"):
+    with pytest.raises(handseg.Error, match=r"focal length is unknown.*give handseg.Frame\(color, depth, fx=\.\.\.\)"):
         segmenter.votes(handseg.Frame(color, depth, color_order="bgr"))
 
 

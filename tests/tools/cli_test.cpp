@@ -282,6 +282,7 @@ TEST_F(Cli, HostileTablesGiveClearErrors) {
       {"short.npy", npy("{'descr': '<f4', 'fortran_order': False, 'shape': (1000000, 3), }", 64), "values of 4 bytes announced"},
       {"garbage_type.npy", npy("{'descr': '<fXYZ', 'fortran_order': False, 'shape': (2, 3), }", 24), ".npy type '<fXYZ' is not supported"},
       {"binary.csv", std::string("c0,c1,c2\n1,\x1b[2J\x07,3\n", 19), "'\\x1b[2J\\x07' is not a number"},
+      {"blank.csv", "c0,c1,c2\n1, ,3\n", "' ' is not a number"},
   };
   for (const auto& c : cases) {
     const Outcome r = predict(c.name, c.bytes);

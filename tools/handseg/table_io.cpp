@@ -82,8 +82,9 @@ double parse_number(const std::string& cell, const std::string& path, std::size_
   const char* begin = cell.c_str();
   char* end = nullptr;
   const double v = std::strtod(begin, &end);
+  const bool converted = end != begin;  // before the trailing blanks are skipped: " " is no number
   while (end && (*end == ' ' || *end == '\t')) ++end;
-  if (end == begin || *end != '\0')
+  if (!converted || *end != '\0')
     detail::fail(path, ": line ", line, ", column ", column + 1, ": '", printable(cell), "' is not a number");
   return v;
 }
