@@ -61,7 +61,7 @@ SegmentationNode::SegmentationNode(ros::NodeHandle nh, ros::NodeHandle private_n
   private_nh.param("queue_size", queue, 5);
   Model model = model_path.empty() ? load_default_model() : load_model(model_path);
   ROS_INFO("handseg: %s, %zu trees, threshold %d", model_path.empty() ? default_model_path().c_str() : model_path.c_str(),
-           model.forest.tree_count(), options.threshold >= 0 ? options.threshold : model.skin_threshold);
+           model.forest.tree_count(), resolve_threshold(model, options.threshold, options.post_filter));
   tracker_ = std::make_unique<HandTracker>(std::make_shared<const Segmenter>(std::move(model), threads), options);
   // The first frame's one-off work now, at the camera's expected size, not on the first frame.
   int warm_width = 640, warm_height = 480;

@@ -42,8 +42,7 @@ HandTracker::HandTracker(std::shared_ptr<const Segmenter> segmenter, HandTracker
     : segmenter_(std::move(segmenter)), options_(options) {
   if (!segmenter_) detail::fail("hand tracker: no segmenter");
   const Model& model = segmenter_->model();
-  threshold_ = options_.threshold >= 0 ? options_.threshold
-                                       : (options_.post_filter ? model.filtered_skin_threshold : model.skin_threshold);
+  threshold_ = resolve_threshold(model, options_.threshold, options_.post_filter);
   if (threshold_ < 0)
     detail::fail("hand tracker: the model has no chosen ", options_.post_filter ? "post-filter " : "",
                  "threshold; give one");

@@ -139,7 +139,7 @@ cv::Mat Segmenter::mask(const cv::Mat& votes, int threshold, bool filtered) cons
 }
 
 int Segmenter::chosen_threshold(int threshold, bool filtered) const {
-  if (threshold < 0) threshold = filtered ? model_.filtered_skin_threshold : model_.skin_threshold;
+  threshold = resolve_threshold(model_, threshold, filtered);
   if (threshold < 0)
     detail::fail("segmenter: the model has no chosen ", filtered ? "post-filter " : "", "threshold; give one");
   return threshold;

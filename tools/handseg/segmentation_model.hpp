@@ -56,7 +56,7 @@ inline SegmentationModel load_segmentation_model(const Arguments& a, const std::
   if (a.has("threshold") && (s.threshold < 0 || s.threshold >= trees))
     throw UsageError("--threshold " + a.get("threshold") + ": the model has " + std::to_string(trees) +
                      " trees; give 0 to " + std::to_string(trees - 1) + " (votes > T is hand)");
-  if (s.threshold < 0) s.threshold = s.post_filter ? s.model.filtered_skin_threshold : s.model.skin_threshold;
+  s.threshold = resolve_threshold(s.model, s.threshold, s.post_filter);
   if (s.threshold < 0)
     throw Error(path + ": the model has no chosen threshold" + (s.post_filter ? " for the post-filter" : "") +
                 "; give --threshold");

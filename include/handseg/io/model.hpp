@@ -137,6 +137,13 @@ struct Model {
   }
 };
 
+/// The threshold a segmentation applies: `given` when it is >= 0, else the model's chosen one,
+/// the post-filter's when the votes are post-filtered; -1 when the model has none chosen.
+inline int resolve_threshold(const Model& model, int given, bool post_filter) {
+  if (given >= 0) return given;
+  return post_filter ? model.filtered_skin_threshold : model.skin_threshold;
+}
+
 /// The no-depth forest's votes `v` on the main forest's scale of `trees` votes: monotone, 0 and
 /// `trees` kept, and v > its threshold exactly when the result is > the main threshold, so the
 /// model's mask is the same whichever forest voted. Both thresholds must be chosen (>= 0).
