@@ -116,8 +116,8 @@ BENCHMARK(BM_FramePlanes)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_FrameVotes_handseg(benchmark::State& state) {
   setup();  // made once per run, outside the timing
   Segmenter::Workspace w;
-  segmenter().votes(setup().frame, w);  // the first frame also makes the Gabor kernels' spectra
-  for (auto _ : state) benchmark::DoNotOptimize(segmenter().votes(setup().frame, w).data);
+  segmenter().segment(setup().frame, w, {SegmentOutput::votes});  // the first frame also makes the Gabor kernels' spectra
+  for (auto _ : state) benchmark::DoNotOptimize(segmenter().segment(setup().frame, w, {SegmentOutput::votes}).data);
 }
 BENCHMARK(BM_FrameVotes_handseg)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -132,8 +132,8 @@ BENCHMARK(BM_FrameTraversal)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_FrameMaskEarlyExit_handseg(benchmark::State& state) {
   setup();  // made once per run, outside the timing
   Segmenter::Workspace w;
-  segmenter().mask(setup().frame, w);  // the first frame also makes the Gabor kernels' spectra
-  for (auto _ : state) benchmark::DoNotOptimize(segmenter().mask(setup().frame, w).data);
+  segmenter().segment(setup().frame, w, SegmentRequest().exactly());  // the first frame also makes the Gabor kernels' spectra
+  for (auto _ : state) benchmark::DoNotOptimize(segmenter().segment(setup().frame, w, SegmentRequest().exactly()).data);
 }
 BENCHMARK(BM_FrameMaskEarlyExit_handseg)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -203,16 +203,16 @@ BENCHMARK(BM_FrameTraversalRoi)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_FrameVotesRoi(benchmark::State& state) {
   setup();  // made once per run, outside the timing
   Segmenter::Workspace w;
-  segmenter().votes(setup().frame, w, setup().roi);  // the first frame also makes the Gabor kernels' spectra
-  for (auto _ : state) benchmark::DoNotOptimize(segmenter().votes(setup().frame, w, setup().roi).data);
+  segmenter().segment(setup().frame, w, {SegmentOutput::votes, setup().roi});  // the first frame also makes the Gabor kernels' spectra
+  for (auto _ : state) benchmark::DoNotOptimize(segmenter().segment(setup().frame, w, {SegmentOutput::votes, setup().roi}).data);
 }
 BENCHMARK(BM_FrameVotesRoi)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_FramePostFilter(benchmark::State& state) {
   setup();  // made once per run, outside the timing
   Segmenter::Workspace w;
-  const cv::Mat votes = segmenter().votes(setup().frame, w);
-  for (auto _ : state) benchmark::DoNotOptimize(segmenter().filtered(setup().frame, votes).data);
+  const cv::Mat votes = segmenter().segment(setup().frame, w, {SegmentOutput::votes});
+  for (auto _ : state) benchmark::DoNotOptimize(segmenter().post_filtered(setup().frame, w, votes).data);
 }
 BENCHMARK(BM_FramePostFilter)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -43,40 +43,48 @@ bool skip_without_frame(benchmark::State& state) {
   return true;
 }
 
-void BM_RealFrameVotes_DefaultModel(benchmark::State& state) {
+// One benchmark per path of the default model on the real frame, planes included: the exact
+// votes, the exact (early-exit) mask, and the coarse-to-fine mask (SegmentRequest::exact).
+void time_request(benchmark::State& state, const SegmentRequest& request) {
   if (skip_without_frame(state)) return;
   Segmenter::Workspace w;
-  default_segmenter().votes(real_frame(), w);  // the Gabor kernels' spectra, made once
-  for (auto _ : state) benchmark::DoNotOptimize(default_segmenter().votes(real_frame(), w));
+  default_segmenter().segment(real_frame(), w, request);  // the Gabor kernels' spectra, made once
+  for (auto _ : state) benchmark::DoNotOptimize(default_segmenter().segment(real_frame(), w, request));
   state.counters["nodes"] = static_cast<double>(default_segmenter().model().forest.node_count());
 }
+
+void BM_RealFrameVotes_DefaultModel(benchmark::State& state) { time_request(state, {SegmentOutput::votes}); }
 BENCHMARK(BM_RealFrameVotes_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void BM_RealFrameMask_DefaultModel(benchmark::State& state) {
-  if (skip_without_frame(state)) return;
-  Segmenter::Workspace w;
-  default_segmenter().mask(real_frame(), w);
-  for (auto _ : state) benchmark::DoNotOptimize(default_segmenter().mask(real_frame(), w));
-}
+void BM_RealFrameMask_DefaultModel(benchmark::State& state) { time_request(state, SegmentRequest().exactly()); }
 BENCHMARK(BM_RealFrameMask_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// Live tracking's step (§3.4): the votes of the thesis's 0.2 m RoI around the hand the default
-// model finds on the frame (the RoI of its mask), planes included.
-void BM_RealFrameVotesRoi_DefaultModel(benchmark::State& state) {
+void BM_RealFrameMaskCoarseToFine_DefaultModel(benchmark::State& state) { time_request(state, SegmentRequest()); }
+BENCHMARK(BM_RealFrameMaskCoarseToFine_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Live tracking's step (§3.4): the thesis's 0.2 m RoI around the hand the default model finds
+// on the frame (the RoI of its mask), planes included; the votes, and the coarse-to-fine mask.
+void time_roi(benchmark::State& state, SegmentRequest request) {
   if (skip_without_frame(state)) return;
   Segmenter::Workspace w;
   const Frame& frame = real_frame();
-  const cv::Mat labelled = default_segmenter().mask(frame, w) / 255 * 128;  // 128 = skin, as labels
+  const cv::Mat labelled = default_segmenter().segment(frame, w) / 255 * 128;  // 128 = skin, as labels
   const auto roi = roi_from_mask(labelled, frame.depth, frame.intrinsics.fx);
   if (!roi) {
     state.SkipWithError("the default model finds no hand on the frame: no RoI");
     return;
   }
-  default_segmenter().votes(frame, w, roi->rect);
-  for (auto _ : state) benchmark::DoNotOptimize(default_segmenter().votes(frame, w, roi->rect));
+  request.roi = roi->rect;
+  default_segmenter().segment(frame, w, request);
+  for (auto _ : state) benchmark::DoNotOptimize(default_segmenter().segment(frame, w, request));
   state.counters["roi_pixels"] = roi->rect.area();
 }
+
+void BM_RealFrameVotesRoi_DefaultModel(benchmark::State& state) { time_roi(state, {SegmentOutput::votes}); }
 BENCHMARK(BM_RealFrameVotesRoi_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RealFrameMaskCoarseToFineRoi_DefaultModel(benchmark::State& state) { time_roi(state, SegmentRequest()); }
+BENCHMARK(BM_RealFrameMaskCoarseToFineRoi_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The segmenter's stages on the real frame: the planes alone.
 void BM_RealFramePlanes_DefaultModel(benchmark::State& state) {

@@ -92,12 +92,12 @@ int main(int argc, char** argv) {
     const handseg::Model loaded = handseg::load_model(model_file, future_work::catalog());
     const handseg::Frame frame = held_out.at(0).read_frame(held_out.at(0).frames.at(0));
     const handseg::Segmenter segmenter(loaded);
-    const cv::Mat votes = segmenter.votes(frame);
-    if (cv::countNonZero(votes != handseg::Segmenter(model).votes(frame)) != 0) {
+    const cv::Mat votes = segmenter.segment(frame, {handseg::SegmentOutput::votes});
+    if (cv::countNonZero(votes != handseg::Segmenter(model).segment(frame, {handseg::SegmentOutput::votes})) != 0) {
       std::fprintf(stderr, "error: the loaded model votes differently from the trained one\n");
       return 1;
     }
-    handseg::write_image_atomically(out / "custom_overlay.png", handseg::tint_overlay(frame.color, segmenter.mask(votes)));
+    handseg::write_image_atomically(out / "custom_overlay.png", handseg::tint_overlay(frame.color, votes > segmenter.chosen_threshold()));
 
     // 6. Both models on the held-out frames, each at its chosen threshold.
     const double f1_built_in = held_out_f1(built_in, held_out), f1_custom = held_out_f1(loaded, held_out);

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
     for (const handseg::Session& session : handseg::open_dataset(argv[2]))
       for (const std::string& id : session.frames) {
         const handseg::Frame frame = session.read_frame(id);
-        const cv::Mat mask = segmenter.mask(frame, workspace);  // the model's threshold, by exact early exit
+        const cv::Mat mask = segmenter.segment(frame, workspace);  // the model's threshold, coarse to fine
         handseg::write_image_atomically(out / (session.name + "_" + id + "_mask.png"), mask);
         skin_fraction += cv::countNonZero(mask) / static_cast<double>(mask.total());
         ++frames;

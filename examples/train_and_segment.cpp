@@ -40,8 +40,8 @@ int main(int argc, char** argv) {
     const handseg::SyntheticSession unseen = handseg::generate_session(scene, 1, 999);
     const handseg::Frame& frame = unseen.frames[0].frame;
     const handseg::Segmenter segmenter(handseg::load_model(out / "model.handseg"));
-    const cv::Mat votes = segmenter.votes(frame);
-    const cv::Mat mask = segmenter.mask(votes);  // the model's chosen threshold
+    const cv::Mat votes = segmenter.segment(frame, {handseg::SegmentOutput::votes});
+    const cv::Mat mask = votes > segmenter.chosen_threshold();  // the model's chosen threshold
 
     // 4. Score it against the exact mask and write images a person can look at.
     const handseg::VoteHistogram counts = handseg::count_votes(votes, unseen.frames[0].exact_mask, segmenter.trees());

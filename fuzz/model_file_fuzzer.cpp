@@ -60,7 +60,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   frame.intrinsics = handseg::Intrinsics::with_focal_length(40);
   try {
     const handseg::Segmenter segmenter(model, 1);
-    (void)segmenter.votes(frame);
+    (void)segmenter.segment(frame, {handseg::SegmentOutput::votes});
+    (void)segmenter.segment(frame);
   } catch (const handseg::Error&) {
   }
   return 0;

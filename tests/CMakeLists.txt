@@ -35,6 +35,7 @@ add_executable(handseg_tests
   pipeline/frame_changes_test.cpp
   segment/hand_tracker_test.cpp
   segment/no_depth_forest_test.cpp
+  segment/segmenter_test.cpp
   tools/cli_test.cpp
   tools/cli_first_hour_test.cpp
   tools/camera_cli_test.cpp

@@ -205,23 +205,24 @@ threads=0 uses every core. Calls release the GIL and may come from several threa
       .def_property_readonly("model", [](const PySegmenter& s) { return s.segmenter().model(); })
       .def("votes", [](PySegmenter& s, const PyFrame& f, const Roi& roi) {
         const Frame frame = frame_to_segment(f, s.segmenter());
-        return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) { return s.segmenter().votes(frame, w, roi_of(roi)); }));
+        return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) {
+          return s.segmenter().segment(frame, w, {SegmentOutput::votes, roi_of(roi)});
+        }));
       }, py::arg("frame"), py::arg("roi") = py::none(),
            "votes per pixel (H x W uint8, 0..trees); roi=(x, y, w, h) segments only that rectangle")
-      .def("mask", [](PySegmenter& s, const PyFrame& f, std::optional<int> threshold, const Roi& roi) {
+      .def("mask", [](PySegmenter& s, const PyFrame& f, std::optional<int> threshold, const Roi& roi, bool exact) {
         const Frame frame = frame_to_segment(f, s.segmenter());
-        return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) {
-          return s.segmenter().mask(frame, w, roi_of(roi), threshold.value_or(-1));
-        }));
-      }, py::arg("frame"), py::arg("threshold") = py::none(), py::arg("roi") = py::none(),
-           "255 where votes > threshold (default: the model's chosen one), else 0 (H x W uint8)")
+        SegmentRequest request(SegmentOutput::mask, roi_of(roi));
+        request.threshold = threshold;
+        request.exact = exact;
+        return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) { return s.segmenter().segment(frame, w, request); }));
+      }, py::arg("frame"), py::arg("threshold") = py::none(), py::arg("roi") = py::none(), py::arg("exact") = false,
+           "255 where the hand is, else 0 (H x W uint8), at threshold (default: the model's chosen one); by the "
+           "coarse-to-fine path, or with exact=True the mask of votes > threshold exactly")
       .def("probabilities", [](PySegmenter& s, const PyFrame& f, const Roi& roi) {
-        const int trees = s.segmenter().trees();
         const Frame frame = frame_to_segment(f, s.segmenter());
         return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) {
-          cv::Mat p;
-          s.segmenter().votes(frame, w, roi_of(roi)).convertTo(p, CV_32F, 1.0 / trees);
-          return p;
+          return s.segmenter().segment(frame, w, {SegmentOutput::probability, roi_of(roi)});
         }));
       }, py::arg("frame"), py::arg("roi") = py::none(), "votes / trees (H x W float32)")
       .def("filtered", [](PySegmenter& s, const PyFrame& f, py::array_t<std::uint8_t, py::array::c_style> votes) {
@@ -233,7 +234,7 @@ threads=0 uses every core. Calls release the GIL and may come from several threa
         if (most > s.segmenter().trees())
           throw Error("votes reach " + std::to_string(static_cast<int>(most)) + ", more than the model's " +
                       std::to_string(s.segmenter().trees()) + " trees: they are not this segmenter's votes");
-        return to_numpy(s.with_workspace([&](Segmenter::Workspace&) { return s.segmenter().filtered(f.frame, v); }));
+        return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) { return s.segmenter().post_filtered(f.frame, w, v); }));
       }, py::arg("frame"), py::arg("votes"), "the post-filtered votes (§4.4; compare with model.filtered_threshold)");
 
   py::class_<PyHandTracker>(m, "HandTracker", R"doc(
@@ -242,15 +243,16 @@ the previous frame's confident hand (§3.4); the whole frame every full_every fr
 confident hand was found, and after lost_after frames whose RoI held none. One per stream.
 
 HandTracker(segmenter, threshold=None, post_filter=False, track_roi=True, full_every=15, votes=True,
-            lost_after=1, min_hand_cm2=15.0)
+            lost_after=1, min_hand_cm2=15.0, exact=False)
 track(frame) -> dict(votes, mask, area, hand, hand_cm2, confident, valid_depth, depth_missing):
 area is (x, y, w, h) of what was segmented or None (the whole frame); hand is the (x, y, w, h)
 RoI of the hand found, or None; hand_cm2 its region's area at its depth, confident whether that
 is at least min_hand_cm2; valid_depth the share of the area with depth, depth_missing whether
 that is under a half (too close to the camera, sunlight: a depth model sees no hand there).
-With votes=False, votes is None and the mask comes from the exact early exit (the same mask, faster).)doc")
+With votes=False, votes is None and the mask is found coarse to fine (faster; Segmenter.mask), or
+with exact=True by every pixel's early exit (the mask of the votes).)doc")
       .def(py::init([](const PySegmenter& s, std::optional<int> threshold, bool post_filter, bool track_roi,
-                       int full_every, bool votes, int lost_after, double min_hand_cm2) {
+                       int full_every, bool votes, int lost_after, double min_hand_cm2, bool exact) {
         HandTrackerOptions o;
         o.threshold = threshold.value_or(-1);
         o.post_filter = post_filter;
@@ -259,10 +261,11 @@ With votes=False, votes is None and the mask comes from the exact early exit (th
         o.votes = votes;
         o.lost_after = lost_after;
         o.min_hand_cm2 = min_hand_cm2;
+        o.exact = exact;
         return std::make_unique<PyHandTracker>(s.shared(), o);
       }), py::arg("segmenter"), py::arg("threshold") = py::none(), py::arg("post_filter") = false,
            py::arg("track_roi") = true, py::arg("full_every") = 15, py::arg("votes") = true,
-           py::arg("lost_after") = 1, py::arg("min_hand_cm2") = 15.0)
+           py::arg("lost_after") = 1, py::arg("min_hand_cm2") = 15.0, py::arg("exact") = false)
       .def_property_readonly("threshold", [](PyHandTracker& t) { return t.tracker.threshold(); })
       .def("warm_up", [](PyHandTracker& t, int width, int height) {
         py::gil_scoped_release release;

@@ -50,7 +50,9 @@ Evaluation evaluate_model(const Segmenter& segmenter, const std::vector<Session>
       const auto roi = roi_from_mask(truth, frame.depth, frame.intrinsics.fx);
       area = roi ? roi->rect : cv::Rect(0, 0, 0, 0);  // no hand: nothing to score
     }
-    const cv::Mat votes = segmenter.votes(frame, workspace, area, s.color(id).string());
+    SegmentRequest request(SegmentOutput::votes, area);
+    request.name = s.color(id).string();
+    const cv::Mat votes = segmenter.segment(frame, workspace, request);
     const cv::Rect scored = area ? *area : cv::Rect();
     const bool empty_area = area && area->area() == 0;
     VoteHistogram h = empty_area ? VoteHistogram{std::vector<std::uint64_t>(static_cast<std::size_t>(segmenter.trees()) + 1, 0),
@@ -60,7 +62,7 @@ Evaluation evaluate_model(const Segmenter& segmenter, const std::vector<Session>
     e.plain.images.push_back(h);
     cv::Mat filtered;
     if (options.post_filter) {
-      filtered = segmenter.filtered(frame, votes, area);
+      filtered = segmenter.post_filtered(frame, workspace, votes, area);
       VoteHistogram hf = empty_area ? h : count_votes(filtered, truth, segmenter.trees(), scored);
       hf.name = h.name;
       e.filtered.images.push_back(hf);

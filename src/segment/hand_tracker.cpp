@@ -67,11 +67,15 @@ TrackedFrame HandTracker::track(const Frame& frame, const std::string& what) {
     out.area = cv::Rect(r.x - grow_x, r.y - grow_y, r.width + 2 * grow_x, r.height + 2 * grow_y) &
                cv::Rect(0, 0, frame.cols(), frame.rows());
   }
+  SegmentRequest request(SegmentOutput::mask, out.area);
+  request.threshold = threshold_;
+  request.exact = options_.exact;
+  request.name = what;
   if (!options_.votes && !options_.post_filter) {
-    out.mask = segmenter_->mask(frame, workspace_, out.area, threshold_, what);
+    out.mask = segmenter_->segment(frame, workspace_, request);
   } else {
-    out.votes = segmenter_->votes(frame, workspace_, out.area, what);
-    if (options_.post_filter) out.votes = segmenter_->filtered(frame, out.votes, out.area);
+    request.output = options_.post_filter ? SegmentOutput::filtered_votes : SegmentOutput::votes;
+    out.votes = segmenter_->segment(frame, workspace_, request);
     out.mask = out.votes > threshold_;
   }
   out.hand = hand_roi(out.mask, frame.depth, frame.intrinsics.fx, &out.hand_cm2);

@@ -5,6 +5,7 @@
 #include "handseg/segment/segmenter.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 #include "handseg/core/parallel.hpp"
@@ -70,11 +71,55 @@ Segmenter::Walk Segmenter::make_walk(const std::vector<std::uint16_t>& selected,
   return walk;
 }
 
+cv::Mat Segmenter::segment(const Frame& frame, Workspace& w, const SegmentRequest& request) const {
+  const SegmentOutput output = request.output;
+  const bool filtering = output == SegmentOutput::filtered_votes || output == SegmentOutput::filtered_mask;
+  const bool masking = output == SegmentOutput::mask || output == SegmentOutput::filtered_mask;
+  const int threshold = masking ? chosen_threshold(request.threshold, filtering) : -1;
+  const bool coarse = output == SegmentOutput::mask && !request.exact;
+  if (coarse) {
+    const CoarseToFine& c = request.coarse;
+    if (c.step < 2 || c.step > 16)
+      detail::fail("segmenter: the coarse-to-fine grid step is ", c.step, "; give 2..16, or an exact request");
+    if (!(c.margin >= 0 && c.margin <= 1))
+      detail::fail("segmenter: the coarse-to-fine margin is ", c.margin, "; give a fraction of the trees in [0, 1]");
+  }
+  if (request.roi && area_to_prepare(frame, request.roi).empty())
+    return cv::Mat(frame.color.size(), output == SegmentOutput::probability ? CV_32F : CV_8U, cv::Scalar(0));
+  PlaneMask planes = planes_;
+  int reach = margin_;
+  if (filtering) {  // the post-filter's guide, read within half its window of each pixel
+    for (std::uint16_t c = 0; c < 3; ++c) planes.set(plane::lab + c);
+    reach = std::max(reach, request.post_filter.window / 2);
+  }
+  features_.prepare(frame, planes, w.prepared, threads_, request.name, planes_area(frame, request.roi, reach));
+  cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
+  const int walk_threshold = output == SegmentOutput::mask ? threshold : -1;
+  traverse(frame, w, request.roi, walk_threshold, out, request.name, coarse ? &request.coarse : nullptr);
+  switch (output) {
+    case SegmentOutput::mask:
+    case SegmentOutput::votes:
+      return out;
+    case SegmentOutput::probability: {
+      cv::Mat p;
+      out.convertTo(p, CV_32F, 1.0 / trees());
+      return p;
+    }
+    case SegmentOutput::filtered_votes:
+    case SegmentOutput::filtered_mask: {
+      const cv::Mat f = post_filtered(frame, w, out, request.roi, request.post_filter);
+      if (output == SegmentOutput::filtered_votes) return f;
+      return f > threshold;
+    }
+  }
+  detail::fail("segmenter: unknown output ", static_cast<int>(output));
+}
+
 cv::Mat Segmenter::votes(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi,
                 const std::string& what) const {
-  cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
-  run(frame, w, roi, what, -1, out);
-  return out;
+  SegmentRequest request(SegmentOutput::votes, roi);
+  request.name = what;
+  return segment(frame, w, request);
 }
 
 void Segmenter::prepare(const Frame& frame, Workspace& w, const std::string& what,
@@ -108,10 +153,11 @@ cv::Mat Segmenter::prepared_votes(const Frame& frame, Workspace& w, const std::o
 
 cv::Mat Segmenter::mask(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi,
                int threshold, const std::string& what) const {
-  threshold = chosen_threshold(threshold, false);
-  cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
-  run(frame, w, roi, what, threshold, out);
-  return out;
+  SegmentRequest request(SegmentOutput::mask, roi);
+  if (threshold >= 0) request.threshold = threshold;
+  request.exact = true;
+  request.name = what;
+  return segment(frame, w, request);
 }
 
 void Segmenter::warm_up(Workspace& w, cv::Size size) const {
@@ -121,7 +167,9 @@ void Segmenter::warm_up(Workspace& w, cv::Size size) const {
   blank.color = cv::Mat(size, CV_8UC3, cv::Scalar(128, 128, 128));
   blank.depth = cv::Mat(size, CV_16UC1, cv::Scalar(1000));
   blank.intrinsics = Intrinsics::with_focal_length(kReferenceFocalPx * size.width / 640.0);
-  votes(blank, w, std::nullopt, "warm-up frame");
+  SegmentRequest request(SegmentOutput::votes);
+  request.name = "warm-up frame";
+  segment(blank, w, request);
 }
 
 cv::Mat Segmenter::filtered(const Frame& frame, const cv::Mat& votes, const std::optional<cv::Rect>& roi,
@@ -134,46 +182,129 @@ cv::Mat Segmenter::filtered(const Frame& frame, const cv::Mat& votes, const std:
                                 p, roi ? *roi : cv::Rect(), threads_);
 }
 
-cv::Mat Segmenter::mask(const cv::Mat& votes, int threshold, bool filtered) const {
-  return votes > chosen_threshold(threshold, filtered);
+cv::Mat Segmenter::post_filtered(const Frame& frame, Workspace& w, const cv::Mat& votes,
+                                 const std::optional<cv::Rect>& roi, const PostFilterParameters& p) const {
+  if (votes.type() != CV_8UC1 || votes.size() != frame.color.size())
+    detail::fail("segmenter: the votes to post-filter must be CV_8U of the frame's size");
+  const cv::Rect area = area_to_prepare(frame, roi);
+  if (area.empty()) return cv::Mat(frame.color.size(), CV_8U, cv::Scalar(0));
+  const std::optional<cv::Rect> guide_area = planes_area(frame, roi, p.window / 2);
+  const cv::Rect needed = guide_area.value_or(cv::Rect(0, 0, frame.cols(), frame.rows()));
+  PreparedFrame& prepared = w.prepared;
+  bool ready = prepared.rows == frame.rows() && prepared.cols == frame.cols() && prepared.depth.data == frame.depth.data &&
+               (needed & prepared.area) == needed;
+  for (std::uint16_t c = 0; c < 3; ++c) ready = ready && prepared.ready[plane::lab + c];
+  if (!ready) {
+    PlaneMask lab;
+    for (std::uint16_t c = 0; c < 3; ++c) lab.set(plane::lab + c);
+    features_.prepare(frame, lab, prepared, threads_, "frame", guide_area);
+  }
+  return joint_bilateral_filter(
+      votes, {prepared.planes[plane::lab], prepared.planes[plane::lab + 1], prepared.planes[plane::lab + 2]}, p, area,
+      threads_);
 }
 
-int Segmenter::chosen_threshold(int threshold, bool filtered) const {
-  threshold = resolve_threshold(model_, threshold, filtered);
+cv::Mat Segmenter::mask(const cv::Mat& votes, int threshold, bool filtered) const {
+  return votes > chosen_threshold(threshold < 0 ? std::nullopt : std::optional<int>(threshold), filtered);
+}
+
+int Segmenter::chosen_threshold(std::optional<int> given, bool filtered) const {
+  if (given && (*given < 0 || *given > trees()))
+    detail::fail("segmenter: threshold ", *given, " is outside 0..", trees(), ", the votes of the model's trees");
+  const int threshold = resolve_threshold(model_, given.value_or(-1), filtered);
   if (threshold < 0)
     detail::fail("segmenter: the model has no chosen ", filtered ? "post-filter " : "", "threshold; give one");
   return threshold;
-}
-
-void Segmenter::run(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, const std::string& what,
-           int threshold, cv::Mat& out) const {
-  prepare(frame, w, what, roi);
-  traverse(frame, w, roi, threshold, out, what);
 }
 
 std::vector<FeatureDescriptor> Segmenter::depth_probes_at(const Frame& frame, const std::string& what) const {
   return depth_probes_for_camera(main_.depth_descriptors, frame.intrinsics, model_.features.reference_focal_px, what);
 }
 
-std::optional<cv::Rect> Segmenter::planes_area(const Frame& frame, const std::optional<cv::Rect>& roi) const {
+std::optional<cv::Rect> Segmenter::planes_area(const Frame& frame, const std::optional<cv::Rect>& roi, int reach) const {
   if (!roi) return std::nullopt;
   const cv::Rect r = area_to_prepare(frame, roi);  // within the frame first: no int overflow below
   if (r.empty()) return r;
-  return area_to_prepare(frame, cv::Rect(r.x - margin_, r.y - margin_, r.width + 2 * margin_, r.height + 2 * margin_));
+  if (reach < 0) reach = margin_;
+  return area_to_prepare(frame, cv::Rect(r.x - reach, r.y - reach, r.width + 2 * reach, r.height + 2 * reach));
 }
 
 void Segmenter::traverse(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, int threshold, cv::Mat& out,
-                const std::string& what) const {
+                const std::string& what, const CoarseToFine* coarse) const {
   const cv::Rect area = area_to_prepare(frame, roi);
   if (area.empty()) return;
   DepthProbeTable& depth_probes = w.depth_probes;
   if (!main_.used_depths.empty()) depth_probes.prepare(w.prepared, depth_probes_at(frame, what), area, threads_);
+  if (coarse) {
+    coarse_to_fine(frame, w, area, threshold, *coarse, out);
+    return;
+  }
   traverse_walk(main_, frame, w, area, threshold, out);
   if (no_depth_) traverse_walk(*no_depth_, frame, w, area, threshold, out);
 }
 
+void Segmenter::coarse_to_fine(const Frame& frame, Workspace& w, const cv::Rect& area, int threshold,
+                               const CoarseToFine& c, cv::Mat& out) const {
+  const int step = c.step;
+  // Whether each grid pixel is sure of its side, in two early-exit walks: [votes > low] on the
+  // grid, then [votes > high] on the grid pixels above `low`. A grid pixel is sure of no hand
+  // at votes <= low, of the hand at votes > high, `margin` of the trees from the threshold.
+  const int margin = static_cast<int>(std::lround(c.margin * trees()));
+  const int low = std::max(0, threshold - margin), high = std::min(trees(), threshold + margin);
+  cv::Mat& above_low = w.above_low;
+  cv::Mat& above_high = w.above_high;
+  cv::Mat& refine = w.refine;
+  for (cv::Mat* m : {&above_low, &above_high, &refine}) {
+    m->create(frame.color.size(), CV_8U);
+    (*m)(area).setTo(0);
+  }
+  const Selection grid(step);
+  traverse_walk(main_, frame, w, area, low, above_low, grid);
+  if (no_depth_) traverse_walk(*no_depth_, frame, w, area, low, above_low, grid);
+  const Selection grid_above_low(step, &above_low);
+  traverse_walk(main_, frame, w, area, high, above_high, grid_above_low);
+  if (no_depth_) traverse_walk(*no_depth_, frame, w, area, high, above_high, grid_above_low);
+  // -1 sure of no hand, 1 sure of the hand, 0 not sure; a pixel of a depth model without a
+  // no-depth forest that has no depth is not voted on (it stays 0, as on the exact path).
+  const bool every_pixel_votes = !uses_depth_ || no_depth_;
+  auto votes_here = [&](int x, int y) { return every_pixel_votes || is_valid_depth(frame.depth.at<std::uint16_t>(y, x)); };
+  auto side = [&](int x, int y) {
+    if (!votes_here(x, y)) return 0;
+    return above_high.at<std::uint8_t>(y, x) ? 1 : above_low.at<std::uint8_t>(y, x) ? 0 : -1;
+  };
+  // A block between four grid pixels sure of one side takes it; the other blocks' pixels are
+  // marked in `refine` and walked. A block at the area's right or bottom edge has no far
+  // corners: its pixels are walked. Block rows are filled in parallel, each writing its own.
+  const int right = area.x + area.width, bottom = area.y + area.height;
+  const int block_rows = (area.height + step - 1) / step;
+  parallel_for(static_cast<std::size_t>(block_rows), threads_, [&](std::size_t b) {
+    const int y0 = area.y + static_cast<int>(b) * step, y1 = y0 + step;
+    for (int x0 = area.x; x0 < right; x0 += step) {
+      const int x1 = x0 + step;
+      const int corner = side(x0, y0);
+      int s = (x1 < right && y1 < bottom) ? corner : 0;
+      if (s != 0 && (side(x1, y0) != s || side(x0, y1) != s || side(x1, y1) != s)) s = 0;
+      for (int y = y0; y < std::min(y1, bottom); ++y) {
+        std::uint8_t* o = out.ptr<std::uint8_t>(y);
+        std::uint8_t* r = refine.ptr<std::uint8_t>(y);
+        for (int x = x0; x < std::min(x1, right); ++x) {
+          if (!votes_here(x, y)) continue;
+          const int known = (x == x0 && y == y0) ? corner : s;  // a grid pixel knows its own side
+          if (known == 0) {
+            r[x] = 1;
+          } else {
+            o[x] = known > 0 ? 255 : 0;
+          }
+        }
+      }
+    }
+  });
+  traverse_walk(main_, frame, w, area, threshold, out, {1, &refine});
+  if (no_depth_) traverse_walk(*no_depth_, frame, w, area, threshold, out, {1, &refine});
+}
+
 void Segmenter::traverse_walk(const Walk& walk, const Frame& frame, Workspace& w, const cv::Rect& area, int threshold,
-                              cv::Mat& out) const {
+                              cv::Mat& out, const Selection& select) const {
   const PreparedFrame& prepared = w.prepared;
   const Forest& forest = forest_of(walk);
   // The no-depth forest votes in full (no early exit): its votes go onto the main scale first.
@@ -198,14 +329,17 @@ void Segmenter::traverse_walk(const Walk& walk, const Frame& frame, Workspace& w
   parallel_for(bands, threads_, [&](std::size_t b) {
     Workspace::Band& scratch = w.bands[b];
     for (std::size_t r = b * band_rows; r < std::min<std::size_t>((b + 1) * band_rows, area.height); ++r) {
+      if (r % static_cast<std::size_t>(select.step) != 0) continue;
       const int y = area.y + static_cast<int>(r);
       std::vector<std::int32_t>& columns = scratch.columns;
       columns.clear();
       const std::uint16_t* depth = frame.depth.ptr<std::uint16_t>(y);
+      const std::uint8_t* only = select.only ? select.only->ptr<std::uint8_t>(y) : nullptr;
       // The model's forest votes where depth is valid (everywhere for a color-only model), the
       // no-depth forest where it is not.
-      for (int x = area.x; x < area.x + area.width; ++x)
-        if (walk.no_depth ? !is_valid_depth(depth[x]) : (!uses_depth_ || is_valid_depth(depth[x]))) columns.push_back(x);
+      for (int x = area.x; x < area.x + area.width; x += select.step)
+        if ((!only || only[x]) && (walk.no_depth ? !is_valid_depth(depth[x]) : (!uses_depth_ || is_valid_depth(depth[x]))))
+          columns.push_back(x);
       const std::size_t n = columns.size();
       if (n == 0) continue;
       scratch.votes.assign(n, 0);

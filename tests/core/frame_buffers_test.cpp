@@ -63,13 +63,13 @@ TEST(FrameBuffers, EverySdkLayoutGivesTheSameFrameAndTheSameVotes) {
   Frame original = f;
   original.intrinsics = k;
   const Segmenter segmenter(load_default_model(), 1);
-  const cv::Mat votes = segmenter.votes(original);
+  const cv::Mat votes = segmenter.segment(original, {SegmentOutput::votes});
   ASSERT_GT(cv::countNonZero(votes), 0) << "a test that can fail: the default model votes on the scene";
 
   auto expect_same_votes = [&](const ColorBuffer& c, const DepthBuffer& d, const char* how) {
     const Frame built = frame_from_buffers(c, d, k, how);
     expect_same_images(built, original, how);
-    EXPECT_EQ(cv::norm(segmenter.votes(built), votes, cv::NORM_INF), 0.0) << how;
+    EXPECT_EQ(cv::norm(segmenter.segment(built, {SegmentOutput::votes}), votes, cv::NORM_INF), 0.0) << how;
   };
 
   // RGB (RealSense's RS2_FORMAT_RGB8, OAK-D), in rows padded to 64 bytes.

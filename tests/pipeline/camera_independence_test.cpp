@@ -71,7 +71,7 @@ TEST(CameraIndependence, AModelTrainedAt320x240SegmentsAt640x480) {
   frame.intrinsics = Intrinsics{};
   Segmenter::Workspace w;
   try {
-    Segmenter(from_small, 1).votes(frame, w, std::nullopt, "test.png");
+    Segmenter(from_small, 1).segment(frame, w, SegmentRequest(SegmentOutput::votes).named("test.png"));
     ADD_FAILURE() << "a frame of unknown focal length was segmented by a depth model";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("test.png: the camera's focal length is unknown"), std::string::npos) << e.what();

@@ -135,8 +135,8 @@ TEST_F(CustomModel, SavesLoadsThroughACatalogAndSegmentsAsBefore) {
   const Model loaded = deserialize_model(bytes, "custom.model", future_work::catalog());
   EXPECT_EQ(serialize_model(loaded), bytes);
   const Frame frame = small_frame(77);
-  const cv::Mat before = Segmenter(*model_).votes(frame);
-  const cv::Mat after = Segmenter(loaded).votes(frame);
+  const cv::Mat before = Segmenter(*model_).segment(frame, {SegmentOutput::votes});
+  const cv::Mat after = Segmenter(loaded).segment(frame, {SegmentOutput::votes});
   EXPECT_EQ(cv::countNonZero(before != after), 0);
   EXPECT_GT(cv::countNonZero(before), 0) << "a test that can fail: some pixel has votes";
   EXPECT_NE(describe_model(loaded).find("extractor color_statistics version 1: 6 features"), std::string::npos);
@@ -157,9 +157,9 @@ TEST_F(CustomModel, ARoiVotesAsTheWholeFrameOnTheNewFeatures) {
   const Segmenter segmenter(*own_only_);
   const Frame frame = small_frame(78);
   Segmenter::Workspace w;
-  const cv::Mat whole = segmenter.votes(frame, w);
+  const cv::Mat whole = segmenter.segment(frame, w, {SegmentOutput::votes});
   for (const cv::Rect roi : {cv::Rect(20, 15, 40, 30), cv::Rect(0, 0, 17, 13), cv::Rect(80, 60, 16, 12)}) {
-    const cv::Mat part = segmenter.votes(frame, w, roi);
+    const cv::Mat part = segmenter.segment(frame, w, {SegmentOutput::votes, roi});
     EXPECT_EQ(cv::countNonZero(part(roi) != whole(roi)), 0) << roi;
   }
 }

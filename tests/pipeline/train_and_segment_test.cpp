@@ -32,13 +32,13 @@ std::vector<std::uint8_t> naive_votes(const Forest& forest, const FeatureMatrix&
 // Early exit must give exactly [full votes > t] for every threshold, the whole frame and a RoI.
 void expect_early_exit_mask_equals_votes(const Segmenter& segmenter, const Frame& frame) {
   Segmenter::Workspace w;
-  const cv::Mat votes = segmenter.votes(frame, w);
+  const cv::Mat votes = segmenter.segment(frame, w, {SegmentOutput::votes});
   const cv::Rect roi(frame.cols() / 4, frame.rows() / 5, frame.cols() / 2, frame.rows() / 2);
-  const cv::Mat roi_votes = segmenter.votes(frame, w, roi);
+  const cv::Mat roi_votes = segmenter.segment(frame, w, {SegmentOutput::votes, roi});
   for (int t = 0; t <= segmenter.trees(); ++t) {
-    const cv::Mat mask = segmenter.mask(frame, w, std::nullopt, t);
+    const cv::Mat mask = segmenter.segment(frame, w, SegmentRequest().with_threshold(t).exactly());
     ASSERT_EQ(cv::countNonZero(mask != (votes > t)), 0) << "threshold " << t;
-    const cv::Mat roi_mask = segmenter.mask(frame, w, roi, t);
+    const cv::Mat roi_mask = segmenter.segment(frame, w, SegmentRequest(SegmentOutput::mask, roi).with_threshold(t).exactly());
     ASSERT_EQ(cv::countNonZero(roi_mask != (roi_votes > t)), 0) << "threshold " << t << " in the RoI";
   }
   EXPECT_GT(cv::countNonZero(votes > 0), 0) << "a test that can fail: some pixel has votes";
@@ -97,7 +97,7 @@ TEST_F(Pipeline, SegmenterVotesEqualTheStraightforwardPath) {
   const Session& s = (*sessions_)[1];
   const Frame frame = s.read_frame("000002");
   const Segmenter segmenter(*model_, 2);
-  const cv::Mat votes = segmenter.votes(frame);
+  const cv::Mat votes = segmenter.segment(frame, {SegmentOutput::votes});
   const HandFeatures set = model_->features.hand_features();
   PreparedFrame prepared;
   set.prepare(frame, set.planes_needed(model_->selected), prepared);
@@ -113,11 +113,11 @@ TEST_F(Pipeline, SegmenterVotesEqualTheStraightforwardPath) {
   const auto matrix_votes = model_->forest.votes(x, 1);
   EXPECT_TRUE(std::equal(matrix_votes.begin(), matrix_votes.end(), expected.begin()));
   // Any thread count, and a RoI (0 outside, the same inside).
-  EXPECT_EQ(cv::norm(Segmenter(*model_, 1).votes(frame), votes, cv::NORM_L1), 0.0);
+  EXPECT_EQ(cv::norm(Segmenter(*model_, 1).segment(frame, {SegmentOutput::votes}), votes, cv::NORM_L1), 0.0);
   // A RoI: 0 outside; inside, the straightforward path on planes prepared for the RoI and its
   // one-pixel surroundings (their Gabor responses come from a transform of that area alone).
   const cv::Rect roi(20, 10, 50, 40);
-  const cv::Mat in_roi = segmenter.votes(frame, roi);
+  const cv::Mat in_roi = segmenter.segment(frame, {SegmentOutput::votes, roi});
   PreparedFrame roi_prepared;
   set.prepare(frame, set.planes_needed(model_->selected), roi_prepared, 2, "frame",
               cv::Rect(roi.x - 1, roi.y - 1, roi.width + 2, roi.height + 2));
@@ -145,8 +145,11 @@ TEST_F(Pipeline, SegmenterVotesEqualTheStraightforwardPath) {
   for (std::size_t id = 0; id < plane::count; ++id)
     if (swapped.prepared.ready[id]) swapped.prepared.planes[id] = swapped.prepared.planes[id].clone();
   EXPECT_THROW(segmenter.prepared_votes(frame, swapped), Error);
-  // The mask is [votes > threshold].
-  EXPECT_EQ(cv::countNonZero(segmenter.mask(votes) != (votes > model_->skin_threshold)), 0);
+  // The chosen threshold is the model's; a given one outside 0..trees is refused.
+  EXPECT_EQ(segmenter.chosen_threshold(), model_->skin_threshold);
+  EXPECT_EQ(segmenter.chosen_threshold(3), 3);
+  EXPECT_THROW(segmenter.chosen_threshold(-1), Error);
+  EXPECT_THROW(segmenter.chosen_threshold(segmenter.trees() + 1), Error);
 }
 
 TEST_F(Pipeline, EarlyExitMaskEqualsTheFullVote) {
@@ -155,7 +158,7 @@ TEST_F(Pipeline, EarlyExitMaskEqualsTheFullVote) {
   Model without_threshold = *model_;
   without_threshold.skin_threshold = -1;
   Segmenter::Workspace w;
-  EXPECT_THROW(Segmenter(without_threshold, 1).mask((*sessions_)[0].read_frame("000001"), w), Error)
+  EXPECT_THROW(Segmenter(without_threshold, 1).segment((*sessions_)[0].read_frame("000001"), w, SegmentRequest().exactly()), Error)
       << "no chosen threshold and none given";
 }
 
@@ -165,12 +168,12 @@ TEST_F(Pipeline, ARoiOfAnySizeIsClampedToTheFrame) {
   const Segmenter segmenter(*model_, 2);
   const Frame frame = (*sessions_)[0].read_frame("000001");
   Segmenter::Workspace w;
-  const cv::Mat whole = segmenter.votes(frame, w);
+  const cv::Mat whole = segmenter.segment(frame, w, {SegmentOutput::votes});
   const int most = std::numeric_limits<int>::max();
-  EXPECT_EQ(cv::norm(segmenter.votes(frame, w, cv::Rect(0, 0, most, most)), whole, cv::NORM_INF), 0.0);
-  EXPECT_EQ(cv::norm(segmenter.mask(frame, w, cv::Rect(5, 5, most, most)), segmenter.mask(frame, w, cv::Rect(5, 5, 500, 500)),
+  EXPECT_EQ(cv::norm(segmenter.segment(frame, w, {SegmentOutput::votes, cv::Rect(0, 0, most, most)}), whole, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(segmenter.segment(frame, w, SegmentRequest(SegmentOutput::mask, cv::Rect(5, 5, most, most)).exactly()), segmenter.segment(frame, w, SegmentRequest(SegmentOutput::mask, cv::Rect(5, 5, 500, 500)).exactly()),
                      cv::NORM_INF), 0.0);
-  EXPECT_EQ(cv::countNonZero(segmenter.votes(frame, w, cv::Rect(most - 10, 0, 10, 10))), 0);
+  EXPECT_EQ(cv::countNonZero(segmenter.segment(frame, w, {SegmentOutput::votes, cv::Rect(most - 10, 0, 10, 10)})), 0);
   EXPECT_GT(cv::countNonZero(whole), 0) << "a test that can fail: some pixel has votes";
 }
 
@@ -178,10 +181,10 @@ TEST_F(Pipeline, ARoiOfAnySizeIsClampedToTheFrame) {
 TEST_F(Pipeline, ACallersThreadPoolGivesTheSameVotes) {
   const Segmenter segmenter(*model_, 0);
   const Frame frame = (*sessions_)[0].read_frame("000001");
-  const cv::Mat on_default = segmenter.votes(frame);
+  const cv::Mat on_default = segmenter.segment(frame, {SegmentOutput::votes});
   ThreadPool mine(3);
   const ExecutorScope scope(mine);
-  EXPECT_EQ(cv::norm(segmenter.votes(frame), on_default, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(segmenter.segment(frame, {SegmentOutput::votes}), on_default, cv::NORM_INF), 0.0);
   EXPECT_GT(cv::countNonZero(on_default), 0) << "a test that can fail: some pixel has votes";
 }
 
@@ -195,7 +198,7 @@ TEST_F(Pipeline, FastPathsAreExactOnRealFrames) {
   const Frame frame = read_frame(ntu / "P01_G01_01_color.jpg", ntu / "P01_G01_01_depth.png", kinect);
   const Segmenter segmenter(*model_, 2);
   expect_early_exit_mask_equals_votes(segmenter, frame);
-  const cv::Mat votes = segmenter.votes(frame);
+  const cv::Mat votes = segmenter.segment(frame, {SegmentOutput::votes});
   const HandFeatures set = model_->features.hand_features();
   PreparedFrame prepared;
   set.prepare(frame, set.planes_needed(model_->selected), prepared);
@@ -220,7 +223,7 @@ TEST_F(Pipeline, ColorOnlyModelsAndFeatureLists) {
   EXPECT_FALSE(color.uses_depth());
   EXPECT_EQ(color.selected.size(), 129u);
   EXPECT_EQ(color.skin_threshold, -1);
-  EXPECT_THROW(Segmenter(color).mask(cv::Mat(4, 4, CV_8U, cv::Scalar(0))), Error);
+  EXPECT_THROW(Segmenter(color).chosen_threshold(), Error);
   o.features = "0-26,129-139";
   o.subset = 5;
   const Model subset = train_model(*sessions_, o);

@@ -21,7 +21,7 @@ def test_the_mask_equals_the_tools_mask_for_the_same_frame(scene, cli, segmenter
     subprocess.run([cli, "segment", str(color_path), str(depth_path), "--focal", str(focal), "--out", str(tmp_path)],
                    check=True, capture_output=True)
     tool_mask = cv2.imread(str(next(tmp_path.glob("*_mask.png"))), cv2.IMREAD_UNCHANGED)
-    mask = segmenter.mask(handseg.Frame(color, depth, fx=focal, color_order="bgr"))
+    mask = segmenter.mask(handseg.Frame(color, depth, fx=focal, color_order="bgr"), exact=True)
     assert mask.dtype == np.uint8 and mask.shape == depth.shape
     assert np.count_nonzero(mask) > 0, "a test that can fail: the default model marks part of the hand"
     np.testing.assert_array_equal(mask, tool_mask)
@@ -33,8 +33,11 @@ def test_votes_mask_and_probabilities_agree(scene, segmenter):
     votes = segmenter.votes(frame)
     threshold = segmenter.model.threshold
     assert votes.max() <= segmenter.trees and np.count_nonzero(votes) > 0
-    np.testing.assert_array_equal(segmenter.mask(frame), np.where(votes > threshold, 255, 0).astype(np.uint8))
-    np.testing.assert_array_equal(segmenter.mask(frame, threshold=10), np.where(votes > 10, 255, 0).astype(np.uint8))
+    exact = np.where(votes > threshold, 255, 0).astype(np.uint8)
+    np.testing.assert_array_equal(segmenter.mask(frame, exact=True), exact)
+    np.testing.assert_array_equal(segmenter.mask(frame, threshold=10, exact=True), np.where(votes > 10, 255, 0).astype(np.uint8))
+    coarse = segmenter.mask(frame)  # coarse to fine: at most a few boundary pixels differ
+    assert np.count_nonzero(coarse != exact) <= exact.size // 100
     np.testing.assert_allclose(segmenter.probabilities(frame), votes / np.float32(segmenter.trees), rtol=1e-6)
     roi = (40, 30, 60, 50)
     roi_votes = segmenter.votes(frame, roi=roi)
@@ -99,7 +102,7 @@ def test_the_hand_tracker_segments_the_previous_hands_roi(scene, segmenter):
     tracker = handseg.HandTracker(segmenter, full_every=0)
     first = tracker.track(frame)
     assert first["area"] is None, "the first frame is segmented whole"
-    np.testing.assert_array_equal(first["mask"], segmenter.mask(frame))
+    np.testing.assert_array_equal(first["mask"], segmenter.mask(frame, exact=True))
     assert first["hand"] is not None, "a test that can fail: the default model finds the hand"
     second = tracker.track(frame)
     x, y, w, h = second["area"]
@@ -109,12 +112,16 @@ def test_the_hand_tracker_segments_the_previous_hands_roi(scene, segmenter):
     assert np.count_nonzero(second["votes"][:y]) == 0
     tracker.reset()
     assert tracker.track(frame)["area"] is None
-    mask_only = handseg.HandTracker(segmenter, full_every=0, votes=False)
+    mask_only = handseg.HandTracker(segmenter, full_every=0, votes=False, exact=True)
+    coarse = handseg.HandTracker(segmenter, full_every=0, votes=False)
     for expected in (first, second):
         out = mask_only.track(frame)
         assert out["votes"] is None
         assert out["area"] == expected["area"]
         np.testing.assert_array_equal(out["mask"], expected["mask"])
+        fast = coarse.track(frame)
+        assert fast["area"] == expected["area"]
+        assert np.count_nonzero(fast["mask"] != expected["mask"]) <= expected["mask"].size // 100
 
 
 def test_a_model_with_extractors_of_another_program_is_refused_naming_them():
@@ -185,7 +192,7 @@ def test_one_tracker_called_from_two_threads_takes_turns(scene, segmenter):
     import threading
     color, depth, focal, _, _ = scene
     frame = handseg.Frame(color, depth, fx=focal, color_order="bgr")
-    tracker = handseg.HandTracker(segmenter, votes=False)
+    tracker = handseg.HandTracker(segmenter, votes=False, exact=True)
     masks, errors = [], []
 
     def track():
@@ -200,7 +207,7 @@ def test_one_tracker_called_from_two_threads_takes_turns(scene, segmenter):
     for t in threads:
         t.join()
     assert not errors and len(masks) == 12
-    whole = segmenter.mask(frame)
+    whole = segmenter.mask(frame, exact=True)
     assert all(np.count_nonzero(m) <= np.count_nonzero(whole) for m in masks)
 
 

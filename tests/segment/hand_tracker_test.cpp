@@ -1,5 +1,5 @@
 // HandTracker: the whole frame first and every full_every-th frame, else the previous hand's
-// RoI grown by a quarter on each side; the mask alone (early exit) equals the votes' mask; the
+// RoI grown by a quarter on each side; the exact mask alone (early exit) equals the votes' mask; the
 // hand's RoI is that of the mask's largest region.
 
 #include <gtest/gtest.h>
@@ -55,15 +55,17 @@ TEST(HandTracker, SegmentsThePreviousHandsGrownRoiAndTheWholeFrameEveryNth) {
   EXPECT_GT(tracked_in_roi, 0) << "a test that can fail: the default model finds the generated hand";
 }
 
-TEST(HandTracker, TheMaskAloneEqualsTheMaskOfTheVotes) {
-  HandTrackerOptions with_votes, mask_only;
-  mask_only.votes = false;
-  HandTracker a(default_segmenter(), with_votes), b(default_segmenter(), mask_only);
+TEST(HandTracker, TheExactMaskAloneEqualsTheMaskOfTheVotesAndTheCoarseOneIsClose) {
+  HandTrackerOptions with_votes, mask_only, coarse;
+  mask_only.votes = coarse.votes = false;
+  mask_only.exact = true;
+  HandTracker a(default_segmenter(), with_votes), b(default_segmenter(), mask_only), c(default_segmenter(), coarse);
   for (const Frame& frame : stream(4)) {
-    const TrackedFrame x = a.track(frame), y = b.track(frame);
+    const TrackedFrame x = a.track(frame), y = b.track(frame), z = c.track(frame);
     EXPECT_TRUE(y.votes.empty());
     ASSERT_FALSE(x.votes.empty());
     EXPECT_EQ(cv::countNonZero(x.mask != y.mask), 0);
+    EXPECT_LE(cv::countNonZero(x.mask != z.mask), static_cast<int>(x.mask.total() / 50)) << "the coarse-to-fine mask";
     EXPECT_EQ(x.area, y.area);
     ASSERT_EQ(bool(x.hand), bool(y.hand));
     if (x.hand) {

@@ -81,8 +81,8 @@ TEST_F(NoDepthForestTest, VotesOnPixelsWithoutDepthAndLeavesTheOthersAsTheyWere)
   color_only.selected = model_->no_depth->selected;
   color_only.forest = model_->no_depth->forest;
   color_only.skin_threshold = model_->no_depth->skin_threshold;
-  const cv::Mat both = Segmenter(*model_, 2).votes(f), main = Segmenter(main_only, 2).votes(f),
-                color = Segmenter(color_only, 2).votes(f);
+  const cv::Mat both = Segmenter(*model_, 2).segment(f, {SegmentOutput::votes}), main = Segmenter(main_only, 2).segment(f, {SegmentOutput::votes}),
+                color = Segmenter(color_only, 2).segment(f, {SegmentOutput::votes});
   const int trees = static_cast<int>(model_->forest.tree_count());
   int voted_without_depth = 0;
   for (int y = 0; y < f.rows(); ++y)
@@ -104,12 +104,12 @@ TEST_F(NoDepthForestTest, TheEarlyExitMaskIsTheMaskOfTheVotes) {
   const Frame f = half_without_depth();
   const Segmenter s(*model_, 2);
   Segmenter::Workspace w;
-  const cv::Mat votes = s.votes(f, w);
+  const cv::Mat votes = s.segment(f, w, {SegmentOutput::votes});
   const cv::Rect roi(10, 10, 80, 60);
-  const cv::Mat roi_votes = s.votes(f, w, roi);
+  const cv::Mat roi_votes = s.segment(f, w, {SegmentOutput::votes, roi});
   for (int t = 0; t < s.trees(); ++t) {
-    ASSERT_EQ(cv::countNonZero(s.mask(f, w, std::nullopt, t) != (votes > t)), 0) << t;
-    ASSERT_EQ(cv::countNonZero(s.mask(f, w, roi, t) != (roi_votes > t)), 0) << t;
+    ASSERT_EQ(cv::countNonZero(s.segment(f, w, SegmentRequest().with_threshold(t).exactly()) != (votes > t)), 0) << t;
+    ASSERT_EQ(cv::countNonZero(s.segment(f, w, SegmentRequest(SegmentOutput::mask, roi).with_threshold(t).exactly()) != (roi_votes > t)), 0) << t;
   }
 }
 

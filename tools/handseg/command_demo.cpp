@@ -44,8 +44,10 @@ std::string show_default_model(const std::filesystem::path& dataset, const std::
   for (std::size_t k = 0; k < shown; ++k) {
     const auto& [s, id] = frames[k * frames.size() / shown];
     const Frame frame = s->read_frame(id);
-    const cv::Mat votes = segmenter.votes(frame, workspace, std::nullopt, s->color(id).string());
-    const cv::Mat mask = segmenter.mask(votes);
+    SegmentRequest request(SegmentOutput::votes);
+    request.name = s->color(id).string();
+    const cv::Mat votes = segmenter.segment(frame, workspace, request);
+    const cv::Mat mask = votes > segmenter.chosen_threshold();
     cv::Mat as_votes = mask > 0;
     as_votes.setTo(1, as_votes);
     f1_sum += count_votes(as_votes, label_nearest(frame.depth, frame.intrinsics).mask, 1).f1(0);

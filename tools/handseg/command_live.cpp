@@ -67,7 +67,8 @@ int run_live(const std::vector<std::string>& args) {
   tracking.full_every = static_cast<int>(full_every);
   tracking.lost_after = static_cast<int>(a.integer("lost-after", tracking.lost_after));
   tracking.min_hand_cm2 = a.number("min-hand", tracking.min_hand_cm2);
-  tracking.votes = false;  // the mask alone is shown, written and scored: exact early exit
+  tracking.votes = false;  // the mask alone is shown, written and scored
+  tracking.exact = a.has("exact");
   HandTracker tracker(segmenter_ptr, tracking);
   std::unique_ptr<MjpegAviWriter> video;  // written under a temporary name, renamed when complete
   log(LogLevel::Info, "segmenting " + grabber->description() + (display ? " (press q or Esc in the window to stop)" : ""));

@@ -102,8 +102,10 @@ int run_segment(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     const Input& in = inputs[i];
     const Frame frame = read_frame(in.color, in.depth, in.intrinsics);
-    cv::Mat votes = segmenter.votes(frame, workspace, std::nullopt, in.color.string());
-    if (post_filter) votes = segmenter.filtered(frame, votes);
+    // The votes image is written too: the exact votes, post-filtered when the model asks.
+    SegmentRequest request(post_filter ? SegmentOutput::filtered_votes : SegmentOutput::votes);
+    request.name = in.color.string();
+    const cv::Mat votes = segmenter.segment(frame, workspace, request);
     const cv::Mat mask = votes > threshold;
     write_image_atomically(out / (in.name + "_votes.png"), votes_image(votes, segmenter.trees()));
     write_image_atomically(out / (in.name + "_mask.png"), mask);

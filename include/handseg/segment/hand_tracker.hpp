@@ -27,8 +27,10 @@ struct HandTrackerOptions {
   double min_hand_cm2 = 15; // a region smaller than this, by its depth, is not a confident hand:
                             // the whole frame is searched again instead of following it
   double min_valid_depth = 0.5;  // TrackedFrame::depth_missing below this share of valid depth
-  bool votes = true;        // also the votes map; false: the mask alone, by the segmenter's exact
-                            // early exit (the same mask, faster; the post-filter needs the votes)
+  bool votes = true;        // also the votes map; false: the mask alone, faster (the post-filter
+                            // needs the votes)
+  bool exact = false;       // with votes false: every pixel walked (the mask of the votes) instead
+                            // of the coarse-to-fine path (SegmentRequest::exact)
 };
 
 struct TrackedFrame {

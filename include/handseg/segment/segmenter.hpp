@@ -18,6 +18,60 @@
 
 namespace handseg {
 
+/// What Segmenter::segment returns for the pixels of the request's area (0 outside it).
+enum class SegmentOutput {
+  mask,            // CV_8U: 255 where the hand is ([votes > threshold]), 0 elsewhere
+  votes,           // CV_8U: the trees voting hand, 0..trees
+  probability,     // CV_32F: votes / trees, in [0, 1]
+  filtered_votes,  // CV_8U: the post-filtered votes (§4.4), the ceil of the filtered value
+  filtered_mask,   // CV_8U: [post-filtered votes > threshold], 255 or 0
+};
+
+/// The mask's coarse-to-fine path (docs/performance.md): the forest votes on a grid of every
+/// `step`-th pixel first; a block between four grid pixels that all lie at least `margin` of
+/// the trees' votes on one side of the threshold takes that side, and only the pixels of the
+/// other blocks are walked, each with early exit. A hand is a large smooth region, so most
+/// blocks are decided by their corners.
+struct CoarseToFine {
+  int step = 4;         // grid spacing in pixels, 2..16
+  double margin = 0.1;  // of the trees, in [0, 1]
+};
+
+/// One segmentation: which pixels, what to return, at which threshold, how exactly.
+/// `{}` asks for the whole frame's mask; `{SegmentOutput::votes, roi}` for a RoI's votes; the
+/// other fields are set by name.
+struct SegmentRequest {
+  SegmentRequest(SegmentOutput output_ = SegmentOutput::mask, std::optional<cv::Rect> roi_ = std::nullopt)
+      : output(output_), roi(roi_) {}
+
+  /// Chained setters of the fields below, for one-line requests.
+  SegmentRequest& with_threshold(int t) {
+    threshold = t;
+    return *this;
+  }
+  SegmentRequest& exactly(bool yes = true) {
+    exact = yes;
+    return *this;
+  }
+  SegmentRequest& named(std::string what) {
+    name = std::move(what);
+    return *this;
+  }
+
+  SegmentOutput output;
+  std::optional<cv::Rect> roi;  // only these pixels (clipped to the frame); the whole frame when empty
+  /// The masks' threshold: skin where votes > threshold. Empty: the model's chosen one, the
+  /// post-filter's for filtered_mask (an error when the model has none).
+  std::optional<int> threshold;
+  /// For SegmentOutput::mask: true walks every pixel (with exact early exit, the same mask as
+  /// [votes > threshold]); false takes the coarse-to-fine path, which may differ on a few
+  /// boundary pixels. Votes, probabilities and the post-filter's outputs are always exact.
+  bool exact = false;
+  CoarseToFine coarse;
+  PostFilterParameters post_filter;  // for the filtered outputs
+  std::string name = "frame";        // what errors call the frame
+};
+
 class Segmenter {
  public:
   /// Buffers one caller reuses from frame to frame (one per thread): the planes, the Gabor
@@ -35,9 +89,32 @@ class Segmenter {
       std::array<std::size_t, kMaxRuns + 2> runs;  // where each run of a tile starts, then its end
     };
     std::vector<Band> bands;
+    cv::Mat above_low, above_high, refine;  // the coarse-to-fine path's grid sides and pixels to walk
   };
 
   explicit Segmenter(Model model, int threads = 0);
+
+  /// Segments the frame as the request asks (see SegmentRequest), reusing the workspace's
+  /// buffers. Pixels with invalid depth get 0 votes when the model uses depth features
+  /// (§3.3.1), or its no-depth forest's votes put on the main forest's scale when it has one
+  /// (Model::no_depth); color-only models vote on every pixel. Depth probes are scaled to the
+  /// frame's focal length (an error when the frame's intrinsics give none and the model reads
+  /// depth).
+  cv::Mat segment(const Frame& frame, Workspace& w, const SegmentRequest& request = {}) const;
+  cv::Mat segment(const Frame& frame, const SegmentRequest& request = {}) const {
+    Workspace w;
+    return segment(frame, w, request);
+  }
+
+  /// The post-filtered votes (§4.4; the ceil of the filtered value, CV_8U) of `votes`, this
+  /// frame's, over the RoI (0 outside), guided by the frame's CIELAB: the workspace's when it
+  /// holds them (segment() with a filtered output prepares them), else computed into it.
+  cv::Mat post_filtered(const Frame& frame, Workspace& w, const cv::Mat& votes,
+                        const std::optional<cv::Rect>& roi = std::nullopt, const PostFilterParameters& p = {}) const;
+
+  /// The threshold a mask of this model applies: `given`, else the model's chosen one (the
+  /// post-filter's when `filtered`); an error when there is none or `given` is outside 0..trees.
+  int chosen_threshold(std::optional<int> given = std::nullopt, bool filtered = false) const;
 
   const Model& model() const { return model_; }
   int trees() const { return static_cast<int>(model_.forest.tree_count()); }
@@ -47,11 +124,12 @@ class Segmenter {
   /// votes put on the main forest's scale when it has one (Model::no_depth); color-only models
   /// vote on every pixel. Depth probes are scaled to the frame's focal length (an error when the frame's
   /// intrinsics do not give one and the model reads depth).
+  [[deprecated("use segment(frame, {SegmentOutput::votes, roi})")]]
   cv::Mat votes(const Frame& frame, const std::optional<cv::Rect>& roi = std::nullopt) const {
-    Workspace w;
-    return votes(frame, w, roi);
+    return segment(frame, {SegmentOutput::votes, roi});
   }
 
+  [[deprecated("use segment(frame, w, SegmentRequest(SegmentOutput::votes, roi).named(what))")]]
   cv::Mat votes(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi = std::nullopt,
                 const std::string& what = "frame") const;
 
@@ -67,6 +145,7 @@ class Segmenter {
   /// early exit: a pixel stops voting once no remaining tree can change its side. Identical to
   /// mask(votes(frame), threshold), faster. A negative threshold takes the model's chosen one.
   /// Pixels without depth of a model with a no-depth forest are walked in full.
+  [[deprecated("use segment(frame, w, SegmentRequest(SegmentOutput::mask, roi).with_threshold(t).exactly())")]]
   cv::Mat mask(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi = std::nullopt,
                int threshold = -1, const std::string& what = "frame") const;
 
@@ -76,21 +155,27 @@ class Segmenter {
   void warm_up(Workspace& w, cv::Size size) const;
 
   /// The post-filtered votes (ceil of the filtered value, CV_8U), guided by the frame's CIELAB.
+  [[deprecated("use post_filtered(frame, w, votes, roi, p), or segment() with SegmentOutput::filtered_votes")]]
   cv::Mat filtered(const Frame& frame, const cv::Mat& votes, const std::optional<cv::Rect>& roi = std::nullopt,
                    const PostFilterParameters& p = {}) const;
 
   /// The mask of [votes > threshold]: 255 skin, 0 elsewhere. A negative threshold takes the
   /// model's chosen one (an error when it has none).
+  [[deprecated("use votes > chosen_threshold(), or segment() with SegmentOutput::mask")]]
   cv::Mat mask(const cv::Mat& votes, int threshold = -1, bool filtered = false) const;
 
  private:
-  int chosen_threshold(int threshold, bool filtered) const;
+  // Which pixels of the area a walk visits: every `step`-th row and column from the area's
+  // corner, and of those only where `only` (a frame-sized CV_8U) is non-zero when given.
+  struct Selection {
+    Selection(int step_ = 1, const cv::Mat* only_ = nullptr) : step(step_), only(only_) {}
+    int step;
+    const cv::Mat* only;
+  };
 
-  // Votes (threshold < 0: out = votes) or the early-exit mask (out = 255 where skin) of the
-  // area's pixels. Bands of rows run in parallel; within a row each tree walks every pixel
-  // before the next tree, so its hot nodes stay in cache.
-  void run(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, const std::string& what,
-           int threshold, cv::Mat& out) const;
+  // The coarse-to-fine mask (CoarseToFine) of the area into `out` (planes prepared).
+  void coarse_to_fine(const Frame& frame, Workspace& w, const cv::Rect& area, int threshold, const CoarseToFine& c,
+                      cv::Mat& out) const;
 
   // One forest's walk over the pixels it votes on: the model's forest on the pixels with valid
   // depth (all pixels for a color-only model), or the no-depth forest on those without.
@@ -108,13 +193,14 @@ class Segmenter {
   // The depth features the forest reads, at the frame's camera.
   std::vector<FeatureDescriptor> depth_probes_at(const Frame& frame, const std::string& what) const;
 
-  // Where the pixels of a RoI read planes: the RoI and its plane-sample neighbours.
-  std::optional<cv::Rect> planes_area(const Frame& frame, const std::optional<cv::Rect>& roi) const;
+  // Where the pixels of a RoI read planes: the RoI and its neighbours up to `reach` pixels away
+  // (the plane samples' margin when -1).
+  std::optional<cv::Rect> planes_area(const Frame& frame, const std::optional<cv::Rect>& roi, int reach = -1) const;
 
   void traverse(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, int threshold, cv::Mat& out,
-                const std::string& what) const;
+                const std::string& what, const CoarseToFine* coarse = nullptr) const;
   void traverse_walk(const Walk& walk, const Frame& frame, Workspace& w, const cv::Rect& area, int threshold,
-                     cv::Mat& out) const;
+                     cv::Mat& out, const Selection& select = {}) const;
 
   Model model_;
   int threads_;

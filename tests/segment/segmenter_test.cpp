@@ -1,0 +1,154 @@
+// Segmenter::segment: each output of a request, the coarse-to-fine mask against the exact one,
+// and the request's checks.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "handseg/core/error.hpp"
+#include "handseg/io/dataset.hpp"
+#include "handseg/io/default_model.hpp"
+#include "handseg/segment/segmenter.hpp"
+#include "handseg/synth/scene.hpp"
+
+namespace handseg {
+namespace {
+
+const Segmenter& default_segmenter() {
+  static const Segmenter segmenter(load_default_model(), 2);
+  return segmenter;
+}
+
+const SyntheticSession& scenes() {
+  static const SyntheticSession s = [] {
+    SceneParameters p;
+    p.cols = 320;
+    p.rows = 240;
+    return generate_session(p, 3, 77);
+  }();
+  return s;
+}
+
+double f1_of(const cv::Mat& mask, const cv::Mat& truth) {
+  const double tp = cv::countNonZero(mask & (truth == mask_value::skin));
+  const double fp = cv::countNonZero(mask & (truth != mask_value::skin));
+  const double fn = cv::countNonZero(~mask & (truth == mask_value::skin));
+  return 2 * tp / (2 * tp + fp + fn);
+}
+
+TEST(Segmenter, CoarseToFineMaskDiffersFromTheExactOneOnlyInBlocksItsCornersDecided) {
+  const Segmenter& s = default_segmenter();
+  const int step = SegmentRequest().coarse.step;
+  for (const SyntheticFrame& f : scenes().frames) {
+    Segmenter::Workspace w;
+    const cv::Mat exact = s.segment(f.frame, w, SegmentRequest().exactly());
+    const cv::Mat coarse = s.segment(f.frame, w);
+    ASSERT_EQ(coarse.type(), CV_8UC1);
+    ASSERT_EQ(cv::countNonZero((coarse != 0) & (coarse != 255)), 0) << "255 or 0";
+    const cv::Mat differ = coarse != exact;
+    EXPECT_LE(cv::countNonZero(differ), coarse.total() / 100) << "at most 1 % of the pixels";
+    EXPECT_NEAR(f1_of(coarse, f.exact_mask), f1_of(exact, f.exact_mask), 0.005) << "F1 within half a point";
+    // A pixel that differs lies in a block whose four grid corners all said what it says.
+    std::vector<cv::Point> where;
+    cv::findNonZero(differ, where);
+    for (const cv::Point& p : where) {
+      const int x0 = p.x / step * step, y0 = p.y / step * step;
+      for (const cv::Point c : {cv::Point(x0, y0), cv::Point(x0 + step, y0), cv::Point(x0, y0 + step),
+                                cv::Point(x0 + step, y0 + step)}) {
+        ASSERT_TRUE(c.x < coarse.cols && c.y < coarse.rows) << "an edge block is walked in full: " << p;
+        EXPECT_EQ(coarse.at<std::uint8_t>(c), coarse.at<std::uint8_t>(p)) << "pixel " << p << ", corner " << c;
+      }
+    }
+    // Pixels without depth get no votes from a model that reads depth, on either path.
+    EXPECT_EQ(cv::countNonZero(coarse & (f.frame.depth == 0)), 0);
+  }
+}
+
+TEST(Segmenter, CoarseToFineWithinARoiLeavesTheRestZero) {
+  const Segmenter& s = default_segmenter();
+  const Frame& frame = scenes().frames[0].frame;
+  const cv::Rect roi(37, 21, 150, 131);
+  Segmenter::Workspace w;
+  const cv::Mat coarse = s.segment(frame, w, {SegmentOutput::mask, roi});
+  const cv::Mat exact = s.segment(frame, w, SegmentRequest(SegmentOutput::mask, roi).exactly());
+  cv::Mat outside = coarse.clone();
+  outside(roi).setTo(0);
+  EXPECT_EQ(cv::countNonZero(outside), 0);
+  ASSERT_GT(cv::countNonZero(exact), 0) << "a test that can fail: the RoI holds hand";
+  EXPECT_LE(cv::countNonZero(coarse != exact), roi.area() / 100);
+}
+
+TEST(Segmenter, EachOutputOfARequest) {
+  const Segmenter& s = default_segmenter();
+  const Frame& frame = scenes().frames[1].frame;
+  Segmenter::Workspace w;
+  const cv::Mat votes = s.segment(frame, w, {SegmentOutput::votes});
+  ASSERT_EQ(votes.type(), CV_8UC1);
+  const cv::Mat p = s.segment(frame, w, {SegmentOutput::probability});
+  ASSERT_EQ(p.type(), CV_32FC1);
+  cv::Mat expected;
+  votes.convertTo(expected, CV_32F, 1.0 / s.trees());
+  EXPECT_EQ(cv::norm(p, expected, cv::NORM_INF), 0.0);
+  const cv::Mat at_ten = s.segment(frame, w, SegmentRequest().with_threshold(10).exactly());
+  EXPECT_EQ(cv::countNonZero(at_ten != (votes > 10)), 0);
+  // The post-filter: a request's filtered votes are those of post_filtered() on its votes.
+  Segmenter::Workspace fresh;
+  const cv::Mat filtered = s.segment(frame, w, {SegmentOutput::filtered_votes});
+  EXPECT_EQ(cv::norm(filtered, s.post_filtered(frame, fresh, votes), cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(filtered, votes, cv::NORM_L1), 0.0) << "a test that can fail: the filter changes votes";
+  EXPECT_THROW(s.segment(frame, w, {SegmentOutput::filtered_mask}), Error) << "the model has no post-filter threshold";
+  const cv::Mat filtered_mask = s.segment(frame, w, SegmentRequest(SegmentOutput::filtered_mask).with_threshold(20));
+  EXPECT_EQ(cv::countNonZero(filtered_mask != (filtered > 20)), 0);
+}
+
+TEST(Segmenter, PostFilterInARoiReadsTheGuideAroundIt) {
+  const Segmenter& s = default_segmenter();
+  const Frame& frame = scenes().frames[0].frame;
+  const cv::Rect roi(40, 30, 120, 100);
+  Segmenter::Workspace w, whole_guide;
+  const cv::Mat votes = s.segment(frame, w, {SegmentOutput::votes, roi});
+  const cv::Mat in_roi = s.segment(frame, w, {SegmentOutput::filtered_votes, roi});
+  // The same votes filtered with the whole frame's guide, then cut to the RoI.
+  cv::Mat expected = s.post_filtered(frame, whole_guide, votes);
+  cv::Mat cut(expected.size(), CV_8U, cv::Scalar(0));
+  expected(roi).copyTo(cut(roi));
+  EXPECT_EQ(cv::norm(in_roi, cut, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::countNonZero(in_roi), 0);
+}
+
+TEST(Segmenter, BadRequestsAreRefusedByName) {
+  const Segmenter& s = default_segmenter();
+  const Frame& frame = scenes().frames[0].frame;
+  auto message = [&](const SegmentRequest& r) {
+    try {
+      s.segment(frame, r);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  SegmentRequest r;
+  r.coarse.step = 1;
+  EXPECT_NE(message(r).find("grid step is 1"), std::string::npos) << message(r);
+  r.coarse.step = 17;
+  EXPECT_NE(message(r).find("grid step is 17"), std::string::npos);
+  r = SegmentRequest();
+  r.coarse.margin = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(message(r).find("margin"), std::string::npos);
+  r = SegmentRequest().with_threshold(-1);
+  EXPECT_NE(message(r).find("threshold -1"), std::string::npos);
+  r = SegmentRequest().with_threshold(s.trees() + 1);
+  EXPECT_NE(message(r).find("outside 0.."), std::string::npos);
+  // An exact request needs no valid grid; a RoI outside the frame segments nothing.
+  r = SegmentRequest().exactly();
+  r.coarse.step = 0;
+  EXPECT_EQ(message(r), "no error");
+  const cv::Mat none = s.segment(frame, {SegmentOutput::probability, cv::Rect(1000, 1000, 5, 5)});
+  EXPECT_EQ(none.type(), CV_32FC1);
+  EXPECT_EQ(none.size(), frame.color.size());
+  EXPECT_EQ(cv::countNonZero(none), 0);
+}
+
+}  // namespace
+}  // namespace handseg
