@@ -91,10 +91,10 @@ void ComplexDft::run(bool inverse, const cv::Mat& in, cv::Mat& out) const {
 
 cv::Size ComplexDft::fast_size(cv::Size at_least) {
   // The column pass strides by a row; a width with a large power of two maps a column's
-  // elements onto few cache sets (512 x 640 took 5.4 ms, 512 x 720 1.3 ms), so widths keep at
-  // most 2^4 once past 64. Sides with few twos are slow too (FFTW's odd radices: 225 x 225
-  // took 287 us, 216 x 216 281 us, 240 x 240 166 us), so a side past 64 takes the smallest size
-  // with at least 2^4, else 2^3, else any, that lies within a quarter above the request.
+  // elements onto few cache sets (512 x 640 is several times slower than 512 x 720), so widths
+  // keep at most 2^4 once past 64. Sides with few twos are slow too (FFTW's odd radices), so a
+  // side past 64 takes the smallest size with at least 2^4, else 2^3, else any, that lies
+  // within a quarter above the request (BM_InverseDft compares sizes).
   auto next = [](int n, int max_twos) {
     n = std::max(n, 1);
     auto first = [&](int min_twos) {

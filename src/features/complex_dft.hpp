@@ -2,8 +2,8 @@
 // ComplexDft: the 2-D complex DFT of one size that the Gabor bank runs 25 times a frame. Built
 // with FFTW (HANDSEG_WITH_FFTW), it is FFTW's single-precision transform, rows then columns,
 // planned with FFTW_ESTIMATE (a measured plan could differ from run to run, and so could the
-// rounding of every Gabor response); otherwise OpenCV's cv::dft. FFTW's was 2.6-3.7x faster
-// than cv::dft for one 512 x 720 inverse transform on the project's machine.
+// rounding of every Gabor response); otherwise OpenCV's cv::dft, which is slower
+// (BM_InverseDft against BM_InverseDft_OpenCv; docs/performance.md).
 
 #include <opencv2/core.hpp>
 

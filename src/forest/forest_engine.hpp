@@ -111,7 +111,7 @@ class ForestEngine {
 
  private:
   // Points a tree walks before the next tree: 64 rows of 229 floats fit the L2 cache next to the
-  // trees, and give the SIMD walk four registers in flight (measured faster than 32 and 256).
+  // trees, and give the SIMD walk four registers in flight.
   static constexpr unsigned kTileShift = kTileWalkShift;
   static constexpr std::size_t kTile = std::size_t{1} << kTileShift;
   static constexpr std::size_t kProbeTrees = 2, kCoherentVisits = 120, kSkippedTiles = 7;  // see walk_tile
@@ -136,8 +136,8 @@ class ForestEngine {
 
   // Points first..first+m (m <= 64) of `x` as this thread's column-major tile (feature f of point
   // i at tile[f * 64 + i]): the tile walk reads a feature's values with contiguous loads, the
-  // lock-step walk's gathers share lines. (Reading the matrix's columns in place was 1.5x slower
-  // on unrelated rows: the walk then waits on their first reads, which the copy streams.)
+  // lock-step walk's gathers share lines. (The matrix's columns are copied, not read in place:
+  // on unrelated rows the walk would wait on their first reads, which the copy streams.)
   const float* tile_of_columns(const FeatureMatrix& x, std::size_t first, std::size_t m) const {
     float* tile = scratch_tile();
     for (std::size_t c = 0; c < x.cols; ++c) std::copy_n(x.column(c) + first, m, tile + c * kTile);
@@ -193,8 +193,8 @@ class ForestEngine {
       --skipped;
     } else if (tile_walk() && points != 0) {
       // The first trees measure how coherent the tile is: past kCoherentVisits node visits a tree
-      // (rows of unrelated points) the rest walk in lock-step, which was 2.7x faster there; a
-      // frame's tiles visit about 25 nodes a tree and walk node by node 2x faster.
+      // (rows of unrelated points) the rest walk in lock-step, whose overlapping loads pay
+      // there; a frame's neighbouring pixels visit few nodes a tree and walk node by node.
       const std::size_t probe = std::min(kProbeTrees, trees);
       TileWalkResult r =
           simd_tile_walk(simd_, packed_nodes_.data(), leaf_class_.data(), spans_.data(), probe, trees - probe,
@@ -290,8 +290,8 @@ class ForestEngine {
 
   // Groups of 8 points walk the tree in lock-step, leaves looping on themselves, so the walk has
   // no data-dependent branch and the node loads of a group overlap; a group stops once none of
-  // its points moved (all at leaves), at most the tree's depth. (Refilling a lane with the next
-  // point as soon as it reaches a leaf was measured slower: the leaf test is a branch.)
+  // its points moved (all at leaves), at most the tree's depth. (A lane is not refilled with the
+  // next point when it reaches a leaf: the leaf test would be a branch.)
   // at_leaf(id, leaf) takes each point's leaf (walk_tree adds its class to the point's votes).
   template <class Nodes, class AtLeaf>
   static void walk_scalar(const Nodes& nodes, int depth, const float* rows, std::size_t stride, unsigned shift,

@@ -67,8 +67,8 @@ constexpr std::size_t kPrefetch = 16;
 
 // The best split among the first `candidate_count` of `candidates` for `count` points. Candidate
 // thresholds are the upper edges of non-empty bins (the lowest edge of an equal partition).
-// Histograms serve every node size: a sort-based path for small nodes (sorting (bin, label) keys)
-// was measured slower at every size limit tried (16 to 256 points), so there is none.
+// Histograms serve every node size, small nodes too: a bin's counts are one increment a point,
+// cheaper than sorting the node's (bin, label) keys.
 Split best_split(const BinnedMatrix& x, const std::uint32_t* samples, std::size_t count, std::uint32_t total1,
                  const std::vector<std::uint16_t>& candidates, std::size_t candidate_count,
                  std::vector<std::uint32_t>& histograms) {

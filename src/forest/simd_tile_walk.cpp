@@ -8,7 +8,7 @@ namespace handseg::detail {
 namespace {
 
 // Trees walked at once over a tile: their steps do not depend on one another, so one tree's
-// loads overlap the others'. 4 measured faster than 2 (1.1x) and 8 (1.3x).
+// loads overlap the others'. Four: fewer leave loads waiting, more spill registers.
 constexpr int kTreesInFlight = 4;
 
 // The points of a tile at a node, waiting for the walk to come back to them.
@@ -26,8 +26,7 @@ struct TreeWalk {
   Pending stack[kTileWalkMaxDepth + 2];  // one per level below the current node, and the one taken
 };
 
-// One step without a data-dependent branch (a branch on the points mispredicts often; the
-// branchy walk was 1.3x slower): takes a pending node; a split puts back each child some of its
+// One step without a data-dependent branch (a branch on the points mispredicts often): takes a pending node; a split puts back each child some of its
 // points reach (the right one first, so the left one comes next: preorder, neighbouring nodes),
 // and a leaf adds its points to `hand` when its class is 1. A leaf tests feature 0 against -inf
 // and names itself as its right child: `split` is 0 and it puts nothing back.

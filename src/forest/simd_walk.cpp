@@ -182,8 +182,8 @@ namespace {
 void walk(SimdLevel kernel, const PackedNode* nodes, const std::uint8_t* leaf_class, const TopLevels* top, int depth,
           unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift, const std::uint32_t* ids,
           std::size_t m, std::uint8_t* votes, std::uint32_t* leaves) {
-  // Four registers in flight where there are enough points (64 measured faster than 32 on
-  // large blocks), two for the rest.
+  // Four registers in flight where there are enough points (their node loads overlap), two
+  // for the rest.
   const std::size_t wide = kernel == SimdLevel::Avx512 ? 64 : 32, bulk = m / wide * wide;
   if (kernel == SimdLevel::Avx512) {
     walk_avx512<4>(nodes, leaf_class, top, depth, feature_bits, rows, stride, feature_shift, ids, bulk, votes, leaves);

@@ -348,11 +348,11 @@ void Segmenter::traverse_walk(const Walk& walk, const Frame& frame, Workspace& w
       const std::size_t F = walk.descriptors.size();
       std::uint8_t* o = out.ptr<std::uint8_t>(y);
       // Tiles of pixels: first every feature the forest uses into a small column-major table
-      // (feature f of pixel i at tile[f * 64 + i]; 64 x 229 floats stay in the L2 cache; 64 measured
-      // faster than 32 and as fast as 128), then the trees on it.
-      // Feature by feature, a plane sample of neighbouring pixels is one contiguous copy, and
-      // depth features take SIMD gathers. Evaluating features lazily inside the walk was 5x
-      // slower: a pixel visits ~600 nodes but has 229 features.
+      // (feature f of pixel i at tile[f * 64 + i]; 64 x 229 floats stay in the L2 cache beside
+      // the trees' hot nodes), then the trees on it. Feature by feature, a plane sample of
+      // neighbouring pixels is one contiguous copy, and depth features take SIMD gathers. The
+      // features are computed up front, not lazily inside the walk: a pixel visits ~600 nodes
+      // but has 229 features.
       constexpr unsigned tile_shift = 6;
       constexpr std::size_t tile = std::size_t{1} << tile_shift;
       scratch.tile.resize(tile * F);
