@@ -21,11 +21,13 @@ inline Frame vga_frame() {
   for (int y = 0; y < 480; ++y)
     for (int x = 0; x < 640; ++x) {
       const double shade = 0.5 + 0.5 * std::sin(x * 0.05) * std::cos(y * 0.03);
-      f.color.at<cv::Vec3b>(y, x) = cv::Vec3b(static_cast<uchar>(60 + 100 * shade + random.below(20)),
-                                              static_cast<uchar>(90 + 80 * shade + random.below(20)),
-                                              static_cast<uchar>(120 + 100 * shade + random.below(20)));
+      f.color.at<cv::Vec3b>(y, x) =
+          cv::Vec3b(static_cast<uchar>(60 + 100 * shade + random.below(20)),
+                    static_cast<uchar>(90 + 80 * shade + random.below(20)),
+                    static_cast<uchar>(120 + 100 * shade + random.below(20)));
       f.depth.at<std::uint16_t>(y, x) =
-          random.uniform() < 0.03 ? 0 : static_cast<std::uint16_t>(700 + 300 * shade + random.below(5));
+          random.uniform() < 0.03 ? 0
+                                  : static_cast<std::uint16_t>(700 + 300 * shade + random.below(5));
     }
   return f;
 }
@@ -47,7 +49,7 @@ inline Table pixel_like_table(std::size_t rows, std::uint64_t seed) {
     for (std::size_t c = 0; c < d; ++c) {
       double v = random.normal();
       if (c % 19 == 0) v = 0.7 * v + 0.7 * latent;  // correlated block
-      if (c < 81) v = std::floor(v * 40.0) / 40.0;   // color-like: few distinct values
+      if (c < 81) v = std::floor(v * 40.0) / 40.0;  // color-like: few distinct values
       t.x.column(c)[r] = static_cast<float>(v);
       if (c < 12) score += (c % 2 ? 1.0 : -0.8) * v;
     }
@@ -71,7 +73,8 @@ inline double f1_score(const std::vector<std::uint8_t>& predicted_skin, const La
 inline cv::Mat row_major(const FeatureMatrix& x) {
   cv::Mat m(static_cast<int>(x.rows), static_cast<int>(x.cols), CV_32F);
   for (std::size_t c = 0; c < x.cols; ++c)
-    for (std::size_t r = 0; r < x.rows; ++r) m.at<float>(static_cast<int>(r), static_cast<int>(c)) = x.column(c)[r];
+    for (std::size_t r = 0; r < x.rows; ++r)
+      m.at<float>(static_cast<int>(r), static_cast<int>(c)) = x.column(c)[r];
   return m;
 }
 

@@ -22,7 +22,12 @@ void BM_InverseDft(benchmark::State& state) {
   for (auto _ : state) dft.inverse(in, out);
   state.SetLabel(ComplexDft::backend());
 }
-BENCHMARK(BM_InverseDft)->Args({720, 512})->Args({675, 512})->Args({640, 512})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_InverseDft)
+    ->Args({720, 512})
+    ->Args({675, 512})
+    ->Args({640, 512})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_InverseDft_OpenCv(benchmark::State& state) {
   const cv::Size size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
@@ -30,7 +35,11 @@ void BM_InverseDft_OpenCv(benchmark::State& state) {
   cv::randu(in, -1.0, 1.0);
   for (auto _ : state) cv::dft(in, out, cv::DFT_COMPLEX_OUTPUT | cv::DFT_INVERSE);
 }
-BENCHMARK(BM_InverseDft_OpenCv)->Args({720, 512})->Args({675, 512})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_InverseDft_OpenCv)
+    ->Args({720, 512})
+    ->Args({675, 512})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_PrepareAllPlanes(benchmark::State& state) {
   const Frame frame = vga_frame();
@@ -49,7 +58,9 @@ BENCHMARK(BM_PrepareAllPlanes)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->U
 // converted colors (kept from frame to frame, as in a live loop): 0 the noise frame above, where
 // nearly every pixel has a color of its own (no cache helps), 1 a generated desk scene.
 void BM_ColorPlanesHsvLab(benchmark::State& state) {
-  const Frame frame = state.range(0) == 0 ? vga_frame() : generate_session(SceneParameters(), 1, 999).frames[0].frame;
+  const Frame frame = state.range(0) == 0
+                          ? vga_frame()
+                          : generate_session(SceneParameters(), 1, 999).frames[0].frame;
   PlaneMask needed;
   for (std::uint16_t c = 0; c < 3; ++c) needed.set(plane::hsv + c).set(plane::lab + c);
   PreparedFrame prepared;
@@ -70,7 +81,8 @@ void BM_BulkExtract2000x229(benchmark::State& state) {
   set.prepare(frame, set.planes_needed(set.all()), prepared);
   Random random(1);
   std::vector<Pixel> pixels;
-  for (int i = 0; i < 2000; ++i) pixels.emplace_back(static_cast<int>(random.below(640)), static_cast<int>(random.below(480)));
+  for (int i = 0; i < 2000; ++i)
+    pixels.emplace_back(static_cast<int>(random.below(640)), static_cast<int>(random.below(480)));
   const auto descriptors = set.descriptors(set.all());
   std::vector<float> values(descriptors.size() * pixels.size());
   for (auto _ : state) {
@@ -90,10 +102,12 @@ void BM_LazyEvaluate(benchmark::State& state) {
   Random random(2);
   std::vector<std::pair<int, int>> queries;
   for (int i = 0; i < 4096; ++i)
-    queries.emplace_back(static_cast<int>(random.below(640 * 480)), static_cast<int>(random.below(229)));
+    queries.emplace_back(static_cast<int>(random.below(640 * 480)),
+                         static_cast<int>(random.below(229)));
   float sink = 0;
   for (auto _ : state)
-    for (const auto& [p, f] : queries) sink += evaluate(prepared, descriptors[static_cast<std::size_t>(f)], p % 640, p / 640);
+    for (const auto& [p, f] : queries)
+      sink += evaluate(prepared, descriptors[static_cast<std::size_t>(f)], p % 640, p / 640);
   benchmark::DoNotOptimize(sink);
   state.SetItemsProcessed(state.iterations() * 4096);
 }

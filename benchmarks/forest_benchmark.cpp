@@ -20,17 +20,21 @@ const Table& table(std::size_t rows) {
   if (it == cache.end()) it = cache.emplace(rows, pixel_like_table(rows, rows)).first;
   return it->second;
 }
-const Table& held_out() { return table(307200); }
+const Table& held_out() {
+  return table(307200);
+}
 
 ForestParameters thesis_parameters() {
-  ForestParameters p;  // Tab. 3.6 defaults: 60 trees, depth 20, min split 10, mtry floor(sqrt(229)) = 15
+  ForestParameters
+      p;  // Tab. 3.6 defaults: 60 trees, depth 20, min split 10, mtry floor(sqrt(229)) = 15
   p.threads = 0;
   return p;
 }
 
 // Models trained once per run and shared by the voting benchmarks (training RTrees takes minutes).
 const Forest& our_forest() {
-  static const Forest forest = ForestTrainer(thesis_parameters()).train(table(200000).x, table(200000).y).forest;
+  static const Forest forest =
+      ForestTrainer(thesis_parameters()).train(table(200000).x, table(200000).y).forest;
   return forest;
 }
 const cv::Ptr<cv::ml::RTrees>& their_forest() {
@@ -49,7 +53,12 @@ void BM_Train_handseg(benchmark::State& state) {
   state.counters["nodes"] = static_cast<double>(result.forest.node_count());
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
-BENCHMARK(BM_Train_handseg)->Arg(200000)->Arg(1000000)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_Train_handseg)
+    ->Arg(200000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 void BM_Train_OpenCvRTrees(benchmark::State& state) {
   const Table& t = table(static_cast<std::size_t>(state.range(0)));
@@ -58,11 +67,16 @@ void BM_Train_OpenCvRTrees(benchmark::State& state) {
   cv::Mat predicted;
   rtrees->predict(row_major(held_out().x), predicted);
   std::vector<std::uint8_t> skin(held_out().y.size());
-  for (std::size_t i = 0; i < skin.size(); ++i) skin[i] = predicted.at<float>(static_cast<int>(i)) > 0.5f;
+  for (std::size_t i = 0; i < skin.size(); ++i)
+    skin[i] = predicted.at<float>(static_cast<int>(i)) > 0.5f;
   state.counters["f1"] = f1_score(skin, held_out().y);
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
-BENCHMARK(BM_Train_OpenCvRTrees)->Arg(200000)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_Train_OpenCvRTrees)
+    ->Arg(200000)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 void BM_Votes307200_handseg(benchmark::State& state) {
   const Forest& forest = our_forest();
@@ -97,11 +111,14 @@ BENCHMARK(BM_Probabilities307200_handseg)->Unit(benchmark::kMillisecond)->UseRea
 void BM_LoadModel(benchmark::State& state) {
   Model model;
   std::vector<std::string> names;
-  for (std::size_t c = 0; c < our_forest().feature_count(); ++c) names.push_back("c" + std::to_string(c));
+  for (std::size_t c = 0; c < our_forest().feature_count(); ++c)
+    names.push_back("c" + std::to_string(c));
   model.features = FeatureSpace::tabular(names);
-  for (std::size_t c = 0; c < names.size(); ++c) model.selected.push_back(static_cast<std::uint16_t>(c));
+  for (std::size_t c = 0; c < names.size(); ++c)
+    model.selected.push_back(static_cast<std::uint16_t>(c));
   model.forest = our_forest();
-  const std::filesystem::path path = std::filesystem::temp_directory_path() / "handseg_benchmark_load.model";
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "handseg_benchmark_load.model";
   save_model(model, path);
   for (auto _ : state) benchmark::DoNotOptimize(load_model(path).forest.node_count());
   std::filesystem::remove(path);

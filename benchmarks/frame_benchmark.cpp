@@ -19,9 +19,9 @@ struct FrameSetup {
   Model model;
   FeatureMatrix x;  // the training points
   Labels y;
-  Frame frame;      // a frame of a scene the forest has not seen
+  Frame frame;             // a frame of a scene the forest has not seen
   cv::Mat frame_features;  // its valid-depth pixels x 229, row-major, for RTrees
-  cv::Rect roi;     // 0.2 m x 0.2 m around the hand
+  cv::Rect roi;            // 0.2 m x 0.2 m around the hand
 };
 
 // 6 sessions x 8 frames x (1000 + 1000) points = 96,000 training points.
@@ -36,21 +36,27 @@ const FrameSetup& setup() {
     std::vector<std::vector<float>> columns(all.size());
     PreparedFrame prepared;
     for (int session = 0; session < 6; ++session) {
-      const SyntheticSession generated = generate_session(SceneParameters(), 8, 100 + static_cast<std::uint64_t>(session));
+      const SyntheticSession generated =
+          generate_session(SceneParameters(), 8, 100 + static_cast<std::uint64_t>(session));
       for (std::size_t i = 0; i < generated.frames.size(); ++i) {
         const SyntheticFrame& f = generated.frames[i];
         features.prepare(f.frame, planes, prepared, 0);
-        const TrainingPoints points = draw_training_points(f.exact_mask, f.frame.depth, {}, session * 100 + i);
+        const TrainingPoints points =
+            draw_training_points(f.exact_mask, f.frame.depth, {}, session * 100 + i);
         std::vector<float> values(points.pixels.size() * all.size());
-        HandFeatures::extract(prepared, descriptors, points.pixels, values.data(), points.pixels.size());
+        HandFeatures::extract(prepared, descriptors, points.pixels, values.data(),
+                              points.pixels.size());
         for (std::size_t j = 0; j < all.size(); ++j)
-          columns[j].insert(columns[j].end(), values.begin() + static_cast<std::ptrdiff_t>(j * points.pixels.size()),
-                            values.begin() + static_cast<std::ptrdiff_t>((j + 1) * points.pixels.size()));
+          columns[j].insert(
+              columns[j].end(),
+              values.begin() + static_cast<std::ptrdiff_t>(j * points.pixels.size()),
+              values.begin() + static_cast<std::ptrdiff_t>((j + 1) * points.pixels.size()));
         s.y.insert(s.y.end(), points.labels.begin(), points.labels.end());
       }
     }
     s.x = FeatureMatrix(s.y.size(), all.size());
-    for (std::size_t j = 0; j < all.size(); ++j) std::copy(columns[j].begin(), columns[j].end(), s.x.column(j));
+    for (std::size_t j = 0; j < all.size(); ++j)
+      std::copy(columns[j].begin(), columns[j].end(), s.x.column(j));
     ForestParameters p;  // Tab. 3.6
     s.model.features = FeatureSpace::hand(features);
     s.model.selected = all;
@@ -75,7 +81,8 @@ const FrameSetup& setup() {
     s.frame_features.create(static_cast<int>(pixels.size()), static_cast<int>(all.size()), CV_32F);
     for (std::size_t j = 0; j < all.size(); ++j)
       for (std::size_t r = 0; r < pixels.size(); ++r)
-        s.frame_features.at<float>(static_cast<int>(r), static_cast<int>(j)) = values[j * pixels.size() + r];
+        s.frame_features.at<float>(static_cast<int>(r), static_cast<int>(j)) =
+            values[j * pixels.size() + r];
     std::size_t splits = 0, depth_splits = 0;
     for (const Tree& t : s.model.forest.trees())
       for (const TreeNode& n : t.nodes)
@@ -83,8 +90,11 @@ const FrameSetup& setup() {
           ++splits;
           depth_splits += features.uses_depth(n.feature);
         }
-    std::fprintf(stderr, "frame benchmarks: forest of %zu nodes (%.0f %% of splits on depth) from %zu points; %d valid pixels; RoI %dx%d\n",
-                 s.model.forest.node_count(), 100.0 * static_cast<double>(depth_splits) / static_cast<double>(splits),
+    std::fprintf(stderr,
+                 "frame benchmarks: forest of %zu nodes (%.0f %% of splits on depth) from %zu "
+                 "points; %d valid pixels; RoI %dx%d\n",
+                 s.model.forest.node_count(),
+                 100.0 * static_cast<double>(depth_splits) / static_cast<double>(splits),
                  s.y.size(), s.frame_features.rows, s.roi.width, s.roi.height);
     return s;
   }();
@@ -107,7 +117,8 @@ void BM_FramePlanes(benchmark::State& state) {
   const HandFeatures features = setup().model.features.hand_features();
   const PlaneMask planes = features.planes_needed(setup().model.selected);
   PreparedFrame prepared;
-  features.prepare(setup().frame, planes, prepared, 0);  // the first frame also makes the Gabor kernels' spectra
+  features.prepare(setup().frame, planes, prepared,
+                   0);  // the first frame also makes the Gabor kernels' spectra
   for (auto _ : state) features.prepare(setup().frame, planes, prepared, 0);
   state.counters["planes"] = static_cast<double>(planes.count());
 }
@@ -116,8 +127,11 @@ BENCHMARK(BM_FramePlanes)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_FrameVotes_handseg(benchmark::State& state) {
   setup();  // made once per run, outside the timing
   Segmenter::Workspace w;
-  segmenter().segment(setup().frame, w, {SegmentOutput::votes});  // the first frame also makes the Gabor kernels' spectra
-  for (auto _ : state) benchmark::DoNotOptimize(segmenter().segment(setup().frame, w, {SegmentOutput::votes}).data);
+  segmenter().segment(
+      setup().frame, w,
+      {SegmentOutput::votes});  // the first frame also makes the Gabor kernels' spectra
+  for (auto _ : state)
+    benchmark::DoNotOptimize(segmenter().segment(setup().frame, w, {SegmentOutput::votes}).data);
 }
 BENCHMARK(BM_FrameVotes_handseg)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -132,13 +146,18 @@ BENCHMARK(BM_FrameTraversal)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_FrameMaskEarlyExit_handseg(benchmark::State& state) {
   setup();  // made once per run, outside the timing
   Segmenter::Workspace w;
-  segmenter().segment(setup().frame, w, SegmentRequest().exactly());  // the first frame also makes the Gabor kernels' spectra
-  for (auto _ : state) benchmark::DoNotOptimize(segmenter().segment(setup().frame, w, SegmentRequest().exactly()).data);
+  segmenter().segment(
+      setup().frame, w,
+      SegmentRequest().exactly());  // the first frame also makes the Gabor kernels' spectra
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        segmenter().segment(setup().frame, w, SegmentRequest().exactly()).data);
 }
 BENCHMARK(BM_FrameMaskEarlyExit_handseg)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void BM_FrameMaskEarlyExit_OpenCvRTrees(benchmark::State& state) {  // RTrees has no early exit: its full vote
-  setup();  // made once per run, outside the timing
+void BM_FrameMaskEarlyExit_OpenCvRTrees(
+    benchmark::State& state) {  // RTrees has no early exit: its full vote
+  setup();                      // made once per run, outside the timing
   rtrees();
   cv::Mat predicted;
   for (auto _ : state) rtrees()->predict(setup().frame_features, predicted);
@@ -150,7 +169,8 @@ void BM_FramePrecomputedVotes(benchmark::State& state) {
   setup();  // made once per run, outside the timing
   const cv::Mat& m = setup().frame_features;
   std::vector<std::uint8_t> votes(static_cast<std::size_t>(m.rows));
-  for (auto _ : state) setup().model.forest.votes_of_rows(m.ptr<float>(0), votes.size(), votes.data());
+  for (auto _ : state)
+    setup().model.forest.votes_of_rows(m.ptr<float>(0), votes.size(), votes.data());
 }
 BENCHMARK(BM_FramePrecomputedVotes)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -196,15 +216,20 @@ void BM_FrameTraversalRoi(benchmark::State& state) {
   setup();  // made once per run, outside the timing
   Segmenter::Workspace w;
   segmenter().prepare(setup().frame, w);
-  for (auto _ : state) benchmark::DoNotOptimize(segmenter().prepared_votes(setup().frame, w, setup().roi).data);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(segmenter().prepared_votes(setup().frame, w, setup().roi).data);
 }
 BENCHMARK(BM_FrameTraversalRoi)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_FrameVotesRoi(benchmark::State& state) {
   setup();  // made once per run, outside the timing
   Segmenter::Workspace w;
-  segmenter().segment(setup().frame, w, {SegmentOutput::votes, setup().roi});  // the first frame also makes the Gabor kernels' spectra
-  for (auto _ : state) benchmark::DoNotOptimize(segmenter().segment(setup().frame, w, {SegmentOutput::votes, setup().roi}).data);
+  segmenter().segment(setup().frame, w,
+                      {SegmentOutput::votes,
+                       setup().roi});  // the first frame also makes the Gabor kernels' spectra
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        segmenter().segment(setup().frame, w, {SegmentOutput::votes, setup().roi}).data);
 }
 BENCHMARK(BM_FrameVotesRoi)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -212,7 +237,8 @@ void BM_FramePostFilter(benchmark::State& state) {
   setup();  // made once per run, outside the timing
   Segmenter::Workspace w;
   const cv::Mat votes = segmenter().segment(setup().frame, w, {SegmentOutput::votes});
-  for (auto _ : state) benchmark::DoNotOptimize(segmenter().post_filtered(setup().frame, w, votes).data);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(segmenter().post_filtered(setup().frame, w, votes).data);
 }
 BENCHMARK(BM_FramePostFilter)->Unit(benchmark::kMillisecond)->UseRealTime();
 

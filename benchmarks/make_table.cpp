@@ -10,11 +10,13 @@
 namespace {
 
 void write_npy_header(std::ofstream& out, const std::string& descr, const std::string& shape) {
-  std::string header = "{'descr': '" + descr + "', 'fortran_order': False, 'shape': " + shape + ", }";
+  std::string header =
+      "{'descr': '" + descr + "', 'fortran_order': False, 'shape': " + shape + ", }";
   while ((10 + header.size() + 1) % 64 != 0) header += ' ';
   header += '\n';
   out.write("\x93NUMPY\x01\x00", 8);
-  const char length[2] = {static_cast<char>(header.size() & 0xFF), static_cast<char>(header.size() >> 8)};
+  const char length[2] = {static_cast<char>(header.size() & 0xFF),
+                          static_cast<char>(header.size() >> 8)};
   out.write(length, 2);
   out << header;
 }
@@ -40,8 +42,10 @@ int main(int argc, char** argv) {
     row_major.resize(count * 229);
     for (std::size_t r = 0; r < count; ++r)
       for (std::size_t c = 0; c < 229; ++c) row_major[r * 229 + c] = t.x.column(c)[r];
-    features.write(reinterpret_cast<const char*>(row_major.data()), static_cast<std::streamsize>(row_major.size() * 4));
-    labels.write(reinterpret_cast<const char*>(t.y.data()), static_cast<std::streamsize>(t.y.size()));
+    features.write(reinterpret_cast<const char*>(row_major.data()),
+                   static_cast<std::streamsize>(row_major.size() * 4));
+    labels.write(reinterpret_cast<const char*>(t.y.data()),
+                 static_cast<std::streamsize>(t.y.size()));
   }
   return features && labels ? 0 : 1;
 }

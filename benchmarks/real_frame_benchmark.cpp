@@ -18,7 +18,8 @@
 namespace handseg::bench {
 namespace {
 
-const std::filesystem::path kFrame = std::filesystem::path(HANDSEG_SHARED_DATA) / "ntu" / "P04_G03_03";
+const std::filesystem::path kFrame =
+    std::filesystem::path(HANDSEG_SHARED_DATA) / "ntu" / "P04_G03_03";
 
 // The frame, or an empty one when the shared recordings are not there.
 const Frame& real_frame() {
@@ -39,7 +40,8 @@ const Segmenter& default_segmenter() {
 
 bool skip_without_frame(benchmark::State& state) {
   if (!real_frame().color.empty()) return false;
-  state.SkipWithError(("real recordings not found at " + kFrame.string() + "_color.jpg: skipped").c_str());
+  state.SkipWithError(
+      ("real recordings not found at " + kFrame.string() + "_color.jpg: skipped").c_str());
   return true;
 }
 
@@ -49,17 +51,24 @@ void time_request(benchmark::State& state, const SegmentRequest& request) {
   if (skip_without_frame(state)) return;
   Segmenter::Workspace w;
   default_segmenter().segment(real_frame(), w, request);  // the Gabor kernels' spectra, made once
-  for (auto _ : state) benchmark::DoNotOptimize(default_segmenter().segment(real_frame(), w, request));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(default_segmenter().segment(real_frame(), w, request));
   state.counters["nodes"] = static_cast<double>(default_segmenter().model().forest.node_count());
 }
 
-void BM_RealFrameVotes_DefaultModel(benchmark::State& state) { time_request(state, {SegmentOutput::votes}); }
+void BM_RealFrameVotes_DefaultModel(benchmark::State& state) {
+  time_request(state, {SegmentOutput::votes});
+}
 BENCHMARK(BM_RealFrameVotes_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void BM_RealFrameMask_DefaultModel(benchmark::State& state) { time_request(state, SegmentRequest().exactly()); }
+void BM_RealFrameMask_DefaultModel(benchmark::State& state) {
+  time_request(state, SegmentRequest().exactly());
+}
 BENCHMARK(BM_RealFrameMask_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void BM_RealFrameMaskCoarseToFine_DefaultModel(benchmark::State& state) { time_request(state, SegmentRequest()); }
+void BM_RealFrameMaskCoarseToFine_DefaultModel(benchmark::State& state) {
+  time_request(state, SegmentRequest());
+}
 BENCHMARK(BM_RealFrameMaskCoarseToFine_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Live tracking's step (§3.4): the thesis's 0.2 m RoI around the hand the default model finds
@@ -68,7 +77,8 @@ void time_roi(benchmark::State& state, SegmentRequest request) {
   if (skip_without_frame(state)) return;
   Segmenter::Workspace w;
   const Frame& frame = real_frame();
-  const cv::Mat labelled = default_segmenter().segment(frame, w) / 255 * 128;  // 128 = skin, as labels
+  const cv::Mat labelled =
+      default_segmenter().segment(frame, w) / 255 * 128;  // 128 = skin, as labels
   const auto roi = roi_from_mask(labelled, frame.depth, frame.intrinsics.fx);
   if (!roi) {
     state.SkipWithError("the default model finds no hand on the frame: no RoI");
@@ -80,11 +90,17 @@ void time_roi(benchmark::State& state, SegmentRequest request) {
   state.counters["roi_pixels"] = roi->rect.area();
 }
 
-void BM_RealFrameVotesRoi_DefaultModel(benchmark::State& state) { time_roi(state, {SegmentOutput::votes}); }
+void BM_RealFrameVotesRoi_DefaultModel(benchmark::State& state) {
+  time_roi(state, {SegmentOutput::votes});
+}
 BENCHMARK(BM_RealFrameVotesRoi_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void BM_RealFrameMaskCoarseToFineRoi_DefaultModel(benchmark::State& state) { time_roi(state, SegmentRequest()); }
-BENCHMARK(BM_RealFrameMaskCoarseToFineRoi_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_RealFrameMaskCoarseToFineRoi_DefaultModel(benchmark::State& state) {
+  time_roi(state, SegmentRequest());
+}
+BENCHMARK(BM_RealFrameMaskCoarseToFineRoi_DefaultModel)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The segmenter's stages on the real frame: the planes alone.
 void BM_RealFramePlanes_DefaultModel(benchmark::State& state) {
@@ -127,7 +143,7 @@ BENCHMARK(BM_RealFrameTraversalLockStep_DefaultModel)->Unit(benchmark::kMillisec
 // the default model's forest as a cv::ml::RTrees (rtrees_of_forest.hpp): the two forests are
 // the same trees, so the ratio is the traversal's alone, on a forest of real size.
 struct PrecomputedRealFrame {
-  cv::Mat rows;          // CV_32F, one row of the model's features per pixel of valid depth
+  cv::Mat rows;  // CV_32F, one row of the model's features per pixel of valid depth
   cv::Ptr<cv::ml::RTrees> rtrees;
   std::vector<std::uint8_t> votes;  // ours, for the agreement check
 };
@@ -143,7 +159,8 @@ const PrecomputedRealFrame& precomputed_real_frame() {
         if (is_valid_depth(frame.depth.at<std::uint16_t>(y, x))) pixels.emplace_back(x, y);
     PreparedFrame prepared;
     set.prepare(frame, set.planes_needed(model.selected), prepared);
-    cv::Mat columns(static_cast<int>(model.selected.size()), static_cast<int>(pixels.size()), CV_32F);
+    cv::Mat columns(static_cast<int>(model.selected.size()), static_cast<int>(pixels.size()),
+                    CV_32F);
     HandFeatures::extract(prepared,
                           depth_probes_for_camera(set.descriptors(model.selected), frame.intrinsics,
                                                   model.features.reference_focal_px, "frame"),
@@ -161,7 +178,9 @@ void BM_RealFramePrecomputed_handseg(benchmark::State& state) {
   if (skip_without_frame(state)) return;
   const PrecomputedRealFrame& p = precomputed_real_frame();
   std::vector<std::uint8_t> votes(static_cast<std::size_t>(p.rows.rows));
-  for (auto _ : state) default_segmenter().model().forest.votes_of_rows(p.rows.ptr<float>(0), votes.size(), votes.data());
+  for (auto _ : state)
+    default_segmenter().model().forest.votes_of_rows(p.rows.ptr<float>(0), votes.size(),
+                                                     votes.data());
   state.counters["pixels"] = p.rows.rows;
 }
 BENCHMARK(BM_RealFramePrecomputed_handseg)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -176,8 +195,10 @@ void BM_RealFramePrecomputed_OpenCvRTrees(benchmark::State& state) {
   std::size_t agreeing = 0;
   for (int i = 0; i < predicted.rows; ++i)
     agreeing += (predicted.at<float>(i) > 0.5f) == (p.votes[static_cast<std::size_t>(i)] > half);
-  state.counters["agreeing_percent"] = 100.0 * static_cast<double>(agreeing) / std::max(1, predicted.rows);
-  if (agreeing != static_cast<std::size_t>(predicted.rows)) state.SkipWithError("RTrees's forest is not ours: classes differ");
+  state.counters["agreeing_percent"] =
+      100.0 * static_cast<double>(agreeing) / std::max(1, predicted.rows);
+  if (agreeing != static_cast<std::size_t>(predicted.rows))
+    state.SkipWithError("RTrees's forest is not ours: classes differ");
 }
 BENCHMARK(BM_RealFramePrecomputed_OpenCvRTrees)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -23,10 +23,13 @@ inline cv::Ptr<cv::ml::RTrees> rtrees_of_forest(const Forest& forest) {
   line("   var_count: " + std::to_string(features));
   line("   ord_var_count: " + std::to_string(features));
   line("   cat_var_count: 1");
-  line("   training_params: { use_surrogates: 0, max_categories: 10, regression_accuracy: 0., max_depth: 64, "
-       "min_sample_count: 1, cross_validation_folds: 0, nactive_vars: 0 }");
+  line(
+      "   training_params: { use_surrogates: 0, max_categories: 10, regression_accuracy: 0., "
+      "max_depth: 64, "
+      "min_sample_count: 1, cross_validation_folds: 0, nactive_vars: 0 }");
   line("   global_var_idx: 1");
-  auto list = [&](const std::string& name, std::size_t n, const std::string& item, const std::string& last) {
+  auto list = [&](const std::string& name, std::size_t n, const std::string& item,
+                  const std::string& last) {
     std::string s = "   " + name + ": [ ";
     for (std::size_t i = 0; i < n; ++i) s += (item.empty() ? std::to_string(i) : item) + ", ";
     line(s + last + " ]");
@@ -48,12 +51,15 @@ inline cv::Ptr<cv::ml::RTrees> rtrees_of_forest(const Forest& forest) {
     for (std::size_t i = 0; i < tree.nodes.size(); ++i) {
       const TreeNode& n = tree.nodes[i];
       const int leaf_class = n.is_leaf() ? static_cast<int>(n.leaf_class()) : 0;
-      std::string node = "            - { depth: " + std::to_string(depth[i]) + ", value: " + std::to_string(leaf_class) +
+      std::string node = "            - { depth: " + std::to_string(depth[i]) +
+                         ", value: " + std::to_string(leaf_class) +
                          ".0, norm_class_idx: " + std::to_string(leaf_class);
       if (!n.is_leaf()) {
         depth[i + 1] = depth[n.right] = depth[i] + 1;
-        std::snprintf(number, sizeof number, "%.9e", static_cast<double>(n.threshold));  // exact for a float
-        node += ", splits: [ { var: " + std::to_string(n.feature) + ", quality: 1.0, le: " + number + " } ]";
+        std::snprintf(number, sizeof number, "%.9e",
+                      static_cast<double>(n.threshold));  // exact for a float
+        node += ", splits: [ { var: " + std::to_string(n.feature) +
+                ", quality: 1.0, le: " + number + " } ]";
       }
       line(node + " }");
     }

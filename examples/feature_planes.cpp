@@ -17,8 +17,9 @@ int main(int argc, char** argv) {
     const handseg::Frame frame = handseg::read_frame(argv[1], argv[2]);
     const handseg::HandFeatures features = handseg::make_hand_features();
     const std::vector<std::uint16_t> shown = {
-        features.index_of("hsv[0,0].h"), features.index_of("lab[0,0].a"), features.index_of("gabor.s1.o1.re"),
-        features.index_of("gabor.s3.o3.im"), features.index_of("depth.0"), features.index_of("depth.1")};
+        features.index_of("hsv[0,0].h"),     features.index_of("lab[0,0].a"),
+        features.index_of("gabor.s1.o1.re"), features.index_of("gabor.s3.o3.im"),
+        features.index_of("depth.0"),        features.index_of("depth.1")};
     handseg::PreparedFrame prepared;
     features.prepare(frame, features.planes_needed(shown), prepared);
     const std::filesystem::path out = argv[3];

@@ -37,7 +37,8 @@ class GaborEnergy : public handseg::Extractor {
   }
   handseg::PlaneMask inputs() const override {
     handseg::PlaneMask gabor;
-    for (std::size_t i = 0; i < handseg::GaborBank::kSize; ++i) gabor.set(handseg::plane::gabor + i);
+    for (std::size_t i = 0; i < handseg::GaborBank::kSize; ++i)
+      gabor.set(handseg::plane::gabor + i);
     return gabor;
   }
 
@@ -53,7 +54,8 @@ class GaborEnergy : public handseg::Extractor {
         for (int x = a.x; x < a.x + a.width; ++x) out[x] = 0.f;
         // Gabor plane of (scale, orientation, part) in the order of (3.17).
         for (int o = 0; o < orientations; ++o) {
-          const auto id = static_cast<std::uint16_t>(handseg::plane::gabor + 2 * (scale * orientations + o) + part);
+          const auto id = static_cast<std::uint16_t>(handseg::plane::gabor +
+                                                     2 * (scale * orientations + o) + part);
           const float* in = planes.input(id).ptr<float>(y);
           for (int x = a.x; x < a.x + a.width; ++x) out[x] += std::abs(in[x]);
         }
@@ -70,12 +72,15 @@ class ColorStatistics : public handseg::Extractor {
                            " is not in [1, 32]");
   }
   /// Reads its saved parameters: "half_size=H".
-  static std::shared_ptr<const handseg::Extractor> from_saved(std::uint32_t version, const std::string& parameters) {
+  static std::shared_ptr<const handseg::Extractor> from_saved(std::uint32_t version,
+                                                              const std::string& parameters) {
     if (version != 1)
-      throw handseg::Error("color_statistics version " + std::to_string(version) + " is not known (this program has 1)");
+      throw handseg::Error("color_statistics version " + std::to_string(version) +
+                           " is not known (this program has 1)");
     const std::string key = "half_size=";
     if (parameters.compare(0, key.size(), key) != 0)
-      throw handseg::Error("color_statistics: parameters '" + parameters + "' are not 'half_size=H'");
+      throw handseg::Error("color_statistics: parameters '" + parameters +
+                           "' are not 'half_size=H'");
     return std::make_shared<ColorStatistics>(std::stoi(parameters.substr(key.size())));
   }
 
@@ -101,7 +106,8 @@ class ColorStatistics : public handseg::Extractor {
     cv::integral(padded, sum, squares, CV_64F, CV_64F);
     const double n = (2.0 * h + 1) * (2.0 * h + 1);
     handseg::parallel_for(static_cast<std::size_t>(a.height), planes.threads(), [&](std::size_t r) {
-      const int y = static_cast<int>(r);  // a row of the area; (x, y) + (2h+1) is the patch's far corner
+      const int y =
+          static_cast<int>(r);  // a row of the area; (x, y) + (2h+1) is the patch's far corner
       const int s = 2 * h + 1;
       for (int c = 0; c < 3; ++c) {
         const int channel = 2 - c;  // BGR in the frame, R, G, B in the features
@@ -128,11 +134,13 @@ class ColorStatistics : public handseg::Extractor {
 /// A catalog with both, for loading models trained with them.
 inline handseg::ExtractorCatalog catalog() {
   handseg::ExtractorCatalog c;
-  c.add("gabor_energy", [](std::uint32_t version, const std::string&) -> std::shared_ptr<const handseg::Extractor> {
-    if (version != 1)
-      throw handseg::Error("gabor_energy version " + std::to_string(version) + " is not known (this program has 1)");
-    return std::make_shared<GaborEnergy>();
-  });
+  c.add("gabor_energy",
+        [](std::uint32_t version, const std::string&) -> std::shared_ptr<const handseg::Extractor> {
+          if (version != 1)
+            throw handseg::Error("gabor_energy version " + std::to_string(version) +
+                                 " is not known (this program has 1)");
+          return std::make_shared<GaborEnergy>();
+        });
   c.add("color_statistics", ColorStatistics::from_saved);
   return c;
 }

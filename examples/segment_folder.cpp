@@ -22,12 +22,14 @@ int main(int argc, char** argv) {
     for (const handseg::Session& session : handseg::open_dataset(argv[2]))
       for (const std::string& id : session.frames) {
         const handseg::Frame frame = session.read_frame(id);
-        const cv::Mat mask = segmenter.segment(frame, workspace);  // the model's threshold, coarse to fine
+        const cv::Mat mask =
+            segmenter.segment(frame, workspace);  // the model's threshold, coarse to fine
         handseg::write_image_atomically(out / (session.name + "_" + id + "_mask.png"), mask);
         skin_fraction += cv::countNonZero(mask) / static_cast<double>(mask.total());
         ++frames;
       }
-    std::printf("segmented %zu frames; on average %.1f %% of a frame is hand\n", frames, 100 * skin_fraction / frames);
+    std::printf("segmented %zu frames; on average %.1f %% of a frame is hand\n", frames,
+                100 * skin_fraction / frames);
     return frames > 0 ? 0 : 1;
   } catch (const handseg::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

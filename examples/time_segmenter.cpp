@@ -18,22 +18,27 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const handseg::Frame frame = handseg::read_frame(argv[1], argv[2], handseg::Intrinsics::with_focal_length(std::atof(argv[3])));
+    const handseg::Frame frame = handseg::read_frame(
+        argv[1], argv[2], handseg::Intrinsics::with_focal_length(std::atof(argv[3])));
     const int runs = argc > 4 ? std::max(1, std::atoi(argv[4])) : 10;
     const handseg::Segmenter segmenter(handseg::load_default_model());
     handseg::Segmenter::Workspace workspace;
-    segmenter.segment(frame, workspace, {handseg::SegmentOutput::votes});  // the first frame also makes the Gabor kernels' spectra
+    segmenter.segment(
+        frame, workspace,
+        {handseg::SegmentOutput::votes});  // the first frame also makes the Gabor kernels' spectra
     std::vector<double> ms;
     int skin = 0;
     for (int i = 0; i < runs; ++i) {
       const auto start = std::chrono::steady_clock::now();
       const cv::Mat votes = segmenter.segment(frame, workspace, {handseg::SegmentOutput::votes});
-      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+      ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+              .count());
       skin = cv::countNonZero(votes > segmenter.chosen_threshold());
     }
     std::sort(ms.begin(), ms.end());
-    std::printf("votes of a %dx%d frame: median %.1f ms over %d runs (%d hand pixels)\n", frame.cols(), frame.rows(),
-                ms[ms.size() / 2], runs, skin);
+    std::printf("votes of a %dx%d frame: median %.1f ms over %d runs (%d hand pixels)\n",
+                frame.cols(), frame.rows(), ms[ms.size() / 2], runs, skin);
     return 0;
   } catch (const handseg::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -17,13 +17,17 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace fs = std::filesystem;
   static const fs::path session = [] {
-    const fs::path s = fs::temp_directory_path() / ("handseg_camera_fuzzer_" + std::to_string(getpid()));
+    const fs::path s =
+        fs::temp_directory_path() / ("handseg_camera_fuzzer_" + std::to_string(getpid()));
     fs::create_directories(s / "frames");
-    cv::imwrite((s / "frames" / "000000_color.png").string(), cv::Mat(4, 4, CV_8UC3, cv::Scalar(1, 2, 3)));
-    cv::imwrite((s / "frames" / "000000_depth.png").string(), cv::Mat(4, 4, CV_16U, cv::Scalar(800)));
+    cv::imwrite((s / "frames" / "000000_color.png").string(),
+                cv::Mat(4, 4, CV_8UC3, cv::Scalar(1, 2, 3)));
+    cv::imwrite((s / "frames" / "000000_depth.png").string(),
+                cv::Mat(4, 4, CV_16U, cv::Scalar(800)));
     return s;
   }();
-  std::ofstream(session / "camera.yml", std::ios::binary).write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  std::ofstream(session / "camera.yml", std::ios::binary)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   try {
     const handseg::Session s = handseg::open_session(session);
     (void)s.read_frame(s.frames.at(0));

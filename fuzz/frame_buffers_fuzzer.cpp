@@ -20,7 +20,8 @@ struct Bytes {
   std::uint16_t next16() { return static_cast<std::uint16_t>(next() | next() << 8); }
 };
 
-// A buffer of `bytes`, `offset` bytes into its allocation (misaligned pointers), filled from the input.
+// A buffer of `bytes`, `offset` bytes into its allocation (misaligned pointers), filled from the
+// input.
 struct Buffer {
   std::vector<std::uint8_t> storage;
   const std::uint8_t* data = nullptr;
@@ -42,7 +43,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   c.width = width;
   c.height = height;
   c.format = static_cast<ColorFormat>(formats % 4);
-  const std::size_t channels = c.format == ColorFormat::Bgr8 || c.format == ColorFormat::Rgb8 ? 3 : 4;
+  const std::size_t channels =
+      c.format == ColorFormat::Bgr8 || c.format == ColorFormat::Rgb8 ? 3 : 4;
   DepthBuffer d;
   d.width = depth_width;
   d.height = height;
@@ -64,12 +66,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::size_t s = stride == 0 ? row : stride;
     return rows > 0 ? s * static_cast<std::size_t>(rows - 1) + row : 0;
   };
-  const std::size_t color_needed = needed(c.stride_bytes, static_cast<std::size_t>(width) * channels, height);
-  const std::size_t depth_needed = needed(d.stride_bytes, static_cast<std::size_t>(depth_width) * depth_bytes, height);
+  const std::size_t color_needed =
+      needed(c.stride_bytes, static_cast<std::size_t>(width) * channels, height);
+  const std::size_t depth_needed =
+      needed(d.stride_bytes, static_cast<std::size_t>(depth_width) * depth_bytes, height);
   // Declared sizes: none, exact, or short (which must be refused, never read past).
   const std::uint8_t sizes = in.next();
-  const std::size_t color_bytes = sizes % 3 == 2 && color_needed > 0 ? color_needed - 1 - in.next() % color_needed : color_needed;
-  const std::size_t depth_bytes_given = (sizes >> 2) % 3 == 2 && depth_needed > 0 ? depth_needed - 1 - in.next() % depth_needed : depth_needed;
+  const std::size_t color_bytes = sizes % 3 == 2 && color_needed > 0
+                                      ? color_needed - 1 - in.next() % color_needed
+                                      : color_needed;
+  const std::size_t depth_bytes_given = (sizes >> 2) % 3 == 2 && depth_needed > 0
+                                            ? depth_needed - 1 - in.next() % depth_needed
+                                            : depth_needed;
   c.size_bytes = sizes % 3 == 0 ? 0 : color_bytes;
   d.size_bytes = (sizes >> 2) % 3 == 0 ? 0 : depth_bytes_given;
   Buffer color_buffer(c.size_bytes == 0 ? color_needed : c.size_bytes, in.next() % 4, in);
@@ -80,8 +88,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   k.fx = k.fy = in.next16() / 16.0;
   try {
     const Frame frame = frame_from_buffers(c, d, k, "fuzzed buffers");
-    if (frame.color.type() != CV_8UC3 || frame.depth.type() != CV_16UC1 || frame.color.size() != frame.depth.size() ||
-        frame.cols() != width || frame.rows() != height)
+    if (frame.color.type() != CV_8UC3 || frame.depth.type() != CV_16UC1 ||
+        frame.color.size() != frame.depth.size() || frame.cols() != width || frame.rows() != height)
       __builtin_trap();  // a frame that breaks the function's promise
   } catch (const Error&) {
   }

@@ -25,7 +25,8 @@ class Brightness : public handseg::Extractor {
   void prepare(const handseg::ExtractorPlanes& planes) const override {
     const cv::Rect a = planes.area();
     for (int y = a.y; y < a.br().y; ++y)
-      for (int x = a.x; x < a.br().x; ++x) planes.output(0).at<float>(y, x) = planes.frame().color.at<cv::Vec3b>(y, x)[1] / 255.f;
+      for (int x = a.x; x < a.br().x; ++x)
+        planes.output(0).at<float>(y, x) = planes.frame().color.at<cv::Vec3b>(y, x)[1] / 255.f;
   }
 };
 
@@ -33,7 +34,8 @@ const handseg::ExtractorCatalog& catalog() {
   static const handseg::ExtractorCatalog c = [] {
     handseg::ExtractorCatalog made;
     made.add("brightness", [](std::uint32_t version, const std::string& parameters) {
-      if (version != 1 || !parameters.empty()) throw handseg::Error("brightness: only version 1 without parameters");
+      if (version != 1 || !parameters.empty())
+        throw handseg::Error("brightness: only version 1 without parameters");
       return std::make_shared<Brightness>();
     });
     made.keep_unknown();
@@ -47,12 +49,14 @@ const handseg::ExtractorCatalog& catalog() {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   handseg::Model model;
   try {
-    model = handseg::deserialize_model(std::string(reinterpret_cast<const char*>(data), size), "fuzz.model", catalog());
+    model = handseg::deserialize_model(std::string(reinterpret_cast<const char*>(data), size),
+                                       "fuzz.model", catalog());
   } catch (const handseg::Error&) {
     return 0;  // refused with a message: what should happen to most inputs
   }
   (void)handseg::describe_model(model);
-  if (model.features.kind != handseg::FeatureSpace::Kind::Hand || model.forest.tree_count() == 0) return 0;
+  if (model.features.kind != handseg::FeatureSpace::Kind::Hand || model.forest.tree_count() == 0)
+    return 0;
   handseg::Frame frame;
   frame.color = cv::Mat(24, 32, CV_8UC3, cv::Scalar(90, 120, 200));
   frame.depth = cv::Mat(24, 32, CV_16U, cv::Scalar(800));

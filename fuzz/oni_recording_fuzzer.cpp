@@ -14,8 +14,10 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / ("handseg_oni_fuzzer_" + std::to_string(getpid()) + ".oni");
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+      std::filesystem::temp_directory_path() /
+      ("handseg_oni_fuzzer_" + std::to_string(getpid()) + ".oni");
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   try {
     (void)handseg::read_oni_recording_info(path);
   } catch (const handseg::Error&) {

@@ -24,7 +24,8 @@ const std::string& scratch_file(const char* extension) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   for (const char* extension : {".npy", ".csv"}) {
     const std::string& path = scratch_file(extension);
-    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+    std::ofstream(path, std::ios::binary)
+        .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
     try {
       if (std::string(extension) == ".npy") {
         (void)handseg::cli::read_npy(path);

@@ -9,7 +9,7 @@ export DEBIAN_FRONTEND=noninteractive
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 core=(ca-certificates cmake ninja-build g++ make pkg-config libopencv-dev libeigen3-dev libfftw3-dev)
-all=(clang libclang-rt-14-dev libgtest-dev libgmock-dev libbenchmark-dev
+all=(clang clang-format libclang-rt-14-dev libgtest-dev libgmock-dev libbenchmark-dev
      libopenni2-dev libfreenect-dev libfreenect-bin
      pybind11-dev python3-dev python3-numpy python3-opencv python3-pytest python3-sklearn python3-pandas
      ros-core-dev libroscpp-dev libsensor-msgs-dev libmessage-filters-dev libnodeletlib-dev libnodeletlib-tools)

@@ -9,6 +9,9 @@ jobs=$(nproc)
 
 bash scripts/install-dependencies.sh
 
+echo "== Formatting (clang-format, .clang-format) =="
+bash scripts/check-format.sh
+
 echo "== Release build (warnings are errors) =="
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DHANDSEG_WARNINGS_AS_ERRORS=ON -DHANDSEG_WITH_OPENNI2=ON \
   -DHANDSEG_WITH_FFTW=ON -DHANDSEG_WITH_PYTHON=ON -DHANDSEG_WITH_FREENECT=ON -DHANDSEG_WITH_ROS=ON -DCMAKE_INSTALL_PREFIX="$root/build/install" >/dev/null

@@ -37,7 +37,8 @@ struct PyHandTracker {
 
 class PySegmenter {
  public:
-  PySegmenter(Model model, int threads) : segmenter_(std::make_shared<const Segmenter>(std::move(model), threads)) {}
+  PySegmenter(Model model, int threads)
+      : segmenter_(std::make_shared<const Segmenter>(std::move(model), threads)) {}
 
   const Segmenter& segmenter() const { return *segmenter_; }
   std::shared_ptr<const Segmenter> shared() const { return segmenter_; }
@@ -77,8 +78,9 @@ using Roi = std::optional<std::tuple<int, int, int, int>>;
 // color is read once per pixel and needs no copy.
 Frame frame_to_segment(const PyFrame& f, const Segmenter& segmenter) {
   if (segmenter.model().uses_depth() && !f.frame.intrinsics.has_focal_length())
-    throw Error("frame: the camera's focal length is unknown, and the model's depth features need it: give "
-                "handseg.Frame(color, depth, fx=...) the color camera's focal length in pixels");
+    throw Error(
+        "frame: the camera's focal length is unknown, and the model's depth features need it: give "
+        "handseg.Frame(color, depth, fx=...) the color camera's focal length in pixels");
   Frame frame = f.frame;
   if (!f.depth_owner.is_none()) frame.depth = f.frame.depth.clone();
   return frame;
@@ -87,7 +89,8 @@ Frame frame_to_segment(const PyFrame& f, const Segmenter& segmenter) {
 // A model file's path or an installed model's name; nothing: the default model.
 Model load_named_model(const std::optional<std::string>& path) {
   if (!path) return load_default_model();
-  return load_model(is_installed_model_name(*path) ? installed_model_path(*path) : std::filesystem::path(*path));
+  return load_model(is_installed_model_name(*path) ? installed_model_path(*path)
+                                                   : std::filesystem::path(*path));
 }
 
 // What Python code passes where a model is meant: a Model, a path (str or os.PathLike) or an
@@ -104,13 +107,16 @@ Model model_argument(const py::object& model) {
   throw Error("model must be a handseg.Model, a model file's path or an installed model's name (" +
               [] {
                 std::string names;
-                for (const auto& n : installed_model_names()) names += (names.empty() ? "'" : ", '") + n + "'";
+                for (const auto& n : installed_model_names())
+                  names += (names.empty() ? "'" : ", '") + n + "'";
                 return names;
-              }() + "); got " + std::string(py::str(py::type::of(model).attr("__name__"))));
+              }() +
+              "); got " + std::string(py::str(py::type::of(model).attr("__name__"))));
 }
 
-py::array_t<float> feature_values(const Model& model, const PyFrame& f,
-                                  py::array_t<long long, py::array::c_style | py::array::forcecast> pixels) {
+py::array_t<float> feature_values(
+    const Model& model, const PyFrame& f,
+    py::array_t<long long, py::array::c_style | py::array::forcecast> pixels) {
   if (pixels.ndim() != 2 || pixels.shape(1) != 2)
     throw Error("pixels must be an N x 2 array of (x, y) pixel coordinates");
   const HandFeatures set = model.features.hand_features();
@@ -129,113 +135,171 @@ py::array_t<float> feature_values(const Model& model, const PyFrame& f,
     set.prepare(f.frame, set.planes_needed(model.selected), prepared, 0, "frame");
     auto descriptors = set.descriptors(model.selected);
     if (model.uses_depth())
-      descriptors = depth_probes_for_camera(descriptors, f.frame.intrinsics, model.features.reference_focal_px, "frame");
+      descriptors = depth_probes_for_camera(descriptors, f.frame.intrinsics,
+                                            model.features.reference_focal_px, "frame");
     HandFeatures::extract(prepared, descriptors, points, values.data(), points.size());
   }
   // Column-major from the library to the N x F rows numpy users expect.
-  py::array_t<float> out({static_cast<py::ssize_t>(points.size()), static_cast<py::ssize_t>(model.selected.size())});
+  py::array_t<float> out(
+      {static_cast<py::ssize_t>(points.size()), static_cast<py::ssize_t>(model.selected.size())});
   auto o = out.mutable_unchecked<2>();
   for (std::size_t j = 0; j < model.selected.size(); ++j)
-    for (std::size_t p = 0; p < points.size(); ++p) o(static_cast<py::ssize_t>(p), static_cast<py::ssize_t>(j)) = values[j * points.size() + p];
+    for (std::size_t p = 0; p < points.size(); ++p)
+      o(static_cast<py::ssize_t>(p), static_cast<py::ssize_t>(j)) = values[j * points.size() + p];
   return out;
 }
 
 }  // namespace
 
 void bind_models(py::module_& m) {
-  py::class_<Model>(m, "Model", "A trained model: its features, forest, chosen thresholds and importance.")
-      .def_property_readonly("kind", [](const Model& model) {
-        return model.features.kind == FeatureSpace::Kind::Hand ? "hand" : "tabular";
-      }, "'hand' for a model of RGB-D frames, 'tabular' for one trained on a table")
-      .def_property_readonly("threshold", [](const Model& model) -> py::object {
-        return model.skin_threshold < 0 ? py::object(py::none()) : py::int_(model.skin_threshold);
-      }, "the chosen threshold: votes > threshold is skin (None when not chosen)")
-      .def_property_readonly("filtered_threshold", [](const Model& model) -> py::object {
-        return model.filtered_skin_threshold < 0 ? py::object(py::none()) : py::int_(model.filtered_skin_threshold);
-      }, "the chosen threshold after the post-filter (None when not chosen)")
+  py::class_<Model>(m, "Model",
+                    "A trained model: its features, forest, chosen thresholds and importance.")
+      .def_property_readonly(
+          "kind",
+          [](const Model& model) {
+            return model.features.kind == FeatureSpace::Kind::Hand ? "hand" : "tabular";
+          },
+          "'hand' for a model of RGB-D frames, 'tabular' for one trained on a table")
+      .def_property_readonly(
+          "threshold",
+          [](const Model& model) -> py::object {
+            return model.skin_threshold < 0 ? py::object(py::none())
+                                            : py::int_(model.skin_threshold);
+          },
+          "the chosen threshold: votes > threshold is skin (None when not chosen)")
+      .def_property_readonly(
+          "filtered_threshold",
+          [](const Model& model) -> py::object {
+            return model.filtered_skin_threshold < 0 ? py::object(py::none())
+                                                     : py::int_(model.filtered_skin_threshold);
+          },
+          "the chosen threshold after the post-filter (None when not chosen)")
       .def_property_readonly("trees", [](const Model& model) { return model.forest.tree_count(); })
       .def_property_readonly("nodes", [](const Model& model) { return model.forest.node_count(); })
       .def_property_readonly("uses_depth", &Model::uses_depth)
-      .def_property_readonly("oob_accuracy", [](const Model& model) { return model.training.oob_accuracy; },
-                             "the out-of-bag accuracy of the majority vote, measured in training")
-      .def_property_readonly("feature_names", [](const Model& model) {
-        std::vector<std::string> names;
-        for (auto i : model.selected) names.push_back(model.features.name(i));
-        return names;
-      }, "the name of each forest column, in order")
-      .def_property_readonly("importance", [](const Model& model) -> py::object {
-        if (model.importance.empty()) return py::none();
-        return py::array_t<double>(static_cast<py::ssize_t>(model.importance.normalized.size()),
-                                   model.importance.normalized.data());
-      }, "the out-of-bag permutation importance (2.20) per forest column, or None")
+      .def_property_readonly(
+          "oob_accuracy", [](const Model& model) { return model.training.oob_accuracy; },
+          "the out-of-bag accuracy of the majority vote, measured in training")
+      .def_property_readonly(
+          "feature_names",
+          [](const Model& model) {
+            std::vector<std::string> names;
+            for (auto i : model.selected) names.push_back(model.features.name(i));
+            return names;
+          },
+          "the name of each forest column, in order")
+      .def_property_readonly(
+          "importance",
+          [](const Model& model) -> py::object {
+            if (model.importance.empty()) return py::none();
+            return py::array_t<double>(static_cast<py::ssize_t>(model.importance.normalized.size()),
+                                       model.importance.normalized.data());
+          },
+          "the out-of-bag permutation importance (2.20) per forest column, or None")
       .def("to_bytes", [](const Model& model) { return py::bytes(serialize_model(model)); })
-      .def_static("from_bytes", [](py::bytes b) { return deserialize_model(std::string(b), "bytes"); })
-      .def("save", [](const Model& model, const std::string& path) { save_model(model, path); }, py::arg("path"),
-           "writes the model file (to a temporary name, then renamed)")
+      .def_static("from_bytes",
+                  [](py::bytes b) { return deserialize_model(std::string(b), "bytes"); })
+      .def(
+          "save", [](const Model& model, const std::string& path) { save_model(model, path); },
+          py::arg("path"), "writes the model file (to a temporary name, then renamed)")
       .def("describe", [](const Model& model) { return describe_model(model); })
       .def("feature_values", &feature_values, py::arg("frame"), py::arg("pixels"),
            "the values of the forest's columns at pixels (N x 2 of x, y): N x F float32")
       .def(py::pickle([](const Model& model) { return py::bytes(serialize_model(model)); },
                       [](py::bytes b) { return deserialize_model(std::string(b), "pickle"); }));
 
-  m.def("load_model", [](std::optional<std::string> path) {
-    py::gil_scoped_release release;
-    return load_named_model(path);
-  }, py::arg("path") = py::none(),
-     "loads a model file, or an installed model by name ('default', 'realtime'); without one, the default model");
-  m.def("installed_model_names", &installed_model_names, "the names load_model() takes besides files");
-  m.def("default_model_path", []() { return default_model_path().string(); },
-        "where the default model is (HANDSEG_DEFAULT_MODEL, the installed one, the source tree's)");
+  m.def(
+      "load_model",
+      [](std::optional<std::string> path) {
+        py::gil_scoped_release release;
+        return load_named_model(path);
+      },
+      py::arg("path") = py::none(),
+      "loads a model file, or an installed model by name ('default', 'realtime'); without one, the "
+      "default model");
+  m.def("installed_model_names", &installed_model_names,
+        "the names load_model() takes besides files");
+  m.def(
+      "default_model_path", []() { return default_model_path().string(); },
+      "where the default model is (HANDSEG_DEFAULT_MODEL, the installed one, the source tree's)");
 
   py::class_<PySegmenter>(m, "Segmenter", R"doc(
 Segments frames with a model. Segmenter(model=None, threads=0): model is a handseg.Model, a model
 file's path or an installed model's name ('default', 'realtime'); without one, the default model;
 threads=0 uses every core. Calls release the GIL and may come from several threads.)doc")
       .def(py::init([](const py::object& model, int threads) {
-        return std::make_unique<PySegmenter>(model_argument(model), threads);
-      }), py::arg("model") = py::none(), py::arg("threads") = 0)
-      .def("warm_up", [](PySegmenter& s, int width, int height) {
-        s.with_workspace([&](Segmenter::Workspace& w) {
-          s.segmenter().warm_up(w, cv::Size(width, height));
-          return cv::Mat();
-        });
-      }, py::arg("width"), py::arg("height"),
-         "does the one-off work of a first frame of that size now (about three frames' time), so the first real one is fast")
+             return std::make_unique<PySegmenter>(model_argument(model), threads);
+           }),
+           py::arg("model") = py::none(), py::arg("threads") = 0)
+      .def(
+          "warm_up",
+          [](PySegmenter& s, int width, int height) {
+            s.with_workspace([&](Segmenter::Workspace& w) {
+              s.segmenter().warm_up(w, cv::Size(width, height));
+              return cv::Mat();
+            });
+          },
+          py::arg("width"), py::arg("height"),
+          "does the one-off work of a first frame of that size now (about three frames' time), so "
+          "the first real one is fast")
       .def_property_readonly("trees", [](const PySegmenter& s) { return s.segmenter().trees(); })
       .def_property_readonly("model", [](const PySegmenter& s) { return s.segmenter().model(); })
-      .def("votes", [](PySegmenter& s, const PyFrame& f, const Roi& roi) {
-        const Frame frame = frame_to_segment(f, s.segmenter());
-        return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) {
-          return s.segmenter().segment(frame, w, {SegmentOutput::votes, roi_of(roi)});
-        }));
-      }, py::arg("frame"), py::arg("roi") = py::none(),
-           "votes per pixel (H x W uint8, 0..trees); roi=(x, y, w, h) segments only that rectangle")
-      .def("mask", [](PySegmenter& s, const PyFrame& f, std::optional<int> threshold, const Roi& roi, bool exact) {
-        const Frame frame = frame_to_segment(f, s.segmenter());
-        SegmentRequest request(SegmentOutput::mask, roi_of(roi));
-        request.threshold = threshold;
-        request.exact = exact;
-        return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) { return s.segmenter().segment(frame, w, request); }));
-      }, py::arg("frame"), py::arg("threshold") = py::none(), py::arg("roi") = py::none(), py::arg("exact") = false,
-           "255 where the hand is, else 0 (H x W uint8), at threshold (default: the model's chosen one); by the "
-           "coarse-to-fine path, or with exact=True the mask of votes > threshold exactly")
-      .def("probabilities", [](PySegmenter& s, const PyFrame& f, const Roi& roi) {
-        const Frame frame = frame_to_segment(f, s.segmenter());
-        return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) {
-          return s.segmenter().segment(frame, w, {SegmentOutput::probability, roi_of(roi)});
-        }));
-      }, py::arg("frame"), py::arg("roi") = py::none(), "votes / trees (H x W float32)")
-      .def("filtered", [](PySegmenter& s, const PyFrame& f, py::array_t<std::uint8_t, py::array::c_style> votes) {
-        if (votes.ndim() != 2 || votes.shape(0) != f.frame.rows() || votes.shape(1) != f.frame.cols())
-          throw Error("votes must be the frame's H x W uint8 votes");
-        const cv::Mat v(f.frame.rows(), f.frame.cols(), CV_8U, const_cast<std::uint8_t*>(votes.data()));
-        double most = 0;
-        cv::minMaxLoc(v, nullptr, &most);
-        if (most > s.segmenter().trees())
-          throw Error("votes reach " + std::to_string(static_cast<int>(most)) + ", more than the model's " +
-                      std::to_string(s.segmenter().trees()) + " trees: they are not this segmenter's votes");
-        return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) { return s.segmenter().post_filtered(f.frame, w, v); }));
-      }, py::arg("frame"), py::arg("votes"), "the post-filtered votes (§4.4; compare with model.filtered_threshold)");
+      .def(
+          "votes",
+          [](PySegmenter& s, const PyFrame& f, const Roi& roi) {
+            const Frame frame = frame_to_segment(f, s.segmenter());
+            return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) {
+              return s.segmenter().segment(frame, w, {SegmentOutput::votes, roi_of(roi)});
+            }));
+          },
+          py::arg("frame"), py::arg("roi") = py::none(),
+          "votes per pixel (H x W uint8, 0..trees); roi=(x, y, w, h) segments only that rectangle")
+      .def(
+          "mask",
+          [](PySegmenter& s, const PyFrame& f, std::optional<int> threshold, const Roi& roi,
+             bool exact) {
+            const Frame frame = frame_to_segment(f, s.segmenter());
+            SegmentRequest request(SegmentOutput::mask, roi_of(roi));
+            request.threshold = threshold;
+            request.exact = exact;
+            return to_numpy(s.with_workspace(
+                [&](Segmenter::Workspace& w) { return s.segmenter().segment(frame, w, request); }));
+          },
+          py::arg("frame"), py::arg("threshold") = py::none(), py::arg("roi") = py::none(),
+          py::arg("exact") = false,
+          "255 where the hand is, else 0 (H x W uint8), at threshold (default: the model's chosen "
+          "one); by the "
+          "coarse-to-fine path, or with exact=True the mask of votes > threshold exactly")
+      .def(
+          "probabilities",
+          [](PySegmenter& s, const PyFrame& f, const Roi& roi) {
+            const Frame frame = frame_to_segment(f, s.segmenter());
+            return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) {
+              return s.segmenter().segment(frame, w, {SegmentOutput::probability, roi_of(roi)});
+            }));
+          },
+          py::arg("frame"), py::arg("roi") = py::none(), "votes / trees (H x W float32)")
+      .def(
+          "filtered",
+          [](PySegmenter& s, const PyFrame& f,
+             py::array_t<std::uint8_t, py::array::c_style> votes) {
+            if (votes.ndim() != 2 || votes.shape(0) != f.frame.rows() ||
+                votes.shape(1) != f.frame.cols())
+              throw Error("votes must be the frame's H x W uint8 votes");
+            const cv::Mat v(f.frame.rows(), f.frame.cols(), CV_8U,
+                            const_cast<std::uint8_t*>(votes.data()));
+            double most = 0;
+            cv::minMaxLoc(v, nullptr, &most);
+            if (most > s.segmenter().trees())
+              throw Error("votes reach " + std::to_string(static_cast<int>(most)) +
+                          ", more than the model's " + std::to_string(s.segmenter().trees()) +
+                          " trees: they are not this segmenter's votes");
+            return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) {
+              return s.segmenter().post_filtered(f.frame, w, v);
+            }));
+          },
+          py::arg("frame"), py::arg("votes"),
+          "the post-filtered votes (§4.4; compare with model.filtered_threshold)");
 
   py::class_<PyHandTracker>(m, "HandTracker", R"doc(
 Segments a stream of frames as `handseg live` and the ROS node do: each frame inside the RoI of
@@ -251,53 +315,68 @@ is at least min_hand_cm2; valid_depth the share of the area with depth, depth_mi
 that is under a half (too close to the camera, sunlight: a depth model sees no hand there).
 With votes=False, votes is None and the mask is found coarse to fine (faster; Segmenter.mask), or
 with exact=True by every pixel's early exit (the mask of the votes).)doc")
-      .def(py::init([](const PySegmenter& s, std::optional<int> threshold, bool post_filter, bool track_roi,
-                       int full_every, bool votes, int lost_after, double min_hand_cm2, bool exact) {
-        HandTrackerOptions o;
-        o.threshold = threshold.value_or(-1);
-        o.post_filter = post_filter;
-        o.track_roi = track_roi;
-        o.full_every = full_every;
-        o.votes = votes;
-        o.lost_after = lost_after;
-        o.min_hand_cm2 = min_hand_cm2;
-        o.exact = exact;
-        return std::make_unique<PyHandTracker>(s.shared(), o);
-      }), py::arg("segmenter"), py::arg("threshold") = py::none(), py::arg("post_filter") = false,
+      .def(py::init([](const PySegmenter& s, std::optional<int> threshold, bool post_filter,
+                       bool track_roi, int full_every, bool votes, int lost_after,
+                       double min_hand_cm2, bool exact) {
+             HandTrackerOptions o;
+             o.threshold = threshold.value_or(-1);
+             o.post_filter = post_filter;
+             o.track_roi = track_roi;
+             o.full_every = full_every;
+             o.votes = votes;
+             o.lost_after = lost_after;
+             o.min_hand_cm2 = min_hand_cm2;
+             o.exact = exact;
+             return std::make_unique<PyHandTracker>(s.shared(), o);
+           }),
+           py::arg("segmenter"), py::arg("threshold") = py::none(), py::arg("post_filter") = false,
            py::arg("track_roi") = true, py::arg("full_every") = 15, py::arg("votes") = true,
            py::arg("lost_after") = 1, py::arg("min_hand_cm2") = 15.0, py::arg("exact") = false)
       .def_property_readonly("threshold", [](PyHandTracker& t) { return t.tracker.threshold(); })
-      .def("warm_up", [](PyHandTracker& t, int width, int height) {
-        py::gil_scoped_release release;
-        const std::lock_guard<std::mutex> lock(t.mutex);
-        t.tracker.warm_up(cv::Size(width, height));
-      }, py::arg("width"), py::arg("height"),
-         "does the one-off work of the stream's first frame of that size now, so that it is as fast as the next")
-      .def("reset", [](PyHandTracker& t) {
-        py::gil_scoped_release release;
-        const std::lock_guard<std::mutex> lock(t.mutex);
-        t.tracker.reset();
-      }, "forget the previous frame: the next is segmented whole")
-      .def("track", [](PyHandTracker& t, const PyFrame& f) {
-        TrackedFrame r;
-        const Frame frame = frame_to_segment(f, t.tracker.segmenter());
-        {
-          py::gil_scoped_release release;
-          const std::lock_guard<std::mutex> lock(t.mutex);  // one stream: calls from two threads take turns
-          r = t.tracker.track(frame);
-        }
-        auto rect = [](const cv::Rect& x) { return py::make_tuple(x.x, x.y, x.width, x.height); };
-        py::dict out;
-        out["votes"] = r.votes.empty() ? py::object(py::none()) : py::object(to_numpy(r.votes));
-        out["mask"] = to_numpy(r.mask);
-        out["area"] = r.area ? py::object(rect(*r.area)) : py::object(py::none());
-        out["hand"] = r.hand ? py::object(rect(r.hand->rect)) : py::object(py::none());
-        out["hand_cm2"] = r.hand_cm2;
-        out["confident"] = r.confident;
-        out["valid_depth"] = r.valid_depth;
-        out["depth_missing"] = r.depth_missing;
-        return out;
-      }, py::arg("frame"));
+      .def(
+          "warm_up",
+          [](PyHandTracker& t, int width, int height) {
+            py::gil_scoped_release release;
+            const std::lock_guard<std::mutex> lock(t.mutex);
+            t.tracker.warm_up(cv::Size(width, height));
+          },
+          py::arg("width"), py::arg("height"),
+          "does the one-off work of the stream's first frame of that size now, so that it is as "
+          "fast as the next")
+      .def(
+          "reset",
+          [](PyHandTracker& t) {
+            py::gil_scoped_release release;
+            const std::lock_guard<std::mutex> lock(t.mutex);
+            t.tracker.reset();
+          },
+          "forget the previous frame: the next is segmented whole")
+      .def(
+          "track",
+          [](PyHandTracker& t, const PyFrame& f) {
+            TrackedFrame r;
+            const Frame frame = frame_to_segment(f, t.tracker.segmenter());
+            {
+              py::gil_scoped_release release;
+              const std::lock_guard<std::mutex> lock(
+                  t.mutex);  // one stream: calls from two threads take turns
+              r = t.tracker.track(frame);
+            }
+            auto rect = [](const cv::Rect& x) {
+              return py::make_tuple(x.x, x.y, x.width, x.height);
+            };
+            py::dict out;
+            out["votes"] = r.votes.empty() ? py::object(py::none()) : py::object(to_numpy(r.votes));
+            out["mask"] = to_numpy(r.mask);
+            out["area"] = r.area ? py::object(rect(*r.area)) : py::object(py::none());
+            out["hand"] = r.hand ? py::object(rect(r.hand->rect)) : py::object(py::none());
+            out["hand_cm2"] = r.hand_cm2;
+            out["confident"] = r.confident;
+            out["valid_depth"] = r.valid_depth;
+            out["depth_missing"] = r.depth_missing;
+            return out;
+          },
+          py::arg("frame"));
 }
 
 }  // namespace handseg::python

@@ -9,20 +9,26 @@ namespace handseg::ros1 {
 namespace {
 
 void check_layout(const ImageFields& image, const char* topic) {
-  if (image.is_bigendian && image.encoding != "bgr8" && image.encoding != "rgb8" && image.encoding != "bgra8" &&
-      image.encoding != "rgba8")
+  if (image.is_bigendian && image.encoding != "bgr8" && image.encoding != "rgb8" &&
+      image.encoding != "bgra8" && image.encoding != "rgba8")
     detail::fail(topic, ": big-endian ", image.encoding, " depth is not supported");
   if (image.step == 0 && image.width > 0)
-    detail::fail(topic, ": the image's step is 0 (bytes from one row to the next; at least width * bytes per pixel)");
+    detail::fail(topic,
+                 ": the image's step is 0 (bytes from one row to the next; at least width * bytes "
+                 "per pixel)");
   if (image.size < static_cast<std::size_t>(image.step) * image.height)
-    detail::fail(topic, ": the image holds ", image.size, " bytes, less than ", image.height, " rows of ", image.step);
-  if (image.width > static_cast<std::uint32_t>(kMaxBufferSide) || image.height > static_cast<std::uint32_t>(kMaxBufferSide))
-    detail::fail(topic, ": the image's size ", image.width, "x", image.height, " exceeds ", kMaxBufferSide, " pixels a side");
+    detail::fail(topic, ": the image holds ", image.size, " bytes, less than ", image.height,
+                 " rows of ", image.step);
+  if (image.width > static_cast<std::uint32_t>(kMaxBufferSide) ||
+      image.height > static_cast<std::uint32_t>(kMaxBufferSide))
+    detail::fail(topic, ": the image's size ", image.width, "x", image.height, " exceeds ",
+                 kMaxBufferSide, " pixels a side");
 }
 
 }  // namespace
 
-Frame frame_of_messages(const ImageFields& color, const ImageFields& depth, const double (&k)[9], bool needs_focal) {
+Frame frame_of_messages(const ImageFields& color, const ImageFields& depth, const double (&k)[9],
+                        bool needs_focal) {
   check_layout(color, "color");
   check_layout(depth, "depth");
   ColorBuffer c;
@@ -47,7 +53,8 @@ Frame frame_of_messages(const ImageFields& color, const ImageFields& depth, cons
   intrinsics.cy = k[5];
   if (needs_focal && !intrinsics.has_focal_length())
     detail::fail("camera_info: K gives no focal length (fx ", intrinsics.fx, ", fy ", intrinsics.fy,
-                 "), and the model's depth features need it: publish the camera's calibration in camera_info K");
+                 "), and the model's depth features need it: publish the camera's calibration in "
+                 "camera_info K");
   return frame_from_buffers(c, d, intrinsics, "color + depth");
 }
 

@@ -23,6 +23,7 @@ struct ImageFields {
 /// Throws `Error` naming the topic for an unknown encoding, big-endian depth, a step of 0 or
 /// shorter than a row, data shorter than its rows, sizes that differ, and, when `needs_focal`,
 /// a K that gives no focal length.
-Frame frame_of_messages(const ImageFields& color, const ImageFields& depth, const double (&k)[9], bool needs_focal);
+Frame frame_of_messages(const ImageFields& color, const ImageFields& depth, const double (&k)[9],
+                        bool needs_focal);
 
 }  // namespace handseg::ros1

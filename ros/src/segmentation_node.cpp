@@ -37,7 +37,8 @@ sensor_msgs::Image mono8(const cv::Mat& mat, const std_msgs::Header& header) {
   out.is_bigendian = false;
   out.step = static_cast<std::uint32_t>(mat.cols);
   out.data.resize(static_cast<std::size_t>(mat.rows) * mat.cols);
-  for (int y = 0; y < mat.rows; ++y) std::memcpy(&out.data[static_cast<std::size_t>(y) * mat.cols], mat.ptr(y), mat.cols);
+  for (int y = 0; y < mat.rows; ++y)
+    std::memcpy(&out.data[static_cast<std::size_t>(y) * mat.cols], mat.ptr(y), mat.cols);
   return out;
 }
 
@@ -62,9 +63,12 @@ SegmentationNode::SegmentationNode(ros::NodeHandle nh, ros::NodeHandle private_n
   int queue = 5;
   private_nh.param("queue_size", queue, 5);
   Model model = model_path.empty() ? load_default_model() : load_model(model_path);
-  ROS_INFO("handseg: %s, %zu trees, threshold %d", model_path.empty() ? default_model_path().c_str() : model_path.c_str(),
-           model.forest.tree_count(), resolve_threshold(model, options.threshold, options.post_filter));
-  tracker_ = std::make_unique<HandTracker>(std::make_shared<const Segmenter>(std::move(model), threads), options);
+  ROS_INFO("handseg: %s, %zu trees, threshold %d",
+           model_path.empty() ? default_model_path().c_str() : model_path.c_str(),
+           model.forest.tree_count(),
+           resolve_threshold(model, options.threshold, options.post_filter));
+  tracker_ = std::make_unique<HandTracker>(
+      std::make_shared<const Segmenter>(std::move(model), threads), options);
   // The first frame's one-off work now, at the camera's expected size, not on the first frame.
   int warm_width = 640, warm_height = 480;
   private_nh.param("warm_up_width", warm_width, 640);
@@ -78,19 +82,21 @@ SegmentationNode::SegmentationNode(ros::NodeHandle nh, ros::NodeHandle private_n
   color_.subscribe(nh, "color", static_cast<std::uint32_t>(queue));
   depth_.subscribe(nh, "depth", static_cast<std::uint32_t>(queue));
   info_.subscribe(nh, "camera_info", static_cast<std::uint32_t>(queue));
-  sync_ = std::make_unique<message_filters::Synchronizer<Policy>>(Policy(static_cast<std::uint32_t>(queue)), color_,
-                                                                   depth_, info_);
+  sync_ = std::make_unique<message_filters::Synchronizer<Policy>>(
+      Policy(static_cast<std::uint32_t>(queue)), color_, depth_, info_);
   sync_->registerCallback(&SegmentationNode::on_frame, this);
 }
 
-void SegmentationNode::on_frame(const sensor_msgs::ImageConstPtr& color, const sensor_msgs::ImageConstPtr& depth,
+void SegmentationNode::on_frame(const sensor_msgs::ImageConstPtr& color,
+                                const sensor_msgs::ImageConstPtr& depth,
                                 const sensor_msgs::CameraInfoConstPtr& info) {
   try {
     double k[9];
     for (int i = 0; i < 9; ++i) k[i] = info->K[static_cast<std::size_t>(i)];
     const Frame frame = frame_of_messages(fields_of(*color), fields_of(*depth), k,
                                           tracker_->segmenter().model().uses_depth());
-    const TrackedFrame tracked = tracker_->track(frame, "frame " + std::to_string(color->header.seq));
+    const TrackedFrame tracked =
+        tracker_->track(frame, "frame " + std::to_string(color->header.seq));
     mask_.publish(mono8(tracked.mask, color->header));
     if (!tracked.votes.empty()) votes_.publish(mono8(tracked.votes, color->header));
     sensor_msgs::RegionOfInterest roi;
@@ -102,9 +108,11 @@ void SegmentationNode::on_frame(const sensor_msgs::ImageConstPtr& color, const s
     }
     roi_.publish(roi);
     if (tracked.depth_missing)
-      ROS_WARN_THROTTLE(5.0, "handseg: %.0f %% of the %s has no depth (too close to the camera? sunlight?): "
-                        "a model that reads depth sees no hand there", 100 * (1 - tracked.valid_depth),
-                        tracked.area ? "RoI" : "frame");
+      ROS_WARN_THROTTLE(
+          5.0,
+          "handseg: %.0f %% of the %s has no depth (too close to the camera? sunlight?): "
+          "a model that reads depth sees no hand there",
+          100 * (1 - tracked.valid_depth), tracked.area ? "RoI" : "frame");
   } catch (const std::exception& e) {  // no exception leaves a callback: the frame is skipped
     ROS_ERROR_THROTTLE(1.0, "handseg: %s", e.what());
   }

@@ -23,8 +23,9 @@ class SegmentationNode {
   SegmentationNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
 
  private:
-  using Policy = message_filters::sync_policies::ApproximateTime<sensor_msgs::Image, sensor_msgs::Image,
-                                                                 sensor_msgs::CameraInfo>;
+  using Policy =
+      message_filters::sync_policies::ApproximateTime<sensor_msgs::Image, sensor_msgs::Image,
+                                                      sensor_msgs::CameraInfo>;
   void on_frame(const sensor_msgs::ImageConstPtr& color, const sensor_msgs::ImageConstPtr& depth,
                 const sensor_msgs::CameraInfoConstPtr& info);
 

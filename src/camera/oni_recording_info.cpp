@@ -45,7 +45,8 @@ struct IntegerProperty {
 };
 
 // The integer property whose record starts at `p` (with `end` the end of the data), if any.
-std::optional<IntegerProperty> parse_integer_property(const unsigned char* p, const unsigned char* end) {
+std::optional<IntegerProperty> parse_integer_property(const unsigned char* p,
+                                                      const unsigned char* end) {
   if (end - p < 28 || u32(p + 4) != kIntegerProperty) return std::nullopt;
   const std::uint32_t fields_size = u32(p + 12);
   for (const std::size_t header : {std::size_t{28}, std::size_t{32}}) {
@@ -82,7 +83,8 @@ OniRecordingInfo read_oni_recording_info(const std::filesystem::path& path) {
       first.emplace(std::make_pair(property->node, property->name), property->value);
   }
   for (const auto& [key, value] : first) {
-    if (key.second == "AlternativeViewPoint") info.depth_registered = info.depth_registered.value_or(false) || value != 0;
+    if (key.second == "AlternativeViewPoint")
+      info.depth_registered = info.depth_registered.value_or(false) || value != 0;
     if (key.second == "Mirror") info.mirrored = info.mirrored.value_or(false) || value != 0;
   }
   return info;
@@ -93,7 +95,8 @@ std::size_t oni_streams_begun(const std::filesystem::path& path) {
   std::size_t begun = 0;
   // A record header: "NIR\0", type, node id, fields size, payload size (then the undo position).
   for (std::size_t at = 0; at + 20 <= data.size(); ++at)
-    begun += std::memcmp(data.data() + at, "NIR", 4) == 0 && u32(data.data() + at + 4) == kNodeDataBegin;
+    begun +=
+        std::memcmp(data.data() + at, "NIR", 4) == 0 && u32(data.data() + at + 4) == kNodeDataBegin;
   return begun;
 }
 

@@ -6,8 +6,10 @@
 
 namespace handseg {
 
-SyntheticGrabber::SyntheticGrabber(const SceneParameters& parameters, int hand_frames, std::uint64_t seed) {
-  if (hand_frames < 0) detail::fail("generated scenes: the number of frames must not be negative; got ", hand_frames);
+SyntheticGrabber::SyntheticGrabber(const SceneParameters& parameters, int hand_frames,
+                                   std::uint64_t seed) {
+  if (hand_frames < 0)
+    detail::fail("generated scenes: the number of frames must not be negative; got ", hand_frames);
   session_ = generate_session(parameters, hand_frames, seed);
 }
 

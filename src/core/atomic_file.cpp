@@ -47,7 +47,8 @@ void remove_stale_temporaries(const std::filesystem::path& folder, const std::st
     const std::string entry = it->path().filename().string();
     if (entry.size() != prefix.size() + 6 || entry.compare(0, prefix.size(), prefix) != 0) continue;
     std::error_code ignored;
-    if (it->is_regular_file(ignored) && !it->is_symlink(ignored) && fs::last_write_time(it->path(), ignored) < cutoff)
+    if (it->is_regular_file(ignored) && !it->is_symlink(ignored) &&
+        fs::last_write_time(it->path(), ignored) < cutoff)
       fs::remove(it->path(), ignored);
   }
 }
@@ -58,7 +59,8 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   namespace fs = std::filesystem;
   const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
   std::error_code ec;
-  if (!fs::is_directory(folder, ec)) detail::fail(path.string(), ": the folder ", folder.string(), " does not exist");
+  if (!fs::is_directory(folder, ec))
+    detail::fail(path.string(), ": the folder ", folder.string(), " does not exist");
   if (path.filename().empty()) detail::fail(path.string(), ": not a file name");
   remove_stale_temporaries(folder, path.filename().string());
   std::string name = (folder / ("." + path.filename().string() + ".partial-XXXXXX")).string();
@@ -75,7 +77,8 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
     fail_with_errno(path, what, error);
   };
   if (::fchmod(fd, 0644) != 0) abandon("cannot set the file's permissions", errno);
-  if (const int error = write_all(fd, bytes.data(), bytes.size())) abandon("could not write the file", error);
+  if (const int error = write_all(fd, bytes.data(), bytes.size()))
+    abandon("could not write the file", error);
   if (::fsync(fd) != 0) abandon("could not flush the file to the disk", errno);
   if (::close(fd) != 0) {
     const int error = errno;

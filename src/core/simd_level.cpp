@@ -1,4 +1,5 @@
-// The widest SIMD level this CPU runs (__builtin_cpu_supports reads what cpuid reported at start-up).
+// The widest SIMD level this CPU runs (__builtin_cpu_supports reads what cpuid reported at
+// start-up).
 
 #include "handseg/core/simd_level.hpp"
 
@@ -13,7 +14,9 @@ SimdLevel best_simd_level() {
   return SimdLevel::None;
 }
 #else
-SimdLevel best_simd_level() { return SimdLevel::None; }
+SimdLevel best_simd_level() {
+  return SimdLevel::None;
+}
 #endif
 
 }  // namespace handseg::detail

@@ -9,7 +9,7 @@
 namespace handseg {
 namespace {
 thread_local const ThreadPool* pool_of_this_thread = nullptr;  // set on the pool's workers
-thread_local Executor* executor_of_this_thread = nullptr;     // an ExecutorScope's, or a worker's pool
+thread_local Executor* executor_of_this_thread = nullptr;  // an ExecutorScope's, or a worker's pool
 }  // namespace
 
 struct ThreadPool::Job {
@@ -70,8 +70,8 @@ void ThreadPool::work() {
 }
 
 void ThreadPool::run(std::size_t count, int limit, const std::function<void(std::size_t)>& task) {
-  const std::size_t helpers = std::min({static_cast<std::size_t>(std::max(1, limit)) - 1, workers_.size(),
-                                        count == 0 ? 0 : count - 1});
+  const std::size_t helpers = std::min({static_cast<std::size_t>(std::max(1, limit)) - 1,
+                                        workers_.size(), count == 0 ? 0 : count - 1});
   Job job;
   job.task = &task;
   job.count = count;
@@ -83,7 +83,10 @@ void ThreadPool::run(std::size_t count, int limit, const std::function<void(std:
       const std::lock_guard<std::mutex> lock(mutex_);
       jobs_.push_back(&job);
     }
-    if (helpers == 1) work_ready_.notify_one(); else work_ready_.notify_all();
+    if (helpers == 1)
+      work_ready_.notify_one();
+    else
+      work_ready_.notify_all();
     run_tasks(job);
     std::unique_lock<std::mutex> lock(mutex_);
     jobs_.erase(std::find(jobs_.begin(), jobs_.end(), &job));
@@ -101,7 +104,9 @@ ExecutorScope::ExecutorScope(Executor& executor) : previous_(executor_of_this_th
   executor_of_this_thread = &executor;
 }
 
-ExecutorScope::~ExecutorScope() { executor_of_this_thread = previous_; }
+ExecutorScope::~ExecutorScope() {
+  executor_of_this_thread = previous_;
+}
 
 Executor& current_executor() {
   return executor_of_this_thread ? *executor_of_this_thread : default_thread_pool();

@@ -32,7 +32,9 @@ double f1_of(const Counts& c) {
 
 }  // namespace
 
-double VoteHistogram::f1(int t) const { return f1_of(counts_at(*this, t)); }
+double VoteHistogram::f1(int t) const {
+  return f1_of(counts_at(*this, t));
+}
 double VoteHistogram::precision(int t) const {
   const Counts c = counts_at(*this, t);
   return c.tp + c.fp > 0 ? c.tp / (c.tp + c.fp) : 1.0;
@@ -42,7 +44,8 @@ double VoteHistogram::recall(int t) const {
   return c.tp + c.fn > 0 ? c.tp / (c.tp + c.fn) : 1.0;
 }
 
-VoteHistogram count_votes(const cv::Mat& votes, const cv::Mat& mask, int trees, const cv::Rect& area) {
+VoteHistogram count_votes(const cv::Mat& votes, const cv::Mat& mask, int trees,
+                          const cv::Rect& area) {
   if (votes.type() != CV_8UC1 || mask.type() != CV_8UC1 || votes.size() != mask.size())
     detail::fail("evaluation: votes and mask must be CV_8U of the same size");
   const cv::Rect full(0, 0, mask.cols, mask.rows);
@@ -92,8 +95,12 @@ std::vector<double> ThresholdSweep::pooled_f1() const {
   return out;
 }
 
-double ThresholdSweep::pooled_precision(int t) const { return pooled(*this).precision(t); }
-double ThresholdSweep::pooled_recall(int t) const { return pooled(*this).recall(t); }
+double ThresholdSweep::pooled_precision(int t) const {
+  return pooled(*this).precision(t);
+}
+double ThresholdSweep::pooled_recall(int t) const {
+  return pooled(*this).recall(t);
+}
 
 int ThresholdSweep::best_threshold() const {
   const auto f = mean_f1();

@@ -16,9 +16,10 @@ namespace {
 
 void check_argument(const cv::Mat& in, const cv::Mat& out, cv::Size size) {
   if (in.type() != CV_32FC2 || in.size() != size || !in.isContinuous())
-    throw Error("ComplexDft: the input must be a continuous CV_32FC2 matrix of " + std::to_string(size.width) +
-                " x " + std::to_string(size.height));
-  if (!out.empty() && out.data == in.data) throw Error("ComplexDft: the output must not be the input");
+    throw Error("ComplexDft: the input must be a continuous CV_32FC2 matrix of " +
+                std::to_string(size.width) + " x " + std::to_string(size.height));
+  if (!out.empty() && out.data == in.data)
+    throw Error("ComplexDft: the output must not be the input");
 }
 
 }  // namespace
@@ -42,7 +43,7 @@ bool smooth(int n, int min_twos, int max_twos) {
 // planner is not thread-safe, so planning and destroying take one lock; executing a plan on new
 // arrays (fftwf_execute_dft) is thread-safe.
 struct ComplexDft::Plans {
-  fftwf_plan rows[2] = {nullptr, nullptr};     // forward, inverse
+  fftwf_plan rows[2] = {nullptr, nullptr};  // forward, inverse
   fftwf_plan columns[2] = {nullptr, nullptr};
 
   static std::mutex& planner() {
@@ -66,24 +67,29 @@ ComplexDft::ComplexDft(cv::Size size) : size_(size), plans_(std::make_unique<Pla
   auto* b = static_cast<fftwf_complex*>(fftwf_malloc(sizeof(fftwf_complex) * n));
   for (int d = 0; d < 2; ++d) {
     const int sign = d == 0 ? FFTW_FORWARD : FFTW_BACKWARD;
-    plans_->rows[d] = fftwf_plan_many_dft(1, &cols, rows, a, nullptr, 1, cols, b, nullptr, 1, cols, sign, FFTW_ESTIMATE);
-    plans_->columns[d] = fftwf_plan_many_dft(1, &rows, cols, b, nullptr, cols, 1, b, nullptr, cols, 1, sign, FFTW_ESTIMATE);
+    plans_->rows[d] = fftwf_plan_many_dft(1, &cols, rows, a, nullptr, 1, cols, b, nullptr, 1, cols,
+                                          sign, FFTW_ESTIMATE);
+    plans_->columns[d] = fftwf_plan_many_dft(1, &rows, cols, b, nullptr, cols, 1, b, nullptr, cols,
+                                             1, sign, FFTW_ESTIMATE);
   }
   fftwf_free(a);
   fftwf_free(b);
   for (int d = 0; d < 2; ++d)
     if (!plans_->rows[d] || !plans_->columns[d])
-      throw Error("ComplexDft: FFTW could not plan a " + std::to_string(cols) + " x " + std::to_string(rows) + " transform");
+      throw Error("ComplexDft: FFTW could not plan a " + std::to_string(cols) + " x " +
+                  std::to_string(rows) + " transform");
 }
 
 void ComplexDft::run(bool inverse, const cv::Mat& in, cv::Mat& out) const {
   check_argument(in, out, size_);
   out.create(size_, CV_32FC2);
-  auto* src = reinterpret_cast<fftwf_complex*>(const_cast<uchar*>(in.data));  // FFTW does not write an out-of-place input
+  auto* src = reinterpret_cast<fftwf_complex*>(
+      const_cast<uchar*>(in.data));  // FFTW does not write an out-of-place input
   auto* dst = reinterpret_cast<fftwf_complex*>(out.data);
   // cv::Mat allocations are 64-byte aligned, as the planning arrays are; a plan may only run on
   // arrays aligned like those it was planned for.
-  if (fftwf_alignment_of(reinterpret_cast<float*>(src)) != 0 || fftwf_alignment_of(reinterpret_cast<float*>(dst)) != 0)
+  if (fftwf_alignment_of(reinterpret_cast<float*>(src)) != 0 ||
+      fftwf_alignment_of(reinterpret_cast<float*>(dst)) != 0)
     throw Error("ComplexDft: the matrices must be 16-byte aligned");
   fftwf_execute_dft(plans_->rows[inverse], src, dst);
   fftwf_execute_dft(plans_->columns[inverse], dst, dst);
@@ -110,7 +116,9 @@ cv::Size ComplexDft::fast_size(cv::Size at_least) {
   return {next(at_least.width, 4), next(at_least.height, 30)};
 }
 
-const char* ComplexDft::backend() { return "fftw"; }
+const char* ComplexDft::backend() {
+  return "fftw";
+}
 
 #else  // OpenCV's transform
 
@@ -129,13 +137,19 @@ cv::Size ComplexDft::fast_size(cv::Size at_least) {
   return {cv::getOptimalDFTSize(at_least.width), cv::getOptimalDFTSize(at_least.height)};
 }
 
-const char* ComplexDft::backend() { return "opencv"; }
+const char* ComplexDft::backend() {
+  return "opencv";
+}
 
 #endif
 
 ComplexDft::~ComplexDft() = default;
 
-void ComplexDft::forward(const cv::Mat& in, cv::Mat& out) const { run(false, in, out); }
-void ComplexDft::inverse(const cv::Mat& in, cv::Mat& out) const { run(true, in, out); }
+void ComplexDft::forward(const cv::Mat& in, cv::Mat& out) const {
+  run(false, in, out);
+}
+void ComplexDft::inverse(const cv::Mat& in, cv::Mat& out) const {
+  run(true, in, out);
+}
 
 }  // namespace handseg

@@ -11,13 +11,15 @@
 namespace handseg {
 
 bool is_valid_extractor_name(const std::string& name) {
-  return !name.empty() && name.size() <= 64 &&
-         std::all_of(name.begin(), name.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+  return !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  });
 }
 
 const cv::Mat& ExtractorPlanes::input(std::uint16_t id) const {
   if (id >= plane::count || !prepared_.ready[id])
-    detail::fail("extractor: built-in plane ", id, " was read but not prepared; list it in the extractor's inputs()");
+    detail::fail("extractor: built-in plane ", id,
+                 " was read but not prepared; list it in the extractor's inputs()");
   return prepared_.planes[id];
 }
 
@@ -36,27 +38,33 @@ CustomExtractors::CustomExtractors(std::vector<std::shared_ptr<const Extractor>>
     const std::string name = e->name();
     const std::string what = "extractor '" + name + "'";
     if (!is_valid_extractor_name(name))
-      detail::fail(what, ": a name is 1 to 64 letters, digits and '_' (it is saved in model files)");
+      detail::fail(what,
+                   ": a name is 1 to 64 letters, digits and '_' (it is saved in model files)");
     if (!names.insert(name).second) detail::fail(what, " is given twice");
     if (e->size() == 0) detail::fail(what, " has no features");
     if (e->plane_count() == 0) detail::fail(what, " prepares no planes");
-    if (e->reach() < 0 || e->reach() > 1024) detail::fail(what, ": its reach ", e->reach(), " is not in [0, 1024] pixels");
-    if ((e->inputs() >> plane::count).any()) detail::fail(what, ": its inputs() may list built-in planes only");
+    if (e->reach() < 0 || e->reach() > 1024)
+      detail::fail(what, ": its reach ", e->reach(), " is not in [0, 1024] pixels");
+    if ((e->inputs() >> plane::count).any())
+      detail::fail(what, ": its inputs() may list built-in planes only");
     for (std::size_t k = 0; k < e->size(); ++k) {
       const ExtractorFeature f = e->feature(k);
       if (f.plane >= e->plane_count())
         detail::fail(what, ": feature ", k, " reads plane ", f.plane, " of its ", e->plane_count());
       if (std::abs(f.dx) > kPlaneBorder || std::abs(f.dy) > kPlaneBorder)
         detail::fail(what, ": feature ", k, " reads ", std::max(std::abs(f.dx), std::abs(f.dy)),
-                     " pixels away; offsets reach ", kPlaneBorder, " (compute farther values into a plane)");
+                     " pixels away; offsets reach ", kPlaneBorder,
+                     " (compute farther values into a plane)");
     }
     first_feature_.push_back(features);
     first_plane_.push_back(static_cast<std::uint16_t>(planes));
     features += e->size();
     planes += e->plane_count();
     if (planes > plane::capacity)
-      detail::fail(what, ": the extractors' planes exceed ", plane::capacity - plane::count, " in all");
-    if (features > 65536 - 512) detail::fail(what, ": the extractors' features exceed what a model holds");
+      detail::fail(what, ": the extractors' planes exceed ", plane::capacity - plane::count,
+                   " in all");
+    if (features > 65536 - 512)
+      detail::fail(what, ": the extractors' features exceed what a model holds");
   }
   first_feature_.push_back(features);
   first_plane_.push_back(static_cast<std::uint16_t>(planes));
@@ -64,8 +72,10 @@ CustomExtractors::CustomExtractors(std::vector<std::shared_ptr<const Extractor>>
 
 std::pair<std::size_t, std::size_t> CustomExtractors::locate(std::size_t i) const {
   if (i >= size()) detail::fail("custom feature ", i, " is out of range (", size(), " features)");
-  const auto e = static_cast<std::size_t>(std::upper_bound(first_feature_.begin(), first_feature_.end(), i) -
-                                          first_feature_.begin()) - 1;
+  const auto e =
+      static_cast<std::size_t>(std::upper_bound(first_feature_.begin(), first_feature_.end(), i) -
+                               first_feature_.begin()) -
+      1;
   return {e, i - first_feature_[e]};
 }
 
@@ -85,9 +95,13 @@ std::string CustomExtractors::name(std::size_t i) const {
   return extractors_[e]->feature_name(k);
 }
 
-std::string CustomExtractors::group_name(std::size_t i) const { return extractors_[locate(i).first]->name(); }
+std::string CustomExtractors::group_name(std::size_t i) const {
+  return extractors_[locate(i).first]->name();
+}
 
-bool CustomExtractors::uses_depth(std::size_t i) const { return extractors_[locate(i).first]->uses_depth(); }
+bool CustomExtractors::uses_depth(std::size_t i) const {
+  return extractors_[locate(i).first]->uses_depth();
+}
 
 bool CustomExtractors::any_plane_needed(std::size_t e, const PlaneMask& needed) const {
   for (std::size_t id = first_plane_[e]; id < first_plane_[e + 1]; ++id)
@@ -107,8 +121,8 @@ int CustomExtractors::reach(const PlaneMask& needed) const {
   return most;
 }
 
-void CustomExtractors::prepare(const Frame& frame, const PlaneMask& needed, PreparedFrame& out, int threads,
-                               const std::optional<cv::Rect>& area) const {
+void CustomExtractors::prepare(const Frame& frame, const PlaneMask& needed, PreparedFrame& out,
+                               int threads, const std::optional<cv::Rect>& area) const {
   const cv::Rect a = area_to_prepare(frame, area);
   for (std::size_t e = 0; e < extractors_.size(); ++e) {
     if (!any_plane_needed(e, needed)) continue;
@@ -117,15 +131,18 @@ void CustomExtractors::prepare(const Frame& frame, const PlaneMask& needed, Prep
       create_plane(out, static_cast<std::uint16_t>(first_plane_[e] + k), frame.color.size());
     try {
       extractors_[e]->prepare(ExtractorPlanes(frame, out, a, first_plane_[e], count, threads));
-    } catch (const std::exception& error) {  // cv::Exception and the extractor's own, as handseg::Error
+    } catch (
+        const std::exception& error) {  // cv::Exception and the extractor's own, as handseg::Error
       detail::fail("extractor '", extractors_[e]->name(), "': ", error.what());
     }
     for (std::size_t k = 0; k < count; ++k) {
       const cv::Mat& p = out.planes[first_plane_[e] + k];
       if (p.type() != CV_32F || p.size() != frame.color.size() ||
-          p.data != out.bordered[first_plane_[e] + k].ptr<std::uint8_t>(kPlaneBorder) + kPlaneBorder * sizeof(float))
-        detail::fail("extractor '", extractors_[e]->name(), "': plane ", k,
-                     " was replaced; fill the plane output() gives (copyTo into it, or write its rows)");
+          p.data != out.bordered[first_plane_[e] + k].ptr<std::uint8_t>(kPlaneBorder) +
+                        kPlaneBorder * sizeof(float))
+        detail::fail(
+            "extractor '", extractors_[e]->name(), "': plane ", k,
+            " was replaced; fill the plane output() gives (copyTo into it, or write its rows)");
       out.ready.set(first_plane_[e] + k);
     }
   }

@@ -23,7 +23,8 @@ SavedExtractor SavedExtractor::of(std::shared_ptr<const Extractor> extractor) {
 
 ExtractorCatalog& ExtractorCatalog::add(const std::string& name, Factory factory) {
   if (!is_valid_extractor_name(name))
-    detail::fail("extractor catalog: '", name, "' is not a name of 1 to 64 letters, digits and '_'");
+    detail::fail("extractor catalog: '", name,
+                 "' is not a name of 1 to 64 letters, digits and '_'");
   if (!factory) detail::fail("extractor catalog: the factory of '", name, "' is empty");
   factories_[name] = std::move(factory);
   return *this;
@@ -36,7 +37,8 @@ std::vector<std::string> ExtractorCatalog::names() const {
 }
 
 void ExtractorCatalog::make(SavedExtractor& saved, const std::string& what) const {
-  const std::string extractor = "extractor '" + saved.name + "' (version " + std::to_string(saved.version) + ")";
+  const std::string extractor =
+      "extractor '" + saved.name + "' (version " + std::to_string(saved.version) + ")";
   const auto found = factories_.find(saved.name);
   if (found == factories_.end()) {
     if (keep_unknown_) return;
@@ -44,7 +46,8 @@ void ExtractorCatalog::make(SavedExtractor& saved, const std::string& what) cons
     for (const auto& entry : factories_) known << (known.tellp() > 0 ? ", " : "") << entry.first;
     detail::fail(what, ": the model's features include the ", extractor,
                  ", which this program does not provide (its extractor catalog has ",
-                 factories_.empty() ? std::string("none") : known.str(), "; docs/custom-features.md)");
+                 factories_.empty() ? std::string("none") : known.str(),
+                 "; docs/custom-features.md)");
   }
   std::shared_ptr<const Extractor> made;
   try {
@@ -53,10 +56,12 @@ void ExtractorCatalog::make(SavedExtractor& saved, const std::string& what) cons
     detail::fail(what, ": the ", extractor, " cannot be made: ", e.what());
   }
   if (!made) detail::fail(what, ": the catalog's factory made no ", extractor);
-  if (made->name() != saved.name || made->version() != saved.version || made->parameters() != saved.parameters ||
-      made->size() != saved.features || made->uses_depth() != saved.uses_depth)
-    detail::fail(what, ": the catalog made '", made->name(), "' version ", made->version(), " with ", made->size(),
-                 " features and other parameters for the saved ", extractor, " of ", saved.features, " features");
+  if (made->name() != saved.name || made->version() != saved.version ||
+      made->parameters() != saved.parameters || made->size() != saved.features ||
+      made->uses_depth() != saved.uses_depth)
+    detail::fail(what, ": the catalog made '", made->name(), "' version ", made->version(),
+                 " with ", made->size(), " features and other parameters for the saved ", extractor,
+                 " of ", saved.features, " features");
   saved.extractor = std::move(made);
 }
 

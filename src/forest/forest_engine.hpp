@@ -20,7 +20,8 @@ namespace handseg::detail {
 class ForestEngine {
  public:
   // The Forest API (forest.hpp documents each call).
-  ForestEngine(const std::vector<Tree>& trees, std::size_t feature_count) : feature_count_(feature_count) {
+  ForestEngine(const std::vector<Tree>& trees, std::size_t feature_count)
+      : feature_count_(feature_count) {
     compile(trees);
   }
 
@@ -28,10 +29,12 @@ class ForestEngine {
   WalkKernel walk_kernel() const { return static_cast<WalkKernel>(simd_); }
   bool can_walk_with(WalkKernel kernel) const {
     if (kernel == WalkKernel::Scalar) return true;
-    return packable_ && static_cast<std::uint8_t>(kernel) <= static_cast<std::uint8_t>(best_simd_level());
+    return packable_ &&
+           static_cast<std::uint8_t>(kernel) <= static_cast<std::uint8_t>(best_simd_level());
   }
   void select_walk(WalkKernel kernel) {
-    if (!can_walk_with(kernel)) fail("forest: this CPU or forest cannot walk with the requested SIMD kernel");
+    if (!can_walk_with(kernel))
+      fail("forest: this CPU or forest cannot walk with the requested SIMD kernel");
     simd_ = static_cast<SimdLevel>(kernel);
   }
 
@@ -94,8 +97,9 @@ class ForestEngine {
     }
   }
 
-  void decide(std::size_t n, int threshold, std::uint8_t* skin, std::uint8_t* votes, std::uint32_t* active,
-              const float* rows, std::size_t stride, unsigned feature_shift = 0) const {
+  void decide(std::size_t n, int threshold, std::uint8_t* skin, std::uint8_t* votes,
+              std::uint32_t* active, const float* rows, std::size_t stride,
+              unsigned feature_shift = 0) const {
     if (is_tile(n, stride, feature_shift) && threshold >= 0) {
       walk_tile(rows, n, threshold, skin);
       return;
@@ -114,13 +118,16 @@ class ForestEngine {
   // trees, and give the SIMD walk four registers in flight.
   static constexpr unsigned kTileShift = kTileWalkShift;
   static constexpr std::size_t kTile = std::size_t{1} << kTileShift;
-  static constexpr std::size_t kProbeTrees = 2, kCoherentVisits = 120, kSkippedTiles = 7;  // see walk_tile
+  static constexpr std::size_t kProbeTrees = 2, kCoherentVisits = 120,
+                               kSkippedTiles = 7;  // see walk_tile
 
   bool is_tile(std::size_t m, std::size_t stride, unsigned feature_shift) const {
     return m <= kTile && stride == 1 && feature_shift == kTileShift;
   }
   // Whether any point can pass the threshold: votes > threshold needs more than threshold trees.
-  bool passable(int threshold) const { return threshold >= 0 && static_cast<std::size_t>(threshold) < spans_.size(); }
+  bool passable(int threshold) const {
+    return threshold >= 0 && static_cast<std::size_t>(threshold) < spans_.size();
+  }
 
   // This thread's tile of 64 points (reused: no allocation per tile).
   float* scratch_tile() const {
@@ -197,12 +204,12 @@ class ForestEngine {
       // there; a frame's neighbouring pixels visit few nodes a tree and walk node by node.
       const std::size_t probe = std::min(kProbeTrees, trees);
       TileWalkResult r =
-          simd_tile_walk(simd_, packed_nodes_.data(), leaf_class_.data(), spans_.data(), probe, trees - probe,
-                                 feature_bits_, tile, points, threshold, votes);
+          simd_tile_walk(simd_, packed_nodes_.data(), leaf_class_.data(), spans_.data(), probe,
+                         trees - probe, feature_bits_, tile, points, threshold, votes);
       walked = probe;
       if (probe < trees && r.visits <= probe * kCoherentVisits) {
         r = simd_tile_walk(simd_, packed_nodes_.data(), leaf_class_.data(), spans_.data() + probe,
-                                   trees - probe, 0, feature_bits_, tile, r.points, threshold, votes);
+                           trees - probe, 0, feature_bits_, tile, r.points, threshold, votes);
         walked = trees;
       } else {
         skipped = kSkippedTiles;
@@ -215,7 +222,8 @@ class ForestEngine {
       for (std::size_t i = 0; i < m; ++i)
         if (points >> i & 1u) ids[n++] = static_cast<std::uint32_t>(i);
       if (threshold < 0)
-        for (std::size_t t = walked; t < trees; ++t) walk_tree(t, tile, 1, kTileShift, ids, n, votes);
+        for (std::size_t t = walked; t < trees; ++t)
+          walk_tree(t, tile, 1, kTileShift, ids, n, votes);
       else
         decide_lock_step(walked, threshold, tile, 1, kTileShift, ids, n, votes);
     }
@@ -227,8 +235,9 @@ class ForestEngine {
 
   // The early-exit walk from tree `first_tree` on for the points active[0..m) (their votes so far
   // in votes[]), a tree at a time in lock-step.
-  void decide_lock_step(std::size_t first_tree, int threshold, const float* rows, std::size_t stride, unsigned shift,
-                        std::uint32_t* active, std::size_t m, std::uint8_t* votes) const {
+  void decide_lock_step(std::size_t first_tree, int threshold, const float* rows,
+                        std::size_t stride, unsigned shift, std::uint32_t* active, std::size_t m,
+                        std::uint8_t* votes) const {
     const int trees = static_cast<int>(spans_.size());
     for (int t = static_cast<int>(first_tree); t < trees && m > 0; ++t) {
       walk_tree(static_cast<std::size_t>(t), rows, stride, shift, active, m, votes);
@@ -248,23 +257,25 @@ class ForestEngine {
 
   /// Adds tree t's vote for points ids[0..m) (feature f at rows[id * stride + (f << shift)]) to
   /// votes[id].
-  void walk_tree(std::size_t t, const float* rows, std::size_t stride, unsigned shift, const std::uint32_t* ids,
-                 std::size_t m, std::uint8_t* votes) const {
+  void walk_tree(std::size_t t, const float* rows, std::size_t stride, unsigned shift,
+                 const std::uint32_t* ids, std::size_t m, std::uint8_t* votes) const {
     if (!packable_ || simd_ == SimdLevel::None) {
       with_scalar_nodes(t, [&](const auto& nodes) {
         walk_scalar(nodes, spans_[t].depth, rows, stride, shift, ids, m,
-                    [&nodes, votes](std::uint32_t id, std::uint32_t leaf) { votes[id] += nodes.leaf_class(leaf); });
+                    [&nodes, votes](std::uint32_t id, std::uint32_t leaf) {
+                      votes[id] += nodes.leaf_class(leaf);
+                    });
       });
     } else {
       const TreeSpan& span = spans_[t];
-      simd_walk(simd_, packed_nodes_.data() + span.first, leaf_class_.data() + span.first, &top_levels_[t],
-                        span.depth, feature_bits_, rows, stride, shift, ids, m, votes);
+      simd_walk(simd_, packed_nodes_.data() + span.first, leaf_class_.data() + span.first,
+                &top_levels_[t], span.depth, feature_bits_, rows, stride, shift, ids, m, votes);
     }
   }
 
   /// Writes the leaf of tree t (its index in the tree) that point ids[i] reaches to leaves[ids[i]].
-  void leaves_of_tree(std::size_t t, const float* rows, std::size_t stride, unsigned shift, const std::uint32_t* ids,
-                      std::size_t m, std::uint32_t* leaves) const {
+  void leaves_of_tree(std::size_t t, const float* rows, std::size_t stride, unsigned shift,
+                      const std::uint32_t* ids, std::size_t m, std::uint32_t* leaves) const {
     if (!packable_ || simd_ == SimdLevel::None) {
       with_scalar_nodes(t, [&](const auto& nodes) {
         walk_scalar(nodes, spans_[t].depth, rows, stride, shift, ids, m,
@@ -273,7 +284,7 @@ class ForestEngine {
     } else {
       const TreeSpan& span = spans_[t];
       simd_walk_to_leaves(simd_, packed_nodes_.data() + span.first, &top_levels_[t], span.depth,
-                                  feature_bits_, rows, stride, shift, ids, m, leaves);
+                          feature_bits_, rows, stride, shift, ids, m, leaves);
     }
   }
 
@@ -294,8 +305,9 @@ class ForestEngine {
   // next point when it reaches a leaf: the leaf test would be a branch.)
   // at_leaf(id, leaf) takes each point's leaf (walk_tree adds its class to the point's votes).
   template <class Nodes, class AtLeaf>
-  static void walk_scalar(const Nodes& nodes, int depth, const float* rows, std::size_t stride, unsigned shift,
-                          const std::uint32_t* ids, std::size_t m, const AtLeaf& at_leaf) {
+  static void walk_scalar(const Nodes& nodes, int depth, const float* rows, std::size_t stride,
+                          unsigned shift, const std::uint32_t* ids, std::size_t m,
+                          const AtLeaf& at_leaf) {
     constexpr std::size_t group = 8;
     for (std::size_t first = 0; first < m; first += group) {
       const std::size_t k = std::min(group, m - first);
@@ -305,9 +317,11 @@ class ForestEngine {
       for (int step = 0; step < depth; ++step) {
         std::uint32_t moved = 0;
         for (std::size_t j = 0; j < k; ++j) {
-          // A select by arithmetic: compilers turn the ?: into a branch, which mispredicts half the time.
+          // A select by arithmetic: compilers turn the ?: into a branch, which mispredicts half the
+          // time.
           const std::uint32_t go =
-              0u - static_cast<std::uint32_t>(point[j][std::size_t{nodes.feature(at[j])} << shift] > nodes.threshold(at[j]));
+              0u - static_cast<std::uint32_t>(point[j][std::size_t{nodes.feature(at[j])} << shift] >
+                                              nodes.threshold(at[j]));
           const std::uint32_t next = (at[j] + 1) ^ (go & ((at[j] + 1) ^ nodes.right(at[j])));
           moved |= next ^ at[j];
           at[j] = next;
@@ -333,7 +347,9 @@ class ForestEngine {
     float threshold(std::uint32_t i) const { return nodes[i].threshold; }
     std::uint32_t feature(std::uint32_t i) const { return nodes[i].feature; }
     std::uint32_t right(std::uint32_t i) const { return nodes[i].right; }
-    std::uint8_t leaf_class(std::uint32_t i) const { return static_cast<std::uint8_t>(nodes[i].leaf_class); }
+    std::uint8_t leaf_class(std::uint32_t i) const {
+      return static_cast<std::uint8_t>(nodes[i].leaf_class);
+    }
   };
   struct PackedNodes {
     const PackedNode* nodes;
@@ -366,7 +382,8 @@ class ForestEngine {
     tile_walkable_ = packable_;
     for (std::size_t t = 0; t < trees.size(); ++t) {
       tile_walkable_ = tile_walkable_ && spans_[t].depth <= kTileWalkMaxDepth;
-      for (const TreeNode& n : trees[t].nodes) tile_walkable_ = tile_walkable_ && (!n.is_leaf() || n.leaf_class() <= 1);
+      for (const TreeNode& n : trees[t].nodes)
+        tile_walkable_ = tile_walkable_ && (!n.is_leaf() || n.leaf_class() <= 1);
     }
     tile_walk_ = tile_walkable_;
     skin_share_.assign(total, 0.f);

@@ -24,7 +24,8 @@ constexpr std::uint32_t kIndexMask = 0x7FFFFFFFu;
 class XLogX {
  public:
   XLogX() : table_(kSize) {
-    for (std::size_t i = 1; i < kSize; ++i) table_[i] = static_cast<double>(i) * std::log(static_cast<double>(i));
+    for (std::size_t i = 1; i < kSize; ++i)
+      table_[i] = static_cast<double>(i) * std::log(static_cast<double>(i));
   }
   double operator()(std::uint32_t n) const {
     return n < kSize ? table_[n] : static_cast<double>(n) * std::log(static_cast<double>(n));
@@ -48,8 +49,8 @@ struct Split {
 };
 
 // Keeps `best` up to date with the split after bin `bin` (left: bins <= bin).
-inline void consider(Split& best, std::uint16_t feature, std::size_t bin, std::uint32_t left0, std::uint32_t left1,
-                     std::uint32_t total0, std::uint32_t total1) {
+inline void consider(Split& best, std::uint16_t feature, std::size_t bin, std::uint32_t left0,
+                     std::uint32_t left1, std::uint32_t total0, std::uint32_t total1) {
   const XLogX& f = xlogx();
   const std::uint32_t left = left0 + left1;
   const std::uint32_t right0 = total0 - left0, right1 = total1 - left1;
@@ -69,9 +70,9 @@ constexpr std::size_t kPrefetch = 16;
 // thresholds are the upper edges of non-empty bins (the lowest edge of an equal partition).
 // Histograms serve every node size, small nodes too: a bin's counts are one increment a point,
 // cheaper than sorting the node's (bin, label) keys.
-Split best_split(const BinnedMatrix& x, const std::uint32_t* samples, std::size_t count, std::uint32_t total1,
-                 const std::vector<std::uint16_t>& candidates, std::size_t candidate_count,
-                 std::vector<std::uint32_t>& histograms) {
+Split best_split(const BinnedMatrix& x, const std::uint32_t* samples, std::size_t count,
+                 std::uint32_t total1, const std::vector<std::uint16_t>& candidates,
+                 std::size_t candidate_count, std::vector<std::uint32_t>& histograms) {
   Split best;
   const std::uint32_t total0 = static_cast<std::uint32_t>(count) - total1;
 
@@ -88,7 +89,8 @@ Split best_split(const BinnedMatrix& x, const std::uint32_t* samples, std::size_
     }
     const std::uint8_t* row = x.row(s & kIndexMask);
     const std::uint32_t label = s >> 31;
-    for (std::size_t k = 0; k < candidate_count; ++k) ++hist[k * 512 + 2u * row[features[k]] + label];
+    for (std::size_t k = 0; k < candidate_count; ++k)
+      ++hist[k * 512 + 2u * row[features[k]] + label];
   }
   for (std::size_t k = 0; k < candidate_count; ++k) {
     const std::uint16_t feature = candidates[k];
@@ -114,8 +116,8 @@ struct PendingNode {
   std::int64_t parent;  // node whose right child this is; -1 for the root and left children
 };
 
-Tree grow_tree(const BinnedMatrix& x, std::vector<std::uint32_t>& samples, const ForestParameters& p,
-               Random& random, std::vector<std::uint32_t>& scratch) {
+Tree grow_tree(const BinnedMatrix& x, std::vector<std::uint32_t>& samples,
+               const ForestParameters& p, Random& random, std::vector<std::uint32_t>& scratch) {
   const std::size_t d = x.cols();
   const std::size_t mtry = static_cast<std::size_t>(p.mtry(d));
   std::vector<std::uint16_t> features(d);
@@ -149,8 +151,10 @@ Tree grow_tree(const BinnedMatrix& x, std::vector<std::uint32_t>& samples, const
       continue;
     }
     // mtry distinct features by a partial Fisher-Yates shuffle.
-    for (std::size_t k = 0; k < mtry; ++k) std::swap(features[k], features[k + random.below(d - k)]);
-    const Split split = best_split(x, samples.data() + work.begin, count, skin, features, mtry, histograms);
+    for (std::size_t k = 0; k < mtry; ++k)
+      std::swap(features[k], features[k + random.below(d - k)]);
+    const Split split =
+        best_split(x, samples.data() + work.begin, count, skin, features, mtry, histograms);
     if (!split.found) {  // every drawn feature is constant here
       make_leaf();
       continue;
@@ -160,13 +164,15 @@ Tree grow_tree(const BinnedMatrix& x, std::vector<std::uint32_t>& samples, const
     std::size_t right_count = 0;
     for (std::uint32_t i = work.begin; i < work.end; ++i) {
       const std::uint32_t s = samples[i];
-      if (i + kPrefetch < work.end) __builtin_prefetch(x.row(samples[i + kPrefetch] & kIndexMask) + split.feature);
+      if (i + kPrefetch < work.end)
+        __builtin_prefetch(x.row(samples[i + kPrefetch] & kIndexMask) + split.feature);
       if (x.at(s & kIndexMask, split.feature) > split.bin)
         scratch[right_count++] = s;
       else
         samples[left_end++] = s;
     }
-    std::copy(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(right_count), samples.begin() + left_end);
+    std::copy(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(right_count),
+              samples.begin() + left_end);
 
     TreeNode& node = tree.nodes[index];
     node.feature = split.feature;
@@ -180,18 +186,21 @@ Tree grow_tree(const BinnedMatrix& x, std::vector<std::uint32_t>& samples, const
 
 // The class a tree gives point `row` of binned data, optionally with one feature's bin replaced.
 std::uint8_t predict_binned(const Tree& tree, const BinnedMatrix& x, std::uint32_t row,
-                            std::uint16_t replaced_feature = TreeNode::kLeaf, std::uint8_t replacement = 0) {
+                            std::uint16_t replaced_feature = TreeNode::kLeaf,
+                            std::uint8_t replacement = 0) {
   const TreeNode* nodes = tree.nodes.data();
   const TreeNode* node = nodes;
   while (!node->is_leaf()) {
-    const std::uint8_t bin = node->feature == replaced_feature ? replacement : x.at(row, node->feature);
+    const std::uint8_t bin =
+        node->feature == replaced_feature ? replacement : x.at(row, node->feature);
     node = bin > node->bin ? nodes + node->right : node + 1;
   }
   return node->leaf_class();
 }
 
 // Out-of-bag points: those not in the (sorted) in-bag list.
-std::vector<std::uint32_t> out_of_bag(std::size_t points, const std::vector<std::uint32_t>& in_bag) {
+std::vector<std::uint32_t> out_of_bag(std::size_t points,
+                                      const std::vector<std::uint32_t>& in_bag) {
   std::vector<std::uint32_t> oob;
   std::size_t j = 0;
   for (std::uint32_t r = 0; r < points; ++r) {
@@ -229,7 +238,8 @@ std::vector<double> tree_importance(const Tree& tree, const BinnedMatrix& x, con
   for (std::size_t m = 0; m < x.cols(); ++m) {
     if (touched[m].empty()) continue;
     for (std::size_t i = 0; i < oob.size(); ++i) shuffled[i] = x.at(oob[i], m);
-    for (std::size_t i = shuffled.size(); i > 1; --i) std::swap(shuffled[i - 1], shuffled[random.below(i)]);
+    for (std::size_t i = shuffled.size(); i > 1; --i)
+      std::swap(shuffled[i - 1], shuffled[random.below(i)]);
     std::int64_t change = 0;
     for (std::uint32_t i : touched[m]) {
       const std::uint8_t now =
@@ -247,11 +257,13 @@ std::vector<double> tree_importance(const Tree& tree, const BinnedMatrix& x, con
 std::vector<std::uint32_t> ForestTrainer::in_bag(std::size_t points, std::size_t tree) const {
   Random random(derive_seed(parameters_.seed, tree));
   const std::size_t wanted =
-      std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(parameters_.sample_fraction * static_cast<double>(points))));
+      std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(parameters_.sample_fraction *
+                                                                   static_cast<double>(points))));
   std::vector<std::uint32_t> rows;
   rows.reserve(wanted);
   if (parameters_.with_replacement) {
-    for (std::size_t i = 0; i < wanted; ++i) rows.push_back(static_cast<std::uint32_t>(random.below(points)));
+    for (std::size_t i = 0; i < wanted; ++i)
+      rows.push_back(static_cast<std::uint32_t>(random.below(points)));
     std::sort(rows.begin(), rows.end());
   } else {
     std::size_t needed = std::min(wanted, points);
@@ -267,18 +279,26 @@ std::vector<std::uint32_t> ForestTrainer::in_bag(std::size_t points, std::size_t
 TrainingResult ForestTrainer::train(const BinnedMatrix& x, const Labels& y, bool importance) const {
   const auto start = std::chrono::steady_clock::now();
   const ForestParameters& p = parameters_;
-  if (x.rows() == 0 || x.cols() == 0) detail::fail("training data: there are no points or no features");
-  if (y.size() != x.rows()) detail::fail("training data: ", y.size(), " labels for ", x.rows(), " points");
+  if (x.rows() == 0 || x.cols() == 0)
+    detail::fail("training data: there are no points or no features");
+  if (y.size() != x.rows())
+    detail::fail("training data: ", y.size(), " labels for ", x.rows(), " points");
   if (x.rows() >= (std::size_t{1} << 31)) detail::fail("training data: more than 2^31 points");
-  if (x.cols() >= TreeNode::kLeaf) detail::fail("training data: at most 65534 features are supported");
-  if (p.trees < 1 || p.trees > 255) detail::fail("forest: the number of trees must be 1..255, not ", p.trees);
+  if (x.cols() >= TreeNode::kLeaf)
+    detail::fail("training data: at most 65534 features are supported");
+  if (p.trees < 1 || p.trees > 255)
+    detail::fail("forest: the number of trees must be 1..255, not ", p.trees);
   if (p.max_depth < 0 || p.max_depth > kMaxTreeDepth)
-    detail::fail("forest: the maximum depth must be 0..", kMaxTreeDepth, " (the model file's limit), not ", p.max_depth);
+    detail::fail("forest: the maximum depth must be 0..", kMaxTreeDepth,
+                 " (the model file's limit), not ", p.max_depth);
   if (!(p.sample_fraction > 0.0) || !(p.sample_fraction <= (p.with_replacement ? 16.0 : 1.0)))
-    detail::fail("forest: the sample fraction must be a number in (0, 1] without replacement, (0, 16] with it; not ",
-                 p.sample_fraction);
+    detail::fail(
+        "forest: the sample fraction must be a number in (0, 1] without replacement, (0, 16] with "
+        "it; not ",
+        p.sample_fraction);
   for (std::size_t r = 0; r < y.size(); ++r)
-    if (y[r] > 1) detail::fail("training data: label of point ", r, " is ", int(y[r]), " (labels are 0 or 1)");
+    if (y[r] > 1)
+      detail::fail("training data: label of point ", r, " is ", int(y[r]), " (labels are 0 or 1)");
 
   TrainingResult result;
   result.points = x.rows();
@@ -291,7 +311,8 @@ TrainingResult ForestTrainer::train(const BinnedMatrix& x, const Labels& y, bool
     detail::log(log_, LogLevel::Info, message.str());
   }
   if (result.skin_points == 0 || result.skin_points == x.rows())
-    detail::log(log_, LogLevel::Warning, "training data holds one class only: every tree is a single leaf");
+    detail::log(log_, LogLevel::Warning,
+                "training data holds one class only: every tree is a single leaf");
 
   const int threads = std::min(resolve_threads(p.threads), p.trees);
   std::vector<Tree> trees(static_cast<std::size_t>(p.trees));
@@ -338,14 +359,17 @@ TrainingResult ForestTrainer::train(const BinnedMatrix& x, const Labels& y, bool
     ++result.oob_points;
     oob_correct += static_cast<std::size_t>((oob_votes[r] * 2 > oob_seen[r] ? 1 : 0) == y[r]);
   }
-  result.oob_accuracy = result.oob_points ? static_cast<double>(oob_correct) / static_cast<double>(result.oob_points) : 0.0;
+  result.oob_accuracy =
+      result.oob_points ? static_cast<double>(oob_correct) / static_cast<double>(result.oob_points)
+                        : 0.0;
   if (importance) result.importance = Importance::from_tree_scores(scores);
   result.forest = Forest(std::move(trees), x.cols());
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 
-TrainingResult ForestTrainer::train(const FeatureMatrix& x, const Labels& y, bool importance) const {
+TrainingResult ForestTrainer::train(const FeatureMatrix& x, const Labels& y,
+                                    bool importance) const {
   validate_training_data(x, y, "training data");
   BinningParameters binning;
   binning.max_bins = parameters_.max_bins;
@@ -354,7 +378,8 @@ TrainingResult ForestTrainer::train(const FeatureMatrix& x, const Labels& y, boo
   return train(BinnedMatrix::build(x, binning, parameters_.threads), y, importance);
 }
 
-TrainingResult ForestTrainer::train_on_top_features(const BinnedMatrix& x, const Labels& y, std::size_t k,
+TrainingResult ForestTrainer::train_on_top_features(const BinnedMatrix& x, const Labels& y,
+                                                    std::size_t k,
                                                     std::vector<std::uint16_t>& selected,
                                                     Importance* full_importance) const {
   if (k == 0 || k > x.cols()) detail::fail("feature subset: ", k, " features asked of ", x.cols());

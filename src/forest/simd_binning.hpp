@@ -26,7 +26,7 @@ inline std::uint8_t bin_of(const float* last, const float* padded, float v) {
 
 /// out[c] = bin_of(last + 16 c, padded + 256 c, values[c]) for c < cols, with `kernel` (which
 /// must run on this CPU; None is the scalar search).
-void bin_row(SimdLevel kernel, const float* last, const float* padded, std::size_t cols, const float* values,
-             std::uint8_t* out);
+void bin_row(SimdLevel kernel, const float* last, const float* padded, std::size_t cols,
+             const float* values, std::uint8_t* out);
 
 }  // namespace handseg::detail

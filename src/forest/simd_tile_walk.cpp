@@ -26,12 +26,14 @@ struct TreeWalk {
   Pending stack[kTileWalkMaxDepth + 2];  // one per level below the current node, and the one taken
 };
 
-// One step without a data-dependent branch (a branch on the points mispredicts often): takes a pending node; a split puts back each child some of its
-// points reach (the right one first, so the left one comes next: preorder, neighbouring nodes),
-// and a leaf adds its points to `hand` when its class is 1. A leaf tests feature 0 against -inf
-// and names itself as its right child: `split` is 0 and it puts nothing back.
+// One step without a data-dependent branch (a branch on the points mispredicts often): takes a
+// pending node; a split puts back each child some of its points reach (the right one first, so the
+// left one comes next: preorder, neighbouring nodes), and a leaf adds its points to `hand` when its
+// class is 1. A leaf tests feature 0 against -inf and names itself as its right child: `split` is 0
+// and it puts nothing back.
 template <class Isa>
-inline void tile_step(TreeWalk& w, unsigned feature_bits, std::uint32_t feature_mask, const float* tile) {
+inline void tile_step(TreeWalk& w, unsigned feature_bits, std::uint32_t feature_mask,
+                      const float* tile) {
   const Pending item = w.stack[--w.pending];
   const PackedNode n = w.nodes[item.node];
   const std::uint32_t right = n.packed >> feature_bits;
@@ -53,7 +55,8 @@ inline void tile_step(TreeWalk& w, unsigned feature_bits, std::uint32_t feature_
 template <class Isa>
 inline TileWalkResult tile_walk(Isa& isa, const PackedNode* nodes, const std::uint8_t* leaf_class,
                                 const TreeSpan* spans, std::size_t trees, std::size_t later_trees,
-                                unsigned feature_bits, const float* tile, std::uint64_t points, int threshold) {
+                                unsigned feature_bits, const float* tile, std::uint64_t points,
+                                int threshold) {
   const std::uint32_t feature_mask = (1u << feature_bits) - 1u;
   TreeWalk walks[kTreesInFlight];
   std::size_t next = 0, done = 0;
@@ -79,7 +82,8 @@ inline TileWalkResult tile_walk(Isa& isa, const PackedNode* nodes, const std::ui
       if (w.pending != 0) continue;
       isa.add(w.hand);
       ++done;
-      if (threshold >= 0) points &= ~isa.settled(threshold, static_cast<int>(trees - done + later_trees));
+      if (threshold >= 0)
+        points &= ~isa.settled(threshold, static_cast<int>(trees - done + later_trees));
       running -= 1 - start(w);
     }
   }
@@ -90,7 +94,8 @@ inline TileWalkResult tile_walk(Isa& isa, const PackedNode* nodes, const std::ui
 struct Avx512 {
   __m512i votes;
 
-  __attribute__((target("avx512f,avx512bw"))) static std::uint64_t greater(const float* column, float threshold) {
+  __attribute__((target("avx512f,avx512bw"))) static std::uint64_t greater(const float* column,
+                                                                           float threshold) {
     const __m512 t = _mm512_set1_ps(threshold);
     const __mmask16 a = _mm512_cmp_ps_mask(_mm512_loadu_ps(column), t, _CMP_GT_OQ);
     const __mmask16 b = _mm512_cmp_ps_mask(_mm512_loadu_ps(column + 16), t, _CMP_GT_OQ);
@@ -102,10 +107,13 @@ struct Avx512 {
     votes = _mm512_mask_add_epi8(votes, hand, votes, _mm512_set1_epi8(1));
   }
   // The points whose side is settled: above the threshold, or too few trees left to pass it.
-  __attribute__((target("avx512f,avx512bw"))) std::uint64_t settled(int threshold, int remaining) const {
-    std::uint64_t out = _mm512_cmpgt_epu8_mask(votes, _mm512_set1_epi8(static_cast<char>(threshold)));
+  __attribute__((target("avx512f,avx512bw"))) std::uint64_t settled(int threshold,
+                                                                    int remaining) const {
+    std::uint64_t out =
+        _mm512_cmpgt_epu8_mask(votes, _mm512_set1_epi8(static_cast<char>(threshold)));
     if (threshold >= remaining)
-      out |= _mm512_cmple_epu8_mask(votes, _mm512_set1_epi8(static_cast<char>(threshold - remaining)));
+      out |=
+          _mm512_cmple_epu8_mask(votes, _mm512_set1_epi8(static_cast<char>(threshold - remaining)));
     return out;
   }
 };
@@ -114,7 +122,8 @@ struct Avx512 {
 struct Avx2 {
   __m256i low, high;
 
-  __attribute__((target("avx2"))) static std::uint64_t greater(const float* column, float threshold) {
+  __attribute__((target("avx2"))) static std::uint64_t greater(const float* column,
+                                                               float threshold) {
     const __m256 t = _mm256_set1_ps(threshold);
     std::uint64_t out = 0;
     for (int j = 0; j < 8; ++j)
@@ -125,9 +134,10 @@ struct Avx2 {
   }
   // 0xff at byte i where bit i of the 32 is set.
   __attribute__((target("avx2"))) static __m256i bytes_of(std::uint32_t bits) {
-    const __m256i spread = _mm256_shuffle_epi8(
-        _mm256_set1_epi32(static_cast<int>(bits)),
-        _mm256_setr_epi8(0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3));
+    const __m256i spread =
+        _mm256_shuffle_epi8(_mm256_set1_epi32(static_cast<int>(bits)),
+                            _mm256_setr_epi8(0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 2, 2,
+                                             2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3));
     const __m256i bit = _mm256_set1_epi64x(static_cast<long long>(0x8040201008040201ull));
     return _mm256_cmpeq_epi8(_mm256_and_si256(spread, bit), bit);
   }
@@ -137,7 +147,8 @@ struct Avx2 {
   }
   // As Avx512::settled, by unsigned max and min (AVX2 has no unsigned byte compare); threshold
   // < trees <= 255, so threshold + 1 fits a byte.
-  __attribute__((target("avx2"))) static std::uint32_t settled(__m256i v, int threshold, int remaining) {
+  __attribute__((target("avx2"))) static std::uint32_t settled(__m256i v, int threshold,
+                                                               int remaining) {
     const __m256i above = _mm256_set1_epi8(static_cast<char>(threshold + 1));
     __m256i out = _mm256_cmpeq_epi8(_mm256_max_epu8(v, above), v);
     if (threshold >= remaining) {
@@ -147,31 +158,32 @@ struct Avx2 {
     return static_cast<std::uint32_t>(_mm256_movemask_epi8(out));
   }
   __attribute__((target("avx2"))) std::uint64_t settled(int threshold, int remaining) const {
-    return settled(low, threshold, remaining) | static_cast<std::uint64_t>(settled(high, threshold, remaining)) << 32;
+    return settled(low, threshold, remaining) |
+           static_cast<std::uint64_t>(settled(high, threshold, remaining)) << 32;
   }
 };
 
 // flatten: the generic walk and its steps are inlined here, where the target allows the kernel's
 // instructions (a template cannot carry a target of its own).
 __attribute__((target("avx512f,avx512bw"), flatten)) TileWalkResult tile_walk_avx512(
-    const PackedNode* nodes, const std::uint8_t* leaf_class, const TreeSpan* spans, std::size_t trees,
-    std::size_t later_trees, unsigned feature_bits, const float* tile, std::uint64_t points, int threshold,
-    std::uint8_t* votes) {
+    const PackedNode* nodes, const std::uint8_t* leaf_class, const TreeSpan* spans,
+    std::size_t trees, std::size_t later_trees, unsigned feature_bits, const float* tile,
+    std::uint64_t points, int threshold, std::uint8_t* votes) {
   Avx512 isa{_mm512_loadu_si512(votes)};
-  const TileWalkResult r =
-      tile_walk(isa, nodes, leaf_class, spans, trees, later_trees, feature_bits, tile, points, threshold);
+  const TileWalkResult r = tile_walk(isa, nodes, leaf_class, spans, trees, later_trees,
+                                     feature_bits, tile, points, threshold);
   _mm512_storeu_si512(votes, isa.votes);
   return r;
 }
 
 __attribute__((target("avx2"), flatten)) TileWalkResult tile_walk_avx2(
-    const PackedNode* nodes, const std::uint8_t* leaf_class, const TreeSpan* spans, std::size_t trees,
-    std::size_t later_trees, unsigned feature_bits, const float* tile, std::uint64_t points, int threshold,
-    std::uint8_t* votes) {
+    const PackedNode* nodes, const std::uint8_t* leaf_class, const TreeSpan* spans,
+    std::size_t trees, std::size_t later_trees, unsigned feature_bits, const float* tile,
+    std::uint64_t points, int threshold, std::uint8_t* votes) {
   Avx2 isa{_mm256_loadu_si256(reinterpret_cast<const __m256i*>(votes)),
            _mm256_loadu_si256(reinterpret_cast<const __m256i*>(votes + 32))};
-  const TileWalkResult r =
-      tile_walk(isa, nodes, leaf_class, spans, trees, later_trees, feature_bits, tile, points, threshold);
+  const TileWalkResult r = tile_walk(isa, nodes, leaf_class, spans, trees, later_trees,
+                                     feature_bits, tile, points, threshold);
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(votes), isa.low);
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(votes + 32), isa.high);
   return r;
@@ -179,22 +191,25 @@ __attribute__((target("avx2"), flatten)) TileWalkResult tile_walk_avx2(
 
 }  // namespace
 
-TileWalkResult simd_tile_walk(SimdLevel kernel, const PackedNode* nodes, const std::uint8_t* leaf_class,
-                              const TreeSpan* spans, std::size_t trees, std::size_t later_trees, unsigned feature_bits,
+TileWalkResult simd_tile_walk(SimdLevel kernel, const PackedNode* nodes,
+                              const std::uint8_t* leaf_class, const TreeSpan* spans,
+                              std::size_t trees, std::size_t later_trees, unsigned feature_bits,
                               const float* tile, std::uint64_t points, int threshold,
                               std::uint8_t votes[kTileWalkPoints]) {
   if (kernel == SimdLevel::Avx512)
-    return tile_walk_avx512(nodes, leaf_class, spans, trees, later_trees, feature_bits, tile, points, threshold, votes);
+    return tile_walk_avx512(nodes, leaf_class, spans, trees, later_trees, feature_bits, tile,
+                            points, threshold, votes);
   if (kernel == SimdLevel::Avx2)
-    return tile_walk_avx2(nodes, leaf_class, spans, trees, later_trees, feature_bits, tile, points, threshold, votes);
+    return tile_walk_avx2(nodes, leaf_class, spans, trees, later_trees, feature_bits, tile, points,
+                          threshold, votes);
   return {points, 0};
 }
 
 #else
 
-TileWalkResult simd_tile_walk(SimdLevel, const PackedNode*, const std::uint8_t*, const TreeSpan*, std::size_t,
-                              std::size_t, unsigned, const float*, std::uint64_t points, int,
-                              std::uint8_t[kTileWalkPoints]) {
+TileWalkResult simd_tile_walk(SimdLevel, const PackedNode*, const std::uint8_t*, const TreeSpan*,
+                              std::size_t, std::size_t, unsigned, const float*,
+                              std::uint64_t points, int, std::uint8_t[kTileWalkPoints]) {
   return {points, 0};
 }
 

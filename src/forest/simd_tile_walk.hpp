@@ -13,7 +13,8 @@
 
 namespace handseg::detail {
 
-/// A tile holds up to 64 points column-major: feature f of point i at tile[(f << kTileWalkShift) + i].
+/// A tile holds up to 64 points column-major: feature f of point i at tile[(f << kTileWalkShift) +
+/// i].
 constexpr unsigned kTileWalkShift = 6;
 constexpr std::size_t kTileWalkPoints = std::size_t{1} << kTileWalkShift;
 /// Trees deeper than this walk by simd_walk instead (the walk keeps a pending node per level).
@@ -38,8 +39,9 @@ inline std::uint64_t points_of(std::size_t m) {
 /// counting `later_trees` more trees to come after these (exact early exit: its votes stop
 /// there, its side is final).
 /// Leaf classes must be 0 or 1, trees at most kTileWalkMaxDepth deep, and `kernel` not None.
-TileWalkResult simd_tile_walk(SimdLevel kernel, const PackedNode* nodes, const std::uint8_t* leaf_class,
-                              const TreeSpan* spans, std::size_t trees, std::size_t later_trees, unsigned feature_bits,
+TileWalkResult simd_tile_walk(SimdLevel kernel, const PackedNode* nodes,
+                              const std::uint8_t* leaf_class, const TreeSpan* spans,
+                              std::size_t trees, std::size_t later_trees, unsigned feature_bits,
                               const float* tile, std::uint64_t points, int threshold,
                               std::uint8_t votes[kTileWalkPoints]);
 

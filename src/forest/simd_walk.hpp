@@ -34,19 +34,22 @@ struct TopLevels {
 
 /// For i < m: walks point ids[i] (its feature f at rows[ids[i] * stride + (f << feature_shift)])
 /// from the root of `nodes` to a leaf in at most `depth` steps and adds that leaf's class
-/// (leaf_class[node]) to votes[ids[i]]. `top` (may be null) is the tree's first levels. `kernel` must not be None and must run on this CPU; every index into `rows`
-/// < 2^31.
-void simd_walk(SimdLevel kernel, const PackedNode* nodes, const std::uint8_t* leaf_class, const TopLevels* top,
-               int depth, unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift,
-               const std::uint32_t* ids, std::size_t m, std::uint8_t* votes);
+/// (leaf_class[node]) to votes[ids[i]]. `top` (may be null) is the tree's first levels. `kernel`
+/// must not be None and must run on this CPU; every index into `rows` < 2^31.
+void simd_walk(SimdLevel kernel, const PackedNode* nodes, const std::uint8_t* leaf_class,
+               const TopLevels* top, int depth, unsigned feature_bits, const float* rows,
+               std::size_t stride, unsigned feature_shift, const std::uint32_t* ids, std::size_t m,
+               std::uint8_t* votes);
 
 /// The same walk, writing the leaf each point reaches (its index in `nodes`) to leaves[ids[i]]
 /// instead of adding votes (Forest::probabilities reads the leaves' skin shares).
 void simd_walk_to_leaves(SimdLevel kernel, const PackedNode* nodes, const TopLevels* top, int depth,
-                         unsigned feature_bits, const float* rows, std::size_t stride, unsigned feature_shift,
-                         const std::uint32_t* ids, std::size_t m, std::uint32_t* leaves);
+                         unsigned feature_bits, const float* rows, std::size_t stride,
+                         unsigned feature_shift, const std::uint32_t* ids, std::size_t m,
+                         std::uint32_t* leaves);
 
-/// Where a tree's nodes start in a forest's node buffer (child indices count from there), and its depth.
+/// Where a tree's nodes start in a forest's node buffer (child indices count from there), and its
+/// depth.
 struct TreeSpan {
   std::size_t first = 0;
   int depth = 0;

@@ -41,7 +41,8 @@ Intrinsics read_camera_file(const std::filesystem::path& path) {
     if (line.empty() || (number == 1 && line.rfind("%YAML", 0) == 0) || line == "---") continue;
     const auto colon = line.find(':');
     const std::string key = trimmed(line.substr(0, colon));
-    if (colon == std::string::npos || key.empty() || key.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") != std::string::npos)
+    if (colon == std::string::npos || key.empty() ||
+        key.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") != std::string::npos)
       detail::fail(where, ": not a 'key: number' line");
     const std::string value = trimmed(line.substr(colon + 1));
     char* end = nullptr;
@@ -49,7 +50,8 @@ Intrinsics read_camera_file(const std::filesystem::path& path) {
     const double v = std::strtod(value.c_str(), &end);
     if (value.empty() || *end != '\0' || errno == ERANGE)
       detail::fail(path.string(), ": ", key, " is not a number (line ", number, ")");
-    if (!std::isfinite(v)) detail::fail(path.string(), ": ", key, " is ", value, ", not a finite number");
+    if (!std::isfinite(v))
+      detail::fail(path.string(), ": ", key, " is ", value, ", not a finite number");
     if (!values.emplace(key, v).second) detail::fail(path.string(), ": ", key, " is given twice");
   }
   auto get = [&](const char* key, bool required, double otherwise) {
@@ -65,15 +67,17 @@ Intrinsics read_camera_file(const std::filesystem::path& path) {
   k.cy = get("cy", false, -1);
   if (!(k.fx > 0) || !(k.fy > 0)) detail::fail(path.string(), ": fx and fy must be positive");
   const double unit = get("depth_unit_mm", false, 1.0);
-  if (unit != 1.0) detail::fail(path.string(), ": depth_unit_mm is ", unit, "; only millimetre depth (1) is supported");
+  if (unit != 1.0)
+    detail::fail(path.string(), ": depth_unit_mm is ", unit,
+                 "; only millimetre depth (1) is supported");
   return k;
 }
 
 void write_camera_file(const std::filesystem::path& session_folder, const Intrinsics& intrinsics) {
   std::ostringstream out;
   out.precision(17);
-  out << "%YAML:1.0\n---\nfx: " << intrinsics.fx << "\nfy: " << intrinsics.fy << "\ncx: " << intrinsics.cx
-      << "\ncy: " << intrinsics.cy << "\ndepth_unit_mm: 1\n";
+  out << "%YAML:1.0\n---\nfx: " << intrinsics.fx << "\nfy: " << intrinsics.fy
+      << "\ncx: " << intrinsics.cx << "\ncy: " << intrinsics.cy << "\ndepth_unit_mm: 1\n";
   write_file_atomically(session_folder / "camera.yml", out.str());
 }
 

@@ -40,19 +40,24 @@ bool looks_truncated(const std::vector<std::uint8_t>& bytes) {
 
 cv::Mat read_image(const std::filesystem::path& path, int flags, const char* what) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) detail::fail(path.string(), ": the ", what, " file does not exist");
-  if (std::filesystem::is_directory(path, ec)) detail::fail(path.string(), ": is a folder, not a ", what, " image");
+  if (!std::filesystem::exists(path, ec))
+    detail::fail(path.string(), ": the ", what, " file does not exist");
+  if (std::filesystem::is_directory(path, ec))
+    detail::fail(path.string(), ": is a folder, not a ", what, " image");
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) detail::fail(path.string(), ": cannot open the ", what, " image");
   const std::streamoff size = in.tellg();
   // Camera images are a few megabytes; larger files are refused before they are read.
   constexpr std::streamoff kMaxBytes = std::streamoff{1} << 30;
   if (size <= 0) detail::fail(path.string(), ": the ", what, " image file is empty");
-  if (size > kMaxBytes) detail::fail(path.string(), ": the ", what, " image file is larger than 1 GiB");
+  if (size > kMaxBytes)
+    detail::fail(path.string(), ": the ", what, " image file is larger than 1 GiB");
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
   in.seekg(0);
-  if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) detail::fail(path.string(), ": cannot read the ", what, " image");
-  if (looks_truncated(bytes)) detail::fail(path.string(), ": the ", what, " image is truncated or damaged (no end marker)");
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), size))
+    detail::fail(path.string(), ": cannot read the ", what, " image");
+  if (looks_truncated(bytes))
+    detail::fail(path.string(), ": the ", what, " image is truncated or damaged (no end marker)");
   cv::Mat image;
   try {
     image = cv::imdecode(bytes, flags);
@@ -60,7 +65,8 @@ cv::Mat read_image(const std::filesystem::path& path, int flags, const char* wha
     detail::fail(path.string(), ": cannot decode the ", what, " image: ", e.what());
   }
   if (image.empty())
-    detail::fail(path.string(), ": cannot decode the ", what, " image (not an image, damaged, or more pixels than "
+    detail::fail(path.string(), ": cannot decode the ", what,
+                 " image (not an image, damaged, or more pixels than "
                  "OPENCV_IO_MAX_IMAGE_PIXELS allows)");
   return image;
 }
@@ -68,7 +74,8 @@ cv::Mat read_image(const std::filesystem::path& path, int flags, const char* wha
 cv::Mat read_depth_image(const std::filesystem::path& path) {
   cv::Mat depth = read_image(path, cv::IMREAD_UNCHANGED, "depth");
   if (depth.type() != CV_16UC1)
-    detail::fail(path.string(), ": the depth image must be 16-bit with one channel (millimetres); got ",
+    detail::fail(path.string(),
+                 ": the depth image must be 16-bit with one channel (millimetres); got ",
                  cv::typeToString(depth.type()));
   return depth;
 }
@@ -78,10 +85,13 @@ cv::Mat read_depth_image(const std::filesystem::path& path) {
 cv::Mat read_color_image(const std::filesystem::path& path) {
   cv::Mat image = read_image(path, cv::IMREAD_ANYCOLOR | cv::IMREAD_ANYDEPTH, "color");
   if (image.channels() == 1)
-    detail::fail(path.string(), ": the color image is grayscale (one channel); the color features need a color image");
+    detail::fail(
+        path.string(),
+        ": the color image is grayscale (one channel); the color features need a color image");
   if (image.depth() == CV_16U) image.convertTo(image, CV_8U, 1.0 / 257.0);
   if (image.depth() != CV_8U)
-    detail::fail(path.string(), ": the color image must have 8 or 16 bits a channel; got ", cv::typeToString(image.type()));
+    detail::fail(path.string(), ": the color image must have 8 or 16 bits a channel; got ",
+                 cv::typeToString(image.type()));
   if (image.channels() == 4) cv::cvtColor(image, image, cv::COLOR_BGRA2BGR);
   return image;
 }

@@ -40,7 +40,9 @@ class Writer {
     bytes_ += s;
   }
   /// Raw bytes: arrays whose memory layout is their file layout.
-  void put_bytes(const void* data, std::size_t n) { bytes_.append(static_cast<const char*>(data), n); }
+  void put_bytes(const void* data, std::size_t n) {
+    bytes_.append(static_cast<const char*>(data), n);
+  }
   std::string& bytes() { return bytes_; }
 
  private:
@@ -50,8 +52,9 @@ class Writer {
 // A tree's nodes are stored as their memory holds them, field after field in little-endian
 // order: threshold (float), right (u32), feature (u16), bin (u16). So they are read and written
 // as one block.
-static_assert(sizeof(TreeNode) == 12 && offsetof(TreeNode, threshold) == 0 && offsetof(TreeNode, right) == 4 &&
-                  offsetof(TreeNode, feature) == 8 && offsetof(TreeNode, bin) == 10,
+static_assert(sizeof(TreeNode) == 12 && offsetof(TreeNode, threshold) == 0 &&
+                  offsetof(TreeNode, right) == 4 && offsetof(TreeNode, feature) == 8 &&
+                  offsetof(TreeNode, bin) == 10,
               "TreeNode's layout is the model file's node layout");
 
 class Reader {
@@ -83,10 +86,13 @@ class Reader {
   std::size_t get_count(const char* field, std::size_t item_bytes, std::size_t limit) {
     const auto count = get<std::uint64_t>(field);
     if (count > limit || count * item_bytes > end_ - at_)
-      detail::fail(what_, ": corrupted: ", field, " count ", count, " at byte ", at_ - 8, " is impossible");
+      detail::fail(what_, ": corrupted: ", field, " count ", count, " at byte ", at_ - 8,
+                   " is impossible");
     return static_cast<std::size_t>(count);
   }
-  void fail_at(const std::string& message) const { detail::fail(what_, ": corrupted at byte ", at_, ": ", message); }
+  void fail_at(const std::string& message) const {
+    detail::fail(what_, ": corrupted at byte ", at_, ": ", message);
+  }
   bool done() const { return at_ == end_; }
   std::size_t at() const { return at_; }
 
@@ -155,13 +161,15 @@ void put_forest(Writer& w, const Forest& forest) {
 }
 
 // A forest's selected features; `which` ("" or "no-depth ") names it in messages.
-std::vector<std::uint16_t> get_selection(Reader& r, std::size_t space_size, const std::string& which) {
+std::vector<std::uint16_t> get_selection(Reader& r, std::size_t space_size,
+                                         const std::string& which) {
   const std::string field = which + "selected features";
   std::vector<std::uint16_t> selected(r.get_count(field.c_str(), 2, 1u << 16));
   if (selected.empty()) r.fail_at("the model's " + which + "forest selects no features");
   for (auto& i : selected) {
     i = r.get<std::uint16_t>("selected feature");
-    if (i >= space_size) r.fail_at(which + "selected feature " + std::to_string(i) + " is outside the feature space");
+    if (i >= space_size)
+      r.fail_at(which + "selected feature " + std::to_string(i) + " is outside the feature space");
   }
   return selected;
 }
@@ -169,7 +177,8 @@ std::vector<std::uint16_t> get_selection(Reader& r, std::size_t space_size, cons
 // A forest on `columns` columns; `which` ("" or "no-depth ") names it in messages.
 Forest get_forest(Reader& r, std::size_t columns, const std::string& which) {
   const auto feature_count = r.get<std::uint64_t>("forest feature count");
-  if (feature_count != columns) r.fail_at("the " + which + "forest's feature count differs from the selection");
+  if (feature_count != columns)
+    r.fail_at("the " + which + "forest's feature count differs from the selection");
   std::vector<Tree> trees(r.get_count("trees", 8, 255));
   for (std::size_t t = 0; t < trees.size(); ++t) {
     auto& nodes = trees[t].nodes;
@@ -186,23 +195,27 @@ Forest get_forest(Reader& r, std::size_t columns, const std::string& which) {
       const auto [i, depth] = stack.back();
       stack.pop_back();
       const std::string node = tree + " node " + std::to_string(i);
-      if (i != expected) r.fail_at(node + " is reached out of depth-first order: the nodes are not a tree");
+      if (i != expected)
+        r.fail_at(node + " is reached out of depth-first order: the nodes are not a tree");
       ++expected;
-      if (depth > kMaxTreeDepth) r.fail_at(node + " lies deeper than " + std::to_string(kMaxTreeDepth));
+      if (depth > kMaxTreeDepth)
+        r.fail_at(node + " lies deeper than " + std::to_string(kMaxTreeDepth));
       const TreeNode& n = nodes[i];
       if (n.is_leaf()) {
         if (n.right > 1) r.fail_at(node + ": leaf class is not 0 or 1");
-        if (!(n.skin_share() >= 0.f && n.skin_share() <= 1.f)) r.fail_at(node + ": leaf skin share is not in [0, 1]");
+        if (!(n.skin_share() >= 0.f && n.skin_share() <= 1.f))
+          r.fail_at(node + ": leaf skin share is not in [0, 1]");
         continue;
       }
-      if (n.feature >= feature_count || i + 1 >= nodes.size() || n.right <= i + 1 || n.right >= nodes.size() ||
-          !std::isfinite(n.threshold))
+      if (n.feature >= feature_count || i + 1 >= nodes.size() || n.right <= i + 1 ||
+          n.right >= nodes.size() || !std::isfinite(n.threshold))
         r.fail_at(node + " has an invalid feature, threshold or child");
       stack.push_back({n.right, depth + 1});
       stack.push_back({i + 1, depth + 1});
     }
     if (expected != nodes.size())
-      r.fail_at(tree + ": " + std::to_string(nodes.size() - expected) + " of its nodes are not reached from the root");
+      r.fail_at(tree + ": " + std::to_string(nodes.size() - expected) +
+                " of its nodes are not reached from the root");
   }
   return Forest(std::move(trees), static_cast<std::size_t>(feature_count));
 }
@@ -275,7 +288,8 @@ std::string serialize_model(const Model& m) {
   return file;
 }
 
-Model deserialize_model(const std::string& bytes, const std::string& what, const ExtractorCatalog& catalog) {
+Model deserialize_model(const std::string& bytes, const std::string& what,
+                        const ExtractorCatalog& catalog) {
   if (bytes.size() < 8 || std::memcmp(bytes.data(), kModelMagic, 8) != 0)
     detail::fail(what, ": not a handseg model file (wrong magic number)");
   if (bytes.size() < kHeaderBytes + kChecksumBytes)
@@ -284,10 +298,11 @@ Model deserialize_model(const std::string& bytes, const std::string& what, const
   const auto version = header.get<std::uint32_t>("version");
   // Version 2 differs only in lacking the reference focal length: its probes apply at 525 px.
   if (version < 2 || version > kModelVersion)
-    detail::fail(what, ": model file version ", version, " is not supported (this build reads versions 2 to ",
-                 kModelVersion, ")");
+    detail::fail(what, ": model file version ", version,
+                 " is not supported (this build reads versions 2 to ", kModelVersion, ")");
   const auto payload = header.get<std::uint64_t>("payload size");
-  if (bytes.size() < kHeaderBytes + kChecksumBytes || payload > bytes.size() - kHeaderBytes - kChecksumBytes)
+  if (bytes.size() < kHeaderBytes + kChecksumBytes ||
+      payload > bytes.size() - kHeaderBytes - kChecksumBytes)
     detail::fail(what, ": truncated: ", bytes.size(), " bytes, the header announces ",
                  payload + kHeaderBytes + kChecksumBytes);
   if (payload != bytes.size() - kHeaderBytes - kChecksumBytes)
@@ -312,8 +327,8 @@ Model deserialize_model(const std::string& bytes, const std::string& what, const
       r.fail_at("gabor.gamma is not in (0, " + std::to_string(kMaxGaborGamma) + "]");
     m.features.gabor.half_size = r.get<std::int32_t>("gabor.half_size");
     if (m.features.gabor.half_size < 1 || m.features.gabor.half_size > kMaxGaborHalfSize)
-      r.fail_at("gabor.half_size " + std::to_string(m.features.gabor.half_size) + " is not in [1, " +
-                std::to_string(kMaxGaborHalfSize) + "]");
+      r.fail_at("gabor.half_size " + std::to_string(m.features.gabor.half_size) +
+                " is not in [1, " + std::to_string(kMaxGaborHalfSize) + "]");
     m.features.depth.count = r.get<std::uint64_t>("depth.count");
     const auto distribution = r.get<std::uint8_t>("depth.distribution");
     if (distribution > 2) r.fail_at("unknown offset distribution " + std::to_string(distribution));
@@ -323,9 +338,11 @@ Model deserialize_model(const std::string& bytes, const std::string& what, const
     for (auto& p : m.features.probe_pairs)
       for (float* c : {&p.u[0], &p.u[1], &p.v[0], &p.v[1]}) {
         *c = r.get<float>("probe pair");
-        if (!(std::abs(*c) <= kMaxProbeOffset)) r.fail_at("a probe pair's offset is not a number within +-100000 px*m");
+        if (!(std::abs(*c) <= kMaxProbeOffset))
+          r.fail_at("a probe pair's offset is not a number within +-100000 px*m");
       }
-    if (m.features.probe_pairs.size() != m.features.depth.count) r.fail_at("probe pair count differs from depth.count");
+    if (m.features.probe_pairs.size() != m.features.depth.count)
+      r.fail_at("probe pair count differs from depth.count");
     if (version >= 3) {
       m.features.reference_focal_px = r.get<double>("depth.reference_focal_px");
       if (!(m.features.reference_focal_px >= 1.0 && m.features.reference_focal_px <= 1e5))
@@ -334,11 +351,13 @@ Model deserialize_model(const std::string& bytes, const std::string& what, const
     if (version >= 4) {
       // The smallest record: a 1-byte name, the version, empty parameters, the count, the flag.
       m.features.extractors.resize(r.get_count("extractors", 4 + 1 + 4 + 4 + 8 + 1, 64));
-      if (version == 4 && m.features.extractors.empty()) r.fail_at("a version 4 model lists no extractor");
+      if (version == 4 && m.features.extractors.empty())
+        r.fail_at("a version 4 model lists no extractor");
       std::size_t features = m.features.built_in_size();
       for (SavedExtractor& e : m.features.extractors) {
         e.name = r.get_string("extractor name");
-        if (!is_valid_extractor_name(e.name)) r.fail_at("an extractor's name is not 1 to 64 letters, digits and '_'");
+        if (!is_valid_extractor_name(e.name))
+          r.fail_at("an extractor's name is not 1 to 64 letters, digits and '_'");
         e.version = r.get<std::uint32_t>("extractor version");
         e.parameters = r.get_string("extractor parameters");
         e.features = r.get_count("extractor features", 0, 65536);
@@ -376,7 +395,8 @@ Model deserialize_model(const std::string& bytes, const std::string& what, const
     for (double v : *list)
       if (!std::isfinite(v)) r.fail_at("an importance value is not a finite number");
   }
-  if (m.importance.normalized.size() != m.importance.scaled.size() || m.importance.scaled.size() != m.importance.spread.size())
+  if (m.importance.normalized.size() != m.importance.scaled.size() ||
+      m.importance.scaled.size() != m.importance.spread.size())
     r.fail_at("the importance lists differ in length");
   m.training.parameters = get_parameters(r);
   m.training.points = r.get<std::uint64_t>("training points");
@@ -385,17 +405,23 @@ Model deserialize_model(const std::string& bytes, const std::string& what, const
   m.training.oob_accuracy = r.get<double>("oob accuracy");
   m.training.description = r.get_string("description");
   if (version >= 5) {
-    if (m.features.kind != FeatureSpace::Kind::Hand) r.fail_at("a tabular model with a no-depth forest");
+    if (m.features.kind != FeatureSpace::Kind::Hand)
+      r.fail_at("a tabular model with a no-depth forest");
     NoDepthForest n;
     n.selected = get_selection(r, space_size, "no-depth ");
     for (const auto i : n.selected)
-      if (m.features.uses_depth(i)) r.fail_at("the no-depth forest selects feature " + std::to_string(i) + ", which reads depth");
+      if (m.features.uses_depth(i))
+        r.fail_at("the no-depth forest selects feature " + std::to_string(i) +
+                  ", which reads depth");
     n.forest = get_forest(r, n.selected.size(), "no-depth ");
     n.skin_threshold = r.get<std::int32_t>("no-depth skin threshold");
     const int trees = static_cast<int>(m.forest.tree_count());
-    if (n.forest.tree_count() != m.forest.tree_count()) r.fail_at("the no-depth forest's tree count differs from the forest's");
-    if (n.skin_threshold < 0 || n.skin_threshold >= trees || m.skin_threshold < 0 || m.skin_threshold >= trees)
-      r.fail_at("a model with a no-depth forest needs both skin thresholds within 0.." + std::to_string(trees - 1));
+    if (n.forest.tree_count() != m.forest.tree_count())
+      r.fail_at("the no-depth forest's tree count differs from the forest's");
+    if (n.skin_threshold < 0 || n.skin_threshold >= trees || m.skin_threshold < 0 ||
+        m.skin_threshold >= trees)
+      r.fail_at("a model with a no-depth forest needs both skin thresholds within 0.." +
+                std::to_string(trees - 1));
     if (!m.uses_depth()) r.fail_at("a no-depth forest beside a forest that reads no depth");
     m.no_depth = std::move(n);
   }
@@ -410,7 +436,8 @@ void save_model(const Model& model, const std::filesystem::path& path) {
 
 Model load_model(const std::filesystem::path& path, const ExtractorCatalog& extractors) {
   std::error_code error;
-  if (std::filesystem::is_directory(path, error)) detail::fail(path.string(), ": is a directory, not a model file");
+  if (std::filesystem::is_directory(path, error))
+    detail::fail(path.string(), ": is a directory, not a model file");
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) detail::fail(path.string(), ": cannot open the model file");
   // One read into a string of the file's size (a stream buffer grows by copies).
@@ -428,19 +455,24 @@ std::string describe_model(const Model& m, std::size_t top_features) {
   out << std::fixed;
   out << "handseg model, format version " << model_file_version(m) << "\n";
   if (m.features.kind == FeatureSpace::Kind::Hand) {
-    out << "features: " << m.selected.size() << " of the " << m.features.size() << "-feature RGB-D layout";
+    out << "features: " << m.selected.size() << " of the " << m.features.size()
+        << "-feature RGB-D layout";
     out << (!m.uses_depth() ? " (color only: every pixel is classified, whatever its depth)"
-            : m.no_depth      ? " (uses depth; pixels of invalid depth are voted on by the no-depth forest)"
-                              : " (uses depth: pixels of invalid depth get 0 votes)") << "\n";
-    out << "  gabor: sigma_start " << std::setprecision(3) << m.features.gabor.sigma_start << ", gamma "
-        << m.features.gabor.gamma << ", kernel " << 2 * m.features.gabor.half_size + 1 << "x"
-        << 2 * m.features.gabor.half_size + 1 << "\n";
-    out << "  depth: " << m.features.depth.count << " probe pairs, " << to_string(m.features.depth.distribution)
-        << ", seed " << m.features.depth.seed << ", offsets at a focal length of " << std::setprecision(1)
+            : m.no_depth
+                ? " (uses depth; pixels of invalid depth are voted on by the no-depth forest)"
+                : " (uses depth: pixels of invalid depth get 0 votes)")
+        << "\n";
+    out << "  gabor: sigma_start " << std::setprecision(3) << m.features.gabor.sigma_start
+        << ", gamma " << m.features.gabor.gamma << ", kernel " << 2 * m.features.gabor.half_size + 1
+        << "x" << 2 * m.features.gabor.half_size + 1 << "\n";
+    out << "  depth: " << m.features.depth.count << " probe pairs, "
+        << to_string(m.features.depth.distribution) << ", seed " << m.features.depth.seed
+        << ", offsets at a focal length of " << std::setprecision(1)
         << m.features.reference_focal_px << " px (scaled to each frame's)\n";
     for (const SavedExtractor& e : m.features.extractors)
-      out << "  extractor " << e.name << " version " << e.version << ": " << e.features << (e.features == 1 ? " feature" : " features")
-          << (e.uses_depth ? " reading depth" : "") << (e.extractor ? "" : " (not provided by this program)") << "\n";
+      out << "  extractor " << e.name << " version " << e.version << ": " << e.features
+          << (e.features == 1 ? " feature" : " features") << (e.uses_depth ? " reading depth" : "")
+          << (e.extractor ? "" : " (not provided by this program)") << "\n";
   } else {
     out << "features: " << m.selected.size() << " of " << m.features.size() << " tabular columns\n";
   }
@@ -450,23 +482,30 @@ std::string describe_model(const Model& m, std::size_t top_features) {
     for (const auto& n : t.nodes) leaves += n.is_leaf();
     depth = std::max(depth, t.depth());
   }
-  out << "forest: " << m.forest.tree_count() << " trees, " << m.forest.node_count() << " nodes (" << leaves
-      << " leaves, " << m.forest.node_count() * sizeof(TreeNode) / 1024 << " KiB), deepest leaf at depth " << depth << "\n";
+  out << "forest: " << m.forest.tree_count() << " trees, " << m.forest.node_count() << " nodes ("
+      << leaves << " leaves, " << m.forest.node_count() * sizeof(TreeNode) / 1024
+      << " KiB), deepest leaf at depth " << depth << "\n";
   const ForestParameters& p = m.training.parameters;
   out << "training: " << m.training.points << " points (" << m.training.skin_points << " skin)";
   if (m.training.images) out << " from " << m.training.images << " images";
   out << ", max depth " << p.max_depth << ", min split " << p.min_samples_split << ", mtry "
-      << p.mtry(m.selected.size()) << ", " << std::setprecision(0) << p.sample_fraction * 100 << " % "
-      << (p.with_replacement ? "with" : "without") << " replacement, seed " << p.seed << "\n";
-  out << std::setprecision(4) << "  out-of-bag accuracy " << m.training.oob_accuracy * 100 << " %\n";
+      << p.mtry(m.selected.size()) << ", " << std::setprecision(0) << p.sample_fraction * 100
+      << " % " << (p.with_replacement ? "with" : "without") << " replacement, seed " << p.seed
+      << "\n";
+  out << std::setprecision(4) << "  out-of-bag accuracy " << m.training.oob_accuracy * 100
+      << " %\n";
   if (!m.training.description.empty()) out << "  " << m.training.description << "\n";
   if (m.no_depth)
-    out << "no-depth forest: " << m.no_depth->forest.tree_count() << " trees, " << m.no_depth->forest.node_count()
-        << " nodes on " << m.no_depth->selected.size() << " color and texture features; threshold "
-        << m.no_depth->skin_threshold << " votes, its votes put on the forest's scale\n";
-  out << "skin threshold: " << (m.skin_threshold >= 0 ? std::to_string(m.skin_threshold) + " votes" : "not chosen");
+    out << "no-depth forest: " << m.no_depth->forest.tree_count() << " trees, "
+        << m.no_depth->forest.node_count() << " nodes on " << m.no_depth->selected.size()
+        << " color and texture features; threshold " << m.no_depth->skin_threshold
+        << " votes, its votes put on the forest's scale\n";
+  out << "skin threshold: "
+      << (m.skin_threshold >= 0 ? std::to_string(m.skin_threshold) + " votes" : "not chosen");
   out << "; after post-filter: "
-      << (m.filtered_skin_threshold >= 0 ? std::to_string(m.filtered_skin_threshold) + " votes" : "not chosen") << "\n";
+      << (m.filtered_skin_threshold >= 0 ? std::to_string(m.filtered_skin_threshold) + " votes"
+                                         : "not chosen")
+      << "\n";
   if (!m.importance.empty()) {
     out << "most important features (scaled importance, Fig. 4.2):\n";
     for (auto j : m.importance.top(top_features))

@@ -12,12 +12,17 @@
 
 namespace handseg {
 
-LabelingResult label_nearest(const cv::Mat& depth, const Intrinsics& camera, const NearestLabelingParameters& p) {
-  if (depth.type() != CV_16UC1 || depth.empty()) detail::fail("nearest labeling: the depth must be 16-bit single-channel (mm)");
-  if (!camera.has_focal_length()) detail::fail("nearest labeling: the camera's focal length is unknown (camera.yml)");
-  if (!(p.band_mm > 0 && p.seed_band_mm > 0 && p.seed_band_mm <= p.band_mm && p.radius_m > 0 && p.median_px >= 1 &&
-        p.median_px % 2 == 1 && p.median_px <= 5))
-    detail::fail("nearest labeling: the band, seed band and radius must be positive (seed band <= band), the median 1, 3 or 5 px");
+LabelingResult label_nearest(const cv::Mat& depth, const Intrinsics& camera,
+                             const NearestLabelingParameters& p) {
+  if (depth.type() != CV_16UC1 || depth.empty())
+    detail::fail("nearest labeling: the depth must be 16-bit single-channel (mm)");
+  if (!camera.has_focal_length())
+    detail::fail("nearest labeling: the camera's focal length is unknown (camera.yml)");
+  if (!(p.band_mm > 0 && p.seed_band_mm > 0 && p.seed_band_mm <= p.band_mm && p.radius_m > 0 &&
+        p.median_px >= 1 && p.median_px % 2 == 1 && p.median_px <= 5))
+    detail::fail(
+        "nearest labeling: the band, seed band and radius must be positive (seed band <= band), "
+        "the median 1, 3 or 5 px");
   LabelingResult result;
   result.mask = cv::Mat(depth.size(), CV_8U, cv::Scalar(mask_value::non_skin));
   result.mask.setTo(mask_value::invalid, depth <= p.invalid_mm);
@@ -30,7 +35,8 @@ LabelingResult label_nearest(const cv::Mat& depth, const Intrinsics& camera, con
     for (int x = 0; x < depth.cols; ++x)
       if (s[x] > p.invalid_mm && d[x] > p.invalid_mm) nearest = std::min(nearest, s[x]);
   }
-  if (nearest == std::numeric_limits<std::uint16_t>::max()) return result;  // no valid depth: no hand
+  if (nearest == std::numeric_limits<std::uint16_t>::max())
+    return result;  // no valid depth: no hand
   const double cx = camera.cx >= 0 ? camera.cx : (depth.cols - 1) / 2.0;
   const double cy = camera.cy >= 0 ? camera.cy : (depth.rows - 1) / 2.0;
   auto point = [&](int x, int y, std::uint16_t d) {
@@ -54,13 +60,15 @@ LabelingResult label_nearest(const cv::Mat& depth, const Intrinsics& camera, con
   for (int y = 0; y < depth.rows; ++y) {
     const std::uint16_t* d = depth.ptr<std::uint16_t>(y);
     for (int x = 0; x < depth.cols; ++x)
-      if (d[x] > p.invalid_mm && d[x] <= nearest + p.band_mm && cv::norm(point(x, y, d[x]) - centre) <= p.radius_m)
+      if (d[x] > p.invalid_mm && d[x] <= nearest + p.band_mm &&
+          cv::norm(point(x, y, d[x]) - centre) <= p.radius_m)
         candidate.at<std::uint8_t>(y, x) = 1;
   }
   cv::Mat labels;
   const int count = cv::connectedComponents(candidate, labels, 8, CV_32S);
   result.blobs = count - 1;
-  std::vector<std::size_t> seeds_in(static_cast<std::size_t>(count), 0), area(static_cast<std::size_t>(count), 0);
+  std::vector<std::size_t> seeds_in(static_cast<std::size_t>(count), 0),
+      area(static_cast<std::size_t>(count), 0);
   for (int y = 0; y < depth.rows; ++y)
     for (int x = 0; x < depth.cols; ++x) {
       const int l = labels.at<int>(y, x);
@@ -69,8 +77,11 @@ LabelingResult label_nearest(const cv::Mat& depth, const Intrinsics& camera, con
     }
   int hand = 0, largest = 0;
   for (int j = 1; j < count; ++j) {
-    if (hand == 0 || seeds_in[static_cast<std::size_t>(j)] > seeds_in[static_cast<std::size_t>(hand)]) hand = j;
-    if (largest == 0 || area[static_cast<std::size_t>(j)] > area[static_cast<std::size_t>(largest)]) largest = j;
+    if (hand == 0 ||
+        seeds_in[static_cast<std::size_t>(j)] > seeds_in[static_cast<std::size_t>(hand)])
+      hand = j;
+    if (largest == 0 || area[static_cast<std::size_t>(j)] > area[static_cast<std::size_t>(largest)])
+      largest = j;
   }
   if (hand == 0) return result;
   result.nearest_is_largest = hand == largest;

@@ -9,12 +9,14 @@
 
 namespace handseg {
 
-LabelingResult label_from_reference(const cv::Mat& reference, const cv::Mat& frame, const LabelingParameters& p) {
+LabelingResult label_from_reference(const cv::Mat& reference, const cv::Mat& frame,
+                                    const LabelingParameters& p) {
   if (reference.type() != CV_16UC1 || frame.type() != CV_16UC1)
     detail::fail("labeling: reference and frame depth must be 16-bit single-channel (mm)");
   if (reference.size() != frame.size())
-    detail::fail("labeling: the reference is ", reference.cols, "x", reference.rows, " but the frame is ", frame.cols,
-                 "x", frame.rows, " (they must come from the same camera)");
+    detail::fail("labeling: the reference is ", reference.cols, "x", reference.rows,
+                 " but the frame is ", frame.cols, "x", frame.rows,
+                 " (they must come from the same camera)");
   LabelingResult result;
   cv::Mat mask(frame.size(), CV_8U, cv::Scalar(mask_value::non_skin));
   cv::Mat candidate(frame.size(), CV_8U, cv::Scalar(0));
@@ -31,7 +33,8 @@ LabelingResult label_from_reference(const cv::Mat& reference, const cv::Mat& fra
     }
   }
   cv::Mat labels, stats, centroids;
-  const int count = cv::connectedComponentsWithStats(candidate, labels, stats, centroids, 8, CV_32S);
+  const int count =
+      cv::connectedComponentsWithStats(candidate, labels, stats, centroids, 8, CV_32S);
   result.blobs = count - 1;
   if (result.blobs > 0) {
     // (3.5)-(3.6): closer blobs weigh more.
@@ -44,8 +47,10 @@ LabelingResult label_from_reference(const cv::Mat& reference, const cv::Mat& fra
     }
     int hand = 1, largest = 1;
     for (int j = 1; j < count; ++j) {
-      if (inverse_area[static_cast<std::size_t>(j)] > inverse_area[static_cast<std::size_t>(hand)]) hand = j;
-      if (stats.at<int>(j, cv::CC_STAT_AREA) > stats.at<int>(largest, cv::CC_STAT_AREA)) largest = j;
+      if (inverse_area[static_cast<std::size_t>(j)] > inverse_area[static_cast<std::size_t>(hand)])
+        hand = j;
+      if (stats.at<int>(j, cv::CC_STAT_AREA) > stats.at<int>(largest, cv::CC_STAT_AREA))
+        largest = j;
     }
     result.nearest_is_largest = hand == largest;
     // (3.7): distance of every pixel to the hand blob; a blob's minimum is its contour's distance.
@@ -56,12 +61,15 @@ LabelingResult label_from_reference(const cv::Mat& reference, const cv::Mat& fra
       const int* l = labels.ptr<int>(y);
       const float* d = distance.ptr<float>(y);
       for (int x = 0; x < frame.cols; ++x)
-        if (l[x] > 0) nearest[static_cast<std::size_t>(l[x])] = std::min(nearest[static_cast<std::size_t>(l[x])], double(d[x]));
+        if (l[x] > 0)
+          nearest[static_cast<std::size_t>(l[x])] =
+              std::min(nearest[static_cast<std::size_t>(l[x])], double(d[x]));
     }
     std::vector<bool> keep(static_cast<std::size_t>(count), false);
     for (int j = 1; j < count; ++j)
       keep[static_cast<std::size_t>(j)] =
-          j == hand || (stats.at<int>(j, cv::CC_STAT_AREA) >= p.min_blob_area_px && nearest[static_cast<std::size_t>(j)] <= p.max_blob_distance_px);
+          j == hand || (stats.at<int>(j, cv::CC_STAT_AREA) >= p.min_blob_area_px &&
+                        nearest[static_cast<std::size_t>(j)] <= p.max_blob_distance_px);
     for (int y = 0; y < frame.rows; ++y) {
       const int* l = labels.ptr<int>(y);
       std::uint8_t* m = mask.ptr<std::uint8_t>(y);

@@ -59,7 +59,8 @@ std::optional<StepResult> step(const std::vector<SkinPixel>& skin, double focal,
 
 }  // namespace
 
-std::optional<Roi> roi_from_mask(const cv::Mat& mask, const cv::Mat& depth, double focal, const RoiParameters& p) {
+std::optional<Roi> roi_from_mask(const cv::Mat& mask, const cv::Mat& depth, double focal,
+                                 const RoiParameters& p) {
   if (mask.type() != CV_8UC1 || depth.type() != CV_16UC1 || mask.size() != depth.size())
     detail::fail("RoI: the mask must be CV_8U and the depth CV_16U of the same size");
   const bool mirror = p.hand == Handedness::Left;
@@ -71,7 +72,8 @@ std::optional<Roi> roi_from_mask(const cv::Mat& mask, const cv::Mat& depth, doub
     const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
     const std::uint16_t* z = depth.ptr<std::uint16_t>(y);
     for (int x = box.x; x < box.x + box.width; ++x)
-      if (m[x] == 128 && is_valid_depth(z[x])) skin.push_back({mirror ? w - 1 - x : x, y, z[x] / 1000.0});
+      if (m[x] == 128 && is_valid_depth(z[x]))
+        skin.push_back({mirror ? w - 1 - x : x, y, z[x] / 1000.0});
   }
   const auto first = step(skin, focal, p.half_side_m);
   if (!first) return std::nullopt;
@@ -81,7 +83,8 @@ std::optional<Roi> roi_from_mask(const cv::Mat& mask, const cv::Mat& depth, doub
   for (const auto& s : skin)
     if (s.x <= corner.x && s.y <= corner.y) inside.push_back(s);
   const auto second = inside.empty() ? first : step(inside, focal, p.half_side_m);
-  // Step 3: the square around centroid_2, moved up / left for the top-most and left-most skin pixel.
+  // Step 3: the square around centroid_2, moved up / left for the top-most and left-most skin
+  // pixel.
   double left = second->centroid.x - second->radius, top = second->centroid.y - second->radius;
   const double side = 2 * second->radius;
   int top_most = mask.rows, left_most = w;
@@ -104,13 +107,16 @@ std::optional<Roi> roi_from_mask(const cv::Mat& mask, const cv::Mat& depth, doub
   return roi;
 }
 
-Roi roi_around(const cv::Point2d& pixel, double depth_mm, double focal, const cv::Size& size, double half_side_m) {
+Roi roi_around(const cv::Point2d& pixel, double depth_mm, double focal, const cv::Size& size,
+               double half_side_m) {
   if (!(depth_mm > 0)) detail::fail("RoI: the hand's depth must be positive, not ", depth_mm);
   Roi roi;
   roi.centre = pixel;
   roi.radius_px = half_side_m * focal / (depth_mm / 1000.0);
-  const cv::Rect rect(static_cast<int>(std::floor(pixel.x - roi.radius_px)), static_cast<int>(std::floor(pixel.y - roi.radius_px)),
-                      static_cast<int>(std::ceil(2 * roi.radius_px)), static_cast<int>(std::ceil(2 * roi.radius_px)));
+  const cv::Rect rect(static_cast<int>(std::floor(pixel.x - roi.radius_px)),
+                      static_cast<int>(std::floor(pixel.y - roi.radius_px)),
+                      static_cast<int>(std::ceil(2 * roi.radius_px)),
+                      static_cast<int>(std::ceil(2 * roi.radius_px)));
   roi.rect = rect & cv::Rect(0, 0, size.width, size.height);
   return roi;
 }

@@ -9,11 +9,15 @@
 
 namespace handseg {
 
-TrainingPoints draw_training_points(const cv::Mat& mask, const cv::Mat& depth, const TrainingPointParameters& p,
-                                    std::uint64_t seed, const std::optional<cv::Rect>& roi) {
-  if (mask.type() != CV_8UC1 || (!depth.empty() && (depth.type() != CV_16UC1 || mask.size() != depth.size())))
-    detail::fail("training points: the mask must be CV_8U and the depth (if given) CV_16U of the same size");
-  const cv::Rect area = roi ? (*roi & cv::Rect(0, 0, mask.cols, mask.rows)) : cv::Rect(0, 0, mask.cols, mask.rows);
+TrainingPoints draw_training_points(const cv::Mat& mask, const cv::Mat& depth,
+                                    const TrainingPointParameters& p, std::uint64_t seed,
+                                    const std::optional<cv::Rect>& roi) {
+  if (mask.type() != CV_8UC1 ||
+      (!depth.empty() && (depth.type() != CV_16UC1 || mask.size() != depth.size())))
+    detail::fail(
+        "training points: the mask must be CV_8U and the depth (if given) CV_16U of the same size");
+  const cv::Rect area =
+      roi ? (*roi & cv::Rect(0, 0, mask.cols, mask.rows)) : cv::Rect(0, 0, mask.cols, mask.rows);
   std::vector<cv::Point> skin, non_skin;
   for (int y = area.y; y < area.y + area.height; ++y)
     for (int x = area.x; x < area.x + area.width; ++x) {

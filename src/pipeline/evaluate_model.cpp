@@ -9,7 +9,8 @@
 
 namespace handseg {
 
-cv::Mat read_ground_truth(const Session& session, const std::string& id, const std::string& ground_truth) {
+cv::Mat read_ground_truth(const Session& session, const std::string& id,
+                          const std::string& ground_truth) {
   if (ground_truth == "mask") return session.read_mask(id);
   if (ground_truth == "label") return session.read_label(id);
   detail::fail("ground truth '", ground_truth, "' is unknown (use mask or label)");
@@ -23,7 +24,8 @@ Evaluation evaluate_model(const Segmenter& segmenter, const std::vector<Session>
     for (const auto& id : s.frames) images.emplace_back(&s, id);
   if (options.max_images > 0 && images.size() > options.max_images) {
     std::vector<std::pair<const Session*, std::string>> spread;  // evenly over the sessions
-    for (std::size_t i = 0; i < options.max_images; ++i) spread.push_back(images[i * images.size() / options.max_images]);
+    for (std::size_t i = 0; i < options.max_images; ++i)
+      spread.push_back(images[i * images.size() / options.max_images]);
     images.swap(spread);
   }
   if (images.empty()) detail::fail("evaluation: no images");
@@ -36,7 +38,8 @@ Evaluation evaluate_model(const Segmenter& segmenter, const std::vector<Session>
     const Session& s = *images[i].first;
     Frame frame = s.read_frame(images[i].second);
     if (options.perturbation) perturb(frame, *options.perturbation, derive_seed(1, i));
-    return std::make_pair(std::move(frame), read_ground_truth(s, images[i].second, options.ground_truth));
+    return std::make_pair(std::move(frame),
+                          read_ground_truth(s, images[i].second, options.ground_truth));
   };
   std::future<std::pair<Frame, cv::Mat>> next = std::async(std::launch::async, read, 0);
   for (std::size_t i = 0; i < images.size(); ++i) {
@@ -44,7 +47,8 @@ Evaluation evaluate_model(const Segmenter& segmenter, const std::vector<Session>
     const std::string& id = images[i].second;
     auto [frame, truth] = next.get();
     if (i + 1 < images.size()) next = std::async(std::launch::async, read, i + 1);
-    if (truth.size() != frame.color.size()) detail::fail(s.mask(id).string(), ": the ground truth's size differs from the frame's");
+    if (truth.size() != frame.color.size())
+      detail::fail(s.mask(id).string(), ": the ground truth's size differs from the frame's");
     std::optional<cv::Rect> area;
     if (options.roi) {
       const auto roi = roi_from_mask(truth, frame.depth, frame.intrinsics.fx);
@@ -55,9 +59,13 @@ Evaluation evaluate_model(const Segmenter& segmenter, const std::vector<Session>
     const cv::Mat votes = segmenter.segment(frame, workspace, request);
     const cv::Rect scored = area ? *area : cv::Rect();
     const bool empty_area = area && area->area() == 0;
-    VoteHistogram h = empty_area ? VoteHistogram{std::vector<std::uint64_t>(static_cast<std::size_t>(segmenter.trees()) + 1, 0),
-                                                 std::vector<std::uint64_t>(static_cast<std::size_t>(segmenter.trees()) + 1, 0), ""}
-                                 : count_votes(votes, truth, segmenter.trees(), scored);
+    VoteHistogram h = empty_area
+                          ? VoteHistogram{std::vector<std::uint64_t>(
+                                              static_cast<std::size_t>(segmenter.trees()) + 1, 0),
+                                          std::vector<std::uint64_t>(
+                                              static_cast<std::size_t>(segmenter.trees()) + 1, 0),
+                                          ""}
+                          : count_votes(votes, truth, segmenter.trees(), scored);
     h.name = s.name + "/" + id;
     e.plain.images.push_back(h);
     cv::Mat filtered;

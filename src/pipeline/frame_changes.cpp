@@ -22,23 +22,25 @@ struct NamedPerturbation {
   const char* name;
 };
 
-constexpr std::array<NamedPerturbation, 10> kPerturbations{{{Perturbation::Dark, "dark"},
-                                                           {Perturbation::Bright, "bright"},
-                                                           {Perturbation::Warm, "warm"},
-                                                           {Perturbation::Cool, "cool"},
-                                                           {Perturbation::Blur, "blur"},
-                                                           {Perturbation::Jpeg, "jpeg"},
-                                                           {Perturbation::DepthNoise, "depth-noise"},
-                                                           {Perturbation::Shift, "shift"},
-                                                           {Perturbation::Holes, "holes"},
-                                                           {Perturbation::Range, "range"}}};
+constexpr std::array<NamedPerturbation, 10> kPerturbations{
+    {{Perturbation::Dark, "dark"},
+     {Perturbation::Bright, "bright"},
+     {Perturbation::Warm, "warm"},
+     {Perturbation::Cool, "cool"},
+     {Perturbation::Blur, "blur"},
+     {Perturbation::Jpeg, "jpeg"},
+     {Perturbation::DepthNoise, "depth-noise"},
+     {Perturbation::Shift, "shift"},
+     {Perturbation::Holes, "holes"},
+     {Perturbation::Range, "range"}}};
 
 // The color through a curve per channel (B, G, R) of the value in [0, 1], by a lookup table.
 void apply_curves(cv::Mat& color, const std::array<std::function<double(double)>, 3>& curve) {
   cv::Mat lut(1, 256, CV_8UC3);
   for (int v = 0; v < 256; ++v)
     for (int c = 0; c < 3; ++c)
-      lut.at<cv::Vec3b>(0, v)[c] = cv::saturate_cast<std::uint8_t>(255.0 * curve[static_cast<std::size_t>(c)](v / 255.0));
+      lut.at<cv::Vec3b>(0, v)[c] =
+          cv::saturate_cast<std::uint8_t>(255.0 * curve[static_cast<std::size_t>(c)](v / 255.0));
   cv::LUT(color, lut, color);
 }
 
@@ -89,7 +91,8 @@ void shift_depth(cv::Mat& depth, int dx, int dy) {
   if (dx == 0 && dy == 0) return;
   const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, dx, 0, 1, dy);
   cv::Mat shifted;
-  cv::warpAffine(depth, shifted, m, depth.size(), cv::INTER_NEAREST, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::warpAffine(depth, shifted, m, depth.size(), cv::INTER_NEAREST, cv::BORDER_CONSTANT,
+                 cv::Scalar(0));
   depth = shifted;
 }
 
@@ -103,11 +106,15 @@ void edge_holes(cv::Mat& depth, int radius, int jump_mm) {
     auto* e = edges.ptr<std::uint8_t>(y);
     for (int x = 0; x < depth.cols; ++x) {
       if (!is_valid_depth(d[x])) continue;
-      if (x + 1 < depth.cols && is_valid_depth(d[x + 1]) && std::abs(int(d[x]) - int(d[x + 1])) > jump_mm) e[x] = 255;
-      if (below && is_valid_depth(below[x]) && std::abs(int(d[x]) - int(below[x])) > jump_mm) e[x] = 255;
+      if (x + 1 < depth.cols && is_valid_depth(d[x + 1]) &&
+          std::abs(int(d[x]) - int(d[x + 1])) > jump_mm)
+        e[x] = 255;
+      if (below && is_valid_depth(below[x]) && std::abs(int(d[x]) - int(below[x])) > jump_mm)
+        e[x] = 255;
     }
   }
-  cv::dilate(edges, edges, cv::getStructuringElement(cv::MORPH_RECT, {2 * radius + 1, 2 * radius + 1}));
+  cv::dilate(edges, edges,
+             cv::getStructuringElement(cv::MORPH_RECT, {2 * radius + 1, 2 * radius + 1}));
   depth.setTo(0, edges);
 }
 
@@ -159,7 +166,8 @@ Perturbation perturbation_named(const std::string& name) {
   for (const auto& n : kPerturbations)
     if (name == n.name) return n.perturbation;
   std::ostringstream allowed;
-  for (const auto& n : kPerturbations) allowed << (&n == kPerturbations.data() ? "" : ", ") << n.name;
+  for (const auto& n : kPerturbations)
+    allowed << (&n == kPerturbations.data() ? "" : ", ") << n.name;
   detail::fail("perturbation '", name, "' is unknown (use ", allowed.str(), ", or all)");
 }
 
@@ -170,10 +178,12 @@ std::vector<Perturbation> perturbations_named(const std::string& list) {
   std::string name;
   while (std::getline(in, name, ',')) {
     const Perturbation p = perturbation_named(name);
-    if (std::find(out.begin(), out.end(), p) != out.end()) detail::fail("perturbation '", name, "' is given twice");
+    if (std::find(out.begin(), out.end(), p) != out.end())
+      detail::fail("perturbation '", name, "' is given twice");
     out.push_back(p);
   }
-  if (out.empty()) detail::fail("no perturbation given (use names such as dark,warm,shift, or all)");
+  if (out.empty())
+    detail::fail("no perturbation given (use names such as dark,warm,shift, or all)");
   return out;
 }
 
@@ -182,16 +192,36 @@ void perturb(Frame& frame, Perturbation p, std::uint64_t seed) {
   frame.color = frame.color.clone();  // never the caller's shared pixels
   frame.depth = frame.depth.clone();
   switch (p) {
-    case Perturbation::Dark: scale_channels(frame.color, 0.3, 0.3, 0.3); break;
-    case Perturbation::Bright: scale_channels(frame.color, 1.6, 1.6, 1.6); break;
-    case Perturbation::Warm: scale_channels(frame.color, 0.8, 1.0, 1.15); break;
-    case Perturbation::Cool: scale_channels(frame.color, 1.15, 1.0, 0.8); break;
-    case Perturbation::Blur: cv::GaussianBlur(frame.color, frame.color, {0, 0}, 1.5); break;
-    case Perturbation::Jpeg: through_jpeg(frame.color, 30); break;
-    case Perturbation::DepthNoise: add_depth_noise(frame.depth, 2.85e-6, seed); break;
-    case Perturbation::Shift: shift_depth(frame.depth, 4, 0); break;
-    case Perturbation::Holes: edge_holes(frame.depth, 2, 40); break;
-    case Perturbation::Range: cut_far_depth(frame.depth, valid_depth_quantile(frame.depth, cv::Mat(), 0.05) + 300); break;
+    case Perturbation::Dark:
+      scale_channels(frame.color, 0.3, 0.3, 0.3);
+      break;
+    case Perturbation::Bright:
+      scale_channels(frame.color, 1.6, 1.6, 1.6);
+      break;
+    case Perturbation::Warm:
+      scale_channels(frame.color, 0.8, 1.0, 1.15);
+      break;
+    case Perturbation::Cool:
+      scale_channels(frame.color, 1.15, 1.0, 0.8);
+      break;
+    case Perturbation::Blur:
+      cv::GaussianBlur(frame.color, frame.color, {0, 0}, 1.5);
+      break;
+    case Perturbation::Jpeg:
+      through_jpeg(frame.color, 30);
+      break;
+    case Perturbation::DepthNoise:
+      add_depth_noise(frame.depth, 2.85e-6, seed);
+      break;
+    case Perturbation::Shift:
+      shift_depth(frame.depth, 4, 0);
+      break;
+    case Perturbation::Holes:
+      edge_holes(frame.depth, 2, 40);
+      break;
+    case Perturbation::Range:
+      cut_far_depth(frame.depth, valid_depth_quantile(frame.depth, cv::Mat(), 0.05) + 300);
+      break;
   }
 }
 
@@ -205,7 +235,8 @@ void augment(Frame& frame, cv::Mat& truth, const AugmentationOptions& o, std::ui
   // whether the sensor changes are on.
   const double gain = std::exp(random.uniform(std::log(0.25), std::log(2.0)));
   const double gamma = std::exp(random.uniform(std::log(0.7), std::log(1.4)));
-  const double red = std::exp(random.uniform(-0.3, 0.3)), blue = std::exp(random.uniform(-0.3, 0.3));
+  const double red = std::exp(random.uniform(-0.3, 0.3)),
+               blue = std::exp(random.uniform(-0.3, 0.3));
   const double color_noise = random.uniform(0.0, 5.0);
   const bool blur = random.uniform() < 0.3;
   const double blur_sigma = random.uniform(0.6, 1.5);
@@ -240,8 +271,10 @@ void augment(Frame& frame, cv::Mat& truth, const AugmentationOptions& o, std::ui
     if (near_missing) frame.depth.setTo(0, frame.depth < near_mm);
     if (far_cut) {
       // Behind the hand (the median depth of its pixels; the nearest surfaces without one).
-      const double hand_mm = truth.empty() ? 0 : valid_depth_quantile(frame.depth, truth == mask_value::skin, 0.5);
-      const double from_mm = hand_mm > 0 ? hand_mm : valid_depth_quantile(frame.depth, cv::Mat(), 0.05);
+      const double hand_mm =
+          truth.empty() ? 0 : valid_depth_quantile(frame.depth, truth == mask_value::skin, 0.5);
+      const double from_mm =
+          hand_mm > 0 ? hand_mm : valid_depth_quantile(frame.depth, cv::Mat(), 0.05);
       if (from_mm > 0) cut_far_depth(frame.depth, from_mm + behind_mm);
     }
   }

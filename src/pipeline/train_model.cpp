@@ -25,16 +25,18 @@ struct ImagePoints {
   std::string id;
   std::vector<Pixel> pixels;
   std::size_t first_row = 0;
-  std::size_t copy = 0;             // 0: the image as recorded; k > 0: its k-th augmented copy
+  std::size_t copy = 0;  // 0: the image as recorded; k > 0: its k-th augmented copy
   std::uint64_t augment_seed = 0;
 };
 
 // The frame and ground truth of a training image, changed as its copy says.
-void read_training_image(const ImagePoints& image, const ModelTrainingOptions& o, Frame* frame, cv::Mat* truth) {
+void read_training_image(const ImagePoints& image, const ModelTrainingOptions& o, Frame* frame,
+                         cv::Mat* truth) {
   Frame f = image.session->read_frame(image.id);
   // A copy reads its truth even when only the frame is wanted: some changes depend on it (the
   // range filter cuts behind the hand), and the frame must be the one its points were drawn on.
-  cv::Mat t = truth || image.copy > 0 ? read_ground_truth(*image.session, image.id, o.ground_truth) : cv::Mat();
+  cv::Mat t = truth || image.copy > 0 ? read_ground_truth(*image.session, image.id, o.ground_truth)
+                                      : cv::Mat();
   if (image.copy > 0) augment(f, t, o.augment, image.augment_seed);
   if (frame) *frame = std::move(f);
   if (truth) *truth = std::move(t);
@@ -42,19 +44,22 @@ void read_training_image(const ImagePoints& image, const ModelTrainingOptions& o
 
 }  // namespace
 
-Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptions& o, const LogCallback& log,
-                  const ProgressCallback& progress, ModelTrainingReport* report_out) {
+Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptions& o,
+                  const LogCallback& log, const ProgressCallback& progress,
+                  ModelTrainingReport* report_out) {
   ModelTrainingReport report;
   const HandFeatures set = make_hand_features(o.gabor, DepthDifference(o.depth), o.extractors);
   const std::vector<std::uint16_t> chosen = parse_feature_choice(set, o.features);
   if (chosen.empty()) detail::fail("training: no features chosen");
-  if (o.subset > chosen.size()) detail::fail("training: a subset of ", o.subset, " of ", chosen.size(), " features");
+  if (o.subset > chosen.size())
+    detail::fail("training: a subset of ", o.subset, " of ", chosen.size(), " features");
   const auto descriptors = set.descriptors(chosen);
   const PlaneMask planes = set.planes_needed(chosen);
   bool uses_depth = false;
   for (auto i : chosen) uses_depth |= set.uses_depth(i);
   if (!(o.reference_focal_px >= 1.0 && o.reference_focal_px <= 1e5))
-    detail::fail("training: the reference focal length ", o.reference_focal_px, " px is not in [1, 100000]");
+    detail::fail("training: the reference focal length ", o.reference_focal_px,
+                 " px is not in [1, 100000]");
   const int threads = resolve_threads(o.forest.threads);
 
   // 1. Training points of every image (masks only: cheap), so that the row count is known.
@@ -81,24 +86,26 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
       read_training_image(image, o, &changed, &truth);
       depth = changed.depth;
     }
-    if (truth.size() != depth.size()) detail::fail(image.session->mask(image.id).string(), ": size differs from the frame's");
+    if (truth.size() != depth.size())
+      detail::fail(image.session->mask(image.id).string(), ": size differs from the frame's");
     std::optional<cv::Rect> area;
     if (o.roi) {
       const auto roi = roi_from_mask(truth, depth, image.session->intrinsics.fx);
       area = roi ? roi->rect : cv::Rect(0, 0, 0, 0);
     }
     // Color-only models also learn from pixels whose depth is invalid, as they segment them.
-    TrainingPoints points =
-        draw_training_points(truth, uses_depth ? depth : cv::Mat(), o.points, derive_seed(o.seed, i), area);
+    TrainingPoints points = draw_training_points(truth, uses_depth ? depth : cv::Mat(), o.points,
+                                                 derive_seed(o.seed, i), area);
     image.pixels = std::move(points.pixels);
     image_labels[i] = std::move(points.labels);
     if (points.skin_available < o.points.skin || points.non_skin_available < o.points.non_skin) {
       std::lock_guard<std::mutex> lock(log_mutex);
       ++report.short_images;
       std::ostringstream m;
-      m << image.session->name << "/" << image.id << (image.copy ? " (copy " + std::to_string(image.copy) + ")" : "")
-        << ": " << points.skin_available << " skin and "
-        << points.non_skin_available << " non-skin pixels available; took all of the smaller";
+      m << image.session->name << "/" << image.id
+        << (image.copy ? " (copy " + std::to_string(image.copy) + ")" : "") << ": "
+        << points.skin_available << " skin and " << points.non_skin_available
+        << " non-skin pixels available; took all of the smaller";
       detail::log(log, LogLevel::Debug, m.str());
     }
   });
@@ -112,9 +119,10 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   report.images = images.size();
   report.points = rows;
   const std::string data_set = sessions.size() == 1 ? sessions[0].folder.string()
-                                                      : sessions[0].folder.parent_path().string();
+                                                    : sessions[0].folder.parent_path().string();
   if (rows == 0)
-    detail::fail("training: ", data_set, ": no labelled pixel", uses_depth ? " with valid depth" : "", " in any image");
+    detail::fail("training: ", data_set, ": no labelled pixel",
+                 uses_depth ? " with valid depth" : "", " in any image");
   if (report.skin_points == 0 || report.skin_points == rows)
     detail::fail("training: ", data_set, ": every one of the ", rows, " training points is ",
                  report.skin_points == 0 ? "non-skin" : "skin",
@@ -128,18 +136,22 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
 
   // 2. Bin edges from the features of up to 64 images spread over the set, then every image's
   //    features straight into bins: the float matrix is never held whole.
-  auto extract = [&](const ImagePoints& image, PreparedFrame& prepared, std::vector<float>& values) {
+  auto extract = [&](const ImagePoints& image, PreparedFrame& prepared,
+                     std::vector<float>& values) {
     Frame frame;
     read_training_image(image, o, &frame, nullptr);
     const std::string what = image.session->color(image.id).string();
     set.prepare(frame, planes, prepared, 1, what);
     values.resize(descriptors.size() * image.pixels.size());
-    HandFeatures::extract(prepared, depth_probes_for_camera(descriptors, frame.intrinsics, o.reference_focal_px, what),
-                          image.pixels, values.data(), image.pixels.size());
+    HandFeatures::extract(
+        prepared,
+        depth_probes_for_camera(descriptors, frame.intrinsics, o.reference_focal_px, what),
+        image.pixels, values.data(), image.pixels.size());
   };
   // Images are dealt to the workers in turn, each with one PreparedFrame kept from image to
   // image: its Gabor kernel spectra are made once per transform size, not once per image.
-  const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(threads), images.size());
+  const std::size_t workers =
+      std::min<std::size_t>(static_cast<std::size_t>(threads), images.size());
   std::vector<PreparedFrame> prepared(workers);
   auto for_each_image = [&](const std::vector<std::size_t>& which, const auto& body) {
     parallel_for(workers, threads, [&](std::size_t w) {
@@ -151,10 +163,13 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   std::vector<std::vector<float>> values_of(images.size());  // kept for the sampled images only
   for (std::size_t k = 0; k < edge_images; ++k) sampled.push_back(k * images.size() / edge_images);
   for (std::size_t i = 0, k = 0; i < images.size(); ++i) {
-    if (k < sampled.size() && sampled[k] == i) ++k;
-    else rest.push_back(i);
+    if (k < sampled.size() && sampled[k] == i)
+      ++k;
+    else
+      rest.push_back(i);
   }
-  for_each_image(sampled, [&](std::size_t i, PreparedFrame& p) { extract(images[i], p, values_of[i]); });
+  for_each_image(sampled,
+                 [&](std::size_t i, PreparedFrame& p) { extract(images[i], p, values_of[i]); });
   std::size_t sample_rows = 0;
   for (std::size_t i : sampled) sample_rows += images[i].pixels.size();
   FeatureMatrix sample(sample_rows, descriptors.size());
@@ -163,7 +178,8 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
     const std::size_t n = images[i].pixels.size();
     for (std::size_t j = 0; j < descriptors.size(); ++j)
       std::copy(values_of[i].begin() + static_cast<std::ptrdiff_t>(j * n),
-                values_of[i].begin() + static_cast<std::ptrdiff_t>((j + 1) * n), sample.column(j) + at);
+                values_of[i].begin() + static_cast<std::ptrdiff_t>((j + 1) * n),
+                sample.column(j) + at);
     at += n;
   }
   BinnedMatrix x(rows, quantile_edges(sample, o.forest.max_bins, threads));
@@ -174,8 +190,10 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   auto bin_image = [&](std::size_t i, const std::vector<float>& values) {
     const std::size_t n = images[i].pixels.size();
     for (float v : values)
-      if (std::isnan(v)) detail::fail(images[i].session->color(images[i].id).string(), ": a NaN feature value");
-    x.set_rows(images[i].first_row, n, [&](std::size_t r, std::size_t j) { return values[j * n + r]; });
+      if (std::isnan(v))
+        detail::fail(images[i].session->color(images[i].id).string(), ": a NaN feature value");
+    x.set_rows(images[i].first_row, n,
+               [&](std::size_t r, std::size_t j) { return values[j * n + r]; });
     std::lock_guard<std::mutex> lock(progress_mutex);
     if (progress) progress(++done, images.size(), "images extracted");
   };
@@ -218,8 +236,10 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   model.training.oob_accuracy = result.oob_accuracy;
   {
     std::ostringstream d;
-    d << "features " << o.features << (o.subset ? " subset " + std::to_string(o.subset) : std::string()) << ", points "
-      << (o.roi ? "from the RoI" : "from the entire image") << ", " << sessions.size() << " sessions";
+    d << "features " << o.features
+      << (o.subset ? " subset " + std::to_string(o.subset) : std::string()) << ", points "
+      << (o.roi ? "from the RoI" : "from the entire image") << ", " << sessions.size()
+      << " sessions";
     if (o.augment.copies > 0)
       d << ", " << o.augment.copies << " augmented copies per image (seed " << o.augment.seed << ":"
         << (o.augment.photometric ? " photometric" : "") << (o.augment.sensor ? " sensor" : "")
@@ -230,7 +250,8 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   // 4. The skin threshold: given, or the best mean F1 on the training set (§4).
   if (o.skin_threshold >= 0) {
     if (o.skin_threshold >= o.forest.trees)
-      detail::fail("training: a skin threshold of ", o.skin_threshold, " votes of ", o.forest.trees, " trees marks no pixel");
+      detail::fail("training: a skin threshold of ", o.skin_threshold, " votes of ", o.forest.trees,
+                   " trees marks no pixel");
     model.skin_threshold = o.skin_threshold;
   } else if (o.choose_threshold) {
     start = std::chrono::steady_clock::now();
@@ -242,8 +263,10 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
     e.max_images = o.threshold_images;
     report.training_evaluation = evaluate_model(segmenter, sessions, e, progress);
     model.skin_threshold = report.training_evaluation.plain.best_threshold();
-    report.training_f1 = report.training_evaluation.plain.mean_f1()[static_cast<std::size_t>(model.skin_threshold)];
-    if (o.post_filter) model.filtered_skin_threshold = report.training_evaluation.filtered.best_threshold();
+    report.training_f1 =
+        report.training_evaluation.plain.mean_f1()[static_cast<std::size_t>(model.skin_threshold)];
+    if (o.post_filter)
+      model.filtered_skin_threshold = report.training_evaluation.filtered.best_threshold();
     report.threshold_seconds = seconds_since(start);
   }
 
@@ -251,7 +274,9 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   if (o.no_depth_forest && uses_depth) {
     start = std::chrono::steady_clock::now();
     if (model.skin_threshold < 0)
-      detail::fail("training: a no-depth forest needs the model's threshold (chosen or given) to put its votes on");
+      detail::fail(
+          "training: a no-depth forest needs the model's threshold (chosen or given) to put its "
+          "votes on");
     ModelTrainingOptions c = o;
     c.no_depth_forest = false;
     c.features.clear();
@@ -261,16 +286,23 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
         c.features += (c.features.empty() ? "" : ",") + std::to_string(i);
         ++color_features;
       }
-    if (color_features == 0) detail::fail("training: a no-depth forest needs color or texture features among the chosen ones");
+    if (color_features == 0)
+      detail::fail(
+          "training: a no-depth forest needs color or texture features among the chosen ones");
     c.subset = std::min(o.subset, color_features);
     c.skin_threshold = -1;
     c.choose_threshold = true;
     c.post_filter = false;
-    c.forest.seed = derive_seed(o.forest.seed, 0x4e6f4465707468ull);  // its own trees, not the main forest's
-    detail::log(log, LogLevel::Info, "the no-depth forest, on " + std::to_string(color_features) + " color and texture features");
+    c.forest.seed =
+        derive_seed(o.forest.seed, 0x4e6f4465707468ull);  // its own trees, not the main forest's
+    detail::log(log, LogLevel::Info,
+                "the no-depth forest, on " + std::to_string(color_features) +
+                    " color and texture features");
     Model color = train_model(sessions, c, log, progress);
-    model.no_depth = NoDepthForest{std::move(color.selected), std::move(color.forest), color.skin_threshold};
-    model.training.description += ", no-depth forest on " + std::to_string(model.no_depth->selected.size()) +
+    model.no_depth =
+        NoDepthForest{std::move(color.selected), std::move(color.forest), color.skin_threshold};
+    model.training.description += ", no-depth forest on " +
+                                  std::to_string(model.no_depth->selected.size()) +
                                   " color and texture features";
     report.no_depth_seconds = seconds_since(start);
   }

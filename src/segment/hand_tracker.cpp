@@ -8,7 +8,8 @@
 
 namespace handseg {
 
-std::optional<Roi> hand_roi(const cv::Mat& mask, const cv::Mat& depth, double focal_length, double* area_cm2) {
+std::optional<Roi> hand_roi(const cv::Mat& mask, const cv::Mat& depth, double focal_length,
+                            double* area_cm2) {
   if (area_cm2) *area_cm2 = 0;
   if (mask.empty() || mask.type() != CV_8UC1)
     detail::fail("hand RoI: the mask must be a non-empty CV_8U image");
@@ -20,7 +21,8 @@ std::optional<Roi> hand_roi(const cv::Mat& mask, const cv::Mat& depth, double fo
   // the skin pixel farthest from it, so one false positive on a skin-colored object far from
   // the hand would pull the RoI onto that object.
   cv::Mat labels, stats, centroids;
-  const int regions = cv::connectedComponentsWithStats(mask(box), labels, stats, centroids, 8, CV_32S);
+  const int regions =
+      cv::connectedComponentsWithStats(mask(box), labels, stats, centroids, 8, CV_32S);
   int largest = 1;
   for (int i = 2; i < regions; ++i)
     if (stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(largest, cv::CC_STAT_AREA)) largest = i;
@@ -44,8 +46,8 @@ HandTracker::HandTracker(std::shared_ptr<const Segmenter> segmenter, HandTracker
   const Model& model = segmenter_->model();
   threshold_ = resolve_threshold(model, options_.threshold, options_.post_filter);
   if (threshold_ < 0)
-    detail::fail("hand tracker: the model has no chosen ", options_.post_filter ? "post-filter " : "",
-                 "threshold; give one");
+    detail::fail("hand tracker: the model has no chosen ",
+                 options_.post_filter ? "post-filter " : "", "threshold; give one");
 }
 
 void HandTracker::reset() {
@@ -82,7 +84,8 @@ TrackedFrame HandTracker::track(const Frame& frame, const std::string& what) {
   out.confident = out.hand && out.hand_cm2 >= options_.min_hand_cm2;
   const cv::Mat depth_area = out.area ? frame.depth(*out.area) : frame.depth;
   out.valid_depth = depth_area.empty() ? 0.0
-                                       : cv::countNonZero(depth_area > kInvalidDepthMm) / static_cast<double>(depth_area.total());
+                                       : cv::countNonZero(depth_area > kInvalidDepthMm) /
+                                             static_cast<double>(depth_area.total());
   out.depth_missing = out.valid_depth < options_.min_valid_depth;
   if (out.confident) {
     previous_hand_ = out.hand;

@@ -23,17 +23,24 @@ Segmenter::Segmenter(Model model, int threads)
   margin_ = main_.margin;
   if (model_.no_depth) {
     const NoDepthForest& n = *model_.no_depth;
-    if (!uses_depth_) detail::fail("segmenter: a no-depth forest beside a forest that reads no depth");
-    if (n.forest.tree_count() != model_.forest.tree_count() || n.forest.feature_count() != n.selected.size())
-      detail::fail("segmenter: the no-depth forest has ", n.forest.tree_count(), " trees on ", n.forest.feature_count(),
-                   " columns for ", n.selected.size(), " features; it must have the model's ", model_.forest.tree_count());
+    if (!uses_depth_)
+      detail::fail("segmenter: a no-depth forest beside a forest that reads no depth");
+    if (n.forest.tree_count() != model_.forest.tree_count() ||
+        n.forest.feature_count() != n.selected.size())
+      detail::fail("segmenter: the no-depth forest has ", n.forest.tree_count(), " trees on ",
+                   n.forest.feature_count(), " columns for ", n.selected.size(),
+                   " features; it must have the model's ", model_.forest.tree_count());
     for (const auto i : n.selected)
       if (i >= model_.features.size() || model_.features.uses_depth(i))
-        detail::fail("segmenter: the no-depth forest reads feature ", i, ", which is not a color or texture feature");
+        detail::fail("segmenter: the no-depth forest reads feature ", i,
+                     ", which is not a color or texture feature");
     const int trees = static_cast<int>(model_.forest.tree_count());
-    if (model_.skin_threshold < 0 || model_.skin_threshold >= trees || n.skin_threshold < 0 || n.skin_threshold >= trees)
-      detail::fail("segmenter: a model with a no-depth forest needs both forests' thresholds chosen within 0..",
-                   trees - 1, " (", model_.skin_threshold, ", ", n.skin_threshold, ")");
+    if (model_.skin_threshold < 0 || model_.skin_threshold >= trees || n.skin_threshold < 0 ||
+        n.skin_threshold >= trees)
+      detail::fail(
+          "segmenter: a model with a no-depth forest needs both forests' thresholds chosen within "
+          "0..",
+          trees - 1, " (", model_.skin_threshold, ", ", n.skin_threshold, ")");
     no_depth_ = make_walk(n.selected, n.forest, true);
     planes_ |= features_.planes_needed(n.selected);
     margin_ = std::max(margin_, no_depth_->margin);
@@ -43,11 +50,12 @@ Segmenter::Segmenter(Model model, int threads)
   }
   // The traversal reads a plane sample's neighbours outside the frame from the planes' border.
   if (margin_ > kPlaneBorder)
-    detail::fail("segmenter: a plane sample ", margin_, " pixels away; the planes' border holds ", kPlaneBorder);
+    detail::fail("segmenter: a plane sample ", margin_, " pixels away; the planes' border holds ",
+                 kPlaneBorder);
 }
 
-Segmenter::Walk Segmenter::make_walk(const std::vector<std::uint16_t>& selected, const Forest& forest,
-                                     bool no_depth) const {
+Segmenter::Walk Segmenter::make_walk(const std::vector<std::uint16_t>& selected,
+                                     const Forest& forest, bool no_depth) const {
   Walk walk;
   walk.no_depth = no_depth;
   walk.descriptors = features_.descriptors(selected);
@@ -73,29 +81,35 @@ Segmenter::Walk Segmenter::make_walk(const std::vector<std::uint16_t>& selected,
 
 cv::Mat Segmenter::segment(const Frame& frame, Workspace& w, const SegmentRequest& request) const {
   const SegmentOutput output = request.output;
-  const bool filtering = output == SegmentOutput::filtered_votes || output == SegmentOutput::filtered_mask;
+  const bool filtering =
+      output == SegmentOutput::filtered_votes || output == SegmentOutput::filtered_mask;
   const bool masking = output == SegmentOutput::mask || output == SegmentOutput::filtered_mask;
   const int threshold = masking ? chosen_threshold(request.threshold, filtering) : -1;
   const bool coarse = output == SegmentOutput::mask && !request.exact;
   if (coarse) {
     const CoarseToFine& c = request.coarse;
     if (c.step < 2 || c.step > 16)
-      detail::fail("segmenter: the coarse-to-fine grid step is ", c.step, "; give 2..16, or an exact request");
+      detail::fail("segmenter: the coarse-to-fine grid step is ", c.step,
+                   "; give 2..16, or an exact request");
     if (!(c.margin >= 0 && c.margin <= 1))
-      detail::fail("segmenter: the coarse-to-fine margin is ", c.margin, "; give a fraction of the trees in [0, 1]");
+      detail::fail("segmenter: the coarse-to-fine margin is ", c.margin,
+                   "; give a fraction of the trees in [0, 1]");
   }
   if (request.roi && area_to_prepare(frame, request.roi).empty())
-    return cv::Mat(frame.color.size(), output == SegmentOutput::probability ? CV_32F : CV_8U, cv::Scalar(0));
+    return cv::Mat(frame.color.size(), output == SegmentOutput::probability ? CV_32F : CV_8U,
+                   cv::Scalar(0));
   PlaneMask planes = planes_;
   int reach = margin_;
   if (filtering) {  // the post-filter's guide, read within half its window of each pixel
     for (std::uint16_t c = 0; c < 3; ++c) planes.set(plane::lab + c);
     reach = std::max(reach, request.post_filter.window / 2);
   }
-  features_.prepare(frame, planes, w.prepared, threads_, request.name, planes_area(frame, request.roi, reach));
+  features_.prepare(frame, planes, w.prepared, threads_, request.name,
+                    planes_area(frame, request.roi, reach));
   cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
   const int walk_threshold = output == SegmentOutput::mask ? threshold : -1;
-  traverse(frame, w, request.roi, walk_threshold, out, request.name, coarse ? &request.coarse : nullptr);
+  traverse(frame, w, request.roi, walk_threshold, out, request.name,
+           coarse ? &request.coarse : nullptr);
   switch (output) {
     case SegmentOutput::mask:
     case SegmentOutput::votes:
@@ -116,23 +130,28 @@ cv::Mat Segmenter::segment(const Frame& frame, Workspace& w, const SegmentReques
 }
 
 cv::Mat Segmenter::votes(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi,
-                const std::string& what) const {
+                         const std::string& what) const {
   SegmentRequest request(SegmentOutput::votes, roi);
   request.name = what;
   return segment(frame, w, request);
 }
 
 void Segmenter::prepare(const Frame& frame, Workspace& w, const std::string& what,
-               const std::optional<cv::Rect>& roi) const {
+                        const std::optional<cv::Rect>& roi) const {
   features_.prepare(frame, planes_, w.prepared, threads_, what, planes_area(frame, roi));
 }
 
-cv::Mat Segmenter::prepared_votes(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi) const {
-  if (w.prepared.rows != frame.rows() || w.prepared.cols != frame.cols() || w.prepared.depth.data != frame.depth.data)
-    detail::fail("segmenter: the workspace does not hold this frame's planes; call prepare() first");
-  const cv::Rect needed = planes_area(frame, roi).value_or(cv::Rect(0, 0, frame.cols(), frame.rows()));
+cv::Mat Segmenter::prepared_votes(const Frame& frame, Workspace& w,
+                                  const std::optional<cv::Rect>& roi) const {
+  if (w.prepared.rows != frame.rows() || w.prepared.cols != frame.cols() ||
+      w.prepared.depth.data != frame.depth.data)
+    detail::fail(
+        "segmenter: the workspace does not hold this frame's planes; call prepare() first");
+  const cv::Rect needed =
+      planes_area(frame, roi).value_or(cv::Rect(0, 0, frame.cols(), frame.rows()));
   if ((needed & w.prepared.area) != needed)
-    detail::fail("segmenter: the workspace holds the planes of a smaller area than the RoI; prepare() it");
+    detail::fail(
+        "segmenter: the workspace holds the planes of a smaller area than the RoI; prepare() it");
   // The traversal reads a plane sample's neighbours outside the frame from the planes' border.
   for (const Walk* walk : {&main_, no_depth_ ? &*no_depth_ : nullptr}) {
     if (!walk) continue;
@@ -143,7 +162,8 @@ cv::Mat Segmenter::prepared_votes(const Frame& frame, Workspace& w, const std::o
       if (!w.prepared.ready[id] || plane.size() != frame.color.size() || bordered.empty() ||
           plane.step1() != bordered.step1() ||
           plane.data != bordered.ptr<std::uint8_t>(kPlaneBorder) + kPlaneBorder * sizeof(float))
-        detail::fail("segmenter: plane ", id, " of the workspace is missing or was not made by prepare(); prepare() it");
+        detail::fail("segmenter: plane ", id,
+                     " of the workspace is missing or was not made by prepare(); prepare() it");
     }
   }
   cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
@@ -152,7 +172,7 @@ cv::Mat Segmenter::prepared_votes(const Frame& frame, Workspace& w, const std::o
 }
 
 cv::Mat Segmenter::mask(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi,
-               int threshold, const std::string& what) const {
+                        int threshold, const std::string& what) const {
   SegmentRequest request(SegmentOutput::mask, roi);
   if (threshold >= 0) request.threshold = threshold;
   request.exact = true;
@@ -162,7 +182,8 @@ cv::Mat Segmenter::mask(const Frame& frame, Workspace& w, const std::optional<cv
 
 void Segmenter::warm_up(Workspace& w, cv::Size size) const {
   if (size.width <= 0 || size.height <= 0)
-    detail::fail("segmenter: warm-up for a ", size.width, "x", size.height, " frame; give its positive size");
+    detail::fail("segmenter: warm-up for a ", size.width, "x", size.height,
+                 " frame; give its positive size");
   Frame blank;
   blank.color = cv::Mat(size, CV_8UC3, cv::Scalar(128, 128, 128));
   blank.depth = cv::Mat(size, CV_16UC1, cv::Scalar(1000));
@@ -172,18 +193,21 @@ void Segmenter::warm_up(Workspace& w, cv::Size size) const {
   segment(blank, w, request);
 }
 
-cv::Mat Segmenter::filtered(const Frame& frame, const cv::Mat& votes, const std::optional<cv::Rect>& roi,
-                   const PostFilterParameters& p) const {
+cv::Mat Segmenter::filtered(const Frame& frame, const cv::Mat& votes,
+                            const std::optional<cv::Rect>& roi,
+                            const PostFilterParameters& p) const {
   PreparedFrame lab;
   PlaneMask planes;
   planes.set(plane::lab);
   features_.prepare(frame, planes, lab, threads_);
-  return joint_bilateral_filter(votes, {lab.planes[plane::lab], lab.planes[plane::lab + 1], lab.planes[plane::lab + 2]},
-                                p, roi ? *roi : cv::Rect(), threads_);
+  return joint_bilateral_filter(
+      votes, {lab.planes[plane::lab], lab.planes[plane::lab + 1], lab.planes[plane::lab + 2]}, p,
+      roi ? *roi : cv::Rect(), threads_);
 }
 
 cv::Mat Segmenter::post_filtered(const Frame& frame, Workspace& w, const cv::Mat& votes,
-                                 const std::optional<cv::Rect>& roi, const PostFilterParameters& p) const {
+                                 const std::optional<cv::Rect>& roi,
+                                 const PostFilterParameters& p) const {
   if (votes.type() != CV_8UC1 || votes.size() != frame.color.size())
     detail::fail("segmenter: the votes to post-filter must be CV_8U of the frame's size");
   const cv::Rect area = area_to_prepare(frame, roi);
@@ -191,50 +215,61 @@ cv::Mat Segmenter::post_filtered(const Frame& frame, Workspace& w, const cv::Mat
   const std::optional<cv::Rect> guide_area = planes_area(frame, roi, p.window / 2);
   const cv::Rect needed = guide_area.value_or(cv::Rect(0, 0, frame.cols(), frame.rows()));
   PreparedFrame& prepared = w.prepared;
-  bool ready = prepared.rows == frame.rows() && prepared.cols == frame.cols() && prepared.depth.data == frame.depth.data &&
-               (needed & prepared.area) == needed;
+  bool ready = prepared.rows == frame.rows() && prepared.cols == frame.cols() &&
+               prepared.depth.data == frame.depth.data && (needed & prepared.area) == needed;
   for (std::uint16_t c = 0; c < 3; ++c) ready = ready && prepared.ready[plane::lab + c];
   if (!ready) {
     PlaneMask lab;
     for (std::uint16_t c = 0; c < 3; ++c) lab.set(plane::lab + c);
     features_.prepare(frame, lab, prepared, threads_, "frame", guide_area);
   }
-  return joint_bilateral_filter(
-      votes, {prepared.planes[plane::lab], prepared.planes[plane::lab + 1], prepared.planes[plane::lab + 2]}, p, area,
-      threads_);
+  return joint_bilateral_filter(votes,
+                                {prepared.planes[plane::lab], prepared.planes[plane::lab + 1],
+                                 prepared.planes[plane::lab + 2]},
+                                p, area, threads_);
 }
 
 cv::Mat Segmenter::mask(const cv::Mat& votes, int threshold, bool filtered) const {
-  return votes > chosen_threshold(threshold < 0 ? std::nullopt : std::optional<int>(threshold), filtered);
+  return votes >
+         chosen_threshold(threshold < 0 ? std::nullopt : std::optional<int>(threshold), filtered);
 }
 
 int Segmenter::chosen_threshold(std::optional<int> given, bool filtered) const {
   if (given && (*given < 0 || *given > trees()))
-    detail::fail("segmenter: threshold ", *given, " is outside 0..", trees(), ", the votes of the model's trees");
+    detail::fail("segmenter: threshold ", *given, " is outside 0..", trees(),
+                 ", the votes of the model's trees");
   const int threshold = resolve_threshold(model_, given.value_or(-1), filtered);
   if (threshold < 0)
-    detail::fail("segmenter: the model has no chosen ", filtered ? "post-filter " : "", "threshold; give one");
+    detail::fail("segmenter: the model has no chosen ", filtered ? "post-filter " : "",
+                 "threshold; give one");
   return threshold;
 }
 
-std::vector<FeatureDescriptor> Segmenter::depth_probes_at(const Frame& frame, const std::string& what) const {
-  return depth_probes_for_camera(main_.depth_descriptors, frame.intrinsics, model_.features.reference_focal_px, what);
+std::vector<FeatureDescriptor> Segmenter::depth_probes_at(const Frame& frame,
+                                                          const std::string& what) const {
+  return depth_probes_for_camera(main_.depth_descriptors, frame.intrinsics,
+                                 model_.features.reference_focal_px, what);
 }
 
-std::optional<cv::Rect> Segmenter::planes_area(const Frame& frame, const std::optional<cv::Rect>& roi, int reach) const {
+std::optional<cv::Rect> Segmenter::planes_area(const Frame& frame,
+                                               const std::optional<cv::Rect>& roi,
+                                               int reach) const {
   if (!roi) return std::nullopt;
   const cv::Rect r = area_to_prepare(frame, roi);  // within the frame first: no int overflow below
   if (r.empty()) return r;
   if (reach < 0) reach = margin_;
-  return area_to_prepare(frame, cv::Rect(r.x - reach, r.y - reach, r.width + 2 * reach, r.height + 2 * reach));
+  return area_to_prepare(
+      frame, cv::Rect(r.x - reach, r.y - reach, r.width + 2 * reach, r.height + 2 * reach));
 }
 
-void Segmenter::traverse(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, int threshold, cv::Mat& out,
-                const std::string& what, const CoarseToFine* coarse) const {
+void Segmenter::traverse(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi,
+                         int threshold, cv::Mat& out, const std::string& what,
+                         const CoarseToFine* coarse) const {
   const cv::Rect area = area_to_prepare(frame, roi);
   if (area.empty()) return;
   DepthProbeTable& depth_probes = w.depth_probes;
-  if (!main_.used_depths.empty()) depth_probes.prepare(w.prepared, depth_probes_at(frame, what), area, threads_);
+  if (!main_.used_depths.empty())
+    depth_probes.prepare(w.prepared, depth_probes_at(frame, what), area, threads_);
   if (coarse) {
     coarse_to_fine(frame, w, area, threshold, *coarse, out);
     return;
@@ -243,8 +278,8 @@ void Segmenter::traverse(const Frame& frame, Workspace& w, const std::optional<c
   if (no_depth_) traverse_walk(*no_depth_, frame, w, area, threshold, out);
 }
 
-void Segmenter::coarse_to_fine(const Frame& frame, Workspace& w, const cv::Rect& area, int threshold,
-                               const CoarseToFine& c, cv::Mat& out) const {
+void Segmenter::coarse_to_fine(const Frame& frame, Workspace& w, const cv::Rect& area,
+                               int threshold, const CoarseToFine& c, cv::Mat& out) const {
   const int step = c.step;
   // Whether each grid pixel is sure of its side, in two early-exit walks: [votes > low] on the
   // grid, then [votes > high] on the grid pixels above `low`. A grid pixel is sure of no hand
@@ -267,7 +302,9 @@ void Segmenter::coarse_to_fine(const Frame& frame, Workspace& w, const cv::Rect&
   // -1 sure of no hand, 1 sure of the hand, 0 not sure; a pixel of a depth model without a
   // no-depth forest that has no depth is not voted on (it stays 0, as on the exact path).
   const bool every_pixel_votes = !uses_depth_ || no_depth_;
-  auto votes_here = [&](int x, int y) { return every_pixel_votes || is_valid_depth(frame.depth.at<std::uint16_t>(y, x)); };
+  auto votes_here = [&](int x, int y) {
+    return every_pixel_votes || is_valid_depth(frame.depth.at<std::uint16_t>(y, x));
+  };
   auto side = [&](int x, int y) {
     if (!votes_here(x, y)) return 0;
     return above_high.at<std::uint8_t>(y, x) ? 1 : above_low.at<std::uint8_t>(y, x) ? 0 : -1;
@@ -303,8 +340,9 @@ void Segmenter::coarse_to_fine(const Frame& frame, Workspace& w, const cv::Rect&
   if (no_depth_) traverse_walk(*no_depth_, frame, w, area, threshold, out, {1, &refine});
 }
 
-void Segmenter::traverse_walk(const Walk& walk, const Frame& frame, Workspace& w, const cv::Rect& area, int threshold,
-                              cv::Mat& out, const Selection& select) const {
+void Segmenter::traverse_walk(const Walk& walk, const Frame& frame, Workspace& w,
+                              const cv::Rect& area, int threshold, cv::Mat& out,
+                              const Selection& select) const {
   const PreparedFrame& prepared = w.prepared;
   const Forest& forest = forest_of(walk);
   // The no-depth forest votes in full (no early exit): its votes go onto the main scale first.
@@ -320,7 +358,8 @@ void Segmenter::traverse_walk(const Walk& walk, const Frame& frame, Workspace& w
   for (const std::uint16_t f : walk.used_planes) {
     const cv::Mat& plane = prepared.planes[walk.descriptors[f].plane];
     const auto stride = static_cast<std::ptrdiff_t>(plane.step1());
-    planes.push_back({f, plane.ptr<float>(0), stride, walk.descriptors[f].dy * stride + walk.descriptors[f].dx});
+    planes.push_back(
+        {f, plane.ptr<float>(0), stride, walk.descriptors[f].dy * stride + walk.descriptors[f].dx});
   }
   const DepthProbeTable& depth_probes = w.depth_probes;
   const std::size_t band_rows = 8;
@@ -328,7 +367,8 @@ void Segmenter::traverse_walk(const Walk& walk, const Frame& frame, Workspace& w
   if (w.bands.size() < bands) w.bands.resize(bands);
   parallel_for(bands, threads_, [&](std::size_t b) {
     Workspace::Band& scratch = w.bands[b];
-    for (std::size_t r = b * band_rows; r < std::min<std::size_t>((b + 1) * band_rows, area.height); ++r) {
+    for (std::size_t r = b * band_rows; r < std::min<std::size_t>((b + 1) * band_rows, area.height);
+         ++r) {
       if (r % static_cast<std::size_t>(select.step) != 0) continue;
       const int y = area.y + static_cast<int>(r);
       std::vector<std::int32_t>& columns = scratch.columns;
@@ -338,7 +378,8 @@ void Segmenter::traverse_walk(const Walk& walk, const Frame& frame, Workspace& w
       // The model's forest votes where depth is valid (everywhere for a color-only model), the
       // no-depth forest where it is not.
       for (int x = area.x; x < area.x + area.width; x += select.step)
-        if ((!only || only[x]) && (walk.no_depth ? !is_valid_depth(depth[x]) : (!uses_depth_ || is_valid_depth(depth[x]))))
+        if ((!only || only[x]) && (walk.no_depth ? !is_valid_depth(depth[x])
+                                                 : (!uses_depth_ || is_valid_depth(depth[x]))))
           columns.push_back(x);
       const std::size_t n = columns.size();
       if (n == 0) continue;
@@ -379,12 +420,14 @@ void Segmenter::traverse_walk(const Walk& walk, const Frame& frame, Workspace& w
             for (std::size_t i = 0; i < k; ++i) column[i] = at[xs[i]];
           }
         }
-        if (!walk.used_depths.empty()) depth_probes.values_of_row(xs, k, y, depth, walk.used_depths.data(), values, tile);
+        if (!walk.used_depths.empty())
+          depth_probes.values_of_row(xs, k, y, depth, walk.used_depths.data(), values, tile);
         if (walk_threshold < 0)
           forest.walk_all(values, 1, k, scratch.votes.data() + first, tile_shift);
         else
-          forest.decide(k, walk_threshold, scratch.skin.data() + first, scratch.votes.data() + first,
-                        scratch.active.data() + first, values, 1, tile_shift);
+          forest.decide(k, walk_threshold, scratch.skin.data() + first,
+                        scratch.votes.data() + first, scratch.active.data() + first, values, 1,
+                        tile_shift);
       }
       if (walk.no_depth) {
         for (std::size_t i = 0; i < n; ++i) {

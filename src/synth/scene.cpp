@@ -21,10 +21,14 @@ namespace handseg {
 
 const char* to_string(SceneFamily family) {
   switch (family) {
-    case SceneFamily::Mixed: return "mixed";
-    case SceneFamily::ColorFavoured: return "ec1";
-    case SceneFamily::DepthFavoured: return "ec2";
-    case SceneFamily::Person: return "person";
+    case SceneFamily::Mixed:
+      return "mixed";
+    case SceneFamily::ColorFavoured:
+      return "ec1";
+    case SceneFamily::DepthFavoured:
+      return "ec2";
+    case SceneFamily::Person:
+      return "person";
   }
   return "?";
 }
@@ -39,11 +43,16 @@ SceneFamily scene_family_from_string(const std::string& name) {
 
 const char* to_string(HandPose pose) {
   switch (pose) {
-    case HandPose::Open: return "open";
-    case HandPose::Pointing: return "pointing";
-    case HandPose::Grasping: return "grasping";
-    case HandPose::Touching: return "touching";
-    case HandPose::Occluded: return "occluded";
+    case HandPose::Open:
+      return "open";
+    case HandPose::Pointing:
+      return "pointing";
+    case HandPose::Grasping:
+      return "grasping";
+    case HandPose::Touching:
+      return "touching";
+    case HandPose::Occluded:
+      return "occluded";
   }
   return "?";
 }
@@ -60,7 +69,7 @@ struct Material {
   Texture texture = Texture::Plain;
   Vec second{0.3, 0.3, 0.3};  // second color of a texture
   bool hand = false;
-  double dark = 0.0;          // probability that the projector's pattern is lost (black, glossy)
+  double dark = 0.0;  // probability that the projector's pattern is lost (black, glossy)
 };
 
 struct Hit {
@@ -143,7 +152,8 @@ struct Capsule : Shape {
     const Vec w = axis / length;
     const Vec oc = o - a;
     const Vec dp = d - d.dot(w) * w, op = oc - oc.dot(w) * w;
-    const double qa = dp.squaredNorm(), qb = 2 * dp.dot(op), qc = op.squaredNorm() - radius * radius;
+    const double qa = dp.squaredNorm(), qb = 2 * dp.dot(op),
+                 qc = op.squaredNorm() - radius * radius;
     Hit best;
     const double disc = qb * qb - 4 * qa * qc;
     if (qa > 1e-14 && disc >= 0) {
@@ -159,7 +169,8 @@ struct Capsule : Shape {
     auto cap = [&](const Vec& centre, const Vec& outward) {
       if (round_ends) {
         const Vec oc2 = o - centre;
-        const double b2 = oc2.dot(d), c2 = oc2.squaredNorm() - radius * radius, a2 = d.squaredNorm();
+        const double b2 = oc2.dot(d), c2 = oc2.squaredNorm() - radius * radius,
+                     a2 = d.squaredNorm();
         const double disc2 = b2 * b2 - a2 * c2;
         if (disc2 < 0) return;
         const double t = (-b2 - std::sqrt(disc2)) / a2;
@@ -252,28 +263,38 @@ bool printed_hand_at(double u, double v) {
 
 Vec albedo_at(const Material& m, const Hit& h) {
   switch (m.texture) {
-    case Texture::Plain: return m.albedo;
+    case Texture::Plain:
+      return m.albedo;
     case Texture::Wood: {
       const double grain = 0.5 + 0.5 * std::sin(h.local.x() * 90 + 6 * std::sin(h.local.y() * 11));
       return m.albedo * (0.85 + 0.15 * grain);
     }
-    case Texture::Stripes: return std::fmod(std::abs(h.local.y()) * 40, 1.0) < 0.5 ? m.albedo : m.second;
-    case Texture::PrintedHand: return printed_hand_at(h.local.x(), h.local.y()) ? m.albedo : m.second;
+    case Texture::Stripes:
+      return std::fmod(std::abs(h.local.y()) * 40, 1.0) < 0.5 ? m.albedo : m.second;
+    case Texture::PrintedHand:
+      return printed_hand_at(h.local.x(), h.local.y()) ? m.albedo : m.second;
   }
   return m.albedo;
 }
 
 Vec skin_tone(Random& r) {
   // From light to dark skin (R, G, B), with a little variation.
-  const Vec tones[] = {{0.93, 0.76, 0.65}, {0.86, 0.64, 0.52}, {0.74, 0.53, 0.40}, {0.55, 0.37, 0.26}, {0.38, 0.25, 0.17}};
+  const Vec tones[] = {{0.93, 0.76, 0.65},
+                       {0.86, 0.64, 0.52},
+                       {0.74, 0.53, 0.40},
+                       {0.55, 0.37, 0.26},
+                       {0.38, 0.25, 0.17}};
   Vec t = tones[r.below(5)];
   for (int i = 0; i < 3; ++i) t[i] = std::clamp(t[i] * r.uniform(0.93, 1.07), 0.0, 1.0);
   return t;
 }
 
-Vec random_color(Random& r) { return Vec(r.uniform(0.05, 0.95), r.uniform(0.05, 0.95), r.uniform(0.05, 0.95)); }
+Vec random_color(Random& r) {
+  return Vec(r.uniform(0.05, 0.95), r.uniform(0.05, 0.95), r.uniform(0.05, 0.95));
+}
 
-// The table's frame: origin on the table, x right, z away from the camera, n up (toward the camera).
+// The table's frame: origin on the table, x right, z away from the camera, n up (toward the
+// camera).
 struct TableFrame {
   Vec origin, x, forward, up;
   Vec at(double u, double v, double h) const { return origin + u * x + v * forward + h * up; }
@@ -296,9 +317,9 @@ struct Placed {
 // the forearm wears.
 struct Person {
   Vec elbow, shoulder;
-  double distance = 1.0;   // of the torso's front, metres
-  Material forearm;        // a sleeve, or bare skin (not hand)
-  double side = 1.0;       // +1: the hand on the image's right, -1: left
+  double distance = 1.0;  // of the torso's front, metres
+  Material forearm;       // a sleeve, or bare skin (not hand)
+  double side = 1.0;      // +1: the hand on the image's right, -1: left
 };
 
 struct StaticScene {
@@ -340,7 +361,8 @@ StaticScene build_static_scene(SceneFamily family, Random& r) {
     const double u = r.uniform(-0.28, 0.2), v = r.uniform(-0.05, 0.3), yaw = r.uniform(0, 3.14159);
     Material m;
     m.albedo = random_color(r);
-    if (skin_objects && (i == 0 || r.uniform() < (family == SceneFamily::DepthFavoured ? 0.5 : 0.2)))
+    if (skin_objects &&
+        (i == 0 || r.uniform() < (family == SceneFamily::DepthFavoured ? 0.5 : 0.2)))
       m.albedo = skin_tone(r);  // a skin-colored object: color alone must be fooled
     if (r.uniform() < 0.15) {
       m.albedo = Vec(0.04, 0.04, 0.05);  // black, glossy: the pattern is lost
@@ -435,14 +457,16 @@ std::unique_ptr<Ellipsoid> ellipsoid(const Vec& centre, const Vec& radii, const 
 StaticScene build_person_scene(Random& r) {
   StaticScene s;
   s.skin = skin_tone(r);
-  const double distance = r.uniform(0.75, 1.25), x0 = r.uniform(-0.12, 0.12), head_y = r.uniform(-0.2, -0.06);
+  const double distance = r.uniform(0.75, 1.25), x0 = r.uniform(-0.12, 0.12),
+               head_y = r.uniform(-0.2, -0.06);
   // The room: a wall, a ceiling, furniture (cubicle panels, cabinets, shelves; some wood-colored).
   auto wall = std::make_unique<Plane>();
   wall->point = Vec(0, 0, r.uniform(2.2, 3.6));
   wall->normal = Vec(0, 0, -1);
   wall->u_axis = Vec(1, 0, 0);
   wall->v_axis = Vec(0, 1, 0);
-  wall->material.albedo = Vec::Constant(r.uniform(0.55, 0.9)).cwiseProduct(Vec(r.uniform(0.9, 1.1), 1, r.uniform(0.85, 1.1)));
+  wall->material.albedo = Vec::Constant(r.uniform(0.55, 0.9))
+                              .cwiseProduct(Vec(r.uniform(0.9, 1.1), 1, r.uniform(0.85, 1.1)));
   s.shapes.push_back(std::move(wall));
   auto ceiling = std::make_unique<Plane>();
   ceiling->point = Vec(0, -r.uniform(0.9, 1.4), 0);
@@ -457,7 +481,8 @@ StaticScene build_person_scene(Random& r) {
     b->half = Vec(r.uniform(0.1, 0.5), r.uniform(0.1, 0.5), r.uniform(0.05, 0.3));
     b->axes = Eigen::Matrix3d::Identity();
     b->centre = Vec(r.uniform(-1.3, 1.3), r.uniform(-0.3, 0.7), r.uniform(distance + 0.6, 3.0));
-    b->material.albedo = r.uniform() < 0.3 ? skin_tone(r) : random_color(r);  // wood looks like skin
+    b->material.albedo =
+        r.uniform() < 0.3 ? skin_tone(r) : random_color(r);  // wood looks like skin
     if (r.uniform() < 0.3) {
       b->material.texture = Texture::Stripes;
       b->material.second = random_color(r);
@@ -467,7 +492,8 @@ StaticScene build_person_scene(Random& r) {
   auto desk = std::make_unique<Box>();
   desk->half = Vec(0.9, 0.02, 0.3);
   desk->axes = Eigen::Matrix3d::Identity();
-  desk->centre = Vec(r.uniform(-0.2, 0.2), head_y + r.uniform(0.62, 0.8), distance - r.uniform(0.1, 0.3));
+  desk->centre =
+      Vec(r.uniform(-0.2, 0.2), head_y + r.uniform(0.62, 0.8), distance - r.uniform(0.1, 0.3));
   desk->material.albedo = r.below(2) ? skin_tone(r) : random_color(r);
   desk->material.texture = r.below(2) ? Texture::Wood : Texture::Plain;
   s.shapes.push_back(std::move(desk));
@@ -484,22 +510,27 @@ StaticScene build_person_scene(Random& r) {
   }
   const bool short_sleeves = r.uniform() < 0.5;
   const Material sleeve = short_sleeves ? skin : shirt;
-  s.shapes.push_back(ellipsoid(Vec(x0, head_y, distance + 0.06), Vec(0.075, 0.1, 0.09), skin));  // head
+  s.shapes.push_back(
+      ellipsoid(Vec(x0, head_y, distance + 0.06), Vec(0.075, 0.1, 0.09), skin));  // head
   s.shapes.push_back(ellipsoid(Vec(x0, head_y - 0.035, distance + 0.085), Vec(0.082, 0.085, 0.09),
                                plain(Vec::Constant(r.uniform(0.03, 0.3)))));  // hair
-  s.shapes.push_back(capsule(Vec(x0, head_y + 0.07, distance + 0.08), Vec(x0, head_y + 0.16, distance + 0.08), 0.048, skin));
-  s.shapes.push_back(ellipsoid(Vec(x0, head_y + 0.42, distance + 0.12), Vec(0.2, 0.3, 0.12), shirt));  // torso
+  s.shapes.push_back(capsule(Vec(x0, head_y + 0.07, distance + 0.08),
+                             Vec(x0, head_y + 0.16, distance + 0.08), 0.048, skin));
+  s.shapes.push_back(
+      ellipsoid(Vec(x0, head_y + 0.42, distance + 0.12), Vec(0.2, 0.3, 0.12), shirt));  // torso
   s.person.side = r.below(2) ? 1.0 : -1.0;
   s.person.distance = distance;
   s.person.forearm = short_sleeves ? skin : shirt;
   s.person.shoulder = Vec(x0 + 0.17 * s.person.side, head_y + 0.2, distance + 0.1);
-  s.person.elbow = Vec(x0 + s.person.side * r.uniform(0.17, 0.27), head_y + r.uniform(0.38, 0.5), distance - r.uniform(0.0, 0.12));
+  s.person.elbow = Vec(x0 + s.person.side * r.uniform(0.17, 0.27), head_y + r.uniform(0.38, 0.5),
+                       distance - r.uniform(0.0, 0.12));
   s.shapes.push_back(capsule(s.person.shoulder, s.person.elbow, 0.045, shirt));
   // The other arm hangs down, its forearm forward and out of the image.
   const Vec idle_shoulder(x0 - 0.17 * s.person.side, head_y + 0.2, distance + 0.1);
   const Vec idle_elbow(x0 - 0.21 * s.person.side, head_y + 0.48, distance + 0.08);
   s.shapes.push_back(capsule(idle_shoulder, idle_elbow, 0.045, shirt));
-  s.shapes.push_back(capsule(idle_elbow, idle_elbow + Vec(0.1 * s.person.side, 0.3, -0.3), 0.035, sleeve));
+  s.shapes.push_back(
+      capsule(idle_elbow, idle_elbow + Vec(0.1 * s.person.side, 0.3, -0.3), 0.035, sleeve));
   // Light from above and in front, so that faces are lit.
   s.light = Vec(r.uniform(-0.5, 0.5), r.uniform(0.3, 0.9), r.uniform(0.3, 0.9)).normalized();
   s.ambient = r.uniform(0.4, 0.6);
@@ -518,8 +549,9 @@ struct HandShape {
 
 // A hand at `wrist`: fingers along `forward`, the thumb on the `side` side, fingers curling
 // toward the palm (side x forward); the palm, then `forearm`, then the palm and the fingers.
-void add_hand_shape(const Vec& wrist, const Vec& forward, const Vec& side, std::unique_ptr<Shape> forearm,
-                    const HandShape& shape, const Material& skin, Random& r, std::vector<std::unique_ptr<Shape>>& shapes) {
+void add_hand_shape(const Vec& wrist, const Vec& forward, const Vec& side,
+                    std::unique_ptr<Shape> forearm, const HandShape& shape, const Material& skin,
+                    Random& r, std::vector<std::unique_ptr<Shape>>& shapes) {
   const Vec palm_side = side.cross(forward).normalized();
   auto palm = std::make_unique<Ellipsoid>();
   palm->centre = wrist + 0.045 * forward;
@@ -531,7 +563,8 @@ void add_hand_shape(const Vec& wrist, const Vec& forward, const Vec& side, std::
   shapes.push_back(std::move(palm));
   shapes.push_back(std::move(forearm));
 
-  auto finger = [&](const Vec& base, const Vec& direction, double length, double radius, double bend) {
+  auto finger = [&](const Vec& base, const Vec& direction, double length, double radius,
+                    double bend) {
     Vec at = base, dir = direction;
     const double parts[3] = {0.45, 0.32, 0.23};
     for (double part : parts) {
@@ -551,14 +584,17 @@ void add_hand_shape(const Vec& wrist, const Vec& forward, const Vec& side, std::
   for (int f = 0; f < 4; ++f) {
     const Vec base = wrist + 0.088 * forward + offsets[f] * side;
     const Vec direction = (forward + (1.5 - f) * shape.spread * side).normalized();
-    finger(base, direction, lengths[f], 0.0085, shape.curl[static_cast<std::size_t>(f)] / 3.0 * (0.9 + 0.2 * r.uniform()));
+    finger(base, direction, lengths[f], 0.0085,
+           shape.curl[static_cast<std::size_t>(f)] / 3.0 * (0.9 + 0.2 * r.uniform()));
   }
-  finger(wrist + 0.03 * forward + 0.035 * side, (forward + 1.1 * side).normalized(), 0.065, 0.0105, shape.thumb_curl / 3.0);
+  finger(wrist + 0.03 * forward + 0.035 * side, (forward + 1.1 * side).normalized(), 0.065, 0.0105,
+         shape.thumb_curl / 3.0);
 }
 
 // Adds the right hand and forearm: palm down, fingers forward and to the left, the forearm
 // leaving the image at the bottom right.
-void add_hand(const StaticScene& s, HandPose pose, Random& r, std::vector<std::unique_ptr<Shape>>& shapes) {
+void add_hand(const StaticScene& s, HandPose pose, Random& r,
+              std::vector<std::unique_ptr<Shape>>& shapes) {
   Material skin;
   skin.albedo = s.skin;
   skin.hand = true;
@@ -594,7 +630,8 @@ void add_hand(const StaticScene& s, HandPose pose, Random& r, std::vector<std::u
   }
   const double yaw = r.uniform(1.9, 2.5);  // fingers pointing forward-left
   const Vec forward = std::cos(yaw) * s.table.x + std::sin(yaw) * s.table.forward;
-  const Vec side = s.table.up.cross(forward).normalized();  // thumb side for a right hand, palm down
+  const Vec side =
+      s.table.up.cross(forward).normalized();  // thumb side for a right hand, palm down
   const Vec wrist = s.table.at(u, v, height);
 
   auto forearm = std::make_unique<Capsule>();
@@ -620,13 +657,16 @@ void add_hand(const StaticScene& s, HandPose pose, Random& r, std::vector<std::u
 
 // The raised forearm and hand of a person facing the camera, in front of the body: open, pointing,
 // a V, or a fist that sometimes holds an object.
-void add_raised_hand(const StaticScene& s, HandPose pose, Random& r, std::vector<std::unique_ptr<Shape>>& shapes) {
+void add_raised_hand(const StaticScene& s, HandPose pose, Random& r,
+                     std::vector<std::unique_ptr<Shape>>& shapes) {
   const Person& person = s.person;
   Material skin = plain(s.skin);
   skin.hand = true;
-  const Vec wrist(person.elbow.x() - person.side * r.uniform(-0.04, 0.14), person.elbow.y() - r.uniform(0.12, 0.3),
-                  person.distance - r.uniform(0.12, 0.32));
-  const Vec forward = ((wrist - person.elbow).normalized() + Vec(r.uniform(-0.3, 0.3), -r.uniform(0.2, 0.8), 0)).normalized();
+  const Vec wrist(person.elbow.x() - person.side * r.uniform(-0.04, 0.14),
+                  person.elbow.y() - r.uniform(0.12, 0.3), person.distance - r.uniform(0.12, 0.32));
+  const Vec forward =
+      ((wrist - person.elbow).normalized() + Vec(r.uniform(-0.3, 0.3), -r.uniform(0.2, 0.8), 0))
+          .normalized();
   Vec side = forward.cross(Vec(0, 0, 1)).normalized();
   if (r.below(2)) side = -side;  // palm or back of the hand toward the camera
   HandShape shape;
@@ -648,18 +688,22 @@ void add_raised_hand(const StaticScene& s, HandPose pose, Random& r, std::vector
       shape.curl = {0.15, 0.15, 0.15, 0.15};
       shape.spread = r.uniform(0.03, 0.15);
   }
-  add_hand_shape(wrist, forward, side, capsule(person.elbow, wrist - 0.01 * forward, 0.03, person.forearm), shape, skin, r,
-                 shapes);
-  if (pose == HandPose::Grasping && r.below(2)) {  // a pen, a phone, a cup's handle: through the fist
+  add_hand_shape(wrist, forward, side,
+                 capsule(person.elbow, wrist - 0.01 * forward, 0.03, person.forearm), shape, skin,
+                 r, shapes);
+  if (pose == HandPose::Grasping &&
+      r.below(2)) {  // a pen, a phone, a cup's handle: through the fist
     const Vec centre = wrist + 0.06 * forward;
     Material held = plain(r.uniform() < 0.3 ? skin_tone(r) : random_color(r));
-    shapes.push_back(capsule(centre - 0.08 * side, centre + 0.08 * side, r.uniform(0.01, 0.025), held));
+    shapes.push_back(
+        capsule(centre - 0.08 * side, centre + 0.08 * side, r.uniform(0.01, 0.025), held));
   }
 }
 
 // What a Kinect-like camera adds to a person scene's frame: depth registered a few pixels off
 // the color (`shift`), exposure, motion blur and JPEG compression of the color.
-void camera_artifacts(Frame& frame, std::vector<cv::Mat>& extra_depths, const cv::Point& shift, Random& r) {
+void camera_artifacts(Frame& frame, std::vector<cv::Mat>& extra_depths, const cv::Point& shift,
+                      Random& r) {
   auto shifted = [&](const cv::Mat& depth) {
     cv::Mat out(depth.size(), depth.type(), cv::Scalar(0));
     const cv::Rect all(0, 0, depth.cols, depth.rows);
@@ -673,12 +717,15 @@ void camera_artifacts(Frame& frame, std::vector<cv::Mat>& extra_depths, const cv
   if (r.uniform() < 0.25) {  // the hand or the camera moved during the exposure
     const int length = 3 + 2 * static_cast<int>(r.below(3));
     cv::Mat kernel = cv::Mat::zeros(length, length, CV_32F);
-    if (r.below(2)) kernel.row(length / 2).setTo(1.0f / length);
-    else kernel.col(length / 2).setTo(1.0f / length);
+    if (r.below(2))
+      kernel.row(length / 2).setTo(1.0f / length);
+    else
+      kernel.col(length / 2).setTo(1.0f / length);
     cv::filter2D(frame.color, frame.color, -1, kernel);
   }
   std::vector<std::uint8_t> jpeg;
-  cv::imencode(".jpg", frame.color, jpeg, {cv::IMWRITE_JPEG_QUALITY, 60 + static_cast<int>(r.below(36))});
+  cv::imencode(".jpg", frame.color, jpeg,
+               {cv::IMWRITE_JPEG_QUALITY, 60 + static_cast<int>(r.below(36))});
   frame.color = cv::imdecode(jpeg, cv::IMREAD_COLOR);
 }
 
@@ -687,8 +734,8 @@ struct Render {
   std::vector<cv::Mat> depths;
 };
 
-Render render(const std::vector<const Shape*>& shapes_view, const StaticScene& s, const SceneParameters& p,
-              int captures, Random& r) {
+Render render(const std::vector<const Shape*>& shapes_view, const StaticScene& s,
+              const SceneParameters& p, int captures, Random& r) {
   Scene scene;
   scene.light = s.light;
   scene.ambient = s.ambient;
@@ -724,8 +771,9 @@ Render render(const std::vector<const Shape*>& shapes_view, const StaticScene& s
       }
       const Vec point = hit.t * d;
       const Vec a = albedo_at(shape->material, hit);
-      const double shade = scene.ambient + scene.diffuse * std::max(0.0, hit.normal.dot(-scene.light)) *
-                                               (scene.blocked(point, point - 2.0 * scene.light) ? 0.35 : 1.0);
+      const double shade =
+          scene.ambient + scene.diffuse * std::max(0.0, hit.normal.dot(-scene.light)) *
+                              (scene.blocked(point, point - 2.0 * scene.light) ? 0.35 : 1.0);
       for (int c = 0; c < 3; ++c) {
         const double v = a[c] * shade * scene.tint[c] * 255.0 + 4.0 * r.normal();
         pixel[2 - c] = static_cast<std::uint8_t>(std::clamp(std::lround(v), 0l, 255l));
@@ -733,31 +781,36 @@ Render render(const std::vector<const Shape*>& shapes_view, const StaticScene& s
       out.exact_mask.at<std::uint8_t>(y, x) = shape->material.hand ? 128 : 255;
       z.at<double>(y, x) = point.z();
       dark.at<double>(y, x) = shape->material.dark;
-      if (scene.blocked(projector, point)) lost.at<std::uint8_t>(y, x) = 1;  // the projector's shadow
+      if (scene.blocked(projector, point))
+        lost.at<std::uint8_t>(y, x) = 1;  // the projector's shadow
     }
   // Depth edges lose the pattern now and then.
   cv::Mat edges(p.rows, p.cols, CV_8U, cv::Scalar(0));
   for (int y = 1; y + 1 < p.rows; ++y)
     for (int x = 1; x + 1 < p.cols; ++x) {
       const double c = z.at<double>(y, x);
-      const double dx = std::abs(z.at<double>(y, x + 1) - c), dy = std::abs(z.at<double>(y + 1, x) - c);
+      const double dx = std::abs(z.at<double>(y, x + 1) - c),
+                   dy = std::abs(z.at<double>(y + 1, x) - c);
       edges.at<std::uint8_t>(y, x) = std::max(dx, dy) > 0.03;
     }
-  // Structured-light depth: disparity f b / z quantised to 1/8 px, with noise: the step grows as z^2.
+  // Structured-light depth: disparity f b / z quantised to 1/8 px, with noise: the step grows as
+  // z^2.
   const double baseline = 0.075;
   for (int k = 0; k < captures; ++k) {
     cv::Mat depth(p.rows, p.cols, CV_16U, cv::Scalar(0));
     for (int y = 0; y < p.rows; ++y)
       for (int x = 0; x < p.cols; ++x) {
         const double zz = z.at<double>(y, x);
-        if (zz <= 0 || zz > 4.5 || lost.at<std::uint8_t>(y, x)) continue;  // beyond a Kinect's range
+        if (zz <= 0 || zz > 4.5 || lost.at<std::uint8_t>(y, x))
+          continue;  // beyond a Kinect's range
         if (r.uniform() < dark.at<double>(y, x)) continue;
         if (edges.at<std::uint8_t>(y, x) && r.uniform() < 0.35) continue;
         if (r.uniform() < 0.004) continue;  // speckle
         const double disparity = f * baseline / zz + 0.06 * r.normal();
         const double quantised = std::round(disparity * 8.0) / 8.0;
         if (quantised <= 0) continue;
-        depth.at<std::uint16_t>(y, x) = static_cast<std::uint16_t>(std::clamp(std::lround(1000.0 * f * baseline / quantised), 0l, 65535l));
+        depth.at<std::uint16_t>(y, x) = static_cast<std::uint16_t>(
+            std::clamp(std::lround(1000.0 * f * baseline / quantised), 0l, 65535l));
       }
     out.depths.push_back(depth);
   }
@@ -767,7 +820,8 @@ Render render(const std::vector<const Shape*>& shapes_view, const StaticScene& s
 }  // namespace
 
 SyntheticSession generate_session(const SceneParameters& p, int frames, std::uint64_t seed) {
-  if (p.rows < 16 || p.cols < 16) detail::fail("generated scenes: the image must be at least 16x16");
+  if (p.rows < 16 || p.cols < 16)
+    detail::fail("generated scenes: the image must be at least 16x16");
   if (frames < 0) detail::fail("generated scenes: the frame count must not be negative");
   if (p.captures < 1) detail::fail("generated scenes: at least one capture per frame");
   Random r(seed);
@@ -793,18 +847,22 @@ SyntheticSession generate_session(const SceneParameters& p, int frames, std::uin
     session.reference.intrinsics = intrinsics;
     session.extra_reference_captures.assign(ref.depths.begin() + 1, ref.depths.end());
   }
-  const HandPose mixed[] = {HandPose::Open, HandPose::Pointing, HandPose::Grasping, HandPose::Touching, HandPose::Occluded};
+  const HandPose mixed[] = {HandPose::Open, HandPose::Pointing, HandPose::Grasping,
+                            HandPose::Touching, HandPose::Occluded};
   const HandPose color_favoured[] = {HandPose::Touching, HandPose::Grasping, HandPose::Occluded};
   const HandPose depth_favoured[] = {HandPose::Open, HandPose::Pointing};
-  const HandPose raised[] = {HandPose::Open, HandPose::Pointing, HandPose::Grasping, HandPose::Touching};
+  const HandPose raised[] = {HandPose::Open, HandPose::Pointing, HandPose::Grasping,
+                             HandPose::Touching};
   for (int i = 0; i < frames; ++i) {
     HandPose pose = mixed[i % 5];
     if (p.family == SceneFamily::ColorFavoured) pose = color_favoured[i % 3];
     if (p.family == SceneFamily::DepthFavoured) pose = depth_favoured[i % 2];
     if (person) pose = raised[i % 4];
     std::vector<std::unique_ptr<Shape>> hand;
-    if (person) add_raised_hand(s, pose, r, hand);
-    else add_hand(s, pose, r, hand);
+    if (person)
+      add_raised_hand(s, pose, r, hand);
+    else
+      add_hand(s, pose, r, hand);
     std::vector<const Shape*> all = fixed;
     for (const auto& shape : hand) all.push_back(shape.get());
     Render frame = render(all, s, p, p.captures, r);

@@ -53,13 +53,16 @@ std::vector<Recorded> write_recording(const std::filesystem::path& folder, int f
     cv::Mat rgb;
     cv::cvtColor(f.color, rgb, cv::COLOR_BGR2RGB);
     const std::string t = std::to_string(1.0 + 0.001 * i), stamp = std::to_string(1000 * (i + 1));
-    const std::string color_name = "r-" + t + "-" + stamp + "-.ppm", depth_name = "d-" + t + "-" + stamp + "-.pgm";
+    const std::string color_name = "r-" + t + "-" + stamp + "-.ppm",
+                      depth_name = "d-" + t + "-" + stamp + "-.pgm";
     std::ofstream(folder / color_name, std::ios::binary)
         .write("P6 640 480 255\n", 15)
-        .write(reinterpret_cast<const char*>(rgb.data), static_cast<std::streamsize>(rgb.total() * 3));
+        .write(reinterpret_cast<const char*>(rgb.data),
+               static_cast<std::streamsize>(rgb.total() * 3));
     std::ofstream(folder / depth_name, std::ios::binary)
         .write("P5 640 480 65535\n", 17)
-        .write(reinterpret_cast<const char*>(raw.data), static_cast<std::streamsize>(raw.total() * 2));
+        .write(reinterpret_cast<const char*>(raw.data),
+               static_cast<std::streamsize>(raw.total() * 2));
     index << color_name << "\n" << depth_name << "\n";
     out.push_back(std::move(r));
   }
@@ -67,17 +70,19 @@ std::vector<Recorded> write_recording(const std::filesystem::path& folder, int f
 }
 
 TEST(FreenectGrabber, RawDepthConversionFollowsTheApproximation) {
-  EXPECT_EQ(kinect_raw_depth_to_mm(2047), 0);                   // no data
-  EXPECT_EQ(kinect_raw_depth_to_mm(0), 300);                    // 1000 / 3.33095
+  EXPECT_EQ(kinect_raw_depth_to_mm(2047), 0);  // no data
+  EXPECT_EQ(kinect_raw_depth_to_mm(0), 300);   // 1000 / 3.33095
   EXPECT_EQ(kinect_raw_depth_to_mm(600), std::lround(1000.0 / (3.3309495161 - 0.0030711016 * 600)));
-  EXPECT_EQ(kinect_raw_depth_to_mm(1084), 0);                   // beyond the 10 m the camera reaches
+  EXPECT_EQ(kinect_raw_depth_to_mm(1084), 0);  // beyond the 10 m the camera reaches
   for (std::uint16_t mm : {500, 800, 1200, 2500})
-    EXPECT_NEAR(kinect_raw_depth_to_mm(raw_of_mm(mm)), mm, mm * mm / 300000.0 + 1) << mm;  // one step of disparity
+    EXPECT_NEAR(kinect_raw_depth_to_mm(raw_of_mm(mm)), mm, mm * mm / 300000.0 + 1)
+        << mm;  // one step of disparity
 }
 
 TEST(FreenectGrabber, PlaysBackAFakenectRecordingOfGeneratedFrames) {
   if (std::getenv("HANDSEG_UNDER_FAKENECT") == nullptr)
-    GTEST_SKIP() << "run under fakenect's libfreenect (ctest sets LD_LIBRARY_PATH and HANDSEG_UNDER_FAKENECT)";
+    GTEST_SKIP() << "run under fakenect's libfreenect (ctest sets LD_LIBRARY_PATH and "
+                    "HANDSEG_UNDER_FAKENECT)";
   testing::TemporaryFolder folder("fakenect");
   const auto recorded = write_recording(folder.path() / "recording", 3);
   ::setenv("FAKENECT_PATH", (folder.path() / "recording").c_str(), 1);
@@ -92,9 +97,12 @@ TEST(FreenectGrabber, PlaysBackAFakenectRecordingOfGeneratedFrames) {
     EXPECT_EQ(got->index, static_cast<std::int64_t>(i));
     EXPECT_EQ(got->frame.intrinsics.fx, 525.0);
     ASSERT_EQ(got->frame.color.size(), recorded[i].color.size());
-    EXPECT_EQ(cv::norm(got->frame.color, recorded[i].color, cv::NORM_INF), 0.0) << "color of frame " << i;
-    EXPECT_EQ(cv::norm(got->frame.depth, recorded[i].depth, cv::NORM_INF), 0.0) << "depth of frame " << i;
-    EXPECT_GT(cv::countNonZero(got->frame.depth), 100000) << "a test that can fail: most pixels have depth";
+    EXPECT_EQ(cv::norm(got->frame.color, recorded[i].color, cv::NORM_INF), 0.0)
+        << "color of frame " << i;
+    EXPECT_EQ(cv::norm(got->frame.depth, recorded[i].depth, cv::NORM_INF), 0.0)
+        << "depth of frame " << i;
+    EXPECT_GT(cv::countNonZero(got->frame.depth), 100000)
+        << "a test that can fail: most pixels have depth";
   }
   ::setenv("FAKENECT_PATH", (folder.path() / "recording").c_str(), 1);
   FreenectOptions registered;
@@ -110,10 +118,12 @@ TEST(FreenectGrabber, PlaysBackAFakenectRecordingOfGeneratedFrames) {
 // `handseg live --freenect` through the same playback: the tool's own loop on the grabber.
 TEST(FreenectGrabber, LiveSegmentsTheRecordingThroughTheTool) {
   if (std::getenv("HANDSEG_UNDER_FAKENECT") == nullptr)
-    GTEST_SKIP() << "run under fakenect's libfreenect (ctest sets LD_LIBRARY_PATH and HANDSEG_UNDER_FAKENECT)";
+    GTEST_SKIP() << "run under fakenect's libfreenect (ctest sets LD_LIBRARY_PATH and "
+                    "HANDSEG_UNDER_FAKENECT)";
   testing::TemporaryFolder folder("fakenect-live");
   write_recording(folder.path() / "recording", 2);
-  const std::string command = "FAKENECT_PATH='" + (folder.path() / "recording").string() + "' '" HANDSEG_CLI
+  const std::string command = "FAKENECT_PATH='" + (folder.path() / "recording").string() +
+                              "' '" HANDSEG_CLI
                               "' live --freenect --frames 2 --no-display --no-roi --quiet --out '" +
                               (folder.path() / "out").string() + "' 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;

@@ -40,37 +40,43 @@ fs::path write(const fs::path& folder, const std::string& name, const std::strin
 TEST(OniRecordingInfo, ReadsTheCameraLevelProperties) {
   testing::TemporaryFolder folder("oni_info");
   const std::string header = std::string("NI10") + std::string(20, '\0');
-  // The first value of a property counts; the device node's own Mirror = 0 does not hide the streams' 1.
+  // The first value of a property counts; the device node's own Mirror = 0 does not hide the
+  // streams' 1.
   const auto mirrored_registered =
       write(folder.path(), "a.oni",
             header + integer_property(1, "Mirror", 0) + integer_property(2, "Mirror", 1) +
-                integer_property(2, "AlternativeViewPoint", 1) + integer_property(2, "AlternativeViewPoint", 0));
+                integer_property(2, "AlternativeViewPoint", 1) +
+                integer_property(2, "AlternativeViewPoint", 0));
   const OniRecordingInfo a = read_oni_recording_info(mirrored_registered);
   EXPECT_EQ(a.mirrored, true);
   EXPECT_EQ(a.depth_registered, true);
 
-  const OniRecordingInfo b = read_oni_recording_info(
-      write(folder.path(), "b.oni", header + integer_property(2, "Mirror", 0) + integer_property(2, "AlternativeViewPoint", 0)));
+  const OniRecordingInfo b = read_oni_recording_info(write(
+      folder.path(), "b.oni",
+      header + integer_property(2, "Mirror", 0) + integer_property(2, "AlternativeViewPoint", 0)));
   EXPECT_EQ(b.mirrored, false);
   EXPECT_EQ(b.depth_registered, false);
 
   // Nothing recorded: nothing claimed. A damaged record (wrong size field) is not read.
   std::string damaged = integer_property(2, "Mirror", 1);
   damaged[12] = 99;
-  const OniRecordingInfo c = read_oni_recording_info(write(folder.path(), "c.oni", header + damaged));
+  const OniRecordingInfo c =
+      read_oni_recording_info(write(folder.path(), "c.oni", header + damaged));
   EXPECT_FALSE(c.mirrored);
   EXPECT_FALSE(c.depth_registered);
 }
 
 TEST(OniRecordingInfo, RejectsWhatIsNoRecording) {
   testing::TemporaryFolder folder("oni_info_bad");
-  for (const std::string& bytes : {std::string(""), std::string("NI"), std::string("PNG and more")}) {
+  for (const std::string& bytes :
+       {std::string(""), std::string("NI"), std::string("PNG and more")}) {
     const auto p = write(folder.path(), "x.oni", bytes);
     try {
       read_oni_recording_info(p);
       FAIL() << "expected an error for '" << bytes << "'";
     } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("not an OpenNI recording"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("not an OpenNI recording"), std::string::npos)
+          << e.what();
     }
   }
   EXPECT_THROW(read_oni_recording_info(folder.path() / "missing.oni"), Error);
@@ -80,16 +86,20 @@ TEST(OniRecordingInfo, CountsTheStreamsWhoseDataHasBegun) {
   testing::TemporaryFolder folder("oni_begun");
   auto record = [](std::uint32_t type, std::uint32_t node) {
     std::string r = std::string("NIR") + '\0';
-    for (const std::uint32_t v : {type, node, 28u, 0u, 0u, 0u}) r.append(reinterpret_cast<const char*>(&v), 4);
+    for (const std::uint32_t v : {type, node, 28u, 0u, 0u, 0u})
+      r.append(reinterpret_cast<const char*>(&v), 4);
     return r;
   };
   const std::string header = std::string("NI10") + std::string(20, '\0');
   EXPECT_EQ(oni_streams_begun(folder.path() / "missing.oni"), 0u);
   EXPECT_EQ(oni_streams_begun(write(folder.path(), "empty.oni", "")), 0u);
   // Properties (3) and "node state ready" (9) are not "node data begin" (8).
-  const std::string started_one = header + integer_property(1, "Mirror", 1) + record(9, 1) + record(8, 1);
+  const std::string started_one =
+      header + integer_property(1, "Mirror", 1) + record(9, 1) + record(8, 1);
   EXPECT_EQ(oni_streams_begun(write(folder.path(), "one.oni", started_one)), 1u);
-  EXPECT_EQ(oni_streams_begun(write(folder.path(), "two.oni", started_one + record(9, 2) + record(8, 2))), 2u);
+  EXPECT_EQ(
+      oni_streams_begun(write(folder.path(), "two.oni", started_one + record(9, 2) + record(8, 2))),
+      2u);
 }
 
 TEST(OniRecordingInfo, TheKinectRecordingIsMirroredAndRegistered) {

@@ -18,10 +18,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path recording() { return fs::path(HANDSEG_SHARED_DATA) / "oni" / "Captured.oni"; }
+fs::path recording() {
+  return fs::path(HANDSEG_SHARED_DATA) / "oni" / "Captured.oni";
+}
 
-#define REQUIRE_RECORDING() \
-  if (!fs::exists(recording())) GTEST_SKIP() << "real recording not found at " << recording() << ": skipped"
+#define REQUIRE_RECORDING()     \
+  if (!fs::exists(recording())) \
+  GTEST_SKIP() << "real recording not found at " << recording() << ": skipped"
 
 std::vector<GrabbedFrame> read_all(OpenNI2Grabber& g) {
   std::vector<GrabbedFrame> frames;
@@ -49,7 +52,8 @@ TEST(OpenNI2Grabber, PlaysTheKinectRecordingAsPairedRegisteredFrames) {
   OpenNI2Grabber g(o);
   EXPECT_FALSE(g.is_live());
   EXPECT_EQ(g.frame_count(), 4);
-  EXPECT_TRUE(g.depth_registered()) << "the recording's camera registered depth although OpenNI2 says otherwise";
+  EXPECT_TRUE(g.depth_registered())
+      << "the recording's camera registered depth although OpenNI2 says otherwise";
   const auto frames = read_all(g);
   ASSERT_EQ(frames.size(), 4u);
   for (std::size_t i = 0; i < frames.size(); ++i) {
@@ -69,7 +73,8 @@ TEST(OpenNI2Grabber, PlaysTheKinectRecordingAsPairedRegisteredFrames) {
     const double median_ish = cv::mean(f.depth, valid)[0];
     EXPECT_GT(median_ish, 400);
     EXPECT_LT(median_ish, 4000);
-    // Each pair was taken within a few milliseconds, and pairs follow each other at 30 fps or slower.
+    // Each pair was taken within a few milliseconds, and pairs follow each other at 30 fps or
+    // slower.
     EXPECT_LE(std::llabs(frames[i].color_timestamp_us - frames[i].depth_timestamp_us), 20000);
     if (i > 0) {
       EXPECT_GT(frames[i].depth_timestamp_us, frames[i - 1].depth_timestamp_us + 25000);
@@ -139,7 +144,8 @@ TEST(OpenNI2Grabber, RecordsAndPlaysBackWithoutACamera) {
   ASSERT_TRUE(fs::exists(copy));
   OpenNI2Options p;
   p.uri = copy.string();
-  p.recording_registered = true;  // the copy keeps the streams' Mirror property, not the camera's registration
+  p.recording_registered =
+      true;  // the copy keeps the streams' Mirror property, not the camera's registration
   OpenNI2Grabber played(p);
   EXPECT_EQ(played.frame_count(), 4);
   EXPECT_TRUE(played.depth_registered());
@@ -214,7 +220,8 @@ void record_one_stream(const fs::path& from, const fs::path& to, openni::SensorT
 TEST(OpenNI2Grabber, ARecordingWithoutColorOrDepthIsRefused) {
   REQUIRE_RECORDING();
   testing::TemporaryFolder folder("oni_one_stream");
-  const fs::path depth_only = folder.path() / "depth_only.oni", color_only = folder.path() / "color_only.oni";
+  const fs::path depth_only = folder.path() / "depth_only.oni",
+                 color_only = folder.path() / "color_only.oni";
   record_one_stream(recording(), depth_only, openni::SENSOR_DEPTH);
   record_one_stream(recording(), color_only, openni::SENSOR_COLOR);
   OpenNI2Options o;

@@ -21,7 +21,7 @@ int main() {
   std::printf("handseg consumer: %zu features, %zu/200 points right\n", features.size(), correct);
   // The default model is found where the package put it.
   const handseg::Model model = handseg::load_default_model();
-  std::printf("handseg consumer: default model %s, %zu trees\n", handseg::default_model_path().string().c_str(),
-              model.forest.tree_count());
+  std::printf("handseg consumer: default model %s, %zu trees\n",
+              handseg::default_model_path().string().c_str(), model.forest.tree_count());
   return correct == 200 && features.size() == 229 && model.forest.tree_count() > 0 ? 0 : 1;
 }

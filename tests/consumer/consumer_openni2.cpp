@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
     std::printf("handseg openni2 consumer: %d frames in %s\n", frames, argv[1]);
     return frames > 0 ? 0 : 1;
   }
-  std::printf("handseg openni2 consumer: %zu cameras\n", handseg::OpenNI2Grabber::device_uris().size());
+  std::printf("handseg openni2 consumer: %zu cameras\n",
+              handseg::OpenNI2Grabber::device_uris().size());
   return 0;
 }

@@ -103,16 +103,19 @@ TEST(AtomicFile, AKilledWriterLeavesTheOldFile) {
   int status = 0;
   waitpid(child, &status, 0);
   const std::string now = contents(path);
-  EXPECT_TRUE(now == "old" || now.size() == (std::size_t{1} << 30)) << "the file is " << now.size() << " bytes";
+  EXPECT_TRUE(now == "old" || now.size() == (std::size_t{1} << 30))
+      << "the file is " << now.size() << " bytes";
   // Its temporary is removed by a later write once it is an hour old; a younger one is kept
   // (it may be a live writer's).
   std::vector<fs::path> left;
   for (const auto& e : fs::directory_iterator(dir.path()))
     if (e.path().filename().string().rfind(".big.model.partial-", 0) == 0) left.push_back(e.path());
   std::ofstream(dir.path() / ".big.model.partial-young1") << "live";
-  std::ofstream(dir.path() / ".big.model.partial-stale1") << "killed";  // as a killed writer leaves it
+  std::ofstream(dir.path() / ".big.model.partial-stale1")
+      << "killed";  // as a killed writer leaves it
   left.push_back(dir.path() / ".big.model.partial-stale1");
-  for (const fs::path& p : left) fs::last_write_time(p, fs::file_time_type::clock::now() - std::chrono::hours(2));
+  for (const fs::path& p : left)
+    fs::last_write_time(p, fs::file_time_type::clock::now() - std::chrono::hours(2));
   write_file_atomically(path, "newer");
   for (const fs::path& p : left) EXPECT_FALSE(fs::exists(p)) << p;
   EXPECT_TRUE(fs::exists(dir.path() / ".big.model.partial-young1"));
@@ -134,7 +137,10 @@ TEST(AtomicFile, AFailedWriteNamesTheReasonAndLeavesNothing) {
       write_file_atomically(path, std::string(5000, 'x'));
     } catch (const Error& e) {
       const std::string message = e.what();
-      _exit(message.find(path.string() + ": could not write the file: File too large") != std::string::npos ? 3 : 4);
+      _exit(message.find(path.string() + ": could not write the file: File too large") !=
+                    std::string::npos
+                ? 3
+                : 4);
     }
     _exit(5);
   }

@@ -51,7 +51,8 @@ void expect_same_images(const Frame& built, const Frame& original, const char* h
 
 TEST(FrameBuffers, BgrAndMillimetresAreViewedWithoutACopy) {
   const Frame f = scene();
-  const Frame built = frame_from_buffers(bgr_color(f), millimetre_depth(f), Intrinsics::with_focal_length(131.25));
+  const Frame built =
+      frame_from_buffers(bgr_color(f), millimetre_depth(f), Intrinsics::with_focal_length(131.25));
   EXPECT_EQ(built.color.data, f.color.data);
   EXPECT_EQ(built.depth.data, f.depth.data);
   EXPECT_EQ(built.intrinsics.fx, 131.25);
@@ -59,17 +60,20 @@ TEST(FrameBuffers, BgrAndMillimetresAreViewedWithoutACopy) {
 
 TEST(FrameBuffers, EverySdkLayoutGivesTheSameFrameAndTheSameVotes) {
   const Frame f = scene();
-  const Intrinsics k = Intrinsics::with_focal_length(131.25);  // 525 px at 640x480, scaled to 160x120
+  const Intrinsics k =
+      Intrinsics::with_focal_length(131.25);  // 525 px at 640x480, scaled to 160x120
   Frame original = f;
   original.intrinsics = k;
   const Segmenter segmenter(load_default_model(), 1);
   const cv::Mat votes = segmenter.segment(original, {SegmentOutput::votes});
-  ASSERT_GT(cv::countNonZero(votes), 0) << "a test that can fail: the default model votes on the scene";
+  ASSERT_GT(cv::countNonZero(votes), 0)
+      << "a test that can fail: the default model votes on the scene";
 
   auto expect_same_votes = [&](const ColorBuffer& c, const DepthBuffer& d, const char* how) {
     const Frame built = frame_from_buffers(c, d, k, how);
     expect_same_images(built, original, how);
-    EXPECT_EQ(cv::norm(segmenter.segment(built, {SegmentOutput::votes}), votes, cv::NORM_INF), 0.0) << how;
+    EXPECT_EQ(cv::norm(segmenter.segment(built, {SegmentOutput::votes}), votes, cv::NORM_INF), 0.0)
+        << how;
   };
 
   // RGB (RealSense's RS2_FORMAT_RGB8, OAK-D), in rows padded to 64 bytes.
@@ -77,7 +81,8 @@ TEST(FrameBuffers, EverySdkLayoutGivesTheSameFrameAndTheSameVotes) {
   cv::cvtColor(f.color, rgb, cv::COLOR_BGR2RGB);
   const std::size_t padded = (static_cast<std::size_t>(f.cols()) * 3 + 63) / 64 * 64;
   cv::Mat rgb_padded(f.rows(), static_cast<int>(padded), CV_8U, cv::Scalar(7));
-  for (int y = 0; y < f.rows(); ++y) std::memcpy(rgb_padded.ptr(y), rgb.ptr(y), static_cast<std::size_t>(f.cols()) * 3);
+  for (int y = 0; y < f.rows(); ++y)
+    std::memcpy(rgb_padded.ptr(y), rgb.ptr(y), static_cast<std::size_t>(f.cols()) * 3);
   ColorBuffer c = bgr_color(f);
   c.data = rgb_padded.data;
   c.stride_bytes = padded;
@@ -116,7 +121,8 @@ TEST(FrameBuffers, EverySdkLayoutGivesTheSameFrameAndTheSameVotes) {
   for (int y = 0; y < f.rows(); ++y)
     for (int x = 0; x < f.cols(); ++x) {
       const auto mm = f.depth.at<std::uint16_t>(y, x);
-      metres.at<float>(y, x) = mm == 0 ? std::numeric_limits<float>::quiet_NaN() : static_cast<float>(mm) / 1000.f;
+      metres.at<float>(y, x) =
+          mm == 0 ? std::numeric_limits<float>::quiet_NaN() : static_cast<float>(mm) / 1000.f;
     }
   d = millimetre_depth(f);
   d.data = metres.data;
@@ -126,8 +132,12 @@ TEST(FrameBuffers, EverySdkLayoutGivesTheSameFrameAndTheSameVotes) {
 }
 
 TEST(FrameBuffers, InvalidFloatDepthsAndOutOfRangeDepthsBecomeZero) {
-  const float values[6] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), -1.f, 0.f,
-                           70.f, 1.2344f};
+  const float values[6] = {std::numeric_limits<float>::quiet_NaN(),
+                           std::numeric_limits<float>::infinity(),
+                           -1.f,
+                           0.f,
+                           70.f,
+                           1.2344f};
   const unsigned char color[18] = {};
   ColorBuffer c;
   c.data = color;
@@ -140,7 +150,8 @@ TEST(FrameBuffers, InvalidFloatDepthsAndOutOfRangeDepthsBecomeZero) {
   d.format = DepthFormat::F32Metres;
   d.registered_to_color = true;
   const Frame f = frame_from_buffers(c, d, {});
-  for (int x = 0; x < 5; ++x) EXPECT_EQ(f.depth.at<std::uint16_t>(0, x), 0) << "value " << values[x];
+  for (int x = 0; x < 5; ++x)
+    EXPECT_EQ(f.depth.at<std::uint16_t>(0, x), 0) << "value " << values[x];
   EXPECT_EQ(f.depth.at<std::uint16_t>(0, 5), 1234);
 }
 
@@ -156,16 +167,20 @@ TEST(FrameBuffers, BadBuffersAreErrorsNamingTheFrame) {
   };
   DepthBuffer d = millimetre_depth(f);
   d.registered_to_color = false;
-  EXPECT_NE(message(bgr_color(f), d).find("camera 2: the depth is not registered"), std::string::npos);
+  EXPECT_NE(message(bgr_color(f), d).find("camera 2: the depth is not registered"),
+            std::string::npos);
   d = millimetre_depth(f);
   d.width -= 1;
-  EXPECT_NE(message(bgr_color(f), d).find("camera 2: color is 160x120 but depth is 159x120"), std::string::npos);
+  EXPECT_NE(message(bgr_color(f), d).find("camera 2: color is 160x120 but depth is 159x120"),
+            std::string::npos);
   ColorBuffer c = bgr_color(f);
   c.stride_bytes = 100;
-  EXPECT_NE(message(c, millimetre_depth(f)).find("color stride of 100 bytes is shorter than a row"), std::string::npos);
+  EXPECT_NE(message(c, millimetre_depth(f)).find("color stride of 100 bytes is shorter than a row"),
+            std::string::npos);
   c = bgr_color(f);
   c.data = nullptr;
-  EXPECT_NE(message(c, millimetre_depth(f)).find("camera 2: the color buffer is null"), std::string::npos);
+  EXPECT_NE(message(c, millimetre_depth(f)).find("camera 2: the color buffer is null"),
+            std::string::npos);
   d = millimetre_depth(f);
   d.metres_per_unit = -0.001;
   EXPECT_NE(message(bgr_color(f), d).find("depth scale must be a positive"), std::string::npos);
@@ -185,8 +200,10 @@ TEST(FrameBuffers, AGivenBufferSizeIsCheckedAgainstTheRows) {
     frame_from_buffers(c, d, {}, "camera 2");
     FAIL() << "rows past the buffer's end were read";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("camera 2: the color buffer holds 57600 bytes, but 120 rows of 168 pixels"),
-              std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(
+                  "camera 2: the color buffer holds 57600 bytes, but 120 rows of 168 pixels"),
+              std::string::npos)
+        << e.what();
   }
   c = bgr_color(f);
   d = millimetre_depth(f);
@@ -200,7 +217,8 @@ TEST(FrameBuffers, AnyAlignmentAndStrideIsReadExactly) {
   // Depth rows at an odd stride from an odd address, as a ROS message may hold them.
   const std::size_t stride = 2 * static_cast<std::size_t>(f.cols()) + 3;
   std::vector<unsigned char> u16(1 + stride * static_cast<std::size_t>(f.rows()));
-  std::vector<unsigned char> f32(1 + (4 * static_cast<std::size_t>(f.cols()) + 1) * static_cast<std::size_t>(f.rows()));
+  std::vector<unsigned char> f32(1 + (4 * static_cast<std::size_t>(f.cols()) + 1) *
+                                         static_cast<std::size_t>(f.rows()));
   for (int y = 0; y < f.rows(); ++y)
     for (int x = 0; x < f.cols(); ++x) {
       const std::uint16_t mm = f.depth.at<std::uint16_t>(y, x);
@@ -232,7 +250,8 @@ TEST(FrameBuffers, RosEncodingsMapOntoFormats) {
     depth_format_of_encoding("8UC1", "/camera/depth");
     ADD_FAILURE() << "8UC1 is not depth";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("/camera/depth: the encoding '8UC1' is not a depth image"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("/camera/depth: the encoding '8UC1' is not a depth image"),
+              std::string::npos);
   }
 }
 

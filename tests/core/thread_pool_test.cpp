@@ -32,9 +32,11 @@ TEST(ThreadPool, RunsEveryTaskOnceAndNeverMoreThreadsThanTheLimit) {
 
 TEST(ThreadPool, RethrowsTheFirstExceptionAndStaysUsable) {
   ThreadPool pool(3);
-  EXPECT_THROW(pool.run(100, 3, [](std::size_t i) {
-    if (i == 17) throw std::runtime_error("task 17");
-  }), std::runtime_error);
+  EXPECT_THROW(pool.run(100, 3,
+                        [](std::size_t i) {
+                          if (i == 17) throw std::runtime_error("task 17");
+                        }),
+               std::runtime_error);
   std::atomic<int> done{0};
   pool.run(50, 3, [&](std::size_t) { ++done; });
   EXPECT_EQ(done.load(), 50);

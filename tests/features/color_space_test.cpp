@@ -10,9 +10,11 @@ namespace handseg {
 
 // Appendix A, Table A.1: RGB -> HSV of the marked color points (greys: H = 0 by our rule).
 TEST(HsvSpace, MatchesTableA1) {
-  struct Row { double r, g, b, h, s, v; };
+  struct Row {
+    double r, g, b, h, s, v;
+  };
   const Row rows[] = {
-      {0.00, 0.00, 0.00, 0.0, 0.00, 0.00}, {1.00, 0.00, 0.00, 0.0 / 6, 1.00, 1.00},
+      {0.00, 0.00, 0.00, 0.0, 0.00, 0.00},     {1.00, 0.00, 0.00, 0.0 / 6, 1.00, 1.00},
       {1.00, 1.00, 0.00, 1.0 / 6, 1.00, 1.00}, {0.00, 1.00, 0.00, 2.0 / 6, 1.00, 1.00},
       {0.00, 1.00, 1.00, 3.0 / 6, 1.00, 1.00}, {0.00, 0.00, 1.00, 4.0 / 6, 1.00, 1.00},
       {1.00, 0.00, 1.00, 5.0 / 6, 1.00, 1.00}, {1.00, 1.00, 1.00, 0.0, 0.00, 1.00},
@@ -30,11 +32,16 @@ TEST(HsvSpace, MatchesTableA1) {
 
 // Appendix A, Table A.2: RGB -> XYZ and chromaticity (x, y), to the table's 4 decimals.
 TEST(LabSpace, XyzMatchesTableA2) {
-  struct Row { double r, g, b, X, Y, Z, x, y; };
+  struct Row {
+    double r, g, b, X, Y, Z, x, y;
+  };
   const Row rows[] = {
-      {1, 0, 0, 0.4125, 0.2127, 0.0193, 0.6400, 0.3300}, {1, 1, 0, 0.7700, 0.9278, 0.1385, 0.4193, 0.5052},
-      {0, 1, 0, 0.3576, 0.7152, 0.1192, 0.3000, 0.6000}, {0, 1, 1, 0.5380, 0.7873, 1.0694, 0.2247, 0.3288},
-      {0, 0, 1, 0.1804, 0.0722, 0.9502, 0.1500, 0.0600}, {1, 0, 1, 0.5929, 0.2848, 0.9696, 0.3209, 0.1542},
+      {1, 0, 0, 0.4125, 0.2127, 0.0193, 0.6400, 0.3300},
+      {1, 1, 0, 0.7700, 0.9278, 0.1385, 0.4193, 0.5052},
+      {0, 1, 0, 0.3576, 0.7152, 0.1192, 0.3000, 0.6000},
+      {0, 1, 1, 0.5380, 0.7873, 1.0694, 0.2247, 0.3288},
+      {0, 0, 1, 0.1804, 0.0722, 0.9502, 0.1500, 0.0600},
+      {1, 0, 1, 0.5929, 0.2848, 0.9696, 0.3209, 0.1542},
       {1, 1, 1, 0.9505, 1.0000, 1.0888, 0.3127, 0.3290},
   };
   for (const Row& row : rows) {
@@ -98,10 +105,14 @@ TEST(ColorPatch, OrderAndBorder) {
   EXPECT_EQ(patch.name(13), "rgb[0,0].g");
   EXPECT_EQ(patch.name(26), "rgb[1,1].b");
   EXPECT_EQ(patch.name(5), "rgb[-1,0].b");  // position 1 of the top row, channel 2
-  auto channel = [&](int y, int x, int c) { return frame.color.at<cv::Vec3b>(y, x)[2 - c] / 255.0; };
+  auto channel = [&](int y, int x, int c) {
+    return frame.color.at<cv::Vec3b>(y, x)[2 - c] / 255.0;
+  };
   for (std::size_t i = 0; i < 27; ++i) {
-    const int dy = static_cast<int>(i / 9) - 1, dx = static_cast<int>((i / 3) % 3) - 1, c = static_cast<int>(i % 3);
-    EXPECT_FLOAT_EQ(evaluate(prepared, patch.descriptor(i), 3, 2), static_cast<float>(channel(2 + dy, 3 + dx, c)));
+    const int dy = static_cast<int>(i / 9) - 1, dx = static_cast<int>((i / 3) % 3) - 1,
+              c = static_cast<int>(i % 3);
+    EXPECT_FLOAT_EQ(evaluate(prepared, patch.descriptor(i), 3, 2),
+                    static_cast<float>(channel(2 + dy, 3 + dx, c)));
     // Corner (0, 0): offsets outside replicate the border pixel.
     EXPECT_FLOAT_EQ(evaluate(prepared, patch.descriptor(i), 0, 0),
                     static_cast<float>(channel(std::max(0, dy), std::max(0, dx), c)));

@@ -22,8 +22,10 @@ double relative_difference(const cv::Mat& a, const cv::Mat& b) {
 // Whatever the backend, both directions are cv::dft's unnormalised transforms, element for
 // element: sign of the exponent, rows against columns, non-square and odd sizes.
 TEST(ComplexDft, BothDirectionsEqualOpenCvsTransform) {
-  for (const cv::Size size : {cv::Size(720, 512), cv::Size(225, 240), cv::Size(45, 16), cv::Size(7, 3)}) {
-    SCOPED_TRACE(std::to_string(size.width) + " x " + std::to_string(size.height) + " with " + ComplexDft::backend());
+  for (const cv::Size size :
+       {cv::Size(720, 512), cv::Size(225, 240), cv::Size(45, 16), cv::Size(7, 3)}) {
+    SCOPED_TRACE(std::to_string(size.width) + " x " + std::to_string(size.height) + " with " +
+                 ComplexDft::backend());
     const ComplexDft dft(size);
     const cv::Mat in = random_complex(size, size.width);
     cv::Mat ours, reference;
@@ -37,7 +39,8 @@ TEST(ComplexDft, BothDirectionsEqualOpenCvsTransform) {
 }
 
 TEST(ComplexDft, FastSizesAreAtLeastTheRequestAndSmooth) {
-  for (const cv::Size request : {cv::Size(670, 510), cv::Size(207, 207), cv::Size(1, 1), cv::Size(97, 131)}) {
+  for (const cv::Size request :
+       {cv::Size(670, 510), cv::Size(207, 207), cv::Size(1, 1), cv::Size(97, 131)}) {
     const cv::Size s = ComplexDft::fast_size(request);
     EXPECT_GE(s.width, request.width);
     EXPECT_GE(s.height, request.height);
@@ -54,12 +57,12 @@ TEST(ComplexDft, FastSizesAreAtLeastTheRequestAndSmooth) {
 TEST(ComplexDft, RejectsAWrongInput) {
   const ComplexDft dft(cv::Size(8, 4));
   cv::Mat out;
-  EXPECT_THROW(dft.forward(cv::Mat::zeros(4, 8, CV_32F), out), Error);        // one channel
-  EXPECT_THROW(dft.forward(cv::Mat::zeros(5, 8, CV_32FC2), out), Error);      // wrong size
+  EXPECT_THROW(dft.forward(cv::Mat::zeros(4, 8, CV_32F), out), Error);    // one channel
+  EXPECT_THROW(dft.forward(cv::Mat::zeros(5, 8, CV_32FC2), out), Error);  // wrong size
   cv::Mat same = cv::Mat::zeros(4, 8, CV_32FC2);
-  EXPECT_THROW(dft.inverse(same, same), Error);                                // in place
+  EXPECT_THROW(dft.inverse(same, same), Error);  // in place
   cv::Mat wide = cv::Mat::zeros(4, 9, CV_32FC2);
-  EXPECT_THROW(dft.forward(wide(cv::Rect(0, 0, 8, 4)), out), Error);          // not continuous
+  EXPECT_THROW(dft.forward(wide(cv::Rect(0, 0, 8, 4)), out), Error);  // not continuous
   EXPECT_THROW(ComplexDft(cv::Size(0, 4)), Error);
 }
 

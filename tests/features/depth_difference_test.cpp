@@ -37,7 +37,8 @@ TEST(DepthDifference, ReproducibleFromTheSeed) {
 }
 
 TEST(DepthDifference, TheThreeDistributions) {
-  for (auto distribution : {OffsetDistribution::Normal35, OffsetDistribution::Normal70, OffsetDistribution::Uniform210}) {
+  for (auto distribution : {OffsetDistribution::Normal35, OffsetDistribution::Normal70,
+                            OffsetDistribution::Uniform210}) {
     DepthDifference::Parameters p;
     p.count = 4000;
     p.distribution = distribution;
@@ -69,7 +70,7 @@ TEST(DepthDifference, FormulaOnAHandMadeFrame) {
   Frame frame;
   frame.color = cv::Mat(3, 4, CV_8UC3, cv::Scalar::all(0));
   frame.depth = (cv::Mat_<std::uint16_t>(3, 4) << 1000, 1100, 1200, 1300,  //
-                 500, 600, 5, 800,                                           //
+                 500, 600, 5, 800,                                         //
                  900, 950, 990, 2000);
   PreparedFrame prepared;
   make_hand_features().prepare(frame, PlaneMask(), prepared);
@@ -113,7 +114,9 @@ TEST(DepthDifference, InvariantToDistanceAlongTheOpticalAxis) {
     // The same surface point: lateral position offset * z / f is kept.
     const int xn = 320 + offset, yn = 240;
     const double zn = near_frame.depth.at<std::uint16_t>(yn, xn);
-    const int xf = 320 + static_cast<int>(std::lround(offset * zn / (zn + far_centre - near_centre))), yf = 240;
+    const int xf = 320 +
+                   static_cast<int>(std::lround(offset * zn / (zn + far_centre - near_centre))),
+              yf = 240;
     auto on_cap = [&](const PreparedFrame& f, int x, int y, double centre) {
       return x >= 0 && y >= 0 && x < f.cols && y < f.rows && f.depth_valid(x, y) &&
              f.depth.at<std::uint16_t>(y, x) < centre - 0.6 * radius;
@@ -121,21 +124,25 @@ TEST(DepthDifference, InvariantToDistanceAlongTheOpticalAxis) {
     for (std::size_t k = 0; k < depth.size(); ++k) {
       const FeatureDescriptor d = depth.descriptor(k);
       bool usable = true;
-      for (auto [f, x, y, centre] : {std::tuple<const PreparedFrame*, int, int, double>{&near_prepared, xn, yn, near_centre},
-                                     {&far_prepared, xf, yf, far_centre}}) {
+      for (auto [f, x, y, centre] :
+           {std::tuple<const PreparedFrame*, int, int, double>{&near_prepared, xn, yn, near_centre},
+            {&far_prepared, xf, yf, far_centre}}) {
         const std::uint16_t dx = f->depth.at<std::uint16_t>(y, x);
-        for (const float* o : {d.u, d.v}) usable &= on_cap(*f, x + probe_shift(o[0], dx), y + probe_shift(o[1], dx), centre);
+        for (const float* o : {d.u, d.v})
+          usable &= on_cap(*f, x + probe_shift(o[0], dx), y + probe_shift(o[1], dx), centre);
       }
       if (!usable) continue;
       ++compared;
       // Pixel rounding and the sphere's curvature leave a few percent (the probes land at
       // u / d(x) * d(probe) metres, not exactly u).
-      const float near_value = evaluate(near_prepared, d, xn, yn), far_value = evaluate(far_prepared, d, xf, yf);
+      const float near_value = evaluate(near_prepared, d, xn, yn),
+                  far_value = evaluate(far_prepared, d, xf, yf);
       EXPECT_NEAR(near_value, far_value, 3.0 + 0.15 * std::abs(near_value)) << k << " " << offset;
       // Control: the near frame's pixel shifts used unscaled in the far frame break that tolerance.
       const std::uint16_t dn = near_frame.depth.at<std::uint16_t>(yn, xn);
-      const int fixed = probe_depth(far_prepared, xf + probe_shift(d.u[0], dn), yf + probe_shift(d.u[1], dn)) -
-                        probe_depth(far_prepared, xf + probe_shift(d.v[0], dn), yf + probe_shift(d.v[1], dn));
+      const int fixed =
+          probe_depth(far_prepared, xf + probe_shift(d.u[0], dn), yf + probe_shift(d.u[1], dn)) -
+          probe_depth(far_prepared, xf + probe_shift(d.v[0], dn), yf + probe_shift(d.v[1], dn));
       unnormalised_breaks += std::abs(near_value - fixed) > 3.0 + 0.15 * std::abs(near_value);
     }
   }
@@ -150,12 +157,19 @@ TEST(DepthDifference, InlineRoundingEqualsLround) {
   std::size_t checked = 0;
   for (int d = 11; d <= 12000; d += 1) {
     const double metres = d / 1000.0;
-    const float offsets[] = {0.f, 0.25f, -0.25f, static_cast<float>(metres / 2), static_cast<float>(-metres / 2),
-                             static_cast<float>(1.5 * metres), static_cast<float>(-2.5 * metres),
-                             static_cast<float>(random.normal() * 70), static_cast<float>(random.normal() * 210)};
+    const float offsets[] = {0.f,
+                             0.25f,
+                             -0.25f,
+                             static_cast<float>(metres / 2),
+                             static_cast<float>(-metres / 2),
+                             static_cast<float>(1.5 * metres),
+                             static_cast<float>(-2.5 * metres),
+                             static_cast<float>(random.normal() * 70),
+                             static_cast<float>(random.normal() * 210)};
     for (const float o : offsets) {
       const int expected = static_cast<int>(std::lround(static_cast<double>(o) / (d / 1000.0)));
-      ASSERT_EQ(probe_shift(o, static_cast<std::uint16_t>(d)), expected) << "offset " << o << " depth " << d;
+      ASSERT_EQ(probe_shift(o, static_cast<std::uint16_t>(d)), expected)
+          << "offset " << o << " depth " << d;
       ++checked;
     }
   }

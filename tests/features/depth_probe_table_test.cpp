@@ -74,7 +74,8 @@ TEST(DepthProbeTable, EveryKernelsRowsEqualValue) {
   const cv::Rect area(0, 0, 80, 60);
   table.prepare(prepared, features, area, 2);
   int kernels = 0;
-  for (const auto kernel : {detail::SimdLevel::None, detail::SimdLevel::Avx2, detail::SimdLevel::Avx512}) {
+  for (const auto kernel :
+       {detail::SimdLevel::None, detail::SimdLevel::Avx2, detail::SimdLevel::Avx512}) {
     if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_level())) continue;
     table.select_simd(kernel);
     ++kernels;
@@ -83,14 +84,17 @@ TEST(DepthProbeTable, EveryKernelsRowsEqualValue) {
       std::vector<std::int32_t> xs;
       for (int x = 0; x < area.width; ++x)
         if (is_valid_depth(depth[x])) xs.push_back(x);
-      for (const std::size_t n : {xs.size(), std::min<std::size_t>(xs.size(), 13)}) {  // 13: partial registers
+      for (const std::size_t n :
+           {xs.size(), std::min<std::size_t>(xs.size(), 13)}) {  // 13: partial registers
         std::vector<float> out(F * stride, -1.f);
         table.values_of_row(xs.data(), n, y, depth, out_rows.data(), out.data(), stride);
         for (std::size_t k = 0; k < F; ++k)
           for (std::size_t i = 0; i < stride; ++i) {
-            const float expected = i < n ? table.value(k, xs[i], y, table.shifts_of(depth[xs[i]])) : -1.f;
+            const float expected =
+                i < n ? table.value(k, xs[i], y, table.shifts_of(depth[xs[i]])) : -1.f;
             ASSERT_EQ(out[out_rows[k] * stride + i], expected)
-                << "kernel " << int(kernel) << ", feature " << k << ", pixel " << i << " of row " << y;
+                << "kernel " << int(kernel) << ", feature " << k << ", pixel " << i << " of row "
+                << y;
           }
       }
     }

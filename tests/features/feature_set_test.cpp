@@ -95,12 +95,15 @@ TEST(FeatureSet, ColorPlanesHoldEachPixelsConversion) {
     Random random(3);
     for (int y = 0; y < 40; ++y)
       for (int x = 0; x < 64; ++x)
-        if (random.below(2) == 0) frame.color.at<cv::Vec3b>(y, x) = frame.color.at<cv::Vec3b>(static_cast<int>(random.below(40)), static_cast<int>(random.below(8)));
+        if (random.below(2) == 0)
+          frame.color.at<cv::Vec3b>(y, x) = frame.color.at<cv::Vec3b>(
+              static_cast<int>(random.below(40)), static_cast<int>(random.below(8)));
     features.prepare(frame, features.planes_needed(features.all()), prepared, threads);
     for (int y = 0; y < 40; ++y)
       for (int x = 0; x < 64; ++x) {
         const cv::Vec3b c = frame.color.at<cv::Vec3b>(y, x);
-        const auto rgb = ColorPatch<RgbSpace>::converted(c), hsv = ColorPatch<HsvSpace>::converted(c),
+        const auto rgb = ColorPatch<RgbSpace>::converted(c),
+                   hsv = ColorPatch<HsvSpace>::converted(c),
                    lab = ColorPatch<LabSpace>::converted(c);
         for (int k = 0; k < 3; ++k) {
           ASSERT_EQ(prepared.planes[plane::rgb + k].at<float>(y, x), rgb[k]) << x << ", " << y;
@@ -116,7 +119,8 @@ TEST(FeatureSet, ColorPlanesHoldEachPixelsConversion) {
 TEST(FeatureSet, PlaneBordersReplicateTheEdge) {
   const HandFeatures features = make_hand_features();
   const Frame frame = testing::random_frame(24, 36, 5);
-  for (const cv::Rect area : {cv::Rect(0, 0, 36, 24), cv::Rect(0, 0, 10, 7), cv::Rect(20, 15, 16, 9)}) {
+  for (const cv::Rect area :
+       {cv::Rect(0, 0, 36, 24), cv::Rect(0, 0, 10, 7), cv::Rect(20, 15, 16, 9)}) {
     PreparedFrame prepared;
     features.prepare(frame, features.planes_needed(features.all()), prepared, 1, "frame", area);
     for (std::size_t id = 0; id < plane::count; ++id) {

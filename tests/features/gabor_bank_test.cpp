@@ -119,17 +119,21 @@ TEST(GaborBank, AnAreasResponsesEqualDirectConvolution) {
   PlaneMask all;
   all.set();
   PreparedFrame prepared;
-  for (const cv::Rect area : {cv::Rect(0, 0, 40, 30), cv::Rect(60, 50, 45, 41), cv::Rect(130, 100, 30, 20),
-                              cv::Rect(60, 50, 45, 41)}) {  // the last again, from the cached spectra
+  for (const cv::Rect area :
+       {cv::Rect(0, 0, 40, 30), cv::Rect(60, 50, 45, 41), cv::Rect(130, 100, 30, 20),
+        cv::Rect(60, 50, 45, 41)}) {  // the last again, from the cached spectra
     bank.prepare(frame, all, prepared, 2, area);
-    const int pixels[][2] = {{area.x, area.y}, {area.x + area.width - 1, area.y + area.height - 1},
+    const int pixels[][2] = {{area.x, area.y},
+                             {area.x + area.width - 1, area.y + area.height - 1},
                              {area.x + area.width / 2, area.y + area.height / 3}};
     for (std::size_t i = 0; i < 48; i += 7) {
       const auto k = bank.kernel(GaborBank::scale_of(i), GaborBank::orientation_of(i));
       for (const auto& p : pixels) {
-        const auto expected = direct_convolution(grey, p[0], p[1], 15, k.sigma, k.theta, k.lambda, 1.25);
+        const auto expected =
+            direct_convolution(grey, p[0], p[1], 15, k.sigma, k.theta, k.lambda, 1.25);
         const double want = GaborBank::is_imaginary(i) ? expected.imag() : expected.real();
-        EXPECT_NEAR(prepared.planes[plane::gabor + i].at<float>(p[1], p[0]), want, 1e-5 * std::max(1.0, std::abs(want)))
+        EXPECT_NEAR(prepared.planes[plane::gabor + i].at<float>(p[1], p[0]), want,
+                    1e-5 * std::max(1.0, std::abs(want)))
             << bank.name(i) << " at (" << p[0] << ", " << p[1] << ") of area " << area;
       }
     }

@@ -25,7 +25,8 @@ TEST(SpectrumProduct, EveryKernelEqualsOpenCvWithARealFactor) {
   cv::merge(std::vector<cv::Mat>{k, cv::Mat::zeros(k.size(), CV_32F)}, factor);
   cv::mulSpectrums(a, factor, want, 0);
   int kernels = 0;
-  for (const auto kernel : {detail::SimdLevel::None, detail::SimdLevel::Avx2, detail::SimdLevel::Avx512}) {
+  for (const auto kernel :
+       {detail::SimdLevel::None, detail::SimdLevel::Avx2, detail::SimdLevel::Avx512}) {
     if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_level())) continue;
     ++kernels;
     cv::Mat got;
@@ -42,9 +43,15 @@ TEST(SpectrumProduct, EveryKernelEqualsOpenCvWithARealFactor) {
 
 TEST(SpectrumProduct, RejectsOtherInputs) {
   cv::Mat out;
-  EXPECT_THROW(multiply_by_real_spectrum(cv::Mat::zeros(4, 8, CV_32F), cv::Mat::zeros(4, 8, CV_32F), out), Error);
-  EXPECT_THROW(multiply_by_real_spectrum(cv::Mat::zeros(4, 8, CV_32FC2), cv::Mat::zeros(4, 8, CV_32FC2), out), Error);
-  EXPECT_THROW(multiply_by_real_spectrum(cv::Mat::zeros(4, 8, CV_32FC2), cv::Mat::zeros(4, 9, CV_32F), out), Error);
+  EXPECT_THROW(
+      multiply_by_real_spectrum(cv::Mat::zeros(4, 8, CV_32F), cv::Mat::zeros(4, 8, CV_32F), out),
+      Error);
+  EXPECT_THROW(multiply_by_real_spectrum(cv::Mat::zeros(4, 8, CV_32FC2),
+                                         cv::Mat::zeros(4, 8, CV_32FC2), out),
+               Error);
+  EXPECT_THROW(
+      multiply_by_real_spectrum(cv::Mat::zeros(4, 8, CV_32FC2), cv::Mat::zeros(4, 9, CV_32F), out),
+      Error);
 }
 
 }  // namespace

@@ -47,8 +47,10 @@ TEST(ForestTrainer, InformativeFeaturesWinAndOobTracksHeldOut) {
   double lowest_informative = 1e9, highest_noise = -1e9, l1 = 0.0;
   for (std::size_t c = 0; c < 15; ++c) {
     l1 += std::abs(result.importance.normalized[c]);
-    if (c < 3) lowest_informative = std::min(lowest_informative, result.importance.normalized[c]);
-    else highest_noise = std::max(highest_noise, result.importance.normalized[c]);
+    if (c < 3)
+      lowest_informative = std::min(lowest_informative, result.importance.normalized[c]);
+    else
+      highest_noise = std::max(highest_noise, result.importance.normalized[c]);
   }
   EXPECT_GT(lowest_informative, highest_noise);
   EXPECT_NEAR(l1, 1.0, 1e-12);  // (2.20) normalises by the L1 norm
@@ -158,14 +160,16 @@ TEST(ForestTrainer, InBagDrawsTheFraction) {
   p.sample_fraction = 1.0;
   const auto bootstrap = ForestTrainer(p).in_bag(1000, 3);
   EXPECT_EQ(bootstrap.size(), 1000u);
-  EXPECT_NE(std::adjacent_find(bootstrap.begin(), bootstrap.end()), bootstrap.end());  // repeats happen
+  EXPECT_NE(std::adjacent_find(bootstrap.begin(), bootstrap.end()),
+            bootstrap.end());  // repeats happen
 }
 
 TEST(ForestTrainer, TopFeaturesRetrain) {
   auto train = testing::informative_table(4000, 3, 10, 11);
   std::vector<std::uint16_t> selected;
-  const auto result = ForestTrainer(small_forest(20)).train_on_top_features(
-      BinnedMatrix::build(train.x), train.y, 3, selected);
+  const auto result =
+      ForestTrainer(small_forest(20))
+          .train_on_top_features(BinnedMatrix::build(train.x), train.y, 3, selected);
   std::vector<std::uint16_t> sorted = selected;
   std::sort(sorted.begin(), sorted.end());
   EXPECT_EQ(sorted, (std::vector<std::uint16_t>{0, 1, 2}));
@@ -182,13 +186,16 @@ namespace {
 // between the edges, beyond the last, with 1, 16, 17 and 255 edges (the search's block limits).
 TEST(Binning, BinCountsTheEdgesBelow) {
   Random random(5);
-  for (const std::size_t count : {std::size_t{1}, std::size_t{16}, std::size_t{17}, std::size_t{200}, std::size_t{255}}) {
+  for (const std::size_t count :
+       {std::size_t{1}, std::size_t{16}, std::size_t{17}, std::size_t{200}, std::size_t{255}}) {
     std::vector<float> edges(count);
     for (std::size_t i = 0; i < count; ++i) edges[i] = static_cast<float>(i) * 2.f - 100.f;
     const BinnedMatrix m(1, {edges});
     for (int k = 0; k < 3000; ++k) {
-      const float v = k < 600 ? edges[static_cast<std::size_t>(k) % count] : static_cast<float>(random.uniform(-110.0, 420.0));
-      const auto expected = static_cast<std::size_t>(std::lower_bound(edges.begin(), edges.end(), v) - edges.begin());
+      const float v = k < 600 ? edges[static_cast<std::size_t>(k) % count]
+                              : static_cast<float>(random.uniform(-110.0, 420.0));
+      const auto expected =
+          static_cast<std::size_t>(std::lower_bound(edges.begin(), edges.end(), v) - edges.begin());
       ASSERT_EQ(m.bin(0, v), expected) << v << " with " << count << " edges";
     }
   }
@@ -201,8 +208,10 @@ TEST(Binning, SortedDistinctEqualsSortAndUnique) {
     std::vector<float> v(n);
     for (auto& x : v) {
       const double u = random.uniform();
-      x = u < 0.1 ? 0.0f : u < 0.15 ? -0.0f : u < 0.5 ? static_cast<float>(std::floor(random.normal() * 8) / 4)
-                                                       : static_cast<float>(random.normal() * 1e4);
+      x = u < 0.1    ? 0.0f
+          : u < 0.15 ? -0.0f
+          : u < 0.5  ? static_cast<float>(std::floor(random.normal() * 8) / 4)
+                     : static_cast<float>(random.normal() * 1e4);
     }
     v.push_back(std::numeric_limits<float>::max());
     v.push_back(-std::numeric_limits<float>::max());
@@ -225,7 +234,8 @@ TEST(Binning, EveryKernelCountsTheEdgesBelowEachValue) {
   for (const std::size_t n : {0, 1, 15, 16, 17, 100, 254, 255}) {
     std::vector<float> e;
     float at = -50.0f;
-    for (std::size_t i = 0; i < n; ++i) e.push_back(at += 0.5f + static_cast<float>(random.uniform()));
+    for (std::size_t i = 0; i < n; ++i)
+      e.push_back(at += 0.5f + static_cast<float>(random.uniform()));
     edges.push_back(e);
   }
   edges.push_back({-1.0f, -0.0f, 2.0f});  // a zero edge: +0 is not below it
@@ -241,16 +251,19 @@ TEST(Binning, EveryKernelCountsTheEdgesBelowEachValue) {
       values[r * cols + c] = v;
     }
   int kernels = 0;
-  for (const auto kernel : {detail::SimdLevel::None, detail::SimdLevel::Avx2, detail::SimdLevel::Avx512}) {
+  for (const auto kernel :
+       {detail::SimdLevel::None, detail::SimdLevel::Avx2, detail::SimdLevel::Avx512}) {
     if (static_cast<int>(kernel) > static_cast<int>(detail::best_simd_level())) continue;
     ++kernels;
     BinnedMatrix m(rows, edges);
-    m.set_rows(0, rows, [&](std::size_t r, std::size_t c) { return values[r * cols + c]; }, kernel);
+    m.set_rows(
+        0, rows, [&](std::size_t r, std::size_t c) { return values[r * cols + c]; }, kernel);
     for (std::size_t r = 0; r < rows; ++r)
       for (std::size_t c = 0; c < cols; ++c) {
         const float v = values[r * cols + c];
         const auto below = std::lower_bound(edges[c].begin(), edges[c].end(), v) - edges[c].begin();
-        ASSERT_EQ(int(m.at(r, c)), below) << "kernel " << int(kernel) << ", value " << v << ", column " << c;
+        ASSERT_EQ(int(m.at(r, c)), below)
+            << "kernel " << int(kernel) << ", value " << v << ", column " << c;
       }
   }
   EXPECT_GE(kernels, 1);

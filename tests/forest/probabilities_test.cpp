@@ -20,7 +20,8 @@ std::vector<float> reference_probabilities(const Forest& forest, const FeatureMa
     for (const Tree& tree : forest.trees()) {
       std::size_t i = 0;
       while (!tree.nodes[i].is_leaf())
-        i = x.column(tree.nodes[i].feature)[r] > tree.nodes[i].threshold ? tree.nodes[i].right : i + 1;
+        i = x.column(tree.nodes[i].feature)[r] > tree.nodes[i].threshold ? tree.nodes[i].right
+                                                                         : i + 1;
       sum += tree.nodes[i].skin_share();
     }
     out[r] = static_cast<float>(sum / static_cast<double>(forest.tree_count()));

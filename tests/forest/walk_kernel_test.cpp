@@ -29,7 +29,8 @@ TEST(WalkKernel, EveryKernelGivesTheScalarVotesAndDecisions) {
     // Values on a coarse grid: many equal a split's threshold, where > and >= differ.
     for (FeatureMatrix* x : {&train.x, &test.x})
       for (std::size_t c = 0; c < x->cols; ++c)
-        for (std::size_t r = 0; r < x->rows; ++r) x->column(c)[r] = std::round(x->column(c)[r] * 2.f) / 2.f;
+        for (std::size_t r = 0; r < x->rows; ++r)
+          x->column(c)[r] = std::round(x->column(c)[r] * 2.f) / 2.f;
     ForestParameters p;
     p.trees = 25;
     p.threads = 2;
@@ -52,21 +53,23 @@ TEST(WalkKernel, EveryKernelGivesTheScalarVotesAndDecisions) {
       std::vector<std::uint8_t> skin(n), votes(n);
       std::vector<std::uint32_t> active(n);
       for (const int threshold : {0, 7, 12, 24}) {
-        forest.decide(n, threshold, skin.data(), votes.data(), active.data(), rows.data(), test.x.cols);
+        forest.decide(n, threshold, skin.data(), votes.data(), active.data(), rows.data(),
+                      test.x.cols);
         for (std::size_t i = 0; i < n; ++i)
-          ASSERT_EQ(skin[i], expected[i] > threshold ? 1 : 0) << "point " << i << ", threshold " << threshold;
+          ASSERT_EQ(skin[i], expected[i] > threshold ? 1 : 0)
+              << "point " << i << ", threshold " << threshold;
       }
     }
   }
   if (kernels_compared == 0) GTEST_SKIP() << "this CPU runs the scalar walk only";
 }
 
-// Column-major blocks of 2^5 and 2^6 points (feature f of point i at block[(f << shift) + i], as the
-// segmenter's tiles are) give every kernel the votes and decisions of the row-major table: blocks
-// of 64 walk by the tile walk (node by node, the block's points as a mask) and by the lock-step
-// walk, with early exit at several thresholds. Values on a coarse grid, as above. Unrelated rows
-// make the tile walk hand over to the lock-step walk after its first trees; rows in runs of 16
-// copies (like neighbouring pixels) keep it to the end.
+// Column-major blocks of 2^5 and 2^6 points (feature f of point i at block[(f << shift) + i], as
+// the segmenter's tiles are) give every kernel the votes and decisions of the row-major table:
+// blocks of 64 walk by the tile walk (node by node, the block's points as a mask) and by the
+// lock-step walk, with early exit at several thresholds. Values on a coarse grid, as above.
+// Unrelated rows make the tile walk hand over to the lock-step walk after its first trees; rows in
+// runs of 16 copies (like neighbouring pixels) keep it to the end.
 class ColumnMajorBlocks : public ::testing::TestWithParam<bool> {};
 
 TEST_P(ColumnMajorBlocks, GiveTheRowMajorVotes) {
@@ -74,7 +77,8 @@ TEST_P(ColumnMajorBlocks, GiveTheRowMajorVotes) {
   auto test = testing::informative_table(1013, 4, 300, 22);
   for (FeatureMatrix* x : {&train.x, &test.x})
     for (std::size_t c = 0; c < x->cols; ++c)
-      for (std::size_t r = 0; r < x->rows; ++r) x->column(c)[r] = std::round(x->column(c)[r] * 2.f) / 2.f;
+      for (std::size_t r = 0; r < x->rows; ++r)
+        x->column(c)[r] = std::round(x->column(c)[r] * 2.f) / 2.f;
   if (GetParam()) {
     FeatureMatrix runs(test.x.rows, test.x.cols);
     for (std::size_t c = 0; c < test.x.cols; ++c)
@@ -89,7 +93,8 @@ TEST_P(ColumnMajorBlocks, GiveTheRowMajorVotes) {
   const std::vector<std::uint8_t> expected = forest.votes(test.x, 2);
   const std::size_t n = test.x.rows, F = test.x.cols;
   int tile_walks = 0;
-  for (const auto kernel : {Forest::WalkKernel::Scalar, Forest::WalkKernel::Avx2, Forest::WalkKernel::Avx512}) {
+  for (const auto kernel :
+       {Forest::WalkKernel::Scalar, Forest::WalkKernel::Avx2, Forest::WalkKernel::Avx512}) {
     if (!forest.can_walk_with(kernel)) continue;
     forest.select_walk(kernel);
     for (const bool tile_walk : {false, true}) {
@@ -98,8 +103,8 @@ TEST_P(ColumnMajorBlocks, GiveTheRowMajorVotes) {
       tile_walks += tile_walk;
       for (const unsigned shift : {5u, 6u}) {
         const std::size_t block = std::size_t{1} << shift;
-        const std::string what = "kernel " + std::to_string(int(kernel)) + ", tile walk " + std::to_string(tile_walk) +
-                                 ", blocks of " + std::to_string(block);
+        const std::string what = "kernel " + std::to_string(int(kernel)) + ", tile walk " +
+                                 std::to_string(tile_walk) + ", blocks of " + std::to_string(block);
         std::vector<std::uint8_t> votes(n, 0), skin(block), scratch(block);
         std::vector<std::uint32_t> active(block);
         std::vector<float> values(F * block);
@@ -109,7 +114,8 @@ TEST_P(ColumnMajorBlocks, GiveTheRowMajorVotes) {
             for (std::size_t i = 0; i < k; ++i) values[f * block + i] = test.x.column(f)[first + i];
           forest.walk_all(values.data(), 1, k, votes.data() + first, shift);
           for (const int threshold : {0, 7, 12, 24, 25}) {
-            forest.decide(k, threshold, skin.data(), scratch.data(), active.data(), values.data(), 1, shift);
+            forest.decide(k, threshold, skin.data(), scratch.data(), active.data(), values.data(),
+                          1, shift);
             for (std::size_t i = 0; i < k; ++i)
               ASSERT_EQ(skin[i], expected[first + i] > threshold ? 1 : 0)
                   << "point " << first + i << ", threshold " << threshold << ", " << what;
@@ -122,12 +128,17 @@ TEST_P(ColumnMajorBlocks, GiveTheRowMajorVotes) {
   if (tile_walks == 0) GTEST_SKIP() << "this CPU runs the scalar walk only";
 }
 INSTANTIATE_TEST_SUITE_P(WalkKernel, ColumnMajorBlocks, ::testing::Values(false, true),
-                         [](const auto& info) { return info.param ? "InRunsOfCopies" : "OfUnrelatedRows"; });
+                         [](const auto& info) {
+                           return info.param ? "InRunsOfCopies" : "OfUnrelatedRows";
+                         });
 
 // A node packs feature and right child in 32 bits; a forest too wide for that walks scalar.
 TEST(WalkKernel, AForestThatDoesNotPackWalksScalar) {
   Tree tree;
-  tree.nodes = {{0.f, 4, 0, 0}, {0.f, 3, 1, 0}, {0.f, 0, TreeNode::kLeaf, 0}, {0.f, 1, TreeNode::kLeaf, 0},
+  tree.nodes = {{0.f, 4, 0, 0},
+                {0.f, 3, 1, 0},
+                {0.f, 0, TreeNode::kLeaf, 0},
+                {0.f, 1, TreeNode::kLeaf, 0},
                 {0.f, 1, TreeNode::kLeaf, 0}};
   Forest forest({tree}, std::size_t{1} << 30);  // 30 bits of feature leave 2 for 5 nodes
   EXPECT_EQ(forest.walk_kernel(), Forest::WalkKernel::Scalar);
@@ -148,16 +159,17 @@ TEST(WalkKernel, AForestThatDoesNotPackWalksScalar) {
   chain.nodes.push_back({0.f, 1, TreeNode::kLeaf, 0});  // the end of the chain: class 1
   const Forest wide({chain, chain}, features);
   EXPECT_EQ(wide.walk_kernel(), Forest::WalkKernel::Scalar);
-  std::vector<float> rows(3 * features, 1.f);  // point 0 walks to the end
-  rows[features + 1001 * 31 % 65000] = 0.f;     // point 1 leaves left at split 1001: class 1
-  rows[2 * features + 1000 * 31 % 65000] = 0.f; // point 2 at split 1000: class 0
+  std::vector<float> rows(3 * features, 1.f);    // point 0 walks to the end
+  rows[features + 1001 * 31 % 65000] = 0.f;      // point 1 leaves left at split 1001: class 1
+  rows[2 * features + 1000 * 31 % 65000] = 0.f;  // point 2 at split 1000: class 0
   std::vector<std::uint8_t> votes(3);
   wide.votes_of_rows(rows.data(), 3, votes.data(), 1);
   EXPECT_EQ(votes, (std::vector<std::uint8_t>{2, 2, 0}));
 
   // The same tree over two features packs: it walks scalar only on a CPU without AVX2.
   const Forest narrow({tree}, 2);
-  EXPECT_EQ(narrow.walk_kernel() == Forest::WalkKernel::Scalar, !narrow.can_walk_with(Forest::WalkKernel::Avx2));
+  EXPECT_EQ(narrow.walk_kernel() == Forest::WalkKernel::Scalar,
+            !narrow.can_walk_with(Forest::WalkKernel::Avx2));
 }
 
 }  // namespace

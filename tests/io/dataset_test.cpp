@@ -42,7 +42,8 @@ TEST(Dataset, OpensSessionsAndSplitsThemWhole) {
 TEST(Dataset, ClearErrorsNamingTheFile) {
   testing::TemporaryFolder dir("dataset_errors");
   EXPECT_NE(error_of([&] { open_dataset(dir.path()); }).find("no session"), std::string::npos);
-  EXPECT_NE(error_of([&] { open_dataset(dir.path() / "missing"); }).find("does not exist"), std::string::npos);
+  EXPECT_NE(error_of([&] { open_dataset(dir.path() / "missing"); }).find("does not exist"),
+            std::string::npos);
   small_dataset(dir.path(), 1);
   const auto s = dir.path() / "s0";
   // A mask with other values.
@@ -54,11 +55,13 @@ TEST(Dataset, ClearErrorsNamingTheFile) {
   EXPECT_NE(mask_error.find("is 7"), std::string::npos);
   // Reference and frame of different sizes.
   write_image_atomically(s / "reference_depth.png", cv::Mat(10, 10, CV_16U, cv::Scalar(5)));
-  EXPECT_NE(error_of([&] { open_session(s).read_reference(); }).find("reference_color.png"), std::string::npos);
+  EXPECT_NE(error_of([&] { open_session(s).read_reference(); }).find("reference_color.png"),
+            std::string::npos);
   // A frame without its depth, then an empty session.
   std::filesystem::remove(s / "frames" / "000001_depth.png");
   EXPECT_NE(error_of([&] { open_session(s); }).find("000001_depth.png"), std::string::npos);
-  for (const auto& e : std::filesystem::directory_iterator(s / "frames")) std::filesystem::remove(e.path());
+  for (const auto& e : std::filesystem::directory_iterator(s / "frames"))
+    std::filesystem::remove(e.path());
   EXPECT_NE(error_of([&] { open_session(s); }).find("no frames"), std::string::npos);
   std::filesystem::remove(s / "camera.yml");
   EXPECT_NE(error_of([&] { open_session(s); }).find("camera.yml"), std::string::npos);
@@ -70,12 +73,15 @@ TEST(Dataset, SessionsWithoutAReferenceAndWithJpegColor) {
   small_dataset(dir.path(), 1);
   const auto s = dir.path() / "s0";
   std::filesystem::remove(s / "reference_color.png");
-  EXPECT_NE(error_of([&] { open_session(s); }).find("reference_color.png: missing"), std::string::npos)
+  EXPECT_NE(error_of([&] { open_session(s); }).find("reference_color.png: missing"),
+            std::string::npos)
       << "a reference frame is never half there";
   std::filesystem::remove(s / "reference_depth.png");
   const cv::Mat color = cv::imread((s / "frames" / "000001_color.png").string());
   ASSERT_TRUE(cv::imwrite((s / "frames" / "000001_color.jpg").string(), color));
-  EXPECT_NE(error_of([&] { open_session(s); }).find("000001_color.jpg: the frame also has a _color.png"), std::string::npos);
+  EXPECT_NE(
+      error_of([&] { open_session(s); }).find("000001_color.jpg: the frame also has a _color.png"),
+      std::string::npos);
   std::filesystem::remove(s / "frames" / "000001_color.png");
   const Session session = open_session(s);
   EXPECT_FALSE(session.has_reference());
@@ -83,8 +89,10 @@ TEST(Dataset, SessionsWithoutAReferenceAndWithJpegColor) {
   EXPECT_EQ(session.color("000001").filename(), "000001_color.jpg");
   const Frame frame = session.read_frame("000001");
   EXPECT_EQ(frame.color.size(), color.size());
-  EXPECT_LT(cv::norm(frame.color, color, cv::NORM_L1) / color.total(), 12.0) << "the JPEG's pixels were read";
-  EXPECT_NE(error_of([&] { session.read_reference(); }).find("reference_color.png"), std::string::npos);
+  EXPECT_LT(cv::norm(frame.color, color, cv::NORM_L1) / color.total(), 12.0)
+      << "the JPEG's pixels were read";
+  EXPECT_NE(error_of([&] { session.read_reference(); }).find("reference_color.png"),
+            std::string::npos);
 }
 
 // Damaged and crafted inputs: each a clear error naming the file.
@@ -96,44 +104,59 @@ TEST(Dataset, DamagedImagesAndCameraFilesAreRefusedByName) {
   auto truncate_to = [](const std::filesystem::path& p, double fraction) {
     std::ifstream in(p, std::ios::binary);
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::ofstream(p, std::ios::binary) << bytes.substr(0, static_cast<std::size_t>(bytes.size() * fraction));
+    std::ofstream(p, std::ios::binary)
+        << bytes.substr(0, static_cast<std::size_t>(bytes.size() * fraction));
   };
   // A PNG and a JPEG cut short.
   truncate_to(session.depth("000000"), 0.6);
-  EXPECT_NE(error_of([&] { session.read_frame("000000"); }).find("000000_depth.png: the depth image is truncated"), std::string::npos);
+  EXPECT_NE(error_of([&] {
+              session.read_frame("000000");
+            }).find("000000_depth.png: the depth image is truncated"),
+            std::string::npos);
   const cv::Mat color = cv::imread(session.color("000001").string());
   ASSERT_TRUE(cv::imwrite((dir.path() / "cut.jpg").string(), color));
   truncate_to(dir.path() / "cut.jpg", 0.7);
-  EXPECT_NE(error_of([&] { read_image(dir.path() / "cut.jpg", cv::IMREAD_COLOR, "color"); }).find("cut.jpg: the color image is truncated"),
+  EXPECT_NE(error_of([&] {
+              read_image(dir.path() / "cut.jpg", cv::IMREAD_COLOR, "color");
+            }).find("cut.jpg: the color image is truncated"),
             std::string::npos);
   // A grayscale color image is refused; 16 bits a channel read as 8.
   const cv::Mat gray(72, 96, CV_8U, cv::Scalar(90));
   ASSERT_TRUE(cv::imwrite((dir.path() / "gray.png").string(), gray));
-  EXPECT_NE(error_of([&] { read_color_image(dir.path() / "gray.png"); }).find("gray.png: the color image is grayscale"),
+  EXPECT_NE(error_of([&] {
+              read_color_image(dir.path() / "gray.png");
+            }).find("gray.png: the color image is grayscale"),
             std::string::npos);
   cv::Mat wide;
   color.convertTo(wide, CV_16U, 257.0);
   ASSERT_TRUE(cv::imwrite((dir.path() / "wide.png").string(), wide));
   EXPECT_EQ(cv::norm(read_color_image(dir.path() / "wide.png"), color, cv::NORM_INF), 0.0);
   // A 16-bit three-channel PNG is no depth image.
-  ASSERT_TRUE(cv::imwrite(session.depth("000001").string(), cv::Mat(72, 96, CV_16UC3, cv::Scalar(800, 800, 800))));
-  EXPECT_NE(error_of([&] { session.read_frame("000001"); }).find("must be 16-bit with one channel"), std::string::npos);
+  ASSERT_TRUE(cv::imwrite(session.depth("000001").string(),
+                          cv::Mat(72, 96, CV_16UC3, cv::Scalar(800, 800, 800))));
+  EXPECT_NE(error_of([&] { session.read_frame("000001"); }).find("must be 16-bit with one channel"),
+            std::string::npos);
   // camera.yml fields that are not finite numbers.
   for (const char* fx : {"abc", ".inf", ".nan", "-3"}) {
-    std::ofstream(s / "camera.yml") << "%YAML:1.0\n---\nfx: " << fx << "\nfy: 525.\ncx: -1.\ncy: -1.\ndepth_unit_mm: 1.\n";
+    std::ofstream(s / "camera.yml")
+        << "%YAML:1.0\n---\nfx: " << fx << "\nfy: 525.\ncx: -1.\ncy: -1.\ndepth_unit_mm: 1.\n";
     const std::string message = error_of([&] { open_session(s); });
     EXPECT_NE(message.find("camera.yml: fx"), std::string::npos) << fx << ": " << message;
   }
   std::ofstream(s / "camera.yml") << "%YAML:1.0\n---\nfy: 525.\n";
-  EXPECT_NE(error_of([&] { open_session(s); }).find("camera.yml: fx is missing"), std::string::npos);
+  EXPECT_NE(error_of([&] { open_session(s); }).find("camera.yml: fx is missing"),
+            std::string::npos);
   // 42 bytes on which OpenCV 4.6's YAML parser never returns (found by fuzz/camera_file_fuzzer).
   std::ofstream(s / "camera.yml") << "%YAML:1.0\n---%YAML:1.0\n--\n-\nfx: 504fx: 5.0";
-  EXPECT_NE(error_of([&] { open_session(s); }).find("camera.yml: line 2: not a 'key: number' line"), std::string::npos);
+  EXPECT_NE(error_of([&] { open_session(s); }).find("camera.yml: line 2: not a 'key: number' line"),
+            std::string::npos);
   // A session folder without its camera file is an error, not skipped.
   std::filesystem::remove(s / "camera.yml");
   small_dataset(dir.path() / "more", 1);
   std::filesystem::rename(s, dir.path() / "more" / "lost");
-  EXPECT_NE(error_of([&] { open_dataset(dir.path() / "more"); }).find("lost/camera.yml: the session's camera file is missing"),
+  EXPECT_NE(error_of([&] {
+              open_dataset(dir.path() / "more");
+            }).find("lost/camera.yml: the session's camera file is missing"),
             std::string::npos);
 }
 

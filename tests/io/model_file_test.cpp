@@ -73,7 +73,8 @@ TEST(ModelFile, RejectsALeafSkinShareOutsideZeroToOne) {
   trees[0].nodes[leaf].threshold = 1.5f;
   m.forest = Forest(trees, m.forest.feature_count());
   const std::string message = error_of(serialize_model(m));
-  EXPECT_NE(message.find("node " + std::to_string(leaf) + ": leaf skin share is not in [0, 1]"), std::string::npos)
+  EXPECT_NE(message.find("node " + std::to_string(leaf) + ": leaf skin share is not in [0, 1]"),
+            std::string::npos)
       << message;
 }
 
@@ -82,7 +83,8 @@ TEST(ModelFile, RejectsALeafSkinShareOutsideZeroToOne) {
 TEST(ModelFile, RefusesFieldsThatDisagreeOrExceedTheLimits) {
   auto refused = [](const Model& m, const std::string& expected) {
     const std::string message = error_of(serialize_model(m));
-    EXPECT_NE(message.find(expected), std::string::npos) << "expected '" << expected << "', got: " << message;
+    EXPECT_NE(message.find(expected), std::string::npos)
+        << "expected '" << expected << "', got: " << message;
   };
   Model m = trained_model();
   m.selected.clear();
@@ -177,7 +179,8 @@ TEST(ModelFile, KeepsTheReferenceFocalLengthAndReadsVersion2) {
   double stored = 0;
   std::memcpy(&stored, bytes.data() + focal_at, 8);
   ASSERT_EQ(stored, 612.5) << "the field's place in the file";
-  std::string v2 = bytes.substr(0, focal_at) + bytes.substr(focal_at + 8, bytes.size() - 8 - focal_at - 8);
+  std::string v2 =
+      bytes.substr(0, focal_at) + bytes.substr(focal_at + 8, bytes.size() - 8 - focal_at - 8);
   v2[8] = 2;
   const std::uint64_t payload = v2.size() - 20;
   std::memcpy(v2.data() + 12, &payload, 8);
@@ -199,7 +202,8 @@ TEST(ModelFile, RejectsWrongMagicVersionTruncationAndCorruption) {
   version[8] = 9;
   EXPECT_NE(error_of(version).find("version 9 is not supported"), std::string::npos);
   version[8] = 1;  // before leaves held their skin share
-  EXPECT_NE(error_of(version).find("version 1 is not supported (this build reads versions 2 to 5)"), std::string::npos);
+  EXPECT_NE(error_of(version).find("version 1 is not supported (this build reads versions 2 to 5)"),
+            std::string::npos);
   for (std::size_t keep : {std::size_t{10}, std::size_t{30}, bytes.size() / 2, bytes.size() - 1}) {
     const std::string message = error_of(bytes.substr(0, keep));
     EXPECT_NE(message.find("truncated"), std::string::npos) << keep << ": " << message;

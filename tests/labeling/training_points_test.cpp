@@ -8,9 +8,9 @@ namespace handseg {
 
 TEST(TrainingPoints, DrawsTheAskedNumbersAmongValidLabelledPixels) {
   cv::Mat mask(100, 100, CV_8U, cv::Scalar(255)), depth(100, 100, CV_16U, cv::Scalar(800));
-  mask(cv::Rect(0, 0, 50, 100)).setTo(128);   // 5000 skin
-  mask(cv::Rect(0, 0, 10, 10)).setTo(0);      // invalid ground truth
-  depth(cv::Rect(90, 0, 10, 100)).setTo(0);   // invalid depth: never a point
+  mask(cv::Rect(0, 0, 50, 100)).setTo(128);  // 5000 skin
+  mask(cv::Rect(0, 0, 10, 10)).setTo(0);     // invalid ground truth
+  depth(cv::Rect(90, 0, 10, 100)).setTo(0);  // invalid depth: never a point
   TrainingPointParameters p;
   const TrainingPoints t = draw_training_points(mask, depth, p, 1);
   ASSERT_EQ(t.pixels.size(), 2000u);

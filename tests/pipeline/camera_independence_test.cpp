@@ -15,8 +15,8 @@
 namespace handseg {
 namespace {
 
-std::vector<Session> generated(const std::filesystem::path& folder, int cols, int rows, std::uint64_t first_seed,
-                               int sessions) {
+std::vector<Session> generated(const std::filesystem::path& folder, int cols, int rows,
+                               std::uint64_t first_seed, int sessions) {
   testing::write_generated_sessions(folder, sessions, 3, first_seed, cols, rows);
   return open_dataset(folder);
 }
@@ -35,7 +35,8 @@ double best_mean_f1(const Model& model, const std::vector<Session>& sessions) {
 // trained on the small frames segments the large ones as well as one trained on the large ones.
 TEST(CameraIndependence, AModelTrainedAt320x240SegmentsAt640x480) {
 #ifdef HANDSEG_SANITIZED
-  GTEST_SKIP() << "rendering and training at 640x480 take minutes under the sanitizers: this test runs in the optimised build";
+  GTEST_SKIP() << "rendering and training at 640x480 take minutes under the sanitizers: this test "
+                  "runs in the optimised build";
 #endif
   testing::TemporaryFolder dir("camera_independence");
   const auto small = generated(dir.path() / "train320", 320, 240, 40, 4);
@@ -55,7 +56,8 @@ TEST(CameraIndependence, AModelTrainedAt320x240SegmentsAt640x480) {
   const double f1_small = best_mean_f1(from_small, unseen);
   const double f1_large = best_mean_f1(from_large, unseen);
   EXPECT_GT(f1_large, 0.85) << "a test that can fail: the model trained at 640x480 segments";
-  EXPECT_NEAR(f1_small, f1_large, 0.01) << "trained at 320x240: " << f1_small << ", at 640x480: " << f1_large;
+  EXPECT_NEAR(f1_small, f1_large, 0.01)
+      << "trained at 320x240: " << f1_small << ", at 640x480: " << f1_large;
   // A model tied to its training camera, as before the probes were scaled: trained at 262.5 px
   // without scaling and applied unscaled at 525 px, its probes reach half as far, and it fails.
   ModelTrainingOptions tied = o;
@@ -64,17 +66,20 @@ TEST(CameraIndependence, AModelTrainedAt320x240SegmentsAt640x480) {
   unscaled.features.reference_focal_px = 525.0;
   const double f1_unscaled = best_mean_f1(unscaled, unseen);
   EXPECT_LT(f1_unscaled, f1_large - 0.05);
-  std::printf("best mean F1 at 640x480: trained at 320x240 %.4f, at 640x480 %.4f, unscaled %.4f\n", f1_small, f1_large,
-              f1_unscaled);
+  std::printf("best mean F1 at 640x480: trained at 320x240 %.4f, at 640x480 %.4f, unscaled %.4f\n",
+              f1_small, f1_large, f1_unscaled);
   // Frames without a focal length are refused by a model that reads depth.
   Frame frame = unseen[0].read_frame(unseen[0].frames[0]);
   frame.intrinsics = Intrinsics{};
   Segmenter::Workspace w;
   try {
-    Segmenter(from_small, 1).segment(frame, w, SegmentRequest(SegmentOutput::votes).named("test.png"));
+    Segmenter(from_small, 1)
+        .segment(frame, w, SegmentRequest(SegmentOutput::votes).named("test.png"));
     ADD_FAILURE() << "a frame of unknown focal length was segmented by a depth model";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("test.png: the camera's focal length is unknown"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("test.png: the camera's focal length is unknown"),
+              std::string::npos)
+        << e.what();
   }
 }
 

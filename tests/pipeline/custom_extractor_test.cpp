@@ -1,6 +1,7 @@
 // Extractors written outside the library (features/extractor.hpp): they compose with the 229,
 // prepare their planes, train, save, load through a catalog and segment; the wrong ones fail
-// with a message that names them. The extractors are the example's (examples/future_work_extractors.hpp).
+// with a message that names them. The extractors are the example's
+// (examples/future_work_extractors.hpp).
 
 #include <gtest/gtest.h>
 
@@ -22,7 +23,8 @@ namespace handseg {
 namespace {
 
 std::vector<std::shared_ptr<const Extractor>> future_work_extractors(int half_size = 2) {
-  return {std::make_shared<future_work::GaborEnergy>(), std::make_shared<future_work::ColorStatistics>(half_size)};
+  return {std::make_shared<future_work::GaborEnergy>(),
+          std::make_shared<future_work::ColorStatistics>(half_size)};
 }
 
 using testing::error_of;
@@ -65,20 +67,23 @@ TEST(CustomExtractors, PrepareWhatTheyPromiseOverTheFrameAndOverAnArea) {
   // Gabor energy: the sum of |Re| over the 8 orientations of scale 2, computed here apart.
   const int x = 40, y = 30;
   float sum = 0.f;
-  for (int o = 0; o < 8; ++o) sum += std::abs(whole.planes[plane::gabor + 2 * (8 + o)].at<float>(y, x));
+  for (int o = 0; o < 8; ++o)
+    sum += std::abs(whole.planes[plane::gabor + 2 * (8 + o)].at<float>(y, x));
   EXPECT_EQ(whole.planes[plane::count + 2].at<float>(y, x), sum);
   // Color statistics: mean and deviation of G over the 5x5 patch, edge replicated at (0, 0).
   for (const cv::Point p : {cv::Point(x, y), cv::Point(0, 0)}) {
     double s = 0, s2 = 0;
     for (int dy = -2; dy <= 2; ++dy)
       for (int dx = -2; dx <= 2; ++dx) {
-        const cv::Point q(std::clamp(p.x + dx, 0, frame.cols() - 1), std::clamp(p.y + dy, 0, frame.rows() - 1));
+        const cv::Point q(std::clamp(p.x + dx, 0, frame.cols() - 1),
+                          std::clamp(p.y + dy, 0, frame.rows() - 1));
         const double g = frame.color.at<cv::Vec3b>(q)[1];
         s += g;
         s2 += g * g;
       }
     const double mean = s / 25, deviation = std::sqrt(std::max(0.0, s2 / 25 - mean * mean));
-    EXPECT_FLOAT_EQ(whole.planes[plane::count + 6 + 1].at<float>(p), static_cast<float>(mean / 255)) << p;
+    EXPECT_FLOAT_EQ(whole.planes[plane::count + 6 + 1].at<float>(p), static_cast<float>(mean / 255))
+        << p;
     EXPECT_NEAR(whole.planes[plane::count + 9 + 1].at<float>(p), deviation / 255, 1e-6) << p;
   }
   // Over an area, the statistics read the frame around it (reach 2): the same values.
@@ -87,7 +92,10 @@ TEST(CustomExtractors, PrepareWhatTheyPromiseOverTheFrameAndOverAnArea) {
   set.prepare(frame, set.planes_needed({235, 236, 237, 238, 239, 240}), part, 1, "frame", area);
   EXPECT_EQ(part.area, cv::Rect(28, 18, 24, 20));
   for (int k = 6; k < 12; ++k)
-    EXPECT_EQ(cv::countNonZero(part.planes[plane::count + k](area) != whole.planes[plane::count + k](area)), 0) << k;
+    EXPECT_EQ(cv::countNonZero(part.planes[plane::count + k](area) !=
+                               whole.planes[plane::count + k](area)),
+              0)
+        << k;
 }
 
 class CustomModel : public ::testing::Test {
@@ -139,7 +147,8 @@ TEST_F(CustomModel, SavesLoadsThroughACatalogAndSegmentsAsBefore) {
   const cv::Mat after = Segmenter(loaded).segment(frame, {SegmentOutput::votes});
   EXPECT_EQ(cv::countNonZero(before != after), 0);
   EXPECT_GT(cv::countNonZero(before), 0) << "a test that can fail: some pixel has votes";
-  EXPECT_NE(describe_model(loaded).find("extractor color_statistics version 1: 6 features"), std::string::npos);
+  EXPECT_NE(describe_model(loaded).find("extractor color_statistics version 1: 6 features"),
+            std::string::npos);
   EXPECT_NE(describe_model(loaded).find("handseg model, format version 4\n"), std::string::npos);
   // A model without extractors of its own stays version 3.
   Model plain = *own_only_;
@@ -158,7 +167,8 @@ TEST_F(CustomModel, ARoiVotesAsTheWholeFrameOnTheNewFeatures) {
   const Frame frame = small_frame(78);
   Segmenter::Workspace w;
   const cv::Mat whole = segmenter.segment(frame, w, {SegmentOutput::votes});
-  for (const cv::Rect roi : {cv::Rect(20, 15, 40, 30), cv::Rect(0, 0, 17, 13), cv::Rect(80, 60, 16, 12)}) {
+  for (const cv::Rect roi :
+       {cv::Rect(20, 15, 40, 30), cv::Rect(0, 0, 17, 13), cv::Rect(80, 60, 16, 12)}) {
     const cv::Mat part = segmenter.segment(frame, w, {SegmentOutput::votes, roi});
     EXPECT_EQ(cv::countNonZero(part(roi) != whole(roi)), 0) << roi;
   }
@@ -167,32 +177,45 @@ TEST_F(CustomModel, ARoiVotesAsTheWholeFrameOnTheNewFeatures) {
 TEST_F(CustomModel, ALoaderWithoutTheExtractorsFailsNamingThem) {
   const std::string bytes = serialize_model(*model_);
   EXPECT_NE(error_of([&] { deserialize_model(bytes, "custom.model"); })
-                .find("custom.model: the model's features include the extractor 'gabor_energy' (version 1), which this "
+                .find("custom.model: the model's features include the extractor 'gabor_energy' "
+                      "(version 1), which this "
                       "program does not provide (its extractor catalog has none"),
             std::string::npos);
   ExtractorCatalog half;
-  half.add("gabor_energy", [](std::uint32_t, const std::string&) { return std::make_shared<future_work::GaborEnergy>(); });
+  half.add("gabor_energy", [](std::uint32_t, const std::string&) {
+    return std::make_shared<future_work::GaborEnergy>();
+  });
   EXPECT_NE(error_of([&] { deserialize_model(bytes, "m", half); })
-                .find("'color_statistics' (version 1), which this program does not provide (its extractor catalog has gabor_energy"),
+                .find("'color_statistics' (version 1), which this program does not provide (its "
+                      "extractor catalog has gabor_energy"),
             std::string::npos);
   // Kept unmade, the model describes itself but does not segment.
   const Model described = deserialize_model(bytes, "m", ExtractorCatalog(half).keep_unknown());
-  EXPECT_NE(describe_model(described).find("color_statistics version 1: 6 features (not provided by this program)"),
+  EXPECT_NE(describe_model(described).find(
+                "color_statistics version 1: 6 features (not provided by this program)"),
             std::string::npos);
   EXPECT_EQ(described.features.name(235), "color_statistics.0");
-  EXPECT_NE(error_of([&] { Segmenter{described}; }).find("extractor 'color_statistics' (version 1), which this program does not provide"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] {
+        Segmenter{described};
+      }).find("extractor 'color_statistics' (version 1), which this program does not provide"),
+      std::string::npos);
   // A factory that refuses the saved version or parameters, or makes something else.
   ExtractorCatalog refusing = future_work::catalog();
-  refusing.add("color_statistics", [](std::uint32_t, const std::string&) -> std::shared_ptr<const Extractor> {
-    throw Error("color_statistics version 1 is not known (this program has 2)");
-  });
+  refusing.add("color_statistics",
+               [](std::uint32_t, const std::string&) -> std::shared_ptr<const Extractor> {
+                 throw Error("color_statistics version 1 is not known (this program has 2)");
+               });
   EXPECT_NE(error_of([&] { deserialize_model(bytes, "m", refusing); })
-                .find("m: the extractor 'color_statistics' (version 1) cannot be made: color_statistics version 1 is not known"),
+                .find("m: the extractor 'color_statistics' (version 1) cannot be made: "
+                      "color_statistics version 1 is not known"),
             std::string::npos);
   ExtractorCatalog other = future_work::catalog();
-  other.add("color_statistics", [](std::uint32_t, const std::string&) { return std::make_shared<future_work::ColorStatistics>(3); });
-  EXPECT_NE(error_of([&] { deserialize_model(bytes, "m", other); }).find("other parameters"), std::string::npos);
+  other.add("color_statistics", [](std::uint32_t, const std::string&) {
+    return std::make_shared<future_work::ColorStatistics>(3);
+  });
+  EXPECT_NE(error_of([&] { deserialize_model(bytes, "m", other); }).find("other parameters"),
+            std::string::npos);
 }
 
 TEST_F(CustomModel, TheToolDescribesTheModelButCannotSegmentWithIt) {
@@ -200,15 +223,21 @@ TEST_F(CustomModel, TheToolDescribesTheModelButCannotSegmentWithIt) {
   save_model(*model_, file);
   const testing::Outcome inspected = testing::run("inspect " + file);
   EXPECT_EQ(inspected.status, 0) << inspected.output;
-  EXPECT_NE(inspected.output.find("features: 241 of the 241-feature RGB-D layout"), std::string::npos) << inspected.output;
-  EXPECT_NE(inspected.output.find("extractor gabor_energy version 1: 6 features (not provided by this program)"),
-            std::string::npos) << inspected.output;
+  EXPECT_NE(inspected.output.find("features: 241 of the 241-feature RGB-D layout"),
+            std::string::npos)
+      << inspected.output;
+  EXPECT_NE(inspected.output.find(
+                "extractor gabor_energy version 1: 6 features (not provided by this program)"),
+            std::string::npos)
+      << inspected.output;
   const std::string frames = (folder_->path() / "s0" / "frames").string();
   const testing::Outcome segmented = testing::run("segment " + file + " " + frames + " --out " +
                                                   (folder_->path() / "out").string() + " --quiet");
   EXPECT_NE(segmented.status, 0);
-  EXPECT_NE(segmented.output.find("the extractor 'gabor_energy' (version 1), which this program does not provide"),
-            std::string::npos) << segmented.output;
+  EXPECT_NE(segmented.output.find(
+                "the extractor 'gabor_energy' (version 1), which this program does not provide"),
+            std::string::npos)
+      << segmented.output;
 }
 
 // An extractor of wrong declarations, each check at a time.
@@ -232,34 +261,49 @@ TEST(CustomExtractors, WrongDeclarationsFailNamingTheExtractor) {
     change(*e);
     return error_of([&] { make_hand_features({}, DepthDifference(), {e}); });
   };
-  EXPECT_NE(error_with([](Misdeclared& e) { e.name_ = "bad name"; }).find("extractor 'bad name': a name is 1 to 64 letters"),
+  EXPECT_NE(error_with([](Misdeclared& e) {
+              e.name_ = "bad name";
+            }).find("extractor 'bad name': a name is 1 to 64 letters"),
             std::string::npos);
-  EXPECT_NE(error_with([](Misdeclared& e) { e.dx_ = 2; }).find("extractor 'misdeclared': feature 0 reads 2 pixels away"),
+  EXPECT_NE(error_with([](Misdeclared& e) {
+              e.dx_ = 2;
+            }).find("extractor 'misdeclared': feature 0 reads 2 pixels away"),
             std::string::npos);
-  EXPECT_NE(error_with([](Misdeclared& e) { e.plane_ = 1; }).find("feature 0 reads plane 1 of its 1"), std::string::npos);
-  EXPECT_NE(error_with([](Misdeclared& e) { e.planes_ = plane::capacity; }).find("the extractors' planes exceed"),
+  EXPECT_NE(
+      error_with([](Misdeclared& e) { e.plane_ = 1; }).find("feature 0 reads plane 1 of its 1"),
+      std::string::npos);
+  EXPECT_NE(error_with([](Misdeclared& e) {
+              e.planes_ = plane::capacity;
+            }).find("the extractors' planes exceed"),
             std::string::npos);
   EXPECT_EQ(error_with([](Misdeclared&) {}), "");
   const auto twice = std::make_shared<Misdeclared>();
-  EXPECT_NE(error_of([&] { make_hand_features({}, DepthDifference(), {twice, twice}); }).find("'misdeclared' is given twice"),
+  EXPECT_NE(error_of([&] {
+              make_hand_features({}, DepthDifference(), {twice, twice});
+            }).find("'misdeclared' is given twice"),
             std::string::npos);
   // An extractor that reads a built-in plane it did not ask for, or replaces its plane.
   class Greedy : public Misdeclared {
-    void prepare(const ExtractorPlanes& planes) const override { planes.output(0) = planes.input(plane::lab).clone(); }
+    void prepare(const ExtractorPlanes& planes) const override {
+      planes.output(0) = planes.input(plane::lab).clone();
+    }
   };
   const HandFeatures set = make_hand_features({}, DepthDifference(), {std::make_shared<Greedy>()});
   PreparedFrame prepared;
   EXPECT_NE(error_of([&] { set.prepare(small_frame(), set.planes_needed({229}), prepared); })
-                .find("extractor 'misdeclared': extractor: built-in plane 6 was read but not prepared; list it in the extractor's inputs()"),
+                .find("extractor 'misdeclared': extractor: built-in plane 6 was read but not "
+                      "prepared; list it in the extractor's inputs()"),
             std::string::npos);
   class Replacing : public Misdeclared {
     void prepare(const ExtractorPlanes& planes) const override {
       planes.output(0) = cv::Mat(planes.frame().color.size(), CV_32F, cv::Scalar(0));
     }
   };
-  const HandFeatures replacing = make_hand_features({}, DepthDifference(), {std::make_shared<Replacing>()});
-  EXPECT_NE(error_of([&] { replacing.prepare(small_frame(), replacing.planes_needed({229}), prepared); })
-                .find("extractor 'misdeclared': plane 0 was replaced"),
+  const HandFeatures replacing =
+      make_hand_features({}, DepthDifference(), {std::make_shared<Replacing>()});
+  EXPECT_NE(error_of([&] {
+              replacing.prepare(small_frame(), replacing.planes_needed({229}), prepared);
+            }).find("extractor 'misdeclared': plane 0 was replaced"),
             std::string::npos);
 }
 

@@ -29,24 +29,30 @@ Generated generated_frame() {
 }
 
 bool same(const cv::Mat& a, const cv::Mat& b) {
-  return a.size() == b.size() && a.type() == b.type() && cv::countNonZero(cv::Mat(a != b).reshape(1)) == 0;
+  return a.size() == b.size() && a.type() == b.type() &&
+         cv::countNonZero(cv::Mat(a != b).reshape(1)) == 0;
 }
 
 TEST(FrameChanges, NamesRoundTripAndUnknownOnesAreRefusedWithTheList) {
-  for (const Perturbation p : all_perturbations()) EXPECT_EQ(perturbation_named(perturbation_name(p)), p);
+  for (const Perturbation p : all_perturbations())
+    EXPECT_EQ(perturbation_named(perturbation_name(p)), p);
   EXPECT_EQ(perturbations_named("all").size(), all_perturbations().size());
-  EXPECT_EQ(perturbations_named("dark,shift"), (std::vector<Perturbation>{Perturbation::Dark, Perturbation::Shift}));
+  EXPECT_EQ(perturbations_named("dark,shift"),
+            (std::vector<Perturbation>{Perturbation::Dark, Perturbation::Shift}));
   const std::string unknown = testing::error_of([] { perturbation_named("darker"); });
   EXPECT_NE(unknown.find("'darker' is unknown"), std::string::npos) << unknown;
-  EXPECT_NE(unknown.find("depth-noise"), std::string::npos) << "the message lists the names: " << unknown;
-  EXPECT_NE(testing::error_of([] { perturbations_named("dark,dark"); }).find("twice"), std::string::npos);
+  EXPECT_NE(unknown.find("depth-noise"), std::string::npos)
+      << "the message lists the names: " << unknown;
+  EXPECT_NE(testing::error_of([] { perturbations_named("dark,dark"); }).find("twice"),
+            std::string::npos);
 }
 
 TEST(FrameChanges, DarkScalesTheColorAndLeavesTheDepth) {
   const Generated g = generated_frame();
   Frame f = g.frame;
   perturb(f, Perturbation::Dark);
-  const cv::Vec3b before = g.frame.color.at<cv::Vec3b>(60, 80), after = f.color.at<cv::Vec3b>(60, 80);
+  const cv::Vec3b before = g.frame.color.at<cv::Vec3b>(60, 80),
+                  after = f.color.at<cv::Vec3b>(60, 80);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(after[c], 0.3 * before[c], 0.51);
   EXPECT_TRUE(same(f.depth, g.frame.depth));
   EXPECT_FALSE(same(f.color, g.frame.color)) << "a test that can fail";
@@ -57,7 +63,8 @@ TEST(FrameChanges, WarmAndCoolMoveRedAndBlueOppositeWays) {
   Frame warm = g.frame, cool = g.frame;
   perturb(warm, Perturbation::Warm);
   perturb(cool, Perturbation::Cool);
-  const cv::Scalar base = cv::mean(g.frame.color), w = cv::mean(warm.color), c = cv::mean(cool.color);
+  const cv::Scalar base = cv::mean(g.frame.color), w = cv::mean(warm.color),
+                   c = cv::mean(cool.color);
   EXPECT_LT(w[0], base[0]);  // blue
   EXPECT_GT(w[2], base[2]);  // red
   EXPECT_GT(c[0], base[0]);
@@ -70,7 +77,8 @@ TEST(FrameChanges, ShiftMovesTheDepthAgainstTheColor) {
   perturb(f, Perturbation::Shift);
   EXPECT_TRUE(same(f.color, g.frame.color));
   EXPECT_TRUE(same(f.depth(cv::Rect(4, 0, 156, 120)), g.frame.depth(cv::Rect(0, 0, 156, 120))));
-  EXPECT_EQ(cv::countNonZero(f.depth(cv::Rect(0, 0, 4, 120))), 0) << "no depth comes in from the border";
+  EXPECT_EQ(cv::countNonZero(f.depth(cv::Rect(0, 0, 4, 120))), 0)
+      << "no depth comes in from the border";
 }
 
 TEST(FrameChanges, DepthNoiseKeepsInvalidPixelsInvalidAndIsTheSameForASeed) {
@@ -82,7 +90,8 @@ TEST(FrameChanges, DepthNoiseKeepsInvalidPixelsInvalidAndIsTheSameForASeed) {
   EXPECT_TRUE(same(a.depth, b.depth));
   EXPECT_FALSE(same(a.depth, c.depth));
   EXPECT_FALSE(same(a.depth, g.frame.depth));
-  const cv::Mat valid_before = g.frame.depth > kInvalidDepthMm, valid_after = a.depth > kInvalidDepthMm;
+  const cv::Mat valid_before = g.frame.depth > kInvalidDepthMm,
+                valid_after = a.depth > kInvalidDepthMm;
   EXPECT_TRUE(same(valid_before, valid_after));
 }
 
@@ -162,7 +171,8 @@ TEST(FrameChanges, TrainingWithOneCopyPerImageTrainsOnTwiceThePoints) {
   const Model b = train_model(sessions, o, {}, {}, &augmented);
   EXPECT_EQ(augmented.images, 2 * plain.images);
   EXPECT_GT(augmented.points, plain.points * 3 / 2);
-  EXPECT_NE(b.training.description.find("1 augmented copies"), std::string::npos) << b.training.description;
+  EXPECT_NE(b.training.description.find("1 augmented copies"), std::string::npos)
+      << b.training.description;
   EXPECT_NE(a.forest.node_count(), b.forest.node_count()) << "the copies changed what was learnt";
 }
 

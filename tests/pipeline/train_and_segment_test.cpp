@@ -23,7 +23,8 @@ std::vector<std::uint8_t> naive_votes(const Forest& forest, const FeatureMatrix&
   for (const Tree& tree : forest.trees())
     for (std::size_t r = 0; r < x.rows; ++r) {
       std::uint32_t i = 0;
-      while (!tree.nodes[i].is_leaf()) i = x.at(r, tree.nodes[i].feature) > tree.nodes[i].threshold ? tree.nodes[i].right : i + 1;
+      while (!tree.nodes[i].is_leaf())
+        i = x.at(r, tree.nodes[i].feature) > tree.nodes[i].threshold ? tree.nodes[i].right : i + 1;
       votes[r] += tree.nodes[i].leaf_class();
     }
   return votes;
@@ -38,8 +39,10 @@ void expect_early_exit_mask_equals_votes(const Segmenter& segmenter, const Frame
   for (int t = 0; t <= segmenter.trees(); ++t) {
     const cv::Mat mask = segmenter.segment(frame, w, SegmentRequest().with_threshold(t).exactly());
     ASSERT_EQ(cv::countNonZero(mask != (votes > t)), 0) << "threshold " << t;
-    const cv::Mat roi_mask = segmenter.segment(frame, w, SegmentRequest(SegmentOutput::mask, roi).with_threshold(t).exactly());
-    ASSERT_EQ(cv::countNonZero(roi_mask != (roi_votes > t)), 0) << "threshold " << t << " in the RoI";
+    const cv::Mat roi_mask = segmenter.segment(
+        frame, w, SegmentRequest(SegmentOutput::mask, roi).with_threshold(t).exactly());
+    ASSERT_EQ(cv::countNonZero(roi_mask != (roi_votes > t)), 0)
+        << "threshold " << t << " in the RoI";
   }
   EXPECT_GT(cv::countNonZero(votes > 0), 0) << "a test that can fail: some pixel has votes";
 }
@@ -66,8 +69,8 @@ class Pipeline : public ::testing::Test {
   // The model's features with its depth probes at the frame's focal length, as training and the
   // segmenter apply them.
   static std::vector<FeatureDescriptor> descriptors_at(const Frame& frame) {
-    return depth_probes_for_camera(model_->features.hand_features().descriptors(model_->selected), frame.intrinsics,
-                                   model_->features.reference_focal_px, "frame");
+    return depth_probes_for_camera(model_->features.hand_features().descriptors(model_->selected),
+                                   frame.intrinsics, model_->features.reference_focal_px, "frame");
   }
   static testing::TemporaryFolder* folder_;
   static std::vector<Session>* sessions_;
@@ -104,16 +107,21 @@ TEST_F(Pipeline, SegmenterVotesEqualTheStraightforwardPath) {
   std::vector<Pixel> valid;
   for (int y = 0; y < frame.rows(); ++y)
     for (int x = 0; x < frame.cols(); ++x)
-      if (prepared.depth_valid(x, y)) valid.emplace_back(x, y);
-      else EXPECT_EQ(votes.at<std::uint8_t>(y, x), 0) << "invalid depth gets no votes";
+      if (prepared.depth_valid(x, y))
+        valid.emplace_back(x, y);
+      else
+        EXPECT_EQ(votes.at<std::uint8_t>(y, x), 0) << "invalid depth gets no votes";
   FeatureMatrix x(valid.size(), model_->selected.size());
   HandFeatures::extract(prepared, descriptors_at(frame), valid, x.values.data(), valid.size());
   const auto expected = naive_votes(model_->forest, x);
-  for (std::size_t i = 0; i < valid.size(); ++i) ASSERT_EQ(votes.at<std::uint8_t>(valid[i]), expected[i]) << valid[i];
+  for (std::size_t i = 0; i < valid.size(); ++i)
+    ASSERT_EQ(votes.at<std::uint8_t>(valid[i]), expected[i]) << valid[i];
   const auto matrix_votes = model_->forest.votes(x, 1);
   EXPECT_TRUE(std::equal(matrix_votes.begin(), matrix_votes.end(), expected.begin()));
   // Any thread count, and a RoI (0 outside, the same inside).
-  EXPECT_EQ(cv::norm(Segmenter(*model_, 1).segment(frame, {SegmentOutput::votes}), votes, cv::NORM_L1), 0.0);
+  EXPECT_EQ(
+      cv::norm(Segmenter(*model_, 1).segment(frame, {SegmentOutput::votes}), votes, cv::NORM_L1),
+      0.0);
   // A RoI: 0 outside; inside, the straightforward path on planes prepared for the RoI and its
   // one-pixel surroundings (their Gabor responses come from a transform of that area alone).
   const cv::Rect roi(20, 10, 50, 40);
@@ -125,10 +133,12 @@ TEST_F(Pipeline, SegmenterVotesEqualTheStraightforwardPath) {
   for (const Pixel& p : valid)
     if (roi.contains(p)) roi_pixels.push_back(p);
   FeatureMatrix roi_x(roi_pixels.size(), model_->selected.size());
-  HandFeatures::extract(roi_prepared, descriptors_at(frame), roi_pixels, roi_x.values.data(), roi_pixels.size());
+  HandFeatures::extract(roi_prepared, descriptors_at(frame), roi_pixels, roi_x.values.data(),
+                        roi_pixels.size());
   const auto roi_expected = naive_votes(model_->forest, roi_x);
   for (std::size_t i = 0; i < roi_pixels.size(); ++i)
-    ASSERT_EQ(in_roi.at<std::uint8_t>(roi_pixels[i]), roi_expected[i]) << "RoI pixel " << roi_pixels[i];
+    ASSERT_EQ(in_roi.at<std::uint8_t>(roi_pixels[i]), roi_expected[i])
+        << "RoI pixel " << roi_pixels[i];
   // ...which the whole frame's votes match but for the rare pixel a rounding moves across a split.
   EXPECT_LE(cv::countNonZero(in_roi(roi) != votes(roi)), roi.area() / 200);
   cv::Mat outside = in_roi.clone();
@@ -143,7 +153,8 @@ TEST_F(Pipeline, SegmenterVotesEqualTheStraightforwardPath) {
   Segmenter::Workspace swapped;
   segmenter.prepare(frame, swapped);
   for (std::size_t id = 0; id < plane::count; ++id)
-    if (swapped.prepared.ready[id]) swapped.prepared.planes[id] = swapped.prepared.planes[id].clone();
+    if (swapped.prepared.ready[id])
+      swapped.prepared.planes[id] = swapped.prepared.planes[id].clone();
   EXPECT_THROW(segmenter.prepared_votes(frame, swapped), Error);
   // The chosen threshold is the model's; a given one outside 0..trees is refused.
   EXPECT_EQ(segmenter.chosen_threshold(), model_->skin_threshold);
@@ -158,7 +169,9 @@ TEST_F(Pipeline, EarlyExitMaskEqualsTheFullVote) {
   Model without_threshold = *model_;
   without_threshold.skin_threshold = -1;
   Segmenter::Workspace w;
-  EXPECT_THROW(Segmenter(without_threshold, 1).segment((*sessions_)[0].read_frame("000001"), w, SegmentRequest().exactly()), Error)
+  EXPECT_THROW(Segmenter(without_threshold, 1)
+                   .segment((*sessions_)[0].read_frame("000001"), w, SegmentRequest().exactly()),
+               Error)
       << "no chosen threshold and none given";
 }
 
@@ -170,10 +183,21 @@ TEST_F(Pipeline, ARoiOfAnySizeIsClampedToTheFrame) {
   Segmenter::Workspace w;
   const cv::Mat whole = segmenter.segment(frame, w, {SegmentOutput::votes});
   const int most = std::numeric_limits<int>::max();
-  EXPECT_EQ(cv::norm(segmenter.segment(frame, w, {SegmentOutput::votes, cv::Rect(0, 0, most, most)}), whole, cv::NORM_INF), 0.0);
-  EXPECT_EQ(cv::norm(segmenter.segment(frame, w, SegmentRequest(SegmentOutput::mask, cv::Rect(5, 5, most, most)).exactly()), segmenter.segment(frame, w, SegmentRequest(SegmentOutput::mask, cv::Rect(5, 5, 500, 500)).exactly()),
-                     cv::NORM_INF), 0.0);
-  EXPECT_EQ(cv::countNonZero(segmenter.segment(frame, w, {SegmentOutput::votes, cv::Rect(most - 10, 0, 10, 10)})), 0);
+  EXPECT_EQ(
+      cv::norm(segmenter.segment(frame, w, {SegmentOutput::votes, cv::Rect(0, 0, most, most)}),
+               whole, cv::NORM_INF),
+      0.0);
+  EXPECT_EQ(
+      cv::norm(
+          segmenter.segment(
+              frame, w, SegmentRequest(SegmentOutput::mask, cv::Rect(5, 5, most, most)).exactly()),
+          segmenter.segment(
+              frame, w, SegmentRequest(SegmentOutput::mask, cv::Rect(5, 5, 500, 500)).exactly()),
+          cv::NORM_INF),
+      0.0);
+  EXPECT_EQ(cv::countNonZero(segmenter.segment(
+                frame, w, {SegmentOutput::votes, cv::Rect(most - 10, 0, 10, 10)})),
+            0);
   EXPECT_GT(cv::countNonZero(whole), 0) << "a test that can fail: some pixel has votes";
 }
 
@@ -184,18 +208,21 @@ TEST_F(Pipeline, ACallersThreadPoolGivesTheSameVotes) {
   const cv::Mat on_default = segmenter.segment(frame, {SegmentOutput::votes});
   ThreadPool mine(3);
   const ExecutorScope scope(mine);
-  EXPECT_EQ(cv::norm(segmenter.segment(frame, {SegmentOutput::votes}), on_default, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(segmenter.segment(frame, {SegmentOutput::votes}), on_default, cv::NORM_INF),
+            0.0);
   EXPECT_GT(cv::countNonZero(on_default), 0) << "a test that can fail: some pixel has votes";
 }
 
 // The same on real Kinect frames: noise, holes in the depth, real skin.
 TEST_F(Pipeline, FastPathsAreExactOnRealFrames) {
   const std::filesystem::path ntu = std::filesystem::path(HANDSEG_SHARED_DATA) / "ntu";
-  if (!std::filesystem::exists(ntu / "P01_G01_01_color.jpg")) GTEST_SKIP() << "real recordings not found in " << ntu << ": skipped";
+  if (!std::filesystem::exists(ntu / "P01_G01_01_color.jpg"))
+    GTEST_SKIP() << "real recordings not found in " << ntu << ": skipped";
   Intrinsics kinect;  // the data set's generic Kinect v1 focal length
   kinect.fx = 529;
   kinect.fy = 526;
-  const Frame frame = read_frame(ntu / "P01_G01_01_color.jpg", ntu / "P01_G01_01_depth.png", kinect);
+  const Frame frame =
+      read_frame(ntu / "P01_G01_01_color.jpg", ntu / "P01_G01_01_depth.png", kinect);
   const Segmenter segmenter(*model_, 2);
   expect_early_exit_mask_equals_votes(segmenter, frame);
   const cv::Mat votes = segmenter.segment(frame, {SegmentOutput::votes});
@@ -209,7 +236,8 @@ TEST_F(Pipeline, FastPathsAreExactOnRealFrames) {
   FeatureMatrix x(valid.size(), model_->selected.size());
   HandFeatures::extract(prepared, descriptors_at(frame), valid, x.values.data(), valid.size());
   const auto expected = naive_votes(model_->forest, x);
-  for (std::size_t i = 0; i < valid.size(); ++i) ASSERT_EQ(votes.at<std::uint8_t>(valid[i]), expected[i]) << valid[i];
+  for (std::size_t i = 0; i < valid.size(); ++i)
+    ASSERT_EQ(votes.at<std::uint8_t>(valid[i]), expected[i]) << valid[i];
 }
 
 TEST_F(Pipeline, ColorOnlyModelsAndFeatureLists) {
@@ -276,8 +304,9 @@ TEST(PostFilter, IsTheThesisFormula) {
 TEST(PostFilter, EqualsTheFormulaOnEveryPixel) {
   const int rows = 40, cols = 52, half = 7;
   cv::Mat votes(rows, cols, CV_8U, cv::Scalar(0));
-  votes(cv::Rect(20, 0, 32, 40)).setTo(60);           // two constant halves with an edge between
-  for (int i = 0; i < 25; ++i) votes.at<std::uint8_t>((i * 7) % rows, 30 + (i * 11) % 22) = static_cast<std::uint8_t>(i);
+  votes(cv::Rect(20, 0, 32, 40)).setTo(60);  // two constant halves with an edge between
+  for (int i = 0; i < 25; ++i)
+    votes.at<std::uint8_t>((i * 7) % rows, 30 + (i * 11) % 22) = static_cast<std::uint8_t>(i);
   std::array<cv::Mat, 3> lab;
   for (int c = 0; c < 3; ++c) {
     lab[c].create(rows, cols, CV_32F);
@@ -288,8 +317,10 @@ TEST(PostFilter, EqualsTheFormulaOnEveryPixel) {
     for (int yy = std::max(0, y - half); yy <= std::min(rows - 1, y + half); ++yy)
       for (int xx = std::max(0, x - half); xx <= std::min(cols - 1, x + half); ++xx) {
         double d2 = 0;
-        for (int c = 0; c < 3; ++c) d2 += std::pow(double(lab[c].at<float>(yy, xx)) - lab[c].at<float>(y, x), 2);
-        const double w = std::exp(-d2 / 200.0) * std::exp(-((xx - x) * (xx - x) + (yy - y) * (yy - y)) / 50.0);
+        for (int c = 0; c < 3; ++c)
+          d2 += std::pow(double(lab[c].at<float>(yy, xx)) - lab[c].at<float>(y, x), 2);
+        const double w =
+            std::exp(-d2 / 200.0) * std::exp(-((xx - x) * (xx - x) + (yy - y) * (yy - y)) / 50.0);
         sum += w * votes.at<std::uint8_t>(yy, xx);
         weight += w;
       }
@@ -307,7 +338,8 @@ TEST(PostFilter, EqualsTheFormulaOnEveryPixel) {
   const cv::Mat part = joint_bilateral_filter(votes, lab, {}, area, 1);
   for (int y = 0; y < rows; ++y)
     for (int x = 0; x < cols; ++x)
-      ASSERT_EQ(part.at<std::uint8_t>(y, x), area.contains({x, y}) ? formula(x, y) : 0) << "at (" << x << ", " << y << ")";
+      ASSERT_EQ(part.at<std::uint8_t>(y, x), area.contains({x, y}) ? formula(x, y) : 0)
+          << "at (" << x << ", " << y << ")";
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 // Publishes RGB-D frames to a running handseg_node and checks that every mask, votes image and
 // RoI it publishes equals what the library's HandTracker gives for the same frames: real
 // Kinect frames from ../shared/data/ntu where they are, generated scenes otherwise; malformed
-// messages before them (step 0, short data, K all zeros) are skipped without a mask or a crash. Run by
-// run_node_test.sh, which starts a ROS master and the node.
+// messages before them (step 0, short data, K all zeros) are skipped without a mask or a crash. Run
+// by run_node_test.sh, which starts a ROS master and the node.
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -28,7 +28,8 @@ std::vector<Frame> frames_to_publish(std::string& source) {
   std::vector<Frame> frames;
   const std::filesystem::path ntu = std::filesystem::path(HANDSEG_SHARED_DATA) / "ntu";
   for (const char* name : {"P01_G01_01", "P01_G02_01", "P04_G03_03", "P04_G03_08"}) {
-    const auto color = ntu / (std::string(name) + "_color.jpg"), depth = ntu / (std::string(name) + "_depth.png");
+    const auto color = ntu / (std::string(name) + "_color.jpg"),
+               depth = ntu / (std::string(name) + "_depth.png");
     if (!std::filesystem::exists(color) || !std::filesystem::exists(depth)) continue;
     frames.push_back(read_frame(color, depth, Intrinsics::with_focal_length(529)));
   }
@@ -61,22 +62,24 @@ sensor_msgs::Image message_of(const cv::Mat& mat, const std::string& encoding, s
 
 cv::Mat mat_of(const sensor_msgs::Image& m) {
   EXPECT_EQ(m.encoding, "mono8");
-  return cv::Mat(static_cast<int>(m.height), static_cast<int>(m.width), CV_8U, const_cast<std::uint8_t*>(m.data.data()),
-                 m.step).clone();
+  return cv::Mat(static_cast<int>(m.height), static_cast<int>(m.width), CV_8U,
+                 const_cast<std::uint8_t*>(m.data.data()), m.step)
+      .clone();
 }
 
 TEST(RosNode, PublishesTheLibrarysMasksVotesAndRois) {
   ros::NodeHandle nh;
   std::map<std::uint32_t, sensor_msgs::Image> masks, votes;
   std::vector<sensor_msgs::RegionOfInterest> rois;
-  auto mask_sub = nh.subscribe<sensor_msgs::Image>("/handseg/mask", 10, [&](const sensor_msgs::ImageConstPtr& m) {
-    masks[m->header.stamp.sec] = *m;
-  });
-  auto votes_sub = nh.subscribe<sensor_msgs::Image>("/handseg/votes", 10, [&](const sensor_msgs::ImageConstPtr& m) {
-    votes[m->header.stamp.sec] = *m;
-  });
+  auto mask_sub = nh.subscribe<sensor_msgs::Image>(
+      "/handseg/mask", 10,
+      [&](const sensor_msgs::ImageConstPtr& m) { masks[m->header.stamp.sec] = *m; });
+  auto votes_sub = nh.subscribe<sensor_msgs::Image>(
+      "/handseg/votes", 10,
+      [&](const sensor_msgs::ImageConstPtr& m) { votes[m->header.stamp.sec] = *m; });
   auto roi_sub = nh.subscribe<sensor_msgs::RegionOfInterest>(
-      "/handseg/roi", 10, [&](const sensor_msgs::RegionOfInterestConstPtr& r) { rois.push_back(*r); });
+      "/handseg/roi", 10,
+      [&](const sensor_msgs::RegionOfInterestConstPtr& r) { rois.push_back(*r); });
   auto color_pub = nh.advertise<sensor_msgs::Image>("/camera/color", 5);
   auto depth_pub = nh.advertise<sensor_msgs::Image>("/camera/depth", 5);
   auto info_pub = nh.advertise<sensor_msgs::CameraInfo>("/camera/camera_info", 5);
@@ -93,20 +96,30 @@ TEST(RosNode, PublishesTheLibrarysMasksVotesAndRois) {
   std::string source;
   const std::vector<Frame> frames = frames_to_publish(source);
   std::printf("publishing %zu frames: %s\n", frames.size(), source.c_str());
-  HandTracker expected(std::make_shared<const Segmenter>(load_default_model(), 0));  // the node's defaults
+  HandTracker expected(
+      std::make_shared<const Segmenter>(load_default_model(), 0));  // the node's defaults
   auto info_of = [](const Frame& f, const sensor_msgs::Image& color) {
     sensor_msgs::CameraInfo info;
     info.header = color.header;
     info.width = color.width;
     info.height = color.height;
-    info.K = {f.intrinsics.fx, 0, (f.cols() - 1) / 2.0, 0, f.intrinsics.fy, (f.rows() - 1) / 2.0, 0, 0, 1};
+    info.K = {f.intrinsics.fx,
+              0,
+              (f.cols() - 1) / 2.0,
+              0,
+              f.intrinsics.fy,
+              (f.rows() - 1) / 2.0,
+              0,
+              0,
+              1};
     return info;
   };
   // Malformed messages first (seq 0..2): each is logged and skipped, none crashes the node or
   // gives a mask; the good frames after them are still segmented.
   {
     const Frame& f = frames[0];
-    sensor_msgs::Image color = message_of(f.color, "bgr8", 0), depth = message_of(f.depth, "16UC1", 0);
+    sensor_msgs::Image color = message_of(f.color, "bgr8", 0),
+                       depth = message_of(f.depth, "16UC1", 0);
     color.step = 0;
     color.data.resize(16);  // step 0 and 16 bytes for a whole image
     color_pub.publish(color);
@@ -129,7 +142,8 @@ TEST(RosNode, PublishesTheLibrarysMasksVotesAndRois) {
     cv::Mat rgb;
     cv::cvtColor(f.color, rgb, cv::COLOR_BGR2RGB);  // as most camera drivers publish it
     const std::uint32_t seq = 10 + i;
-    sensor_msgs::Image color = message_of(rgb, "rgb8", seq), depth = message_of(f.depth, "16UC1", seq);
+    sensor_msgs::Image color = message_of(rgb, "rgb8", seq),
+                       depth = message_of(f.depth, "16UC1", seq);
     if (i == 1) {  // depth rows at an odd step, as some drivers pad them: read as they are
       sensor_msgs::Image padded = depth;
       padded.step = depth.step + 1;

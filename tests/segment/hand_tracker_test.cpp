@@ -1,6 +1,6 @@
 // HandTracker: the whole frame first and every full_every-th frame, else the previous hand's
-// RoI grown by a quarter on each side; the exact mask alone (early exit) equals the votes' mask; the
-// hand's RoI is that of the mask's largest region.
+// RoI grown by a quarter on each side; the exact mask alone (early exit) equals the votes' mask;
+// the hand's RoI is that of the mask's largest region.
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -44,28 +44,32 @@ TEST(HandTracker, SegmentsThePreviousHandsGrownRoiAndTheWholeFrameEveryNth) {
     } else {
       ASSERT_TRUE(t.area) << "frame " << i;
       const cv::Rect r = previous->rect;
-      EXPECT_EQ(*t.area, cv::Rect(r.x - r.width / 4, r.y - r.height / 4, r.width + 2 * (r.width / 4),
-                                  r.height + 2 * (r.height / 4)) & cv::Rect(0, 0, 160, 120));
-      EXPECT_EQ(cv::countNonZero(t.votes(*t.area) > tracker.threshold()),
-                cv::countNonZero(t.mask)) << "nothing outside the RoI";
+      EXPECT_EQ(*t.area, cv::Rect(r.x - r.width / 4, r.y - r.height / 4,
+                                  r.width + 2 * (r.width / 4), r.height + 2 * (r.height / 4)) &
+                             cv::Rect(0, 0, 160, 120));
+      EXPECT_EQ(cv::countNonZero(t.votes(*t.area) > tracker.threshold()), cv::countNonZero(t.mask))
+          << "nothing outside the RoI";
       ++tracked_in_roi;
     }
     previous = t.confident ? t.hand : std::nullopt;  // a blob too small for a hand is not followed
   }
-  EXPECT_GT(tracked_in_roi, 0) << "a test that can fail: the default model finds the generated hand";
+  EXPECT_GT(tracked_in_roi, 0)
+      << "a test that can fail: the default model finds the generated hand";
 }
 
 TEST(HandTracker, TheExactMaskAloneEqualsTheMaskOfTheVotesAndTheCoarseOneIsClose) {
   HandTrackerOptions with_votes, mask_only, coarse;
   mask_only.votes = coarse.votes = false;
   mask_only.exact = true;
-  HandTracker a(default_segmenter(), with_votes), b(default_segmenter(), mask_only), c(default_segmenter(), coarse);
+  HandTracker a(default_segmenter(), with_votes), b(default_segmenter(), mask_only),
+      c(default_segmenter(), coarse);
   for (const Frame& frame : stream(4)) {
     const TrackedFrame x = a.track(frame), y = b.track(frame), z = c.track(frame);
     EXPECT_TRUE(y.votes.empty());
     ASSERT_FALSE(x.votes.empty());
     EXPECT_EQ(cv::countNonZero(x.mask != y.mask), 0);
-    EXPECT_LE(cv::countNonZero(x.mask != z.mask), static_cast<int>(x.mask.total() / 50)) << "the coarse-to-fine mask";
+    EXPECT_LE(cv::countNonZero(x.mask != z.mask), static_cast<int>(x.mask.total() / 50))
+        << "the coarse-to-fine mask";
     EXPECT_EQ(x.area, y.area);
     ASSERT_EQ(bool(x.hand), bool(y.hand));
     if (x.hand) {
@@ -97,7 +101,8 @@ struct FalseBlobThenHand {
     cv::distanceTransform(skin, inside, cv::DIST_L2, 3);
     cv::Point deepest;
     cv::minMaxLoc(inside, nullptr, nullptr, nullptr, &deepest);
-    const int x = std::clamp(deepest.x - 3, 0, p.cols - 7), y = std::clamp(deepest.y - 3, 0, p.rows - 7);
+    const int x = std::clamp(deepest.x - 3, 0, p.cols - 7),
+              y = std::clamp(deepest.y - 3, 0, p.rows - 7);
     const cv::Rect from(x, y, 7, 7), to(p.cols - 7 - x, y, 7, 7);
     false_blob = s.reference;
     false_blob.color = s.reference.color.clone();
@@ -197,7 +202,8 @@ TEST(HandRoi, IsTheRoiOfTheLargestRegionAlone) {
   EXPECT_EQ(roi->rect, hand->rect);
   EXPECT_EQ(roi->centre, hand->centre);
   EXPECT_DOUBLE_EQ(roi->radius_px, hand->radius_px);
-  EXPECT_NE(both->rect, hand->rect) << "a test that can fail: the false positive would move the RoI";
+  EXPECT_NE(both->rect, hand->rect)
+      << "a test that can fail: the false positive would move the RoI";
 }
 
 TEST(HandRoi, TheAreaIsTheLargestRegionsAtItsDepth) {

@@ -25,7 +25,8 @@ TEST(NoDepthVotes, KeepTheEndsAndTheThresholdsSide) {
           const int mapped = no_depth_votes_on_main_scale(v, tc, tm, trees);
           ASSERT_GE(mapped, previous) << "monotone";
           ASSERT_LE(mapped, trees);
-          ASSERT_EQ(mapped > tm, v > tc) << trees << " trees, thresholds " << tc << " / " << tm << ", votes " << v;
+          ASSERT_EQ(mapped > tm, v > tc)
+              << trees << " trees, thresholds " << tc << " / " << tm << ", votes " << v;
           previous = mapped;
         }
         ASSERT_EQ(no_depth_votes_on_main_scale(0, tc, tm, trees), 0);
@@ -81,7 +82,8 @@ TEST_F(NoDepthForestTest, VotesOnPixelsWithoutDepthAndLeavesTheOthersAsTheyWere)
   color_only.selected = model_->no_depth->selected;
   color_only.forest = model_->no_depth->forest;
   color_only.skin_threshold = model_->no_depth->skin_threshold;
-  const cv::Mat both = Segmenter(*model_, 2).segment(f, {SegmentOutput::votes}), main = Segmenter(main_only, 2).segment(f, {SegmentOutput::votes}),
+  const cv::Mat both = Segmenter(*model_, 2).segment(f, {SegmentOutput::votes}),
+                main = Segmenter(main_only, 2).segment(f, {SegmentOutput::votes}),
                 color = Segmenter(color_only, 2).segment(f, {SegmentOutput::votes});
   const int trees = static_cast<int>(model_->forest.tree_count());
   int voted_without_depth = 0;
@@ -92,8 +94,10 @@ TEST_F(NoDepthForestTest, VotesOnPixelsWithoutDepthAndLeavesTheOthersAsTheyWere)
         ASSERT_EQ(v, main.at<std::uint8_t>(y, x)) << x << "," << y;
       } else {
         ASSERT_EQ(main.at<std::uint8_t>(y, x), 0);
-        ASSERT_EQ(v, no_depth_votes_on_main_scale(color.at<std::uint8_t>(y, x), color_only.skin_threshold,
-                                                  model_->skin_threshold, trees)) << x << "," << y;
+        ASSERT_EQ(
+            v, no_depth_votes_on_main_scale(color.at<std::uint8_t>(y, x), color_only.skin_threshold,
+                                            model_->skin_threshold, trees))
+            << x << "," << y;
         voted_without_depth += v > 0;
       }
     }
@@ -108,8 +112,16 @@ TEST_F(NoDepthForestTest, TheEarlyExitMaskIsTheMaskOfTheVotes) {
   const cv::Rect roi(10, 10, 80, 60);
   const cv::Mat roi_votes = s.segment(f, w, {SegmentOutput::votes, roi});
   for (int t = 0; t < s.trees(); ++t) {
-    ASSERT_EQ(cv::countNonZero(s.segment(f, w, SegmentRequest().with_threshold(t).exactly()) != (votes > t)), 0) << t;
-    ASSERT_EQ(cv::countNonZero(s.segment(f, w, SegmentRequest(SegmentOutput::mask, roi).with_threshold(t).exactly()) != (roi_votes > t)), 0) << t;
+    ASSERT_EQ(cv::countNonZero(s.segment(f, w, SegmentRequest().with_threshold(t).exactly()) !=
+                               (votes > t)),
+              0)
+        << t;
+    ASSERT_EQ(
+        cv::countNonZero(
+            s.segment(f, w, SegmentRequest(SegmentOutput::mask, roi).with_threshold(t).exactly()) !=
+            (roi_votes > t)),
+        0)
+        << t;
   }
 }
 
@@ -119,7 +131,8 @@ TEST_F(NoDepthForestTest, SavesAsVersion5AndLoadsTheSame) {
   const Model loaded = deserialize_model(bytes, "m");
   ASSERT_TRUE(loaded.no_depth);
   EXPECT_EQ(serialize_model(loaded), bytes);
-  EXPECT_NE(describe_model(loaded).find("no-depth forest: 8 trees"), std::string::npos) << describe_model(loaded);
+  EXPECT_NE(describe_model(loaded).find("no-depth forest: 8 trees"), std::string::npos)
+      << describe_model(loaded);
   Model without = *model_;
   without.no_depth.reset();
   EXPECT_EQ(model_file_version(without), 3u) << "models without one keep the older bytes";
@@ -127,14 +140,21 @@ TEST_F(NoDepthForestTest, SavesAsVersion5AndLoadsTheSame) {
 
 TEST_F(NoDepthForestTest, AFileOrModelThatBreaksItsRulesIsRefused) {
   Model reads_depth = *model_;
-  reads_depth.no_depth->selected.back() = reads_depth.selected.back();  // a depth feature (the layout's last)
+  reads_depth.no_depth->selected.back() =
+      reads_depth.selected.back();  // a depth feature (the layout's last)
   ASSERT_TRUE(reads_depth.features.uses_depth(reads_depth.no_depth->selected.back()));
-  EXPECT_NE(testing::error_of([&] { deserialize_model(serialize_model(reads_depth), "m"); }).find("which reads depth"),
+  EXPECT_NE(testing::error_of([&] {
+              deserialize_model(serialize_model(reads_depth), "m");
+            }).find("which reads depth"),
             std::string::npos);
-  EXPECT_NE(testing::error_of([&] { Segmenter s(reads_depth); }).find("not a color or texture feature"), std::string::npos);
+  EXPECT_NE(
+      testing::error_of([&] { Segmenter s(reads_depth); }).find("not a color or texture feature"),
+      std::string::npos);
   Model no_threshold = *model_;
   no_threshold.no_depth->skin_threshold = -1;
-  EXPECT_NE(testing::error_of([&] { deserialize_model(serialize_model(no_threshold), "m"); }).find("both skin thresholds"),
+  EXPECT_NE(testing::error_of([&] {
+              deserialize_model(serialize_model(no_threshold), "m");
+            }).find("both skin thresholds"),
             std::string::npos);
 }
 

@@ -48,16 +48,19 @@ TEST(Segmenter, CoarseToFineMaskDiffersFromTheExactOneOnlyInBlocksItsCornersDeci
     ASSERT_EQ(cv::countNonZero((coarse != 0) & (coarse != 255)), 0) << "255 or 0";
     const cv::Mat differ = coarse != exact;
     EXPECT_LE(cv::countNonZero(differ), coarse.total() / 100) << "at most 1 % of the pixels";
-    EXPECT_NEAR(f1_of(coarse, f.exact_mask), f1_of(exact, f.exact_mask), 0.005) << "F1 within half a point";
+    EXPECT_NEAR(f1_of(coarse, f.exact_mask), f1_of(exact, f.exact_mask), 0.005)
+        << "F1 within half a point";
     // A pixel that differs lies in a block whose four grid corners all said what it says.
     std::vector<cv::Point> where;
     cv::findNonZero(differ, where);
     for (const cv::Point& p : where) {
       const int x0 = p.x / step * step, y0 = p.y / step * step;
-      for (const cv::Point c : {cv::Point(x0, y0), cv::Point(x0 + step, y0), cv::Point(x0, y0 + step),
-                                cv::Point(x0 + step, y0 + step)}) {
-        ASSERT_TRUE(c.x < coarse.cols && c.y < coarse.rows) << "an edge block is walked in full: " << p;
-        EXPECT_EQ(coarse.at<std::uint8_t>(c), coarse.at<std::uint8_t>(p)) << "pixel " << p << ", corner " << c;
+      for (const cv::Point c : {cv::Point(x0, y0), cv::Point(x0 + step, y0),
+                                cv::Point(x0, y0 + step), cv::Point(x0 + step, y0 + step)}) {
+        ASSERT_TRUE(c.x < coarse.cols && c.y < coarse.rows)
+            << "an edge block is walked in full: " << p;
+        EXPECT_EQ(coarse.at<std::uint8_t>(c), coarse.at<std::uint8_t>(p))
+            << "pixel " << p << ", corner " << c;
       }
     }
     // Pixels without depth get no votes from a model that reads depth, on either path.
@@ -96,9 +99,12 @@ TEST(Segmenter, EachOutputOfARequest) {
   Segmenter::Workspace fresh;
   const cv::Mat filtered = s.segment(frame, w, {SegmentOutput::filtered_votes});
   EXPECT_EQ(cv::norm(filtered, s.post_filtered(frame, fresh, votes), cv::NORM_INF), 0.0);
-  EXPECT_GT(cv::norm(filtered, votes, cv::NORM_L1), 0.0) << "a test that can fail: the filter changes votes";
-  EXPECT_THROW(s.segment(frame, w, {SegmentOutput::filtered_mask}), Error) << "the model has no post-filter threshold";
-  const cv::Mat filtered_mask = s.segment(frame, w, SegmentRequest(SegmentOutput::filtered_mask).with_threshold(20));
+  EXPECT_GT(cv::norm(filtered, votes, cv::NORM_L1), 0.0)
+      << "a test that can fail: the filter changes votes";
+  EXPECT_THROW(s.segment(frame, w, {SegmentOutput::filtered_mask}), Error)
+      << "the model has no post-filter threshold";
+  const cv::Mat filtered_mask =
+      s.segment(frame, w, SegmentRequest(SegmentOutput::filtered_mask).with_threshold(20));
   EXPECT_EQ(cv::countNonZero(filtered_mask != (filtered > 20)), 0);
 }
 

@@ -25,20 +25,25 @@ inline Outcome run(const std::string& arguments, const std::string& program = HA
   FILE* pipe = popen(command.c_str(), "r");
   std::string output;
   std::array<char, 4096> buffer;
-  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
+  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe))
+    output.append(buffer.data(), n);
   const int status = pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
 }
 
 /// A small generated data set in folder/data and a model trained on it, folder/m.model.
-inline Outcome generate_and_train(const std::string& folder, int frames, const std::string& train_options) {
+inline Outcome generate_and_train(const std::string& folder, int frames,
+                                  const std::string& train_options) {
   const std::string data = folder + "/data";
-  const Outcome generated = run("generate " + data + " --sessions 2 --frames " + std::to_string(frames) + " --size 96x72 --quiet");
+  const Outcome generated = run("generate " + data + " --sessions 2 --frames " +
+                                std::to_string(frames) + " --size 96x72 --quiet");
   if (generated.status != 0) return generated;
   return run("train " + data + " --model " + folder + "/m.model " + train_options + " --quiet");
 }
 
-inline bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+inline bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 /// A test suite sharing one temporary folder with a small data set (data/) and a model trained
 /// on it (m.model), made once for the suite.

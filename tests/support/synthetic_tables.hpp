@@ -12,8 +12,8 @@ struct Table {
 };
 
 /// `informative` features decide the label through a noisy linear rule; the rest are noise.
-inline Table informative_table(std::size_t rows, std::size_t informative, std::size_t noise, std::uint64_t seed,
-                               double label_noise = 0.05) {
+inline Table informative_table(std::size_t rows, std::size_t informative, std::size_t noise,
+                               std::uint64_t seed, double label_noise = 0.05) {
   Random random(seed);
   Table t{FeatureMatrix(rows, informative + noise), Labels(rows)};
   for (std::size_t r = 0; r < rows; ++r) {
@@ -37,7 +37,8 @@ Table boolean_table(std::size_t rows, std::uint64_t seed, Rule rule) {
   Random random(seed);
   Table t{FeatureMatrix(rows, 2), Labels(rows)};
   for (std::size_t r = 0; r < rows; ++r) {
-    const double a = static_cast<double>(random.below(100)) / 100.0, b = static_cast<double>(random.below(100)) / 100.0;
+    const double a = static_cast<double>(random.below(100)) / 100.0,
+                 b = static_cast<double>(random.below(100)) / 100.0;
     t.x.column(0)[r] = static_cast<float>(a);
     t.x.column(1)[r] = static_cast<float>(b);
     t.y[r] = rule(a > 0.5, b > 0.5) ? 1 : 0;

@@ -10,7 +10,8 @@ namespace handseg::testing {
 class TemporaryFolder {
  public:
   explicit TemporaryFolder(const std::string& name) {
-    path_ = std::filesystem::temp_directory_path() / ("handseg_test_" + name + "_" + std::to_string(std::random_device{}()));
+    path_ = std::filesystem::temp_directory_path() /
+            ("handseg_test_" + name + "_" + std::to_string(std::random_device{}()));
     std::filesystem::create_directories(path_);
   }
   ~TemporaryFolder() {

@@ -19,7 +19,8 @@ SceneParameters small(SceneFamily family = SceneFamily::Mixed) {
 }  // namespace
 
 TEST(GeneratedScenes, DeterministicFromTheSeed) {
-  const auto a = generate_session(small(), 2, 5), b = generate_session(small(), 2, 5), c = generate_session(small(), 2, 6);
+  const auto a = generate_session(small(), 2, 5), b = generate_session(small(), 2, 5),
+             c = generate_session(small(), 2, 6);
   EXPECT_EQ(cv::norm(a.frames[1].frame.color, b.frames[1].frame.color, cv::NORM_L1), 0.0);
   EXPECT_EQ(cv::norm(a.frames[1].frame.depth, b.frames[1].frame.depth, cv::NORM_L1), 0.0);
   EXPECT_GT(cv::norm(a.frames[1].frame.color, c.frames[1].frame.color, cv::NORM_L1), 0.0);
@@ -41,9 +42,11 @@ TEST(GeneratedScenes, ExactMasksAndAStructuredLightDepth) {
   int behind = 0, hand = 0;
   for (int y = 0; y < f.exact_mask.rows; ++y)
     for (int x = 0; x < f.exact_mask.cols; ++x)
-      if (f.exact_mask.at<std::uint8_t>(y, x) == 128 && s.reference.depth.at<std::uint16_t>(y, x) > 10) {
+      if (f.exact_mask.at<std::uint8_t>(y, x) == 128 &&
+          s.reference.depth.at<std::uint16_t>(y, x) > 10) {
         ++hand;
-        behind += s.reference.depth.at<std::uint16_t>(y, x) > f.frame.depth.at<std::uint16_t>(y, x) + 10;
+        behind +=
+            s.reference.depth.at<std::uint16_t>(y, x) > f.frame.depth.at<std::uint16_t>(y, x) + 10;
       }
   EXPECT_GT(behind, hand * 9 / 10);
   // Quantisation grows with distance: distinct depth values are farther apart far away.

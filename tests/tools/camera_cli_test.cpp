@@ -36,14 +36,16 @@ std::size_t files_in(const fs::path& folder) {
 }
 
 TEST_F(CameraCli, LiveSegmentsGeneratedScenesAndScoresThem) {
-  const Outcome o = run("live " + model() + " --synthetic --synthetic-frames 4 --width 96 --height 72 --seed 9 --out " +
+  const Outcome o = run("live " + model() +
+                        " --synthetic --synthetic-frames 4 --width 96 --height 72 --seed 9 --out " +
                         path("live-synthetic").string() + " --no-display");
   ASSERT_EQ(o.status, 0) << o.output;
   EXPECT_TRUE(has(o.output, "5 frames in")) << o.output;
   EXPECT_TRUE(has(o.output, "fps")) << o.output;
   EXPECT_TRUE(has(o.output, "F1 against the source's ground truth")) << o.output;
   EXPECT_TRUE(has(o.output, "F1 inside the true hand's RoI")) << o.output;
-  EXPECT_TRUE(has(o.output, "over the 4 frames with a hand")) << o.output;  // the reference frame has none
+  EXPECT_TRUE(has(o.output, "over the 4 frames with a hand"))
+      << o.output;  // the reference frame has none
   EXPECT_EQ(files_in(path("live-synthetic")), 5u);
   EXPECT_TRUE(fs::exists(path("live-synthetic") / "000004_overlay.png"));
 }
@@ -52,8 +54,10 @@ TEST_F(CameraCli, LiveSegmentsGeneratedScenesAndScoresThem) {
 // the overlay images' pixels up to JPEG's loss; no partial file is left.
 TEST_F(CameraCli, LiveWritesAVideoOpenCvReads) {
   const fs::path video = path("live.avi");
-  const Outcome o = run("live " + model() + " --synthetic --synthetic-frames 5 --width 96 --height 72 --seed 3 --out " +
-                        path("live-video").string() + " --video " + video.string() + " --no-display");
+  const Outcome o =
+      run("live " + model() +
+          " --synthetic --synthetic-frames 5 --width 96 --height 72 --seed 3 --out " +
+          path("live-video").string() + " --video " + video.string() + " --no-display");
   ASSERT_EQ(o.status, 0) << o.output;
   ASSERT_TRUE(fs::exists(video));
   EXPECT_FALSE(fs::exists(video.string() + ".part"));
@@ -67,7 +71,9 @@ TEST_F(CameraCli, LiveWritesAVideoOpenCvReads) {
     std::snprintf(name, sizeof name, "%06d_overlay.png", i);
     overlays.push_back(cv::imread((path("live-video") / name).string()));
   }
-  auto difference = [](const cv::Mat& a, const cv::Mat& b) { return cv::norm(a, b, cv::NORM_L1) / static_cast<double>(a.total() * 3); };
+  auto difference = [](const cv::Mat& a, const cv::Mat& b) {
+    return cv::norm(a, b, cv::NORM_L1) / static_cast<double>(a.total() * 3);
+  };
   int frames = 0;
   for (cv::Mat frame; in.read(frame) && frames < 6; ++frames) {
     ASSERT_EQ(frame.size(), overlays[0].size());
@@ -75,7 +81,8 @@ TEST_F(CameraCli, LiveWritesAVideoOpenCvReads) {
     EXPECT_LT(own, 12.0) << "frame " << frames << " (JPEG's loss on a small image with text)";
     for (int j = 0; j < 6; ++j) {  // and it is that frame, not another
       if (j != frames) {
-        EXPECT_LT(own, difference(frame, overlays[static_cast<std::size_t>(j)])) << "frame " << frames << " against " << j;
+        EXPECT_LT(own, difference(frame, overlays[static_cast<std::size_t>(j)]))
+            << "frame " << frames << " against " << j;
       }
     }
   }
@@ -87,8 +94,8 @@ TEST_F(CameraCli, LiveWritesAVideoOpenCvReads) {
 
 TEST_F(CameraCli, LiveReadsASessionFolderAndStopsAfterNFrames) {
   const auto session = open_dataset(path("data")).front().folder;
-  const Outcome o = run("live " + model() + " --folder " + session.string() + " --frames 2 --no-display --out " +
-                        path("live-folder").string());
+  const Outcome o = run("live " + model() + " --folder " + session.string() +
+                        " --frames 2 --no-display --out " + path("live-folder").string());
   ASSERT_EQ(o.status, 0) << o.output;
   EXPECT_TRUE(has(o.output, "2 frames in")) << o.output;
   EXPECT_EQ(files_in(path("live-folder")), 2u);
@@ -109,8 +116,9 @@ TEST_F(CameraCli, LiveAndCaptureRefuseAMissingOrDoubleSource) {
 
 TEST_F(CameraCli, CaptureWritesALabelledSessionFromGeneratedScenes) {
   const auto session = path("captured");
-  const Outcome o = run("capture --synthetic --synthetic-frames 5 --width 96 --height 72 --every 2 --out " +
-                        session.string() + " --quiet");
+  const Outcome o =
+      run("capture --synthetic --synthetic-frames 5 --width 96 --height 72 --every 2 --out " +
+          session.string() + " --quiet");
   ASSERT_EQ(o.status, 0) << o.output;
   EXPECT_TRUE(has(o.output, "captured a reference and 3 frames")) << o.output;
   const Session s = open_session(session);
@@ -121,7 +129,8 @@ TEST_F(CameraCli, CaptureWritesALabelledSessionFromGeneratedScenes) {
   const cv::Mat label = s.read_label(s.frames[0]);
   EXPECT_GT(cv::countNonZero(label == 128), 50);
   // A second capture into the same folder is refused.
-  const Outcome again = run("capture --synthetic --synthetic-frames 1 --width 96 --height 72 --out " + session.string());
+  const Outcome again = run(
+      "capture --synthetic --synthetic-frames 1 --width 96 --height 72 --out " + session.string());
   EXPECT_NE(again.status, 0);
   EXPECT_TRUE(has(again.output, "already holds a session")) << again.output;
 }
@@ -129,7 +138,8 @@ TEST_F(CameraCli, CaptureWritesALabelledSessionFromGeneratedScenes) {
 TEST_F(CameraCli, CaptureTakesAFramePerKeyPress) {
   const auto session = path("keys");
   const std::string command = "printf '\\n\\n\\nq\\n' | " + std::string(HANDSEG_CLI) +
-                              " capture --synthetic --synthetic-frames 6 --width 96 --height 72 --keys --no-label --overwrite --out " +
+                              " capture --synthetic --synthetic-frames 6 --width 96 --height 72 "
+                              "--keys --no-label --overwrite --out " +
                               session.string() + " 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0);
   const Session s = open_session(session);
@@ -137,12 +147,16 @@ TEST_F(CameraCli, CaptureTakesAFramePerKeyPress) {
 }
 
 #ifdef HANDSEG_HAS_OPENNI2
-fs::path kinect_recording() { return fs::path(HANDSEG_SHARED_DATA) / "oni" / "Captured.oni"; }
+fs::path kinect_recording() {
+  return fs::path(HANDSEG_SHARED_DATA) / "oni" / "Captured.oni";
+}
 
 TEST_F(CameraCli, LiveRunsThroughTheKinectRecording) {
-  if (!fs::exists(kinect_recording())) GTEST_SKIP() << "real recording not found at " << kinect_recording() << ": skipped";
-  const Outcome o = run("live " + model() + " --oni " + kinect_recording().string() + " --no-display --out " +
-                        path("live-oni").string() + " --video " + path("live.avi").string());
+  if (!fs::exists(kinect_recording()))
+    GTEST_SKIP() << "real recording not found at " << kinect_recording() << ": skipped";
+  const Outcome o =
+      run("live " + model() + " --oni " + kinect_recording().string() + " --no-display --out " +
+          path("live-oni").string() + " --video " + path("live.avi").string());
   ASSERT_EQ(o.status, 0) << o.output;
   EXPECT_TRUE(has(o.output, "4 frames in")) << o.output;
   EXPECT_TRUE(has(o.output, "treating depth as registered")) << o.output;
@@ -152,15 +166,18 @@ TEST_F(CameraCli, LiveRunsThroughTheKinectRecording) {
 }
 
 TEST_F(CameraCli, CaptureFromTheKinectRecording) {
-  if (!fs::exists(kinect_recording())) GTEST_SKIP() << "real recording not found at " << kinect_recording() << ": skipped";
-  const Outcome o = run("capture --oni " + kinect_recording().string() + " --out " + path("from-oni").string() +
-                        " --record " + path("again.oni").string() + " --quiet");
+  if (!fs::exists(kinect_recording()))
+    GTEST_SKIP() << "real recording not found at " << kinect_recording() << ": skipped";
+  const Outcome o =
+      run("capture --oni " + kinect_recording().string() + " --out " + path("from-oni").string() +
+          " --record " + path("again.oni").string() + " --quiet");
   ASSERT_EQ(o.status, 0) << o.output;
   const Session s = open_session(path("from-oni"));
   EXPECT_EQ(s.frames.size(), 3u);
   EXPECT_EQ(s.read_frame(s.frames[0]).color.size(), cv::Size(640, 480));
   EXPECT_TRUE(fs::exists(path("again.oni")));
-  const Outcome missing = run("live " + model() + " --oni " + path("missing.oni").string() + " --no-display");
+  const Outcome missing =
+      run("live " + model() + " --oni " + path("missing.oni").string() + " --no-display");
   EXPECT_NE(missing.status, 0);
   EXPECT_TRUE(has(missing.output, "does not exist")) << missing.output;
 }

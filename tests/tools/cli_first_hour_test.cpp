@@ -25,25 +25,31 @@ class CliFirstHour : public testing::TrainedModelSuite {
 };
 
 TEST_F(CliFirstHour, AMistypedOptionOrCommandSaysTheClosestNameAndNoUsageText) {
-  const Outcome option = run("segment " + model() + " " + path("data").string() + " --out " + path("o").string() + " --focall 525");
+  const Outcome option = run("segment " + model() + " " + path("data").string() + " --out " +
+                             path("o").string() + " --focall 525");
   EXPECT_EQ(option.status, 2);
-  EXPECT_TRUE(has(option.output, "unknown option --focall (did you mean --focal?)")) << option.output;
-  EXPECT_FALSE(has(option.output, "Usage:")) << "the error is not buried under the help text: " << option.output;
+  EXPECT_TRUE(has(option.output, "unknown option --focall (did you mean --focal?)"))
+      << option.output;
+  EXPECT_FALSE(has(option.output, "Usage:"))
+      << "the error is not buried under the help text: " << option.output;
   const Outcome command = run("segmnt frames/");
   EXPECT_EQ(command.status, 2);
-  EXPECT_TRUE(has(command.output, "unknown command 'segmnt' (did you mean segment?)")) << command.output;
+  EXPECT_TRUE(has(command.output, "unknown command 'segmnt' (did you mean segment?)"))
+      << command.output;
   const Outcome far = run("segment --zzzzzzzz 1");
   EXPECT_FALSE(has(far.output, "did you mean")) << "no guess for a name like none: " << far.output;
 }
 
 TEST_F(CliFirstHour, AMissingInputIsNamedAsMissing) {
-  const Outcome o = run("segment " + model() + " " + path("nope_dir").string() + " --out " + path("o").string());
+  const Outcome o =
+      run("segment " + model() + " " + path("nope_dir").string() + " --out " + path("o").string());
   EXPECT_EQ(o.status, 1);
   EXPECT_TRUE(has(o.output, "nope_dir: no such file or folder")) << o.output;
 }
 
 TEST_F(CliFirstHour, AThresholdTheModelCannotReachIsRefused) {
-  const Outcome o = run("segment " + model() + " " + path("data").string() + " --out " + path("o").string() + " --threshold 99");
+  const Outcome o = run("segment " + model() + " " + path("data").string() + " --out " +
+                        path("o").string() + " --threshold 99");
   EXPECT_EQ(o.status, 2);
   EXPECT_TRUE(has(o.output, "--threshold 99: the model has 6 trees; give 0 to 5")) << o.output;
 }
@@ -53,21 +59,27 @@ TEST_F(CliFirstHour, ASessionWithoutItsCameraFileIsAnErrorOrTakesFocal) {
   const fs::path session = folder.path() / "session";
   fs::create_directories(session);
   fs::copy(path("data/session000/frames"), session / "frames", fs::copy_options::recursive);
-  const Outcome without = run("segment " + model() + " " + session.string() + " --out " + (folder.path() / "a").string());
+  const Outcome without = run("segment " + model() + " " + session.string() + " --out " +
+                              (folder.path() / "a").string());
   EXPECT_EQ(without.status, 1);
-  EXPECT_TRUE(has(without.output, "camera.yml: the session's camera file is missing")) << without.output;
-  const Outcome with = run("segment " + model() + " " + session.string() + " --out " + (folder.path() / "b").string() + " --focal 105");
+  EXPECT_TRUE(has(without.output, "camera.yml: the session's camera file is missing"))
+      << without.output;
+  const Outcome with = run("segment " + model() + " " + session.string() + " --out " +
+                           (folder.path() / "b").string() + " --focal 105");
   EXPECT_EQ(with.status, 0) << with.output;
-  EXPECT_TRUE(has(with.output, "segmented 2 frames")) << "the session's frames, not its reference: " << with.output;
-  const Outcome live = run("live " + model() + " --folder " + session.string() + " --focal 105 --no-display --out " +
-                           (folder.path() / "c").string() + " --quiet");
+  EXPECT_TRUE(has(with.output, "segmented 2 frames"))
+      << "the session's frames, not its reference: " << with.output;
+  const Outcome live =
+      run("live " + model() + " --folder " + session.string() + " --focal 105 --no-display --out " +
+          (folder.path() / "c").string() + " --quiet");
   EXPECT_EQ(live.status, 0) << live.output;
   EXPECT_TRUE(has(live.output, "2 frames in")) << live.output;
 }
 
 TEST_F(CliFirstHour, EvaluateWithPerturbationsWritesARobustnessReport) {
   const fs::path out = path("robust");
-  const Outcome o = run("evaluate " + model() + " " + path("data").string() + " --out " + out.string() + " --perturb dark,shift --quiet");
+  const Outcome o = run("evaluate " + model() + " " + path("data").string() + " --out " +
+                        out.string() + " --perturb dark,shift --quiet");
   ASSERT_EQ(o.status, 0) << o.output;
   EXPECT_TRUE(has(o.output, "| dark |")) << o.output;
   EXPECT_TRUE(fs::exists(out / "robustness.png"));
@@ -82,27 +94,33 @@ TEST_F(CliFirstHour, EvaluateWithPerturbationsWritesARobustnessReport) {
   EXPECT_EQ(dark.rfind("dark,", 0), 0u) << dark;
   EXPECT_EQ(shift.rfind("shift,", 0), 0u) << shift;
   EXPECT_FALSE(std::getline(csv, extra)) << "one row per change";
-  const Outcome unknown = run("evaluate " + model() + " " + path("data").string() + " --out " + out.string() + " --perturb darkk");
+  const Outcome unknown = run("evaluate " + model() + " " + path("data").string() + " --out " +
+                              out.string() + " --perturb darkk");
   EXPECT_EQ(unknown.status, 1);
   EXPECT_TRUE(has(unknown.output, "perturbation 'darkk' is unknown")) << unknown.output;
 }
 
 TEST_F(CliFirstHour, EvaluateTakesAnInstalledModelsName) {
-  const Outcome o = run("evaluate realtime " + path("data").string() + " --out " + path("rt").string() + " --max-images 1 --quiet");
+  const Outcome o = run("evaluate realtime " + path("data").string() + " --out " +
+                        path("rt").string() + " --max-images 1 --quiet");
   EXPECT_EQ(o.status, 0) << o.output;
   EXPECT_TRUE(has(o.output, "1 images of")) << o.output;
 }
 
 TEST_F(CliFirstHour, TrainWithAugmentationSaysSoInTheModel) {
   const fs::path m = path("augmented.model");
-  const Outcome o = run("train " + path("data").string() + " --model " + m.string() +
-                        " --trees 4 --depth 8 --points 100 --augment 1 --augment-changes photometric,mirror --quiet");
+  const Outcome o = run(
+      "train " + path("data").string() + " --model " + m.string() +
+      " --trees 4 --depth 8 --points 100 --augment 1 --augment-changes photometric,mirror --quiet");
   ASSERT_EQ(o.status, 0) << o.output;
   const Outcome inspected = run("inspect " + m.string());
-  EXPECT_TRUE(has(inspected.output, "1 augmented copies per image (seed 1: photometric mirror)")) << inspected.output;
-  const Outcome bad = run("train " + path("data").string() + " --model " + m.string() + " --augment-changes light");
+  EXPECT_TRUE(has(inspected.output, "1 augmented copies per image (seed 1: photometric mirror)"))
+      << inspected.output;
+  const Outcome bad =
+      run("train " + path("data").string() + " --model " + m.string() + " --augment-changes light");
   EXPECT_EQ(bad.status, 2);
-  EXPECT_TRUE(has(bad.output, "'light' is unknown (use photometric, sensor, mirror)")) << bad.output;
+  EXPECT_TRUE(has(bad.output, "'light' is unknown (use photometric, sensor, mirror)"))
+      << bad.output;
 }
 
 }  // namespace

@@ -28,19 +28,29 @@ std::string read(const std::filesystem::path& path) {
 
 const std::vector<std::pair<std::string, const char*>>& commands() {
   static const std::vector<std::pair<std::string, const char*>> list = {
-      {"features", usage::features}, {"forest", usage::forest},     {"live", usage::live},
-      {"capture", usage::capture},   {"inspect", usage::inspect},   {"generate", usage::generate},
-      {"train", usage::train},       {"segment", usage::segment},   {"evaluate", usage::evaluate},
-      {"label", usage::label},       {"experiment", usage::experiment}, {"demo", usage::demo}};
+      {"features", usage::features},
+      {"forest", usage::forest},
+      {"live", usage::live},
+      {"capture", usage::capture},
+      {"inspect", usage::inspect},
+      {"generate", usage::generate},
+      {"train", usage::train},
+      {"segment", usage::segment},
+      {"evaluate", usage::evaluate},
+      {"label", usage::label},
+      {"experiment", usage::experiment},
+      {"demo", usage::demo}};
   return list;
 }
 
 TEST(CliOptions, DeclarationsReadFlagsValuesAndOptionalValues) {
-  const auto d = options_declared_in("Options:\n  --out DIR   x\n  --quiet     y\n  --device[=URI]  z\n"
-                                     "  --a N --b --c yes|no   w\n  --display | --no-display   v\n   --not-an-option\n");
+  const auto d = options_declared_in(
+      "Options:\n  --out DIR   x\n  --quiet     y\n  --device[=URI]  z\n"
+      "  --a N --b --c yes|no   w\n  --display | --no-display   v\n   --not-an-option\n");
   std::vector<std::string> got;
   for (const auto& o : d) got.push_back(o.name + (o.takes_value ? "=" : ""));
-  EXPECT_EQ(got, (std::vector<std::string>{"out=", "quiet", "device", "a=", "b", "c=", "display", "no-display"}));
+  EXPECT_EQ(got, (std::vector<std::string>{"out=", "quiet", "device", "a=", "b", "c=", "display",
+                                           "no-display"}));
 }
 
 TEST(CliOptions, EveryCommandDeclaresEachOptionWithOneKind) {
@@ -50,7 +60,8 @@ TEST(CliOptions, EveryCommandDeclaresEachOptionWithOneKind) {
     EXPECT_FALSE(declared.empty()) << command;
     for (const auto& d : declared) {
       const auto [it, fresh] = kinds.emplace(d.name, d.takes_value);
-      EXPECT_TRUE(fresh || it->second == d.takes_value) << command << " --" << d.name << " is declared as a flag and with a value";
+      EXPECT_TRUE(fresh || it->second == d.takes_value)
+          << command << " --" << d.name << " is declared as a flag and with a value";
     }
   }
 }
@@ -74,11 +85,13 @@ TEST(CliOptions, TheCommandReferenceIsMadeFromTheHelpTexts) {
   const testing::Outcome made = testing::run("help --markdown");
   ASSERT_EQ(made.status, 0) << made.output;
   const std::string file = read(kSource / "docs" / "cli-reference.md");
-  EXPECT_TRUE(file == made.output) << "docs/cli-reference.md is out of date: run scripts/cli-reference.sh";
+  EXPECT_TRUE(file == made.output)
+      << "docs/cli-reference.md is out of date: run scripts/cli-reference.sh";
   for (const auto& [command, usage] : commands()) {
     EXPECT_NE(file.find("## handseg " + command), std::string::npos) << command;
     for (const auto& d : options_declared_in(usage))
-      EXPECT_NE(file.find("--" + d.name), std::string::npos) << "docs/cli-reference.md does not show --" << d.name;
+      EXPECT_NE(file.find("--" + d.name), std::string::npos)
+          << "docs/cli-reference.md does not show --" << d.name;
   }
 }
 

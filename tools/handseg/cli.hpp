@@ -89,7 +89,8 @@ class Arguments {
       for (const auto& k : known) ok |= k == name;
       if (ok) continue;
       const std::optional<std::string> near = closest_name(name, known);
-      throw UsageError("unknown option --" + name + (near ? " (did you mean --" + *near + "?)" : ""));
+      throw UsageError("unknown option --" + name +
+                       (near ? " (did you mean --" + *near + "?)" : ""));
     }
   }
 
@@ -116,7 +117,8 @@ class Terminal {
       if (level == LogLevel::Debug) return;
       std::lock_guard<std::mutex> lock(mutex_);
       end_progress_line();
-      std::fprintf(stderr, "%s%s\n", level == LogLevel::Warning ? "warning: " : "", message.c_str());
+      std::fprintf(stderr, "%s%s\n", level == LogLevel::Warning ? "warning: " : "",
+                   message.c_str());
     };
   }
 
@@ -131,8 +133,10 @@ class Terminal {
       }
       last_done_ = done;
       const double elapsed = std::chrono::duration<double>(now - start_).count();
-      const double eta = done > 0 ? elapsed / static_cast<double>(done) * static_cast<double>(total - done) : 0.0;
-      std::fprintf(stderr, "\r  %s %zu/%zu  elapsed %.0f s  eta %.0f s   ", label.c_str(), done, total, elapsed, eta);
+      const double eta =
+          done > 0 ? elapsed / static_cast<double>(done) * static_cast<double>(total - done) : 0.0;
+      std::fprintf(stderr, "\r  %s %zu/%zu  elapsed %.0f s  eta %.0f s   ", label.c_str(), done,
+                   total, elapsed, eta);
       open_line_ = true;
       if (done == total) end_progress_line();
       std::fflush(stderr);

@@ -26,7 +26,8 @@ inline std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 /// The candidate nearest to `name` when it is near enough to be a typo of it (at most a third
 /// of its characters, and at least 1, changed), or one that `name` begins; else nothing.
-inline std::optional<std::string> closest_name(const std::string& name, const std::vector<std::string>& candidates) {
+inline std::optional<std::string> closest_name(const std::string& name,
+                                               const std::vector<std::string>& candidates) {
   std::optional<std::string> best;
   std::size_t best_distance = std::max<std::size_t>(1, name.size() / 3) + 1;
   for (const std::string& c : candidates) {

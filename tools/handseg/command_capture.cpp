@@ -69,12 +69,15 @@ int run_capture(const std::vector<std::string>& args) {
 
   Terminal terminal(a.has("quiet"));
   const LogCallback log = terminal.log();
-  SessionWriter writer(a.get("out"), a.has("overwrite"));  // a taken folder fails before the camera opens
+  SessionWriter writer(a.get("out"),
+                       a.has("overwrite"));  // a taken folder fails before the camera opens
   std::unique_ptr<Grabber> grabber = open_frame_source(a, log, /*allow_folder=*/false);
   const bool live = grabber->is_live();
   const bool keys = a.has("keys") || (live && !a.has("every"));
   if (keys && !a.has("keys") && !isatty(STDIN_FILENO))
-    throw UsageError("a camera captures on key presses, but standard input is not a terminal: give --every N or --keys");
+    throw UsageError(
+        "a camera captures on key presses, but standard input is not a terminal: give --every N or "
+        "--keys");
   const long long every = a.integer("every", 1);
   if (every < 1) throw UsageError("--every must be at least 1");
 
@@ -94,8 +97,10 @@ int run_capture(const std::vector<std::string>& args) {
 
   // The reference: the scene without the hand, as one or several depth captures.
   if (keys) {
-    log(LogLevel::Info, "Move the hand out of view and press Enter to capture the reference frame.");
-    if (!live && !KeyPresses::wait()) throw Error("capture: input ended before the reference frame");
+    log(LogLevel::Info,
+        "Move the hand out of view and press Enter to capture the reference frame.");
+    if (!live && !KeyPresses::wait())
+      throw Error("capture: input ended before the reference frame");
   }
   KeyPresses presses(keys && live);
   if (keys && live) {
@@ -118,7 +123,8 @@ int run_capture(const std::vector<std::string>& args) {
   log(LogLevel::Info, "reference written to " + (writer.folder() / "reference_color.png").string());
 
   // Training frames.
-  if (keys) log(LogLevel::Info, "Now with the hand: press Enter for each frame, q and Enter to finish.");
+  if (keys)
+    log(LogLevel::Info, "Now with the hand: press Enter for each frame, q and Enter to finish.");
   long long seen = 0;
   while (max_frames < 0 || writer.frames_written() < max_frames) {
     if (keys && !live && !KeyPresses::wait()) break;
@@ -137,10 +143,12 @@ int run_capture(const std::vector<std::string>& args) {
     log(LogLevel::Info, "frame " + id + " written");
   }
 #ifdef HANDSEG_HAS_OPENNI2
-  if (auto* camera = dynamic_cast<OpenNI2Grabber*>(grabber.get()); camera && a.has("record")) camera->stop_recording();
+  if (auto* camera = dynamic_cast<OpenNI2Grabber*>(grabber.get()); camera && a.has("record"))
+    camera->stop_recording();
 #endif
   grabber.reset();  // release the camera before labelling
-  std::printf("captured a reference and %d frames into %s\n", writer.frames_written(), writer.folder().string().c_str());
+  std::printf("captured a reference and %d frames into %s\n", writer.frames_written(),
+              writer.folder().string().c_str());
   if (writer.frames_written() == 0 || a.has("no-label")) return 0;
   std::vector<std::string> label_args = {writer.folder().string()};
   if (reference_captures > 1) label_args.push_back("--average");

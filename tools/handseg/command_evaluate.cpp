@@ -11,7 +11,8 @@
 namespace handseg::cli {
 
 const char* kScoreTableHeader =
-    "| evaluation | chosen threshold | chosen F1 | optimal F1 | optimal threshold | pooled F1 | precision | recall |\n"
+    "| evaluation | chosen threshold | chosen F1 | optimal F1 | optimal threshold | pooled F1 | "
+    "precision | recall |\n"
     "|---|---|---|---|---|---|---|---|\n";
 
 int run_evaluate(const std::vector<std::string>& args) {
@@ -19,18 +20,24 @@ int run_evaluate(const std::vector<std::string>& args) {
   if (a.positional().size() != 2) throw UsageError("give a model and a data set");
   if (!a.has("out")) throw UsageError("give --out FOLDER for the tables and plots");
   std::vector<std::string> model_argument{a.positional()[0]};
-  const std::string model_path = take_model_path(model_argument);  // a file, or an installed model's name
-  if (!model_argument.empty()) throw UsageError("'" + model_argument[0] + "' is not a model file or an installed model's name");
+  const std::string model_path =
+      take_model_path(model_argument);  // a file, or an installed model's name
+  if (!model_argument.empty())
+    throw UsageError("'" + model_argument[0] +
+                     "' is not a model file or an installed model's name");
   const std::vector<Perturbation> perturbations =
       a.has("perturb") ? perturbations_named(a.get("perturb")) : std::vector<Perturbation>{};
   const Model model = load_model(model_path);
-  if (model.features.kind != FeatureSpace::Kind::Hand) throw Error(a.positional()[0] + ": a tabular model cannot segment frames");
+  if (model.features.kind != FeatureSpace::Kind::Hand)
+    throw Error(a.positional()[0] + ": a tabular model cannot segment frames");
   const auto sessions = open_dataset(a.positional()[1]);
   EvaluationOptions options;
   options.roi = a.has("roi");
   options.post_filter = a.has("post-filter");
   if (options.post_filter && model.filtered_skin_threshold < 0)
-    std::fprintf(stderr, "note: the model has no post-filter threshold; its chosen F1 is at the optimal one\n");
+    std::fprintf(
+        stderr,
+        "note: the model has no post-filter threshold; its chosen F1 is at the optimal one\n");
   options.ground_truth = a.get("ground-truth", "mask");
   options.max_images = static_cast<std::size_t>(a.integer("max-images", 0));
   const std::filesystem::path out = a.get("out");
@@ -41,10 +48,14 @@ int run_evaluate(const std::vector<std::string>& args) {
   const std::string where = options.roi ? "RoI" : "entire image";
   std::string table = kScoreTableHeader;
   table += write_sweep(e.plain, model.skin_threshold, out, "", "votes, " + where);
-  if (options.post_filter) table += write_sweep(e.filtered, model.filtered_skin_threshold, out, "filtered_", "post-filtered, " + where);
+  if (options.post_filter)
+    table += write_sweep(e.filtered, model.filtered_skin_threshold, out, "filtered_",
+                         "post-filtered, " + where);
   write_importance_plot(model, out, "", "scaled importance (Fig. 4.2)");
-  std::printf("%zu images of %zu sessions\n\n%s\n", e.plain.images.size(), sessions.size(), table.c_str());
-  std::printf("wrote thresholds.csv, images.csv, f1.png%s%s to %s\n", options.post_filter ? ", filtered_*" : "",
+  std::printf("%zu images of %zu sessions\n\n%s\n", e.plain.images.size(), sessions.size(),
+              table.c_str());
+  std::printf("wrote thresholds.csv, images.csv, f1.png%s%s to %s\n",
+              options.post_filter ? ", filtered_*" : "",
               model.importance.empty() ? "" : ", importance.png", out.string().c_str());
   if (perturbations.empty()) return 0;
 

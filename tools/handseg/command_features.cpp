@@ -37,7 +37,9 @@ std::vector<Pixel> parse_pixels(const std::string& text, const std::string& sour
 }
 
 // Feature names hold commas ("rgb[-1,0].r"): quote them as RFC 4180 says.
-std::string csv_quoted(const std::string& s) { return "\"" + s + "\""; }
+std::string csv_quoted(const std::string& s) {
+  return "\"" + s + "\"";
+}
 
 std::string format_value(float v) {
   if (std::isnan(v)) return "nan";
@@ -50,8 +52,10 @@ std::string format_value(float v) {
 FeatureSpace feature_space(const Arguments& a) {
   if (a.has("model")) return load_model(a.get("model")).features;
   DepthDifference::Parameters depth;
-  depth.seed = static_cast<std::uint64_t>(a.integer("depth-seed", static_cast<long long>(depth.seed)));
-  if (a.has("depth-distribution")) depth.distribution = offset_distribution_from_string(a.get("depth-distribution"));
+  depth.seed =
+      static_cast<std::uint64_t>(a.integer("depth-seed", static_cast<long long>(depth.seed)));
+  if (a.has("depth-distribution"))
+    depth.distribution = offset_distribution_from_string(a.get("depth-distribution"));
   return FeatureSpace::hand(make_hand_features({}, DepthDifference(depth)));
 }
 
@@ -63,13 +67,14 @@ std::string list_features(const HandFeatures& set) {
     const FeatureDescriptor d = set.descriptor(i);
     out << i << "," << csv_quoted(set.name(i)) << "," << set.group_name(i) << ",";
     if (d.kind == FeatureDescriptor::Kind::DepthDifference) {
-      out << "u=(" << format_value(d.u[0]) << " " << format_value(d.u[1]) << ") v=(" << format_value(d.v[0]) << " "
-          << format_value(d.v[1]) << ") px*m";
+      out << "u=(" << format_value(d.u[0]) << " " << format_value(d.u[1]) << ") v=("
+          << format_value(d.v[0]) << " " << format_value(d.v[1]) << ") px*m";
     } else if (set.group_name(i) == "gabor") {
       const std::size_t local = i - 81;
       const auto k = gabor.kernel(GaborBank::scale_of(local), GaborBank::orientation_of(local));
-      out << "sigma=" << k.sigma << " lambda=" << k.lambda << " theta=" << k.theta << " gamma="
-          << gabor.parameters().gamma << " size=" << 2 * gabor.parameters().half_size + 1;
+      out << "sigma=" << k.sigma << " lambda=" << k.lambda << " theta=" << k.theta
+          << " gamma=" << gabor.parameters().gamma
+          << " size=" << 2 * gabor.parameters().half_size + 1;
     } else {
       out << "dy=" << int(d.dy) << " dx=" << int(d.dx);
     }
@@ -116,10 +121,12 @@ int run_features(const std::vector<std::string>& args) {
   PreparedFrame prepared;
   set.prepare(frame, set.planes_needed(chosen), prepared, 0, a.positional()[0]);
   // Depth probes at the frame's focal length when given (docs/features.md), else as stored.
-  const auto descriptors = a.has("focal") ? depth_probes_for_camera(set.descriptors(chosen),
-                                                                    Intrinsics::with_focal_length(a.number("focal", 0.0)),
-                                                                    space.reference_focal_px, a.positional()[0])
-                                          : set.descriptors(chosen);
+  const auto descriptors =
+      a.has("focal")
+          ? depth_probes_for_camera(set.descriptors(chosen),
+                                    Intrinsics::with_focal_length(a.number("focal", 0.0)),
+                                    space.reference_focal_px, a.positional()[0])
+          : set.descriptors(chosen);
   std::vector<float> values(descriptors.size() * pixels.size());
   HandFeatures::extract(prepared, descriptors, pixels, values.data(), pixels.size());
   std::ostringstream out;
@@ -128,7 +135,8 @@ int run_features(const std::vector<std::string>& args) {
   out << "\n";
   for (std::size_t p = 0; p < pixels.size(); ++p) {
     out << pixels[p].x << "," << pixels[p].y;
-    for (std::size_t j = 0; j < descriptors.size(); ++j) out << "," << format_value(values[j * pixels.size() + p]);
+    for (std::size_t j = 0; j < descriptors.size(); ++j)
+      out << "," << format_value(values[j * pixels.size() + p]);
     out << "\n";
   }
   emit(a, out.str());

@@ -12,13 +12,16 @@
 namespace handseg::cli {
 namespace {
 
-bool is_npy(const std::string& path) { return path.size() > 4 && path.substr(path.size() - 4) == ".npy"; }
+bool is_npy(const std::string& path) {
+  return path.size() > 4 && path.substr(path.size() - 4) == ".npy";
+}
 
 ForestParameters forest_parameters(const Arguments& a) {
   ForestParameters p;
   p.trees = static_cast<int>(a.integer("trees", p.trees));
   p.max_depth = static_cast<int>(a.integer("depth", p.max_depth));
-  p.min_samples_split = static_cast<std::size_t>(a.integer("min-split", static_cast<long long>(p.min_samples_split)));
+  p.min_samples_split =
+      static_cast<std::size_t>(a.integer("min-split", static_cast<long long>(p.min_samples_split)));
   p.features_per_node = static_cast<int>(a.integer("mtry", 0));
   p.sample_fraction = a.number("fraction", p.sample_fraction);
   p.with_replacement = a.has("replacement");
@@ -28,7 +31,8 @@ ForestParameters forest_parameters(const Arguments& a) {
 }
 
 int train(const Arguments& a) {
-  if (a.positional().size() != 2) throw UsageError("give the training data: handseg forest train DATA");
+  if (a.positional().size() != 2)
+    throw UsageError("give the training data: handseg forest train DATA");
   if (!a.has("labels")) throw UsageError("give --labels COLUMN (CSV) or --labels LABELS.npy");
   if (!a.has("model")) throw UsageError("give --model FILE to write the model to");
   const std::string data = a.positional()[1];
@@ -53,17 +57,23 @@ int train(const Arguments& a) {
   }
   const std::size_t points = result.points;
   const double seconds = result.seconds;
-  const Model model = tabular_model(std::move(result), std::move(names), p, "handseg forest train " + data);
+  const Model model =
+      tabular_model(std::move(result), std::move(names), p, "handseg forest train " + data);
   save_model(model, a.get("model"));
-  std::fprintf(stderr, "trained %zu trees (%zu nodes) on %zu points in %.1f s; out-of-bag accuracy %.2f %%\nwrote %s\n",
+  std::fprintf(stderr,
+               "trained %zu trees (%zu nodes) on %zu points in %.1f s; out-of-bag accuracy %.2f "
+               "%%\nwrote %s\n",
                model.forest.tree_count(), model.forest.node_count(), points, seconds,
                100.0 * model.training.oob_accuracy, a.get("model").c_str());
   return 0;
 }
 
 int predict(const Arguments& a) {
-  if (a.positional().size() != 3) throw UsageError("give a model and the data: handseg forest predict MODEL DATA");
-  if (!a.has("out")) throw UsageError("give --out VOTES.csv or --out VOTES.npy (or PROBABILITIES with --probabilities)");
+  if (a.positional().size() != 3)
+    throw UsageError("give a model and the data: handseg forest predict MODEL DATA");
+  if (!a.has("out"))
+    throw UsageError(
+        "give --out VOTES.csv or --out VOTES.npy (or PROBABILITIES with --probabilities)");
   const Model model = load_model(a.positional()[1]);
   if (model.features.kind != FeatureSpace::Kind::Tabular)
     throw Error(a.positional()[1] + ": this model segments RGB-D frames; use 'handseg segment'");
@@ -78,16 +88,22 @@ int predict(const Arguments& a) {
                   std::to_string(model.forest.feature_count()));
     if (soft) {
       std::vector<float> probabilities(info.rows, 0.f);
-      for_npy_chunks(data, 1 << 16, [&](std::size_t first, std::size_t count, const float* rows) {
-        model.forest.probabilities_of_rows(rows, count, probabilities.data() + first, threads);
-      }, threads);
+      for_npy_chunks(
+          data, 1 << 16,
+          [&](std::size_t first, std::size_t count, const float* rows) {
+            model.forest.probabilities_of_rows(rows, count, probabilities.data() + first, threads);
+          },
+          threads);
       write_probabilities(a.get("out"), probabilities);
       return 0;
     }
     std::vector<std::uint8_t> votes(info.rows, 0);
-    for_npy_chunks(data, 1 << 16, [&](std::size_t first, std::size_t count, const float* rows) {
-      model.forest.votes_of_rows(rows, count, votes.data() + first, threads);
-    }, threads);
+    for_npy_chunks(
+        data, 1 << 16,
+        [&](std::size_t first, std::size_t count, const float* rows) {
+          model.forest.votes_of_rows(rows, count, votes.data() + first, threads);
+        },
+        threads);
     write_votes(a.get("out"), votes);
     return 0;
   } else {
@@ -99,7 +115,8 @@ int predict(const Arguments& a) {
       std::size_t found = table.names.size();
       for (std::size_t c = 0; c < table.names.size(); ++c)
         if (table.names[c] == wanted) found = c;
-      if (found == table.names.size()) throw Error(data + ": the model needs a column named '" + wanted + "'");
+      if (found == table.names.size())
+        throw Error(data + ": the model needs a column named '" + wanted + "'");
       std::copy(table.values.column(found), table.values.column(found) + x.rows, x.column(j));
     }
   }
@@ -117,7 +134,8 @@ int predict(const Arguments& a) {
 int importance(const Arguments& a) {
   if (a.positional().size() != 2) throw UsageError("give a model: handseg forest importance MODEL");
   const Model model = load_model(a.positional()[1]);
-  if (model.importance.empty()) throw Error(a.positional()[1] + ": the model has no importance (train with --importance)");
+  if (model.importance.empty())
+    throw Error(a.positional()[1] + ": the model has no importance (train with --importance)");
   std::printf("rank,index,name,importance,scaled_percent,spread\n");
   std::size_t rank = 0;
   for (auto j : model.importance.top(model.importance.normalized.size()))
@@ -134,8 +152,8 @@ int run_forest(const std::vector<std::string>& args) {
   if (a.positional().empty()) throw UsageError("give a subcommand: train, predict or importance");
   const std::string what = a.positional()[0];
   if (what == "train") {
-    a.allow_only({"labels", "model", "trees", "depth", "min-split", "mtry", "fraction", "replacement", "seed",
-                  "threads", "importance", "quiet"});
+    a.allow_only({"labels", "model", "trees", "depth", "min-split", "mtry", "fraction",
+                  "replacement", "seed", "threads", "importance", "quiet"});
     return train(a);
   }
   if (what == "predict") {

@@ -24,17 +24,20 @@ SceneParameters scene_parameters(const Arguments& a) {
     }
   }
   if (a.has("family")) p.family = scene_family_from_string(a.get("family"));
-  if (a.has("focal")) {  // the camera's focal length at the chosen size; the scenes keep it at 640 px of width
+  if (a.has("focal")) {  // the camera's focal length at the chosen size; the scenes keep it at 640
+                         // px of width
     const double f = a.number("focal", 0.0);
-    if (!(f >= 10.0 && f <= 100000.0)) throw UsageError("--focal needs a focal length in pixels, 10 to 100000");
+    if (!(f >= 10.0 && f <= 100000.0))
+      throw UsageError("--focal needs a focal length in pixels, 10 to 100000");
     p.focal_length = f * 640.0 / p.cols;
   }
   p.captures = static_cast<int>(a.integer("captures", 1));
   return p;
 }
 
-void generate_dataset(const std::filesystem::path& out, int sessions, int frames, std::uint64_t seed,
-                      const SceneParameters& p, const std::string& prefix, Terminal& terminal) {
+void generate_dataset(const std::filesystem::path& out, int sessions, int frames,
+                      std::uint64_t seed, const SceneParameters& p, const std::string& prefix,
+                      Terminal& terminal) {
   std::filesystem::create_directories(out);
   std::size_t done = 0;
   std::mutex m;
@@ -57,10 +60,10 @@ int run_generate(const std::vector<std::string>& args) {
   if (sessions < 1 || frames < 1) throw UsageError("--sessions and --frames must be at least 1");
   Terminal terminal(a.has("quiet"));
   const SceneParameters p = scene_parameters(a);
-  generate_dataset(a.positional()[0], sessions, frames, static_cast<std::uint64_t>(a.integer("seed", 1)), p, "session",
-                   terminal);
-  std::fprintf(stderr, "wrote %d sessions of %d frames (%dx%d, %s) to %s\n", sessions, frames, p.cols, p.rows,
-               to_string(p.family), a.positional()[0].c_str());
+  generate_dataset(a.positional()[0], sessions, frames,
+                   static_cast<std::uint64_t>(a.integer("seed", 1)), p, "session", terminal);
+  std::fprintf(stderr, "wrote %d sessions of %d frames (%dx%d, %s) to %s\n", sessions, frames,
+               p.cols, p.rows, to_string(p.family), a.positional()[0].c_str());
   return 0;
 }
 

@@ -12,14 +12,17 @@ namespace handseg::cli {
 
 int run_inspect(const std::vector<std::string>& args) {
   const Arguments a(args, usage::inspect);
-  if (a.positional().size() > 1) throw UsageError("give one model file (or none for the default model)");
+  if (a.positional().size() > 1)
+    throw UsageError("give one model file (or none for the default model)");
   std::vector<std::string> positional = a.positional();
   const bool installed = positional.empty() || !is_model_file(positional[0]);
   const std::filesystem::path path = take_model_path(positional);
   if (!positional.empty())
-    throw UsageError("'" + positional[0] + "' is not a model file, nor an installed model (default, realtime)");
+    throw UsageError("'" + positional[0] +
+                     "' is not a model file, nor an installed model (default, realtime)");
   if (installed) std::printf("%s\n", path.string().c_str());
-  // A model with extractors of a program of its own is described, though this tool cannot make them.
+  // A model with extractors of a program of its own is described, though this tool cannot make
+  // them.
   const Model model = load_model(path, ExtractorCatalog().keep_unknown());
   std::printf("%s", describe_model(model, static_cast<std::size_t>(a.integer("top", 20))).c_str());
   return 0;

@@ -20,7 +20,9 @@ int run_label(const std::vector<std::string>& args) {
   if (a.positional().size() != 1) throw UsageError("give a session or data set folder");
   const bool nearest = a.has("nearest");
   for (const char* o : {"difference", "min-area", "max-distance"})
-    if (nearest && a.has(o)) throw UsageError(std::string("--") + o + " is reference labeling's; --nearest takes --band and --radius");
+    if (nearest && a.has(o))
+      throw UsageError(std::string("--") + o +
+                       " is reference labeling's; --nearest takes --band and --radius");
   for (const char* o : {"band", "radius"})
     if (!nearest && a.has(o)) throw UsageError(std::string("--") + o + " needs --nearest");
   LabelingParameters p;
@@ -49,19 +51,25 @@ int run_label(const std::vector<std::string>& args) {
       const LabelingResult r = nearest ? label_nearest(frame.depth, frame.intrinsics, np)
                                        : label_from_reference(reference.depth, frame.depth, p);
       std::string flags;
-      if (!r.nearest_is_largest) flags += nearest ? " a larger blob is as near as the hand;" : " the nearest blob is not the largest;";
-      if (previous_area > 0 && (r.hand_area_px > 1.6 * previous_area || r.hand_area_px < previous_area / 1.6))
-        flags += " the hand area jumped from " + std::to_string(static_cast<int>(previous_area)) + " to " +
-                 std::to_string(static_cast<int>(r.hand_area_px)) + " px;";
-      if (r.blobs == 0) flags += nearest ? " no valid depth;" : " nothing in front of the reference;";
+      if (!r.nearest_is_largest)
+        flags += nearest ? " a larger blob is as near as the hand;"
+                         : " the nearest blob is not the largest;";
+      if (previous_area > 0 &&
+          (r.hand_area_px > 1.6 * previous_area || r.hand_area_px < previous_area / 1.6))
+        flags += " the hand area jumped from " + std::to_string(static_cast<int>(previous_area)) +
+                 " to " + std::to_string(static_cast<int>(r.hand_area_px)) + " px;";
+      if (r.blobs == 0)
+        flags += nearest ? " no valid depth;" : " nothing in front of the reference;";
       previous_area = r.hand_area_px;
       if (!flags.empty()) {
         ++flagged;
-        terminal.log()(LogLevel::Warning, s.name + "/" + id + ":" + flags + " check " + (review / (id + "_review.png")).string());
+        terminal.log()(LogLevel::Warning, s.name + "/" + id + ":" + flags + " check " +
+                                              (review / (id + "_review.png")).string());
       }
       if (!write_masks && s.has_mask(id)) {  // measure against the existing (e.g. exact) mask
         const cv::Mat truth = s.read_mask(id);
-        if (truth.size() != frame.depth.size()) throw Error(s.mask(id).string() + ": the mask's size differs from the frame's");
+        if (truth.size() != frame.depth.size())
+          throw Error(s.mask(id).string() + ": the mask's size differs from the frame's");
         cv::Mat as_votes = r.mask == mask_value::skin;
         as_votes.setTo(1, as_votes);
         agreement_sum += count_votes(as_votes, truth, 1).f1(0);
@@ -69,9 +77,12 @@ int run_label(const std::vector<std::string>& args) {
       }
       write_image_atomically(write_masks ? s.mask(id) : s.label(id), r.mask);
       if (!a.has("no-review"))
-        write_image_atomically(review / (id + "_review.png"),
-                               grid({captioned(mask_overlay(frame.color, r.mask), s.name + "/" + id + (flags.empty() ? "" : " FLAGGED")),
-                                     captioned(depth_image(frame.depth), "depth")}, 2));
+        write_image_atomically(
+            review / (id + "_review.png"),
+            grid({captioned(mask_overlay(frame.color, r.mask),
+                            s.name + "/" + id + (flags.empty() ? "" : " FLAGGED")),
+                  captioned(depth_image(frame.depth), "depth")},
+                 2));
       ++labelled;
       progress(i + 1, s.frames.size(), s.name);
     }
@@ -79,8 +90,9 @@ int run_label(const std::vector<std::string>& args) {
   std::printf("labelled %zu frames (%s), %zu flagged for review\n", labelled,
               write_masks ? "written as NNNNNN_mask.png" : "written as NNNNNN_label.png", flagged);
   if (compared > 0)
-    std::printf("agreement with the existing masks: mean F1 %.2f %% over %zu frames%s\n", 100 * agreement_sum / compared,
-                compared, average ? " (depth averaged over captures)" : "");
+    std::printf("agreement with the existing masks: mean F1 %.2f %% over %zu frames%s\n",
+                100 * agreement_sum / compared, compared,
+                average ? " (depth averaged over captures)" : "");
   return 0;
 }
 

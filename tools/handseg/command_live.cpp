@@ -44,13 +44,19 @@ int run_live(const std::vector<std::string>& args) {
   const Arguments a(args, usage::live);
   std::vector<std::string> positional = a.positional();
   const std::string model_path = take_model_path(positional);
-  if (!positional.empty()) throw UsageError("'" + positional[0] + "' is not a model file (give one model file, or none for the default model)");
-  const auto [model, threshold, post_filter] = load_segmentation_model(a, model_path, "it cannot segment frames");
+  if (!positional.empty())
+    throw UsageError("'" + positional[0] +
+                     "' is not a model file (give one model file, or none for the default model)");
+  const auto [model, threshold, post_filter] =
+      load_segmentation_model(a, model_path, "it cannot segment frames");
   const bool display = a.has("display") || (!a.has("no-display") && display_available());
   if (a.has("display") && !display_available())
-    throw Error("--display: no display (DISPLAY is not set, or this handseg was built without OpenCV's highgui)");
+    throw Error(
+        "--display: no display (DISPLAY is not set, or this handseg was built without OpenCV's "
+        "highgui)");
   fs::path out = a.get("out");
-  if (out.empty() && !display && !a.has("video")) out = "handseg-live";  // something to look at afterwards
+  if (out.empty() && !display && !a.has("video"))
+    out = "handseg-live";  // something to look at afterwards
   if (!out.empty()) fs::create_directories(out);
   const long long max_frames = a.integer("frames", -1);
   const std::chrono::milliseconds timeout(a.integer("timeout", 5000));
@@ -59,7 +65,8 @@ int run_live(const std::vector<std::string>& args) {
   Terminal terminal(a.has("quiet"));
   const LogCallback log = terminal.log();
   std::unique_ptr<Grabber> grabber = open_frame_source(a, log, /*allow_folder=*/true);
-  const auto segmenter_ptr = std::make_shared<const Segmenter>(model, static_cast<int>(a.integer("threads", 0)));
+  const auto segmenter_ptr =
+      std::make_shared<const Segmenter>(model, static_cast<int>(a.integer("threads", 0)));
   HandTrackerOptions tracking;
   tracking.threshold = threshold;
   tracking.post_filter = post_filter;
@@ -71,7 +78,8 @@ int run_live(const std::vector<std::string>& args) {
   tracking.exact = a.has("exact");
   HandTracker tracker(segmenter_ptr, tracking);
   std::unique_ptr<MjpegAviWriter> video;  // written under a temporary name, renamed when complete
-  log(LogLevel::Info, "segmenting " + grabber->description() + (display ? " (press q or Esc in the window to stop)" : ""));
+  log(LogLevel::Info, "segmenting " + grabber->description() +
+                          (display ? " (press q or Esc in the window to stop)" : ""));
 
   long long frames = 0, roi_frames = 0, depth_missing_frames = 0;
   double segment_seconds = 0, f1_sum = 0, roi_f1_sum = 0;
@@ -84,7 +92,8 @@ int run_live(const std::vector<std::string>& args) {
     if (!g) break;
     const Frame& frame = g->frame;
     const auto t0 = Clock::now();
-    const TrackedFrame tracked = tracker.track(frame, grabber->description() + ", frame " + std::to_string(g->index));
+    const TrackedFrame tracked =
+        tracker.track(frame, grabber->description() + ", frame " + std::to_string(g->index));
     const cv::Mat& mask = tracked.mask;
     const std::optional<cv::Rect>& area = tracked.area;
     segment_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
@@ -94,14 +103,17 @@ int run_live(const std::vector<std::string>& args) {
       if (depth_missing_frames++ % 30 == 0) {
         char note[200];
         std::snprintf(note, sizeof note,
-                      "frame %lld: %.0f %% of the %s has no depth (too close to the camera? sunlight? docs/cameras.md): "
+                      "frame %lld: %.0f %% of the %s has no depth (too close to the camera? "
+                      "sunlight? docs/cameras.md): "
                       "a model that reads depth sees no hand there",
-                      static_cast<long long>(g->index), 100 * (1 - tracked.valid_depth), area ? "RoI" : "frame");
+                      static_cast<long long>(g->index), 100 * (1 - tracked.valid_depth),
+                      area ? "RoI" : "frame");
         log(LogLevel::Warning, note);
       }
     }
     if (!g->mask.empty()) {
-      const cv::Mat skin = mask / 255;  // scored as votes 0/1 of one tree: [votes > threshold] is the mask
+      const cv::Mat skin =
+          mask / 255;  // scored as votes 0/1 of one tree: [votes > threshold] is the mask
       f1_sum += count_votes(skin, g->mask, 1).f1(0);
       ++scored;
       // The thesis's RoI experiment (Tab. 4.2) scores the RoI of the true mask: the hand without
@@ -115,11 +127,13 @@ int run_live(const std::vector<std::string>& args) {
 
     cv::Mat view = tint_overlay(frame.color, mask);
     if (area) cv::rectangle(view, *area, cv::Scalar(0, 200, 255), 2);
-    const double fps_so_far = static_cast<double>(frames) / std::chrono::duration<double>(Clock::now() - start).count();
+    const double fps_so_far =
+        static_cast<double>(frames) / std::chrono::duration<double>(Clock::now() - start).count();
     char caption[128];
-    std::snprintf(caption, sizeof caption, "frame %lld  %.1f fps%s", static_cast<long long>(g->index), fps_so_far,
-                  area ? "  RoI" : "");
-    cv::putText(view, caption, cv::Point(8, 22), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
+    std::snprintf(caption, sizeof caption, "frame %lld  %.1f fps%s",
+                  static_cast<long long>(g->index), fps_so_far, area ? "  RoI" : "");
+    cv::putText(view, caption, cv::Point(8, 22), cv::FONT_HERSHEY_SIMPLEX, 0.6,
+                cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
     if (!out.empty()) {
       char name[64];
       std::snprintf(name, sizeof name, "%06lld_overlay.png", static_cast<long long>(g->index));
@@ -138,10 +152,11 @@ int run_live(const std::vector<std::string>& args) {
 #endif
     const auto now = Clock::now();
     if (now - last_report >= std::chrono::seconds(1)) {
-      const double fps = static_cast<double>(frames - frames_at_report) / std::chrono::duration<double>(now - last_report).count();
+      const double fps = static_cast<double>(frames - frames_at_report) /
+                         std::chrono::duration<double>(now - last_report).count();
       char line[128];
-      std::snprintf(line, sizeof line, "frame %lld: %.1f fps (%.0f ms segmenting per frame)", frames, fps,
-                    1000 * segment_seconds / static_cast<double>(frames));
+      std::snprintf(line, sizeof line, "frame %lld: %.1f fps (%.0f ms segmenting per frame)",
+                    frames, fps, 1000 * segment_seconds / static_cast<double>(frames));
       log(LogLevel::Info, line);
       last_report = now;
       frames_at_report = frames;
@@ -149,18 +164,26 @@ int run_live(const std::vector<std::string>& args) {
   }
   if (video) video->close();
   const double total = std::chrono::duration<double>(Clock::now() - start).count();
-  std::printf("%lld frames in %.1f s: %.2f fps; %.0f ms segmenting per frame; %lld of them in the RoI of the previous frame\n",
-              frames, total, total > 0 ? static_cast<double>(frames) / total : 0.0,
-              frames > 0 ? 1000 * segment_seconds / static_cast<double>(frames) : 0.0, roi_frames);
+  std::printf(
+      "%lld frames in %.1f s: %.2f fps; %.0f ms segmenting per frame; %lld of them in the RoI of "
+      "the previous frame\n",
+      frames, total, total > 0 ? static_cast<double>(frames) / total : 0.0,
+      frames > 0 ? 1000 * segment_seconds / static_cast<double>(frames) : 0.0, roi_frames);
   if (scored > 0)
-    std::printf("F1 against the source's ground truth at threshold %d: %.2f %% over the whole frame (mean over %lld frames)\n",
-                threshold, 100 * f1_sum / static_cast<double>(scored), scored);
+    std::printf(
+        "F1 against the source's ground truth at threshold %d: %.2f %% over the whole frame (mean "
+        "over %lld frames)\n",
+        threshold, 100 * f1_sum / static_cast<double>(scored), scored);
   if (roi_scored > 0)
-    std::printf("F1 inside the true hand's RoI (the thesis's RoI experiment): %.2f %% (mean over the %lld frames with a hand)\n",
-                100 * roi_f1_sum / static_cast<double>(roi_scored), roi_scored);
+    std::printf(
+        "F1 inside the true hand's RoI (the thesis's RoI experiment): %.2f %% (mean over the %lld "
+        "frames with a hand)\n",
+        100 * roi_f1_sum / static_cast<double>(roi_scored), roi_scored);
   if (depth_missing_frames > 0)
-    std::printf("%lld frames had no depth on most of what was segmented (docs/cameras.md: each camera's minimum range)\n",
-                depth_missing_frames);
+    std::printf(
+        "%lld frames had no depth on most of what was segmented (docs/cameras.md: each camera's "
+        "minimum range)\n",
+        depth_missing_frames);
   if (!out.empty()) std::printf("overlays: %s/NNNNNN_overlay.png\n", out.string().c_str());
   if (a.has("video")) std::printf("video: %s\n", a.get("video").c_str());
   if (frames == 0) throw Error(grabber->description() + ": gave no frame");

@@ -24,12 +24,14 @@ struct Input {
 };
 
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 // A data set or session folder, a folder of NAME_color.{png,jpg} + NAME_depth.png pairs, or
 // COLOR DEPTH file pairs.
-std::vector<Input> collect_inputs(const std::vector<std::string>& items, const Intrinsics& intrinsics) {
+std::vector<Input> collect_inputs(const std::vector<std::string>& items,
+                                  const Intrinsics& intrinsics) {
   std::vector<Input> inputs;
   for (std::size_t i = 0; i < items.size(); ++i) {
     const fs::path p = items[i];
@@ -42,24 +44,30 @@ std::vector<Input> collect_inputs(const std::vector<std::string>& items, const I
       }();
       if (is_dataset) {
         for (const auto& s : open_dataset(p))
-          for (const auto& id : s.frames) inputs.push_back({s.name + "_" + id, s.color(id), s.depth(id), s.intrinsics});
+          for (const auto& id : s.frames)
+            inputs.push_back({s.name + "_" + id, s.color(id), s.depth(id), s.intrinsics});
         continue;
       }
       if (fs::is_directory(p / "frames")) {  // a session without its camera file
         if (!intrinsics.has_focal_length())
-          detail::fail((p / "camera.yml").string(), ": the session's camera file is missing; write one "
+          detail::fail((p / "camera.yml").string(),
+                       ": the session's camera file is missing; write one "
                        "(docs/dataset.md) or give the camera's --focal");
         const Session s = open_session(p, intrinsics);
-        for (const auto& id : s.frames) inputs.push_back({s.name + "_" + id, s.color(id), s.depth(id), s.intrinsics});
+        for (const auto& id : s.frames)
+          inputs.push_back({s.name + "_" + id, s.color(id), s.depth(id), s.intrinsics});
         continue;
       }
       std::vector<fs::path> colors;
       for (const auto& e : fs::directory_iterator(p)) {
         const std::string name = e.path().filename().string();
-        if (ends_with(name, "_color.png") || ends_with(name, "_color.jpg")) colors.push_back(e.path());
+        if (ends_with(name, "_color.png") || ends_with(name, "_color.jpg"))
+          colors.push_back(e.path());
       }
       std::sort(colors.begin(), colors.end());
-      if (colors.empty()) detail::fail(p.string(), ": no data set, session or NAME_color.png / .jpg files in this folder");
+      if (colors.empty())
+        detail::fail(p.string(),
+                     ": no data set, session or NAME_color.png / .jpg files in this folder");
       for (const auto& c : colors) {
         const std::string name = c.filename().string();
         const std::string base = name.substr(0, name.size() - std::string("_color.png").size());
@@ -67,7 +75,8 @@ std::vector<Input> collect_inputs(const std::vector<std::string>& items, const I
       }
       continue;
     }
-    if (i + 1 >= items.size()) detail::fail(p.string(), ": a color image needs its depth image after it");
+    if (i + 1 >= items.size())
+      detail::fail(p.string(), ": a color image needs its depth image after it");
     inputs.push_back({p.stem().string(), p, items[i + 1], intrinsics});
     ++i;
   }
@@ -82,16 +91,20 @@ int run_segment(const std::vector<std::string>& args) {
   const std::string model_path = take_model_path(items);
   if (items.empty()) throw UsageError("give at least one input");
   if (!a.has("out")) throw UsageError("give --out FOLDER for the images");
-  const auto [model, threshold, post_filter] = load_segmentation_model(a, model_path, "use 'handseg forest predict'");
+  const auto [model, threshold, post_filter] =
+      load_segmentation_model(a, model_path, "use 'handseg forest predict'");
   // Files and plain folders carry no intrinsics: --focal gives them (sessions have camera.yml).
-  const Intrinsics intrinsics = a.has("focal") ? Intrinsics::with_focal_length(a.number("focal", 0.0)) : Intrinsics{};
+  const Intrinsics intrinsics =
+      a.has("focal") ? Intrinsics::with_focal_length(a.number("focal", 0.0)) : Intrinsics{};
   const auto inputs = collect_inputs(items, intrinsics);
   for (const Input& in : inputs) {  // every input is there before anything is written
     for (const fs::path& f : {in.color, in.depth})
       if (!fs::exists(f)) throw Error(f.string() + ": the file does not exist");
     if (model.uses_depth() && !in.intrinsics.has_focal_length())
-      throw Error(in.color.string() + ": the camera's focal length is unknown, and the model's depth features need it: "
-                  "give --focal F (the color camera's focal length in pixels; a Kinect v1 at 640x480: 525)");
+      throw Error(in.color.string() +
+                  ": the camera's focal length is unknown, and the model's depth features need it: "
+                  "give --focal F (the color camera's focal length in pixels; a Kinect v1 at "
+                  "640x480: 525)");
   }
   const fs::path out = a.get("out");
   fs::create_directories(out);
@@ -112,7 +125,9 @@ int run_segment(const std::vector<std::string>& args) {
     write_image_atomically(out / (in.name + "_overlay.png"), tint_overlay(frame.color, mask));
     progress(i + 1, inputs.size(), "frames");
   }
-  std::fprintf(stderr, "segmented %zu frames at threshold %d votes of %d; wrote NAME_votes.png, NAME_mask.png and NAME_overlay.png to %s\n",
+  std::fprintf(stderr,
+               "segmented %zu frames at threshold %d votes of %d; wrote NAME_votes.png, "
+               "NAME_mask.png and NAME_overlay.png to %s\n",
                inputs.size(), threshold, segmenter.trees(), out.string().c_str());
   return 0;
 }

@@ -14,24 +14,27 @@ std::string training_summary(const Model& model, const ModelTrainingReport& r) {
   std::ostringstream out;
   out.setf(std::ios::fixed);
   out.precision(1);
-  out << "trained on " << r.points << " points (" << r.skin_points << " skin) from " << r.images << " images: "
-      << model.selected.size() << " features, " << model.forest.tree_count() << " trees, " << model.forest.node_count()
-      << " nodes\n";
-  out << "  time: features " << r.extract_seconds << " s, forest " << r.train_seconds << " s, threshold "
-      << r.threshold_seconds << " s";
+  out << "trained on " << r.points << " points (" << r.skin_points << " skin) from " << r.images
+      << " images: " << model.selected.size() << " features, " << model.forest.tree_count()
+      << " trees, " << model.forest.node_count() << " nodes\n";
+  out << "  time: features " << r.extract_seconds << " s, forest " << r.train_seconds
+      << " s, threshold " << r.threshold_seconds << " s";
   if (model.no_depth) out << ", no-depth forest " << r.no_depth_seconds << " s";
   out << "\n";
   if (model.no_depth)
-    out << "  no-depth forest: " << model.no_depth->selected.size() << " color and texture features, "
-        << model.no_depth->forest.node_count() << " nodes, threshold " << model.no_depth->skin_threshold
+    out << "  no-depth forest: " << model.no_depth->selected.size()
+        << " color and texture features, " << model.no_depth->forest.node_count()
+        << " nodes, threshold " << model.no_depth->skin_threshold
         << " votes; it votes on the pixels without valid depth\n";
   out.precision(2);
   out << "  out-of-bag accuracy " << 100 * r.oob_accuracy << " %";
   if (model.skin_threshold >= 0 && r.training_evaluation.plain.images.empty())
     out << "; threshold " << model.skin_threshold << " votes (given)";
   else if (model.skin_threshold >= 0)
-    out << "; chosen threshold " << model.skin_threshold << " votes (mean F1 on the training set " << 100 * r.training_f1 << " %)";
-  if (model.filtered_skin_threshold >= 0) out << "; after the post-filter " << model.filtered_skin_threshold << " votes";
+    out << "; chosen threshold " << model.skin_threshold << " votes (mean F1 on the training set "
+        << 100 * r.training_f1 << " %)";
+  if (model.filtered_skin_threshold >= 0)
+    out << "; after the post-filter " << model.filtered_skin_threshold << " votes";
   out << "\n";
   return out.str();
 }
@@ -43,9 +46,11 @@ int run_train(const std::vector<std::string>& args) {
   Terminal terminal(a.has("quiet"));
   const auto sessions = open_dataset(a.positional()[0]);
   ModelTrainingReport report;
-  const Model model = train_model(sessions, model_training_options(a), terminal.log(), terminal.progress(), &report);
+  const Model model = train_model(sessions, model_training_options(a), terminal.log(),
+                                  terminal.progress(), &report);
   save_model(model, a.get("model"));
-  std::fprintf(stderr, "%swrote %s\n", training_summary(model, report).c_str(), a.get("model").c_str());
+  std::fprintf(stderr, "%swrote %s\n", training_summary(model, report).c_str(),
+               a.get("model").c_str());
   return 0;
 }
 

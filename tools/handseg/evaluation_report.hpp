@@ -21,8 +21,9 @@ EvaluationSummary summarize(const ThresholdSweep& sweep, int chosen_threshold);
 
 /// Writes DIR/PREFIXthresholds.csv, DIR/PREFIXimages.csv and DIR/PREFIXf1.png; returns a
 /// Markdown table of the scores.
-std::string write_sweep(const ThresholdSweep& sweep, int chosen_threshold, const std::filesystem::path& dir,
-                        const std::string& prefix, const std::string& title);
+std::string write_sweep(const ThresholdSweep& sweep, int chosen_threshold,
+                        const std::filesystem::path& dir, const std::string& prefix,
+                        const std::string& title);
 
 /// One line of a robustness report: a perturbation ("none": the frames as they are) and its scores.
 struct RobustnessRow {
@@ -32,11 +33,12 @@ struct RobustnessRow {
 
 /// Writes DIR/robustness.csv and DIR/robustness.png (F1 at the chosen threshold per change, the
 /// unchanged frames first); returns a Markdown table with each change's loss in points.
-std::string write_robustness(const std::vector<RobustnessRow>& rows, const std::filesystem::path& dir);
+std::string write_robustness(const std::vector<RobustnessRow>& rows,
+                             const std::filesystem::path& dir);
 
 /// Writes DIR/PREFIXimportance.png (scaled importance by feature, colored by group); false when
 /// the model has no importance.
-bool write_importance_plot(const Model& model, const std::filesystem::path& dir, const std::string& prefix,
-                           const std::string& title);
+bool write_importance_plot(const Model& model, const std::filesystem::path& dir,
+                           const std::string& prefix, const std::string& title);
 
 }  // namespace handseg::cli

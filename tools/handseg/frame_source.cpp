@@ -28,22 +28,29 @@ std::optional<bool> yes_no(const Arguments& a, const std::string& name) {
 }  // namespace
 #endif
 
-std::unique_ptr<Grabber> open_frame_source(const Arguments& a, const LogCallback& log, bool allow_folder) {
+std::unique_ptr<Grabber> open_frame_source(const Arguments& a, const LogCallback& log,
+                                           bool allow_folder) {
   int given = 0;
-  for (const char* o : {"device", "oni", "freenect", "folder", "synthetic"}) given += a.has(o) ? 1 : 0;
+  for (const char* o : {"device", "oni", "freenect", "folder", "synthetic"})
+    given += a.has(o) ? 1 : 0;
   if (given != 1)
-    throw UsageError(std::string("give exactly one frame source: --device[=URI], --oni FILE, --freenect[=N], ") +
-                     (allow_folder ? "--folder SESSION, " : "") + "or --synthetic");
+    throw UsageError(
+        std::string("give exactly one frame source: --device[=URI], --oni FILE, --freenect[=N], ") +
+        (allow_folder ? "--folder SESSION, " : "") + "or --synthetic");
   if (a.has("folder")) {
-    if (!allow_folder) throw UsageError("--folder is not a capture source; use --oni, --device or --synthetic");
-    if (a.has("focal")) return std::make_unique<FolderGrabber>(a.get("folder"), Intrinsics::with_focal_length(a.number("focal", 0)));
+    if (!allow_folder)
+      throw UsageError("--folder is not a capture source; use --oni, --device or --synthetic");
+    if (a.has("focal"))
+      return std::make_unique<FolderGrabber>(a.get("folder"),
+                                             Intrinsics::with_focal_length(a.number("focal", 0)));
     return std::make_unique<FolderGrabber>(a.get("folder"));
   }
   if (a.has("synthetic")) {
     SceneParameters scene;
     scene.rows = static_cast<int>(a.integer("height", 480));
     scene.cols = static_cast<int>(a.integer("width", 640));
-    return std::make_unique<SyntheticGrabber>(scene, static_cast<int>(a.integer("synthetic-frames", 30)),
+    return std::make_unique<SyntheticGrabber>(scene,
+                                              static_cast<int>(a.integer("synthetic-frames", 30)),
                                               static_cast<std::uint64_t>(a.integer("seed", 1)));
   }
   if (a.has("freenect")) {
@@ -56,8 +63,9 @@ std::unique_ptr<Grabber> open_frame_source(const Arguments& a, const LogCallback
     for (const std::string& note : grabber->notes()) log(LogLevel::Info, note);
     return grabber;
 #else
-    throw Error("this handseg was built without libfreenect, so --freenect is not available; install "
-                "libfreenect-dev and build again (docs/cameras.md)");
+    throw Error(
+        "this handseg was built without libfreenect, so --freenect is not available; install "
+        "libfreenect-dev and build again (docs/cameras.md)");
 #endif
   }
 #ifdef HANDSEG_HAS_OPENNI2
@@ -79,8 +87,9 @@ std::unique_ptr<Grabber> open_frame_source(const Arguments& a, const LogCallback
   return grabber;
 #else
   (void)log;
-  throw Error("this handseg was built without OpenNI2, so --device and --oni are not available; install "
-              "libopenni2-dev and build again (docs/cameras.md)");
+  throw Error(
+      "this handseg was built without OpenNI2, so --device and --oni are not available; install "
+      "libopenni2-dev and build again (docs/cameras.md)");
 #endif
 }
 

@@ -13,6 +13,7 @@ namespace handseg::cli {
 
 /// Opens the source the arguments name (exactly one of them); logs what the source assumed.
 /// `allow_folder` is false for capture, which makes a session folder rather than reading one.
-std::unique_ptr<Grabber> open_frame_source(const Arguments& a, const LogCallback& log, bool allow_folder);
+std::unique_ptr<Grabber> open_frame_source(const Arguments& a, const LogCallback& log,
+                                           bool allow_folder);
 
 }  // namespace handseg::cli

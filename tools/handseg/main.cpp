@@ -31,17 +31,28 @@ namespace handseg::cli {
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> all = {
-      {"demo", "generate scenes, train, evaluate and write a report (the main job)", usage::demo, HANDSEG_IMAGE_COMMAND(run_demo)},
-      {"train", "train a segmentation model on a data set", usage::train, HANDSEG_IMAGE_COMMAND(run_train)},
-      {"segment", "segment frames: votes map, mask and overlay per frame", usage::segment, HANDSEG_IMAGE_COMMAND(run_segment)},
-      {"evaluate", "score a model on a data set for every threshold, with plots", usage::evaluate, HANDSEG_IMAGE_COMMAND(run_evaluate)},
-      {"experiment", "the thesis's experiments on a data set, as a Markdown report", usage::experiment, HANDSEG_IMAGE_COMMAND(run_experiment)},
-      {"live", "segment a camera, recording or folder frame by frame, with fps", usage::live, HANDSEG_IMAGE_COMMAND(run_live)},
-      {"capture", "collect a training session from a camera or recording, then label it", usage::capture, HANDSEG_IMAGE_COMMAND(run_capture)},
-      {"label", "ground truth from a reference frame or the nearest object, with review images", usage::label, HANDSEG_IMAGE_COMMAND(run_label)},
-      {"features", "print the feature values of a frame at given pixels (CSV)", usage::features, HANDSEG_IMAGE_COMMAND(run_features)},
-      {"forest", "train, apply and inspect a forest on tabular data (CSV / .npy)", usage::forest, run_forest},
-      {"generate", "write a data set of generated RGB-D desk scenes with exact masks", usage::generate, HANDSEG_IMAGE_COMMAND(run_generate)},
+      {"demo", "generate scenes, train, evaluate and write a report (the main job)", usage::demo,
+       HANDSEG_IMAGE_COMMAND(run_demo)},
+      {"train", "train a segmentation model on a data set", usage::train,
+       HANDSEG_IMAGE_COMMAND(run_train)},
+      {"segment", "segment frames: votes map, mask and overlay per frame", usage::segment,
+       HANDSEG_IMAGE_COMMAND(run_segment)},
+      {"evaluate", "score a model on a data set for every threshold, with plots", usage::evaluate,
+       HANDSEG_IMAGE_COMMAND(run_evaluate)},
+      {"experiment", "the thesis's experiments on a data set, as a Markdown report",
+       usage::experiment, HANDSEG_IMAGE_COMMAND(run_experiment)},
+      {"live", "segment a camera, recording or folder frame by frame, with fps", usage::live,
+       HANDSEG_IMAGE_COMMAND(run_live)},
+      {"capture", "collect a training session from a camera or recording, then label it",
+       usage::capture, HANDSEG_IMAGE_COMMAND(run_capture)},
+      {"label", "ground truth from a reference frame or the nearest object, with review images",
+       usage::label, HANDSEG_IMAGE_COMMAND(run_label)},
+      {"features", "print the feature values of a frame at given pixels (CSV)", usage::features,
+       HANDSEG_IMAGE_COMMAND(run_features)},
+      {"forest", "train, apply and inspect a forest on tabular data (CSV / .npy)", usage::forest,
+       run_forest},
+      {"generate", "write a data set of generated RGB-D desk scenes with exact masks",
+       usage::generate, HANDSEG_IMAGE_COMMAND(run_generate)},
       {"inspect", "print a readable summary of a model file", usage::inspect, run_inspect},
   };
   return all;
@@ -60,8 +71,10 @@ void print_overview() {
 // docs/cli-reference.md: every command's --help, made from the same texts (the options are
 // declared there once; tests/tools/cli_test.cpp checks that the file is up to date).
 void print_reference() {
-  std::printf("# Command reference\n\nEvery command's `--help`, as the tool prints it; made by `handseg help --markdown`\n"
-              "(`scripts/cli-reference.sh`). docs/cli.md has examples.\n");
+  std::printf(
+      "# Command reference\n\nEvery command's `--help`, as the tool prints it; made by `handseg "
+      "help --markdown`\n"
+      "(`scripts/cli-reference.sh`). docs/cli.md has examples.\n");
   for (const auto& c : handseg::cli::commands())
     std::printf("\n## handseg %s\n\n%s.\n\n```\n%s```\n", c.name, c.summary, c.usage);
 }
@@ -75,8 +88,8 @@ int run_image_tool(const char* command, char** argv) {
   if (error) self = argv[0];
   const std::filesystem::path tool = self.parent_path() / HANDSEG_IMAGE_TOOL;
   ::execv(tool.c_str(), argv);
-  std::fprintf(stderr, "handseg %s: error: this command runs in %s, which cannot be started: %s\n", command,
-               tool.c_str(), std::strerror(errno));
+  std::fprintf(stderr, "handseg %s: error: this command runs in %s, which cannot be started: %s\n",
+               command, tool.c_str(), std::strerror(errno));
   return 1;
 }
 #endif
@@ -117,7 +130,8 @@ int main(int argc, char** argv) {
       return c.run(rest);
     } catch (const UsageError& e) {
       // The error alone, last: the usage text would bury it.
-      std::fprintf(stderr, "handseg %s: %s\nRun 'handseg %s --help' for its options.\n", c.name, e.what(), c.name);
+      std::fprintf(stderr, "handseg %s: %s\nRun 'handseg %s --help' for its options.\n", c.name,
+                   e.what(), c.name);
       return 2;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "handseg %s: error: %s\n", c.name, e.what());
@@ -127,7 +141,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> names;
   for (const auto& c : commands()) names.push_back(c.name);
   const std::optional<std::string> near = closest_name(args[0], names);
-  std::fprintf(stderr, "handseg: unknown command '%s'%s\nRun 'handseg --help' for the commands.\n", args[0].c_str(),
-               near ? (" (did you mean " + *near + "?)").c_str() : "");
+  std::fprintf(stderr, "handseg: unknown command '%s'%s\nRun 'handseg --help' for the commands.\n",
+               args[0].c_str(), near ? (" (did you mean " + *near + "?)").c_str() : "");
   return 2;
 }

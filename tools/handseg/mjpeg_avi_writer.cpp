@@ -8,33 +8,39 @@ namespace handseg::cli {
 namespace {
 
 // Where the header's sizes and counts lie (RIFF AVI with one MJPG stream; little-endian).
-constexpr std::streamoff kRiffSize = 4, kAvihTotalFrames = 48, kStrhLength = 140, kMoviSize = 216, kMoviTag = 220;
+constexpr std::streamoff kRiffSize = 4, kAvihTotalFrames = 48, kStrhLength = 140, kMoviSize = 216,
+                         kMoviTag = 220;
 constexpr std::uint32_t kHeaderBytes = 224;
 
 }  // namespace
 
 MjpegAviWriter::MjpegAviWriter(const std::filesystem::path& path, cv::Size size, int fps)
     : path_(path), temporary_(path.string() + ".part"), size_(size) {
-  if (size.width <= 0 || size.height <= 0 || fps <= 0) detail::fail(path.string(), ": a video needs frames and a frame rate");
+  if (size.width <= 0 || size.height <= 0 || fps <= 0)
+    detail::fail(path.string(), ": a video needs frames and a frame rate");
   out_.open(temporary_, std::ios::binary | std::ios::trunc);
   if (!out_) detail::fail(path.string(), ": cannot write a video here");
-  const auto w = static_cast<std::uint32_t>(size.width), h = static_cast<std::uint32_t>(size.height);
+  const auto w = static_cast<std::uint32_t>(size.width),
+             h = static_cast<std::uint32_t>(size.height);
   auto tag = [this](const char* t) { out_.write(t, 4); };
   tag("RIFF"), put32(0), tag("AVI ");
   tag("LIST"), put32(192), tag("hdrl");
   tag("avih"), put32(56);
-  for (std::uint32_t v : {1000000u / static_cast<std::uint32_t>(fps), 0u, 0u, 0x10u /* has an index */, 0u, 0u, 1u,
-                          w * h * 3, w, h, 0u, 0u, 0u, 0u})
+  for (std::uint32_t v : {1000000u / static_cast<std::uint32_t>(fps), 0u, 0u,
+                          0x10u /* has an index */, 0u, 0u, 1u, w * h * 3, w, h, 0u, 0u, 0u, 0u})
     put32(v);
   tag("LIST"), put32(116), tag("strl");
   tag("strh"), put32(56), tag("vids"), tag("MJPG");
-  for (std::uint32_t v : {0u, 0u, 0u, 1u, static_cast<std::uint32_t>(fps), 0u, 0u, w * h * 3, 0xFFFFFFFFu, 0u}) put32(v);
+  for (std::uint32_t v :
+       {0u, 0u, 0u, 1u, static_cast<std::uint32_t>(fps), 0u, 0u, w * h * 3, 0xFFFFFFFFu, 0u})
+    put32(v);
   put32(0), put32(w | (h << 16));  // rcFrame: 0, 0, w, h as 16-bit values
   tag("strf"), put32(40);
   put32(40), put32(w), put32(h), put32(1u | (24u << 16)), tag("MJPG"), put32(w * h * 3);
   for (int i = 0; i < 4; ++i) put32(0);
   tag("LIST"), put32(0), tag("movi");
-  if (!out_ || out_.tellp() != static_cast<std::streamoff>(kHeaderBytes)) detail::fail(path.string(), ": cannot write a video here");
+  if (!out_ || out_.tellp() != static_cast<std::streamoff>(kHeaderBytes))
+    detail::fail(path.string(), ": cannot write a video here");
 }
 
 MjpegAviWriter::~MjpegAviWriter() {
@@ -45,9 +51,11 @@ MjpegAviWriter::~MjpegAviWriter() {
 }
 
 void MjpegAviWriter::write(const cv::Mat& bgr) {
-  if (bgr.type() != CV_8UC3 || bgr.size() != size_) detail::fail(path_.string(), ": a video frame of another size or type");
+  if (bgr.type() != CV_8UC3 || bgr.size() != size_)
+    detail::fail(path_.string(), ": a video frame of another size or type");
   std::vector<std::uint8_t> jpeg;
-  if (!cv::imencode(".jpg", bgr, jpeg, {cv::IMWRITE_JPEG_QUALITY, 90})) detail::fail(path_.string(), ": JPEG encoding failed");
+  if (!cv::imencode(".jpg", bgr, jpeg, {cv::IMWRITE_JPEG_QUALITY, 90}))
+    detail::fail(path_.string(), ": JPEG encoding failed");
   offsets_.push_back(static_cast<std::uint32_t>(out_.tellp() - kMoviTag));
   sizes_.push_back(static_cast<std::uint32_t>(jpeg.size()));
   out_.write("00dc", 4);
@@ -81,8 +89,8 @@ void MjpegAviWriter::close() {
 }
 
 void MjpegAviWriter::put32(std::uint32_t v) {
-  const char bytes[4] = {static_cast<char>(v & 0xFF), static_cast<char>((v >> 8) & 0xFF), static_cast<char>((v >> 16) & 0xFF),
-                         static_cast<char>(v >> 24)};
+  const char bytes[4] = {static_cast<char>(v & 0xFF), static_cast<char>((v >> 8) & 0xFF),
+                         static_cast<char>((v >> 16) & 0xFF), static_cast<char>(v >> 24)};
   out_.write(bytes, 4);
 }
 

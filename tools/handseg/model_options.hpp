@@ -22,7 +22,8 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
   o.post_filter = a.has("post-filter");
   o.forest.trees = static_cast<int>(a.integer("trees", o.forest.trees));
   o.forest.max_depth = static_cast<int>(a.integer("depth", o.forest.max_depth));
-  o.forest.min_samples_split = static_cast<std::size_t>(a.integer("min-split", static_cast<long long>(o.forest.min_samples_split)));
+  o.forest.min_samples_split = static_cast<std::size_t>(
+      a.integer("min-split", static_cast<long long>(o.forest.min_samples_split)));
   o.forest.features_per_node = static_cast<int>(a.integer("mtry", 0));
   o.forest.sample_fraction = a.number("fraction", o.forest.sample_fraction);
   o.forest.with_replacement = a.has("replacement");
@@ -35,11 +36,14 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
   o.threshold_images = static_cast<std::size_t>(a.integer("threshold-images", 0));
   o.skin_threshold = static_cast<int>(a.integer("threshold", -1));
   o.reference_focal_px = a.number("reference-focal", o.reference_focal_px);
-  o.depth.seed = static_cast<std::uint64_t>(a.integer("depth-seed", static_cast<long long>(o.depth.seed)));
-  if (a.has("depth-distribution")) o.depth.distribution = offset_distribution_from_string(a.get("depth-distribution"));
+  o.depth.seed =
+      static_cast<std::uint64_t>(a.integer("depth-seed", static_cast<long long>(o.depth.seed)));
+  if (a.has("depth-distribution"))
+    o.depth.distribution = offset_distribution_from_string(a.get("depth-distribution"));
   o.no_depth_forest = a.has("no-depth-forest");
   const long long copies = a.integer("augment", 0);
-  if (copies < 0 || copies > 64) throw UsageError("--augment " + std::to_string(copies) + ": give 0 to 64 copies per image");
+  if (copies < 0 || copies > 64)
+    throw UsageError("--augment " + std::to_string(copies) + ": give 0 to 64 copies per image");
   o.augment.copies = static_cast<std::size_t>(copies);
   o.augment.seed = static_cast<std::uint64_t>(a.integer("augment-seed", 1));
   if (a.has("augment-changes")) {
@@ -48,10 +52,15 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
     std::stringstream in(list);
     std::string kind;
     while (std::getline(in, kind, ',')) {
-      if (kind == "photometric") o.augment.photometric = true;
-      else if (kind == "sensor") o.augment.sensor = true;
-      else if (kind == "mirror") o.augment.mirror = true;
-      else throw UsageError("--augment-changes: '" + kind + "' is unknown (use photometric, sensor, mirror)");
+      if (kind == "photometric")
+        o.augment.photometric = true;
+      else if (kind == "sensor")
+        o.augment.sensor = true;
+      else if (kind == "mirror")
+        o.augment.mirror = true;
+      else
+        throw UsageError("--augment-changes: '" + kind +
+                         "' is unknown (use photometric, sensor, mirror)");
     }
   }
   return o;

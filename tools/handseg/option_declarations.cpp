@@ -29,7 +29,8 @@ std::vector<OptionDeclaration> options_declared_in(const std::string& usage) {
         w = w.substr(0, equals);
         d.takes_value = true;
       } else {
-        d.takes_value = i + 1 < words.size() && words[i + 1].rfind("--", 0) != 0 && words[i + 1] != "|";
+        d.takes_value =
+            i + 1 < words.size() && words[i + 1].rfind("--", 0) != 0 && words[i + 1] != "|";
       }
       d.name = w;
       out.push_back(d);

@@ -22,7 +22,9 @@ struct SegmentationModel {
 /// number. Commands whose model is optional tell it from their inputs (images, folders) so.
 inline bool is_model_file(const std::string& path) {
   const std::string suffix = ".model";
-  if (path.size() > suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0) return true;
+  if (path.size() > suffix.size() &&
+      path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0)
+    return true;
   std::ifstream in(path, std::ios::binary);
   char magic[sizeof(kModelMagic)] = {};
   return in.read(magic, sizeof magic) && std::memcmp(magic, kModelMagic, sizeof magic) == 0;
@@ -45,7 +47,8 @@ inline std::string take_model_path(std::vector<std::string>& positional) {
 
 /// Loads a hand model; the threshold is --threshold, else the model's chosen one (the
 /// post-filter's with --post-filter). `tabular_hint` says what to use for a tabular model.
-inline SegmentationModel load_segmentation_model(const Arguments& a, const std::string& path, const std::string& tabular_hint) {
+inline SegmentationModel load_segmentation_model(const Arguments& a, const std::string& path,
+                                                 const std::string& tabular_hint) {
   SegmentationModel s;
   s.model = load_model(path);
   if (s.model.features.kind != FeatureSpace::Kind::Hand)
@@ -54,12 +57,13 @@ inline SegmentationModel load_segmentation_model(const Arguments& a, const std::
   s.threshold = static_cast<int>(a.integer("threshold", -1));
   const int trees = static_cast<int>(s.model.forest.tree_count());
   if (a.has("threshold") && (s.threshold < 0 || s.threshold >= trees))
-    throw UsageError("--threshold " + a.get("threshold") + ": the model has " + std::to_string(trees) +
-                     " trees; give 0 to " + std::to_string(trees - 1) + " (votes > T is hand)");
+    throw UsageError("--threshold " + a.get("threshold") + ": the model has " +
+                     std::to_string(trees) + " trees; give 0 to " + std::to_string(trees - 1) +
+                     " (votes > T is hand)");
   s.threshold = resolve_threshold(s.model, s.threshold, s.post_filter);
   if (s.threshold < 0)
-    throw Error(path + ": the model has no chosen threshold" + (s.post_filter ? " for the post-filter" : "") +
-                "; give --threshold");
+    throw Error(path + ": the model has no chosen threshold" +
+                (s.post_filter ? " for the post-filter" : "") + "; give --threshold");
   return s;
 }
 

@@ -25,8 +25,8 @@ Table read_csv(const std::string& path, const std::string& label_column);
 struct NpyInfo {
   std::size_t rows = 0;
   std::size_t cols = 0;
-  char type = 'f';        // 'f' float, 'i' signed, 'u' unsigned
-  std::size_t item = 4;   // bytes per value
+  char type = 'f';       // 'f' float, 'i' signed, 'u' unsigned
+  std::size_t item = 4;  // bytes per value
   bool fortran = false;
   std::size_t data_offset = 0;
 };
@@ -39,11 +39,12 @@ FeatureMatrix read_npy(const std::string& path);
 /// floats, every value checked finite on `threads` threads (the error names the row) unless
 /// `check_values` is false.
 void for_npy_chunks(const std::string& path, std::size_t chunk_rows,
-                    const std::function<void(std::size_t, std::size_t, const float*)>& each, int threads = 0,
-                    bool check_values = true);
+                    const std::function<void(std::size_t, std::size_t, const float*)>& each,
+                    int threads = 0, bool check_values = true);
 
 /// Bins a .npy matrix chunk by chunk, without holding its floats: edges from a subsample of rows.
-BinnedMatrix read_npy_binned(const std::string& path, const BinningParameters& binning, int threads);
+BinnedMatrix read_npy_binned(const std::string& path, const BinningParameters& binning,
+                             int threads);
 
 /// Labels (0/1) from a 1-D .npy or a one-column CSV.
 Labels read_labels(const std::string& path, std::size_t expected);

@@ -2,34 +2,35 @@
 // The --help texts of the tool.
 
 // The forest and feature options shared by train, demo and experiment.
-#define HANDSEG_MODEL_OPTIONS \
-  "\n" \
-  "Model options:\n" \
-  "  --features F          depth | color | both (default) | subset:N | index or name list\n" \
-  "  --subset N            train on the chosen features, keep the N most important, retrain\n" \
-  "  --roi                 draw the training points inside each image's RoI (§3.4)\n" \
-  "  --post-filter         also choose a threshold for the post-filtered votes (§4.4)\n" \
-  "  --points N            training points per class and image (default 1000)\n" \
-  "  --ground-truth G      mask (NNNNNN_mask.png, default) | label (NNNNNN_label.png)\n" \
-  "  --threshold-images N  images scored to choose the threshold (default: all)\n" \
+#define HANDSEG_MODEL_OPTIONS                                                                     \
+  "\n"                                                                                            \
+  "Model options:\n"                                                                              \
+  "  --features F          depth | color | both (default) | subset:N | index or name list\n"      \
+  "  --subset N            train on the chosen features, keep the N most important, retrain\n"    \
+  "  --roi                 draw the training points inside each image's RoI (§3.4)\n"            \
+  "  --post-filter         also choose a threshold for the post-filtered votes (§4.4)\n"         \
+  "  --points N            training points per class and image (default 1000)\n"                  \
+  "  --ground-truth G      mask (NNNNNN_mask.png, default) | label (NNNNNN_label.png)\n"          \
+  "  --threshold-images N  images scored to choose the threshold (default: all)\n"                \
   "  --threshold T         the model's skin threshold, given instead of chosen on the training\n" \
-  "                        set (e.g. the best on held-out people: scripts/cross-validate-sessions.sh)\n" \
-  "  --reference-focal F   the focal length, px, at which the model stores its depth probes\n" \
-  "                        (default 525); each session's are scaled to its camera.yml's\n" \
-  "  --trees N --depth N --min-split N --mtry N --fraction F --replacement --seed N\n" \
-  "                        the forest (defaults: Tab. 3.6: 60, 20, 10, sqrt(d), 0.6, no, 1)\n" \
-  "  --depth-seed N --depth-distribution normal35|normal70|uniform210\n" \
-  "                        the depth probe pairs\n" \
-  "  --augment N           also train on N changed copies of each image: light (gain 0.25-2,\n" \
-  "                        gamma), white balance, camera noise, blur, JPEG, depth noise and\n" \
-  "                        holes, misregistration, missing near depth, mirror (default 0;\n" \
-  "                        docs/augmentation.md); training takes about N+1 times as long\n" \
-  "  --augment-seed S      the copies' seed (default 1)\n" \
-  "  --augment-changes L   photometric,sensor,mirror (default: all three)\n" \
-  "  --no-depth-forest     also a forest on the color and texture features alone, which votes\n" \
-  "                        on the pixels without valid depth (too near the camera, sunlight,\n" \
-  "                        dark skin), also where skin that is no hand has lost its depth;\n" \
-  "                        training takes two to four times as long (docs/model-format.md)\n" \
+  "                        set (e.g. the best on held-out people: "                               \
+  "scripts/cross-validate-sessions.sh)\n"                                                         \
+  "  --reference-focal F   the focal length, px, at which the model stores its depth probes\n"    \
+  "                        (default 525); each session's are scaled to its camera.yml's\n"        \
+  "  --trees N --depth N --min-split N --mtry N --fraction F --replacement --seed N\n"            \
+  "                        the forest (defaults: Tab. 3.6: 60, 20, 10, sqrt(d), 0.6, no, 1)\n"    \
+  "  --depth-seed N --depth-distribution normal35|normal70|uniform210\n"                          \
+  "                        the depth probe pairs\n"                                               \
+  "  --augment N           also train on N changed copies of each image: light (gain 0.25-2,\n"   \
+  "                        gamma), white balance, camera noise, blur, JPEG, depth noise and\n"    \
+  "                        holes, misregistration, missing near depth, mirror (default 0;\n"      \
+  "                        docs/augmentation.md); training takes about N+1 times as long\n"       \
+  "  --augment-seed S      the copies' seed (default 1)\n"                                        \
+  "  --augment-changes L   photometric,sensor,mirror (default: all three)\n"                      \
+  "  --no-depth-forest     also a forest on the color and texture features alone, which votes\n"  \
+  "                        on the pixels without valid depth (too near the camera, sunlight,\n"   \
+  "                        dark skin), also where skin that is no hand has lost its depth;\n"     \
+  "                        training takes two to four times as long (docs/model-format.md)\n"     \
   "  --threads N           threads (default: every core)\n"
 
 namespace handseg::cli::usage {
@@ -41,7 +42,8 @@ Usage: handseg COMMAND [ARGUMENTS] [OPTIONS]
 Commands:
 )";
 
-constexpr const char* features = R"(Usage: handseg features COLOR DEPTH --pixels X,Y[;X,Y...] [OPTIONS]
+constexpr const char* features =
+    R"(Usage: handseg features COLOR DEPTH --pixels X,Y[;X,Y...] [OPTIONS]
        handseg features --list [OPTIONS]
 
 Prints the values of the per-pixel features (docs/features.md) of one RGB-D frame as CSV:
@@ -67,7 +69,8 @@ Options:
   --out FILE            write the CSV to FILE instead of standard output
 )";
 
-constexpr const char* forest = R"(Usage: handseg forest train DATA --labels COLUMN|LABELS.npy --model MODEL [OPTIONS]
+constexpr const char* forest =
+    R"(Usage: handseg forest train DATA --labels COLUMN|LABELS.npy --model MODEL [OPTIONS]
        handseg forest predict MODEL DATA --out VOTES [--probabilities] [--threads N]
        handseg forest importance MODEL
 
@@ -102,79 +105,90 @@ scikit-learn's predict_proba gives. importance prints each feature's normalised 
 importance and spread.
 )";
 
-#define HANDSEG_SOURCE_OPTIONS \
-  "Frame source (exactly one):\n" \
-  "  --device[=URI]        an OpenNI2 camera (Kinect v1, Xtion, Carmine, Orbbec); alone: the first found\n" \
-  "  --oni FILE            an OpenNI .oni recording, read as fast as it is processed\n" \
-  "  --freenect[=N]        the N-th Kinect v1 (from 1; alone: the first) through libfreenect, without\n" \
-  "                        OpenNI2: registered depth; under fakenect (FAKENECT_PATH), its recording\n" \
-  "  --synthetic           generated desk scenes (frame 0 without the hand), of --width W --height H\n" \
-  "  --synthetic-frames N  frames of --synthetic (30)\n" \
-  "  --seed S              the seed of --synthetic's scenes (1)\n" \
-  "Camera and recording options:\n" \
-  "  --width W --height H --fps F   the camera's mode (640x480 at 30)\n" \
+#define HANDSEG_SOURCE_OPTIONS                                                                   \
+  "Frame source (exactly one):\n"                                                                \
+  "  --device[=URI]        an OpenNI2 camera (Kinect v1, Xtion, Carmine, Orbbec); alone: the "   \
+  "first found\n"                                                                                \
+  "  --oni FILE            an OpenNI .oni recording, read as fast as it is processed\n"          \
+  "  --freenect[=N]        the N-th Kinect v1 (from 1; alone: the first) through libfreenect, "  \
+  "without\n"                                                                                    \
+  "                        OpenNI2: registered depth; under fakenect (FAKENECT_PATH), its "      \
+  "recording\n"                                                                                  \
+  "  --synthetic           generated desk scenes (frame 0 without the hand), of --width W "      \
+  "--height H\n"                                                                                 \
+  "  --synthetic-frames N  frames of --synthetic (30)\n"                                         \
+  "  --seed S              the seed of --synthetic's scenes (1)\n"                               \
+  "Camera and recording options:\n"                                                              \
+  "  --width W --height H --fps F   the camera's mode (640x480 at 30)\n"                         \
   "  --mirror yes|no       mirrored images (no: the true view, whatever the camera's default)\n" \
-  "  --recording-mirrored yes|no    override what a recording says about its mirroring\n" \
-  "  --recording-registered yes|no  override what a recording says about depth registration\n" \
+  "  --recording-mirrored yes|no    override what a recording says about its mirroring\n"        \
+  "  --recording-registered yes|no  override what a recording says about depth registration\n"   \
   "  --timeout MS          the longest wait for a frame before it is an error (5000)\n"
 
-constexpr const char* live = "Usage: handseg live [MODEL] SOURCE [--out DIR] [--video FILE.avi] [OPTIONS]\n"
-"\n"
-"Without MODEL, the installed default model (trained on real Kinect frames of people,\n"
-"docs/default-model.md); MODEL 'realtime' is the installed one of a third of its time per frame.\n"
-"Segments frames as they come: each frame's votes inside the region of interest around the\n"
-"hand found in the previous frame (the whole frame when there was none), then [votes > T]\n"
-"coarse to fine: a grid of every 4th pixel first, then the pixels near the hand's boundary\n"
-"(docs/performance.md); --exact walks every pixel.\n"
-"Shows a window where there is a display (q or Esc stops); else writes overlays to DIR\n"
-"(handseg-live when neither --out nor --video is given). Prints frames per second; on sources\n"
-"with ground truth (--synthetic, --folder with masks) also the mean F1.\n"
-"\n"
-HANDSEG_SOURCE_OPTIONS
-"  --folder SESSION      a session folder of the data-set format (docs/dataset.md)\n"
-"  --focal F             --folder's focal length, px, instead of its camera.yml (which it then\n"
-"                        need not have)\n"
-"Options:\n"
-"  --out DIR             write NNNNNN_overlay.png per frame (hand tinted green, RoI in orange)\n"
-"  --video FILE.avi      write the overlays as an MJPG video\n"
-"  --frames N            stop after N frames\n"
-"  --threshold T         votes above T are hand (default: the model's chosen threshold)\n"
-"  --post-filter         smooth the votes with the joint bilateral post-filter first\n"
-"  --no-roi              segment every whole frame\n"
-"  --exact               every pixel's votes, not coarse to fine (slower; the same mask but for\n"
-"                        a few pixels at the hand's boundary)\n"
-"  --full-every N        segment the whole frame every N-th frame to find a lost hand (15; 0 never)\n"
-"  --lost-after K        the whole frame after K frames whose RoI held no confident hand (1; 0 never)\n"
-"  --min-hand CM2        a region smaller than this at its depth is no confident hand: it is not\n"
-"                        followed, the whole frame is searched again (15)\n"
-"  --display | --no-display   force the window on or off\n"
-"  --threads N           threads for one frame (0 = all cores)\n"
-"  --quiet               no progress lines\n"
-"\n"
-"Example: handseg live hand.model --oni Captured.oni --out live-overlays\n";
+constexpr const char* live =
+    "Usage: handseg live [MODEL] SOURCE [--out DIR] [--video FILE.avi] [OPTIONS]\n"
+    "\n"
+    "Without MODEL, the installed default model (trained on real Kinect frames of people,\n"
+    "docs/default-model.md); MODEL 'realtime' is the installed one of a third of its time per "
+    "frame.\n"
+    "Segments frames as they come: each frame's votes inside the region of interest around the\n"
+    "hand found in the previous frame (the whole frame when there was none), then [votes > T]\n"
+    "coarse to fine: a grid of every 4th pixel first, then the pixels near the hand's boundary\n"
+    "(docs/performance.md); --exact walks every pixel.\n"
+    "Shows a window where there is a display (q or Esc stops); else writes overlays to DIR\n"
+    "(handseg-live when neither --out nor --video is given). Prints frames per second; on sources\n"
+    "with ground truth (--synthetic, --folder with masks) also the mean F1.\n"
+    "\n" HANDSEG_SOURCE_OPTIONS
+    "  --folder SESSION      a session folder of the data-set format (docs/dataset.md)\n"
+    "  --focal F             --folder's focal length, px, instead of its camera.yml (which it "
+    "then\n"
+    "                        need not have)\n"
+    "Options:\n"
+    "  --out DIR             write NNNNNN_overlay.png per frame (hand tinted green, RoI in "
+    "orange)\n"
+    "  --video FILE.avi      write the overlays as an MJPG video\n"
+    "  --frames N            stop after N frames\n"
+    "  --threshold T         votes above T are hand (default: the model's chosen threshold)\n"
+    "  --post-filter         smooth the votes with the joint bilateral post-filter first\n"
+    "  --no-roi              segment every whole frame\n"
+    "  --exact               every pixel's votes, not coarse to fine (slower; the same mask but "
+    "for\n"
+    "                        a few pixels at the hand's boundary)\n"
+    "  --full-every N        segment the whole frame every N-th frame to find a lost hand (15; 0 "
+    "never)\n"
+    "  --lost-after K        the whole frame after K frames whose RoI held no confident hand (1; 0 "
+    "never)\n"
+    "  --min-hand CM2        a region smaller than this at its depth is no confident hand: it is "
+    "not\n"
+    "                        followed, the whole frame is searched again (15)\n"
+    "  --display | --no-display   force the window on or off\n"
+    "  --threads N           threads for one frame (0 = all cores)\n"
+    "  --quiet               no progress lines\n"
+    "\n"
+    "Example: handseg live hand.model --oni Captured.oni --out live-overlays\n";
 
-constexpr const char* capture = "Usage: handseg capture SOURCE --out SESSION [--every N | --keys] [OPTIONS]\n"
-"\n"
-"Collects a training session as the thesis did (§3.1): first the reference frame, the scene\n"
-"without the hand; then frames with the hand, one per Enter key press (the default for a\n"
-"camera; q and Enter ends) or every N-th frame (the default for recordings and --synthetic:\n"
-"every frame). Writes a session folder (docs/dataset.md) and then labels it from the\n"
-"reference as 'handseg label' does, with review images in SESSION/review.\n"
-"\n"
-HANDSEG_SOURCE_OPTIONS
-"Options:\n"
-"  --out SESSION         the session folder to create\n"
-"  --every N             take every N-th frame, no key presses\n"
-"  --keys                take a frame per line on standard input, also from recordings\n"
-"  --frames N            stop after N frames with the hand\n"
-"  --reference-captures K    K depth captures of the reference, averaged when labelling (1)\n"
-"  --skip N              drop the first N frames (a camera's exposure settling)\n"
-"  --record FILE.oni     also record both streams to an .oni file (--device or --oni)\n"
-"  --overwrite           write into a folder that already holds a session\n"
-"  --no-label            do not label the frames afterwards\n"
-"  --quiet               no progress lines\n"
-"\n"
-"Example: handseg capture --device --out sessions/desk01 --reference-captures 3\n";
+constexpr const char* capture =
+    "Usage: handseg capture SOURCE --out SESSION [--every N | --keys] [OPTIONS]\n"
+    "\n"
+    "Collects a training session as the thesis did (§3.1): first the reference frame, the scene\n"
+    "without the hand; then frames with the hand, one per Enter key press (the default for a\n"
+    "camera; q and Enter ends) or every N-th frame (the default for recordings and --synthetic:\n"
+    "every frame). Writes a session folder (docs/dataset.md) and then labels it from the\n"
+    "reference as 'handseg label' does, with review images in SESSION/review.\n"
+    "\n" HANDSEG_SOURCE_OPTIONS
+    "Options:\n"
+    "  --out SESSION         the session folder to create\n"
+    "  --every N             take every N-th frame, no key presses\n"
+    "  --keys                take a frame per line on standard input, also from recordings\n"
+    "  --frames N            stop after N frames with the hand\n"
+    "  --reference-captures K    K depth captures of the reference, averaged when labelling (1)\n"
+    "  --skip N              drop the first N frames (a camera's exposure settling)\n"
+    "  --record FILE.oni     also record both streams to an .oni file (--device or --oni)\n"
+    "  --overwrite           write into a folder that already holds a session\n"
+    "  --no-label            do not label the frames afterwards\n"
+    "  --quiet               no progress lines\n"
+    "\n"
+    "Example: handseg capture --device --out sessions/desk01 --reference-captures 3\n";
 
 constexpr const char* inspect = R"(Usage: handseg inspect [MODEL] [--top N]
 
@@ -186,7 +200,8 @@ Options:
   --top N               the most important features to list (default 20)
 )";
 
-constexpr const char* generate = R"(Usage: handseg generate OUT [--sessions N] [--frames M] [--seed S] [OPTIONS]
+constexpr const char* generate =
+    R"(Usage: handseg generate OUT [--sessions N] [--frames M] [--seed S] [OPTIONS]
 
 Writes a data set (docs/dataset.md) of generated ego-centric desk scenes: per session a table
 with 3-8 objects (boxes, cylinders, mugs, books; some skin-colored; a printed photo of a hand),
@@ -209,8 +224,6 @@ Options:
   --quiet               no progress output
 )";
 
-
-
 constexpr const char* train = R"(Usage: handseg train DATASET --model MODEL [OPTIONS]
 
 Trains a segmentation model on every session of DATASET (docs/dataset.md): 1000 skin and
@@ -224,7 +237,8 @@ Options:
 Example: handseg train data/training --features both --model both.model
 )";
 
-constexpr const char* segment = R"(Usage: handseg segment [MODEL] INPUTS... --out DIR [--threshold T] [--post-filter]
+constexpr const char* segment =
+    R"(Usage: handseg segment [MODEL] INPUTS... --out DIR [--threshold T] [--post-filter]
 
 Segments frames and writes, per frame, NAME_votes.png (the votes map as a color map),
 NAME_mask.png (255 skin) and NAME_overlay.png (the hand tinted on the color image).
@@ -243,7 +257,8 @@ Options:
   --quiet         no progress output
 )";
 
-constexpr const char* evaluate = R"(Usage: handseg evaluate MODEL DATASET --out DIR [--roi] [--post-filter] [--perturb LIST]
+constexpr const char* evaluate =
+    R"(Usage: handseg evaluate MODEL DATASET --out DIR [--roi] [--post-filter] [--perturb LIST]
 
 The threshold evaluation of §4: for every threshold the mean per-image F1 and the pooled F1,
 the chosen (the model's) and the optimal F1, precision and recall. Writes thresholds.csv,
@@ -266,7 +281,8 @@ Options:
   --quiet           no progress output
 )";
 
-constexpr const char* label = R"(Usage: handseg label SESSION|DATASET [--nearest] [--average] [--write-masks]
+constexpr const char* label =
+    R"(Usage: handseg label SESSION|DATASET [--nearest] [--average] [--write-masks]
 
 Ground truth from each session's reference frame (§3.1): pixels at least 9.9 mm in front of
 the reference, the blob nearest and largest by inverse-depth area, and blobs of >= 50 px within

@@ -12,13 +12,17 @@ namespace handseg {
 class FolderGrabber : public Grabber {
  public:
   /// Throws naming the folder when it is not a session folder.
-  explicit FolderGrabber(const std::filesystem::path& session_folder) : session_(open_session(session_folder)) {}
+  explicit FolderGrabber(const std::filesystem::path& session_folder)
+      : session_(open_session(session_folder)) {}
   /// A session's frames at the given intrinsics (its camera.yml, if any, is not read).
   FolderGrabber(const std::filesystem::path& session_folder, const Intrinsics& intrinsics)
       : session_(open_session(session_folder, intrinsics)) {}
 
-  std::optional<GrabbedFrame> next(std::chrono::milliseconds timeout = std::chrono::milliseconds(2000)) override;
-  std::optional<std::int64_t> frame_count() const override { return static_cast<std::int64_t>(session_.frames.size()); }
+  std::optional<GrabbedFrame> next(
+      std::chrono::milliseconds timeout = std::chrono::milliseconds(2000)) override;
+  std::optional<std::int64_t> frame_count() const override {
+    return static_cast<std::int64_t>(session_.frames.size());
+  }
   void seek(std::int64_t index) override {
     check_seek_index(index);
     position_ = index;

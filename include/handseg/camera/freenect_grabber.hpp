@@ -41,7 +41,8 @@ class FreenectGrabber : public Grabber {
   FreenectGrabber(const FreenectGrabber&) = delete;
   FreenectGrabber& operator=(const FreenectGrabber&) = delete;
 
-  std::optional<GrabbedFrame> next(std::chrono::milliseconds timeout = std::chrono::milliseconds(2000)) override;
+  std::optional<GrabbedFrame> next(
+      std::chrono::milliseconds timeout = std::chrono::milliseconds(2000)) override;
   bool is_live() const override { return true; }
   std::string description() const override;
 

@@ -20,7 +20,7 @@ struct GrabbedFrame {
   std::int64_t index = 0;               // position in the source, from 0
   std::int64_t color_timestamp_us = 0;  // the source's clocks (0 where it has none)
   std::int64_t depth_timestamp_us = 0;
-  cv::Mat mask;                         // ground truth where the source has one (0/128/255), else empty
+  cv::Mat mask;  // ground truth where the source has one (0/128/255), else empty
 };
 
 class Grabber {
@@ -29,7 +29,8 @@ class Grabber {
 
   /// The next frame, or nothing at the end of a finite source. Throws `Error` naming the
   /// source when no frame comes within `timeout` (a camera unplugged, a stalled recording).
-  virtual std::optional<GrabbedFrame> next(std::chrono::milliseconds timeout = std::chrono::milliseconds(2000)) = 0;
+  virtual std::optional<GrabbedFrame> next(
+      std::chrono::milliseconds timeout = std::chrono::milliseconds(2000)) = 0;
 
   /// Number of frames of a finite source; nothing for a live camera.
   virtual std::optional<std::int64_t> frame_count() const { return std::nullopt; }
@@ -52,8 +53,8 @@ class Grabber {
   void check_seek_index(std::int64_t index) const {
     const auto count = frame_count();
     if (index < 0 || (count && index >= *count))
-      detail::fail(description(), ": cannot seek to frame ", index, "; it has ", count ? *count : 0, " frames (0 to ",
-                   count ? *count - 1 : 0, ")");
+      detail::fail(description(), ": cannot seek to frame ", index, "; it has ", count ? *count : 0,
+                   " frames (0 to ", count ? *count - 1 : 0, ")");
   }
 };
 

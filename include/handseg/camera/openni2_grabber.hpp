@@ -44,7 +44,8 @@ class OpenNI2Grabber : public Grabber {
   OpenNI2Grabber(const OpenNI2Grabber&) = delete;
   OpenNI2Grabber& operator=(const OpenNI2Grabber&) = delete;
 
-  std::optional<GrabbedFrame> next(std::chrono::milliseconds timeout = std::chrono::milliseconds(2000)) override;
+  std::optional<GrabbedFrame> next(
+      std::chrono::milliseconds timeout = std::chrono::milliseconds(2000)) override;
   std::optional<std::int64_t> frame_count() const override;
   /// Recordings only. Debian's OpenNI2 2.2 crashes in its own seek (a pointer to a dead stack
   /// value in the file player), so this re-opens the recording and reads forward.

@@ -12,7 +12,8 @@ class SyntheticGrabber : public Grabber {
   /// `hand_frames` frames with the hand after the reference; deterministic from `seed`.
   SyntheticGrabber(const SceneParameters& parameters, int hand_frames, std::uint64_t seed);
 
-  std::optional<GrabbedFrame> next(std::chrono::milliseconds timeout = std::chrono::milliseconds(2000)) override;
+  std::optional<GrabbedFrame> next(
+      std::chrono::milliseconds timeout = std::chrono::milliseconds(2000)) override;
   std::optional<std::int64_t> frame_count() const override {
     return static_cast<std::int64_t>(session_.frames.size()) + 1;
   }

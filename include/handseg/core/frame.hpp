@@ -13,7 +13,9 @@ namespace handseg {
 /// A depth value at or below this (0 included) is an invalid measurement (§2.3, §3.1.1).
 constexpr std::uint16_t kInvalidDepthMm = 10;
 
-inline bool is_valid_depth(std::uint16_t depth_mm) { return depth_mm > kInvalidDepthMm; }
+inline bool is_valid_depth(std::uint16_t depth_mm) {
+  return depth_mm > kInvalidDepthMm;
+}
 
 /// Pinhole intrinsics of the color camera, in pixels. A focal length of 0 means unknown: models
 /// that read depth features need it, because their probes reach a metric distance (§3.2.2
@@ -61,7 +63,8 @@ inline void validate(const Frame& frame, const std::string& what = "frame") {
   const Intrinsics& k = frame.intrinsics;
   const bool unknown = k.fx == 0.0 && k.fy == 0.0;
   if (!unknown && !(k.has_focal_length() && k.fx < 1e6 && k.fy < 1e6))
-    detail::fail(what, ": the focal length (", k.fx, ", ", k.fy, ") must be positive and finite, or 0 for unknown");
+    detail::fail(what, ": the focal length (", k.fx, ", ", k.fy,
+                 ") must be positive and finite, or 0 for unknown");
 }
 
 }  // namespace handseg

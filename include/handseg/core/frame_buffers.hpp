@@ -22,7 +22,7 @@ struct ColorBuffer {
   int height = 0;
   std::size_t stride_bytes = 0;  // bytes from one row to the next; 0: rows are packed
   ColorFormat format = ColorFormat::Bgr8;
-  std::size_t size_bytes = 0;    // the bytes `data` holds, checked against the rows; 0: unknown
+  std::size_t size_bytes = 0;  // the bytes `data` holds, checked against the rows; 0: unknown
 };
 
 enum class DepthFormat {
@@ -51,16 +51,18 @@ struct DepthBuffer {
 /// `size_bytes`, a depth scale that is not positive, depth not registered to color, and memory
 /// that cannot be had. What cannot be checked: the rows of a buffer whose `size_bytes` is 0
 /// must really be there (a width that does not match the buffer reads past its end).
-Frame frame_from_buffers(const ColorBuffer& color, const DepthBuffer& depth, const Intrinsics& intrinsics,
-                         const std::string& what = "frame");
+Frame frame_from_buffers(const ColorBuffer& color, const DepthBuffer& depth,
+                         const Intrinsics& intrinsics, const std::string& what = "frame");
 
 /// The color format of an image encoding as ROS's sensor_msgs/Image (ROS 1 and 2) and
 /// OpenCV's cv_bridge name them: "bgr8", "rgb8", "bgra8", "rgba8". Throws `Error` naming
 /// `what` for any other.
-ColorFormat color_format_of_encoding(const std::string& encoding, const std::string& what = "color image");
+ColorFormat color_format_of_encoding(const std::string& encoding,
+                                     const std::string& what = "color image");
 
 /// The depth format of an encoding per REP 118: "16UC1" (and "mono16") are millimetres,
 /// "32FC1" is metres. Throws `Error` naming `what` for any other.
-DepthFormat depth_format_of_encoding(const std::string& encoding, const std::string& what = "depth image");
+DepthFormat depth_format_of_encoding(const std::string& encoding,
+                                     const std::string& what = "depth image");
 
 }  // namespace handseg

@@ -14,7 +14,8 @@ using LogCallback = std::function<void(LogLevel, const std::string&)>;
 
 /// Progress of long work: `done` of `total` steps finished, with a short label.
 /// May be called from several threads at once.
-using ProgressCallback = std::function<void(std::size_t done, std::size_t total, const std::string& label)>;
+using ProgressCallback =
+    std::function<void(std::size_t done, std::size_t total, const std::string& label)>;
 
 namespace detail {
 inline void log(const LogCallback& callback, LogLevel level, const std::string& message) {

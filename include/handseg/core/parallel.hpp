@@ -38,9 +38,8 @@ void parallel_ranges(std::size_t count, int threads, Body&& body, std::size_t bl
   if (count == 0) return;
   if (blocks == 0) blocks = static_cast<std::size_t>(resolve_threads(threads)) * 4;
   blocks = std::min(blocks, count);
-  parallel_for(blocks, threads, [&](std::size_t b) {
-    body(count * b / blocks, count * (b + 1) / blocks);
-  });
+  parallel_for(blocks, threads,
+               [&](std::size_t b) { body(count * b / blocks, count * (b + 1) / blocks); });
 }
 
 }  // namespace handseg

@@ -25,7 +25,8 @@ struct VoteHistogram {
 /// Counts the labelled ground-truth pixels (mask != 0) of `votes` (CV_8U, 0..trees) by vote
 /// value, as the votes are: what the segmenter outputs is what is scored (a model that reads
 /// depth gives invalid-depth pixels 0 votes itself).
-VoteHistogram count_votes(const cv::Mat& votes, const cv::Mat& mask, int trees, const cv::Rect& area = cv::Rect());
+VoteHistogram count_votes(const cv::Mat& votes, const cv::Mat& mask, int trees,
+                          const cv::Rect& area = cv::Rect());
 
 /// A data set's scores for t = 0..trees.
 struct ThresholdSweep {

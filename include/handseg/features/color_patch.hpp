@@ -63,14 +63,17 @@ class ColorPatch {
     constexpr std::uint16_t first = first_plane_of<Space>;
     if (!needed[first] && !needed[first + 1] && !needed[first + 2]) return;
     cv::Mat* planes = &out.planes[first];
-    for (int c = 0; c < 3; ++c) create_plane(out, static_cast<std::uint16_t>(first + c), frame.color.size());
+    for (int c = 0; c < 3; ++c)
+      create_plane(out, static_cast<std::uint16_t>(first + c), frame.color.size());
     const cv::Rect a = area_to_prepare(frame, area);
     // Blocks of rows, each with a cache of its own in the workspace (no allocation after the
     // first frame, none on the caller's stack).
     const auto rows = static_cast<std::size_t>(a.height);
-    const std::size_t blocks = std::max<std::size_t>(1, std::min<std::size_t>(rows, 4 * static_cast<std::size_t>(resolve_threads(threads))));
+    const std::size_t blocks = std::max<std::size_t>(
+        1, std::min<std::size_t>(rows, 4 * static_cast<std::size_t>(resolve_threads(threads))));
     std::vector<std::vector<ConvertedColor>>& caches = out.color_caches[first / 3];
-    if (Space::costly && caches.size() < blocks) caches.resize(blocks, std::vector<ConvertedColor>(ColorCache::kEntries));
+    if (Space::costly && caches.size() < blocks)
+      caches.resize(blocks, std::vector<ConvertedColor>(ColorCache::kEntries));
     parallel_for(blocks, threads, [&](std::size_t b) {
       const std::size_t begin = rows * b / blocks, end = rows * (b + 1) / blocks;
       ColorCache cache(Space::costly ? caches[b].data() : nullptr);
@@ -106,8 +109,10 @@ class ColorPatch {
       if constexpr (!Space::costly) {
         return converted(bgr);
       } else {
-        const std::uint32_t key = std::uint32_t{bgr[0]} | std::uint32_t{bgr[1]} << 8 | std::uint32_t{bgr[2]} << 16;
-        ConvertedColor& e = entries_[(key * 2654435761u) >> (32 - kBits)];  // Knuth's multiplicative hash
+        const std::uint32_t key =
+            std::uint32_t{bgr[0]} | std::uint32_t{bgr[1]} << 8 | std::uint32_t{bgr[2]} << 16;
+        ConvertedColor& e =
+            entries_[(key * 2654435761u) >> (32 - kBits)];  // Knuth's multiplicative hash
         if (e.key != key) {
           e.key = key;
           e.value = converted(bgr);

@@ -3,7 +3,6 @@
 // Written out rather than taken from cv::cvtColor: OpenCV's 8-bit HSV quantises hue to 0..180
 // and its BGR2Lab applies sRGB gamma, while the thesis applies M_RGB to the stored values.
 
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -33,8 +32,9 @@ struct HsvSpace {
     const double saturation = high > 0.0 ? range / high : 0.0;  // (2.2)
     double hue = 0.0;
     if (range > 0.0) {
-      const double rn = (high - r) / range, gn = (high - g) / range, bn = (high - b) / range;  // (2.5)
-      double h;  // (2.4)
+      const double rn = (high - r) / range, gn = (high - g) / range,
+                   bn = (high - b) / range;  // (2.5)
+      double h;                              // (2.4)
       if (r == high)
         h = bn - gn;
       else if (g == high)
@@ -67,7 +67,9 @@ struct LabSpace {
   static constexpr double epsilon = 0.008856;
   static constexpr double kappa = 903.3;
 
-  static double f(double c) { return c > epsilon ? std::cbrt(c) : (kappa * c + 16.0) / 116.0; }  // (2.8)
+  static double f(double c) {
+    return c > epsilon ? std::cbrt(c) : (kappa * c + 16.0) / 116.0;
+  }  // (2.8)
 
   static ColorTriplet convert(double r, double g, double b) {
     const ColorTriplet xyz = rgb_to_xyz(r, g, b);

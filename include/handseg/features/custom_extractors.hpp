@@ -49,8 +49,8 @@ class CustomExtractors {
   bool any_plane_needed(std::size_t e, const PlaneMask& needed) const;
 
   std::vector<std::shared_ptr<const Extractor>> extractors_;
-  std::vector<std::size_t> first_feature_;   // per extractor, then the total
-  std::vector<std::uint16_t> first_plane_;   // per extractor, then the end
+  std::vector<std::size_t> first_feature_;  // per extractor, then the total
+  std::vector<std::uint16_t> first_plane_;  // per extractor, then the end
 };
 
 /// Whether `name` may name an extractor: 1 to 64 letters, digits and '_'.

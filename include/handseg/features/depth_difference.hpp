@@ -22,9 +22,12 @@ enum class OffsetDistribution : std::uint8_t {
 
 inline const char* to_string(OffsetDistribution d) {
   switch (d) {
-    case OffsetDistribution::Normal35: return "normal35";
-    case OffsetDistribution::Normal70: return "normal70";
-    case OffsetDistribution::Uniform210: return "uniform210";
+    case OffsetDistribution::Normal35:
+      return "normal35";
+    case OffsetDistribution::Normal70:
+      return "normal70";
+    case OffsetDistribution::Uniform210:
+      return "uniform210";
   }
   return "?";
 }
@@ -45,15 +48,19 @@ constexpr double kReferenceFocalPx = 525.0;
 /// by fy), so that a probe reaches the same metric distance at any camera and resolution. Other
 /// features, and a scale of exactly 1, stay as they are (the same values bit for bit). Throws
 /// naming `what` when a depth feature is among them and the focal length is unknown.
-inline std::vector<FeatureDescriptor> depth_probes_for_camera(std::vector<FeatureDescriptor> features,
-                                                              const Intrinsics& camera, double reference_focal_px,
-                                                              const std::string& what) {
+inline std::vector<FeatureDescriptor> depth_probes_for_camera(
+    std::vector<FeatureDescriptor> features, const Intrinsics& camera, double reference_focal_px,
+    const std::string& what) {
   bool any = false;
-  for (const FeatureDescriptor& d : features) any |= d.kind == FeatureDescriptor::Kind::DepthDifference;
+  for (const FeatureDescriptor& d : features)
+    any |= d.kind == FeatureDescriptor::Kind::DepthDifference;
   if (!any) return features;
   if (!camera.has_focal_length())
-    detail::fail(what, ": the camera's focal length is unknown, and the depth features need it (their probes reach a "
-                 "metric distance); give the frame's intrinsics (Frame::intrinsics: the color camera's focal length in pixels)");
+    detail::fail(what,
+                 ": the camera's focal length is unknown, and the depth features need it (their "
+                 "probes reach a "
+                 "metric distance); give the frame's intrinsics (Frame::intrinsics: the color "
+                 "camera's focal length in pixels)");
   const double sx = camera.fx / reference_focal_px, sy = camera.fy / reference_focal_px;
   if (sx == 1.0 && sy == 1.0) return features;
   for (FeatureDescriptor& d : features) {
@@ -111,7 +118,8 @@ class DepthDifference {
   std::string name(std::size_t k) const { return "depth." + std::to_string(k); }
 
   /// Depth features read the depth image only: nothing to prepare.
-  void prepare(const Frame&, const PlaneMask&, PreparedFrame&, int, const std::optional<cv::Rect>& = std::nullopt) const {}
+  void prepare(const Frame&, const PlaneMask&, PreparedFrame&, int,
+               const std::optional<cv::Rect>& = std::nullopt) const {}
 
   /// The pairs of `parameters`: each component from the distribution; for half of the pairs,
   /// chosen at random, u or v (a coin flip) is set to (0, 0) (§3.2.2).
@@ -119,9 +127,12 @@ class DepthDifference {
     Random random(parameters.seed);
     auto component = [&]() -> float {
       switch (parameters.distribution) {
-        case OffsetDistribution::Normal35: return static_cast<float>(35.0 * random.normal());
-        case OffsetDistribution::Normal70: return static_cast<float>(70.0 * random.normal());
-        case OffsetDistribution::Uniform210: return static_cast<float>(random.uniform(-210.0, 210.0));
+        case OffsetDistribution::Normal35:
+          return static_cast<float>(35.0 * random.normal());
+        case OffsetDistribution::Normal70:
+          return static_cast<float>(70.0 * random.normal());
+        case OffsetDistribution::Uniform210:
+          return static_cast<float>(random.uniform(-210.0, 210.0));
       }
       return 0.f;
     };

@@ -25,11 +25,12 @@ class DepthProbeTable {
  public:
   /// Builds the table of `features` (all DepthDifference) for the valid-depth pixels of `area`
   /// of `frame`. Keeps its buffers from call to call.
-  void prepare(const PreparedFrame& frame, const std::vector<FeatureDescriptor>& features, const cv::Rect& area,
-               int threads) {
+  void prepare(const PreparedFrame& frame, const std::vector<FeatureDescriptor>& features,
+               const cv::Rect& area, int threads) {
     if (frame.cols + 2 > std::numeric_limits<std::int16_t>::max() ||
         frame.rows + 2 > std::numeric_limits<std::int16_t>::max())
-      detail::fail("depth features: a frame of ", frame.cols, "x", frame.rows, " pixels is too large");
+      detail::fail("depth features: a frame of ", frame.cols, "x", frame.rows,
+                   " pixels is too large");
     for (std::size_t k = 0; k < features.size(); ++k)
       if (features[k].kind != FeatureDescriptor::Kind::DepthDifference)
         detail::fail("depth probe table: feature ", k, " is not a depth feature");
@@ -56,13 +57,17 @@ class DepthProbeTable {
         }
     }
     if (depths_.size() * feature_count_ * 2 >= std::size_t{1} << 31)
-      detail::fail("depth probe table: ", depths_.size(), " depths x ", feature_count_, " features do not fit");
+      detail::fail("depth probe table: ", depths_.size(), " depths x ", feature_count_,
+                   " features do not fit");
     shifts_.resize(depths_.size() * feature_count_ * 2);
     // A shift beyond the frame's size lands outside it either way; clamped, it fits 16 bits.
     const int limit = std::max(frame.cols, frame.rows) + 1;
-    auto shift = [limit](const float* offset, std::uint16_t d) {  // dx in the low, dy in the high 16 bits
-      const auto dx = static_cast<std::uint16_t>(std::clamp(probe_shift(offset[0], d), -limit, limit));
-      const auto dy = static_cast<std::uint16_t>(std::clamp(probe_shift(offset[1], d), -limit, limit));
+    auto shift = [limit](const float* offset,
+                         std::uint16_t d) {  // dx in the low, dy in the high 16 bits
+      const auto dx =
+          static_cast<std::uint16_t>(std::clamp(probe_shift(offset[0], d), -limit, limit));
+      const auto dy =
+          static_cast<std::uint16_t>(std::clamp(probe_shift(offset[1], d), -limit, limit));
       return static_cast<std::int32_t>(std::uint32_t{dx} | (std::uint32_t{dy} << 16));
     };
     parallel_for(depths_.size(), threads, [&](std::size_t r) {
@@ -77,7 +82,8 @@ class DepthProbeTable {
     for (std::size_t r = 0; r < depths_.size(); ++r) {
       const std::int32_t* row = shifts_.data() + r * feature_count_ * 2;
       for (std::size_t k = 0; k < feature_count_; ++k)
-        own_[k] &= static_cast<std::uint8_t>((row[2 * k] == 0 ? 1u : 0u) | (row[2 * k + 1] == 0 ? 2u : 0u));
+        own_[k] &= static_cast<std::uint8_t>((row[2 * k] == 0 ? 1u : 0u) |
+                                             (row[2 * k + 1] == 0 ? 2u : 0u));
     }
   }
 
@@ -95,15 +101,17 @@ class DepthProbeTable {
   void values_of_row(const std::int32_t* xs, std::size_t n, int y, const std::uint16_t* depth_row,
                      const std::uint16_t* out_rows, float* out, std::size_t out_stride) const;
 
-
   std::size_t distinct_depths() const { return depths_.size(); }
 
   /// The shifts of `d`, the valid depth of a pixel of the prepared area: pass to value().
-  const std::int32_t* shifts_of(std::uint16_t d) const { return shifts_.data() + row_of_[d] * feature_count_ * 2; }
+  const std::int32_t* shifts_of(std::uint16_t d) const {
+    return shifts_.data() + row_of_[d] * feature_count_ * 2;
+  }
 
   /// Feature k (its index in prepare()'s list) at pixel (x, y) whose depth's shifts are `shifts`.
   float value(std::size_t k, int x, int y, const std::int32_t* shifts) const {
-    return static_cast<float>(int{probe(x, y, shifts[2 * k])} - int{probe(x, y, shifts[2 * k + 1])});
+    return static_cast<float>(int{probe(x, y, shifts[2 * k])} -
+                              int{probe(x, y, shifts[2 * k + 1])});
   }
 
  private:
@@ -114,16 +122,17 @@ class DepthProbeTable {
     const auto word = static_cast<std::uint32_t>(packed);
     x = std::clamp(x + static_cast<std::int16_t>(word & 0xffffu), -1, cols_);
     y = std::clamp(y + static_cast<std::int16_t>(word >> 16), -1, rows_);
-    return probes_[static_cast<std::size_t>(y + 1) * static_cast<std::size_t>(stride_) + static_cast<std::size_t>(x + 1)];
+    return probes_[static_cast<std::size_t>(y + 1) * static_cast<std::size_t>(stride_) +
+                   static_cast<std::size_t>(x + 1)];
   }
 
   int cols_ = 0, rows_ = 0, stride_ = 0;
   std::size_t feature_count_ = 0;
-  std::vector<std::uint16_t> probes_;     // depth, invalid and a one-pixel border = max depth
-  std::vector<std::uint32_t> row_of_;     // depth in mm -> row of shifts_
-  std::vector<std::uint16_t> depths_;     // row -> depth
-  std::vector<std::int32_t> shifts_;      // row-major: per feature u then v, each dx | dy << 16
-  std::vector<std::uint8_t> own_;         // per feature: bit 0 (u), bit 1 (v): shift 0 at every depth
+  std::vector<std::uint16_t> probes_;  // depth, invalid and a one-pixel border = max depth
+  std::vector<std::uint32_t> row_of_;  // depth in mm -> row of shifts_
+  std::vector<std::uint16_t> depths_;  // row -> depth
+  std::vector<std::int32_t> shifts_;   // row-major: per feature u then v, each dx | dy << 16
+  std::vector<std::uint8_t> own_;      // per feature: bit 0 (u), bit 1 (v): shift 0 at every depth
   detail::SimdLevel simd_ = detail::best_simd_level();
 };
 

@@ -31,9 +31,14 @@ class ExtractorPlanes {
  public:
   /// Made by the library: `prepared` holds the inputs and, created, the extractor's planes
   /// from `first_plane` on.
-  ExtractorPlanes(const Frame& frame, PreparedFrame& prepared, cv::Rect area, std::uint16_t first_plane,
-                  std::size_t count, int threads)
-      : frame_(frame), prepared_(prepared), area_(area), first_(first_plane), count_(count), threads_(threads) {}
+  ExtractorPlanes(const Frame& frame, PreparedFrame& prepared, cv::Rect area,
+                  std::uint16_t first_plane, std::size_t count, int threads)
+      : frame_(frame),
+        prepared_(prepared),
+        area_(area),
+        first_(first_plane),
+        count_(count),
+        threads_(threads) {}
 
   /// The frame being prepared.
   const Frame& frame() const { return frame_; }

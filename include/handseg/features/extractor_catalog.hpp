@@ -31,7 +31,8 @@ class ExtractorCatalog {
  public:
   /// Makes the extractor of a saved version and parameters; throws (an Error naming what is
   /// wrong) for a version or parameters it cannot read.
-  using Factory = std::function<std::shared_ptr<const Extractor>(std::uint32_t version, const std::string& parameters)>;
+  using Factory = std::function<std::shared_ptr<const Extractor>(std::uint32_t version,
+                                                                 const std::string& parameters)>;
 
   /// Adds (or replaces) the factory of extractors named `name`.
   ExtractorCatalog& add(const std::string& name, Factory factory);

@@ -35,11 +35,14 @@ class FeatureSet {
   explicit FeatureSet(Extractors... extractors) : extractors_(std::move(extractors)...) {}
 
   template <class Extractor>
-  const Extractor& get() const { return std::get<Extractor>(extractors_); }
+  const Extractor& get() const {
+    return std::get<Extractor>(extractors_);
+  }
 
   /// Number of features in the full layout.
   std::size_t size() const {
-    return std::apply([](const auto&... e) { return (std::size_t{0} + ... + e.size()); }, extractors_);
+    return std::apply([](const auto&... e) { return (std::size_t{0} + ... + e.size()); },
+                      extractors_);
   }
 
   FeatureDescriptor descriptor(std::size_t index) const {
@@ -54,9 +57,11 @@ class FeatureSet {
   std::string name(std::size_t index) const {
     return visit(index, [](const auto& e, std::size_t local) { return e.name(local); });
   }
-  /// "rgb", "hsv", "lab", "gabor", "depth", or the name of an extractor written outside the library.
+  /// "rgb", "hsv", "lab", "gabor", "depth", or the name of an extractor written outside the
+  /// library.
   std::string group_name(std::size_t index) const {
-    return visit(index, [](const auto& e, std::size_t local) { return std::string(e.group_name(local)); });
+    return visit(index,
+                 [](const auto& e, std::size_t local) { return std::string(e.group_name(local)); });
   }
   bool uses_depth(std::size_t index) const {
     return visit(index, [](const auto& e, std::size_t local) { return e.uses_depth(local); });
@@ -70,9 +75,15 @@ class FeatureSet {
   }
 
   /// Indices of every feature, of the depth features only, or of the image features only.
-  std::vector<std::uint16_t> all() const { return where([](bool) { return true; }); }
-  std::vector<std::uint16_t> depth_only() const { return where([](bool depth) { return depth; }); }
-  std::vector<std::uint16_t> color_only() const { return where([](bool depth) { return !depth; }); }
+  std::vector<std::uint16_t> all() const {
+    return where([](bool) { return true; });
+  }
+  std::vector<std::uint16_t> depth_only() const {
+    return where([](bool depth) { return depth; });
+  }
+  std::vector<std::uint16_t> color_only() const {
+    return where([](bool depth) { return !depth; });
+  }
 
   /// The planes that these features read, and the built-in planes from which an extractor
   /// written outside the library computes its own.
@@ -91,14 +102,17 @@ class FeatureSet {
   /// plane-sample neighbours inside it). Gabor planes over an area come from a transform of the
   /// area alone: equal to the whole frame's up to the transform's rounding (both 1e-5 from (3.18)).
   void prepare(const Frame& frame, const PlaneMask& needed, PreparedFrame& out, int threads = 0,
-               const std::string& what = "frame", std::optional<cv::Rect> area = std::nullopt) const {
+               const std::string& what = "frame",
+               std::optional<cv::Rect> area = std::nullopt) const {
     validate(frame, what);
     // An extractor that reads around a pixel (Extractor::reach) gets the area grown by it, so
     // that its values in the area equal the whole frame's.
     int reach = 0;
-    std::apply([&](const auto&... e) { ((reach = std::max(reach, reach_of(e, needed))), ...); }, extractors_);
+    std::apply([&](const auto&... e) { ((reach = std::max(reach, reach_of(e, needed))), ...); },
+               extractors_);
     if (area && reach > 0)
-      area = cv::Rect(area->x - reach, area->y - reach, area->width + 2 * reach, area->height + 2 * reach);
+      area = cv::Rect(area->x - reach, area->y - reach, area->width + 2 * reach,
+                      area->height + 2 * reach);
     out.ready.reset();
     out.area = area_to_prepare(frame, area);
     out.rows = frame.rows();
@@ -107,7 +121,8 @@ class FeatureSet {
     double max_depth = 0.0;
     cv::minMaxLoc(frame.depth, nullptr, &max_depth);
     out.max_depth = static_cast<std::uint16_t>(max_depth);
-    std::apply([&](const auto&... e) { (e.prepare(frame, needed, out, threads, area), ...); }, extractors_);
+    std::apply([&](const auto&... e) { (e.prepare(frame, needed, out, threads, area), ...); },
+               extractors_);
     fill_plane_borders(out);
   }
 
@@ -123,7 +138,8 @@ class FeatureSet {
   }
 
   std::uint16_t check(std::size_t index) const {
-    if (index >= size()) detail::fail("feature index ", index, " is out of range (", size(), " features)");
+    if (index >= size())
+      detail::fail("feature index ", index, " is out of range (", size(), " features)");
     return static_cast<std::uint16_t>(index);
   }
 
@@ -133,8 +149,12 @@ class FeatureSet {
   static void add_inputs_of(const Extractor&, PlaneMask&) {}
   static void add_inputs_of(const CustomExtractors& e, PlaneMask& mask) { e.add_inputs(mask); }
   template <class Extractor>
-  static int reach_of(const Extractor&, const PlaneMask&) { return 0; }
-  static int reach_of(const CustomExtractors& e, const PlaneMask& needed) { return e.reach(needed); }
+  static int reach_of(const Extractor&, const PlaneMask&) {
+    return 0;
+  }
+  static int reach_of(const CustomExtractors& e, const PlaneMask& needed) {
+    return e.reach(needed);
+  }
 
   template <class Function, std::size_t... I>
   auto visit_impl(std::size_t index, Function&& f, std::index_sequence<I...>) const {
@@ -175,9 +195,9 @@ using HandFeatures = FeatureSet<ColorPatch<RgbSpace>, ColorPatch<HsvSpace>, Colo
                                 GaborBank, DepthDifference, CustomExtractors>;
 
 /// The layout with given Gabor and depth parameters, and extractors of one's own after the 229.
-inline HandFeatures make_hand_features(const GaborBank::Parameters& gabor = {},
-                                       const DepthDifference& depth = DepthDifference(),
-                                       std::vector<std::shared_ptr<const Extractor>> extractors = {}) {
+inline HandFeatures make_hand_features(
+    const GaborBank::Parameters& gabor = {}, const DepthDifference& depth = DepthDifference(),
+    std::vector<std::shared_ptr<const Extractor>> extractors = {}) {
   return HandFeatures(ColorPatch<RgbSpace>(), ColorPatch<HsvSpace>(), ColorPatch<LabSpace>(),
                       GaborBank(gabor), depth, CustomExtractors(std::move(extractors)));
 }
@@ -207,7 +227,8 @@ std::vector<std::uint16_t> parse_feature_choice(const Set& set, const std::strin
       const auto dash = item.find('-');
       try {
         const std::size_t first = std::stoul(item.substr(0, dash));
-        const std::size_t last = dash == std::string::npos ? first : std::stoul(item.substr(dash + 1));
+        const std::size_t last =
+            dash == std::string::npos ? first : std::stoul(item.substr(dash + 1));
         if (last < first) detail::fail("feature range '", item, "' runs backwards");
         for (std::size_t i = first; i <= last; ++i) out.push_back(set.check(i));
       } catch (const std::logic_error&) {

@@ -100,13 +100,15 @@ class GaborBank {
     }
     return grey;
   }
-  static double grey_of(const cv::Vec3b& bgr) { return (0.299 * bgr[2] + 0.587 * bgr[1] + 0.114 * bgr[0]) / 255.0; }
+  static double grey_of(const cv::Vec3b& bgr) {
+    return (0.299 * bgr[2] + 0.587 * bgr[1] + 0.114 * bgr[0]) / 255.0;
+  }
 
   /// Computes the needed responses, border replicated: one forward DFT of the padded greyscale
   /// image shared by every kernel, then per (scale, orientation) one product with the (real)
-  /// spectrum of the complex kernel Re + i Im and one inverse DFT, whose real and imaginary parts are the
-  /// two responses. Equal to the direct convolution of (3.18) up to the DFT's rounding (a test
-  /// checks 1e-5); the kernel spectra are cached in `out` for the next frames. Over an `area`,
+  /// spectrum of the complex kernel Re + i Im and one inverse DFT, whose real and imaginary parts
+  /// are the two responses. Equal to the direct convolution of (3.18) up to the DFT's rounding (a
+  /// test checks 1e-5); the kernel spectra are cached in `out` for the next frames. Over an `area`,
   /// the transform covers the area and the L pixels around it (the frame's border replicated
   /// where they leave it, as for the whole frame), so the area's responses are the same
   /// convolution, up to rounding.
@@ -117,8 +119,8 @@ class GaborBank {
   // The transform's input: the greyscale image of `grown` as Re, its pixels outside the frame
   // replicating the frame's border (cv::BORDER_REPLICATE), zero beyond `grown` and in Im.
   // Written into a buffer kept from frame to frame.
-  static void pad_greyscale(const Frame& frame, const cv::Rect& grown, const cv::Size& size, cv::Mat& image,
-                            int threads);
+  static void pad_greyscale(const Frame& frame, const cv::Rect& grown, const cv::Size& size,
+                            cv::Mat& image, int threads);
 
   // The kernel spectra for transforms of `size`: the whole frame's and a few areas' sizes are
   // kept (a tracked RoI changes size from frame to frame).

@@ -35,14 +35,15 @@ constexpr std::uint16_t capacity = 512;
 using PlaneMask = std::bitset<plane::capacity>;
 
 /// What a feature reads at a pixel. Plain data, so that one evaluation routine serves both
-/// training extraction and lazy evaluation during tree traversal (docs/features.md, "One code path").
+/// training extraction and lazy evaluation during tree traversal (docs/features.md, "One code
+/// path").
 struct FeatureDescriptor {
   enum class Kind : std::uint8_t { PlaneSample, DepthDifference };
   Kind kind = Kind::PlaneSample;
-  std::uint16_t plane = 0;   // PlaneSample: which float plane
-  std::int8_t dx = 0;        // PlaneSample: column offset, border replicated
-  std::int8_t dy = 0;        // PlaneSample: row offset
-  float u[2] = {0.f, 0.f};   // DepthDifference: (column, row) offset in pixel*metre (3.19)
+  std::uint16_t plane = 0;  // PlaneSample: which float plane
+  std::int8_t dx = 0;       // PlaneSample: column offset, border replicated
+  std::int8_t dy = 0;       // PlaneSample: row offset
+  float u[2] = {0.f, 0.f};  // DepthDifference: (column, row) offset in pixel*metre (3.19)
   float v[2] = {0.f, 0.f};
 };
 
@@ -69,11 +70,12 @@ struct PreparedFrame {
   // By plane id: CV_32F, frame size; empty when not prepared. Built-in planes first, an
   // extractor's own planes after them (create_plane makes room).
   std::vector<cv::Mat> planes = std::vector<cv::Mat>(plane::count);
-  std::vector<cv::Mat> bordered = std::vector<cv::Mat>(plane::count);  // each plane's buffer, kPlaneBorder pixels wider on every side
+  std::vector<cv::Mat> bordered = std::vector<cv::Mat>(
+      plane::count);  // each plane's buffer, kPlaneBorder pixels wider on every side
   PlaneMask ready;
-  cv::Rect area;                 // where the planes hold values (the whole frame unless asked less)
-  cv::Mat depth;                 // CV_16U millimetres (shares the frame's data)
-  std::uint16_t max_depth = 0;   // read by out-of-image and invalid probes (§3.2.2)
+  cv::Rect area;                // where the planes hold values (the whole frame unless asked less)
+  cv::Mat depth;                // CV_16U millimetres (shares the frame's data)
+  std::uint16_t max_depth = 0;  // read by out-of-image and invalid probes (§3.2.2)
   int rows = 0;
   int cols = 0;
   // The Gabor kernels' spectra of the last few transform sizes (GaborBank::prepare).
@@ -119,7 +121,8 @@ inline void fill_plane_borders(PreparedFrame& out) {
       std::fill(row + right, row + end, row[right - 1]);
     }
     auto copy_row = [&](int from, int to) {
-      std::copy(buffer.ptr<float>(from) + first, buffer.ptr<float>(from) + end, buffer.ptr<float>(to) + first);
+      std::copy(buffer.ptr<float>(from) + first, buffer.ptr<float>(from) + end,
+                buffer.ptr<float>(to) + first);
     };
     if (a.y == 0)
       for (int y = 0; y < b; ++y) copy_row(b, y);
@@ -135,10 +138,13 @@ inline cv::Rect area_to_prepare(const Frame& frame, const std::optional<cv::Rect
   if (!area) return cv::Rect(0, 0, frame.cols(), frame.rows());
   if (area->width <= 0 || area->height <= 0) return cv::Rect();
   const long long x0 = std::max<long long>(area->x, 0), y0 = std::max<long long>(area->y, 0);
-  const long long x1 = std::min<long long>(static_cast<long long>(area->x) + area->width, frame.cols());
-  const long long y1 = std::min<long long>(static_cast<long long>(area->y) + area->height, frame.rows());
+  const long long x1 =
+      std::min<long long>(static_cast<long long>(area->x) + area->width, frame.cols());
+  const long long y1 =
+      std::min<long long>(static_cast<long long>(area->y) + area->height, frame.rows());
   if (x1 <= x0 || y1 <= y0) return cv::Rect();
-  return cv::Rect(static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(x1 - x0), static_cast<int>(y1 - y0));
+  return cv::Rect(static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(x1 - x0),
+                  static_cast<int>(y1 - y0));
 }
 
 /// Depth read by a probe: the frame's maximum where the probe is outside or invalid (§3.2.2).
@@ -170,8 +176,10 @@ inline float evaluate(const PreparedFrame& frame, const FeatureDescriptor& featu
   }
   const std::uint16_t d = frame.depth.ptr<std::uint16_t>(y)[x];
   if (!is_valid_depth(d)) return std::numeric_limits<float>::quiet_NaN();
-  const int first = probe_depth(frame, x + probe_shift(feature.u[0], d), y + probe_shift(feature.u[1], d));
-  const int second = probe_depth(frame, x + probe_shift(feature.v[0], d), y + probe_shift(feature.v[1], d));
+  const int first =
+      probe_depth(frame, x + probe_shift(feature.u[0], d), y + probe_shift(feature.u[1], d));
+  const int second =
+      probe_depth(frame, x + probe_shift(feature.v[0], d), y + probe_shift(feature.v[1], d));
   return static_cast<float>(first - second);
 }
 

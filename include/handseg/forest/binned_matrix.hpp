@@ -20,8 +20,8 @@
 namespace handseg {
 
 struct BinningParameters {
-  std::size_t max_bins = 256;       // at most 255 edges
-  std::size_t subsample = 200000;   // points the quantiles are taken from
+  std::size_t max_bins = 256;      // at most 255 edges
+  std::size_t subsample = 200000;  // points the quantiles are taken from
   std::uint64_t seed = 0x5eed;
 };
 
@@ -34,7 +34,8 @@ struct DistinctScratch {
 /// The distinct values of v[0..n), ascending, into `out` (finite values; -0 and +0 count as
 /// one). An LSD radix sort on the order-preserving integer image of each float, 3 passes of 11
 /// bits: at 200k points x 229 columns std::sort was most of the binning time.
-inline void sorted_distinct(const float* v, std::size_t n, DistinctScratch& scratch, std::vector<float>& out) {
+inline void sorted_distinct(const float* v, std::size_t n, DistinctScratch& scratch,
+                            std::vector<float>& out) {
   std::vector<std::uint32_t>& keys = scratch.keys;
   std::vector<std::uint32_t>& buffer = scratch.buffer;
   if (keys.size() < n) keys.resize(n);
@@ -43,7 +44,8 @@ inline void sorted_distinct(const float* v, std::size_t n, DistinctScratch& scra
     const float x = v[i] == 0.0f ? 0.0f : v[i];  // one zero
     std::uint32_t bits;
     std::memcpy(&bits, &x, 4);
-    keys[i] = bits & 0x80000000u ? ~bits : bits | 0x80000000u;  // negative: reversed; positive: above them
+    keys[i] = bits & 0x80000000u ? ~bits
+                                 : bits | 0x80000000u;  // negative: reversed; positive: above them
   }
   std::uint32_t* from = keys.data();
   std::uint32_t* to = buffer.data();
@@ -73,8 +75,8 @@ inline std::vector<float> sorted_distinct(const float* v, std::size_t n) {
 
 /// Bin edges per column from sample points: a column with at most max_bins distinct values
 /// keeps each distinct value as an edge (exact thresholds); others get quantile edges.
-inline std::vector<std::vector<float>> quantile_edges(const FeatureMatrix& sample, std::size_t max_bins = 256,
-                                                      int threads = 0) {
+inline std::vector<std::vector<float>> quantile_edges(const FeatureMatrix& sample,
+                                                      std::size_t max_bins = 256, int threads = 0) {
   std::vector<std::vector<float>> all(sample.cols);
   parallel_ranges(sample.cols, threads, [&](std::size_t begin, std::size_t end) {
     DistinctScratch scratch;
@@ -84,9 +86,11 @@ inline std::vector<std::vector<float>> quantile_edges(const FeatureMatrix& sampl
       std::vector<float>& edges = all[c];
       const std::size_t max_edges = max_bins - 1;
       if (values.size() <= max_bins) {
-        if (!values.empty()) edges.assign(values.begin(), values.end() - 1);  // v > value_i parts i from i + 1
+        if (!values.empty())
+          edges.assign(values.begin(), values.end() - 1);  // v > value_i parts i from i + 1
       } else {
-        for (std::size_t b = 1; b <= max_edges; ++b) edges.push_back(values[(b * values.size()) / (max_edges + 1) - 1]);
+        for (std::size_t b = 1; b <= max_edges; ++b)
+          edges.push_back(values[(b * values.size()) / (max_edges + 1) - 1]);
         edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
       }
     }
@@ -95,7 +99,8 @@ inline std::vector<std::vector<float>> quantile_edges(const FeatureMatrix& sampl
 }
 
 /// Rows of `x` for the quantiles: all of them, or `count` drawn by selection sampling, in order.
-inline std::vector<std::size_t> subsample_rows(std::size_t rows, std::size_t count, std::uint64_t seed) {
+inline std::vector<std::size_t> subsample_rows(std::size_t rows, std::size_t count,
+                                               std::uint64_t seed) {
   std::vector<std::size_t> sample;
   Random random(seed);
   std::size_t needed = std::min(count, rows);
@@ -120,7 +125,8 @@ class BinnedMatrix {
     padded_.resize(cols_ * 256);
     block_last_.resize(cols_ * 16);
     for (std::size_t c = 0; c < cols_; ++c) {
-      if (edges_[c].size() > 255) detail::fail("binning: at most 255 edges per feature, not ", edges_[c].size());
+      if (edges_[c].size() > 255)
+        detail::fail("binning: at most 255 edges per feature, not ", edges_[c].size());
       float* p = padded_.data() + c * 256;
       std::fill(p, p + 256, std::numeric_limits<float>::infinity());
       std::copy(edges_[c].begin(), edges_[c].end(), p);
@@ -129,14 +135,17 @@ class BinnedMatrix {
   }
 
   /// Edges from a subsample of `x`, then every value binned.
-  static BinnedMatrix build(const FeatureMatrix& x, const BinningParameters& parameters = {}, int threads = 0) {
-    const std::vector<std::size_t> rows = subsample_rows(x.rows, parameters.subsample, parameters.seed);
+  static BinnedMatrix build(const FeatureMatrix& x, const BinningParameters& parameters = {},
+                            int threads = 0) {
+    const std::vector<std::size_t> rows =
+        subsample_rows(x.rows, parameters.subsample, parameters.seed);
     FeatureMatrix sample(rows.size(), x.cols);
     for (std::size_t c = 0; c < x.cols; ++c)
       for (std::size_t i = 0; i < rows.size(); ++i) sample.column(c)[i] = x.column(c)[rows[i]];
     BinnedMatrix m(x.rows, quantile_edges(sample, parameters.max_bins, threads));
     parallel_ranges(x.rows, threads, [&](std::size_t begin, std::size_t end) {
-      m.set_rows(begin, end - begin, [&](std::size_t r, std::size_t c) { return x.column(c)[begin + r]; });
+      m.set_rows(begin, end - begin,
+                 [&](std::size_t r, std::size_t c) { return x.column(c)[begin + r]; });
     });
     return m;
   }
@@ -172,7 +181,8 @@ class BinnedMatrix {
     }
     BinnedMatrix out(rows_, std::move(edges));
     for (std::size_t r = 0; r < rows_; ++r)
-      for (std::size_t j = 0; j < columns.size(); ++j) out.bins_[r * out.cols_ + j] = bins_[r * cols_ + columns[j]];
+      for (std::size_t j = 0; j < columns.size(); ++j)
+        out.bins_[r * out.cols_ + j] = bins_[r * cols_ + columns[j]];
     return out;
   }
 
@@ -189,7 +199,8 @@ class BinnedMatrix {
 
   std::size_t rows_ = 0;
   std::size_t cols_ = 0;
-  std::vector<std::uint8_t, detail::HugePageAllocator<std::uint8_t>> bins_;  // 1.57 GB at the thesis's scale
+  std::vector<std::uint8_t, detail::HugePageAllocator<std::uint8_t>>
+      bins_;  // 1.57 GB at the thesis's scale
   std::vector<std::vector<float>> edges_;
   std::vector<float> padded_;      // per column: the edges, then +inf up to 256
   std::vector<float> block_last_;  // per column: padded_[16 b + 15] for the 16 blocks b

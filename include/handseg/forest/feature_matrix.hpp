@@ -30,19 +30,25 @@ struct FeatureMatrix {
 using Labels = std::vector<std::uint8_t>;
 
 /// Throws naming the first problem: a non-finite value, a label other than 0/1, a length mismatch.
-inline void validate_training_data(const FeatureMatrix& x, const Labels& y, const std::string& what) {
-  if (x.rows == 0 || x.cols == 0) detail::fail(what, ": there are no training points or no features");
-  if (x.values.size() != x.rows * x.cols) detail::fail(what, ": the matrix holds ", x.values.size(), " values for ", x.rows, "x", x.cols);
+inline void validate_training_data(const FeatureMatrix& x, const Labels& y,
+                                   const std::string& what) {
+  if (x.rows == 0 || x.cols == 0)
+    detail::fail(what, ": there are no training points or no features");
+  if (x.values.size() != x.rows * x.cols)
+    detail::fail(what, ": the matrix holds ", x.values.size(), " values for ", x.rows, "x", x.cols);
   if (y.size() != x.rows)
     detail::fail(what, ": ", y.size(), " labels for ", x.rows, " points (they must be as many)");
-  if (x.rows >= (std::size_t{1} << 31)) detail::fail(what, ": more than 2^31 points are not supported");
+  if (x.rows >= (std::size_t{1} << 31))
+    detail::fail(what, ": more than 2^31 points are not supported");
   for (std::size_t r = 0; r < y.size(); ++r)
-    if (y[r] > 1) detail::fail(what, ": label of point ", r, " is ", int(y[r]), " (labels are 0 or 1)");
+    if (y[r] > 1)
+      detail::fail(what, ": label of point ", r, " is ", int(y[r]), " (labels are 0 or 1)");
   for (std::size_t c = 0; c < x.cols; ++c) {
     const float* column = x.column(c);
     for (std::size_t r = 0; r < x.rows; ++r)
       if (!std::isfinite(column[r]))
-        detail::fail(what, ": feature ", c, " of point ", r, " is ", column[r], " (values must be finite)");
+        detail::fail(what, ": feature ", c, " of point ", r, " is ", column[r],
+                     " (values must be finite)");
   }
 }
 

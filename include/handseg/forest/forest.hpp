@@ -47,7 +47,8 @@ class Forest {
   /// runs), or point by point in lock-step. Both give the same votes.
   bool tile_walk() const;
   /// Chooses between them (for tests and benchmarks); an error when the tile walk is asked for
-  /// where it cannot run (the scalar kernel, trees over 63 levels, leaf classes other than 0 and 1).
+  /// where it cannot run (the scalar kernel, trees over 63 levels, leaf classes other than 0 and
+  /// 1).
   void select_tile_walk(bool on);
 
   /// Votes of every row of `x`. Thread-safe; `threads` <= 0 uses every core.
@@ -67,9 +68,9 @@ class Forest {
   void probabilities_of_rows(const float* rows, std::size_t n, float* out, int threads = 0) const;
 
   /// Adds every tree's vote for m points to votes[0..m), tree by tree (each tree's hot nodes stay
-  /// cached while it walks them all). Point i's feature f is rows[i * stride + (f << feature_shift)]:
-  /// row-major points have stride = feature_count() and shift 0; a column-major block of 2^s
-  /// points has stride 1 and shift s. Values must be finite; every index < 2^31.
+  /// cached while it walks them all). Point i's feature f is rows[i * stride + (f <<
+  /// feature_shift)]: row-major points have stride = feature_count() and shift 0; a column-major
+  /// block of 2^s points has stride 1 and shift s. Values must be finite; every index < 2^31.
   void walk_all(const float* rows, std::size_t stride, std::size_t m, std::uint8_t* votes,
                 unsigned feature_shift = 0) const;
 
@@ -77,13 +78,15 @@ class Forest {
   /// early exit: after each tree, a point leaves the walk once its side is settled (votes >
   /// threshold already, or too few trees left to pass it). Identical to thresholding the full
   /// votes. `votes` and `active` are scratch of n entries (reused by the caller).
-  void decide(std::size_t n, int threshold, std::uint8_t* skin, std::uint8_t* votes, std::uint32_t* active,
-              const float* rows, std::size_t stride, unsigned feature_shift = 0) const;
+  void decide(std::size_t n, int threshold, std::uint8_t* skin, std::uint8_t* votes,
+              std::uint32_t* active, const float* rows, std::size_t stride,
+              unsigned feature_shift = 0) const;
 
  private:
   std::vector<Tree> trees_;
   std::size_t feature_count_ = 0;
-  // Immutable and shared by copies; select_walk and select_tile_walk replace it with a changed copy.
+  // Immutable and shared by copies; select_walk and select_tile_walk replace it with a changed
+  // copy.
   std::shared_ptr<const detail::ForestEngine> engine_;
 };
 

@@ -8,20 +8,21 @@ namespace handseg {
 
 struct ForestParameters {
   int trees = 60;
-  int max_depth = 20;                 // the root is depth 0
-  std::size_t min_samples_split = 10; // a node with fewer points is a leaf
-  int features_per_node = 0;          // mtry; 0 means floor(sqrt(d))
-  double sample_fraction = 0.6;       // points per tree
-  bool with_replacement = false;      // false: drawn without replacement (docs/method.md)
+  int max_depth = 20;                  // the root is depth 0
+  std::size_t min_samples_split = 10;  // a node with fewer points is a leaf
+  int features_per_node = 0;           // mtry; 0 means floor(sqrt(d))
+  double sample_fraction = 0.6;        // points per tree
+  bool with_replacement = false;       // false: drawn without replacement (docs/method.md)
   std::uint64_t seed = 1;
-  int threads = 0;                    // 0: every core
+  int threads = 0;  // 0: every core
   std::size_t max_bins = 256;
   std::size_t binning_subsample = 200000;
   /// Out-of-bag points per tree used for permutation importance (0: all of them).
   std::size_t importance_max_oob = 200000;
 
   int mtry(std::size_t feature_count) const {
-    if (features_per_node > 0) return std::min<int>(features_per_node, static_cast<int>(feature_count));
+    if (features_per_node > 0)
+      return std::min<int>(features_per_node, static_cast<int>(feature_count));
     return std::max(1, static_cast<int>(std::floor(std::sqrt(static_cast<double>(feature_count)))));
   }
 };

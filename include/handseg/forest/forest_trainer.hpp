@@ -18,9 +18,9 @@ namespace handseg {
 /// What training produced and measured.
 struct TrainingResult {
   Forest forest;
-  Importance importance;           // empty unless asked for
-  double oob_accuracy = 0.0;       // majority of out-of-bag votes against the labels
-  std::size_t oob_points = 0;      // points that were out of bag for at least one tree
+  Importance importance;       // empty unless asked for
+  double oob_accuracy = 0.0;   // majority of out-of-bag votes against the labels
+  std::size_t oob_points = 0;  // points that were out of bag for at least one tree
   std::size_t points = 0;
   std::size_t skin_points = 0;
   double seconds = 0.0;

@@ -42,7 +42,8 @@ struct Importance {
     }
     const double top = d ? *std::max_element(out.normalized.begin(), out.normalized.end()) : 0.0;
     out.scaled.resize(d);
-    for (std::size_t m = 0; m < d; ++m) out.scaled[m] = top > 0.0 ? 100.0 * out.normalized[m] / top : 0.0;
+    for (std::size_t m = 0; m < d; ++m)
+      out.scaled[m] = top > 0.0 ? 100.0 * out.normalized[m] / top : 0.0;
     return out;
   }
 
@@ -50,8 +51,9 @@ struct Importance {
   std::vector<std::uint16_t> top(std::size_t k) const {
     std::vector<std::uint16_t> order(normalized.size());
     std::iota(order.begin(), order.end(), std::uint16_t{0});
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::uint16_t a, std::uint16_t b) { return normalized[a] > normalized[b]; });
+    std::stable_sort(order.begin(), order.end(), [&](std::uint16_t a, std::uint16_t b) {
+      return normalized[a] > normalized[b];
+    });
     order.resize(std::min(k, order.size()));
     return order;
   }

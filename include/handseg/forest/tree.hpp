@@ -12,11 +12,11 @@ constexpr int kMaxTreeDepth = 64;
 
 struct TreeNode {
   static constexpr std::uint16_t kLeaf = 0xFFFF;
-  float threshold = 0.f;       // split (2.13): right child when value > threshold; for a leaf,
-                               // the share of its training points that are skin (0..1)
-  std::uint32_t right = 0;     // right child's index; for a leaf, its class (0 or 1)
+  float threshold = 0.f;    // split (2.13): right child when value > threshold; for a leaf,
+                            // the share of its training points that are skin (0..1)
+  std::uint32_t right = 0;  // right child's index; for a leaf, its class (0 or 1)
   std::uint16_t feature = kLeaf;
-  std::uint16_t bin = 0;       // training bin of the threshold (for permutation importance)
+  std::uint16_t bin = 0;  // training bin of the threshold (for permutation importance)
 
   bool is_leaf() const { return feature == kLeaf; }
   std::uint8_t leaf_class() const { return static_cast<std::uint8_t>(right); }

@@ -34,8 +34,12 @@ struct Session {
   /// NNNNNN_color.png, or NNNNNN_color.jpg where only that exists.
   std::filesystem::path color(const std::string& id) const;
   std::filesystem::path depth(const std::string& id, int capture = 0) const;
-  std::filesystem::path mask(const std::string& id) const { return folder / "frames" / (id + "_mask.png"); }
-  std::filesystem::path label(const std::string& id) const { return folder / "frames" / (id + "_label.png"); }
+  std::filesystem::path mask(const std::string& id) const {
+    return folder / "frames" / (id + "_mask.png");
+  }
+  std::filesystem::path label(const std::string& id) const {
+    return folder / "frames" / (id + "_label.png");
+  }
   bool has_mask(const std::string& id) const { return std::filesystem::exists(mask(id)); }
 
   /// The reference frame; with `average_captures`, depth averaged over the valid measurements
@@ -68,8 +72,9 @@ void write_camera_file(const std::filesystem::path& session_folder, const Intrin
 
 /// Splits sessions into training and verification (every session whole, so no scene is in
 /// both): a seeded shuffle, `verification_fraction` of them (at least one when there are two).
-void split_sessions(const std::vector<Session>& sessions, double verification_fraction, std::uint64_t seed,
-                    std::vector<Session>& training, std::vector<Session>& verification);
+void split_sessions(const std::vector<Session>& sessions, double verification_fraction,
+                    std::uint64_t seed, std::vector<Session>& training,
+                    std::vector<Session>& verification);
 
 /// Mean over the valid (> 10 mm) measurements of several depth captures; 0 where none is valid.
 cv::Mat average_valid_depth(const std::vector<cv::Mat>& captures);

@@ -37,7 +37,8 @@ struct FeatureSpace {
     space.gabor = set.get<GaborBank>().parameters();
     space.depth = set.get<DepthDifference>().parameters();
     space.probe_pairs = set.get<DepthDifference>().pairs();
-    for (const auto& e : set.get<CustomExtractors>().extractors()) space.extractors.push_back(SavedExtractor::of(e));
+    for (const auto& e : set.get<CustomExtractors>().extractors())
+      space.extractors.push_back(SavedExtractor::of(e));
     return space;
   }
   static FeatureSpace tabular(std::vector<std::string> names) {
@@ -50,19 +51,24 @@ struct FeatureSpace {
   /// The 229 layout of a Kind::Hand space, and its extractors written outside the library
   /// (an error naming one that the program loading the model did not provide).
   HandFeatures hand_features() const {
-    if (kind != Kind::Hand) detail::fail("the model was trained on tabular data, not on RGB-D frames");
+    if (kind != Kind::Hand)
+      detail::fail("the model was trained on tabular data, not on RGB-D frames");
     std::vector<std::shared_ptr<const Extractor>> made;
     for (const SavedExtractor& e : extractors) {
       if (!e.extractor)
-        detail::fail("the model's features include the extractor '", e.name, "' (version ", e.version,
-                     "), which this program does not provide: load the model with an ExtractorCatalog that has it");
+        detail::fail("the model's features include the extractor '", e.name, "' (version ",
+                     e.version,
+                     "), which this program does not provide: load the model with an "
+                     "ExtractorCatalog that has it");
       made.push_back(e.extractor);
     }
     return make_hand_features(gabor, DepthDifference(depth, probe_pairs), std::move(made));
   }
 
   /// The number of built-in features: the 229 of (3.21) with the default probe count.
-  std::size_t built_in_size() const { return 3 * ColorPatch<RgbSpace>::kSize + GaborBank::kSize + probe_pairs.size(); }
+  std::size_t built_in_size() const {
+    return 3 * ColorPatch<RgbSpace>::kSize + GaborBank::kSize + probe_pairs.size();
+  }
 
   std::size_t size() const {
     if (kind == Kind::Tabular) return column_names.size();
@@ -73,7 +79,8 @@ struct FeatureSpace {
   /// A feature's name; "extractor.k" for a feature of an extractor that the program lacks.
   std::string name(std::size_t index) const {
     if (kind == Kind::Tabular) return column_names.at(index);
-    if (index < built_in_size()) return make_hand_features(gabor, DepthDifference(depth, probe_pairs)).name(index);
+    if (index < built_in_size())
+      return make_hand_features(gabor, DepthDifference(depth, probe_pairs)).name(index);
     const auto [e, k] = saved_extractor_of(index);
     return e->extractor ? e->extractor->feature_name(k) : e->name + "." + std::to_string(k);
   }
@@ -114,16 +121,16 @@ struct TrainingInfo {
 struct NoDepthForest {
   std::vector<std::uint16_t> selected;  // forest column j is feature selected[j]; none reads depth
   Forest forest;
-  int skin_threshold = -1;              // votes > threshold is hand, on its own votes
+  int skin_threshold = -1;  // votes > threshold is hand, on its own votes
 };
 
 struct Model {
   FeatureSpace features;
   std::vector<std::uint16_t> selected;  // forest column j is feature selected[j] of the space
   Forest forest;
-  int skin_threshold = -1;              // a pixel is skin when votes > threshold; -1: not chosen
-  int filtered_skin_threshold = -1;     // the same after the post-filter (§4.4)
-  Importance importance;                // per forest column; may be empty
+  int skin_threshold = -1;           // a pixel is skin when votes > threshold; -1: not chosen
+  int filtered_skin_threshold = -1;  // the same after the post-filter (§4.4)
+  Importance importance;             // per forest column; may be empty
   TrainingInfo training;
   // A depth model's votes on pixels without valid depth; without it they get 0 votes (§3.3.1).
   std::optional<NoDepthForest> no_depth;
@@ -147,12 +154,15 @@ inline int resolve_threshold(const Model& model, int given, bool post_filter) {
 /// The no-depth forest's votes `v` on the main forest's scale of `trees` votes: monotone, 0 and
 /// `trees` kept, and v > its threshold exactly when the result is > the main threshold, so the
 /// model's mask is the same whichever forest voted. Both thresholds must be chosen (>= 0).
-inline std::uint8_t no_depth_votes_on_main_scale(int v, int no_depth_threshold, int main_threshold, int trees) {
+inline std::uint8_t no_depth_votes_on_main_scale(int v, int no_depth_threshold, int main_threshold,
+                                                 int trees) {
   if (v >= trees) return static_cast<std::uint8_t>(trees);
   if (v <= no_depth_threshold)
-    return static_cast<std::uint8_t>(no_depth_threshold == 0 ? 0 : v * main_threshold / no_depth_threshold);
+    return static_cast<std::uint8_t>(
+        no_depth_threshold == 0 ? 0 : v * main_threshold / no_depth_threshold);
   const int above = trees - no_depth_threshold - 1;  // votes above the threshold but the first
-  const int scaled = above == 0 ? 0 : (v - no_depth_threshold - 1) * (trees - main_threshold - 1) / above;
+  const int scaled =
+      above == 0 ? 0 : (v - no_depth_threshold - 1) * (trees - main_threshold - 1) / above;
   return static_cast<std::uint8_t>(main_threshold + 1 + scaled);
 }
 

@@ -19,7 +19,8 @@ class SessionWriter {
 
   /// The reference frame; `extra_depth_captures` become reference_depth_1.png, ... Writes the
   /// camera file from the frame's intrinsics.
-  void write_reference(const Frame& reference, const std::vector<cv::Mat>& extra_depth_captures = {});
+  void write_reference(const Frame& reference,
+                       const std::vector<cv::Mat>& extra_depth_captures = {});
 
   /// Appends a frame and returns its id ("000004"); the mask (0/128/255) is optional.
   std::string write_frame(const Frame& frame, const std::vector<cv::Mat>& extra_depth_captures = {},

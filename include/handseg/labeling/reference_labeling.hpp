@@ -1,5 +1,6 @@
 #pragma once
-// Ground truth from a reference frame without the hand (§3.1, (3.1)-(3.8), Tab. 3.1; docs/labeling.md).
+// Ground truth from a reference frame without the hand (§3.1, (3.1)-(3.8), Tab. 3.1;
+// docs/labeling.md).
 
 #include <opencv2/core.hpp>
 
@@ -15,9 +16,9 @@ struct LabelingParameters {
 };
 
 struct LabelingResult {
-  cv::Mat mask;                  // 0 invalid, 128 hand, 255 elsewhere (3.8)
-  int blobs = 0;                 // connected components in front of the reference
-  int kept = 0;                  // blobs kept as hand
+  cv::Mat mask;                    // 0 invalid, 128 hand, 255 elsewhere (3.8)
+  int blobs = 0;                   // connected components in front of the reference
+  int kept = 0;                    // blobs kept as hand
   bool nearest_is_largest = true;  // the blob chosen by inverse-depth area is also the largest
   double hand_area_px = 0.0;
 };

@@ -16,9 +16,9 @@ struct RoiParameters {
 };
 
 struct Roi {
-  cv::Rect rect;          // clipped to the image
-  cv::Point2d centre;     // the hand's centroid estimate (column, row)
-  double radius_px = 0;   // r = r_RoI f / mean skin depth
+  cv::Rect rect;         // clipped to the image
+  cv::Point2d centre;    // the hand's centroid estimate (column, row)
+  double radius_px = 0;  // r = r_RoI f / mean skin depth
 };
 
 /// The thesis's RoI of a mask (128 = skin) with its depth: step 1 on every skin pixel, step 2 on

@@ -24,7 +24,8 @@ struct TrainingPoints {
 };
 
 /// Draws without replacement (reproducible from `seed`); where fewer are available, takes all.
-TrainingPoints draw_training_points(const cv::Mat& mask, const cv::Mat& depth, const TrainingPointParameters& parameters,
-                                    std::uint64_t seed, const std::optional<cv::Rect>& roi = std::nullopt);
+TrainingPoints draw_training_points(const cv::Mat& mask, const cv::Mat& depth,
+                                    const TrainingPointParameters& parameters, std::uint64_t seed,
+                                    const std::optional<cv::Rect>& roi = std::nullopt);
 
 }  // namespace handseg

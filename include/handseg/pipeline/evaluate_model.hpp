@@ -16,11 +16,12 @@
 namespace handseg {
 
 /// Which ground truth a session's frames use: "mask" (`_mask.png`) or "label" (`_label.png`).
-cv::Mat read_ground_truth(const Session& session, const std::string& id, const std::string& ground_truth);
+cv::Mat read_ground_truth(const Session& session, const std::string& id,
+                          const std::string& ground_truth);
 
 struct EvaluationOptions {
-  bool roi = false;            // score inside each image's RoI (from its ground truth, §3.4)
-  bool post_filter = false;    // also score the post-filtered votes
+  bool roi = false;          // score inside each image's RoI (from its ground truth, §3.4)
+  bool post_filter = false;  // also score the post-filtered votes
   std::string ground_truth = "mask";
   std::size_t max_images = 0;  // 0: every image
   // Every frame changed so before it is segmented (a robustness report); the ground truth stays.
@@ -33,8 +34,9 @@ struct Evaluation {
 };
 
 /// Called for each image with its frame, ground truth, votes and (when asked) filtered votes.
-using ImageCallback = std::function<void(const Session&, const std::string& id, const Frame&, const cv::Mat& truth,
-                                         const cv::Mat& votes, const cv::Mat& filtered)>;
+using ImageCallback =
+    std::function<void(const Session&, const std::string& id, const Frame&, const cv::Mat& truth,
+                       const cv::Mat& votes, const cv::Mat& filtered)>;
 
 Evaluation evaluate_model(const Segmenter& segmenter, const std::vector<Session>& sessions,
                           const EvaluationOptions& options, const ProgressCallback& progress = {},

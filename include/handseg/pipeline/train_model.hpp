@@ -1,7 +1,7 @@
 #pragma once
-// Training a segmentation model on data-set sessions (§3.3, §4; docs/forest.md): training points per image,
-// their features, the forest, the importance, the 60-feature subset, and the threshold chosen
-// on the training set.
+// Training a segmentation model on data-set sessions (§3.3, §4; docs/forest.md): training points
+// per image, their features, the forest, the importance, the 60-feature subset, and the threshold
+// chosen on the training set.
 
 #include <memory>
 #include <string>
@@ -20,10 +20,11 @@ namespace handseg {
 
 struct ModelTrainingOptions {
   std::string features = "both";  // depth | color | both | an index / name list (docs/features.md)
-  std::size_t subset = 0;         // > 0: train on the chosen features, keep the top N by importance, retrain
-  bool roi = false;               // draw training points inside each image's RoI (experiment RoI)
-  TrainingPointParameters points; // 1000 + 1000 per image
-  ForestParameters forest;        // Tab. 3.6
+  std::size_t subset =
+      0;             // > 0: train on the chosen features, keep the top N by importance, retrain
+  bool roi = false;  // draw training points inside each image's RoI (experiment RoI)
+  TrainingPointParameters points;  // 1000 + 1000 per image
+  ForestParameters forest;         // Tab. 3.6
   GaborBank::Parameters gabor;
   DepthDifference::Parameters depth;
   // Extractors written outside the library (docs/custom-features.md): their features follow
@@ -33,13 +34,13 @@ struct ModelTrainingOptions {
   // (the model stores it), so sessions of different cameras and resolutions train one model.
   double reference_focal_px = kReferenceFocalPx;
   std::string ground_truth = "mask";
-  bool choose_threshold = true;   // score the training set to choose the skin threshold (§4)
+  bool choose_threshold = true;  // score the training set to choose the skin threshold (§4)
   // >= 0: the model's skin threshold, given (e.g. the best on held-out people, found by
   // scripts/cross-validate-sessions.sh), instead of one chosen on the training set.
   int skin_threshold = -1;
-  bool post_filter = false;       // also choose the post-filter's threshold
+  bool post_filter = false;          // also choose the post-filter's threshold
   std::size_t threshold_images = 0;  // images scored to choose it (0: all)
-  std::uint64_t seed = 1;         // training points
+  std::uint64_t seed = 1;            // training points
   // Changed copies of every training image (light, white balance, camera noise, depth holes,
   // misregistration, mirror; docs/augmentation.md), each with its own training points.
   AugmentationOptions augment;
@@ -49,17 +50,17 @@ struct ModelTrainingOptions {
 };
 
 struct ModelTrainingReport {
-  std::size_t images = 0;         // training images, augmented copies included
+  std::size_t images = 0;  // training images, augmented copies included
   std::size_t points = 0;
   std::size_t skin_points = 0;
-  std::size_t short_images = 0;   // images with fewer points than asked
+  std::size_t short_images = 0;  // images with fewer points than asked
   double oob_accuracy = 0;
-  double training_f1 = 0;         // mean F1 on the training set at the chosen threshold
+  double training_f1 = 0;  // mean F1 on the training set at the chosen threshold
   Evaluation training_evaluation;
-  Importance full_importance;     // importance of every chosen feature before the subset
+  Importance full_importance;  // importance of every chosen feature before the subset
   std::vector<std::uint16_t> full_selection;
   double extract_seconds = 0, train_seconds = 0, threshold_seconds = 0;
-  double no_depth_seconds = 0;    // the no-depth forest, all its steps
+  double no_depth_seconds = 0;  // the no-depth forest, all its steps
 };
 
 Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptions& options,

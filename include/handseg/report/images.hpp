@@ -13,7 +13,8 @@
 namespace handseg {
 
 /// The color image with `selected` (non-zero) pixels tinted and outlined in `tint` (BGR).
-inline cv::Mat tint_overlay(const cv::Mat& color, const cv::Mat& selected, const cv::Scalar& tint = {40, 220, 40}) {
+inline cv::Mat tint_overlay(const cv::Mat& color, const cv::Mat& selected,
+                            const cv::Scalar& tint = {40, 220, 40}) {
   cv::Mat out = color.clone();
   cv::Mat layer(color.size(), color.type(), tint);
   cv::Mat blended;
@@ -39,7 +40,8 @@ inline cv::Mat depth_image(const cv::Mat& depth) {
   double low = 0, high = 0;
   cv::minMaxLoc(depth, &low, &high, nullptr, nullptr, depth > kInvalidDepthMm);
   cv::Mat scaled;
-  depth.convertTo(scaled, CV_8U, high > low ? -255.0 / (high - low) : 0.0, high > low ? 255.0 * high / (high - low) : 0.0);
+  depth.convertTo(scaled, CV_8U, high > low ? -255.0 / (high - low) : 0.0,
+                  high > low ? 255.0 * high / (high - low) : 0.0);
   cv::Mat out;
   cv::applyColorMap(scaled, out, cv::COLORMAP_TURBO);
   out.setTo(cv::Scalar::all(0), depth <= kInvalidDepthMm);
@@ -63,7 +65,8 @@ inline cv::Mat captioned(const cv::Mat& image, const std::string& caption) {
     cv::cvtColor(image, body, cv::COLOR_GRAY2BGR);
   else
     image.copyTo(body);
-  cv::putText(out, caption, cv::Point(4, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar::all(0), 1, cv::LINE_AA);
+  cv::putText(out, caption, cv::Point(4, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar::all(0), 1,
+              cv::LINE_AA);
   return out;
 }
 
@@ -73,7 +76,8 @@ inline cv::Mat grid(const std::vector<cv::Mat>& images, int columns) {
   const int w = images[0].cols, h = images[0].rows, gap = 4;
   const int rows = (static_cast<int>(images.size()) + columns - 1) / columns;
   const int cols = std::min(columns, static_cast<int>(images.size()));
-  cv::Mat out(rows * h + (rows - 1) * gap, cols * w + (cols - 1) * gap, CV_8UC3, cv::Scalar::all(255));
+  cv::Mat out(rows * h + (rows - 1) * gap, cols * w + (cols - 1) * gap, CV_8UC3,
+              cv::Scalar::all(255));
   for (std::size_t i = 0; i < images.size(); ++i) {
     const int r = static_cast<int>(i) / columns, c = static_cast<int>(i) % columns;
     cv::Mat cell;

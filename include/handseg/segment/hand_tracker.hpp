@@ -2,8 +2,8 @@
 // Segmenting a stream of frames, as a camera node does: each frame is segmented inside the
 // region of interest around the hand of the previous frame (§3.4 at run time), the whole frame
 // when there was no confident hand (a region too small for a hand is not followed), when the
-// RoI has held none for a few frames, and every N-th frame. The logic of `handseg live` and of the ROS node,
-// free of any framework, so that another (a ROS 2 node) wraps it in a few lines.
+// RoI has held none for a few frames, and every N-th frame. The logic of `handseg live` and of the
+// ROS node, free of any framework, so that another (a ROS 2 node) wraps it in a few lines.
 
 #include <opencv2/core.hpp>
 
@@ -18,24 +18,26 @@
 namespace handseg {
 
 struct HandTrackerOptions {
-  int threshold = -1;       // votes > threshold is hand; -1: the model's chosen one
-  bool post_filter = false; // the joint bilateral post-filter first (§4.4); then -1 takes its threshold
-  bool track_roi = true;    // segment the previous frame's hand RoI only
-  int full_every = 15;      // and the whole frame every N-th frame, to find a lost hand (0: never)
-  int lost_after = 1;       // and the whole frame after this many frames in a row whose RoI held
-                            // no confident hand (0: never)
-  double min_hand_cm2 = 15; // a region smaller than this, by its depth, is not a confident hand:
-                            // the whole frame is searched again instead of following it
+  int threshold = -1;  // votes > threshold is hand; -1: the model's chosen one
+  bool post_filter =
+      false;  // the joint bilateral post-filter first (§4.4); then -1 takes its threshold
+  bool track_roi = true;     // segment the previous frame's hand RoI only
+  int full_every = 15;       // and the whole frame every N-th frame, to find a lost hand (0: never)
+  int lost_after = 1;        // and the whole frame after this many frames in a row whose RoI held
+                             // no confident hand (0: never)
+  double min_hand_cm2 = 15;  // a region smaller than this, by its depth, is not a confident hand:
+                             // the whole frame is searched again instead of following it
   double min_valid_depth = 0.5;  // TrackedFrame::depth_missing below this share of valid depth
-  bool votes = true;        // also the votes map; false: the mask alone, faster (the post-filter
-                            // needs the votes)
-  bool exact = false;       // with votes false: every pixel walked (the mask of the votes) instead
-                            // of the coarse-to-fine path (SegmentRequest::exact)
+  bool votes = true;   // also the votes map; false: the mask alone, faster (the post-filter
+                       // needs the votes)
+  bool exact = false;  // with votes false: every pixel walked (the mask of the votes) instead
+                       // of the coarse-to-fine path (SegmentRequest::exact)
 };
 
 struct TrackedFrame {
-  cv::Mat votes;                 // CV_8U, 0..trees (post-filtered when asked); 0 outside `area`; empty without options.votes
-  cv::Mat mask;                  // CV_8U, 255 hand
+  cv::Mat votes;  // CV_8U, 0..trees (post-filtered when asked); 0 outside `area`; empty without
+                  // options.votes
+  cv::Mat mask;   // CV_8U, 255 hand
   std::optional<cv::Rect> area;  // what was segmented; nothing: the whole frame
   std::optional<Roi> hand;       // the RoI (§3.4) of the largest hand region of `mask`, if any
   double hand_cm2 = 0;           // that region's area in cm^2 at its mean depth (0: no hand)

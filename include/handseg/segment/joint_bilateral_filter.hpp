@@ -26,19 +26,22 @@ struct PostFilterParameters {
 /// (4.11) drops). Returns ceil(P~) as CV_8U: [ceil(P~) > t] is exactly [P~ > t] for integer t.
 /// Only the pixels of `area` (the whole image when empty) are filtered; the rest are 0.
 inline cv::Mat joint_bilateral_filter(const cv::Mat& votes, const std::array<cv::Mat, 3>& lab,
-                                      const PostFilterParameters& p = {}, cv::Rect area = cv::Rect(),
-                                      int threads = 0) {
+                                      const PostFilterParameters& p = {},
+                                      cv::Rect area = cv::Rect(), int threads = 0) {
   if (votes.type() != CV_8UC1) detail::fail("post-filter: the votes map must be CV_8U");
   for (const auto& plane : lab)
-    if (plane.type() != CV_32F || plane.size() != votes.size()) detail::fail("post-filter: Lab planes must be CV_32F of the votes' size");
-  if (p.window < 1 || p.window % 2 == 0) detail::fail("post-filter: the window must be odd, not ", p.window);
+    if (plane.type() != CV_32F || plane.size() != votes.size())
+      detail::fail("post-filter: Lab planes must be CV_32F of the votes' size");
+  if (p.window < 1 || p.window % 2 == 0)
+    detail::fail("post-filter: the window must be odd, not ", p.window);
   const cv::Rect full(0, 0, votes.cols, votes.rows);
   area = area.area() > 0 ? (area & full) : full;
   const int half = p.window / 2;
   std::vector<double> spatial(static_cast<std::size_t>(p.window * p.window));
   for (int dy = -half; dy <= half; ++dy)
     for (int dx = -half; dx <= half; ++dx)
-      spatial[static_cast<std::size_t>((dy + half) * p.window + dx + half)] = std::exp(-(dx * dx + dy * dy) / (2 * p.sigma_s * p.sigma_s));
+      spatial[static_cast<std::size_t>((dy + half) * p.window + dx + half)] =
+          std::exp(-(dx * dx + dy * dy) / (2 * p.sigma_s * p.sigma_s));
   const double range_coefficient = -1.0 / (2 * p.sigma_r * p.sigma_r);
   // Where every vote in the window is the same, the weighted mean is that vote whatever the
   // weights: no exp needed. The window's minimum and maximum (OpenCV's erosion and dilation
@@ -57,7 +60,8 @@ inline cv::Mat joint_bilateral_filter(const cv::Mat& votes, const std::array<cv:
         out.at<std::uint8_t>(y, x) = low[x];
         continue;
       }
-      const float l0 = lab[0].at<float>(y, x), a0 = lab[1].at<float>(y, x), b0 = lab[2].at<float>(y, x);
+      const float l0 = lab[0].at<float>(y, x), a0 = lab[1].at<float>(y, x),
+                  b0 = lab[2].at<float>(y, x);
       double sum = 0, weight = 0;
       for (int yy = std::max(0, y - half); yy <= std::min(votes.rows - 1, y + half); ++yy) {
         const float* L = lab[0].ptr<float>(yy);

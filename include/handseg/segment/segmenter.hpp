@@ -41,7 +41,8 @@ struct CoarseToFine {
 /// `{}` asks for the whole frame's mask; `{SegmentOutput::votes, roi}` for a RoI's votes; the
 /// other fields are set by name.
 struct SegmentRequest {
-  SegmentRequest(SegmentOutput output_ = SegmentOutput::mask, std::optional<cv::Rect> roi_ = std::nullopt)
+  SegmentRequest(SegmentOutput output_ = SegmentOutput::mask,
+                 std::optional<cv::Rect> roi_ = std::nullopt)
       : output(output_), roi(roi_) {}
 
   /// Chained setters of the fields below, for one-line requests.
@@ -59,7 +60,8 @@ struct SegmentRequest {
   }
 
   SegmentOutput output;
-  std::optional<cv::Rect> roi;  // only these pixels (clipped to the frame); the whole frame when empty
+  std::optional<cv::Rect>
+      roi;  // only these pixels (clipped to the frame); the whole frame when empty
   /// The masks' threshold: skin where votes > threshold. Empty: the model's chosen one, the
   /// post-filter's for filtered_mask (an error when the model has none).
   std::optional<int> threshold;
@@ -89,7 +91,8 @@ class Segmenter {
       std::array<std::size_t, kMaxRuns + 2> runs;  // where each run of a tile starts, then its end
     };
     std::vector<Band> bands;
-    cv::Mat above_low, above_high, refine;  // the coarse-to-fine path's grid sides and pixels to walk
+    cv::Mat above_low, above_high,
+        refine;  // the coarse-to-fine path's grid sides and pixels to walk
   };
 
   explicit Segmenter(Model model, int threads = 0);
@@ -110,7 +113,8 @@ class Segmenter {
   /// frame's, over the RoI (0 outside), guided by the frame's CIELAB: the workspace's when it
   /// holds them (segment() with a filtered output prepares them), else computed into it.
   cv::Mat post_filtered(const Frame& frame, Workspace& w, const cv::Mat& votes,
-                        const std::optional<cv::Rect>& roi = std::nullopt, const PostFilterParameters& p = {}) const;
+                        const std::optional<cv::Rect>& roi = std::nullopt,
+                        const PostFilterParameters& p = {}) const;
 
   /// The threshold a mask of this model applies: `given`, else the model's chosen one (the
   /// post-filter's when `filtered`); an error when there is none or `given` is outside 0..trees.
@@ -122,16 +126,17 @@ class Segmenter {
   /// Votes of every pixel of the frame, or of the RoI only (0 outside). Pixels with invalid
   /// depth get 0 votes when the model uses depth features (§3.3.1), or its no-depth forest's
   /// votes put on the main forest's scale when it has one (Model::no_depth); color-only models
-  /// vote on every pixel. Depth probes are scaled to the frame's focal length (an error when the frame's
-  /// intrinsics do not give one and the model reads depth).
-  [[deprecated("use segment(frame, {SegmentOutput::votes, roi})")]]
-  cv::Mat votes(const Frame& frame, const std::optional<cv::Rect>& roi = std::nullopt) const {
+  /// vote on every pixel. Depth probes are scaled to the frame's focal length (an error when the
+  /// frame's intrinsics do not give one and the model reads depth).
+  [[deprecated("use segment(frame, {SegmentOutput::votes, roi})")]] cv::Mat votes(
+      const Frame& frame, const std::optional<cv::Rect>& roi = std::nullopt) const {
     return segment(frame, {SegmentOutput::votes, roi});
   }
 
-  [[deprecated("use segment(frame, w, SegmentRequest(SegmentOutput::votes, roi).named(what))")]]
-  cv::Mat votes(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi = std::nullopt,
-                const std::string& what = "frame") const;
+  [[deprecated(
+      "use segment(frame, w, SegmentRequest(SegmentOutput::votes, roi).named(what))")]] cv::Mat
+  votes(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi = std::nullopt,
+        const std::string& what = "frame") const;
 
   /// votes() in two steps, for callers that time them or segment several areas of one frame:
   /// prepare() computes the planes the forest reads into `w` (over the whole frame, or only
@@ -139,15 +144,18 @@ class Segmenter {
   /// must be the one prepared, `roi` inside the prepared one).
   void prepare(const Frame& frame, Workspace& w, const std::string& what = "frame",
                const std::optional<cv::Rect>& roi = std::nullopt) const;
-  cv::Mat prepared_votes(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi = std::nullopt) const;
+  cv::Mat prepared_votes(const Frame& frame, Workspace& w,
+                         const std::optional<cv::Rect>& roi = std::nullopt) const;
 
   /// The mask [votes > threshold] (255 skin, 0 elsewhere) straight from the frame, with exact
   /// early exit: a pixel stops voting once no remaining tree can change its side. Identical to
   /// mask(votes(frame), threshold), faster. A negative threshold takes the model's chosen one.
   /// Pixels without depth of a model with a no-depth forest are walked in full.
-  [[deprecated("use segment(frame, w, SegmentRequest(SegmentOutput::mask, roi).with_threshold(t).exactly())")]]
-  cv::Mat mask(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi = std::nullopt,
-               int threshold = -1, const std::string& what = "frame") const;
+  [[deprecated(
+      "use segment(frame, w, SegmentRequest(SegmentOutput::mask, "
+      "roi).with_threshold(t).exactly())")]] cv::Mat
+  mask(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi = std::nullopt,
+       int threshold = -1, const std::string& what = "frame") const;
 
   /// Does the one-off work of a workspace's first frame of `size` (the Gabor kernels' spectra
   /// and transform plans, the traversal's buffers; about three times a frame's time) now, by
@@ -155,14 +163,17 @@ class Segmenter {
   void warm_up(Workspace& w, cv::Size size) const;
 
   /// The post-filtered votes (ceil of the filtered value, CV_8U), guided by the frame's CIELAB.
-  [[deprecated("use post_filtered(frame, w, votes, roi, p), or segment() with SegmentOutput::filtered_votes")]]
-  cv::Mat filtered(const Frame& frame, const cv::Mat& votes, const std::optional<cv::Rect>& roi = std::nullopt,
-                   const PostFilterParameters& p = {}) const;
+  [[deprecated(
+      "use post_filtered(frame, w, votes, roi, p), or segment() with "
+      "SegmentOutput::filtered_votes")]] cv::Mat
+  filtered(const Frame& frame, const cv::Mat& votes,
+           const std::optional<cv::Rect>& roi = std::nullopt,
+           const PostFilterParameters& p = {}) const;
 
   /// The mask of [votes > threshold]: 255 skin, 0 elsewhere. A negative threshold takes the
   /// model's chosen one (an error when it has none).
-  [[deprecated("use votes > chosen_threshold(), or segment() with SegmentOutput::mask")]]
-  cv::Mat mask(const cv::Mat& votes, int threshold = -1, bool filtered = false) const;
+  [[deprecated("use votes > chosen_threshold(), or segment() with SegmentOutput::mask")]] cv::Mat
+  mask(const cv::Mat& votes, int threshold = -1, bool filtered = false) const;
 
  private:
   // Which pixels of the area a walk visits: every `step`-th row and column from the area's
@@ -174,8 +185,8 @@ class Segmenter {
   };
 
   // The coarse-to-fine mask (CoarseToFine) of the area into `out` (planes prepared).
-  void coarse_to_fine(const Frame& frame, Workspace& w, const cv::Rect& area, int threshold, const CoarseToFine& c,
-                      cv::Mat& out) const;
+  void coarse_to_fine(const Frame& frame, Workspace& w, const cv::Rect& area, int threshold,
+                      const CoarseToFine& c, cv::Mat& out) const;
 
   // One forest's walk over the pixels it votes on: the model's forest on the pixels with valid
   // depth (all pixels for a color-only model), or the no-depth forest on those without.
@@ -185,29 +196,33 @@ class Segmenter {
     // The forest columns some split reads (and column 0, which leaves read), by kind.
     std::vector<std::uint16_t> used_planes, used_depths;
     std::vector<FeatureDescriptor> depth_descriptors;  // of used_depths
-    int margin = 0;  // the largest plane-sample offset
+    int margin = 0;                                    // the largest plane-sample offset
   };
-  Walk make_walk(const std::vector<std::uint16_t>& selected, const Forest& forest, bool no_depth) const;
-  const Forest& forest_of(const Walk& walk) const { return walk.no_depth ? model_.no_depth->forest : model_.forest; }
+  Walk make_walk(const std::vector<std::uint16_t>& selected, const Forest& forest,
+                 bool no_depth) const;
+  const Forest& forest_of(const Walk& walk) const {
+    return walk.no_depth ? model_.no_depth->forest : model_.forest;
+  }
 
   // The depth features the forest reads, at the frame's camera.
   std::vector<FeatureDescriptor> depth_probes_at(const Frame& frame, const std::string& what) const;
 
   // Where the pixels of a RoI read planes: the RoI and its neighbours up to `reach` pixels away
   // (the plane samples' margin when -1).
-  std::optional<cv::Rect> planes_area(const Frame& frame, const std::optional<cv::Rect>& roi, int reach = -1) const;
+  std::optional<cv::Rect> planes_area(const Frame& frame, const std::optional<cv::Rect>& roi,
+                                      int reach = -1) const;
 
-  void traverse(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, int threshold, cv::Mat& out,
-                const std::string& what, const CoarseToFine* coarse = nullptr) const;
-  void traverse_walk(const Walk& walk, const Frame& frame, Workspace& w, const cv::Rect& area, int threshold,
-                     cv::Mat& out, const Selection& select = {}) const;
+  void traverse(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, int threshold,
+                cv::Mat& out, const std::string& what, const CoarseToFine* coarse = nullptr) const;
+  void traverse_walk(const Walk& walk, const Frame& frame, Workspace& w, const cv::Rect& area,
+                     int threshold, cv::Mat& out, const Selection& select = {}) const;
 
   Model model_;
   int threads_;
   HandFeatures features_;
   PlaneMask planes_;  // of both walks
   bool uses_depth_ = false;
-  int margin_ = 0;    // of both walks
+  int margin_ = 0;  // of both walks
   Walk main_;
   std::optional<Walk> no_depth_;
   std::array<std::uint8_t, 256> no_depth_scale_{};  // the no-depth forest's votes on the main scale

@@ -15,13 +15,20 @@ namespace handseg {
 
 /// Which cue the scenes favour, like the thesis's extreme cases (§4.3).
 enum class SceneFamily : std::uint8_t {
-  Mixed = 0,          // everything below, in turn
-  ColorFavoured = 1,  // EC1: fingers on surfaces, objects in front of the hand, no skin-colored objects
+  Mixed = 0,  // everything below, in turn
+  ColorFavoured =
+      1,  // EC1: fingers on surfaces, objects in front of the hand, no skin-colored objects
   DepthFavoured = 2,  // EC2: skin-colored objects and a printed hand photo, the hand in the air
   Person = 3,         // a person facing the camera, one hand raised, in a room; camera artifacts
 };
 
-enum class HandPose : std::uint8_t { Open = 0, Pointing = 1, Grasping = 2, Touching = 3, Occluded = 4 };
+enum class HandPose : std::uint8_t {
+  Open = 0,
+  Pointing = 1,
+  Grasping = 2,
+  Touching = 3,
+  Occluded = 4
+};
 
 const char* to_string(SceneFamily family);
 SceneFamily scene_family_from_string(const std::string& name);
@@ -30,9 +37,9 @@ const char* to_string(HandPose pose);
 struct SceneParameters {
   int rows = 480;
   int cols = 640;
-  double focal_length = 525.0;   // at 640x480; scaled with the image width
+  double focal_length = 525.0;  // at 640x480; scaled with the image width
   SceneFamily family = SceneFamily::Mixed;
-  int captures = 1;              // depth captures per frame and reference (independent noise)
+  int captures = 1;  // depth captures per frame and reference (independent noise)
 };
 
 /// One rendered frame: the RGB-D frame (first capture), extra depth captures, and its exact mask
@@ -45,13 +52,14 @@ struct SyntheticFrame {
 };
 
 struct SyntheticSession {
-  Frame reference;                               // the scene without the hand
+  Frame reference;                                // the scene without the hand
   std::vector<cv::Mat> extra_reference_captures;  // more depth captures of the reference
   std::vector<SyntheticFrame> frames;
 };
 
 /// Renders `frames` frames of one session (seeded by `seed`).
-SyntheticSession generate_session(const SceneParameters& parameters, int frames, std::uint64_t seed);
+SyntheticSession generate_session(const SceneParameters& parameters, int frames,
+                                  std::uint64_t seed);
 
 }  // namespace handseg
 

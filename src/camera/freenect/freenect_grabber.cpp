@@ -69,17 +69,23 @@ FreenectGrabber::FreenectGrabber(const FreenectOptions& options) : impl_(std::ma
   s.options = options;
   const bool fakenect = std::getenv("FAKENECT_PATH") != nullptr;
   FreenectDepth depth = options.depth;
-  if (depth == FreenectDepth::Auto) depth = fakenect ? FreenectDepth::Raw11Bit : FreenectDepth::Registered;
+  if (depth == FreenectDepth::Auto)
+    depth = fakenect ? FreenectDepth::Raw11Bit : FreenectDepth::Registered;
   s.registered = depth == FreenectDepth::Registered;
   if (fakenect && s.registered)
-    detail::fail("freenect: FAKENECT_PATH is set, and fakenect recordings play back raw 11-bit depth only; "
-                 "use the raw depth mode (FreenectDepth::Raw11Bit)");
+    detail::fail(
+        "freenect: FAKENECT_PATH is set, and fakenect recordings play back raw 11-bit depth only; "
+        "use the raw depth mode (FreenectDepth::Raw11Bit)");
   if (fakenect)
-    s.notes.push_back(std::string("freenect: playing back the fakenect recording ") + std::getenv("FAKENECT_PATH") +
-                      ": raw 11-bit depth in millimetres by the OpenKinect approximation, not registered to color");
+    s.notes.push_back(std::string("freenect: playing back the fakenect recording ") +
+                      std::getenv("FAKENECT_PATH") +
+                      ": raw 11-bit depth in millimetres by the OpenKinect approximation, not "
+                      "registered to color");
   else if (!s.registered)
-    s.notes.push_back("freenect: raw 11-bit depth converted to millimetres, not registered to color");
-  if (freenect_init(&s.context, nullptr) < 0 || !s.context) detail::fail("freenect: libfreenect did not start");
+    s.notes.push_back(
+        "freenect: raw 11-bit depth converted to millimetres, not registered to color");
+  if (freenect_init(&s.context, nullptr) < 0 || !s.context)
+    detail::fail("freenect: libfreenect did not start");
   freenect_set_log_level(s.context, FREENECT_LOG_FATAL);  // the library never prints
   freenect_select_subdevices(s.context, FREENECT_DEVICE_CAMERA);
   const int count = freenect_num_devices(s.context);
@@ -91,13 +97,14 @@ FreenectGrabber::FreenectGrabber(const FreenectOptions& options) : impl_(std::ma
     detail::fail("freenect: cannot open the Kinect at index ", options.device_index);
   }
   freenect_set_user(s.device, &s);
-  const freenect_frame_mode video = freenect_find_video_mode(FREENECT_RESOLUTION_MEDIUM, FREENECT_VIDEO_RGB);
+  const freenect_frame_mode video =
+      freenect_find_video_mode(FREENECT_RESOLUTION_MEDIUM, FREENECT_VIDEO_RGB);
   const freenect_frame_mode depth_mode = freenect_find_depth_mode(
       FREENECT_RESOLUTION_MEDIUM, s.registered ? FREENECT_DEPTH_REGISTERED : FREENECT_DEPTH_11BIT);
   if (!video.is_valid || !depth_mode.is_valid || freenect_set_video_mode(s.device, video) < 0 ||
       freenect_set_depth_mode(s.device, depth_mode) < 0)
-    detail::fail("freenect: the Kinect does not offer 640x480 RGB and ", s.registered ? "registered" : "11-bit",
-                 " depth");
+    detail::fail("freenect: the Kinect does not offer 640x480 RGB and ",
+                 s.registered ? "registered" : "11-bit", " depth");
   s.rgb.create(video.height, video.width, CV_8UC3);
   s.depth.create(depth_mode.height, depth_mode.width, CV_16UC1);
   freenect_set_video_callback(s.device, &Impl::on_video);
@@ -117,10 +124,14 @@ std::optional<GrabbedFrame> FreenectGrabber::next(std::chrono::milliseconds time
   while (!(s.rgb_new && s.depth_new)) {
     const auto left = deadline - std::chrono::steady_clock::now();
     if (left <= std::chrono::steady_clock::duration::zero())
-      detail::fail(description(), ": no ", s.rgb_new ? "depth" : s.depth_new ? "color" : "color or depth",
+      detail::fail(description(), ": no ",
+                   s.rgb_new     ? "depth"
+                   : s.depth_new ? "color"
+                                 : "color or depth",
                    " image within ", timeout.count(), " ms");
     timeval wait{0, 100000};  // 0.1 s, so that the deadline is kept
-    if (freenect_process_events_timeout(s.context, &wait) < 0) detail::fail(description(), ": the Kinect stopped");
+    if (freenect_process_events_timeout(s.context, &wait) < 0)
+      detail::fail(description(), ": the Kinect stopped");
   }
   GrabbedFrame out;
   cv::cvtColor(s.rgb, out.frame.color, cv::COLOR_RGB2BGR);
@@ -138,9 +149,13 @@ std::string FreenectGrabber::description() const {
   return "Kinect " + std::to_string(impl_->options.device_index) + " (libfreenect)";
 }
 
-bool FreenectGrabber::depth_registered() const { return impl_->registered; }
+bool FreenectGrabber::depth_registered() const {
+  return impl_->registered;
+}
 
-std::vector<std::string> FreenectGrabber::notes() const { return impl_->notes; }
+std::vector<std::string> FreenectGrabber::notes() const {
+  return impl_->notes;
+}
 
 int FreenectGrabber::device_count() {
   freenect_context* context = nullptr;

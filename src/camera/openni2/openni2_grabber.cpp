@@ -43,17 +43,28 @@ std::string last_error() {
 
 const char* pixel_format_name(openni::PixelFormat f) {
   switch (f) {
-    case openni::PIXEL_FORMAT_DEPTH_1_MM: return "depth 1 mm";
-    case openni::PIXEL_FORMAT_DEPTH_100_UM: return "depth 100 um";
-    case openni::PIXEL_FORMAT_SHIFT_9_2: return "depth shift 9.2";
-    case openni::PIXEL_FORMAT_SHIFT_9_3: return "depth shift 9.3";
-    case openni::PIXEL_FORMAT_RGB888: return "RGB888";
-    case openni::PIXEL_FORMAT_YUV422: return "YUV422";
-    case openni::PIXEL_FORMAT_GRAY8: return "gray 8";
-    case openni::PIXEL_FORMAT_GRAY16: return "gray 16";
-    case openni::PIXEL_FORMAT_JPEG: return "JPEG";
-    case openni::PIXEL_FORMAT_YUYV: return "YUYV";
-    default: return "unknown";
+    case openni::PIXEL_FORMAT_DEPTH_1_MM:
+      return "depth 1 mm";
+    case openni::PIXEL_FORMAT_DEPTH_100_UM:
+      return "depth 100 um";
+    case openni::PIXEL_FORMAT_SHIFT_9_2:
+      return "depth shift 9.2";
+    case openni::PIXEL_FORMAT_SHIFT_9_3:
+      return "depth shift 9.3";
+    case openni::PIXEL_FORMAT_RGB888:
+      return "RGB888";
+    case openni::PIXEL_FORMAT_YUV422:
+      return "YUV422";
+    case openni::PIXEL_FORMAT_GRAY8:
+      return "gray 8";
+    case openni::PIXEL_FORMAT_GRAY16:
+      return "gray 16";
+    case openni::PIXEL_FORMAT_JPEG:
+      return "JPEG";
+    case openni::PIXEL_FORMAT_YUYV:
+      return "YUYV";
+    default:
+      return "unknown";
   }
 }
 
@@ -99,22 +110,27 @@ struct OpenNI2Grabber::Impl {
       // which makes up frames, so without a listed camera this is an error.
       const auto uris = device_uris();
       if (uris.empty())
-        detail::fail("OpenNI2: no camera found. Is it plugged in, and may this user open it (docs/cameras.md: udev rules)?");
+        detail::fail(
+            "OpenNI2: no camera found. Is it plugged in, and may this user open it "
+            "(docs/cameras.md: udev rules)?");
       uri = uris.front();
       name = "camera " + uri;
     } else {
       name = "camera " + uri;
     }
     if (device.open(uri.c_str()) != openni::STATUS_OK)
-      detail::fail(name, ": cannot open", is_file ? " (a damaged or truncated recording?)" : "", ": ", last_error());
+      detail::fail(name, ": cannot open", is_file ? " (a damaged or truncated recording?)" : "",
+                   ": ", last_error());
     if (!device.hasSensor(openni::SENSOR_DEPTH)) detail::fail(name, ": has no depth stream");
     if (!device.hasSensor(openni::SENSOR_COLOR)) detail::fail(name, ": has no color stream");
     if (depth.create(device, openni::SENSOR_DEPTH) != openni::STATUS_OK)
       detail::fail(name, ": cannot create the depth stream: ", last_error());
     if (color.create(device, openni::SENSOR_COLOR) != openni::STATUS_OK)
       detail::fail(name, ": cannot create the color stream: ", last_error());
-    if (is_file) configure_playback(info);
-    else configure_camera();
+    if (is_file)
+      configure_playback(info);
+    else
+      configure_camera();
     set_intrinsics();
   }
 
@@ -123,8 +139,10 @@ struct OpenNI2Grabber::Impl {
   // pass before the recorder was attached, and the copy lost it (1 run in 15 under load).
   void start_streams() {
     if (streams_started) return;
-    if (depth.start() != openni::STATUS_OK) detail::fail(name, ": cannot start the depth stream: ", last_error());
-    if (color.start() != openni::STATUS_OK) detail::fail(name, ": cannot start the color stream: ", last_error());
+    if (depth.start() != openni::STATUS_OK)
+      detail::fail(name, ": cannot start the depth stream: ", last_error());
+    if (color.start() != openni::STATUS_OK)
+      detail::fail(name, ": cannot start the color stream: ", last_error());
     streams_started = true;
   }
 
@@ -137,20 +155,24 @@ struct OpenNI2Grabber::Impl {
     color_frames = playback->getNumberOfFrames(color);
     if (depth_frames <= 0) detail::fail(name, ": the recording holds no depth frame");
     if (color_frames <= 0) detail::fail(name, ": the recording holds no color frame");
-    const bool reported_registration = device.getImageRegistrationMode() == openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR;
+    const bool reported_registration =
+        device.getImageRegistrationMode() == openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR;
     if (options.recording_registered) {
       registered = *options.recording_registered;
     } else if (!reported_registration && info.depth_registered.value_or(false)) {
       registered = true;
-      notes.push_back(name + ": OpenNI2 reports registration off, but the recording's own properties say the camera "
-                             "registered depth to color (AlternativeViewPoint); treating depth as registered");
+      notes.push_back(
+          name +
+          ": OpenNI2 reports registration off, but the recording's own properties say the camera "
+          "registered depth to color (AlternativeViewPoint); treating depth as registered");
     } else {
       registered = reported_registration || info.depth_registered.value_or(false);
     }
     if (!registered) notes.push_back(name + ": depth is not registered to color in this recording");
     const bool mirrored = options.recording_mirrored
                               ? *options.recording_mirrored
-                              : info.mirrored.value_or(false) || depth.getMirroringEnabled() || color.getMirroringEnabled();
+                              : info.mirrored.value_or(false) || depth.getMirroringEnabled() ||
+                                    color.getMirroringEnabled();
     flip = mirrored != options.mirror;
     if (mirrored && flip) notes.push_back(name + ": the recording is mirrored; flipping it back");
   }
@@ -162,33 +184,38 @@ struct OpenNI2Grabber::Impl {
       std::string available;
       for (int i = 0; i < modes.getSize(); ++i) {
         const openni::VideoMode& m = modes[i];
-        if (m.getResolutionX() == options.width && m.getResolutionY() == options.height && m.getFps() == options.fps &&
-            m.getPixelFormat() == format) {
+        if (m.getResolutionX() == options.width && m.getResolutionY() == options.height &&
+            m.getFps() == options.fps && m.getPixelFormat() == format) {
           if (stream.setVideoMode(m) != openni::STATUS_OK)
             detail::fail(name, ": cannot set the ", what, " mode: ", last_error());
           return;
         }
-        available += " " + std::to_string(m.getResolutionX()) + "x" + std::to_string(m.getResolutionY()) + "@" +
-                     std::to_string(m.getFps()) + " (" + pixel_format_name(m.getPixelFormat()) + ")";
+        available += " " + std::to_string(m.getResolutionX()) + "x" +
+                     std::to_string(m.getResolutionY()) + "@" + std::to_string(m.getFps()) + " (" +
+                     pixel_format_name(m.getPixelFormat()) + ")";
       }
-      detail::fail(name, ": the ", what, " stream has no mode ", options.width, "x", options.height, "@", options.fps,
-                   " in ", pixel_format_name(format), "; it offers:", available);
+      detail::fail(name, ": the ", what, " stream has no mode ", options.width, "x", options.height,
+                   "@", options.fps, " in ", pixel_format_name(format), "; it offers:", available);
     };
     set_mode(depth, openni::PIXEL_FORMAT_DEPTH_1_MM, "depth");
     set_mode(color, openni::PIXEL_FORMAT_RGB888, "color");
     registered = false;
     if (options.register_depth) {
       if (device.isImageRegistrationModeSupported(openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR) &&
-          device.setImageRegistrationMode(openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR) == openni::STATUS_OK)
+          device.setImageRegistrationMode(openni::IMAGE_REGISTRATION_DEPTH_TO_COLOR) ==
+              openni::STATUS_OK)
         registered = true;
       else
-        notes.push_back(name + ": the device cannot register depth to color; depth and color are not aligned");
+        notes.push_back(
+            name + ": the device cannot register depth to color; depth and color are not aligned");
     }
     if (device.setDepthColorSyncEnabled(true) != openni::STATUS_OK)
-      notes.push_back(name + ": the device cannot synchronise depth and color; frames are paired by timestamp");
+      notes.push_back(
+          name + ": the device cannot synchronise depth and color; frames are paired by timestamp");
     for (openni::VideoStream* s : {&depth, &color})
       if (s->setMirroringEnabled(options.mirror) != openni::STATUS_OK)
-        notes.push_back(name + ": cannot set mirroring " + (options.mirror ? "on" : "off") + ": " + last_error());
+        notes.push_back(name + ": cannot set mirroring " + (options.mirror ? "on" : "off") + ": " +
+                        last_error());
     flip = false;
   }
 
@@ -223,7 +250,9 @@ struct OpenNI2Grabber::Impl {
     recorder.destroy();
     std::error_code ec;
     fs::rename(recording_temporary, recording_path, ec);
-    if (ec) detail::fail(recording_path.string(), ": cannot rename the finished recording from ", recording_temporary.string(), ": ", ec.message());
+    if (ec)
+      detail::fail(recording_path.string(), ": cannot rename the finished recording from ",
+                   recording_temporary.string(), ": ", ec.message());
   }
 
   cv::Mat convert(const openni::VideoFrameRef& f, bool is_depth) const {
@@ -238,12 +267,17 @@ struct OpenNI2Grabber::Impl {
       } else if (format == openni::PIXEL_FORMAT_DEPTH_100_UM) {
         cv::Mat(h, w, CV_16UC1, data, stride).convertTo(out, CV_16U, 0.1);
       } else {
-        detail::fail(name, ": depth comes as ", pixel_format_name(format), "; only millimetre or 100 um depth is supported");
+        detail::fail(name, ": depth comes as ", pixel_format_name(format),
+                     "; only millimetre or 100 um depth is supported");
       }
     } else {
-      if (format == openni::PIXEL_FORMAT_RGB888) cv::cvtColor(cv::Mat(h, w, CV_8UC3, data, stride), out, cv::COLOR_RGB2BGR);
-      else if (format == openni::PIXEL_FORMAT_GRAY8) cv::cvtColor(cv::Mat(h, w, CV_8UC1, data, stride), out, cv::COLOR_GRAY2BGR);
-      else detail::fail(name, ": color comes as ", pixel_format_name(format), "; only RGB888 is supported");
+      if (format == openni::PIXEL_FORMAT_RGB888)
+        cv::cvtColor(cv::Mat(h, w, CV_8UC3, data, stride), out, cv::COLOR_RGB2BGR);
+      else if (format == openni::PIXEL_FORMAT_GRAY8)
+        cv::cvtColor(cv::Mat(h, w, CV_8UC1, data, stride), out, cv::COLOR_GRAY2BGR);
+      else
+        detail::fail(name, ": color comes as ", pixel_format_name(format),
+                     "; only RGB888 is supported");
     }
     if (flip) cv::flip(out, out, 1);
     return out;
@@ -265,18 +299,22 @@ struct OpenNI2Grabber::Impl {
         (gap > 0 ? pending_depth : pending_color).present = false;  // the older one has no partner
       }
       if (recording_ended()) return std::nullopt;
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+          deadline - std::chrono::steady_clock::now());
       int which = -1;
-      const openni::Status s =
-          openni::OpenNI::waitForAnyStream(streams, 2, &which, static_cast<int>(std::max<std::int64_t>(left.count(), 0)));
+      const openni::Status s = openni::OpenNI::waitForAnyStream(
+          streams, 2, &which, static_cast<int>(std::max<std::int64_t>(left.count(), 0)));
       if (s != openni::STATUS_OK || which < 0) {
-        if (is_file && (depth_read >= depth_frames || color_read >= color_frames)) return std::nullopt;
-        detail::fail(name, ": no frame within ", timeout.count(), " ms",
-                     is_file ? " (the recording stalled or is damaged)" : " (was the camera unplugged?)");
+        if (is_file && (depth_read >= depth_frames || color_read >= color_frames))
+          return std::nullopt;
+        detail::fail(
+            name, ": no frame within ", timeout.count(), " ms",
+            is_file ? " (the recording stalled or is damaged)" : " (was the camera unplugged?)");
       }
       openni::VideoFrameRef f;
       if (streams[which]->readFrame(&f) != openni::STATUS_OK || !f.isValid())
-        detail::fail(name, ": cannot read a ", which == 0 ? "depth" : "color", " frame: ", last_error());
+        detail::fail(name, ": cannot read a ", which == 0 ? "depth" : "color",
+                     " frame: ", last_error());
       Pending& p = which == 0 ? pending_depth : pending_color;
       p.image = convert(f, which == 0);
       p.timestamp_us = static_cast<std::int64_t>(f.getTimestamp());
@@ -299,7 +337,10 @@ struct OpenNI2Grabber::Impl {
   }
 };
 
-OpenNI2Grabber::OpenNI2Grabber(const OpenNI2Options& options) : impl_(std::make_unique<Impl>(options)) { impl_->open(); }
+OpenNI2Grabber::OpenNI2Grabber(const OpenNI2Options& options)
+    : impl_(std::make_unique<Impl>(options)) {
+  impl_->open();
+}
 
 OpenNI2Grabber::~OpenNI2Grabber() {
   try {
@@ -308,7 +349,9 @@ OpenNI2Grabber::~OpenNI2Grabber() {
   }
 }
 
-std::optional<GrabbedFrame> OpenNI2Grabber::next(std::chrono::milliseconds timeout) { return impl_->next(timeout); }
+std::optional<GrabbedFrame> OpenNI2Grabber::next(std::chrono::milliseconds timeout) {
+  return impl_->next(timeout);
+}
 
 std::optional<std::int64_t> OpenNI2Grabber::frame_count() const {
   if (!impl_->is_file) return std::nullopt;
@@ -330,19 +373,29 @@ void OpenNI2Grabber::seek(std::int64_t index) {
       detail::fail(impl_->name, ": the recording ended before frame ", index);
 }
 
-bool OpenNI2Grabber::is_live() const { return !impl_->is_file; }
-std::string OpenNI2Grabber::description() const { return impl_->name; }
-bool OpenNI2Grabber::depth_registered() const { return impl_->registered; }
-std::vector<std::string> OpenNI2Grabber::notes() const { return impl_->notes; }
+bool OpenNI2Grabber::is_live() const {
+  return !impl_->is_file;
+}
+std::string OpenNI2Grabber::description() const {
+  return impl_->name;
+}
+bool OpenNI2Grabber::depth_registered() const {
+  return impl_->registered;
+}
+std::vector<std::string> OpenNI2Grabber::notes() const {
+  return impl_->notes;
+}
 
 void OpenNI2Grabber::start_recording(const std::filesystem::path& oni_file) {
-  if (impl_->recorder.isValid()) detail::fail(oni_file.string(), ": already recording to ", impl_->recording_path.string());
+  if (impl_->recorder.isValid())
+    detail::fail(oni_file.string(), ": already recording to ", impl_->recording_path.string());
   impl_->recording_path = oni_file;
   impl_->recording_temporary = oni_file.string() + ".part";
   if (impl_->recorder.create(impl_->recording_temporary.string().c_str()) != openni::STATUS_OK)
     detail::fail(oni_file.string(), ": cannot create the recording: ", last_error());
   if (impl_->recorder.attach(impl_->depth, false) != openni::STATUS_OK ||
-      impl_->recorder.attach(impl_->color, false) != openni::STATUS_OK || impl_->recorder.start() != openni::STATUS_OK) {
+      impl_->recorder.attach(impl_->color, false) != openni::STATUS_OK ||
+      impl_->recorder.start() != openni::STATUS_OK) {
     const std::string why = last_error();
     impl_->recorder.destroy();
     detail::fail(oni_file.string(), ": cannot record: ", why);
@@ -361,7 +414,9 @@ void OpenNI2Grabber::start_recording(const std::filesystem::path& oni_file) {
   std::this_thread::sleep_for(std::chrono::milliseconds(5));
 }
 
-void OpenNI2Grabber::stop_recording() { impl_->stop_recording(); }
+void OpenNI2Grabber::stop_recording() {
+  impl_->stop_recording();
+}
 
 std::vector<std::string> OpenNI2Grabber::device_uris() {
   acquire_runtime();
