@@ -145,6 +145,31 @@ void mirror(Frame& frame, cv::Mat& truth) {
   if (frame.intrinsics.cx >= 0) frame.intrinsics.cx = frame.cols() - 1 - frame.intrinsics.cx;
 }
 
+// The view of a camera with `scale` times the focal length, turned by `degrees` about the image
+// centre: color bilinear, depth and truth nearest (a depth is never blended across an edge);
+// what comes in from outside the image has no depth and no truth. Depth values stay: the scene
+// is as far away, its image `scale` times larger, and the focal length says so.
+void zoom_and_turn(Frame& frame, cv::Mat& truth, double scale, double degrees) {
+  const cv::Point2f centre(0.5f * static_cast<float>(frame.cols() - 1),
+                           0.5f * static_cast<float>(frame.rows() - 1));
+  const cv::Mat m = cv::getRotationMatrix2D(centre, degrees, scale);
+  const cv::Size size = frame.color.size();
+  cv::warpAffine(frame.color, frame.color, m, size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  cv::warpAffine(frame.depth, frame.depth, m, size, cv::INTER_NEAREST, cv::BORDER_CONSTANT,
+                 cv::Scalar(0));
+  if (!truth.empty())
+    cv::warpAffine(truth, truth, m, size, cv::INTER_NEAREST, cv::BORDER_CONSTANT,
+                   cv::Scalar(mask_value::invalid));
+  Intrinsics& k = frame.intrinsics;
+  if (k.fx > 0) k.fx *= scale;
+  if (k.fy > 0) k.fy *= scale;
+  if (k.cx >= 0 && k.cy >= 0) {  // the principal point moves with the image
+    const double x = k.cx, y = k.cy;
+    k.cx = m.at<double>(0, 0) * x + m.at<double>(0, 1) * y + m.at<double>(0, 2);
+    k.cy = m.at<double>(1, 0) * x + m.at<double>(1, 1) * y + m.at<double>(1, 2);
+  }
+}
+
 }  // namespace
 
 const std::vector<Perturbation>& all_perturbations() {
@@ -254,7 +279,11 @@ void augment(Frame& frame, cv::Mat& truth, const AugmentationOptions& o, std::ui
   const std::uint64_t noise_seed = random.next();
   const bool far_cut = random.uniform() < 0.2;
   const double behind_mm = random.uniform(100.0, 600.0);
+  const double scale = std::exp(random.uniform(std::log(0.6), std::log(1.6)));
+  const double degrees = random.uniform(-30.0, 30.0);
 
+  // The view first (another camera), then what that camera's sensor does to it.
+  if (o.geometric) zoom_and_turn(frame, truth, scale, degrees);
   if (o.photometric) {
     const std::array<double, 3> gains{gain * blue, gain, gain * red};
     apply_curves(frame.color, {[&](double x) { return gains[0] * std::pow(x, gamma); },

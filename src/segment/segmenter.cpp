@@ -4,6 +4,9 @@
 
 #include "handseg/segment/segmenter.hpp"
 
+#include "segment/segmenter_engine.hpp"
+#include "handseg/segment/joint_bilateral_filter.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -12,7 +15,7 @@
 
 namespace handseg {
 
-Segmenter::Segmenter(Model model, int threads)
+Segmenter::Engine::Engine(Model model, int threads)
     : model_(std::move(model)), threads_(threads), features_(model_.features.hand_features()) {
   if (model_.forest.tree_count() == 0) detail::fail("segmenter: the model has no trees");
   if (model_.forest.feature_count() != model_.selected.size())
@@ -54,8 +57,8 @@ Segmenter::Segmenter(Model model, int threads)
                  kPlaneBorder);
 }
 
-Segmenter::Walk Segmenter::make_walk(const std::vector<std::uint16_t>& selected,
-                                     const Forest& forest, bool no_depth) const {
+Segmenter::Engine::Walk Segmenter::Engine::make_walk(const std::vector<std::uint16_t>& selected,
+                                                     const Forest& forest, bool no_depth) const {
   Walk walk;
   walk.no_depth = no_depth;
   walk.descriptors = features_.descriptors(selected);
@@ -79,7 +82,8 @@ Segmenter::Walk Segmenter::make_walk(const std::vector<std::uint16_t>& selected,
   return walk;
 }
 
-cv::Mat Segmenter::segment(const Frame& frame, Workspace& w, const SegmentRequest& request) const {
+cv::Mat Segmenter::Engine::segment(const Frame& frame, State& w,
+                                   const SegmentRequest& request) const {
   const SegmentOutput output = request.output;
   const bool filtering =
       output == SegmentOutput::filtered_votes || output == SegmentOutput::filtered_mask;
@@ -129,20 +133,13 @@ cv::Mat Segmenter::segment(const Frame& frame, Workspace& w, const SegmentReques
   detail::fail("segmenter: unknown output ", static_cast<int>(output));
 }
 
-cv::Mat Segmenter::votes(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi,
-                         const std::string& what) const {
-  SegmentRequest request(SegmentOutput::votes, roi);
-  request.name = what;
-  return segment(frame, w, request);
-}
-
-void Segmenter::prepare(const Frame& frame, Workspace& w, const std::string& what,
-                        const std::optional<cv::Rect>& roi) const {
+void Segmenter::Engine::prepare(const Frame& frame, State& w, const std::string& what,
+                                const std::optional<cv::Rect>& roi) const {
   features_.prepare(frame, planes_, w.prepared, threads_, what, planes_area(frame, roi));
 }
 
-cv::Mat Segmenter::prepared_votes(const Frame& frame, Workspace& w,
-                                  const std::optional<cv::Rect>& roi) const {
+cv::Mat Segmenter::Engine::prepared_votes(const Frame& frame, State& w,
+                                          const std::optional<cv::Rect>& roi) const {
   if (w.prepared.rows != frame.rows() || w.prepared.cols != frame.cols() ||
       w.prepared.depth.data != frame.depth.data)
     detail::fail(
@@ -171,16 +168,7 @@ cv::Mat Segmenter::prepared_votes(const Frame& frame, Workspace& w,
   return out;
 }
 
-cv::Mat Segmenter::mask(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi,
-                        int threshold, const std::string& what) const {
-  SegmentRequest request(SegmentOutput::mask, roi);
-  if (threshold >= 0) request.threshold = threshold;
-  request.exact = true;
-  request.name = what;
-  return segment(frame, w, request);
-}
-
-void Segmenter::warm_up(Workspace& w, cv::Size size) const {
+void Segmenter::Engine::warm_up(State& w, cv::Size size) const {
   if (size.width <= 0 || size.height <= 0)
     detail::fail("segmenter: warm-up for a ", size.width, "x", size.height,
                  " frame; give its positive size");
@@ -193,21 +181,9 @@ void Segmenter::warm_up(Workspace& w, cv::Size size) const {
   segment(blank, w, request);
 }
 
-cv::Mat Segmenter::filtered(const Frame& frame, const cv::Mat& votes,
-                            const std::optional<cv::Rect>& roi,
-                            const PostFilterParameters& p) const {
-  PreparedFrame lab;
-  PlaneMask planes;
-  planes.set(plane::lab);
-  features_.prepare(frame, planes, lab, threads_);
-  return joint_bilateral_filter(
-      votes, {lab.planes[plane::lab], lab.planes[plane::lab + 1], lab.planes[plane::lab + 2]}, p,
-      roi ? *roi : cv::Rect(), threads_);
-}
-
-cv::Mat Segmenter::post_filtered(const Frame& frame, Workspace& w, const cv::Mat& votes,
-                                 const std::optional<cv::Rect>& roi,
-                                 const PostFilterParameters& p) const {
+cv::Mat Segmenter::Engine::post_filtered(const Frame& frame, State& w, const cv::Mat& votes,
+                                         const std::optional<cv::Rect>& roi,
+                                         const PostFilterParameters& p) const {
   if (votes.type() != CV_8UC1 || votes.size() != frame.color.size())
     detail::fail("segmenter: the votes to post-filter must be CV_8U of the frame's size");
   const cv::Rect area = area_to_prepare(frame, roi);
@@ -229,12 +205,7 @@ cv::Mat Segmenter::post_filtered(const Frame& frame, Workspace& w, const cv::Mat
                                 p, area, threads_);
 }
 
-cv::Mat Segmenter::mask(const cv::Mat& votes, int threshold, bool filtered) const {
-  return votes >
-         chosen_threshold(threshold < 0 ? std::nullopt : std::optional<int>(threshold), filtered);
-}
-
-int Segmenter::chosen_threshold(std::optional<int> given, bool filtered) const {
+int Segmenter::Engine::chosen_threshold(std::optional<int> given, bool filtered) const {
   if (given && (*given < 0 || *given > trees()))
     detail::fail("segmenter: threshold ", *given, " is outside 0..", trees(),
                  ", the votes of the model's trees");
@@ -245,15 +216,15 @@ int Segmenter::chosen_threshold(std::optional<int> given, bool filtered) const {
   return threshold;
 }
 
-std::vector<FeatureDescriptor> Segmenter::depth_probes_at(const Frame& frame,
-                                                          const std::string& what) const {
+std::vector<FeatureDescriptor> Segmenter::Engine::depth_probes_at(const Frame& frame,
+                                                                  const std::string& what) const {
   return depth_probes_for_camera(main_.depth_descriptors, frame.intrinsics,
                                  model_.features.reference_focal_px, what);
 }
 
-std::optional<cv::Rect> Segmenter::planes_area(const Frame& frame,
-                                               const std::optional<cv::Rect>& roi,
-                                               int reach) const {
+std::optional<cv::Rect> Segmenter::Engine::planes_area(const Frame& frame,
+                                                       const std::optional<cv::Rect>& roi,
+                                                       int reach) const {
   if (!roi) return std::nullopt;
   const cv::Rect r = area_to_prepare(frame, roi);  // within the frame first: no int overflow below
   if (r.empty()) return r;
@@ -262,9 +233,9 @@ std::optional<cv::Rect> Segmenter::planes_area(const Frame& frame,
       frame, cv::Rect(r.x - reach, r.y - reach, r.width + 2 * reach, r.height + 2 * reach));
 }
 
-void Segmenter::traverse(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi,
-                         int threshold, cv::Mat& out, const std::string& what,
-                         const CoarseToFine* coarse) const {
+void Segmenter::Engine::traverse(const Frame& frame, State& w, const std::optional<cv::Rect>& roi,
+                                 int threshold, cv::Mat& out, const std::string& what,
+                                 const CoarseToFine* coarse) const {
   const cv::Rect area = area_to_prepare(frame, roi);
   if (area.empty()) return;
   DepthProbeTable& depth_probes = w.depth_probes;
@@ -278,8 +249,8 @@ void Segmenter::traverse(const Frame& frame, Workspace& w, const std::optional<c
   if (no_depth_) traverse_walk(*no_depth_, frame, w, area, threshold, out);
 }
 
-void Segmenter::coarse_to_fine(const Frame& frame, Workspace& w, const cv::Rect& area,
-                               int threshold, const CoarseToFine& c, cv::Mat& out) const {
+void Segmenter::Engine::coarse_to_fine(const Frame& frame, State& w, const cv::Rect& area,
+                                       int threshold, const CoarseToFine& c, cv::Mat& out) const {
   const int step = c.step;
   // Whether each grid pixel is sure of its side, in two early-exit walks: [votes > low] on the
   // grid, then [votes > high] on the grid pixels above `low`. A grid pixel is sure of no hand
@@ -340,9 +311,9 @@ void Segmenter::coarse_to_fine(const Frame& frame, Workspace& w, const cv::Rect&
   if (no_depth_) traverse_walk(*no_depth_, frame, w, area, threshold, out, {1, &refine});
 }
 
-void Segmenter::traverse_walk(const Walk& walk, const Frame& frame, Workspace& w,
-                              const cv::Rect& area, int threshold, cv::Mat& out,
-                              const Selection& select) const {
+void Segmenter::Engine::traverse_walk(const Walk& walk, const Frame& frame, State& w,
+                                      const cv::Rect& area, int threshold, cv::Mat& out,
+                                      const Selection& select) const {
   const PreparedFrame& prepared = w.prepared;
   const Forest& forest = forest_of(walk);
   // The no-depth forest votes in full (no early exit): its votes go onto the main scale first.
@@ -366,7 +337,7 @@ void Segmenter::traverse_walk(const Walk& walk, const Frame& frame, Workspace& w
   const std::size_t bands = (static_cast<std::size_t>(area.height) + band_rows - 1) / band_rows;
   if (w.bands.size() < bands) w.bands.resize(bands);
   parallel_for(bands, threads_, [&](std::size_t b) {
-    Workspace::Band& scratch = w.bands[b];
+    State::Band& scratch = w.bands[b];
     for (std::size_t r = b * band_rows; r < std::min<std::size_t>((b + 1) * band_rows, area.height);
          ++r) {
       if (r % static_cast<std::size_t>(select.step) != 0) continue;
@@ -404,9 +375,9 @@ void Segmenter::traverse_walk(const Walk& walk, const Frame& frame, Workspace& w
         // The tile's pixels as runs of neighbouring columns (invalid depths split them): a
         // run of a plane is one contiguous copy, unless the runs are too short to pay.
         std::size_t run_count = 0;
-        for (std::size_t i = 0; i < k && run_count <= Workspace::kMaxRuns; ++i)
+        for (std::size_t i = 0; i < k && run_count <= State::kMaxRuns; ++i)
           if (i == 0 || xs[i] != xs[i - 1] + 1) scratch.runs[run_count++] = i;
-        const bool in_runs = run_count <= Workspace::kMaxRuns;
+        const bool in_runs = run_count <= State::kMaxRuns;
         if (in_runs) scratch.runs[run_count] = k;
         for (const Decoded& p : planes) {
           float* column = values + std::size_t{p.column} * tile;
@@ -442,4 +413,81 @@ void Segmenter::traverse_walk(const Walk& walk, const Frame& frame, Workspace& w
     }
   });
 }
+// The Segmenter: the API in front of its engine.
+
+Segmenter::Workspace::Workspace() : state_(std::make_unique<State>()) {}
+Segmenter::Workspace::~Workspace() = default;
+Segmenter::Workspace::Workspace(Workspace&&) noexcept = default;
+Segmenter::Workspace& Segmenter::Workspace::operator=(Workspace&&) noexcept = default;
+
+Segmenter::Segmenter(Model model, int threads)
+    : engine_(std::make_unique<const Engine>(std::move(model), threads)) {}
+Segmenter::~Segmenter() = default;
+Segmenter::Segmenter(Segmenter&&) noexcept = default;
+Segmenter& Segmenter::operator=(Segmenter&&) noexcept = default;
+
+const Model& Segmenter::model() const {
+  return engine_->model();
+}
+int Segmenter::trees() const {
+  return engine_->trees();
+}
+
+Segmenter::Workspace::State& Segmenter::state_of(Workspace& w) {
+  if (!w.state_) w.state_ = std::make_unique<Workspace::State>();  // a moved-from workspace
+  return *w.state_;
+}
+
+cv::Mat Segmenter::segment(const Frame& frame, Workspace& w, const SegmentRequest& request) const {
+  return engine_->segment(frame, state_of(w), request);
+}
+
+cv::Mat Segmenter::post_filtered(const Frame& frame, Workspace& w, const cv::Mat& votes,
+                                 const std::optional<cv::Rect>& roi,
+                                 const PostFilterParameters& p) const {
+  return engine_->post_filtered(frame, state_of(w), votes, roi, p);
+}
+
+int Segmenter::chosen_threshold(std::optional<int> given, bool filtered) const {
+  return engine_->chosen_threshold(given, filtered);
+}
+
+void Segmenter::prepare(const Frame& frame, Workspace& w, const std::string& what,
+                        const std::optional<cv::Rect>& roi) const {
+  engine_->prepare(frame, state_of(w), what, roi);
+}
+
+cv::Mat Segmenter::prepared_votes(const Frame& frame, Workspace& w,
+                                  const std::optional<cv::Rect>& roi) const {
+  return engine_->prepared_votes(frame, state_of(w), roi);
+}
+
+void Segmenter::warm_up(Workspace& w, cv::Size size) const {
+  engine_->warm_up(state_of(w), size);
+}
+
+cv::Mat Segmenter::votes(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi,
+                         const std::string& what) const {
+  return segment(frame, w, SegmentRequest(SegmentOutput::votes, roi).named(what));
+}
+
+cv::Mat Segmenter::mask(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi,
+                        int threshold, const std::string& what) const {
+  SegmentRequest request(SegmentOutput::mask, roi);
+  if (threshold >= 0) request.threshold = threshold;
+  return segment(frame, w, request.exactly().named(what));
+}
+
+cv::Mat Segmenter::filtered(const Frame& frame, const cv::Mat& votes,
+                            const std::optional<cv::Rect>& roi,
+                            const PostFilterParameters& p) const {
+  Workspace w;
+  return post_filtered(frame, w, votes, roi, p);
+}
+
+cv::Mat Segmenter::mask(const cv::Mat& votes, int threshold, bool filtered) const {
+  return votes >
+         chosen_threshold(threshold < 0 ? std::nullopt : std::optional<int>(threshold), filtered);
+}
+
 }  // namespace handseg

@@ -156,6 +156,45 @@ TEST(FrameChanges, AnAugmentedCopyIsTheSameForASeedAndItsTruthFollowsTheMirror) 
   EXPECT_GT(kept, 0);
 }
 
+// The geometric change: the truth moves with the color (the hand's pixels keep the hand's
+// colors), the focal length scales with the image, and what comes in from outside the image
+// has no depth and no truth.
+TEST(FrameChanges, AZoomedAndTurnedCopyKeepsItsTruthOnTheHandAndScalesTheFocalLength) {
+  const Generated g = generated_frame();
+  AugmentationOptions geometric_only;
+  geometric_only.photometric = geometric_only.sensor = geometric_only.mirror = false;
+  geometric_only.geometric = true;
+  const cv::Scalar hand_color = cv::mean(g.frame.color, g.truth == mask_value::skin);
+  int zoomed_in = 0, zoomed_out = 0;
+  for (std::uint64_t seed = 0; seed < 12; ++seed) {
+    Frame f = g.frame;
+    cv::Mat t = g.truth;
+    augment(f, t, geometric_only, seed);
+    ASSERT_EQ(f.color.size(), g.frame.color.size());
+    ASSERT_EQ(t.size(), g.truth.size());
+    const double scale = f.intrinsics.fx / g.frame.intrinsics.fx;
+    EXPECT_NEAR(f.intrinsics.fy / g.frame.intrinsics.fy, scale, 1e-9);
+    ASSERT_TRUE(scale >= 0.6 - 1e-9 && scale <= 1.6 + 1e-9) << scale;
+    (scale > 1 ? zoomed_in : zoomed_out) += 1;
+    // The hand's area scales with the square of the scale, less what the turn takes out of
+    // the image.
+    const double area = cv::countNonZero(t == mask_value::skin);
+    const double before = cv::countNonZero(g.truth == mask_value::skin);
+    EXPECT_LE(area / before, 1.1 * scale * scale) << "seed " << seed;
+    EXPECT_GT(area, 0) << "seed " << seed;
+    // The truth's hand pixels are the hand's colors, not the background's.
+    const cv::Scalar moved = cv::mean(f.color, t == mask_value::skin);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(moved[c], hand_color[c], 12.0) << "seed " << seed;
+    // Pixels without truth from outside the image have no depth.
+    if (scale < 0.95) {
+      EXPECT_EQ(t.at<std::uint8_t>(0, 0), mask_value::invalid);
+      EXPECT_EQ(f.depth.at<std::uint16_t>(0, 0), 0);
+    }
+  }
+  EXPECT_GT(zoomed_in, 0);
+  EXPECT_GT(zoomed_out, 0);
+}
+
 TEST(FrameChanges, TrainingWithOneCopyPerImageTrainsOnTwiceThePoints) {
   testing::TemporaryFolder folder("augment");
   testing::write_generated_sessions(folder.path(), 2, 2, 300, 128, 96);

@@ -9,6 +9,7 @@
 #include "handseg/io/frame_io.hpp"
 #include "handseg/labeling/reference_labeling.hpp"
 #include "handseg/pipeline/train_model.hpp"
+#include "handseg/segment/joint_bilateral_filter.hpp"
 #include "handseg/segment/segmenter.hpp"
 #include "handseg/synth/scene.hpp"
 #include "support/generated_sessions.hpp"
@@ -149,13 +150,12 @@ TEST_F(Pipeline, SegmenterVotesEqualTheStraightforwardPath) {
   segmenter.prepare(frame, roi_only, "frame", roi);
   EXPECT_EQ(cv::norm(segmenter.prepared_votes(frame, roi_only, roi), in_roi, cv::NORM_L1), 0.0);
   EXPECT_THROW(segmenter.prepared_votes(frame, roi_only), Error);
-  // A plane swapped for one without the border the traversal reads is refused, not read past.
-  Segmenter::Workspace swapped;
-  segmenter.prepare(frame, swapped);
-  for (std::size_t id = 0; id < plane::count; ++id)
-    if (swapped.prepared.ready[id])
-      swapped.prepared.planes[id] = swapped.prepared.planes[id].clone();
-  EXPECT_THROW(segmenter.prepared_votes(frame, swapped), Error);
+  // A workspace prepared for another frame is refused.
+  Segmenter::Workspace other;
+  Frame copy = frame;
+  copy.depth = frame.depth.clone();
+  segmenter.prepare(copy, other);
+  EXPECT_THROW(segmenter.prepared_votes(frame, other), Error);
   // The chosen threshold is the model's; a given one outside 0..trees is refused.
   EXPECT_EQ(segmenter.chosen_threshold(), model_->skin_threshold);
   EXPECT_EQ(segmenter.chosen_threshold(3), 3);

@@ -48,7 +48,7 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
   o.augment.seed = static_cast<std::uint64_t>(a.integer("augment-seed", 1));
   if (a.has("augment-changes")) {
     const std::string list = a.get("augment-changes");
-    o.augment.photometric = o.augment.sensor = o.augment.mirror = false;
+    o.augment.photometric = o.augment.sensor = o.augment.mirror = o.augment.geometric = false;
     std::stringstream in(list);
     std::string kind;
     while (std::getline(in, kind, ',')) {
@@ -58,9 +58,11 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
         o.augment.sensor = true;
       else if (kind == "mirror")
         o.augment.mirror = true;
+      else if (kind == "geometric")
+        o.augment.geometric = true;
       else
         throw UsageError("--augment-changes: '" + kind +
-                         "' is unknown (use photometric, sensor, mirror)");
+                         "' is unknown (use photometric, sensor, mirror, geometric)");
     }
   }
   return o;

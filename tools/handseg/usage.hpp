@@ -26,7 +26,7 @@
   "                        holes, misregistration, missing near depth, mirror (default 0;\n"      \
   "                        docs/augmentation.md); training takes about N+1 times as long\n"       \
   "  --augment-seed S      the copies' seed (default 1)\n"                                        \
-  "  --augment-changes L   photometric,sensor,mirror (default: all three)\n"                      \
+  "  --augment-changes L   photometric,sensor,mirror,geometric (default: the first three)\n"      \
   "  --no-depth-forest     also a forest on the color and texture features alone, which votes\n"  \
   "                        on the pixels without valid depth (too near the camera, sunlight,\n"   \
   "                        dark skin), also where skin that is no hand has lost its depth;\n"     \

@@ -1,7 +1,8 @@
 #pragma once
 // Changes of an RGB-D frame the way other rooms and cameras change it: the light, the white
 // balance, sensor noise, blur, JPEG, depth noise and holes, depth that lies off the color,
-// missing depth near the camera, a mirrored view. Fixed ones measure how a model degrades
+// missing depth near the camera, a mirrored view, another focal length and a turned camera. Fixed
+// ones measure how a model degrades
 // (`handseg evaluate --perturb`); random ones, drawn from a seed, augment the training images
 // (`handseg train --augment`). docs/augmentation.md says what each does.
 
@@ -46,9 +47,11 @@ void perturb(Frame& frame, Perturbation p, std::uint64_t seed = 1);
 struct AugmentationOptions {
   std::size_t copies = 0;   // changed copies of each training image beside the original (0: none)
   bool photometric = true;  // gain 0.25-2, gamma 0.7-1.4, white balance, sensor noise, blur, JPEG
-  bool sensor = true;  // depth noise, edge holes, misregistration up to 4 px, no depth near the
-                       // camera, no depth far behind the hand (a range filter)
-  bool mirror = true;  // half of the copies mirrored (right hands become left hands)
+  bool sensor = true;      // depth noise, edge holes, misregistration up to 4 px, no depth near the
+                           // camera, no depth far behind the hand (a range filter)
+  bool mirror = true;      // half of the copies mirrored (right hands become left hands)
+  bool geometric = false;  // a focal length 0.6-1.6 times the camera's (the image scaled about its
+                           // centre, depth kept) and an in-plane turn of up to 30 degrees
   std::uint64_t seed = 1;
 };
 

@@ -12,14 +12,9 @@
 
 #include "handseg/core/error.hpp"
 #include "handseg/core/parallel.hpp"
+#include "handseg/segment/post_filter_parameters.hpp"
 
 namespace handseg {
-
-struct PostFilterParameters {
-  int window = 15;        // square window, pixels
-  double sigma_r = 10.0;  // CIELAB units
-  double sigma_s = 5.0;   // pixels
-};
 
 /// P~(x) = sum_i g_r(|Lab(x_i) - Lab(x)|) g_s(|x_i - x|) P(x_i) / sum_i of the weights, over the
 /// window's pixels inside the image, g(c) = exp(-c^2 / (2 sigma^2)) (the minus sign the thesis's

@@ -1,20 +1,18 @@
 #pragma once
 // Segmenter: frame (optionally with a RoI) -> votes map (CV_8U, 0..T) -> mask, with the optional
 // post-filter (§3.3, §4, §4.4). const and thread-safe; pass a Workspace to reuse buffers. The
-// engine is compiled in the library (src/segment/segmenter.cpp).
+// engine is compiled in the library (src/segment/segmenter_engine.hpp, segmenter.cpp).
 
 #include <opencv2/core.hpp>
 
-#include <array>
+#include <memory>
 #include <optional>
 #include <string>
-#include <vector>
 
 #include "handseg/core/error.hpp"
-#include "handseg/features/depth_probe_table.hpp"
-#include "handseg/features/feature_set.hpp"
+#include "handseg/core/frame.hpp"
 #include "handseg/io/model.hpp"
-#include "handseg/segment/joint_bilateral_filter.hpp"
+#include "handseg/segment/post_filter_parameters.hpp"
 
 namespace handseg {
 
@@ -76,26 +74,28 @@ struct SegmentRequest {
 
 class Segmenter {
  public:
-  /// Buffers one caller reuses from frame to frame (one per thread): the planes, the Gabor
-  /// kernels' spectra, the depth features' probe table and the per-band scratch of the traversal.
-  struct Workspace {
-    PreparedFrame prepared;
-    DepthProbeTable depth_probes;
-    // A tile in more runs of neighbouring pixels than this reads its plane samples one by one.
-    static constexpr std::size_t kMaxRuns = 8;
-    struct Band {  // scratch of one band of rows
-      std::vector<std::int32_t> columns;
-      std::vector<std::uint32_t> active;
-      std::vector<std::uint8_t> votes, skin;
-      std::vector<float> tile;
-      std::array<std::size_t, kMaxRuns + 2> runs;  // where each run of a tile starts, then its end
-    };
-    std::vector<Band> bands;
-    cv::Mat above_low, above_high,
-        refine;  // the coarse-to-fine path's grid sides and pixels to walk
+  /// Buffers one caller reuses from frame to frame, one per thread: the planes, the Gabor
+  /// kernels' spectra, the depth features' probe table and the traversal's scratch. Opaque:
+  /// only a Segmenter reads it. Movable, not copyable.
+  class Workspace {
+   public:
+    Workspace();
+    ~Workspace();
+    Workspace(Workspace&&) noexcept;
+    Workspace& operator=(Workspace&&) noexcept;
+
+   private:
+    friend class Segmenter;
+    struct State;
+    std::unique_ptr<State> state_;
   };
 
+  /// Checks the model (an error names what is wrong) and prepares its walks; `threads` for one
+  /// frame (0: every core).
   explicit Segmenter(Model model, int threads = 0);
+  ~Segmenter();
+  Segmenter(Segmenter&&) noexcept;
+  Segmenter& operator=(Segmenter&&) noexcept;
 
   /// Segments the frame as the request asks (see SegmentRequest), reusing the workspace's
   /// buffers. Pixels with invalid depth get 0 votes when the model uses depth features
@@ -120,8 +120,8 @@ class Segmenter {
   /// post-filter's when `filtered`); an error when there is none or `given` is outside 0..trees.
   int chosen_threshold(std::optional<int> given = std::nullopt, bool filtered = false) const;
 
-  const Model& model() const { return model_; }
-  int trees() const { return static_cast<int>(model_.forest.tree_count()); }
+  const Model& model() const;
+  int trees() const;
 
   /// Votes of every pixel of the frame, or of the RoI only (0 outside). Pixels with invalid
   /// depth get 0 votes when the model uses depth features (§3.3.1), or its no-depth forest's
@@ -176,56 +176,9 @@ class Segmenter {
   mask(const cv::Mat& votes, int threshold = -1, bool filtered = false) const;
 
  private:
-  // Which pixels of the area a walk visits: every `step`-th row and column from the area's
-  // corner, and of those only where `only` (a frame-sized CV_8U) is non-zero when given.
-  struct Selection {
-    Selection(int step_ = 1, const cv::Mat* only_ = nullptr) : step(step_), only(only_) {}
-    int step;
-    const cv::Mat* only;
-  };
-
-  // The coarse-to-fine mask (CoarseToFine) of the area into `out` (planes prepared).
-  void coarse_to_fine(const Frame& frame, Workspace& w, const cv::Rect& area, int threshold,
-                      const CoarseToFine& c, cv::Mat& out) const;
-
-  // One forest's walk over the pixels it votes on: the model's forest on the pixels with valid
-  // depth (all pixels for a color-only model), or the no-depth forest on those without.
-  struct Walk {
-    bool no_depth = false;  // which forest: the model's or its no-depth forest
-    std::vector<FeatureDescriptor> descriptors;
-    // The forest columns some split reads (and column 0, which leaves read), by kind.
-    std::vector<std::uint16_t> used_planes, used_depths;
-    std::vector<FeatureDescriptor> depth_descriptors;  // of used_depths
-    int margin = 0;                                    // the largest plane-sample offset
-  };
-  Walk make_walk(const std::vector<std::uint16_t>& selected, const Forest& forest,
-                 bool no_depth) const;
-  const Forest& forest_of(const Walk& walk) const {
-    return walk.no_depth ? model_.no_depth->forest : model_.forest;
-  }
-
-  // The depth features the forest reads, at the frame's camera.
-  std::vector<FeatureDescriptor> depth_probes_at(const Frame& frame, const std::string& what) const;
-
-  // Where the pixels of a RoI read planes: the RoI and its neighbours up to `reach` pixels away
-  // (the plane samples' margin when -1).
-  std::optional<cv::Rect> planes_area(const Frame& frame, const std::optional<cv::Rect>& roi,
-                                      int reach = -1) const;
-
-  void traverse(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi, int threshold,
-                cv::Mat& out, const std::string& what, const CoarseToFine* coarse = nullptr) const;
-  void traverse_walk(const Walk& walk, const Frame& frame, Workspace& w, const cv::Rect& area,
-                     int threshold, cv::Mat& out, const Selection& select = {}) const;
-
-  Model model_;
-  int threads_;
-  HandFeatures features_;
-  PlaneMask planes_;  // of both walks
-  bool uses_depth_ = false;
-  int margin_ = 0;  // of both walks
-  Walk main_;
-  std::optional<Walk> no_depth_;
-  std::array<std::uint8_t, 256> no_depth_scale_{};  // the no-depth forest's votes on the main scale
+  class Engine;  // src/segment/segmenter_engine.hpp
+  static Workspace::State& state_of(Workspace& w);
+  std::unique_ptr<const Engine> engine_;
 };
 
 }  // namespace handseg
