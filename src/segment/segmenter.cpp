@@ -421,10 +421,7 @@ Segmenter::Workspace::Workspace(Workspace&&) noexcept = default;
 Segmenter::Workspace& Segmenter::Workspace::operator=(Workspace&&) noexcept = default;
 
 Segmenter::Segmenter(Model model, int threads)
-    : engine_(std::make_unique<const Engine>(std::move(model), threads)) {}
-Segmenter::~Segmenter() = default;
-Segmenter::Segmenter(Segmenter&&) noexcept = default;
-Segmenter& Segmenter::operator=(Segmenter&&) noexcept = default;
+    : engine_(std::make_shared<const Engine>(std::move(model), threads)) {}
 
 const Model& Segmenter::model() const {
   return engine_->model();

@@ -92,10 +92,8 @@ class Segmenter {
 
   /// Checks the model (an error names what is wrong) and prepares its walks; `threads` for one
   /// frame (0: every core).
+  /// Copies share the engine, which never changes after construction.
   explicit Segmenter(Model model, int threads = 0);
-  ~Segmenter();
-  Segmenter(Segmenter&&) noexcept;
-  Segmenter& operator=(Segmenter&&) noexcept;
 
   /// Segments the frame as the request asks (see SegmentRequest), reusing the workspace's
   /// buffers. Pixels with invalid depth get 0 votes when the model uses depth features
@@ -178,7 +176,7 @@ class Segmenter {
  private:
   class Engine;  // src/segment/segmenter_engine.hpp
   static Workspace::State& state_of(Workspace& w);
-  std::unique_ptr<const Engine> engine_;
+  std::shared_ptr<const Engine> engine_;
 };
 
 }  // namespace handseg
