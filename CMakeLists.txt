@@ -251,9 +251,11 @@ if(HANDSEG_INSTALL)
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
           INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  # A camera component's header is installed with its component only.
-  install(DIRECTORY include/handseg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-          PATTERN openni2_grabber.hpp EXCLUDE PATTERN freenect_grabber.hpp EXCLUDE)
+  include(cmake/installed_headers.cmake)  # the list of installed headers
+  foreach(header IN LISTS HANDSEG_INSTALLED_HEADERS)
+    get_filename_component(folder ${header} DIRECTORY)
+    install(FILES include/${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${folder})
+  endforeach()
   install(FILES models/default.model models/realtime.model DESTINATION ${CMAKE_INSTALL_DATADIR}/handseg/models)
   install(EXPORT handsegTargets NAMESPACE handseg:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handseg)
   if(HANDSEG_HAS_OPENNI2)

@@ -71,6 +71,22 @@ endif()
 handseg_warnings(handseg_tests)
 gtest_discover_tests(handseg_tests DISCOVERY_TIMEOUT 60)
 
+# The installed include/ tree is the list in cmake/installed_headers.cmake, and self-contained.
+if(HANDSEG_INSTALL)
+  set(component_headers "")
+  if(TARGET handseg::openni2)
+    list(APPEND component_headers handseg/camera/openni2_grabber.hpp)
+  endif()
+  if(TARGET handseg::freenect)
+    list(APPEND component_headers handseg/camera/freenect_grabber.hpp)
+  endif()
+  add_test(NAME install.installed_headers_are_the_list
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+                   -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/installed-headers -DCXX=${CMAKE_CXX_COMPILER}
+                   -DOPENCV_INCLUDE=${OpenCV_INCLUDE_DIRS} "-DEXTRA=${component_headers}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_installed_headers.cmake)
+endif()
+
 # The libfreenect grabber, played back through fakenect (Debian's libfreenect-bin) in place of
 # libfreenect, so that no Kinect is needed.
 if(TARGET handseg::freenect)

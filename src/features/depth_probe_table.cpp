@@ -1,7 +1,7 @@
 // DepthProbeTable's row kernel: a row's depth features from the table, by SIMD gathers where
 // the CPU has them.
 
-#include "handseg/features/depth_probe_table.hpp"
+#include "features/depth_probe_table.hpp"
 
 #include "features/simd_depth_features.hpp"
 

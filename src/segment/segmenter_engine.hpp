@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "handseg/features/depth_probe_table.hpp"
+#include "features/depth_probe_table.hpp"
 #include "handseg/features/feature_set.hpp"
 #include "handseg/segment/segmenter.hpp"
 

@@ -1,4 +1,4 @@
-#include "handseg/features/depth_probe_table.hpp"
+#include "features/depth_probe_table.hpp"
 
 #include <gtest/gtest.h>
 

@@ -14,7 +14,7 @@
 #include "handseg/core/atomic_file.hpp"
 #include "handseg/io/model_file.hpp"
 #include "handseg/report/images.hpp"
-#include "handseg/report/plots.hpp"
+#include "plots.hpp"
 #include "model_options.hpp"
 
 namespace handseg::cli {

@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "handseg/core/atomic_file.hpp"
-#include "handseg/report/plots.hpp"
+#include "plots.hpp"
 
 namespace handseg::cli {
 

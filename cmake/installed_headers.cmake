@@ -1,0 +1,59 @@
+# The headers `cmake --install` puts under include/: what a program that links handseg
+# includes, and nothing of the engine (src/). A camera component's header is installed with its
+# component only. tests/install/check_installed_headers.cmake checks the installed tree against
+# this list and that every installed header's includes are installed too.
+set(HANDSEG_INSTALLED_HEADERS
+    handseg/camera/folder_grabber.hpp
+    handseg/camera/grabber.hpp
+    handseg/camera/oni_recording_info.hpp
+    handseg/camera/synthetic_grabber.hpp
+    handseg/core/atomic_file.hpp
+    handseg/core/error.hpp
+    handseg/core/frame.hpp
+    handseg/core/frame_buffers.hpp
+    handseg/core/huge_page_allocator.hpp
+    handseg/core/log.hpp
+    handseg/core/parallel.hpp
+    handseg/core/random.hpp
+    handseg/core/simd_level.hpp
+    handseg/core/thread_pool.hpp
+    handseg/eval/threshold_sweep.hpp
+    handseg/features/color_patch.hpp
+    handseg/features/color_space.hpp
+    handseg/features/custom_extractors.hpp
+    handseg/features/depth_difference.hpp
+    handseg/features/extractor.hpp
+    handseg/features/extractor_catalog.hpp
+    handseg/features/feature_set.hpp
+    handseg/features/gabor_bank.hpp
+    handseg/features/prepared_frame.hpp
+    handseg/forest/binned_matrix.hpp
+    handseg/forest/feature_matrix.hpp
+    handseg/forest/forest.hpp
+    handseg/forest/forest_parameters.hpp
+    handseg/forest/forest_trainer.hpp
+    handseg/forest/importance.hpp
+    handseg/forest/tree.hpp
+    handseg/handseg.hpp
+    handseg/io/dataset.hpp
+    handseg/io/default_model.hpp
+    handseg/io/frame_io.hpp
+    handseg/io/model.hpp
+    handseg/io/model_file.hpp
+    handseg/io/session_writer.hpp
+    handseg/labeling/nearest_labeling.hpp
+    handseg/labeling/reference_labeling.hpp
+    handseg/labeling/roi.hpp
+    handseg/labeling/training_points.hpp
+    handseg/pipeline/evaluate_model.hpp
+    handseg/pipeline/frame_changes.hpp
+    handseg/pipeline/tabular_model.hpp
+    handseg/pipeline/train_model.hpp
+    handseg/report/images.hpp
+    handseg/segment.hpp
+    handseg/segment/hand_tracker.hpp
+    handseg/segment/joint_bilateral_filter.hpp
+    handseg/segment/post_filter_parameters.hpp
+    handseg/segment/segmenter.hpp
+    handseg/synth/scene.hpp
+)
