@@ -24,6 +24,7 @@ cmake -S tests/consumer/installed -B build/consumer-installed -G Ninja -DWITH_OP
   -DCMAKE_PREFIX_PATH="$root/build/install" >/dev/null
 cmake --build build/consumer-installed
 ./build/consumer-installed/consumer
+./build/consumer-installed/consumer_segment
 ./build/consumer-installed/consumer_openni2
 ./build/consumer-installed/consumer_freenect
 oni="$root/../shared/data/oni/Captured.oni"
