@@ -6,6 +6,7 @@
 # scripts/held-out-split.sh) is scored on them; the installed default and realtime models on the
 # same folders (they saw those people: their F1 compares the paths, not the models) and on
 # generated scenes.
+# MODELS (default "held-out default realtime") picks the rows' models.
 # Usage: bash scripts/fast-path-figures.sh [NTU_FOLDER] [WORK] [HELD_OUT...]
 #   (defaults ../shared/data/ntu, /tmp/handseg-fast-path, P06 P07). About 20 minutes on 2 cores
 #   the first time (the held-out model's training), a few minutes after (WORK is kept).
@@ -31,7 +32,9 @@ for p in "${held[@]}"; do sources+=("--folder $work/test/$p"); done
 sources+=("--synthetic --synthetic-frames 30")
 echo "| model | source | round | exact, whole frame | coarse to fine, whole frame | coarse to fine, RoI tracking |"
 echo "|---|---|---|---|---|---|"
-for model in "$work/held-out.model" default realtime; do
+read -r -a models <<<"${MODELS:-held-out default realtime}"
+for model in "${models[@]}"; do
+  [ "$model" = held-out ] && model="$work/held-out.model"
   for source in "${sources[@]}"; do
     [ "$model" = "$work/held-out.model" ] && [[ $source == --synthetic* ]] && continue
     read -r -a s <<<"$source"
