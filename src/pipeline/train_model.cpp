@@ -243,7 +243,7 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
     if (o.augment.copies > 0)
       d << ", " << o.augment.copies << " augmented copies per image (seed " << o.augment.seed << ":"
         << (o.augment.photometric ? " photometric" : "") << (o.augment.sensor ? " sensor" : "")
-        << (o.augment.mirror ? " mirror" : "") << ")";
+        << (o.augment.mirror ? " mirror" : "") << (o.augment.geometric ? " geometric" : "") << ")";
     model.training.description = d.str();
   }
 

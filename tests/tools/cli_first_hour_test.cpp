@@ -109,17 +109,18 @@ TEST_F(CliFirstHour, EvaluateTakesAnInstalledModelsName) {
 
 TEST_F(CliFirstHour, TrainWithAugmentationSaysSoInTheModel) {
   const fs::path m = path("augmented.model");
-  const Outcome o = run(
-      "train " + path("data").string() + " --model " + m.string() +
-      " --trees 4 --depth 8 --points 100 --augment 1 --augment-changes photometric,mirror --quiet");
+  const Outcome o = run("train " + path("data").string() + " --model " + m.string() +
+                        " --trees 4 --depth 8 --points 100 --augment 1 --augment-changes "
+                        "photometric,mirror,geometric --quiet");
   ASSERT_EQ(o.status, 0) << o.output;
   const Outcome inspected = run("inspect " + m.string());
-  EXPECT_TRUE(has(inspected.output, "1 augmented copies per image (seed 1: photometric mirror)"))
+  EXPECT_TRUE(
+      has(inspected.output, "1 augmented copies per image (seed 1: photometric mirror geometric)"))
       << inspected.output;
   const Outcome bad =
       run("train " + path("data").string() + " --model " + m.string() + " --augment-changes light");
   EXPECT_EQ(bad.status, 2);
-  EXPECT_TRUE(has(bad.output, "'light' is unknown (use photometric, sensor, mirror)"))
+  EXPECT_TRUE(has(bad.output, "'light' is unknown (use photometric, sensor, mirror, geometric)"))
       << bad.output;
 }
 
