@@ -149,19 +149,14 @@ cv::Mat Segmenter::Engine::prepared_votes(const Frame& frame, State& w,
   if ((needed & w.prepared.area) != needed)
     detail::fail(
         "segmenter: the workspace holds the planes of a smaller area than the RoI; prepare() it");
-  // The traversal reads a plane sample's neighbours outside the frame from the planes' border.
+  // Only prepare() makes planes (the workspace is opaque), but a workspace last prepared for
+  // another request (the post-filter's guide alone) lacks some.
   for (const Walk* walk : {&main_, no_depth_ ? &*no_depth_ : nullptr}) {
     if (!walk) continue;
-    for (const std::uint16_t f : walk->used_planes) {
-      const std::uint16_t id = walk->descriptors[f].plane;
-      const cv::Mat& plane = w.prepared.planes[id];
-      const cv::Mat& bordered = w.prepared.bordered[id];
-      if (!w.prepared.ready[id] || plane.size() != frame.color.size() || bordered.empty() ||
-          plane.step1() != bordered.step1() ||
-          plane.data != bordered.ptr<std::uint8_t>(kPlaneBorder) + kPlaneBorder * sizeof(float))
-        detail::fail("segmenter: plane ", id,
-                     " of the workspace is missing or was not made by prepare(); prepare() it");
-    }
+    for (const std::uint16_t f : walk->used_planes)
+      if (!w.prepared.ready[walk->descriptors[f].plane])
+        detail::fail("segmenter: plane ", walk->descriptors[f].plane,
+                     " of the workspace was not prepared for this frame; prepare() it");
   }
   cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
   traverse(frame, w, roi, -1, out, "frame");

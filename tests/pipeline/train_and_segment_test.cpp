@@ -156,6 +156,10 @@ TEST_F(Pipeline, SegmenterVotesEqualTheStraightforwardPath) {
   copy.depth = frame.depth.clone();
   segmenter.prepare(copy, other);
   EXPECT_THROW(segmenter.prepared_votes(frame, other), Error);
+  // A workspace holding this frame's post-filter guide alone lacks the forest's planes.
+  Segmenter::Workspace guide_only;
+  segmenter.post_filtered(frame, guide_only, cv::Mat(frame.color.size(), CV_8U, cv::Scalar(0)));
+  EXPECT_THROW(segmenter.prepared_votes(frame, guide_only), Error);
   // The chosen threshold is the model's; a given one outside 0..trees is refused.
   EXPECT_EQ(segmenter.chosen_threshold(), model_->skin_threshold);
   EXPECT_EQ(segmenter.chosen_threshold(3), 3);
