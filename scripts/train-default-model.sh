@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Rebuilds models/default.model (docs/default-model.md) from the real NTU Kinect frames: one
-# session per person, labelled with `handseg label --nearest`, plus generated scenes of people
-# and desks;
+# session per person, labelled with `handseg label --nearest`, plus generated scenes of people,
+# of ego-centric desks and of people typing at a desk;
 # leave-one-person-out cross-validation picks the threshold; the final forest is trained on
 # every person. Usage: bash scripts/train-default-model.sh [NTU_FOLDER] [WORK]
 # (defaults ../shared/data/ntu and /tmp/handseg-default-model). About 35 minutes on 2 cores.
@@ -22,8 +22,9 @@ bash scripts/ntu-dataset.sh "$ntu" "$work/ntu"
 "$handseg" label "$work/ntu" --nearest --write-masks --quiet
 "$handseg" generate "$work/people" --family person --sessions 30 --frames 4 --seed 11 --quiet
 "$handseg" generate "$work/desks" --family mixed --sessions 30 --frames 4 --seed 21 --quiet
+"$handseg" generate "$work/typists" --family desk --sessions 30 --frames 4 --seed 31 --quiet
 mkdir -p "$work/generated"
-for s in "$work"/people/*/ "$work"/desks/*/; do ln -s "$s" "$work/generated/$(basename "$(dirname "$s")")_$(basename "$s")"; done
+for s in "$work"/people/*/ "$work"/desks/*/ "$work"/typists/*/; do ln -s "$s" "$work/generated/$(basename "$(dirname "$s")")_$(basename "$s")"; done
 if [ -n "${THRESHOLD:-}" ]; then
   threshold=$THRESHOLD
 else

@@ -29,6 +29,8 @@ const char* to_string(SceneFamily family) {
       return "ec2";
     case SceneFamily::Person:
       return "person";
+    case SceneFamily::Desk:
+      return "desk";
   }
   return "?";
 }
@@ -38,7 +40,8 @@ SceneFamily scene_family_from_string(const std::string& name) {
   if (name == "ec1" || name == "color") return SceneFamily::ColorFavoured;
   if (name == "ec2" || name == "depth") return SceneFamily::DepthFavoured;
   if (name == "person") return SceneFamily::Person;
-  detail::fail("scene family '", name, "' is unknown (use mixed, ec1, ec2 or person)");
+  if (name == "desk") return SceneFamily::Desk;
+  detail::fail("scene family '", name, "' is unknown (use mixed, ec1, ec2, person or desk)");
 }
 
 const char* to_string(HandPose pose) {
@@ -62,7 +65,7 @@ namespace {
 using Vec = Eigen::Vector3d;
 constexpr double kNoHit = std::numeric_limits<double>::infinity();
 
-enum class Texture { Plain, Wood, Stripes, PrintedHand };
+enum class Texture { Plain, Wood, Stripes, PrintedHand, Keys };
 
 struct Material {
   Vec albedo{0.5, 0.5, 0.5};  // R, G, B in [0, 1]
@@ -273,6 +276,13 @@ Vec albedo_at(const Material& m, const Hit& h) {
       return std::fmod(std::abs(h.local.y()) * 40, 1.0) < 0.5 ? m.albedo : m.second;
     case Texture::PrintedHand:
       return printed_hand_at(h.local.x(), h.local.y()) ? m.albedo : m.second;
+    case Texture::Keys: {  // 19 mm keys (the albedo) with gaps between them (the second color)
+      const auto inside = [](double c) {
+        const double f = std::fmod(std::abs(c) / 0.019, 1.0);
+        return f > 0.12 && f < 0.88;
+      };
+      return inside(h.local.x()) && inside(h.local.y()) ? m.albedo : m.second;
+    }
   }
   return m.albedo;
 }
@@ -322,6 +332,14 @@ struct Person {
   double side = 1.0;      // +1: the hand on the image's right, -1: left
 };
 
+// A person typing at a desk (SceneFamily::Desk): both elbows (the person's right, then left),
+// what the forearms wear, and where the mouse is.
+struct Typist {
+  std::array<Vec, 2> elbows;
+  Material forearm;
+  double mouse_u = 0, mouse_v = 0;
+};
+
 struct StaticScene {
   TableFrame table;
   std::vector<Placed> objects;
@@ -331,7 +349,60 @@ struct StaticScene {
   double ambient, diffuse;
   Vec tint;
   Person person;
+  Typist typist;
+  double min_range = 0;  // depth nearer than this is invalid, as below a camera's minimum range
 };
+
+// A table top's color: wood, light laminate, grey.
+Vec table_color(Random& r) {
+  const Vec colors[] = {{0.55, 0.4, 0.25}, {0.75, 0.7, 0.62}, {0.35, 0.36, 0.4}, {0.6, 0.5, 0.38}};
+  return colors[r.below(4)];
+}
+
+// An object standing on the table at (u, v), turned by `yaw`: a box, a book (flat, striped), a
+// cylinder or a mug; remembered in `s.objects` for the hand to reach.
+void add_table_object(StaticScene& s, double u, double v, double yaw, Material m, Random& r) {
+  const auto kind = r.below(4);
+  if (kind == 0) {  // box
+    auto b = std::make_unique<Box>();
+    b->half = Vec(r.uniform(0.02, 0.06), r.uniform(0.02, 0.06), r.uniform(0.02, 0.07));
+    b->axes = s.table.axes(yaw);
+    b->centre = s.table.at(u, v, b->half.z());
+    b->material = m;
+    s.objects.push_back({u, v, std::max(b->half.x(), b->half.y()), 2 * b->half.z()});
+    s.shapes.push_back(std::move(b));
+  } else if (kind == 1) {  // book: flat, striped
+    auto b = std::make_unique<Box>();
+    b->half = Vec(r.uniform(0.07, 0.1), r.uniform(0.05, 0.075), r.uniform(0.008, 0.02));
+    b->axes = s.table.axes(yaw);
+    b->centre = s.table.at(u, v, b->half.z());
+    m.texture = Texture::Stripes;
+    m.second = random_color(r);
+    b->material = m;
+    s.objects.push_back({u, v, std::max(b->half.x(), b->half.y()), 2 * b->half.z()});
+    s.shapes.push_back(std::move(b));
+  } else {  // cylinder or mug
+    auto c = std::make_unique<Capsule>();
+    c->radius = r.uniform(0.025, 0.045);
+    const double height = r.uniform(0.06, 0.13);
+    c->a = s.table.at(u, v, 0);
+    c->b = s.table.at(u, v, height);
+    c->round_ends = false;
+    c->material = m;
+    const double radius = c->radius;
+    s.objects.push_back({u, v, radius, height});
+    s.shapes.push_back(std::move(c));
+    if (kind == 3) {  // a mug's handle
+      auto handle = std::make_unique<Capsule>();
+      const Vec side = s.table.axes(yaw).col(0);
+      handle->a = s.table.at(u, v, height * 0.3) + side * (radius + 0.012);
+      handle->b = s.table.at(u, v, height * 0.75) + side * (radius + 0.012);
+      handle->radius = 0.008;
+      handle->material = m;
+      s.shapes.push_back(std::move(handle));
+    }
+  }
+}
 
 StaticScene build_static_scene(SceneFamily family, Random& r) {
   StaticScene s;
@@ -349,8 +420,7 @@ StaticScene build_static_scene(SceneFamily family, Random& r) {
   table->u_axis = s.table.x;
   table->v_axis = s.table.forward;
   table->material.texture = r.below(2) ? Texture::Wood : Texture::Plain;
-  const Vec wood[] = {{0.55, 0.4, 0.25}, {0.75, 0.7, 0.62}, {0.35, 0.36, 0.4}, {0.6, 0.5, 0.38}};
-  table->material.albedo = wood[r.below(4)];
+  table->material.albedo = table_color(r);
   s.shapes.push_back(std::move(table));
   s.skin = skin_tone(r);
 
@@ -368,46 +438,7 @@ StaticScene build_static_scene(SceneFamily family, Random& r) {
       m.albedo = Vec(0.04, 0.04, 0.05);  // black, glossy: the pattern is lost
       m.dark = 0.7;
     }
-    const auto kind = r.below(4);
-    if (kind == 0) {  // box
-      auto b = std::make_unique<Box>();
-      b->half = Vec(r.uniform(0.02, 0.06), r.uniform(0.02, 0.06), r.uniform(0.02, 0.07));
-      b->axes = s.table.axes(yaw);
-      b->centre = s.table.at(u, v, b->half.z());
-      b->material = m;
-      s.objects.push_back({u, v, std::max(b->half.x(), b->half.y()), 2 * b->half.z()});
-      s.shapes.push_back(std::move(b));
-    } else if (kind == 1) {  // book: flat, striped
-      auto b = std::make_unique<Box>();
-      b->half = Vec(r.uniform(0.07, 0.1), r.uniform(0.05, 0.075), r.uniform(0.008, 0.02));
-      b->axes = s.table.axes(yaw);
-      b->centre = s.table.at(u, v, b->half.z());
-      m.texture = Texture::Stripes;
-      m.second = random_color(r);
-      b->material = m;
-      s.objects.push_back({u, v, std::max(b->half.x(), b->half.y()), 2 * b->half.z()});
-      s.shapes.push_back(std::move(b));
-    } else {  // cylinder or mug
-      auto c = std::make_unique<Capsule>();
-      c->radius = r.uniform(0.025, 0.045);
-      const double height = r.uniform(0.06, 0.13);
-      c->a = s.table.at(u, v, 0);
-      c->b = s.table.at(u, v, height);
-      c->round_ends = false;
-      c->material = m;
-      const double radius = c->radius;
-      s.objects.push_back({u, v, radius, height});
-      s.shapes.push_back(std::move(c));
-      if (kind == 3) {  // a mug's handle
-        auto handle = std::make_unique<Capsule>();
-        const Vec side = s.table.axes(yaw).col(0);
-        handle->a = s.table.at(u, v, height * 0.3) + side * (radius + 0.012);
-        handle->b = s.table.at(u, v, height * 0.75) + side * (radius + 0.012);
-        handle->radius = 0.008;
-        handle->material = m;
-        s.shapes.push_back(std::move(handle));
-      }
-    }
+    add_table_object(s, u, v, yaw, m, r);
   }
   if (family != SceneFamily::ColorFavoured) {  // a printed photo of a hand lying on the table
     auto photo = std::make_unique<Box>();
@@ -451,15 +482,23 @@ std::unique_ptr<Ellipsoid> ellipsoid(const Vec& centre, const Vec& radii, const 
   return e;
 }
 
-// A person seated 0.75-1.25 m in front of the camera in an office or a room: a wall and furniture
-// behind, a desk edge below; the face, neck and (with short sleeves) the forearms in skin tones,
-// like the hand; one upper arm raised toward the camera (its forearm and hand come per frame).
-StaticScene build_person_scene(Random& r) {
-  StaticScene s;
-  s.skin = skin_tone(r);
-  const double distance = r.uniform(0.75, 1.25), x0 = r.uniform(-0.12, 0.12),
-               head_y = r.uniform(-0.2, -0.06);
-  // The room: a wall, a ceiling, furniture (cubicle panels, cabinets, shelves; some wood-colored).
+// A shirt or a sleeve: plain, striped, or black (black clothes lose the projector's pattern).
+Material clothes(Random& r) {
+  Material m = plain(random_color(r));
+  if (r.uniform() < 0.35) {
+    m.texture = Texture::Stripes;
+    m.second = random_color(r);
+  }
+  if (r.uniform() < 0.1) {
+    m.albedo = Vec(0.04, 0.04, 0.05);
+    m.dark = 0.5;
+  }
+  return m;
+}
+
+// A room behind a person `distance` metres from the camera: a wall, a ceiling, furniture
+// (cubicle panels, cabinets, shelves; some wood-colored, as skin is).
+void add_room(StaticScene& s, double distance, Random& r) {
   auto wall = std::make_unique<Plane>();
   wall->point = Vec(0, 0, r.uniform(2.2, 3.6));
   wall->normal = Vec(0, 0, -1);
@@ -489,6 +528,17 @@ StaticScene build_person_scene(Random& r) {
     }
     s.shapes.push_back(std::move(b));
   }
+}
+
+// A person seated 0.75-1.25 m in front of the camera in an office or a room: a wall and furniture
+// behind, a desk edge below; the face, neck and (with short sleeves) the forearms in skin tones,
+// like the hand; one upper arm raised toward the camera (its forearm and hand come per frame).
+StaticScene build_person_scene(Random& r) {
+  StaticScene s;
+  s.skin = skin_tone(r);
+  const double distance = r.uniform(0.75, 1.25), x0 = r.uniform(-0.12, 0.12),
+               head_y = r.uniform(-0.2, -0.06);
+  add_room(s, distance, r);
   auto desk = std::make_unique<Box>();
   desk->half = Vec(0.9, 0.02, 0.3);
   desk->axes = Eigen::Matrix3d::Identity();
@@ -499,15 +549,7 @@ StaticScene build_person_scene(Random& r) {
   s.shapes.push_back(std::move(desk));
   // The person. Skin that is not the hand is labelled non-hand.
   Material skin = plain(s.skin);
-  Material shirt = plain(random_color(r));
-  if (r.uniform() < 0.35) {
-    shirt.texture = Texture::Stripes;
-    shirt.second = random_color(r);
-  }
-  if (r.uniform() < 0.1) {
-    shirt.albedo = Vec(0.04, 0.04, 0.05);  // black clothes lose the pattern
-    shirt.dark = 0.5;
-  }
+  const Material shirt = clothes(r);
   const bool short_sleeves = r.uniform() < 0.5;
   const Material sleeve = short_sleeves ? skin : shirt;
   s.shapes.push_back(
@@ -539,12 +581,98 @@ StaticScene build_person_scene(Random& r) {
   return s;
 }
 
+// A person at a desk, typing or at the mouse (SceneFamily::Desk), as a camera on the desk or on a
+// robot beside it sees them: from the front or from the side (up to about 70 degrees), pitched
+// 10-45 degrees down, the hands 0.35-1 m away, so that they are often nearer than the camera
+// measures; a keyboard (dark plastic, which loses the projector's pattern now and then), a mouse
+// and objects on the desk, the room behind; the face, neck and bare forearms in skin tones.
+StaticScene build_desk_scene(Random& r) {
+  StaticScene s;
+  s.skin = skin_tone(r);
+  const double tilt = r.uniform(0.18, 0.8), yaw = r.uniform(-1.2, 1.2);
+  const Vec up = Vec(0, -std::cos(tilt), -std::sin(tilt)).normalized();
+  Vec ahead = up.cross(Vec(1, 0, 0)).normalized();
+  if (ahead.z() < 0) ahead = -ahead;
+  // The desk's frame turned by `yaw` about the vertical: x along the keyboard, forward from the
+  // keyboard to the person.
+  s.table.up = up;
+  s.table.x = std::cos(yaw) * Vec(1, 0, 0) + std::sin(yaw) * ahead;
+  s.table.forward = -std::sin(yaw) * Vec(1, 0, 0) + std::cos(yaw) * ahead;
+  // Frame the point between the hands and the shoulders, 0.6-1.2 m away.
+  const Vec centre =
+      r.uniform(0.6, 1.2) * Vec(r.uniform(-0.12, 0.12), r.uniform(-0.05, 0.12), 1).normalized();
+  s.table.origin = centre - 0.25 * s.table.forward - 0.25 * s.table.up;
+  s.min_range = r.uniform(0.35, 0.5);
+
+  add_room(s, s.table.at(0, 0.45, 0).z(), r);
+  auto box = [&](double u, double v, double h, const Vec& half, double yaw_on_desk,
+                 const Material& m) {
+    auto b = std::make_unique<Box>();
+    b->half = half;
+    b->axes = s.table.axes(yaw_on_desk);
+    b->centre = s.table.at(u, v, h);
+    b->material = m;
+    s.shapes.push_back(std::move(b));
+  };
+  auto oriented = [&](const Vec& centre_at, const Vec& radii, const Material& m) {
+    auto e = ellipsoid(centre_at, radii, m);
+    e->axes = s.table.axes(0);
+    s.shapes.push_back(std::move(e));
+  };
+  Material desk = plain(r.uniform() < 0.3 ? skin_tone(r) : table_color(r));
+  if (r.below(2)) desk.texture = Texture::Wood;
+  box(0, 0.15, -0.015, Vec(r.uniform(0.6, 0.9), 0.4, 0.015), 0, desk);
+  Material keys = plain(Vec::Constant(r.uniform(0.04, 0.45)));
+  keys.texture = Texture::Keys;
+  keys.second = keys.albedo * 0.5;
+  keys.dark = keys.albedo.x() < 0.15 ? 0.4 : 0.1;
+  const double keyboard_yaw = r.uniform(-0.15, 0.15);
+  box(0, 0, 0.012, Vec(0.21, 0.075, 0.012), keyboard_yaw, keys);
+  s.typist.mouse_u = -r.uniform(0.3, 0.36);  // at the person's right
+  s.typist.mouse_v = r.uniform(-0.03, 0.05);
+  oriented(s.table.at(s.typist.mouse_u, s.typist.mouse_v, 0.0), Vec(0.032, 0.055, 0.02),
+           plain(random_color(r)));
+  const int objects = static_cast<int>(r.below(4));
+  for (int i = 0; i < objects; ++i) {
+    const double u = (r.below(2) ? 1 : -1) * r.uniform(0.42, 0.6);
+    Material m = plain(r.uniform() < 0.3 ? skin_tone(r) : random_color(r));
+    add_table_object(s, u, r.uniform(-0.2, 0.2), r.uniform(0, 3.14159), m, r);
+  }
+
+  // The person, facing the keyboard (along -forward), seated on the desk's far side.
+  const Material skin = plain(s.skin);
+  const Material shirt = clothes(r);
+  s.typist.forearm = r.uniform() < 0.4 ? skin : (r.uniform() < 0.5 ? shirt : clothes(r));
+  oriented(s.table.at(0, 0.45, 0.22), Vec(0.19, 0.12, 0.32), shirt);  // torso
+  oriented(s.table.at(0, 0.47, 0.68), Vec(0.075, 0.09, 0.1), skin);   // head
+  oriented(s.table.at(0, 0.5, 0.71), Vec(0.082, 0.09, 0.085),
+           plain(Vec::Constant(r.uniform(0.03, 0.3))));  // hair
+  s.shapes.push_back(capsule(s.table.at(0, 0.46, 0.5), s.table.at(0, 0.46, 0.6), 0.045, skin));
+  Material chair = plain(Vec::Constant(r.uniform(0.05, 0.3)));
+  box(0, 0.64, 0.2, Vec(0.23, 0.04, 0.35), 0, chair);
+  for (int k = 0; k < 2; ++k) {
+    const double out = k == 0 ? -1 : 1;  // the person's right arm is on the desk's -x side
+    const Vec shoulder = s.table.at(0.17 * out, 0.43, 0.45);
+    s.typist.elbows[static_cast<std::size_t>(k)] =
+        s.table.at(out * r.uniform(0.2, 0.26), r.uniform(0.22, 0.32), r.uniform(0.1, 0.2));
+    s.shapes.push_back(
+        capsule(shoulder, s.typist.elbows[static_cast<std::size_t>(k)], 0.045, shirt));
+  }
+  // Light from above, now and then dim.
+  s.light = (-up + Vec(r.uniform(-0.6, 0.6), 0, r.uniform(-0.6, 0.6))).normalized();
+  s.ambient = r.uniform(0.3, 0.6);
+  s.diffuse = r.uniform(0.4, 0.8);
+  s.tint = Vec(r.uniform(0.85, 1.15), 1.0, r.uniform(0.8, 1.15));
+  return s;
+}
+
 // How a hand's fingers bend: per finger (index to little) and the thumb, radians over the
 // finger's three parts; how far the fingers fan out.
 struct HandShape {
   std::array<double, 4> curl{};
   double thumb_curl = 0.2;
   double spread = 0.03;
+  bool mirrored = false;  // a left hand: the thumb on the other side of the palm
 };
 
 // A hand at `wrist`: fingers along `forward`, the thumb on the `side` side, fingers curling
@@ -553,6 +681,7 @@ void add_hand_shape(const Vec& wrist, const Vec& forward, const Vec& side,
                     std::unique_ptr<Shape> forearm, const HandShape& shape, const Material& skin,
                     Random& r, std::vector<std::unique_ptr<Shape>>& shapes) {
   const Vec palm_side = side.cross(forward).normalized();
+  const Vec thumb_side = shape.mirrored ? Vec(-side) : side;
   auto palm = std::make_unique<Ellipsoid>();
   palm->centre = wrist + 0.045 * forward;
   palm->axes.col(0) = forward;
@@ -582,13 +711,13 @@ void add_hand_shape(const Vec& wrist, const Vec& forward, const Vec& side,
   const double offsets[4] = {0.027, 0.009, -0.009, -0.026};
   const double lengths[4] = {0.075, 0.085, 0.08, 0.065};
   for (int f = 0; f < 4; ++f) {
-    const Vec base = wrist + 0.088 * forward + offsets[f] * side;
-    const Vec direction = (forward + (1.5 - f) * shape.spread * side).normalized();
+    const Vec base = wrist + 0.088 * forward + offsets[f] * thumb_side;
+    const Vec direction = (forward + (1.5 - f) * shape.spread * thumb_side).normalized();
     finger(base, direction, lengths[f], 0.0085,
            shape.curl[static_cast<std::size_t>(f)] / 3.0 * (0.9 + 0.2 * r.uniform()));
   }
-  finger(wrist + 0.03 * forward + 0.035 * side, (forward + 1.1 * side).normalized(), 0.065, 0.0105,
-         shape.thumb_curl / 3.0);
+  finger(wrist + 0.03 * forward + 0.035 * thumb_side, (forward + 1.1 * thumb_side).normalized(),
+         0.065, 0.0105, shape.thumb_curl / 3.0);
 }
 
 // Adds the right hand and forearm: palm down, fingers forward and to the left, the forearm
@@ -691,12 +820,61 @@ void add_raised_hand(const StaticScene& s, HandPose pose, Random& r,
   add_hand_shape(wrist, forward, side,
                  capsule(person.elbow, wrist - 0.01 * forward, 0.03, person.forearm), shape, skin,
                  r, shapes);
-  if (pose == HandPose::Grasping &&
-      r.below(2)) {  // a pen, a phone, a cup's handle: through the fist
+  if (pose != HandPose::Grasping) return;
+  if (r.below(2)) {  // a pen, a phone, a cup's handle: through the fist
     const Vec centre = wrist + 0.06 * forward;
     Material held = plain(r.uniform() < 0.3 ? skin_tone(r) : random_color(r));
     shapes.push_back(
         capsule(centre - 0.08 * side, centre + 0.08 * side, r.uniform(0.01, 0.025), held));
+  } else if (r.below(2)) {  // a mug or a bottle held by its body, the fingers around it
+    const double radius = r.uniform(0.03, 0.045), half = r.uniform(0.04, 0.08);
+    const Vec palm_side = side.cross(forward).normalized();
+    const Vec centre = wrist + 0.06 * forward + 0.7 * radius * palm_side;
+    const double pick = r.uniform();
+    Material held = plain(pick < 0.3   ? Vec(r.uniform(0.6, 0.9), r.uniform(0.05, 0.2), 0.1)
+                          : pick < 0.5 ? skin_tone(r)
+                                       : random_color(r));  // red and skin-colored ones too
+    auto mug = capsule(centre - half * side, centre + half * side, radius, held);
+    mug->round_ends = false;
+    shapes.push_back(std::move(mug));
+  }
+}
+
+// Both hands of the person at the desk, with their forearms: typing (fingers curled onto the
+// keys), the right hand on the mouse while the left types (Grasping), or one hand lifted open
+// above the keyboard (Open). The person's left hand is a mirrored right hand.
+void add_desk_hands(const StaticScene& s, HandPose pose, Random& r,
+                    std::vector<std::unique_ptr<Shape>>& shapes) {
+  const TableFrame& t = s.table;
+  Material skin = plain(s.skin);
+  skin.hand = true;
+  const std::size_t lifted = r.below(2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const double out = k == 0 ? -1 : 1;
+    double u = out * r.uniform(0.05, 0.13), v = r.uniform(0.04, 0.09), height = 0.05;
+    HandShape shape;
+    const double curl = r.uniform(0.6, 1.0);
+    shape.curl = {curl, curl * r.uniform(0.8, 1.2), curl, curl * r.uniform(0.8, 1.2)};
+    shape.thumb_curl = 0.5;
+    shape.mirrored = k == 1;
+    Vec forward = (-t.forward - 0.25 * out * t.x).normalized();
+    if (pose == HandPose::Grasping && k == 0) {  // the right hand on the mouse
+      u = s.typist.mouse_u;
+      v = s.typist.mouse_v + 0.075;
+      height = 0.04;
+      forward = -t.forward;
+      shape.curl = {0.35, 0.35, 0.45, 0.5};
+    }
+    if (pose == HandPose::Open && k == lifted) {
+      height = r.uniform(0.08, 0.16);
+      shape.curl = {0.15, 0.15, 0.15, 0.15};
+      shape.spread = r.uniform(0.03, 0.12);
+      forward = (forward + Vec(t.up * r.uniform(0.0, 0.5))).normalized();
+    }
+    const Vec wrist = t.at(u, v, height);
+    add_hand_shape(wrist, forward, t.up.cross(forward).normalized(),
+                   capsule(s.typist.elbows[k], wrist - 0.01 * forward, 0.03, s.typist.forearm),
+                   shape, skin, r, shapes);
   }
 }
 
@@ -801,8 +979,8 @@ Render render(const std::vector<const Shape*>& shapes_view, const StaticScene& s
     for (int y = 0; y < p.rows; ++y)
       for (int x = 0; x < p.cols; ++x) {
         const double zz = z.at<double>(y, x);
-        if (zz <= 0 || zz > 4.5 || lost.at<std::uint8_t>(y, x))
-          continue;  // beyond a Kinect's range
+        if (zz <= 0 || zz < s.min_range || zz > 4.5 || lost.at<std::uint8_t>(y, x))
+          continue;  // outside a Kinect's range
         if (r.uniform() < dark.at<double>(y, x)) continue;
         if (edges.at<std::uint8_t>(y, x) && r.uniform() < 0.35) continue;
         if (r.uniform() < 0.004) continue;  // speckle
@@ -825,13 +1003,16 @@ SyntheticSession generate_session(const SceneParameters& p, int frames, std::uin
   if (frames < 0) detail::fail("generated scenes: the frame count must not be negative");
   if (p.captures < 1) detail::fail("generated scenes: at least one capture per frame");
   Random r(seed);
-  const bool person = p.family == SceneFamily::Person;
-  const StaticScene s = person ? build_person_scene(r) : build_static_scene(p.family, r);
-  // Person scenes: depth registered up to 3 px off the color (scaled with the image).
+  const bool person = p.family == SceneFamily::Person, desk = p.family == SceneFamily::Desk;
+  const StaticScene s = person ? build_person_scene(r)
+                        : desk ? build_desk_scene(r)
+                               : build_static_scene(p.family, r);
+  // Person and desk scenes: depth registered up to 3 px off the color (scaled with the image).
   const double px = p.cols / 640.0;
-  const cv::Point shift = person ? cv::Point(static_cast<int>(std::lround(r.uniform(-3, 3) * px)),
-                                             static_cast<int>(std::lround(r.uniform(-3, 3) * px)))
-                                 : cv::Point(0, 0);
+  const cv::Point shift = person || desk
+                              ? cv::Point(static_cast<int>(std::lround(r.uniform(-3, 3) * px)),
+                                          static_cast<int>(std::lround(r.uniform(-3, 3) * px)))
+                              : cv::Point(0, 0);
   Intrinsics intrinsics;
   intrinsics.fx = intrinsics.fy = p.focal_length * p.cols / 640.0;
   intrinsics.cx = (p.cols - 1) / 2.0;
@@ -853,14 +1034,18 @@ SyntheticSession generate_session(const SceneParameters& p, int frames, std::uin
   const HandPose depth_favoured[] = {HandPose::Open, HandPose::Pointing};
   const HandPose raised[] = {HandPose::Open, HandPose::Pointing, HandPose::Grasping,
                              HandPose::Touching};
+  const HandPose at_desk[] = {HandPose::Touching, HandPose::Grasping, HandPose::Open};
   for (int i = 0; i < frames; ++i) {
     HandPose pose = mixed[i % 5];
     if (p.family == SceneFamily::ColorFavoured) pose = color_favoured[i % 3];
     if (p.family == SceneFamily::DepthFavoured) pose = depth_favoured[i % 2];
     if (person) pose = raised[i % 4];
+    if (desk) pose = at_desk[i % 3];
     std::vector<std::unique_ptr<Shape>> hand;
     if (person)
       add_raised_hand(s, pose, r, hand);
+    else if (desk)
+      add_desk_hands(s, pose, r, hand);
     else
       add_hand(s, pose, r, hand);
     std::vector<const Shape*> all = fixed;
@@ -871,7 +1056,7 @@ SyntheticSession generate_session(const SceneParameters& p, int frames, std::uin
     out.frame.depth = frame.depths[0];
     out.frame.intrinsics = intrinsics;
     out.extra_depth_captures.assign(frame.depths.begin() + 1, frame.depths.end());
-    if (person) camera_artifacts(out.frame, out.extra_depth_captures, shift, r);
+    if (person || desk) camera_artifacts(out.frame, out.extra_depth_captures, shift, r);
     out.exact_mask = frame.exact_mask.clone();
     out.exact_mask.setTo(0, out.frame.depth <= kInvalidDepthMm);
     out.pose = pose;

@@ -1,6 +1,7 @@
 #include "handseg/synth/scene.hpp"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "handseg/io/dataset.hpp"
 #include "support/temporary_folder.hpp"
@@ -79,6 +80,26 @@ TEST(GeneratedScenes, SkinColoredDistractorsInTheDepthFavouredFamily) {
       alike += std::abs(c[0] - hand[0]) + std::abs(c[1] - hand[1]) + std::abs(c[2] - hand[2]) < 45;
     }
   EXPECT_GT(alike, 50);
+}
+
+// The desk family: a person typing, so both hands are in the frame, apart; nothing nearer than
+// the camera's minimum range (0.35 m or more) keeps its depth.
+TEST(GeneratedScenes, DeskScenesShowBothHandsAndLoseDepthNearTheCamera) {
+  EXPECT_STREQ(to_string(scene_family_from_string("desk")), "desk");
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const auto s = generate_session(small(SceneFamily::Desk), 1, seed);
+    const auto& f = s.frames[0];
+    EXPECT_EQ(f.pose, HandPose::Touching);
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(f.exact_mask == 128, labels, stats, centroids);
+    int hands = 0;
+    for (int i = 1; i < n; ++i) hands += stats.at<int>(i, cv::CC_STAT_AREA) >= 15;
+    EXPECT_EQ(hands, 2) << "seed " << seed;
+    double nearest = 0;
+    cv::minMaxLoc(f.frame.depth, &nearest, nullptr, nullptr, nullptr,
+                  f.frame.depth > kInvalidDepthMm);
+    EXPECT_GE(nearest, 350.0) << "seed " << seed;
+  }
 }
 
 TEST(GeneratedScenes, WrittenAsADataSetSession) {

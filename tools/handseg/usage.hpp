@@ -215,7 +215,9 @@ Options:
   --frames M            frames per session (default 10)
   --seed S              seed (default 1): the same seed writes the same files
   --family F            mixed (default) | ec1 (color is the better cue) | ec2 (depth is) |
-                        person (a person facing the camera, one hand raised, camera artifacts)
+                        person (a person facing the camera, one hand raised, camera artifacts) |
+                        desk (a person typing at a desk seen from the front or side, both
+                        hands, often nearer than the depth camera measures; camera artifacts)
   --size WxH            image size (default 640x480)
   --focal F             focal length in pixels at that size (default 525 at 640x480, scaled
                         with the width): e.g. a RealSense D435 --size 640x480 --focal 615, an

@@ -2,7 +2,8 @@
 // Procedural scenes with exact ground truth (tests, the demo, experiments, training). A desk
 // session is a static camera over a table with objects, lit one way; its frames add a right
 // hand with forearm entering from the bottom right in different poses. A person session is a
-// person facing the camera in a room; its frames raise one hand in front of the body.
+// person facing the camera in a room; its frames raise one hand in front of the body. A desk
+// session is a person at a desk; its frames show both hands typing, at the mouse, or lifted.
 // Deterministic from a seed.
 
 #include <cstdint>
@@ -20,6 +21,8 @@ enum class SceneFamily : std::uint8_t {
       1,  // EC1: fingers on surfaces, objects in front of the hand, no skin-colored objects
   DepthFavoured = 2,  // EC2: skin-colored objects and a printed hand photo, the hand in the air
   Person = 3,         // a person facing the camera, one hand raised, in a room; camera artifacts
+  Desk = 4,  // a person typing at a desk, both hands, seen from the front or the side, near the
+             // camera (depth missing below its minimum range); camera artifacts
 };
 
 enum class HandPose : std::uint8_t {
