@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The real-frame comparison's data: the NTU Kinect frames of every person (labelled with
 # `handseg label --nearest`), each person a session; WORK/train links every person but the
-# held-out ones plus 15 generated person, 15 generated mixed and 15 generated desk sessions (the
+# held-out ones plus 15 generated person, 15 generated mixed and 8 generated desk sessions (the
 # default model's recipe, docs/default-model.md), WORK/test the held-out people.
 # Usage: bash scripts/held-out-split.sh NTU_FOLDER WORK HELD_OUT...
 set -euo pipefail
@@ -16,7 +16,7 @@ bash scripts/ntu-dataset.sh "$ntu" "$work/ntu" >/dev/null
 "$handseg" label "$work/ntu" --nearest --write-masks --quiet >/dev/null
 "$handseg" generate "$work/people" --family person --sessions 15 --frames 4 --seed 11 --quiet
 "$handseg" generate "$work/desks" --family mixed --sessions 15 --frames 4 --seed 21 --quiet
-"$handseg" generate "$work/typists" --family desk --sessions 15 --frames 4 --seed 31 --quiet
+"$handseg" generate "$work/typists" --family desk --sessions 8 --frames 4 --seed 31 --quiet
 for s in "$work"/ntu/*/; do
   name=$(basename "$s") target=train
   for h in "${held[@]}"; do [ "$name" = "$h" ] && target=test; done

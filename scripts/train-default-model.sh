@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Rebuilds models/default.model (docs/default-model.md) from the real NTU Kinect frames: one
 # session per person, labelled with `handseg label --nearest`, plus generated scenes of people,
-# of ego-centric desks and of people typing at a desk;
-# leave-one-person-out cross-validation picks the threshold; the final forest is trained on
-# every person. Usage: bash scripts/train-default-model.sh [NTU_FOLDER] [WORK]
-# (defaults ../shared/data/ntu and /tmp/handseg-default-model). About 35 minutes on 2 cores.
+# of ego-centric desks and of people typing at a desk, plus the sessions of MASKED, a data set of
+# other real recordings with hand masks (default ../shared/data/cerd, skipped when absent);
+# leave-one-person-out cross-validation picks the threshold (the generated and MASKED sessions
+# join every fold's training); the final forest is trained on all of it.
+# Usage: bash scripts/train-default-model.sh [NTU_FOLDER] [WORK]
+# (defaults ../shared/data/ntu and /tmp/handseg-default-model). About 40 minutes on 2 cores.
 # OPTIONS (default "--features both") and MODEL (default models/default.model) make another
 # model the same way: OPTIONS="--features subset:60 --trees 30" MODEL=models/realtime.model, or
 # with "--augment 1" (docs/augmentation.md). THRESHOLD=T skips the cross-validation and trains
@@ -13,6 +15,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ntu=${1:-../shared/data/ntu}
 work=${2:-/tmp/handseg-default-model}
+masked=${MASKED:-../shared/data/cerd}
 handseg=build/release/tools/handseg/handseg
 read -r -a options <<<"${OPTIONS:---features both}"
 model=${MODEL:-models/default.model}
@@ -22,17 +25,20 @@ bash scripts/ntu-dataset.sh "$ntu" "$work/ntu"
 "$handseg" label "$work/ntu" --nearest --write-masks --quiet
 "$handseg" generate "$work/people" --family person --sessions 30 --frames 4 --seed 11 --quiet
 "$handseg" generate "$work/desks" --family mixed --sessions 30 --frames 4 --seed 21 --quiet
-"$handseg" generate "$work/typists" --family desk --sessions 30 --frames 4 --seed 31 --quiet
-mkdir -p "$work/generated"
-for s in "$work"/people/*/ "$work"/desks/*/ "$work"/typists/*/; do ln -s "$s" "$work/generated/$(basename "$(dirname "$s")")_$(basename "$s")"; done
+"$handseg" generate "$work/typists" --family desk --sessions 15 --frames 4 --seed 31 --quiet
+mkdir -p "$work/extra"
+for s in "$work"/people/*/ "$work"/desks/*/ "$work"/typists/*/; do ln -s "$s" "$work/extra/$(basename "$(dirname "$s")")_$(basename "$s")"; done
+if [ -d "$masked" ]; then
+  for s in "$masked"/*/; do [ -f "$s/camera.yml" ] && ln -s "$(cd "$s" && pwd -P)" "$work/extra/masked_$(basename "$s")"; done
+fi
 if [ -n "${THRESHOLD:-}" ]; then
   threshold=$THRESHOLD
 else
-  EXTRA="$work/generated" bash scripts/cross-validate-sessions.sh "$handseg" "$work/ntu" "$work/cv" "${options[@]}" \
+  EXTRA="$work/extra" bash scripts/cross-validate-sessions.sh "$handseg" "$work/ntu" "$work/cv" "${options[@]}" \
     | tee "$work/cross-validation.txt"
   threshold=$(sed -n 's/^best threshold over all folds: \([0-9]*\) votes.*/\1/p' "$work/cross-validation.txt")
 fi
 mkdir -p "$work/all"
-for s in "$work"/ntu/*/ "$work"/generated/*/; do ln -s "$(cd "$s" && pwd -P)" "$work/all/$(basename "$(dirname "$s")")_$(basename "$s")"; done
+for s in "$work"/ntu/*/ "$work"/extra/*/; do ln -s "$(cd "$s" && pwd -P)" "$work/all/$(basename "$(dirname "$s")")_$(basename "$s")"; done
 "$handseg" train "$work/all" "${options[@]}" --threshold "$threshold" --model "$model"
 "$handseg" inspect "$model"
