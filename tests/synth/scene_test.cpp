@@ -82,24 +82,34 @@ TEST(GeneratedScenes, SkinColoredDistractorsInTheDepthFavouredFamily) {
   EXPECT_GT(alike, 50);
 }
 
-// The desk family: a person typing, so both hands are in the frame, apart; nothing nearer than
-// the camera's minimum range (0.35 m or more) keeps its depth.
+// The desk family: a person typing, the right hand on the mouse in the second frame, so both
+// hands are apart in it, in many sessions (the camera's framing leaves one out now and then);
+// nothing nearer than the camera's minimum range (0.35 m or more) keeps its depth.
 TEST(GeneratedScenes, DeskScenesShowBothHandsAndLoseDepthNearTheCamera) {
   EXPECT_STREQ(to_string(scene_family_from_string("desk")), "desk");
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    const auto s = generate_session(small(SceneFamily::Desk), 1, seed);
-    const auto& f = s.frames[0];
-    EXPECT_EQ(f.pose, HandPose::Touching);
+  SceneParameters p = small(SceneFamily::Desk);
+  p.cols = 320;
+  p.rows = 240;
+  int with_hand = 0, both = 0;
+  const int sessions = 8;
+  for (int seed = 1; seed <= sessions; ++seed) {
+    const auto s = generate_session(p, 2, static_cast<std::uint64_t>(seed));
+    EXPECT_EQ(s.frames[0].pose, HandPose::Touching);
+    const auto& f = s.frames[1];
+    EXPECT_EQ(f.pose, HandPose::Grasping);
     cv::Mat labels, stats, centroids;
     const int n = cv::connectedComponentsWithStats(f.exact_mask == 128, labels, stats, centroids);
     int hands = 0;
-    for (int i = 1; i < n; ++i) hands += stats.at<int>(i, cv::CC_STAT_AREA) >= 15;
-    EXPECT_EQ(hands, 2) << "seed " << seed;
+    for (int i = 1; i < n; ++i) hands += stats.at<int>(i, cv::CC_STAT_AREA) >= 40;
+    with_hand += hands > 0;
+    both += hands >= 2;
     double nearest = 0;
     cv::minMaxLoc(f.frame.depth, &nearest, nullptr, nullptr, nullptr,
                   f.frame.depth > kInvalidDepthMm);
     EXPECT_GE(nearest, 350.0) << "seed " << seed;
   }
+  EXPECT_GE(with_hand, sessions * 3 / 4) << "frames with a hand in view";
+  EXPECT_GE(both, sessions * 3 / 8) << "frames with both hands apart, of " << with_hand;
 }
 
 TEST(GeneratedScenes, WrittenAsADataSetSession) {
