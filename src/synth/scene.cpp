@@ -299,8 +299,28 @@ Vec skin_tone(Random& r) {
   return t;
 }
 
+// Every draw of the generator is its own statement: C++ leaves the order in which a call's
+// arguments are evaluated to the compiler, and scenes must not depend on it. Where several draws
+// make one value they are taken last component first, the order the data sets of the installed
+// models were generated in.
+
+// A vector drawn uniformly in the box [low, high]: z, then y, then x.
+Vec uniform_vec(Random& r, const Vec& low, const Vec& high) {
+  const double z = r.uniform(low.z(), high.z());
+  const double y = r.uniform(low.y(), high.y());
+  const double x = r.uniform(low.x(), high.x());
+  return Vec(x, y, z);
+}
+
+// A white balance: gains for red and blue (drawn blue first), green 1.
+Vec white_balance(Random& r, double red_low, double red_high, double blue_low, double blue_high) {
+  const double blue = r.uniform(blue_low, blue_high);
+  const double red = r.uniform(red_low, red_high);
+  return Vec(red, 1.0, blue);
+}
+
 Vec random_color(Random& r) {
-  return Vec(r.uniform(0.05, 0.95), r.uniform(0.05, 0.95), r.uniform(0.05, 0.95));
+  return uniform_vec(r, Vec::Constant(0.05), Vec::Constant(0.95));
 }
 
 // The table's frame: origin on the table, x right, z away from the camera, n up (toward the
@@ -365,7 +385,7 @@ void add_table_object(StaticScene& s, double u, double v, double yaw, Material m
   const auto kind = r.below(4);
   if (kind == 0) {  // box
     auto b = std::make_unique<Box>();
-    b->half = Vec(r.uniform(0.02, 0.06), r.uniform(0.02, 0.06), r.uniform(0.02, 0.07));
+    b->half = uniform_vec(r, Vec(0.02, 0.02, 0.02), Vec(0.06, 0.06, 0.07));
     b->axes = s.table.axes(yaw);
     b->centre = s.table.at(u, v, b->half.z());
     b->material = m;
@@ -373,7 +393,7 @@ void add_table_object(StaticScene& s, double u, double v, double yaw, Material m
     s.shapes.push_back(std::move(b));
   } else if (kind == 1) {  // book: flat, striped
     auto b = std::make_unique<Box>();
-    b->half = Vec(r.uniform(0.07, 0.1), r.uniform(0.05, 0.075), r.uniform(0.008, 0.02));
+    b->half = uniform_vec(r, Vec(0.07, 0.05, 0.008), Vec(0.1, 0.075, 0.02));
     b->axes = s.table.axes(yaw);
     b->centre = s.table.at(u, v, b->half.z());
     m.texture = Texture::Stripes;
@@ -451,10 +471,10 @@ StaticScene build_static_scene(SceneFamily family, Random& r) {
     photo->material.second = Vec(0.92, 0.92, 0.9);
     s.shapes.push_back(std::move(photo));
   }
-  s.light = Vec(r.uniform(-0.6, 0.6), r.uniform(-1.0, -0.4), r.uniform(-0.6, 0.2)).normalized();
+  s.light = uniform_vec(r, Vec(-0.6, -1.0, -0.6), Vec(0.6, -0.4, 0.2)).normalized();
   s.ambient = r.uniform(0.4, 0.6);
   s.diffuse = r.uniform(0.6, 0.9);
-  s.tint = Vec(r.uniform(0.9, 1.1), 1.0, r.uniform(0.85, 1.1));
+  s.tint = white_balance(r, 0.9, 1.1, 0.85, 1.1);
   return s;
 }
 
@@ -504,8 +524,8 @@ void add_room(StaticScene& s, double distance, Random& r) {
   wall->normal = Vec(0, 0, -1);
   wall->u_axis = Vec(1, 0, 0);
   wall->v_axis = Vec(0, 1, 0);
-  wall->material.albedo = Vec::Constant(r.uniform(0.55, 0.9))
-                              .cwiseProduct(Vec(r.uniform(0.9, 1.1), 1, r.uniform(0.85, 1.1)));
+  const double grey = r.uniform(0.55, 0.9);
+  wall->material.albedo = grey * white_balance(r, 0.9, 1.1, 0.85, 1.1);
   s.shapes.push_back(std::move(wall));
   auto ceiling = std::make_unique<Plane>();
   ceiling->point = Vec(0, -r.uniform(0.9, 1.4), 0);
@@ -517,9 +537,9 @@ void add_room(StaticScene& s, double distance, Random& r) {
   const int furniture = 3 + static_cast<int>(r.below(5));
   for (int i = 0; i < furniture; ++i) {
     auto b = std::make_unique<Box>();
-    b->half = Vec(r.uniform(0.1, 0.5), r.uniform(0.1, 0.5), r.uniform(0.05, 0.3));
+    b->half = uniform_vec(r, Vec(0.1, 0.1, 0.05), Vec(0.5, 0.5, 0.3));
     b->axes = Eigen::Matrix3d::Identity();
-    b->centre = Vec(r.uniform(-1.3, 1.3), r.uniform(-0.3, 0.7), r.uniform(distance + 0.6, 3.0));
+    b->centre = uniform_vec(r, Vec(-1.3, -0.3, distance + 0.6), Vec(1.3, 0.7, 3.0));
     b->material.albedo =
         r.uniform() < 0.3 ? skin_tone(r) : random_color(r);  // wood looks like skin
     if (r.uniform() < 0.3) {
@@ -542,8 +562,9 @@ StaticScene build_person_scene(Random& r) {
   auto desk = std::make_unique<Box>();
   desk->half = Vec(0.9, 0.02, 0.3);
   desk->axes = Eigen::Matrix3d::Identity();
-  desk->centre =
-      Vec(r.uniform(-0.2, 0.2), head_y + r.uniform(0.62, 0.8), distance - r.uniform(0.1, 0.3));
+  const double desk_forward = r.uniform(0.1, 0.3), desk_down = r.uniform(0.62, 0.8),
+               desk_across = r.uniform(-0.2, 0.2);
+  desk->centre = Vec(desk_across, head_y + desk_down, distance - desk_forward);
   desk->material.albedo = r.below(2) ? skin_tone(r) : random_color(r);
   desk->material.texture = r.below(2) ? Texture::Wood : Texture::Plain;
   s.shapes.push_back(std::move(desk));
@@ -564,8 +585,10 @@ StaticScene build_person_scene(Random& r) {
   s.person.distance = distance;
   s.person.forearm = short_sleeves ? skin : shirt;
   s.person.shoulder = Vec(x0 + 0.17 * s.person.side, head_y + 0.2, distance + 0.1);
-  s.person.elbow = Vec(x0 + s.person.side * r.uniform(0.17, 0.27), head_y + r.uniform(0.38, 0.5),
-                       distance - r.uniform(0.0, 0.12));
+  const double elbow_forward = r.uniform(0.0, 0.12), elbow_down = r.uniform(0.38, 0.5),
+               elbow_out = r.uniform(0.17, 0.27);
+  s.person.elbow =
+      Vec(x0 + s.person.side * elbow_out, head_y + elbow_down, distance - elbow_forward);
   s.shapes.push_back(capsule(s.person.shoulder, s.person.elbow, 0.045, shirt));
   // The other arm hangs down, its forearm forward and out of the image.
   const Vec idle_shoulder(x0 - 0.17 * s.person.side, head_y + 0.2, distance + 0.1);
@@ -574,10 +597,10 @@ StaticScene build_person_scene(Random& r) {
   s.shapes.push_back(
       capsule(idle_elbow, idle_elbow + Vec(0.1 * s.person.side, 0.3, -0.3), 0.035, sleeve));
   // Light from above and in front, so that faces are lit.
-  s.light = Vec(r.uniform(-0.5, 0.5), r.uniform(0.3, 0.9), r.uniform(0.3, 0.9)).normalized();
+  s.light = uniform_vec(r, Vec(-0.5, 0.3, 0.3), Vec(0.5, 0.9, 0.9)).normalized();
   s.ambient = r.uniform(0.4, 0.6);
   s.diffuse = r.uniform(0.5, 0.8);
-  s.tint = Vec(r.uniform(0.85, 1.15), 1.0, r.uniform(0.8, 1.15));
+  s.tint = white_balance(r, 0.85, 1.15, 0.8, 1.15);
   return s;
 }
 
@@ -599,8 +622,8 @@ StaticScene build_desk_scene(Random& r) {
   s.table.x = std::cos(yaw) * Vec(1, 0, 0) + std::sin(yaw) * ahead;
   s.table.forward = -std::sin(yaw) * Vec(1, 0, 0) + std::cos(yaw) * ahead;
   // Frame the point between the hands and the shoulders, 0.6-1.2 m away.
-  const Vec centre =
-      r.uniform(0.6, 1.2) * Vec(r.uniform(-0.12, 0.12), r.uniform(-0.05, 0.12), 1).normalized();
+  const double centre_y = r.uniform(-0.05, 0.12), centre_x = r.uniform(-0.12, 0.12);
+  const Vec centre = r.uniform(0.6, 1.2) * Vec(centre_x, centre_y, 1).normalized();
   s.table.origin = centre - 0.25 * s.table.forward - 0.25 * s.table.up;
   s.min_range = r.uniform(0.35, 0.5);
 
@@ -636,7 +659,8 @@ StaticScene build_desk_scene(Random& r) {
   for (int i = 0; i < objects; ++i) {
     const double u = (r.below(2) ? 1 : -1) * r.uniform(0.42, 0.6);
     Material m = plain(r.uniform() < 0.3 ? skin_tone(r) : random_color(r));
-    add_table_object(s, u, r.uniform(-0.2, 0.2), r.uniform(0, 3.14159), m, r);
+    const double object_yaw = r.uniform(0, 3.14159), v = r.uniform(-0.2, 0.2);
+    add_table_object(s, u, v, object_yaw, m, r);
   }
 
   // The person, facing the keyboard (along -forward), seated on the desk's far side.
@@ -653,16 +677,18 @@ StaticScene build_desk_scene(Random& r) {
   for (int k = 0; k < 2; ++k) {
     const double out = k == 0 ? -1 : 1;  // the person's right arm is on the desk's -x side
     const Vec shoulder = s.table.at(0.17 * out, 0.43, 0.45);
+    const Vec elbow = uniform_vec(r, Vec(0.2, 0.22, 0.1), Vec(0.26, 0.32, 0.2));
     s.typist.elbows[static_cast<std::size_t>(k)] =
-        s.table.at(out * r.uniform(0.2, 0.26), r.uniform(0.22, 0.32), r.uniform(0.1, 0.2));
+        s.table.at(out * elbow.x(), elbow.y(), elbow.z());
     s.shapes.push_back(
         capsule(shoulder, s.typist.elbows[static_cast<std::size_t>(k)], 0.045, shirt));
   }
   // Light from above, now and then dim.
-  s.light = (-up + Vec(r.uniform(-0.6, 0.6), 0, r.uniform(-0.6, 0.6))).normalized();
+  const double light_forward = r.uniform(-0.6, 0.6), light_across = r.uniform(-0.6, 0.6);
+  s.light = (-up + Vec(light_across, 0, light_forward)).normalized();
   s.ambient = r.uniform(0.3, 0.6);
   s.diffuse = r.uniform(0.4, 0.8);
-  s.tint = Vec(r.uniform(0.85, 1.15), 1.0, r.uniform(0.8, 1.15));
+  s.tint = white_balance(r, 0.85, 1.15, 0.8, 1.15);
   return s;
 }
 
@@ -791,11 +817,11 @@ void add_raised_hand(const StaticScene& s, HandPose pose, Random& r,
   const Person& person = s.person;
   Material skin = plain(s.skin);
   skin.hand = true;
-  const Vec wrist(person.elbow.x() - person.side * r.uniform(-0.04, 0.14),
-                  person.elbow.y() - r.uniform(0.12, 0.3), person.distance - r.uniform(0.12, 0.32));
-  const Vec forward =
-      ((wrist - person.elbow).normalized() + Vec(r.uniform(-0.3, 0.3), -r.uniform(0.2, 0.8), 0))
-          .normalized();
+  const Vec reach = uniform_vec(r, Vec(-0.04, 0.12, 0.12), Vec(0.14, 0.3, 0.32));
+  const Vec wrist(person.elbow.x() - person.side * reach.x(), person.elbow.y() - reach.y(),
+                  person.distance - reach.z());
+  const double lift = r.uniform(0.2, 0.8), sway = r.uniform(-0.3, 0.3);
+  const Vec forward = ((wrist - person.elbow).normalized() + Vec(sway, -lift, 0)).normalized();
   Vec side = forward.cross(Vec(0, 0, 1)).normalized();
   if (r.below(2)) side = -side;  // palm or back of the hand toward the camera
   HandShape shape;
@@ -831,9 +857,14 @@ void add_raised_hand(const StaticScene& s, HandPose pose, Random& r,
     const Vec palm_side = side.cross(forward).normalized();
     const Vec centre = wrist + 0.06 * forward + 0.7 * radius * palm_side;
     const double pick = r.uniform();
-    Material held = plain(pick < 0.3   ? Vec(r.uniform(0.6, 0.9), r.uniform(0.05, 0.2), 0.1)
-                          : pick < 0.5 ? skin_tone(r)
-                                       : random_color(r));  // red and skin-colored ones too
+    Vec color;  // red and skin-colored ones too
+    if (pick < 0.3) {
+      const double green = r.uniform(0.05, 0.2), red = r.uniform(0.6, 0.9);
+      color = Vec(red, green, 0.1);
+    } else {
+      color = pick < 0.5 ? skin_tone(r) : random_color(r);
+    }
+    const Material held = plain(color);
     auto mug = capsule(centre - half * side, centre + half * side, radius, held);
     mug->round_ends = false;
     shapes.push_back(std::move(mug));
@@ -891,7 +922,8 @@ void camera_artifacts(Frame& frame, std::vector<cv::Mat>& extra_depths, const cv
   };
   frame.depth = shifted(frame.depth);
   for (cv::Mat& d : extra_depths) d = shifted(d);
-  frame.color.convertTo(frame.color, -1, r.uniform(0.75, 1.25), r.uniform(-12, 12));
+  const double offset = r.uniform(-12, 12), gain = r.uniform(0.75, 1.25);
+  frame.color.convertTo(frame.color, -1, gain, offset);
   if (r.uniform() < 0.25) {  // the hand or the camera moved during the exposure
     const int length = 3 + 2 * static_cast<int>(r.below(3));
     cv::Mat kernel = cv::Mat::zeros(length, length, CV_32F);
@@ -1009,10 +1041,11 @@ SyntheticSession generate_session(const SceneParameters& p, int frames, std::uin
                                : build_static_scene(p.family, r);
   // Person and desk scenes: depth registered up to 3 px off the color (scaled with the image).
   const double px = p.cols / 640.0;
-  const cv::Point shift = person || desk
-                              ? cv::Point(static_cast<int>(std::lround(r.uniform(-3, 3) * px)),
-                                          static_cast<int>(std::lround(r.uniform(-3, 3) * px)))
-                              : cv::Point(0, 0);
+  cv::Point shift(0, 0);
+  if (person || desk) {
+    shift.y = static_cast<int>(std::lround(r.uniform(-3, 3) * px));
+    shift.x = static_cast<int>(std::lround(r.uniform(-3, 3) * px));
+  }
   Intrinsics intrinsics;
   intrinsics.fx = intrinsics.fy = p.focal_length * p.cols / 640.0;
   intrinsics.cx = (p.cols - 1) / 2.0;

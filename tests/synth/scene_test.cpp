@@ -27,6 +27,41 @@ TEST(GeneratedScenes, DeterministicFromTheSeed) {
   EXPECT_GT(cv::norm(a.frames[1].frame.color, c.frames[1].frame.color, cv::NORM_L1), 0.0);
 }
 
+// The installed models are trained on generated sessions, so a seed must give the same scene
+// on every compiler and build (CI builds with gcc and with clang): C++ leaves the order of a
+// call's argument evaluation to the compiler, and a random draw inside an argument list would
+// make the scenes differ. The digests are those of the current generator; a deliberate change
+// of the scenes changes them (and is a CHANGELOG entry).
+TEST(GeneratedScenes, TheSameOnEveryCompiler) {
+  auto digest = [](const SyntheticSession& s) {
+    std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the images' bytes
+    auto add = [&](const cv::Mat& m) {
+      const cv::Mat c = m.isContinuous() ? m : m.clone();
+      const auto* p = c.ptr<std::uint8_t>();
+      for (std::size_t i = 0; i < c.total() * c.elemSize(); ++i) h = (h ^ p[i]) * 1099511628211ull;
+    };
+    add(s.reference.color);
+    add(s.reference.depth);
+    for (const auto& f : s.frames) {
+      add(f.frame.color);
+      add(f.frame.depth);
+      add(f.exact_mask);
+    }
+    return h;
+  };
+  const std::pair<SceneFamily, std::uint64_t> expected[] = {
+      {SceneFamily::Mixed, 3448492582855856796ull},
+      {SceneFamily::ColorFavoured, 17631733290108093691ull},
+      {SceneFamily::DepthFavoured, 15919365987945714923ull},
+      {SceneFamily::Person, 14480381334681989570ull},
+      {SceneFamily::Desk, 3590975362298944891ull}};
+  for (const auto& [family, value] : expected)
+    EXPECT_EQ(digest(generate_session(small(family), 2, 7)) ^
+                  digest(generate_session(small(family), 1, 8)),
+              value)
+        << to_string(family);
+}
+
 TEST(GeneratedScenes, ExactMasksAndAStructuredLightDepth) {
   const auto s = generate_session(small(), 5, 11);
   ASSERT_EQ(s.frames.size(), 5u);
