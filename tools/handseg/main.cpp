@@ -3,7 +3,7 @@
 // It is built twice from this file. `handseg-images` runs every command. `handseg` runs the
 // commands that need no image files (forest, inspect) itself and hands the others to
 // `handseg-images` beside it: it does not link OpenCV's imgcodecs, whose Debian build loads
-// about 120 more libraries at every start (0.13 s of each command here; docs/cli.md).
+// about 120 more libraries at every start, a cost every command would pay (docs/cli.md).
 
 #include <cerrno>
 #include <cstdio>

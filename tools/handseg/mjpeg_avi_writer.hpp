@@ -1,7 +1,7 @@
 #pragma once
 // MjpegAviWriter: `handseg live --video` as an AVI of JPEG frames (MJPG), written here with
-// imgcodecs' JPEG encoder rather than through OpenCV's videoio, which pulls 101 shared libraries
-// into every start of the tool (0.32-0.38 s against 0.18-0.26 s for a program without it).
+// imgcodecs' JPEG encoder rather than through OpenCV's videoio, whose Debian build pulls about a
+// hundred more shared libraries into every start of the tool (docs/cli.md).
 // The file is written under a temporary name and renamed by close().
 
 #include <opencv2/core.hpp>
