@@ -16,11 +16,14 @@ option(HANDSEG_INSTALL "Generate the install target" ${HANDSEG_TOP_LEVEL})
 option(HANDSEG_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(HANDSEG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HANDSEG_FUZZ "Build the libFuzzer targets in fuzz/ (clang, with HANDSEG_SANITIZE)" OFF)
-set(HANDSEG_WITH_OPENNI2 AUTO CACHE STRING "Build the OpenNI2 camera component: AUTO (when libopenni2-dev is found), ON, OFF")
+set(HANDSEG_WITH_OPENNI2 AUTO CACHE STRING
+    "Build the OpenNI2 camera component: AUTO (when libopenni2-dev is found), ON, OFF")
 set_property(CACHE HANDSEG_WITH_OPENNI2 PROPERTY STRINGS AUTO ON OFF)
-set(HANDSEG_WITH_FFTW AUTO CACHE STRING "Gabor DFTs by FFTW (GPL-2+) instead of OpenCV's cv::dft: AUTO (when libfftw3-dev is found), ON, OFF")
+set(HANDSEG_WITH_FFTW AUTO CACHE STRING
+    "Gabor DFTs by FFTW (GPL-2+), not cv::dft: AUTO (when libfftw3-dev is found), ON, OFF")
 set_property(CACHE HANDSEG_WITH_FFTW PROPERTY STRINGS AUTO ON OFF)
-set(HANDSEG_WITH_FREENECT AUTO CACHE STRING "Build the libfreenect camera component (Kinect v1): AUTO (when libfreenect-dev is found), ON, OFF")
+set(HANDSEG_WITH_FREENECT AUTO CACHE STRING
+    "Build the libfreenect camera component: AUTO (when libfreenect-dev is found), ON, OFF")
 set_property(CACHE HANDSEG_WITH_FREENECT PROPERTY STRINGS AUTO ON OFF)
 # The Python module and the ROS node are for a top-level build; a project that adds handseg
 # with add_subdirectory gets the library (and its camera components) unless it asks for them.
@@ -29,9 +32,11 @@ if(HANDSEG_TOP_LEVEL)
 else()
   set(handseg_integrations_default OFF)
 endif()
-set(HANDSEG_WITH_ROS ${handseg_integrations_default} CACHE STRING "Build the ROS 1 node and nodelet: AUTO (when Debian's ROS packages are found), ON, OFF")
+set(HANDSEG_WITH_ROS ${handseg_integrations_default} CACHE STRING
+    "Build the ROS 1 node and nodelet: AUTO (when Debian's ROS packages are found), ON, OFF")
 set_property(CACHE HANDSEG_WITH_ROS PROPERTY STRINGS AUTO ON OFF)
-set(HANDSEG_WITH_PYTHON ${handseg_integrations_default} CACHE STRING "Build the Python module: AUTO (when pybind11-dev is found), ON, OFF")
+set(HANDSEG_WITH_PYTHON ${handseg_integrations_default} CACHE STRING
+    "Build the Python module: AUTO (when pybind11-dev is found), ON, OFF")
 set_property(CACHE HANDSEG_WITH_PYTHON PROPERTY STRINGS AUTO ON OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -51,7 +56,8 @@ function(handseg_warnings target)
 endfunction()
 
 if(HANDSEG_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(HANDSEG_FUZZ)  # coverage for libFuzzer's guidance in everything the targets call
@@ -108,14 +114,18 @@ set_target_properties(handseg PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAM
 target_include_directories(handseg PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(handseg PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the engine's private headers
+target_include_directories(handseg PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the engine's headers
+# Eigen: the scene generator's geometry only.
 target_link_libraries(handseg PUBLIC opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads
-                              PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)  # the scene generator's geometry only
+                              PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
 handseg_warnings(handseg)
 # The default model (docs/default-model.md): installed under share/handseg/models; a build that
 # is not installed finds it in the source tree.
+set(handseg_model_dirs
+    "HANDSEG_INSTALLED_MODEL_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/handseg/models\""
+    "HANDSEG_SOURCE_MODEL_DIR=\"${PROJECT_SOURCE_DIR}/models\"")
 set_source_files_properties(src/io/default_model.cpp PROPERTIES COMPILE_DEFINITIONS
-  "HANDSEG_INSTALLED_MODEL_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/handseg/models\";HANDSEG_SOURCE_MODEL_DIR=\"${PROJECT_SOURCE_DIR}/models\"")
+                            "${handseg_model_dirs}")
 
 # FFTW for the Gabor bank's transforms, 2.6-3.7x faster than cv::dft here (docs/performance.md).
 # FFTW is GPL-2+: a program linking a handseg built with it is bound by the GPL. OFF keeps
@@ -127,16 +137,19 @@ if(NOT HANDSEG_WITH_FFTW STREQUAL "OFF")
   if(FFTW3_INCLUDE_DIR AND FFTW3F_LIBRARY)
     set(HANDSEG_HAS_FFTW ON)
   elseif(HANDSEG_WITH_FFTW STREQUAL "ON")
-    message(FATAL_ERROR "handseg: HANDSEG_WITH_FFTW=ON but FFTW is not found (apt-get install libfftw3-dev)")
+    message(FATAL_ERROR
+            "handseg: HANDSEG_WITH_FFTW=ON but FFTW is not found (apt-get install libfftw3-dev)")
   endif()
 endif()
 if(HANDSEG_HAS_FFTW)
   target_include_directories(handseg SYSTEM PRIVATE ${FFTW3_INCLUDE_DIR})
   target_link_libraries(handseg PRIVATE ${FFTW3F_LIBRARY})
-  set_source_files_properties(src/features/complex_dft.cpp PROPERTIES COMPILE_DEFINITIONS HANDSEG_HAVE_FFTW=1)
+  set_source_files_properties(src/features/complex_dft.cpp PROPERTIES COMPILE_DEFINITIONS
+                              HANDSEG_HAVE_FFTW=1)
   message(STATUS "handseg: Gabor transforms by FFTW (GPL-2+; -DHANDSEG_WITH_FFTW=OFF for OpenCV's)")
 else()
-  message(STATUS "handseg: Gabor transforms by OpenCV's cv::dft (HANDSEG_WITH_FFTW=${HANDSEG_WITH_FFTW})")
+  message(STATUS
+          "handseg: Gabor transforms by OpenCV's cv::dft (HANDSEG_WITH_FFTW=${HANDSEG_WITH_FFTW})")
 endif()
 
 # An optional camera component handseg::<name>: one source file in src/camera/<name>/ on a
@@ -152,7 +165,9 @@ function(handseg_camera_component name upper header suffix library package)
   find_library(${upper}_LIBRARY ${library})
   if(NOT ${upper}_INCLUDE_DIR OR NOT ${upper}_LIBRARY)
     if(HANDSEG_WITH_${upper} STREQUAL "ON")
-      message(FATAL_ERROR "handseg: HANDSEG_WITH_${upper}=ON but ${header} is not found (apt-get install ${package})")
+      message(FATAL_ERROR
+              "handseg: HANDSEG_WITH_${upper}=ON but ${header} is not found (apt-get install "
+              "${package})")
     endif()
     message(STATUS "handseg: handseg::${name} not built: it needs ${package}")
     return()
@@ -184,20 +199,25 @@ set(HANDSEG_HAS_PYTHON OFF)
 if(NOT HANDSEG_WITH_PYTHON STREQUAL "OFF")
   set(PYBIND11_FINDPYTHON ON)  # CMake's FindPython, for Python_EXECUTABLE below
   if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
-    set(Python_EXECUTABLE /usr/bin/python3)  # Debian's, where python3-numpy and python3-sklearn live
+    # Debian's, where python3-numpy and python3-sklearn live
+    set(Python_EXECUTABLE /usr/bin/python3)
   endif()
   find_package(pybind11 2.6 CONFIG QUIET)
   if(pybind11_FOUND)
     set(HANDSEG_HAS_PYTHON ON)
   elseif(HANDSEG_WITH_PYTHON STREQUAL "ON")
-    message(FATAL_ERROR "handseg: HANDSEG_WITH_PYTHON=ON but pybind11 is not found (apt-get install pybind11-dev python3-dev)")
+    message(FATAL_ERROR
+            "handseg: HANDSEG_WITH_PYTHON=ON but pybind11 is not found (apt-get install "
+            "pybind11-dev python3-dev)")
   endif()
 endif()
 if(HANDSEG_HAS_PYTHON)
   add_subdirectory(python)
   message(STATUS "handseg: building the Python module for ${Python_EXECUTABLE}")
 else()
-  message(STATUS "handseg: Python module not built (HANDSEG_WITH_PYTHON=${HANDSEG_WITH_PYTHON}); it needs pybind11-dev")
+  message(STATUS
+          "handseg: Python module not built (HANDSEG_WITH_PYTHON=${HANDSEG_WITH_PYTHON}); it needs "
+          "pybind11-dev")
 endif()
 
 # The optional ROS 1 node (docs/ros.md), on Debian's ROS packages.
@@ -210,11 +230,13 @@ if(NOT HANDSEG_WITH_ROS STREQUAL "OFF")
   find_library(NODELET_LIBRARY nodeletlib)
   find_path(NODELET_INCLUDE_DIR nodelet/nodelet.h)
   find_path(SENSOR_MSGS_INCLUDE_DIR sensor_msgs/Image.h)
-  if(roscpp_FOUND AND message_filters_FOUND AND NODELET_LIBRARY AND NODELET_INCLUDE_DIR AND SENSOR_MSGS_INCLUDE_DIR)
+  if(roscpp_FOUND AND message_filters_FOUND AND NODELET_LIBRARY AND NODELET_INCLUDE_DIR AND
+     SENSOR_MSGS_INCLUDE_DIR)
     set(HANDSEG_HAS_ROS ON)
   elseif(HANDSEG_WITH_ROS STREQUAL "ON")
-    message(FATAL_ERROR "handseg: HANDSEG_WITH_ROS=ON but ROS is not found (apt-get install ros-core-dev libroscpp-dev "
-                        "libsensor-msgs-dev libmessage-filters-dev libnodeletlib-dev)")
+    message(FATAL_ERROR
+            "handseg: HANDSEG_WITH_ROS=ON but ROS is not found (apt-get install ros-core-dev "
+            "libroscpp-dev libsensor-msgs-dev libmessage-filters-dev libnodeletlib-dev)")
   endif()
 endif()
 if(HANDSEG_HAS_ROS)
@@ -256,44 +278,54 @@ if(HANDSEG_INSTALL)
     get_filename_component(folder ${header} DIRECTORY)
     install(FILES include/${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${folder})
   endforeach()
-  install(FILES models/default.model models/realtime.model DESTINATION ${CMAKE_INSTALL_DATADIR}/handseg/models)
-  install(EXPORT handsegTargets NAMESPACE handseg:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handseg)
+  install(FILES models/default.model models/realtime.model DESTINATION
+          ${CMAKE_INSTALL_DATADIR}/handseg/models)
+  install(EXPORT handsegTargets NAMESPACE handseg:: DESTINATION
+          ${CMAKE_INSTALL_LIBDIR}/cmake/handseg)
   if(HANDSEG_HAS_OPENNI2)
     install(TARGETS handseg_openni2 EXPORT handsegOpenNI2Targets
             ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
             LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-    install(EXPORT handsegOpenNI2Targets NAMESPACE handseg:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handseg)
-    install(FILES include/handseg/camera/openni2_grabber.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/handseg/camera)
+    install(EXPORT handsegOpenNI2Targets NAMESPACE handseg:: DESTINATION
+            ${CMAKE_INSTALL_LIBDIR}/cmake/handseg)
+    install(FILES include/handseg/camera/openni2_grabber.hpp DESTINATION
+            ${CMAKE_INSTALL_INCLUDEDIR}/handseg/camera)
   endif()
   if(HANDSEG_HAS_FREENECT)
     install(TARGETS handseg_freenect EXPORT handsegFreenectTargets
             ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
             LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-    install(EXPORT handsegFreenectTargets NAMESPACE handseg:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handseg)
-    install(FILES include/handseg/camera/freenect_grabber.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/handseg/camera)
+    install(EXPORT handsegFreenectTargets NAMESPACE handseg:: DESTINATION
+            ${CMAKE_INSTALL_LIBDIR}/cmake/handseg)
+    install(FILES include/handseg/camera/freenect_grabber.hpp DESTINATION
+            ${CMAKE_INSTALL_INCLUDEDIR}/handseg/camera)
   endif()
   configure_package_config_file(cmake/handsegConfig.cmake.in
     ${PROJECT_BINARY_DIR}/handsegConfig.cmake
     INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handseg)
   write_basic_package_version_file(${PROJECT_BINARY_DIR}/handsegConfigVersion.cmake
     COMPATIBILITY SameMinorVersion)
-  install(FILES ${PROJECT_BINARY_DIR}/handsegConfig.cmake ${PROJECT_BINARY_DIR}/handsegConfigVersion.cmake
+  install(FILES ${PROJECT_BINARY_DIR}/handsegConfig.cmake
+          ${PROJECT_BINARY_DIR}/handsegConfigVersion.cmake
           DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handseg)
   # pkg-config files beside the CMake package; the library is static, so Libs carries what it links.
-  set(HANDSEG_PC_EXTRA_LIBS "")
+  set(HANDSEG_PC_LIBS "-lopencv_imgcodecs -lopencv_imgproc -lopencv_core")
   if(HANDSEG_HAS_FFTW)
-    set(HANDSEG_PC_EXTRA_LIBS "-lfftw3f")
+    string(APPEND HANDSEG_PC_LIBS " -lfftw3f")
   endif()
-  file(RELATIVE_PATH HANDSEG_PC_TO_PREFIX "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig" "${CMAKE_INSTALL_PREFIX}")
+  file(RELATIVE_PATH HANDSEG_PC_TO_PREFIX "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig"
+       "${CMAKE_INSTALL_PREFIX}")
   configure_file(cmake/handseg.pc.in ${PROJECT_BINARY_DIR}/handseg.pc @ONLY)
   install(FILES ${PROJECT_BINARY_DIR}/handseg.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
   if(HANDSEG_HAS_OPENNI2)
     configure_file(cmake/handseg-openni2.pc.in ${PROJECT_BINARY_DIR}/handseg-openni2.pc @ONLY)
-    install(FILES ${PROJECT_BINARY_DIR}/handseg-openni2.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+    install(FILES ${PROJECT_BINARY_DIR}/handseg-openni2.pc DESTINATION
+            ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
   endif()
   if(HANDSEG_HAS_FREENECT)
     configure_file(cmake/handseg-freenect.pc.in ${PROJECT_BINARY_DIR}/handseg-freenect.pc @ONLY)
-    install(FILES ${PROJECT_BINARY_DIR}/handseg-freenect.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+    install(FILES ${PROJECT_BINARY_DIR}/handseg-freenect.pc DESTINATION
+            ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
   endif()
   if(TARGET handseg_cli)
     install(TARGETS handseg_cli handseg_images_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -15,7 +15,8 @@ if(HANDSEG_BUILD_TESTS)
   add_test(NAME example.train_and_segment COMMAND train_and_segment ${example_out} 128)
   add_test(NAME example.custom_features COMMAND custom_features ${example_out}/custom 128)
   add_test(NAME example.segment_folder
-           COMMAND segment_folder ${example_out}/model.handseg ${example_out}/training ${example_out}/masks)
+           COMMAND segment_folder ${example_out}/model.handseg ${example_out}/training
+             ${example_out}/masks)
   set_tests_properties(example.segment_folder PROPERTIES DEPENDS example.train_and_segment)
   add_test(NAME example.feature_planes
            COMMAND feature_planes ${example_out}/training/session0/frames/000000_color.png

@@ -12,7 +12,8 @@ target_include_directories(table_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/tools/hand
 target_link_libraries(table_fuzzer PRIVATE handseg::handseg)
 target_compile_options(table_fuzzer PRIVATE -fsanitize=fuzzer)
 target_link_options(table_fuzzer PRIVATE -fsanitize=fuzzer)
-add_executable(image_message_fuzzer image_message_fuzzer.cpp ${PROJECT_SOURCE_DIR}/ros/src/image_message.cpp)
+add_executable(image_message_fuzzer image_message_fuzzer.cpp
+               ${PROJECT_SOURCE_DIR}/ros/src/image_message.cpp)
 target_include_directories(image_message_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/ros/src)
 target_link_libraries(image_message_fuzzer PRIVATE handseg::handseg)
 target_compile_options(image_message_fuzzer PRIVATE -fsanitize=fuzzer)

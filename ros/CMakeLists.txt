@@ -34,12 +34,15 @@ file(WRITE ${ros_prefix}/share/ament_index/resource_index/nodelet__pluginlib__pl
 # class_loader's and pluginlib's CMake packages want ament's Python tools: found by hand.
 find_library(CLASS_LOADER_LIBRARY class_loader REQUIRED)
 find_path(PLUGINLIB_INCLUDE_DIR pluginlib/class_list_macros.hpp PATH_SUFFIXES pluginlib REQUIRED)
-find_path(CLASS_LOADER_INCLUDE_DIR class_loader/class_loader.hpp PATH_SUFFIXES class_loader REQUIRED)
+find_path(CLASS_LOADER_INCLUDE_DIR class_loader/class_loader.hpp PATH_SUFFIXES class_loader
+          REQUIRED)
 find_path(RCPPUTILS_INCLUDE_DIR rcpputils/shared_library.hpp PATH_SUFFIXES rcpputils REQUIRED)
 find_path(RCUTILS_INCLUDE_DIR rcutils/types.h PATH_SUFFIXES rcutils)
-target_include_directories(handseg_nodelet SYSTEM PRIVATE ${PLUGINLIB_INCLUDE_DIR} ${CLASS_LOADER_INCLUDE_DIR}
-                                                          ${RCPPUTILS_INCLUDE_DIR} ${RCUTILS_INCLUDE_DIR})
-target_link_libraries(handseg_nodelet PRIVATE handseg_ros_node_core ${NODELET_LIBRARY} ${CLASS_LOADER_LIBRARY})
+target_include_directories(handseg_nodelet SYSTEM PRIVATE ${PLUGINLIB_INCLUDE_DIR}
+                           ${CLASS_LOADER_INCLUDE_DIR} ${RCPPUTILS_INCLUDE_DIR}
+                           ${RCUTILS_INCLUDE_DIR})
+target_link_libraries(handseg_nodelet PRIVATE handseg_ros_node_core ${NODELET_LIBRARY}
+                      ${CLASS_LOADER_LIBRARY})
 handseg_warnings(handseg_nodelet)
 
 if(HANDSEG_INSTALL)
@@ -54,7 +57,8 @@ if(HANDSEG_INSTALL)
   # share/handseg lets `roslaunch handseg handseg.launch` run with PREFIX/share on ROS_PACKAGE_PATH.
   file(RELATIVE_PATH node_from_share "${CMAKE_INSTALL_FULL_DATADIR}/handseg"
        "${CMAKE_INSTALL_FULL_LIBDIR}/handseg/handseg_node")
-  install(CODE "execute_process(COMMAND \"${CMAKE_COMMAND}\" -E create_symlink \"${node_from_share}\"
+  install(CODE
+          "execute_process(COMMAND \"${CMAKE_COMMAND}\" -E create_symlink \"${node_from_share}\"
                 \"\$ENV{DESTDIR}${CMAKE_INSTALL_FULL_DATADIR}/handseg/handseg_node\")")
 endif()
 
@@ -63,16 +67,19 @@ if(HANDSEG_BUILD_TESTS AND GTest_FOUND)
   add_executable(handseg_ros_node_test ${PROJECT_SOURCE_DIR}/tests/ros/node_test.cpp)
   target_include_directories(handseg_ros_node_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(handseg_ros_node_test PRIVATE handseg_ros_node_core GTest::gtest)
-  target_compile_definitions(handseg_ros_node_test PRIVATE HANDSEG_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+  target_compile_definitions(handseg_ros_node_test PRIVATE
+                             HANDSEG_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
   handseg_warnings(handseg_ros_node_test)
   add_test(NAME ros.node_publishes_the_librarys_masks
-           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/ros/run_node_test.sh $<TARGET_FILE:handseg_ros_node_test>
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/ros/run_node_test.sh
+             $<TARGET_FILE:handseg_ros_node_test>
                    $<TARGET_FILE:handseg_node>)
   # The nodelet, loaded by nodelet's own loader from the build tree's ROS prefix.
   find_program(NODELET_PROGRAM nodelet PATHS /usr/lib/nodelet)
   if(NODELET_PROGRAM)
     add_test(NAME ros.nodelet_publishes_the_librarys_masks
-             COMMAND bash ${PROJECT_SOURCE_DIR}/tests/ros/run_node_test.sh $<TARGET_FILE:handseg_ros_node_test>
+             COMMAND bash ${PROJECT_SOURCE_DIR}/tests/ros/run_node_test.sh
+               $<TARGET_FILE:handseg_ros_node_test>
                      ${NODELET_PROGRAM} standalone handseg/SegmentationNodelet)
     set_tests_properties(ros.nodelet_publishes_the_librarys_masks PROPERTIES
                          ENVIRONMENT "AMENT_PREFIX_PATH=${ros_prefix}:/usr")

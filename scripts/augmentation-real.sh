@@ -18,13 +18,15 @@ extra=${EXTRA:-}
 rm -rf "$work"
 bash scripts/held-out-split.sh "$ntu" "$work" "${held[@]}"
 "$handseg" train "$work/train" --model "$work/plain.model" ${base[@]+"${base[@]}"} --quiet
-"$handseg" train "$work/train" --model "$work/augmented.model" ${base[@]+"${base[@]}"} "${options[@]}" --quiet
+"$handseg" train "$work/train" --model "$work/augmented.model" ${base[@]+"${base[@]}"} \
+  "${options[@]}" --quiet
 for m in plain augmented; do
   echo "== $m model, held-out people ${held[*]} =="
-  "$handseg" evaluate "$work/$m.model" "$work/test" --out "$work/eval-$m" --perturb all --quiet | sed -n '/^| change/,/^$/p'
+  "$handseg" evaluate "$work/$m.model" "$work/test" --out "$work/eval-$m" --perturb all --quiet |
+    sed -n '/^| change/,/^$/p'
   for data in $extra; do
     echo "== $m model, $data =="
-    "$handseg" evaluate "$work/$m.model" "$data" --out "$work/eval-$m-$(basename "$data")" --perturb "${PERTURB_EXTRA:-dark,cool,range}" \
-      --quiet | sed -n '/^| change/,/^$/p'
+    "$handseg" evaluate "$work/$m.model" "$data" --out "$work/eval-$m-$(basename "$data")" \
+      --perturb "${PERTURB_EXTRA:-dark,cool,range}" --quiet | sed -n '/^| change/,/^$/p'
   done
 done

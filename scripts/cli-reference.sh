@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Writes docs/cli-reference.md from the tool's own --help texts. Usage: bash scripts/cli-reference.sh [HANDSEG]
+# Writes docs/cli-reference.md from the tool's own --help texts.
+# Usage: bash scripts/cli-reference.sh [HANDSEG]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tool=${1:-build/release/tools/handseg/handseg}

@@ -7,19 +7,22 @@
 # where leave-one-person-out says how it does on a new person in a kind of scene it knows.
 # Prints, per held-out type, the mean per-image F1 at the fold model's threshold (the given
 # --threshold, or chosen on its training set) and at the best threshold for the held-out frames.
-# Usage: bash scripts/cross-validate-scene-types.sh HANDSEG WORK TYPE=DATASET... [-- train options...]
+# Usage: bash scripts/cross-validate-scene-types.sh HANDSEG WORK TYPE=DATASET... \
+#          [-- train options...]
 # e.g., after scripts/train-default-model.sh (its work folder W=/tmp/handseg-default-model):
 #   EXTRA="$W/people $W/desks $W/typists" bash scripts/cross-validate-scene-types.sh \
 #     build/release/tools/handseg/handseg /tmp/scene-types ntu=$W/ntu counter=../shared/data/cerd \
 #     -- --features both --threshold 47
 set -euo pipefail
-[ $# -ge 4 ] || { echo "usage: $0 HANDSEG WORK TYPE=DATASET TYPE=DATASET... [-- train options...]" >&2; exit 2; }
+[ $# -ge 4 ] ||
+  { echo "usage: $0 HANDSEG WORK TYPE=DATASET TYPE=DATASET... [-- train options...]" >&2; exit 2; }
 handseg=$1 work=$2
 shift 2
 types=()
 while [ $# -gt 0 ] && [ "$1" != "--" ]; do
   case $1 in
-    *=*) [ -d "${1#*=}" ] || { echo "${1#*=}: no such data set (for scene type ${1%%=*})" >&2; exit 1; }
+    *=*) [ -d "${1#*=}" ] ||
+           { echo "${1#*=}: no such data set (for scene type ${1%%=*})" >&2; exit 1; }
          types+=("$1") ;;
     *) echo "$1: expected TYPE=DATASET" >&2; exit 2 ;;
   esac
@@ -41,11 +44,14 @@ for held in "${types[@]}"; do
   done
   for extra in ${EXTRA:-}; do
     for s in "$(cd "$extra" && pwd -P)"/*/; do
-      [ -f "$s/camera.yml" ] && ln -s "$(cd "$s" && pwd -P)" "$fold/train/extra_$(basename "$extra")_$(basename "$s")"
+      [ -f "$s/camera.yml" ] &&
+        ln -s "$(cd "$s" && pwd -P)" "$fold/train/extra_$(basename "$extra")_$(basename "$s")"
     done
   done
   "$handseg" train "$fold/train" --model "$fold/model.model" --quiet "$@" >"$fold/train.log" 2>&1
-  "$handseg" evaluate "$fold/model.model" "$fold/test" --out "$fold/eval" --quiet >"$fold/evaluate.log" 2>&1
-  sed -n "s/^| votes, entire image | \([0-9]*\) | \([0-9.]*\) % | \([0-9.]*\) % | \([0-9]*\) |.*/$name held out: mean F1 \2 % at \1 votes (the fold's), \3 % at \4 votes (the best for it)/p" \
-    "$fold/evaluate.log"
+  "$handseg" evaluate "$fold/model.model" "$fold/test" --out "$fold/eval" --quiet \
+    >"$fold/evaluate.log" 2>&1
+  row='^| votes, entire image | \([0-9]*\) | \([0-9.]*\) % | \([0-9.]*\) % | \([0-9]*\) |.*'
+  said="$name held out: mean F1 \\2 % at \\1 votes (the fold's), \\3 % at \\4 votes (its best)"
+  sed -n "s/$row/$said/p" "$fold/evaluate.log"
 done

@@ -30,7 +30,8 @@ measure() {
 sources=()
 for p in "${held[@]}"; do sources+=("--folder $work/test/$p"); done
 sources+=("--synthetic --synthetic-frames 30")
-echo "| model | source | round | exact, whole frame | coarse to fine, whole frame | coarse to fine, RoI tracking |"
+echo "| model | source | round | exact, whole frame | coarse to fine, whole frame |" \
+  "coarse to fine, RoI tracking |"
 echo "|---|---|---|---|---|---|"
 read -r -a models <<<"${MODELS:-held-out default realtime}"
 for model in "${models[@]}"; do

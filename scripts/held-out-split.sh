@@ -22,4 +22,6 @@ for s in "$work"/ntu/*/; do
   for h in "${held[@]}"; do [ "$name" = "$h" ] && target=test; done
   ln -s "$(cd "$s" && pwd)" "$work/$target/$name"
 done
-for s in "$work"/people/*/ "$work"/desks/*/ "$work"/typists/*/; do ln -s "$(cd "$s" && pwd)" "$work/train/$(basename "$(dirname "$s")")_$(basename "$s")"; done
+for s in "$work"/people/*/ "$work"/desks/*/ "$work"/typists/*/; do
+  ln -s "$(cd "$s" && pwd)" "$work/train/$(basename "$(dirname "$s")")_$(basename "$s")"
+done

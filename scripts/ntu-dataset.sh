@@ -19,7 +19,8 @@ for color in "${colors[@]}"; do
   session="$out/$person"
   mkdir -p "$session/frames"
   if [ ! -f "$session/camera.yml" ]; then
-    printf '%%YAML:1.0\n---\nfx: 529.\nfy: 526.\ncx: -1.\ncy: -1.\ndepth_unit_mm: 1.\n' > "$session/camera.yml"
+    printf '%%YAML:1.0\n---\nfx: 529.\nfy: 526.\ncx: -1.\ncy: -1.\ndepth_unit_mm: 1.\n' \
+      >"$session/camera.yml"
   fi
   ln -sf "$color" "$session/frames/${id}_color.jpg"
   ln -sf "$depth" "$session/frames/${id}_depth.png"

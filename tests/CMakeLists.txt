@@ -1,6 +1,8 @@
 find_package(GTest QUIET)
 if(NOT GTest_FOUND)
-  message(STATUS "handseg: GoogleTest not found (apt-get install libgtest-dev libgmock-dev): the tests are not built")
+  message(STATUS
+          "handseg: GoogleTest not found (apt-get install libgtest-dev libgmock-dev): the tests "
+          "are not built")
   return()
 endif()
 include(GoogleTest)
@@ -44,9 +46,10 @@ add_executable(handseg_tests
   camera/grabber_test.cpp
   camera/oni_recording_info_test.cpp
 )
-target_include_directories(handseg_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tools/handseg
-                                                 ${PROJECT_SOURCE_DIR}/src  # the engine's private headers, for their tests
-                                                 ${PROJECT_SOURCE_DIR}/examples)  # the example's extractors
+# the tool's, the engine's private headers (for their tests) and the example's extractors
+target_include_directories(handseg_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${PROJECT_SOURCE_DIR}/tools/handseg ${PROJECT_SOURCE_DIR}/src
+                           ${PROJECT_SOURCE_DIR}/examples)
 target_link_libraries(handseg_tests PRIVATE handseg::handseg GTest::gtest_main)
 target_compile_definitions(handseg_tests PRIVATE
   HANDSEG_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
@@ -66,7 +69,8 @@ if(OpenCV_videoio_FOUND)
   target_compile_definitions(handseg_tests PRIVATE HANDSEG_TEST_VIDEOIO)
 endif()
 if(HANDSEG_SANITIZE)
-  target_compile_definitions(handseg_tests PRIVATE HANDSEG_SANITIZED)  # a few heavy tests run in optimised builds only
+  # a few heavy tests run in optimised builds only
+  target_compile_definitions(handseg_tests PRIVATE HANDSEG_SANITIZED)
 endif()
 handseg_warnings(handseg_tests)
 gtest_discover_tests(handseg_tests DISCOVERY_TIMEOUT 60)
@@ -82,7 +86,8 @@ if(HANDSEG_INSTALL)
   endif()
   add_test(NAME install.installed_headers_are_the_list
            COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
-                   -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/installed-headers -DCXX=${CMAKE_CXX_COMPILER}
+                   -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/installed-headers
+                   -DCXX=${CMAKE_CXX_COMPILER}
                    -DOPENCV_INCLUDE=${OpenCV_INCLUDE_DIRS} "-DEXTRA=${component_headers}"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_installed_headers.cmake)
 endif()
@@ -93,7 +98,8 @@ if(TARGET handseg::freenect)
   add_executable(handseg_freenect_tests camera/freenect_grabber_test.cpp)
   target_include_directories(handseg_freenect_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(handseg_freenect_tests PRIVATE handseg::freenect GTest::gtest_main)
-  target_compile_definitions(handseg_freenect_tests PRIVATE HANDSEG_CLI="$<TARGET_FILE:handseg_cli>")
+  target_compile_definitions(handseg_freenect_tests PRIVATE
+                             HANDSEG_CLI="$<TARGET_FILE:handseg_cli>")
   handseg_warnings(handseg_freenect_tests)
   get_filename_component(freenect_dir "${FREENECT_LIBRARY}" DIRECTORY)
   find_file(FAKENECT_LIBRARY libfreenect.so.0.5 PATHS "${freenect_dir}/fakenect" NO_DEFAULT_PATH)
@@ -103,6 +109,8 @@ if(TARGET handseg::freenect)
     set_tests_properties(freenect.fakenect_playback PROPERTIES
       ENVIRONMENT "LD_LIBRARY_PATH=${fakenect_dir};HANDSEG_UNDER_FAKENECT=1")
   else()
-    message(STATUS "handseg: fakenect not found (apt-get install libfreenect-bin): the freenect grabber's playback test is not run")
+    message(STATUS
+            "handseg: fakenect not found (apt-get install libfreenect-bin): the freenect grabber's "
+            "playback test is not run")
   endif()
 endif()

@@ -20,5 +20,14 @@ from ._handseg import (  # noqa: F401
     train_forest,
 )
 
-__all__ = ["Error", "Frame", "HandTracker", "Model", "Segmenter", "default_model_path", "installed_model_names",
-           "load_model", "train_forest"]
+__all__ = [
+    "Error",
+    "Frame",
+    "HandTracker",
+    "Model",
+    "Segmenter",
+    "default_model_path",
+    "installed_model_names",
+    "load_model",
+    "train_forest",
+]

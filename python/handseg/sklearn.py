@@ -41,8 +41,18 @@ class RandomForestClassifier(ClassifierMixin, BaseEstimator):
     argmax, as scikit-learn's forests.
     """
 
-    def __init__(self, n_estimators=60, max_depth=20, min_samples_split=10, max_features="sqrt",
-                 max_samples=0.6, bootstrap=False, oob_importance=True, random_state=None, n_jobs=None):
+    def __init__(
+        self,
+        n_estimators=60,
+        max_depth=20,
+        min_samples_split=10,
+        max_features="sqrt",
+        max_samples=0.6,
+        bootstrap=False,
+        oob_importance=True,
+        random_state=None,
+        n_jobs=None,
+    ):
         self.n_estimators = n_estimators
         self.max_depth = max_depth
         self.min_samples_split = min_samples_split
@@ -80,14 +90,24 @@ class RandomForestClassifier(ClassifierMixin, BaseEstimator):
         check_classification_targets(y)
         self.classes_, encoded = np.unique(y, return_inverse=True)
         if len(self.classes_) != 2:
-            raise ValueError(f"{type(self).__name__} needs 2 classes in y; got {len(self.classes_)} class"
-                             f"{'es' if len(self.classes_) != 1 else ''} (the forest is binary)")
+            raise ValueError(
+                f"{type(self).__name__} needs 2 classes in y; got {len(self.classes_)} class"
+                f"{'es' if len(self.classes_) != 1 else ''} (the forest is binary)"
+            )
         seed = int(check_random_state(self.random_state).randint(np.iinfo(np.int32).max))
         self.model_ = train_forest(
-            X, encoded.astype(np.uint8), trees=int(self.n_estimators), max_depth=int(self.max_depth),
-            min_samples_split=int(self.min_samples_split), features_per_node=self._features_per_node(X.shape[1]),
-            sample_fraction=float(self.max_samples), with_replacement=bool(self.bootstrap), seed=seed,
-            threads=self._threads(), importance=bool(self.oob_importance))
+            X,
+            encoded.astype(np.uint8),
+            trees=int(self.n_estimators),
+            max_depth=int(self.max_depth),
+            min_samples_split=int(self.min_samples_split),
+            features_per_node=self._features_per_node(X.shape[1]),
+            sample_fraction=float(self.max_samples),
+            with_replacement=bool(self.bootstrap),
+            seed=seed,
+            threads=self._threads(),
+            importance=bool(self.oob_importance),
+        )
         self.oob_score_ = self.model_.oob_accuracy
         return self
 

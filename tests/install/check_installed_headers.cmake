@@ -2,7 +2,8 @@
 # cmake/installed_headers.cmake (and a camera component's header when that component is built),
 # and one translation unit including every installed header compiles against the installed
 # tree alone, so no installed header includes one that is not installed.
-# cmake -DBUILD=... -DSOURCE=... -DPREFIX=... -DCXX=... -DOPENCV_INCLUDE=... -DEXTRA="a.hpp;b.hpp" -P check_installed_headers.cmake
+# cmake -DBUILD=... -DSOURCE=... -DPREFIX=... -DCXX=... -DOPENCV_INCLUDE=... -DEXTRA="a.hpp;b.hpp"
+#   -P check_installed_headers.cmake
 include(${SOURCE}/cmake/installed_headers.cmake)
 set(expected ${HANDSEG_INSTALLED_HEADERS} ${EXTRA})
 list(SORT expected)
@@ -20,17 +21,21 @@ set(missing ${expected})
 list(REMOVE_ITEM missing ${found})
 if(extra_found OR missing)
   message(FATAL_ERROR "the installed headers differ from cmake/installed_headers.cmake:\n"
-                      "  installed, not listed: ${extra_found}\n  listed, not installed: ${missing}")
+                      "  installed, not listed: ${extra_found}\n  listed, not installed: "
+                      "${missing}")
 endif()
 set(unit ${PREFIX}/all_headers.cpp)
 file(WRITE ${unit} "")
 foreach(h IN LISTS found)
   file(APPEND ${unit} "#include <${h}>\n")
 endforeach()
-execute_process(COMMAND ${CXX} -std=c++17 -fsyntax-only -I${PREFIX}/include -isystem ${OPENCV_INCLUDE} ${unit}
+execute_process(COMMAND ${CXX} -std=c++17 -fsyntax-only -I${PREFIX}/include -isystem
+                ${OPENCV_INCLUDE} ${unit}
                 RESULT_VARIABLE compiled ERROR_VARIABLE errors)
 if(NOT compiled EQUAL 0)
-  message(FATAL_ERROR "the installed headers do not compile against the installed tree alone:\n${errors}")
+  message(FATAL_ERROR
+          "the installed headers do not compile against the installed tree alone:\n${errors}")
 endif()
 list(LENGTH found count)
-message(STATUS "${count} installed headers, as listed; together they compile against the installed tree")
+message(STATUS
+        "${count} installed headers, as listed; together they compile against the installed tree")

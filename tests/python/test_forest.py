@@ -13,7 +13,9 @@ from handseg.sklearn import RandomForestClassifier
 
 
 def data(seed=0, n=1200):
-    X, y = make_classification(n_samples=n, n_features=8, n_informative=3, n_redundant=0, random_state=seed)
+    X, y = make_classification(
+        n_samples=n, n_features=8, n_informative=3, n_redundant=0, random_state=seed
+    )
     return X.astype(np.float32), y
 
 
@@ -30,7 +32,9 @@ def test_train_forest_is_deterministic_whatever_the_thread_count():
     assert one.to_bytes() != other.to_bytes()
     votes = one.votes_of_rows(X)
     assert votes.dtype == np.uint8 and votes.max() <= 12
-    np.testing.assert_array_equal(one.probabilities_of_rows(X[::-1]), one.probabilities_of_rows(X)[::-1])
+    np.testing.assert_array_equal(
+        one.probabilities_of_rows(X[::-1]), one.probabilities_of_rows(X)[::-1]
+    )
 
 
 def test_train_forest_refuses_bad_tables():
@@ -50,6 +54,7 @@ def test_train_forest_refuses_bad_tables():
 
 def test_classifies_as_well_as_scikit_learns_forest():
     from sklearn.ensemble import RandomForestClassifier as SklearnForest
+
     X, y = data(seed=1, n=3000)
     Xa, Xb, ya, yb = train_test_split(X, y, test_size=0.3, random_state=0)
     ours = RandomForestClassifier(random_state=0).fit(Xa, ya).score(Xb, yb)
@@ -66,7 +71,9 @@ def test_importance_ranks_the_informative_features_first():
     assert list(clf.classes_) == ["background", "hand"]
     assert np.argmax(clf.feature_importances_) == 2
     assert np.argsort(clf.feature_importances_)[-2] == 4
-    assert np.abs(clf.feature_importances_).sum() == pytest.approx(1.0, abs=1e-9)  # (2.20): L1-normalised
+    assert np.abs(clf.feature_importances_).sum() == pytest.approx(
+        1.0, abs=1e-9
+    )  # (2.20): L1-normalised
     assert 0.9 < clf.oob_score_ <= 1.0
 
 
@@ -86,13 +93,22 @@ def test_more_than_two_classes_is_an_error_that_says_binary():
 
 def test_train_forest_takes_only_labels_of_exactly_0_or_1_and_a_finite_fraction():
     X, y = data(n=100)
-    for wrong, shown in ((np.where(y == 1, 257, 256), "25[67]"), (np.where(y == 1, 0.9, 0.3), "0.[39]"),
-                         (np.where(y == 1, 1.0, np.nan), "nan")):
-        with pytest.raises(handseg.Error, match=f"y must be 0 or 1 \\(the forest is binary\\); row \\d+ is {shown}"):
+    for wrong, shown in (
+        (np.where(y == 1, 257, 256), "25[67]"),
+        (np.where(y == 1, 0.9, 0.3), "0.[39]"),
+        (np.where(y == 1, 1.0, np.nan), "nan"),
+    ):
+        with pytest.raises(
+            handseg.Error, match=f"y must be 0 or 1 \\(the forest is binary\\); row \\d+ is {shown}"
+        ):
             handseg.train_forest(X, wrong)
-    with pytest.raises(handseg.Error, match="y must be a vector of one label per row of X \\(100 rows\\); got 2"):
+    with pytest.raises(
+        handseg.Error, match="y must be a vector of one label per row of X \\(100 rows\\); got 2"
+    ):
         handseg.train_forest(X, y.reshape(-1, 1))
     for fraction in (float("inf"), float("nan"), 0.0, 20.0):
         with pytest.raises(handseg.Error, match="sample fraction must be a number in"):
             handseg.train_forest(X, y, trees=2, sample_fraction=fraction, with_replacement=True)
-    assert handseg.train_forest(X, y.astype(np.float64), trees=2).trees == 2, "0.0 and 1.0 as floats are labels"
+    assert (
+        handseg.train_forest(X, y.astype(np.float64), trees=2).trees == 2
+    ), "0.0 and 1.0 as floats are labels"

@@ -18,6 +18,7 @@ def test_the_frame_keeps_the_arrays_it_views_alive(scene):
     color, depth, focal, _, _ = scene
     frame = handseg.Frame(color.copy(), depth.copy(), fx=focal, color_order="bgr")
     import gc
+
     gc.collect()
     np.testing.assert_array_equal(frame.color, color)
     np.testing.assert_array_equal(frame.depth, depth)
@@ -29,7 +30,9 @@ def test_rgb_rgba_float_metres_and_depth_scales_give_the_same_frame(scene):
     quarter_mm = (depth.astype(np.uint32) * 4).astype(np.uint16)
     rgba = np.dstack([color[:, :, ::-1], np.full(depth.shape, 255, np.uint8)])
     frames = [
-        handseg.Frame(color[:, :, ::-1], depth, fx=focal, color_order="rgb"),  # a negative-stride view
+        handseg.Frame(
+            color[:, :, ::-1], depth, fx=focal, color_order="rgb"
+        ),  # a negative-stride view
         handseg.Frame(rgba, depth, fx=focal, color_order="rgba"),
         handseg.Frame(color, metres, fx=focal, color_order="bgr"),
         handseg.Frame(color, quarter_mm, fx=focal, color_order="bgr", depth_scale=0.00025),
@@ -44,7 +47,10 @@ def test_bad_arrays_are_errors_that_say_what_is_wrong(scene):
     color, depth, focal, _, _ = scene
     with pytest.raises(handseg.Error, match="color_order must be"):
         handseg.Frame(color, depth, color_order="yuv")
-    with pytest.raises(handseg.Error, match=r"H x W x 4 uint8 array for color_order 'rgba'; got shape \(120, 160, 3\)"):
+    with pytest.raises(
+        handseg.Error,
+        match=r"H x W x 4 uint8 array for color_order 'rgba'; got shape \(120, 160, 3\)",
+    ):
         handseg.Frame(color, depth, color_order="rgba")
     with pytest.raises(handseg.Error, match="depth must be an H x W uint16"):
         handseg.Frame(color, depth.astype(np.int32), color_order="bgr")
@@ -67,7 +73,10 @@ def test_what_a_new_user_gets_wrong_is_said_in_a_line(scene):
         handseg.Frame(color, depth, fx=focal)
     with pytest.raises(TypeError, match="color must be a numpy array; got list"):
         handseg.Frame([[1, 2]], depth, fx=focal, color_order="bgr")
-    for call in (lambda: handseg.Frame(None, depth, color_order="bgr"), lambda: handseg.Frame(color, depth)):
+    for call in (
+        lambda: handseg.Frame(None, depth, color_order="bgr"),
+        lambda: handseg.Frame(color, depth),
+    ):
         with pytest.raises(TypeError) as e:
             call()
         assert len(str(e.value).splitlines()) == 1, "one line, not pybind11's list of overloads"

@@ -18,12 +18,26 @@ def segmenter():
 
 def test_the_mask_equals_the_tools_mask_for_the_same_frame(scene, cli, segmenter, tmp_path):
     color, depth, focal, color_path, depth_path = scene
-    subprocess.run([cli, "segment", str(color_path), str(depth_path), "--focal", str(focal), "--out", str(tmp_path)],
-                   check=True, capture_output=True)
+    subprocess.run(
+        [
+            cli,
+            "segment",
+            str(color_path),
+            str(depth_path),
+            "--focal",
+            str(focal),
+            "--out",
+            str(tmp_path),
+        ],
+        check=True,
+        capture_output=True,
+    )
     tool_mask = cv2.imread(str(next(tmp_path.glob("*_mask.png"))), cv2.IMREAD_UNCHANGED)
     mask = segmenter.mask(handseg.Frame(color, depth, fx=focal, color_order="bgr"), exact=True)
     assert mask.dtype == np.uint8 and mask.shape == depth.shape
-    assert np.count_nonzero(mask) > 0, "a test that can fail: the default model marks part of the hand"
+    assert (
+        np.count_nonzero(mask) > 0
+    ), "a test that can fail: the default model marks part of the hand"
     np.testing.assert_array_equal(mask, tool_mask)
 
 
@@ -35,10 +49,15 @@ def test_votes_mask_and_probabilities_agree(scene, segmenter):
     assert votes.max() <= segmenter.trees and np.count_nonzero(votes) > 0
     exact = np.where(votes > threshold, 255, 0).astype(np.uint8)
     np.testing.assert_array_equal(segmenter.mask(frame, exact=True), exact)
-    np.testing.assert_array_equal(segmenter.mask(frame, threshold=10, exact=True), np.where(votes > 10, 255, 0).astype(np.uint8))
+    np.testing.assert_array_equal(
+        segmenter.mask(frame, threshold=10, exact=True),
+        np.where(votes > 10, 255, 0).astype(np.uint8),
+    )
     coarse = segmenter.mask(frame)  # coarse to fine: at most a few boundary pixels differ
     assert np.count_nonzero(coarse != exact) <= exact.size // 100
-    np.testing.assert_allclose(segmenter.probabilities(frame), votes / np.float32(segmenter.trees), rtol=1e-6)
+    np.testing.assert_allclose(
+        segmenter.probabilities(frame), votes / np.float32(segmenter.trees), rtol=1e-6
+    )
     roi = (40, 30, 60, 50)
     roi_votes = segmenter.votes(frame, roi=roi)
     assert np.count_nonzero(roi_votes[:30]) == 0 and np.count_nonzero(roi_votes[:, :40]) == 0
@@ -79,12 +98,16 @@ def test_feature_values_are_the_models_columns(scene, segmenter):
 
 def test_a_depth_model_needs_the_focal_length(scene, segmenter):
     color, depth, _, _, _ = scene
-    with pytest.raises(handseg.Error, match=r"focal length is unknown.*give handseg.Frame\(color, depth, fx=\.\.\.\)"):
+    with pytest.raises(
+        handseg.Error,
+        match=r"focal length is unknown.*give handseg.Frame\(color, depth, fx=\.\.\.\)",
+    ):
         segmenter.votes(handseg.Frame(color, depth, color_order="bgr"))
 
 
 def test_models_load_save_and_pickle(tmp_path, segmenter):
     import pickle
+
     model = handseg.load_model()
     assert pathlib.Path(handseg.default_model_path()).exists()
     assert model.kind == "hand" and model.uses_depth and model.trees == segmenter.trees
@@ -107,8 +130,12 @@ def test_the_hand_tracker_segments_the_previous_hands_roi(scene, segmenter):
     second = tracker.track(frame)
     x, y, w, h = second["area"]
     hx, hy, hw, hh = first["hand"]
-    assert x <= hx and y <= hy and x + w >= hx + hw and y + h >= hy + hh, "the area holds the last hand's RoI"
-    np.testing.assert_array_equal(second["votes"][y:y + h, x:x + w], segmenter.votes(frame)[y:y + h, x:x + w])
+    assert (
+        x <= hx and y <= hy and x + w >= hx + hw and y + h >= hy + hh
+    ), "the area holds the last hand's RoI"
+    np.testing.assert_array_equal(
+        second["votes"][y : y + h, x : x + w], segmenter.votes(frame)[y : y + h, x : x + w]
+    )
     assert np.count_nonzero(second["votes"][:y]) == 0
     tracker.reset()
     assert tracker.track(frame)["area"] is None
@@ -125,8 +152,17 @@ def test_the_hand_tracker_segments_the_previous_hands_roi(scene, segmenter):
 
 
 def test_a_model_with_extractors_of_another_program_is_refused_naming_them():
-    seed = pathlib.Path(__file__).resolve().parents[2] / "fuzz" / "corpus" / "model" / "hand_with_extractor.model"
-    with pytest.raises(handseg.Error, match="the extractor 'brightness' \\(version 1\\), which this program does not provide"):
+    seed = (
+        pathlib.Path(__file__).resolve().parents[2]
+        / "fuzz"
+        / "corpus"
+        / "model"
+        / "hand_with_extractor.model"
+    )
+    with pytest.raises(
+        handseg.Error,
+        match="the extractor 'brightness' \\(version 1\\), which this program does not provide",
+    ):
         handseg.load_model(str(seed))
 
 
@@ -148,10 +184,15 @@ def test_a_segmenter_takes_a_model_name_or_path_wherever_a_model_goes(scene, tmp
     assert by_name.trees == 30
     path = tmp_path / "realtime.model"
     handseg.load_model("realtime").save(str(path))
-    np.testing.assert_array_equal(handseg.Segmenter(path).mask(frame), by_name.mask(frame))  # os.PathLike
+    np.testing.assert_array_equal(
+        handseg.Segmenter(path).mask(frame), by_name.mask(frame)
+    )  # os.PathLike
     np.testing.assert_array_equal(handseg.Segmenter(str(path)).mask(frame), by_name.mask(frame))
-    with pytest.raises(handseg.Error, match=r"model must be a handseg.Model, a model file's path or an installed "
-                                             r"model's name \('default', 'realtime'\); got int"):
+    with pytest.raises(
+        handseg.Error,
+        match=r"model must be a handseg.Model, a model file's path or an installed "
+        r"model's name \('default', 'realtime'\); got int",
+    ):
         handseg.Segmenter(5)
 
 
@@ -168,6 +209,7 @@ def test_the_tracker_does_not_follow_a_region_too_small_for_a_hand(scene, segmen
 
 def test_another_thread_rewriting_the_depth_cannot_crash_a_call(scene, segmenter):
     import threading
+
     color, depth, focal, _, _ = scene
     mine = depth.copy()
     frame = handseg.Frame(color, mine, fx=focal, color_order="bgr")
@@ -178,6 +220,7 @@ def test_another_thread_rewriting_the_depth_cannot_crash_a_call(scene, segmenter
         rng = np.random.default_rng(1)
         while not stop.is_set():
             mine[:] = rng.integers(0, 65535, size=mine.shape, dtype=np.uint16)
+
     writer = threading.Thread(target=rewrite)
     writer.start()
     try:
@@ -190,6 +233,7 @@ def test_another_thread_rewriting_the_depth_cannot_crash_a_call(scene, segmenter
 
 def test_one_tracker_called_from_two_threads_takes_turns(scene, segmenter):
     import threading
+
     color, depth, focal, _, _ = scene
     frame = handseg.Frame(color, depth, fx=focal, color_order="bgr")
     tracker = handseg.HandTracker(segmenter, votes=False, exact=True)
@@ -201,6 +245,7 @@ def test_one_tracker_called_from_two_threads_takes_turns(scene, segmenter):
                 masks.append(tracker.track(frame)["mask"])
         except Exception as e:  # noqa: BLE001 - the test reports whatever went wrong
             errors.append(e)
+
     threads = [threading.Thread(target=track) for _ in range(2)]
     for t in threads:
         t.start()
@@ -226,13 +271,19 @@ def test_hostile_arguments_are_clear_errors(scene, segmenter):
 
 def test_frames_of_read_only_or_impossible_arrays(scene):
     color, depth, focal, _, _ = scene
-    frozen = np.frombuffer(color.tobytes(), dtype=np.uint8).reshape(color.shape)  # a bytes object's memory
+    frozen = np.frombuffer(color.tobytes(), dtype=np.uint8).reshape(
+        color.shape
+    )  # a bytes object's memory
     frame = handseg.Frame(frozen, depth, fx=focal, color_order="bgr")
     assert not frame.color.flags.writeable and not frame.depth.flags.writeable
     with pytest.raises(ValueError, match="read-only"):
         frame.color[0, 0, 0] = 1
-    tall = np.lib.stride_tricks.as_strided(np.zeros((1, 1, 3), np.uint8), shape=(2**32 + 2, 1, 3), strides=(0, 3, 1))
-    tall_depth = np.lib.stride_tricks.as_strided(np.zeros((1, 1), np.uint16), shape=(2**32 + 2, 1), strides=(0, 2))
+    tall = np.lib.stride_tricks.as_strided(
+        np.zeros((1, 1, 3), np.uint8), shape=(2**32 + 2, 1, 3), strides=(0, 3, 1)
+    )
+    tall_depth = np.lib.stride_tricks.as_strided(
+        np.zeros((1, 1), np.uint16), shape=(2**32 + 2, 1), strides=(0, 2)
+    )
     with pytest.raises(handseg.Error, match="exceeds 16384 pixels a side"):
         handseg.Frame(tall, tall_depth, fx=focal, color_order="bgr")
 
@@ -245,6 +296,8 @@ def test_a_warmed_up_tracker_segments_its_first_frame_as_the_next(scene, segment
     warm.warm_up(160, 120)
     first = warm.track(frame)
     np.testing.assert_array_equal(first["mask"], cold.track(frame)["mask"])
-    assert first["area"] is None, "the warm-up is no frame of the stream: the first is still segmented whole"
+    assert (
+        first["area"] is None
+    ), "the warm-up is no frame of the stream: the first is still segmented whole"
     with pytest.raises(handseg.Error, match="warm-up for a 0x120 frame"):
         warm.warm_up(0, 120)

@@ -6,7 +6,10 @@
 set -euo pipefail
 test=$1 prefix=$2
 work=$(mktemp -d)
-port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+port=$(python3 -c 'import socket
+s = socket.socket()
+s.bind(("127.0.0.1", 0))
+print(s.getsockname()[1])')
 export ROS_MASTER_URI="http://127.0.0.1:$port" ROS_HOSTNAME=127.0.0.1 ROS_HOME="$work" ROS_LOG_DIR="$work/log"
 export ROS_PACKAGE_PATH="$prefix/share${ROS_PACKAGE_PATH:+:$ROS_PACKAGE_PATH}"
 launch_pid=
@@ -16,8 +19,8 @@ cleanup() {
   rm -rf "$work"
 }
 trap cleanup EXIT
-roslaunch -p "$port" handseg handseg.launch color:=/camera/color depth:=/camera/depth camera_info:=/camera/camera_info \
-  >"$work/launch.log" 2>&1 &
+roslaunch -p "$port" handseg handseg.launch color:=/camera/color depth:=/camera/depth \
+  camera_info:=/camera/camera_info >"$work/launch.log" 2>&1 &
 launch_pid=$!
 if ! "$test"; then
   echo "--- roslaunch's output:"; cat "$work/launch.log"

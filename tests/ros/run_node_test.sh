@@ -6,7 +6,10 @@ set -euo pipefail
 test=$1
 shift
 work=$(mktemp -d)
-port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+port=$(python3 -c 'import socket
+s = socket.socket()
+s.bind(("127.0.0.1", 0))
+print(s.getsockname()[1])')
 export ROS_MASTER_URI="http://127.0.0.1:$port" ROS_HOSTNAME=127.0.0.1 ROS_HOME="$work" ROS_LOG_DIR="$work/log"
 pids=()
 cleanup() {
@@ -18,10 +21,12 @@ trap cleanup EXIT
 rosmaster --core -p "$port" >"$work/master.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 100); do
-  python3 -c "import xmlrpc.client as x; x.ServerProxy('$ROS_MASTER_URI').getPid('/t')" >/dev/null 2>&1 && break
+  python3 -c "import xmlrpc.client as x; x.ServerProxy('$ROS_MASTER_URI').getPid('/t')" \
+    >/dev/null 2>&1 && break
   sleep 0.1
 done
-"$@" __name:=handseg color:=/camera/color depth:=/camera/depth camera_info:=/camera/camera_info >"$work/node.log" 2>&1 &
+"$@" __name:=handseg color:=/camera/color depth:=/camera/depth camera_info:=/camera/camera_info \
+  >"$work/node.log" 2>&1 &
 pids+=($!)
 if ! "$test"; then
   echo "--- handseg_node's output:"; cat "$work/node.log"

@@ -42,11 +42,12 @@ handseg_warnings(handseg_images_cli)
 # `handseg`: the commands on tables and model files itself, the others by starting
 # handseg-images beside it. --as-needed leaves out the libraries its code does not call
 # (imgcodecs above all), which is what makes its start fast.
-add_executable(handseg_cli main.cpp command_forest.cpp command_inspect.cpp table_io.cpp option_declarations.cpp)
+add_executable(handseg_cli main.cpp command_forest.cpp command_inspect.cpp table_io.cpp
+               option_declarations.cpp)
 set_target_properties(handseg_cli PROPERTIES OUTPUT_NAME handseg)
 target_link_libraries(handseg_cli PRIVATE handseg::handseg)
 target_link_options(handseg_cli PRIVATE LINKER:--as-needed)
 target_compile_definitions(handseg_cli PRIVATE HANDSEG_VERSION="${PROJECT_VERSION}"
-                                               HANDSEG_IMAGE_TOOL="$<TARGET_FILE_NAME:handseg_images_cli>")
+                           HANDSEG_IMAGE_TOOL="$<TARGET_FILE_NAME:handseg_images_cli>")
 add_dependencies(handseg_cli handseg_images_cli)
 handseg_warnings(handseg_cli)

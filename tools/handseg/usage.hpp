@@ -107,8 +107,8 @@ importance and spread.
 
 #define HANDSEG_SOURCE_OPTIONS                                                                   \
   "Frame source (exactly one):\n"                                                                \
-  "  --device[=URI]        an OpenNI2 camera (Kinect v1, Xtion, Carmine, Orbbec); alone: the "   \
-  "first found\n"                                                                                \
+  "  --device[=URI]        an OpenNI2 camera (Kinect v1, Xtion, Carmine, Orbbec); alone, the "   \
+  "first\n"                                                                                      \
   "  --oni FILE            an OpenNI .oni recording, read as fast as it is processed\n"          \
   "  --freenect[=N]        the N-th Kinect v1 (from 1; alone: the first) through libfreenect, "  \
   "without\n"                                                                                    \
