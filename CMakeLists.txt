@@ -72,6 +72,7 @@ add_library(handseg
   src/core/thread_pool.cpp
   src/core/huge_page_allocator.cpp
   src/core/simd_level.cpp
+  src/segment/no_depth_anchor.cpp
   src/segment/segmenter.cpp
   src/segment/hand_tracker.cpp
   src/forest/forest.cpp

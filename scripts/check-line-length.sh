@@ -7,7 +7,8 @@ cd "$(dirname "$0")/.."
 git ls-files | /usr/bin/python3 -c '
 import re, sys
 limit = 100
-text = re.compile(r"(\.(cpp|hpp|h|cmake|in|sh|py|md|xml|launch|yml|yaml)|CMakeLists\.txt|^\.ci/run)$")
+text = re.compile(
+    r"(\.(cpp|hpp|h|cmake|in|sh|py|md|xml|launch|yml|yaml)|CMakeLists\.txt|^\.ci/run)$")
 long = []
 for path in sys.stdin.read().split("\n"):
     if not text.search(path) or path.startswith("fuzz/corpus/"):

@@ -36,6 +36,7 @@ add_executable(handseg_tests
   pipeline/custom_extractor_test.cpp
   pipeline/frame_changes_test.cpp
   segment/hand_tracker_test.cpp
+  segment/no_depth_anchor_test.cpp
   segment/no_depth_forest_test.cpp
   segment/segmenter_test.cpp
   tools/cli_test.cpp

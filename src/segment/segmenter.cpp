@@ -5,6 +5,7 @@
 #include "handseg/segment/segmenter.hpp"
 
 #include "segment/segmenter_engine.hpp"
+#include "segment/no_depth_anchor.hpp"
 #include "handseg/segment/joint_bilateral_filter.hpp"
 
 #include <algorithm>
@@ -50,6 +51,13 @@ Segmenter::Engine::Engine(Model model, int threads)
     for (int v = 0; v <= trees; ++v)
       no_depth_scale_[static_cast<std::size_t>(v)] =
           no_depth_votes_on_main_scale(v, n.skin_threshold, model_.skin_threshold, trees);
+    // The scale is monotone, so [scaled votes > t] is [votes > c] for one c: the no-depth
+    // forest's own threshold, at which its mask walk exits early.
+    for (int t = 0; t <= trees; ++t) {
+      int c = 0;
+      while (c < trees && no_depth_scale_[static_cast<std::size_t>(c + 1)] <= t) ++c;
+      no_depth_threshold_[static_cast<std::size_t>(t)] = static_cast<std::uint8_t>(c);
+    }
   }
   // The traversal reads a plane sample's neighbours outside the frame from the planes' border.
   if (margin_ > kPlaneBorder)
@@ -99,6 +107,9 @@ cv::Mat Segmenter::Engine::segment(const Frame& frame, State& w,
       detail::fail("segmenter: the coarse-to-fine margin is ", c.margin,
                    "; give a fraction of the trees in [0, 1]");
   }
+  if (!(request.no_depth_anchor_cm2 >= 0 && std::isfinite(request.no_depth_anchor_cm2)))
+    detail::fail("segmenter: the no-depth anchor is ", request.no_depth_anchor_cm2,
+                 " cm2; give 0 or more");
   if (request.roi && area_to_prepare(frame, request.roi).empty())
     return cv::Mat(frame.color.size(), output == SegmentOutput::probability ? CV_32F : CV_8U,
                    cv::Scalar(0));
@@ -114,6 +125,12 @@ cv::Mat Segmenter::Engine::segment(const Frame& frame, State& w,
   const int walk_threshold = output == SegmentOutput::mask ? threshold : -1;
   traverse(frame, w, request.roi, walk_threshold, out, request.name,
            coarse ? &request.coarse : nullptr);
+  const cv::Rect area = area_to_prepare(frame, request.roi);
+  const double anchor = no_depth_ ? request.no_depth_anchor_cm2 : 0.0;
+  if (output == SegmentOutput::mask)
+    anchor_mask(frame, anchor, area, out);
+  else
+    anchor_votes(frame, anchor, area, out);
   switch (output) {
     case SegmentOutput::mask:
     case SegmentOutput::votes:
@@ -125,9 +142,14 @@ cv::Mat Segmenter::Engine::segment(const Frame& frame, State& w,
     }
     case SegmentOutput::filtered_votes:
     case SegmentOutput::filtered_mask: {
-      const cv::Mat f = post_filtered(frame, w, out, request.roi, request.post_filter);
-      if (output == SegmentOutput::filtered_votes) return f;
-      return f > threshold;
+      cv::Mat f = post_filtered(frame, w, out, request.roi, request.post_filter);
+      if (output == SegmentOutput::filtered_votes) {
+        anchor_votes(frame, anchor, area, f);
+        return f;
+      }
+      cv::Mat mask = f > threshold;
+      anchor_mask(frame, anchor, area, mask);
+      return mask;
     }
   }
   detail::fail("segmenter: unknown output ", static_cast<int>(output));
@@ -160,7 +182,24 @@ cv::Mat Segmenter::Engine::prepared_votes(const Frame& frame, State& w,
   }
   cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
   traverse(frame, w, roi, -1, out, "frame");
+  if (no_depth_)
+    anchor_votes(frame, SegmentRequest().no_depth_anchor_cm2, area_to_prepare(frame, roi), out);
   return out;
+}
+
+void Segmenter::Engine::anchor_mask(const Frame& frame, double cm2, const cv::Rect& area,
+                                    cv::Mat& mask) const {
+  if (cm2 > 0) detail::anchor_no_depth_mask(mask, frame.depth, anchor_camera(frame, cm2), area);
+}
+
+void Segmenter::Engine::anchor_votes(const Frame& frame, double cm2, const cv::Rect& area,
+                                     cv::Mat& votes) const {
+  if (cm2 > 0) detail::anchor_no_depth_votes(votes, frame.depth, anchor_camera(frame, cm2), area);
+}
+
+detail::AnchorCamera Segmenter::Engine::anchor_camera(const Frame& frame, double cm2) {
+  const Intrinsics& k = frame.intrinsics;  // known: the depth features read it
+  return {k.fx, k.fy > 0 ? k.fy : k.fx, cm2};
 }
 
 void Segmenter::Engine::warm_up(State& w, cv::Size size) const {
@@ -311,8 +350,11 @@ void Segmenter::Engine::traverse_walk(const Walk& walk, const Frame& frame, Stat
                                       const Selection& select) const {
   const PreparedFrame& prepared = w.prepared;
   const Forest& forest = forest_of(walk);
-  // The no-depth forest votes in full (no early exit): its votes go onto the main scale first.
-  const int walk_threshold = walk.no_depth ? -1 : threshold;
+  // A mask walk of the no-depth forest exits early at the threshold its votes pass exactly where
+  // their main-scale votes pass the main one.
+  const int walk_threshold = walk.no_depth && threshold >= 0
+                                 ? no_depth_threshold_[static_cast<std::size_t>(threshold)]
+                                 : threshold;
   // Pre-decoded features: a plane sample is one load at a fixed offset from the pixel; the
   // planes' border (kPlaneBorder) holds the neighbours outside the frame.
   struct Decoded {
@@ -395,11 +437,8 @@ void Segmenter::Engine::traverse_walk(const Walk& walk, const Frame& frame, Stat
                         scratch.votes.data() + first, scratch.active.data() + first, values, 1,
                         tile_shift);
       }
-      if (walk.no_depth) {
-        for (std::size_t i = 0; i < n; ++i) {
-          const std::uint8_t v = no_depth_scale_[scratch.votes[i]];
-          o[columns[i]] = threshold < 0 ? v : (v > threshold ? 255 : 0);
-        }
+      if (walk.no_depth && threshold < 0) {
+        for (std::size_t i = 0; i < n; ++i) o[columns[i]] = no_depth_scale_[scratch.votes[i]];
       } else if (threshold < 0) {
         for (std::size_t i = 0; i < n; ++i) o[columns[i]] = scratch.votes[i];
       } else {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "features/depth_probe_table.hpp"
+#include "segment/no_depth_anchor.hpp"
 #include "handseg/features/feature_set.hpp"
 #include "handseg/segment/segmenter.hpp"
 
@@ -91,6 +92,12 @@ class Segmenter::Engine {
   std::optional<cv::Rect> planes_area(const Frame& frame, const std::optional<cv::Rect>& roi,
                                       int reach = -1) const;
 
+  // A no-depth forest's mask or votes within `area`, kept where anchored on `cm2` of hand with
+  // depth (SegmentRequest::no_depth_anchor_cm2; nothing changes at 0).
+  void anchor_mask(const Frame& frame, double cm2, const cv::Rect& area, cv::Mat& mask) const;
+  void anchor_votes(const Frame& frame, double cm2, const cv::Rect& area, cv::Mat& votes) const;
+  static detail::AnchorCamera anchor_camera(const Frame& frame, double cm2);
+
   void traverse(const Frame& frame, State& w, const std::optional<cv::Rect>& roi, int threshold,
                 cv::Mat& out, const std::string& what, const CoarseToFine* coarse = nullptr) const;
   void traverse_walk(const Walk& walk, const Frame& frame, State& w, const cv::Rect& area,
@@ -105,6 +112,7 @@ class Segmenter::Engine {
   Walk main_;
   std::optional<Walk> no_depth_;
   std::array<std::uint8_t, 256> no_depth_scale_{};  // the no-depth forest's votes on the main scale
+  std::array<std::uint8_t, 256> no_depth_threshold_{};  // its threshold for each main one
 };
 
 }  // namespace handseg

@@ -9,6 +9,7 @@
 #include "handseg/pipeline/train_model.hpp"
 #include "handseg/segment/segmenter.hpp"
 #include "handseg/synth/scene.hpp"
+#include "segment/no_depth_anchor.hpp"
 #include "support/error_of.hpp"
 #include "support/generated_sessions.hpp"
 #include "support/temporary_folder.hpp"
@@ -82,7 +83,9 @@ TEST_F(NoDepthForestTest, VotesOnPixelsWithoutDepthAndLeavesTheOthersAsTheyWere)
   color_only.selected = model_->no_depth->selected;
   color_only.forest = model_->no_depth->forest;
   color_only.skin_threshold = model_->no_depth->skin_threshold;
-  const cv::Mat both = Segmenter(*model_, 2).segment(f, {SegmentOutput::votes}),
+  SegmentRequest raw(SegmentOutput::votes);
+  raw.no_depth_anchor_cm2 = 0;  // every no-depth vote
+  const cv::Mat both = Segmenter(*model_, 2).segment(f, raw),
                 main = Segmenter(main_only, 2).segment(f, {SegmentOutput::votes}),
                 color = Segmenter(color_only, 2).segment(f, {SegmentOutput::votes});
   const int trees = static_cast<int>(model_->forest.tree_count());
@@ -123,6 +126,32 @@ TEST_F(NoDepthForestTest, TheEarlyExitMaskIsTheMaskOfTheVotes) {
         0)
         << t;
   }
+}
+
+// By default the no-depth votes count only in regions anchored on 15 cm^2 of hand with depth;
+// every output and the tracker agree on it.
+TEST_F(NoDepthForestTest, NoDepthVotesCountWhereTheyJoinAHandWithDepth) {
+  const Frame f = half_without_depth();
+  const Segmenter s(*model_, 2);
+  Segmenter::Workspace w;
+  SegmentRequest raw(SegmentOutput::votes);
+  raw.no_depth_anchor_cm2 = 0;
+  cv::Mat expected = s.segment(f, w, raw);
+  const cv::Mat raw_votes = expected.clone();
+  detail::anchor_no_depth_votes(
+      expected, f.depth, {f.intrinsics.fx, f.intrinsics.fy, SegmentRequest().no_depth_anchor_cm2},
+      cv::Rect(0, 0, f.cols(), f.rows()));
+  const cv::Mat votes = s.segment(f, w, {SegmentOutput::votes});
+  EXPECT_EQ(cv::countNonZero(votes != expected), 0);
+  EXPECT_GT(cv::countNonZero(votes != raw_votes), 0) << "some no-depth votes are not anchored";
+  const int t = s.trees() / 2;
+  EXPECT_EQ(cv::countNonZero(s.segment(f, w, SegmentRequest().with_threshold(t).exactly()) !=
+                             (votes > t)),
+            0);
+  SegmentRequest bad;
+  bad.no_depth_anchor_cm2 = -1;
+  EXPECT_NE(testing::error_of([&] { s.segment(f, w, bad); }).find("no-depth anchor"),
+            std::string::npos);
 }
 
 TEST_F(NoDepthForestTest, SavesAsVersion5AndLoadsTheSame) {

@@ -69,7 +69,13 @@ struct SegmentRequest {
   bool exact = false;
   CoarseToFine coarse;
   PostFilterParameters post_filter;  // for the filtered outputs
-  std::string name = "frame";        // what errors call the frame
+  /// For a model with a no-depth forest: its votes on pixels without valid depth count only in
+  /// a region of hand that is connected to at least this many cm² of hand pixels with valid
+  /// depth, so that the color-only forest extends a hand into the pixels its camera lost
+  /// (fingers nearer than the minimum range) without marking skin-colored things elsewhere.
+  /// Every output honours it (docs/model-format.md); 0 keeps every no-depth vote.
+  double no_depth_anchor_cm2 = 15.0;
+  std::string name = "frame";  // what errors call the frame
 };
 
 class Segmenter {

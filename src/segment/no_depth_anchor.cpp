@@ -1,0 +1,140 @@
+// Anchoring a no-depth forest's votes on the hand pixels with depth (no_depth_anchor.hpp).
+
+#include "segment/no_depth_anchor.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <cstdint>
+#include <numeric>
+#include <vector>
+
+#include "handseg/core/frame.hpp"
+
+namespace handseg::detail {
+namespace {
+
+double pixel_cm2(std::uint16_t z_mm, const AnchorCamera& c) {
+  const double z = static_cast<double>(z_mm);
+  return (z / c.fx) * (z / c.fy) / 100.0;  // mm^2 -> cm^2
+}
+
+}  // namespace
+
+void anchor_no_depth_mask(cv::Mat& mask, const cv::Mat& depth, const AnchorCamera& camera,
+                          const cv::Rect& area) {
+  if (area.empty()) return;
+  cv::Mat labels;
+  const int regions = cv::connectedComponents(mask(area), labels, 8, CV_32S);
+  std::vector<double> anchor(static_cast<std::size_t>(regions), 0.0);
+  for (int y = 0; y < area.height; ++y) {
+    const auto* l = labels.ptr<std::int32_t>(y);
+    const auto* d = depth.ptr<std::uint16_t>(area.y + y) + area.x;
+    for (int x = 0; x < area.width; ++x)
+      if (l[x] > 0 && is_valid_depth(d[x]))
+        anchor[static_cast<std::size_t>(l[x])] += pixel_cm2(d[x], camera);
+  }
+  for (int y = 0; y < area.height; ++y) {
+    const auto* l = labels.ptr<std::int32_t>(y);
+    const auto* d = depth.ptr<std::uint16_t>(area.y + y) + area.x;
+    auto* m = mask.ptr<std::uint8_t>(area.y + y) + area.x;
+    for (int x = 0; x < area.width; ++x)
+      if (l[x] > 0 && !is_valid_depth(d[x]) &&
+          anchor[static_cast<std::size_t>(l[x])] < camera.min_cm2)
+        m[x] = 0;
+  }
+}
+
+void anchor_no_depth_votes(cv::Mat& votes, const cv::Mat& depth, const AnchorCamera& camera,
+                           const cv::Rect& area) {
+  if (area.empty()) return;
+  const int w = area.width, h = area.height;
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  // The area's pixels in one row-major run each.
+  const cv::Mat area_votes = votes(area).clone(), area_depth = depth(area).clone();
+  const auto* vote = area_votes.ptr<std::uint8_t>();
+  const auto* z_mm = area_depth.ptr<std::uint16_t>();
+  auto vote_at = [&](std::size_t i) { return vote[i]; };
+  auto depth_at = [&](std::size_t i) { return z_mm[i]; };
+  // The pixels by votes, highest first (a counting sort); votes 0 are never hand.
+  std::vector<std::uint32_t> start(257, 0);
+  for (std::size_t i = 0; i < n; ++i) ++start[256 - vote_at(i)];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<std::uint32_t> order(n);
+  {
+    std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      order[next[255 - vote_at(i)]++] = static_cast<std::uint32_t>(i);
+  }
+  // Regions of [votes >= level] grow as the level falls: a union-find over the pixels added so
+  // far. A region's pixels without depth wait in a list until it is anchored, then all take
+  // the level at which it was; a pixel without depth joining an anchored region takes its own.
+  constexpr std::int32_t kAbsent = -1;
+  std::vector<std::int32_t> parent(n, kAbsent), size(n, 1), head(n, kAbsent), tail(n, kAbsent),
+      next(n, kAbsent);
+  std::vector<double> anchor_cm2(n, 0.0);
+  std::vector<std::uint8_t> anchored(n, 0), level_of(n, 0);
+  auto find = [&](std::int32_t i) {
+    while (parent[static_cast<std::size_t>(i)] != i) {
+      auto& p = parent[static_cast<std::size_t>(i)];
+      p = parent[static_cast<std::size_t>(p)];  // path halving
+      i = p;
+    }
+    return i;
+  };
+  auto release = [&](std::int32_t root, std::uint8_t level) {
+    for (std::int32_t i = head[static_cast<std::size_t>(root)]; i != kAbsent;
+         i = next[static_cast<std::size_t>(i)])
+      level_of[static_cast<std::size_t>(i)] = level;
+    head[static_cast<std::size_t>(root)] = tail[static_cast<std::size_t>(root)] = kAbsent;
+  };
+  auto unite = [&](std::int32_t a, std::int32_t b, std::uint8_t level) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return;
+    auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
+    if (size[ua] < size[ub]) std::swap(ua, ub), std::swap(a, b);
+    parent[ub] = a;
+    size[ua] += size[ub];
+    anchor_cm2[ua] += anchor_cm2[ub];
+    if (head[ub] != kAbsent) {  // b's waiting pixels join a's list
+      if (head[ua] == kAbsent) {
+        head[ua] = head[ub];
+      } else {
+        next[static_cast<std::size_t>(tail[ua])] = head[ub];
+      }
+      tail[ua] = tail[ub];
+    }
+    anchored[ua] = anchored[ua] || anchored[ub] || anchor_cm2[ua] >= camera.min_cm2;
+    if (anchored[ua]) release(a, level);
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t i = order[k];
+    const std::uint8_t level = vote_at(i);
+    if (level == 0) break;
+    const auto u = static_cast<std::size_t>(i);
+    const auto ii = static_cast<std::int32_t>(i);
+    parent[u] = ii;
+    const std::uint16_t z = depth_at(i);
+    if (is_valid_depth(z)) {
+      anchor_cm2[u] = pixel_cm2(z, camera);
+    } else {
+      head[u] = tail[u] = ii;
+    }
+    anchored[u] = anchor_cm2[u] >= camera.min_cm2;
+    if (anchored[u]) release(ii, level);
+    const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
+    for (int ny = y - 1; ny <= y + 1; ++ny)
+      for (int nx = x - 1; nx <= x + 1; ++nx) {
+        if ((nx == x && ny == y) || nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+        const auto j = static_cast<std::size_t>(ny) * static_cast<std::size_t>(w) +
+                       static_cast<std::size_t>(nx);
+        if (parent[j] != kAbsent) unite(ii, static_cast<std::int32_t>(j), level);
+      }
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (!is_valid_depth(depth_at(i)))
+      votes.at<std::uint8_t>(area.y + static_cast<int>(i / w), area.x + static_cast<int>(i % w)) =
+          level_of[i];
+}
+
+}  // namespace handseg::detail
