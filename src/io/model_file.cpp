@@ -240,7 +240,8 @@ std::string serialize_model(const Model& m) {
     for (const auto& p : m.features.probe_pairs)
       for (float c : {p.u[0], p.u[1], p.v[0], p.v[1]}) w.put<float>(c);
     w.put<double>(m.features.reference_focal_px);
-    if (model_file_version(m) >= 4) {  // version 5 lists them even when there is none
+    const std::uint32_t version = model_file_version(m);
+    if (version >= 4) {  // versions 5 and 6 list them even when there is none
       w.put<std::uint64_t>(m.features.extractors.size());
       for (const SavedExtractor& e : m.features.extractors) {
         w.put_string(e.name);
@@ -250,6 +251,7 @@ std::string serialize_model(const Model& m) {
         w.put<std::uint8_t>(e.uses_depth ? 1 : 0);
       }
     }
+    if (version >= 6) w.put<std::uint16_t>(m.features.depth.missing_depth_floor_mm);
   } else {
     w.put<std::uint64_t>(m.features.column_names.size());
     for (const auto& name : m.features.column_names) w.put_string(name);
@@ -270,7 +272,8 @@ std::string serialize_model(const Model& m) {
   w.put<std::uint64_t>(m.training.images);
   w.put<double>(m.training.oob_accuracy);
   w.put_string(m.training.description);
-  if (m.no_depth) {  // version 5
+  if (model_file_version(m) >= 6) w.put<std::uint8_t>(m.no_depth ? 1 : 0);
+  if (m.no_depth) {  // version 5, or 6 with the flag above
     put_selection(w, m.no_depth->selected);
     put_forest(w, m.no_depth->forest);
     w.put<std::int32_t>(m.no_depth->skin_threshold);
@@ -373,6 +376,8 @@ Model deserialize_model(const std::string& bytes, const std::string& what,
           if (m.features.extractors[a].name == m.features.extractors[b].name)
             r.fail_at("extractor '" + m.features.extractors[a].name + "' is listed twice");
     }
+    if (version >= 6)
+      m.features.depth.missing_depth_floor_mm = r.get<std::uint16_t>("depth.missing_floor_mm");
   } else {
     m.features.column_names.resize(r.get_count("column names", 4, 1u << 16));
     for (auto& name : m.features.column_names) name = r.get_string("column name");
@@ -404,7 +409,13 @@ Model deserialize_model(const std::string& bytes, const std::string& what,
   m.training.images = r.get<std::uint64_t>("training images");
   m.training.oob_accuracy = r.get<double>("oob accuracy");
   m.training.description = r.get_string("description");
-  if (version >= 5) {
+  bool has_no_depth = version == 5;
+  if (version >= 6) {
+    const auto flag = r.get<std::uint8_t>("no-depth forest flag");
+    if (flag > 1) r.fail_at("the no-depth forest flag is neither 0 nor 1");
+    has_no_depth = flag == 1;
+  }
+  if (has_no_depth) {
     if (m.features.kind != FeatureSpace::Kind::Hand)
       r.fail_at("a tabular model with a no-depth forest");
     NoDepthForest n;
@@ -469,6 +480,9 @@ std::string describe_model(const Model& m, std::size_t top_features) {
         << to_string(m.features.depth.distribution) << ", seed " << m.features.depth.seed
         << ", offsets at a focal length of " << std::setprecision(1)
         << m.features.reference_focal_px << " px (scaled to each frame's)\n";
+    if (m.features.depth.missing_depth_floor_mm)
+      out << "  missing depth probes read the frame's maximum depth, at least "
+          << m.features.depth.missing_depth_floor_mm << " mm\n";
     for (const SavedExtractor& e : m.features.extractors)
       out << "  extractor " << e.name << " version " << e.version << ": " << e.features
           << (e.features == 1 ? " feature" : " features") << (e.uses_depth ? " reading depth" : "")

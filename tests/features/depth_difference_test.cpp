@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "handseg/core/random.hpp"
+#include "features/depth_probe_table.hpp"
 #include "handseg/features/feature_set.hpp"
 #include "support/test_frames.hpp"
 
@@ -95,6 +96,38 @@ TEST(DepthDifference, FormulaOnAHandMadeFrame) {
   EXPECT_EQ(evaluate(prepared, d, 3, 2), float(1100 - 2000));
   // A pixel with invalid depth has no depth features.
   EXPECT_TRUE(std::isnan(evaluate(prepared, d, 2, 1)));
+}
+
+// With a floor, missing probes read at least the floor: behind a range filter the frame's
+// maximum depth is just behind the hand, and the table gives what evaluate() gives.
+TEST(DepthDifference, AFloorForMissingProbes) {
+  Frame frame;
+  frame.color = cv::Mat(3, 4, CV_8UC3, cv::Scalar::all(0));
+  frame.depth = (cv::Mat_<std::uint16_t>(3, 4) << 500, 520, 0, 0,  //
+                 510, 600, 0, 0,                                   //
+                 0, 0, 0, 700);
+  frame.intrinsics = Intrinsics::with_focal_length(525);
+  DepthDifference::Parameters p;
+  p.missing_depth_floor_mm = 4000;
+  FeatureDescriptor d;
+  d.kind = FeatureDescriptor::Kind::DepthDifference;
+  d.u[0] = 0.6f;  // pixel (1, 1) at 0.6 m: one column right, (2, 1), which has no depth
+  for (const std::uint16_t floor : {std::uint16_t{0}, std::uint16_t{4000}, std::uint16_t{300}}) {
+    p.missing_depth_floor_mm = floor;
+    PreparedFrame prepared;
+    make_hand_features(GaborBank::Parameters{}, DepthDifference(p))
+        .prepare(frame, PlaneMask(), prepared);
+    const float expected_far = floor > 700 ? floor : 700;
+    EXPECT_EQ(prepared.max_depth, expected_far);
+    EXPECT_EQ(evaluate(prepared, d, 1, 1), expected_far - 600.f) << floor;
+    DepthProbeTable table;
+    table.prepare(prepared, {d}, cv::Rect(0, 0, 4, 3), 1);
+    float value = 0;
+    const std::int32_t x = 1;
+    const std::uint16_t used = 0;
+    table.values_of_row(&x, 1, 1, frame.depth.ptr<std::uint16_t>(1), &used, &value, 1);
+    EXPECT_EQ(value, expected_far - 600.f) << "the probe table, floor " << floor;
+  }
 }
 
 // Shotton's normalisation: a sphere moved along the optical axis shrinks in the image but keeps

@@ -65,6 +65,23 @@ TEST(ModelFile, RoundTripsEveryField) {
   EXPECT_EQ(back.forest.probabilities(t.x), m.forest.probabilities(t.x));
 }
 
+TEST(ModelFile, AFloorForMissingDepthProbesIsVersion6) {
+  Model m = trained_model();
+  EXPECT_EQ(model_file_version(m), 3u);
+  m.features.depth.missing_depth_floor_mm = 4000;
+  ASSERT_EQ(model_file_version(m), 6u);
+  const std::string bytes = serialize_model(m);
+  const Model back = deserialize_model(bytes);
+  EXPECT_EQ(back.features.depth.missing_depth_floor_mm, 4000);
+  EXPECT_FALSE(back.no_depth);
+  EXPECT_EQ(serialize_model(back), bytes);
+  EXPECT_NE(describe_model(back).find("at least 4000 mm"), std::string::npos);
+  EXPECT_EQ(
+      back.features.hand_features().get<DepthDifference>().parameters().missing_depth_floor_mm,
+      4000)
+      << "the segmenter's features read it";
+}
+
 TEST(ModelFile, RejectsALeafSkinShareOutsideZeroToOne) {
   Model m = trained_model();
   std::vector<Tree> trees = m.forest.trees();
@@ -202,7 +219,7 @@ TEST(ModelFile, RejectsWrongMagicVersionTruncationAndCorruption) {
   version[8] = 9;
   EXPECT_NE(error_of(version).find("version 9 is not supported"), std::string::npos);
   version[8] = 1;  // before leaves held their skin share
-  EXPECT_NE(error_of(version).find("version 1 is not supported (this build reads versions 2 to 5)"),
+  EXPECT_NE(error_of(version).find("version 1 is not supported (this build reads versions 2 to 6)"),
             std::string::npos);
   for (std::size_t keep : {std::size_t{10}, std::size_t{30}, bytes.size() / 2, bytes.size() - 1}) {
     const std::string message = error_of(bytes.substr(0, keep));

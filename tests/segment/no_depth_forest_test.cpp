@@ -165,6 +165,13 @@ TEST_F(NoDepthForestTest, SavesAsVersion5AndLoadsTheSame) {
   Model without = *model_;
   without.no_depth.reset();
   EXPECT_EQ(model_file_version(without), 3u) << "models without one keep the older bytes";
+  Model with_floor = *model_;
+  with_floor.features.depth.missing_depth_floor_mm = 3000;
+  const std::string v6 = serialize_model(with_floor);
+  EXPECT_EQ(model_file_version(with_floor), 6u);
+  const Model floor_loaded = deserialize_model(v6, "m");
+  ASSERT_TRUE(floor_loaded.no_depth) << "version 6 keeps the no-depth forest";
+  EXPECT_EQ(serialize_model(floor_loaded), v6);
 }
 
 TEST_F(NoDepthForestTest, AFileOrModelThatBreaksItsRulesIsRefused) {

@@ -40,6 +40,11 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
       static_cast<std::uint64_t>(a.integer("depth-seed", static_cast<long long>(o.depth.seed)));
   if (a.has("depth-distribution"))
     o.depth.distribution = offset_distribution_from_string(a.get("depth-distribution"));
+  const long long floor_mm = a.integer("missing-depth", 0);
+  if (floor_mm < 0 || floor_mm > 65535)
+    throw UsageError("--missing-depth " + std::to_string(floor_mm) +
+                     ": give 0 (the frame's maximum depth) to 65535 mm");
+  o.depth.missing_depth_floor_mm = static_cast<std::uint16_t>(floor_mm);
   o.no_depth_forest = a.has("no-depth-forest");
   const long long copies = a.integer("augment", 0);
   if (copies < 0 || copies > 64)

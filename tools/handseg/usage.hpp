@@ -21,6 +21,9 @@
   "                        the forest (defaults: Tab. 3.6: 60, 20, 10, sqrt(d), 0.6, no, 1)\n"    \
   "  --depth-seed N --depth-distribution normal35|normal70|uniform210\n"                          \
   "                        the depth probe pairs\n"                                               \
+  "  --missing-depth MM    a depth probe off the image or without depth reads the frame's\n"      \
+  "                        maximum depth, or MM when that is more (default 0: the maximum;\n"     \
+  "                        e.g. 4000 for frames behind a range filter; docs/features.md)\n"       \
   "  --augment N           also train on N changed copies of each image: light (gain 0.25-2,\n"   \
   "                        gamma), white balance, camera noise, blur, JPEG, depth noise and\n"    \
   "                        holes, misregistration, missing near depth, mirror (default 0;\n"      \

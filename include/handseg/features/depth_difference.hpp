@@ -85,6 +85,12 @@ class DepthDifference {
     std::size_t count = 100;
     OffsetDistribution distribution = OffsetDistribution::Normal35;
     std::uint64_t seed = 2017;  // drawn once, stored with the model (§3.2.2)
+    /// A probe outside the image or on a pixel without valid depth reads the frame's maximum
+    /// depth (§3.2.2), or this many millimetres when that is more: under a range filter or
+    /// the short range of a close camera the frame's maximum is near the hand, and the
+    /// background it stands for would read as a surface just behind it. 0 keeps the thesis's
+    /// rule exactly (docs/features.md).
+    std::uint16_t missing_depth_floor_mm = 0;
   };
 
   DepthDifference() : DepthDifference(Parameters{}) {}
@@ -117,9 +123,12 @@ class DepthDifference {
 
   std::string name(std::size_t k) const { return "depth." + std::to_string(k); }
 
-  /// Depth features read the depth image only: nothing to prepare.
-  void prepare(const Frame&, const PlaneMask&, PreparedFrame&, int,
-               const std::optional<cv::Rect>& = std::nullopt) const {}
+  /// Depth features read the depth image only: nothing to prepare but the value a missing
+  /// probe reads.
+  void prepare(const Frame&, const PlaneMask&, PreparedFrame& out, int,
+               const std::optional<cv::Rect>& = std::nullopt) const {
+    out.max_depth = std::max(out.max_depth, parameters_.missing_depth_floor_mm);
+  }
 
   /// The pairs of `parameters`: each component from the distribution; for half of the pairs,
   /// chosen at random, u or v (a coin flip) is set to (0, 0) (§3.2.2).
