@@ -22,13 +22,16 @@ for t in "$@"; do
   awk -F, -v type="${t%%=*}" 'FNR > 1 { s[$1] += $2; n[$1]++ }
     END { for (k in s) printf "%s,%d,%.6f\n", type, k, s[k] / n[k] }' $files
 done | awk -F, '
-  { f[$2] = f[$2] + $3; c[$2]++; per[$2] = per[$2] sprintf(" %s %.1f %%,", $1, 100 * $3); types[$1] = 1 }
+  { f[$2] = f[$2] + $3; c[$2]++; types[$1] = 1
+    per[$2] = per[$2] sprintf(" %s %.1f %%,", $1, 100 * $3) }
   END {
     nt = 0; for (t in types) nt++
     best = -1
-    for (k in f) if (c[k] == nt && (best < 0 || f[k] > f[best] || (f[k] == f[best] && k + 0 < best + 0))) best = k
+    for (k in f)
+      if (c[k] == nt && (best < 0 || f[k] > f[best] || (f[k] == f[best] && k + 0 < best + 0)))
+        best = k
     if (best < 0) { print "the scene types have no threshold in common" > "/dev/stderr"; exit 1 }
     line = per[best]; sub(/,$/, "", line)
-    printf "best threshold over %d scene type%s: %d votes, mean F1 %.1f %% (%s)\n", nt, nt == 1 ? "" : "s",
-           best, 100 * f[best] / nt, substr(line, 2)
+    printf "best threshold over %d scene type%s: %d votes, mean F1 %.1f %% (%s)\n",
+           nt, nt == 1 ? "" : "s", best, 100 * f[best] / nt, substr(line, 2)
   }'

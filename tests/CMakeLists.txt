@@ -77,6 +77,11 @@ handseg_warnings(handseg_tests)
 gtest_discover_tests(handseg_tests DISCOVERY_TIMEOUT 60)
 
 # The installed include/ tree is the list in cmake/installed_headers.cmake, and self-contained.
+# The scripts that choose the installed models' thresholds.
+add_test(NAME scripts.threshold_over_scene_types
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/threshold_over_scene_types_test.sh
+                 ${PROJECT_SOURCE_DIR}/scripts/threshold-over-scene-types.sh)
+
 if(HANDSEG_INSTALL)
   set(component_headers "")
   if(TARGET handseg::openni2)
