@@ -19,7 +19,8 @@ out=$(bash "$script" people="$work/people")
   { echo "one type: $out" >&2; exit 1; }
 out=$(bash "$script" people="$work/people" counter="$work/counter")
 # Means over the types: 0 -> 0.7, 1 -> 0.7, 2 -> 0.5; a tie goes to the lower threshold.
-expected="best threshold over 2 scene types: 0 votes, mean F1 70.0 % (people 50.0 %, counter 90.0 %)"
+expected="best threshold over 2 scene types: 0 votes, mean F1 70.0 %"
+expected+=" (people 50.0 %, counter 90.0 %)"
 [ "$out" = "$expected" ] ||
   { echo "two types: $out" >&2; exit 1; }
 if bash "$script" people="$work/nothing" 2>"$work/err"; then
