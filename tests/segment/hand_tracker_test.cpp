@@ -87,8 +87,9 @@ TEST(HandTracker, ResetSegmentsTheNextFrameWhole) {
   EXPECT_FALSE(tracker.track(frames[1]).area);
 }
 
-// A generated session's reference frame (no hand) with a small square of its first frame's hand
-// pasted in on the other side of the image: a false blob far from where the hand then is.
+// A generated session's reference frame (no hand, its color gray) with a small square of its
+// first frame's hand pasted in on the other side of the image: a false blob far from where the
+// hand then is.
 struct FalseBlobThenHand {
   Frame false_blob, hand;
   FalseBlobThenHand() {
@@ -104,8 +105,9 @@ struct FalseBlobThenHand {
     const int x = std::clamp(deepest.x - 3, 0, p.cols - 7),
               y = std::clamp(deepest.y - 3, 0, p.rows - 7);
     const cv::Rect from(x, y, 7, 7), to(p.cols - 7 - x, y, 7, 7);
+    // Gray elsewhere: the square is the frame's only skin-colored region, whatever the model.
     false_blob = s.reference;
-    false_blob.color = s.reference.color.clone();
+    false_blob.color = cv::Mat(s.reference.color.size(), CV_8UC3, cv::Scalar::all(128));
     false_blob.depth = s.reference.depth.clone();
     s.frames[0].frame.color(from).copyTo(false_blob.color(to));
     s.frames[0].frame.depth(from).copyTo(false_blob.depth(to));
