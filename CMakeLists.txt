@@ -65,8 +65,11 @@ if(HANDSEG_FUZZ)  # coverage for libFuzzer's guidance in everything the targets 
 endif()
 
 # The library: the API in include/handseg/<component>/, the engine compiled from
-# src/<component>/ with its private headers beside it.
-add_library(handseg
+# src/<component>/ with its private headers beside it. Three components, each a static library
+# (docs/components.md): runtime (frames, features, the forest's inference, segmentation,
+# tracking, files), training (trainer, binning, labeling, evaluation; needs runtime) and synth
+# (the scene generator, the only user of Eigen; needs runtime). handseg::handseg is all three.
+add_library(handseg_runtime
   src/core/atomic_file.cpp
   src/core/frame_buffers.cpp
   src/core/thread_pool.cpp
@@ -75,12 +78,10 @@ add_library(handseg
   src/segment/no_depth_anchor.cpp
   src/segment/segmenter.cpp
   src/segment/hand_tracker.cpp
+  src/segment/roi.cpp
   src/forest/forest.cpp
-  src/forest/forest_trainer.cpp
   src/forest/simd_tile_walk.cpp
   src/forest/simd_walk.cpp
-  src/forest/simd_binning.cpp
-  src/forest/binned_matrix.cpp
   src/features/simd_depth_features.cpp
   src/features/gabor_bank.cpp
   src/features/depth_probe_table.cpp
@@ -93,33 +94,49 @@ add_library(handseg
   src/io/dataset.cpp
   src/io/frame_io.cpp
   src/io/default_model.cpp
+  src/io/session_writer.cpp
+  src/camera/folder_grabber.cpp
+  src/camera/oni_recording_info.cpp
+)
+add_library(handseg_training
+  src/forest/forest_trainer.cpp
+  src/forest/simd_binning.cpp
+  src/forest/binned_matrix.cpp
   src/labeling/nearest_labeling.cpp
   src/labeling/reference_labeling.cpp
-  src/labeling/roi.cpp
   src/labeling/training_points.cpp
   src/eval/threshold_sweep.cpp
   src/pipeline/evaluate_model.cpp
   src/pipeline/train_model.cpp
   src/pipeline/tabular_model.cpp
   src/pipeline/frame_changes.cpp
+)
+add_library(handseg_synth
   src/synth/scene.cpp
   src/synth/scene_writer.cpp
-  src/io/session_writer.cpp
-  src/camera/folder_grabber.cpp
   src/camera/synthetic_grabber.cpp
-  src/camera/oni_recording_info.cpp
 )
-add_library(handseg::handseg ALIAS handseg)
-target_compile_features(handseg PUBLIC cxx_std_17)
-set_target_properties(handseg PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME handseg)
-target_include_directories(handseg PUBLIC
+set(handseg_components runtime training synth)
+foreach(component IN LISTS handseg_components)
+  add_library(handseg::${component} ALIAS handseg_${component})
+  set_target_properties(handseg_${component} PROPERTIES POSITION_INDEPENDENT_CODE ON
+                        EXPORT_NAME ${component})
+  target_include_directories(handseg_${component} PRIVATE ${PROJECT_SOURCE_DIR}/src)  # engine
+  handseg_warnings(handseg_${component})
+endforeach()
+target_compile_features(handseg_runtime PUBLIC cxx_std_17)
+target_include_directories(handseg_runtime PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(handseg PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the engine's headers
-# Eigen: the scene generator's geometry only.
-target_link_libraries(handseg PUBLIC opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads
-                              PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
-handseg_warnings(handseg)
+target_link_libraries(handseg_runtime PUBLIC opencv_core opencv_imgproc opencv_imgcodecs
+                                             Threads::Threads)
+target_link_libraries(handseg_training PUBLIC handseg_runtime)
+target_link_libraries(handseg_synth PUBLIC handseg_runtime
+                                    PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
+add_library(handseg INTERFACE)
+add_library(handseg::handseg ALIAS handseg)
+set_target_properties(handseg PROPERTIES EXPORT_NAME handseg)
+target_link_libraries(handseg INTERFACE handseg_runtime handseg_training handseg_synth)
 # The default model (docs/default-model.md): installed under share/handseg/models; a build that
 # is not installed finds it in the source tree.
 set(handseg_model_dirs
@@ -143,8 +160,8 @@ if(NOT HANDSEG_WITH_FFTW STREQUAL "OFF")
   endif()
 endif()
 if(HANDSEG_HAS_FFTW)
-  target_include_directories(handseg SYSTEM PRIVATE ${FFTW3_INCLUDE_DIR})
-  target_link_libraries(handseg PRIVATE ${FFTW3F_LIBRARY})
+  target_include_directories(handseg_runtime SYSTEM PRIVATE ${FFTW3_INCLUDE_DIR})
+  target_link_libraries(handseg_runtime PRIVATE ${FFTW3F_LIBRARY})
   set_source_files_properties(src/features/complex_dft.cpp PROPERTIES COMPILE_DEFINITIONS
                               HANDSEG_HAVE_FFTW=1)
   message(STATUS "handseg: Gabor transforms by FFTW (GPL-2+; -DHANDSEG_WITH_FFTW=OFF for OpenCV's)")
@@ -177,7 +194,7 @@ function(handseg_camera_component name upper header suffix library package)
   add_library(handseg::${name} ALIAS handseg_${name})
   set_target_properties(handseg_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name})
   target_include_directories(handseg_${name} SYSTEM PRIVATE ${${upper}_INCLUDE_DIR})
-  target_link_libraries(handseg_${name} PUBLIC handseg::handseg PRIVATE ${${upper}_LIBRARY})
+  target_link_libraries(handseg_${name} PUBLIC handseg::runtime PRIVATE ${${upper}_LIBRARY})
   handseg_warnings(handseg_${name})
   set(HANDSEG_HAS_${upper} ON PARENT_SCOPE)
   message(STATUS "handseg: building handseg::${name}")
@@ -270,7 +287,7 @@ endif()
 
 if(HANDSEG_INSTALL)
   include(CMakePackageConfigHelpers)
-  install(TARGETS handseg EXPORT handsegTargets
+  install(TARGETS handseg_runtime handseg_training handseg_synth handseg EXPORT handsegTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
           INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -11,7 +11,7 @@
 
 #include "handseg/io/default_model.hpp"
 #include "handseg/io/frame_io.hpp"
-#include "handseg/labeling/roi.hpp"
+#include "handseg/segment/roi.hpp"
 #include "handseg/segment/segmenter.hpp"
 #include "rtrees_of_forest.hpp"
 

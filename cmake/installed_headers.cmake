@@ -43,7 +43,7 @@ set(HANDSEG_INSTALLED_HEADERS
     handseg/io/session_writer.hpp
     handseg/labeling/nearest_labeling.hpp
     handseg/labeling/reference_labeling.hpp
-    handseg/labeling/roi.hpp
+    handseg/segment/roi.hpp
     handseg/labeling/training_points.hpp
     handseg/pipeline/evaluate_model.hpp
     handseg/pipeline/frame_changes.hpp

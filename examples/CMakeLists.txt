@@ -1,11 +1,18 @@
-foreach(example feature_planes train_and_segment segment_folder time_segmenter custom_features)
+# Each example links the component it needs (docs/components.md): segmenting and reading frames
+# is handseg::runtime; generating scenes and training is the whole library.
+foreach(example feature_planes segment_folder time_segmenter)
+  add_executable(${example} ${example}.cpp)
+  target_link_libraries(${example} PRIVATE handseg::runtime)
+  handseg_warnings(${example})
+endforeach()
+foreach(example train_and_segment custom_features)
   add_executable(${example} ${example}.cpp)
   target_link_libraries(${example} PRIVATE handseg::handseg)
   handseg_warnings(${example})
 endforeach()
 # The same program unoptimised, as robot code built in Debug would be (docs/performance.md).
 add_executable(time_segmenter_O0 time_segmenter.cpp)
-target_link_libraries(time_segmenter_O0 PRIVATE handseg::handseg)
+target_link_libraries(time_segmenter_O0 PRIVATE handseg::runtime)
 target_compile_options(time_segmenter_O0 PRIVATE -O0)
 handseg_warnings(time_segmenter_O0)
 

@@ -14,7 +14,7 @@ endforeach()
 add_library(handseg_ros_node_core STATIC src/segmentation_node.cpp src/image_message.cpp)
 set_target_properties(handseg_ros_node_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(handseg_ros_node_core SYSTEM PUBLIC ${ros_include_dirs})
-target_link_libraries(handseg_ros_node_core PUBLIC handseg::handseg ${ros_libraries})
+target_link_libraries(handseg_ros_node_core PUBLIC handseg::runtime ${ros_libraries})
 handseg_warnings(handseg_ros_node_core)
 
 add_executable(handseg_node src/node_main.cpp)
@@ -66,7 +66,8 @@ find_package(GTest QUIET)
 if(HANDSEG_BUILD_TESTS AND GTest_FOUND)
   add_executable(handseg_ros_node_test ${PROJECT_SOURCE_DIR}/tests/ros/node_test.cpp)
   target_include_directories(handseg_ros_node_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-  target_link_libraries(handseg_ros_node_test PRIVATE handseg_ros_node_core GTest::gtest)
+  target_link_libraries(handseg_ros_node_test PRIVATE handseg_ros_node_core handseg::synth
+                                                    GTest::gtest)
   target_compile_definitions(handseg_ros_node_test PRIVATE
                              HANDSEG_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
   handseg_warnings(handseg_ros_node_test)

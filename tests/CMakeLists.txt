@@ -27,7 +27,7 @@ add_executable(handseg_tests
   io/dataset_test.cpp
   labeling/nearest_labeling_test.cpp
   labeling/reference_labeling_test.cpp
-  labeling/roi_test.cpp
+  segment/roi_test.cpp
   labeling/training_points_test.cpp
   eval/threshold_sweep_test.cpp
   synth/scene_test.cpp
@@ -103,7 +103,8 @@ endif()
 if(TARGET handseg::freenect)
   add_executable(handseg_freenect_tests camera/freenect_grabber_test.cpp)
   target_include_directories(handseg_freenect_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(handseg_freenect_tests PRIVATE handseg::freenect GTest::gtest_main)
+  target_link_libraries(handseg_freenect_tests PRIVATE handseg::freenect handseg::synth
+                                             GTest::gtest_main)
   target_compile_definitions(handseg_freenect_tests PRIVATE
                              HANDSEG_CLI="$<TARGET_FILE:handseg_cli>")
   handseg_warnings(handseg_freenect_tests)

@@ -19,7 +19,7 @@
 #include "handseg/io/model_file.hpp"
 #include "handseg/labeling/nearest_labeling.hpp"
 #include "handseg/labeling/reference_labeling.hpp"
-#include "handseg/labeling/roi.hpp"
+#include "handseg/segment/roi.hpp"
 #include "handseg/labeling/training_points.hpp"
 #include "handseg/pipeline/evaluate_model.hpp"
 #include "handseg/pipeline/train_model.hpp"

@@ -9,6 +9,6 @@
 #include "handseg/io/default_model.hpp"
 #include "handseg/io/frame_io.hpp"
 #include "handseg/io/model_file.hpp"
-#include "handseg/labeling/roi.hpp"
+#include "handseg/segment/roi.hpp"
 #include "handseg/segment/hand_tracker.hpp"
 #include "handseg/segment/segmenter.hpp"

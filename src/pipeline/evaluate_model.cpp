@@ -5,7 +5,7 @@
 #include <future>
 
 #include "handseg/core/random.hpp"
-#include "handseg/labeling/roi.hpp"
+#include "handseg/segment/roi.hpp"
 
 namespace handseg {
 

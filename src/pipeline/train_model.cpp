@@ -11,7 +11,7 @@
 #include "handseg/core/random.hpp"
 #include "handseg/forest/binned_matrix.hpp"
 #include "handseg/forest/forest_trainer.hpp"
-#include "handseg/labeling/roi.hpp"
+#include "handseg/segment/roi.hpp"
 
 namespace handseg {
 namespace {

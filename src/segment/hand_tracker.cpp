@@ -4,7 +4,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "handseg/io/dataset.hpp"
+#include "segment/hand_pixel_roi.hpp"
 
 namespace handseg {
 
@@ -13,6 +13,8 @@ std::optional<Roi> hand_roi(const cv::Mat& mask, const cv::Mat& depth, double fo
   if (area_cm2) *area_cm2 = 0;
   if (mask.empty() || mask.type() != CV_8UC1)
     detail::fail("hand RoI: the mask must be a non-empty CV_8U image");
+  if (depth.type() != CV_16UC1 || depth.size() != mask.size())
+    detail::fail("hand RoI: the depth must be a CV_16U image of the mask's size");
   // Regions are labelled inside the box of the mask's hand pixels only: a tracked frame's mask
   // is zero outside its area, and labelling the whole frame was most of this function's time.
   const cv::Rect box = cv::boundingRect(mask);
@@ -27,9 +29,7 @@ std::optional<Roi> hand_roi(const cv::Mat& mask, const cv::Mat& depth, double fo
   for (int i = 2; i < regions; ++i)
     if (stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(largest, cv::CC_STAT_AREA)) largest = i;
   const cv::Mat region = labels == largest;
-  cv::Mat coded(mask.size(), CV_8U, cv::Scalar(mask_value::non_skin));
-  coded(box).setTo(mask_value::skin, region);
-  std::optional<Roi> roi = roi_from_mask(coded, depth, focal_length);
+  std::optional<Roi> roi = detail::roi_from_hand_pixels(region, box.tl(), depth, focal_length, {});
   if (roi && area_cm2) {
     // A pixel at depth z covers (z / f)^2 of the surface facing the camera.
     const cv::Mat valid = region & (depth(box) > kInvalidDepthMm);

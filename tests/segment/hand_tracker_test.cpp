@@ -8,7 +8,7 @@
 #include "handseg/core/error.hpp"
 #include "handseg/io/dataset.hpp"
 #include "handseg/io/default_model.hpp"
-#include "handseg/labeling/roi.hpp"
+#include "handseg/segment/roi.hpp"
 #include "handseg/segment/hand_tracker.hpp"
 #include "handseg/synth/scene.hpp"
 
@@ -224,6 +224,7 @@ TEST(HandRoi, NothingForAnEmptyMaskAndAnErrorForAWrongOne) {
   cv::Mat wide;
   m.mask.convertTo(wide, CV_16U);
   EXPECT_THROW(hand_roi(wide, m.depth, 525), Error);
+  EXPECT_THROW(hand_roi(m.mask, cv::Mat(10, 10, CV_16U, cv::Scalar(800)), 525), Error);
 }
 
 }  // namespace

@@ -20,7 +20,7 @@
 #include "handseg/core/atomic_file.hpp"
 #include "handseg/eval/threshold_sweep.hpp"
 #include "handseg/io/dataset.hpp"
-#include "handseg/labeling/roi.hpp"
+#include "handseg/segment/roi.hpp"
 #include "handseg/report/images.hpp"
 #include "handseg/segment/hand_tracker.hpp"
 

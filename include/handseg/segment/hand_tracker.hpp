@@ -12,7 +12,7 @@
 #include <string>
 
 #include "handseg/core/frame.hpp"
-#include "handseg/labeling/roi.hpp"
+#include "handseg/segment/roi.hpp"
 #include "handseg/segment/segmenter.hpp"
 
 namespace handseg {

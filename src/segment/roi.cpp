@@ -1,6 +1,6 @@
 // RoI extraction (§3.4).
 
-#include "handseg/labeling/roi.hpp"
+#include "handseg/segment/roi.hpp"
 
 #include <opencv2/imgproc.hpp>
 
@@ -9,6 +9,8 @@
 
 #include "handseg/core/error.hpp"
 #include "handseg/core/frame.hpp"
+#include "handseg/io/dataset.hpp"
+#include "segment/hand_pixel_roi.hpp"
 
 namespace handseg {
 namespace {
@@ -59,21 +61,22 @@ std::optional<StepResult> step(const std::vector<SkinPixel>& skin, double focal,
 
 }  // namespace
 
-std::optional<Roi> roi_from_mask(const cv::Mat& mask, const cv::Mat& depth, double focal,
-                                 const RoiParameters& p) {
-  if (mask.type() != CV_8UC1 || depth.type() != CV_16UC1 || mask.size() != depth.size())
-    detail::fail("RoI: the mask must be CV_8U and the depth CV_16U of the same size");
+namespace detail {
+
+std::optional<Roi> roi_from_hand_pixels(const cv::Mat& hand, cv::Point offset, const cv::Mat& depth,
+                                        double focal, const RoiParameters& p) {
   const bool mirror = p.hand == Handedness::Left;
-  const int w = mask.cols;
+  const int w = depth.cols;
   std::vector<SkinPixel> skin;
-  // Only the box of the skin pixels is read (a hand's box is a small part of a frame).
-  const cv::Rect box = cv::boundingRect(mask == 128);
-  for (int y = box.y; y < box.y + box.height; ++y) {
-    const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+  for (int r = 0; r < hand.rows; ++r) {
+    const std::uint8_t* m = hand.ptr<std::uint8_t>(r);
+    const int y = offset.y + r;
     const std::uint16_t* z = depth.ptr<std::uint16_t>(y);
-    for (int x = box.x; x < box.x + box.width; ++x)
-      if (m[x] == 128 && is_valid_depth(z[x]))
+    for (int c = 0; c < hand.cols; ++c) {
+      const int x = offset.x + c;
+      if (m[c] != 0 && is_valid_depth(z[x]))
         skin.push_back({mirror ? w - 1 - x : x, y, z[x] / 1000.0});
+    }
   }
   const auto first = step(skin, focal, p.half_side_m);
   if (!first) return std::nullopt;
@@ -87,7 +90,7 @@ std::optional<Roi> roi_from_mask(const cv::Mat& mask, const cv::Mat& depth, doub
   // pixel.
   double left = second->centroid.x - second->radius, top = second->centroid.y - second->radius;
   const double side = 2 * second->radius;
-  int top_most = mask.rows, left_most = w;
+  int top_most = depth.rows, left_most = w;
   for (const auto& s : skin) {
     top_most = std::min(top_most, s.y);
     left_most = std::min(left_most, s.x);
@@ -103,22 +106,20 @@ std::optional<Roi> roi_from_mask(const cv::Mat& mask, const cv::Mat& depth, doub
     rect.x = w - rect.x - rect.width;
     roi.centre.x = w - 1 - roi.centre.x;
   }
-  roi.rect = rect & cv::Rect(0, 0, mask.cols, mask.rows);
+  roi.rect = rect & cv::Rect(0, 0, depth.cols, depth.rows);
   return roi;
 }
 
-Roi roi_around(const cv::Point2d& pixel, double depth_mm, double focal, const cv::Size& size,
-               double half_side_m) {
-  if (!(depth_mm > 0)) detail::fail("RoI: the hand's depth must be positive, not ", depth_mm);
-  Roi roi;
-  roi.centre = pixel;
-  roi.radius_px = half_side_m * focal / (depth_mm / 1000.0);
-  const cv::Rect rect(static_cast<int>(std::floor(pixel.x - roi.radius_px)),
-                      static_cast<int>(std::floor(pixel.y - roi.radius_px)),
-                      static_cast<int>(std::ceil(2 * roi.radius_px)),
-                      static_cast<int>(std::ceil(2 * roi.radius_px)));
-  roi.rect = rect & cv::Rect(0, 0, size.width, size.height);
-  return roi;
+}  // namespace detail
+
+std::optional<Roi> roi_from_mask(const cv::Mat& mask, const cv::Mat& depth, double focal,
+                                 const RoiParameters& p) {
+  if (mask.type() != CV_8UC1 || depth.type() != CV_16UC1 || mask.size() != depth.size())
+    detail::fail("RoI: the mask must be CV_8U and the depth CV_16U of the same size");
+  // Only the box of the skin pixels is read (a hand's box is a small part of a frame).
+  const cv::Mat skin = mask == mask_value::skin;
+  const cv::Rect box = cv::boundingRect(skin);
+  return detail::roi_from_hand_pixels(skin(box), box.tl(), depth, focal, p);
 }
 
 }  // namespace handseg

@@ -1,4 +1,4 @@
-#include "handseg/labeling/roi.hpp"
+#include "handseg/segment/roi.hpp"
 
 #include <gtest/gtest.h>
 
@@ -55,17 +55,20 @@ TEST(Roi, LeftHandIsTheMirror) {
   EXPECT_NEAR(left_roi->centre.x, 319 - right_roi->centre.x, 1e-9);
 }
 
-TEST(Roi, NoSkinNoRoiAndRunTimeRoisAreClipped) {
-  const cv::Mat mask(50, 50, CV_8U, cv::Scalar(255)), depth(50, 50, CV_16U, cv::Scalar(800));
-  EXPECT_FALSE(roi_from_mask(mask, depth, 525.0));
-  // 0.2 m at 0.6 m with f = 525: 175 px square, clipped at the image border.
-  const Roi r = roi_around({320, 240}, 600.0, 525.0, {640, 480});
-  EXPECT_NEAR(r.radius_px, 87.5, 1e-9);
-  EXPECT_EQ(r.rect.width, 175);
-  const Roi corner = roi_around({10, 10}, 600.0, 525.0, {640, 480});
-  EXPECT_EQ(corner.rect.x, 0);
-  EXPECT_EQ(corner.rect.y, 0);
-  EXPECT_THROW(roi_around({10, 10}, 0.0, 525.0, {640, 480}), Error);
+TEST(Roi, NoSkinNoRoiAndRoisAreClippedToTheImage) {
+  const cv::Mat none(50, 50, CV_8U, cv::Scalar(255)), depth(50, 50, CV_16U, cv::Scalar(800));
+  EXPECT_FALSE(roi_from_mask(none, depth, 525.0));
+  // A hand in the top-left corner at 0.6 m: r = 0.1 * 525 / 0.6 = 87.5 px, past the border.
+  cv::Mat corner(240, 320, CV_8U, cv::Scalar(255));
+  corner(cv::Rect(0, 0, 12, 12)).setTo(128);
+  const cv::Mat near(240, 320, CV_16U, cv::Scalar(600));
+  const auto roi = roi_from_mask(corner, near, 525.0);
+  ASSERT_TRUE(roi);
+  EXPECT_NEAR(roi->radius_px, 87.5, 1e-9);
+  EXPECT_EQ(roi->rect.tl(), cv::Point(0, 0));
+  EXPECT_LE(roi->rect.br().x, 320);
+  EXPECT_LT(roi->rect.width, 175) << "clipped";
+  EXPECT_THROW(roi_from_mask(corner, cv::Mat(10, 10, CV_16U), 525.0), Error);
 }
 
 }  // namespace handseg

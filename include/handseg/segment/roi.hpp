@@ -1,6 +1,6 @@
 #pragma once
-// Regions of interest around the hand (§3.4): from a labelled mask by the thesis's
-// two-step scheme, or at run time from a hand position.
+// Regions of interest around the hand (§3.4): the thesis's two-step scheme on a labelled mask.
+// At run time HandTracker (hand_tracker.hpp) puts the same scheme on the segmented hand.
 
 #include <opencv2/core.hpp>
 
@@ -27,10 +27,5 @@ struct Roi {
 /// hand the scheme is mirrored. No skin pixel with valid depth: no RoI.
 std::optional<Roi> roi_from_mask(const cv::Mat& mask, const cv::Mat& depth, double focal_length,
                                  const RoiParameters& parameters = {});
-
-/// A run-time RoI: the square of side 2 r around a hand position (pixel and depth in mm),
-/// r = half_side f / depth, clipped to an image of `size`.
-Roi roi_around(const cv::Point2d& pixel, double depth_mm, double focal_length, const cv::Size& size,
-               double half_side_m = 0.1);
 
 }  // namespace handseg
