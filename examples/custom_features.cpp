@@ -19,8 +19,9 @@ namespace {
 
 // Mean F1 over the held-out frames at the model's chosen threshold.
 double held_out_f1(const handseg::Model& model, const std::vector<handseg::Session>& held_out) {
-  const handseg::Evaluation e = handseg::evaluate_model(handseg::Segmenter(model), held_out, {});
-  return e.plain.mean_f1().at(static_cast<std::size_t>(model.skin_threshold));
+  const handseg::Segmenter segmenter(model);
+  const handseg::Evaluation e = handseg::evaluate_model(segmenter, held_out, {});
+  return e.plain.mean_f1().at(static_cast<std::size_t>(segmenter.chosen_threshold()));
 }
 
 }  // namespace
@@ -123,7 +124,8 @@ int main(int argc, char** argv) {
         "mean F1 on %zu held-out frames: 229 features %.1f %% (threshold %d), with the 12 new ones "
         "%.1f %% "
         "(threshold %d)\n",
-        frames, 100 * f1_built_in, built_in.skin_threshold, 100 * f1_custom, loaded.skin_threshold);
+        frames, 100 * f1_built_in, *built_in.skin_threshold, 100 * f1_custom,
+        *loaded.skin_threshold);
     std::printf("wrote %s and %s\n", model_file.string().c_str(),
                 (out / "custom_overlay.png").string().c_str());
     return f1_custom > 0.5 ? 0 : 1;

@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
     handseg::save_model(model, out / "model.handseg");
     std::printf(
         "trained on %zu points of %zu images; out-of-bag accuracy %.1f %%, threshold %d votes\n",
-        report.points, report.images, 100 * report.oob_accuracy, model.skin_threshold);
+        report.points, report.images, 100 * report.oob_accuracy,
+        *model.skin_threshold);  // chosen on the training set, as train_model does by default
 
     // 3. Segment a frame of a session the model has not seen.
     const handseg::SyntheticSession unseen = handseg::generate_session(scene, 1, 999);
@@ -49,13 +50,13 @@ int main(int argc, char** argv) {
     // 4. Score it against the exact mask and write images a person can look at.
     const handseg::VoteHistogram counts =
         handseg::count_votes(votes, unseen.frames[0].exact_mask, segmenter.trees());
-    std::printf("F1 on an unseen frame: %.1f %%\n", 100 * counts.f1(model.skin_threshold));
+    std::printf("F1 on an unseen frame: %.1f %%\n", 100 * counts.f1(segmenter.chosen_threshold()));
     handseg::write_image_atomically(out / "overlay.png", handseg::tint_overlay(frame.color, mask));
     handseg::write_image_atomically(out / "votes.png",
                                     handseg::votes_image(votes, segmenter.trees()));
     std::printf("wrote %s and %s\n", (out / "overlay.png").string().c_str(),
                 (out / "votes.png").string().c_str());
-    return counts.f1(model.skin_threshold) > 0.5 ? 0 : 1;
+    return counts.f1(segmenter.chosen_threshold()) > 0.5 ? 0 : 1;
   } catch (const handseg::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -118,8 +118,8 @@ PyFrame make_frame(py::object color_object, py::object depth_object, std::option
   } else if (fy) {
     throw Error("give fx with fy");
   }
-  k.cx = cx.value_or(-1.0);
-  k.cy = cy.value_or(-1.0);
+  k.cx = cx;
+  k.cy = cy;
   PyFrame out{frame_from_buffers(c, d, k, "frame"), py::none(), py::none()};
   // Keep what the frame views alive; converted images own their pixels.
   if (out.frame.color.data == c.data) out.color_owner = color;

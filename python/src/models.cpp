@@ -163,15 +163,16 @@ void bind_models(py::module_& m) {
       .def_property_readonly(
           "threshold",
           [](const Model& model) -> py::object {
-            return model.skin_threshold < 0 ? py::object(py::none())
-                                            : py::int_(model.skin_threshold);
+            return model.skin_threshold ? py::object(py::int_(*model.skin_threshold))
+                                        : py::object(py::none());
           },
           "the chosen threshold: votes > threshold is skin (None when not chosen)")
       .def_property_readonly(
           "filtered_threshold",
           [](const Model& model) -> py::object {
-            return model.filtered_skin_threshold < 0 ? py::object(py::none())
-                                                     : py::int_(model.filtered_skin_threshold);
+            return model.filtered_skin_threshold
+                       ? py::object(py::int_(*model.filtered_skin_threshold))
+                       : py::object(py::none());
           },
           "the chosen threshold after the post-filter (None when not chosen)")
       .def_property_readonly("trees", [](const Model& model) { return model.forest.tree_count(); })
@@ -319,7 +320,7 @@ with exact=True by every pixel's early exit (the mask of the votes).)doc")
                        bool track_roi, int full_every, bool votes, int lost_after,
                        double min_hand_cm2, bool exact) {
              HandTrackerOptions o;
-             o.threshold = threshold.value_or(-1);
+             o.threshold = threshold;
              o.post_filter = post_filter;
              o.track_roi = track_roi;
              o.full_every = full_every;

@@ -48,7 +48,9 @@ SegmentationNode::SegmentationNode(ros::NodeHandle nh, ros::NodeHandle private_n
   std::string model_path;
   private_nh.param<std::string>("model", model_path, "");
   HandTrackerOptions options;
-  private_nh.param("threshold", options.threshold, -1);
+  int threshold = -1;  // -1: the model's chosen one
+  private_nh.param("threshold", threshold, -1);
+  if (threshold >= 0) options.threshold = threshold;
   private_nh.param("post_filter", options.post_filter, false);
   private_nh.param("track_roi", options.track_roi, true);
   private_nh.param("full_every", options.full_every, 15);
@@ -63,12 +65,12 @@ SegmentationNode::SegmentationNode(ros::NodeHandle nh, ros::NodeHandle private_n
   int queue = 5;
   private_nh.param("queue_size", queue, 5);
   Model model = model_path.empty() ? load_default_model() : load_model(model_path);
-  ROS_INFO("handseg: %s, %zu trees, threshold %d",
-           model_path.empty() ? default_model_path().c_str() : model_path.c_str(),
-           model.forest.tree_count(),
-           resolve_threshold(model, options.threshold, options.post_filter));
+  const std::size_t trees = model.forest.tree_count();
   tracker_ = std::make_unique<HandTracker>(
       std::make_shared<const Segmenter>(std::move(model), threads), options);
+  ROS_INFO("handseg: %s, %zu trees, threshold %d",
+           model_path.empty() ? default_model_path().c_str() : model_path.c_str(), trees,
+           tracker_->threshold());
   // The first frame's one-off work now, at the camera's expected size, not on the first frame.
   int warm_width = 640, warm_height = 480;
   private_nh.param("warm_up_width", warm_width, 640);

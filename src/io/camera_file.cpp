@@ -63,8 +63,9 @@ Intrinsics read_camera_file(const std::filesystem::path& path) {
   Intrinsics k;
   k.fx = get("fx", true, 0);
   k.fy = get("fy", true, 0);
-  k.cx = get("cx", false, -1);
-  k.cy = get("cy", false, -1);
+  // A negative cx or cy (earlier versions wrote -1) is a principal point not known.
+  if (const double cx = get("cx", false, -1); cx >= 0) k.cx = cx;
+  if (const double cy = get("cy", false, -1); cy >= 0) k.cy = cy;
   if (!(k.fx > 0) || !(k.fy > 0)) detail::fail(path.string(), ": fx and fy must be positive");
   const double unit = get("depth_unit_mm", false, 1.0);
   if (unit != 1.0)
@@ -76,8 +77,10 @@ Intrinsics read_camera_file(const std::filesystem::path& path) {
 void write_camera_file(const std::filesystem::path& session_folder, const Intrinsics& intrinsics) {
   std::ostringstream out;
   out.precision(17);
-  out << "%YAML:1.0\n---\nfx: " << intrinsics.fx << "\nfy: " << intrinsics.fy
-      << "\ncx: " << intrinsics.cx << "\ncy: " << intrinsics.cy << "\ndepth_unit_mm: 1\n";
+  out << "%YAML:1.0\n---\nfx: " << intrinsics.fx << "\nfy: " << intrinsics.fy << "\n";
+  if (intrinsics.cx) out << "cx: " << *intrinsics.cx << "\n";
+  if (intrinsics.cy) out << "cy: " << *intrinsics.cy << "\n";
+  out << "depth_unit_mm: 1\n";
   write_file_atomically(session_folder / "camera.yml", out.str());
 }
 

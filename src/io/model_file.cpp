@@ -259,8 +259,9 @@ std::string serialize_model(const Model& m) {
   put_selection(w, m.selected);
   put_forest(w, m.forest);
   // Thresholds.
-  w.put<std::int32_t>(m.skin_threshold);
-  w.put<std::int32_t>(m.filtered_skin_threshold);
+  // -1: not chosen.
+  w.put<std::int32_t>(m.skin_threshold.value_or(-1));
+  w.put<std::int32_t>(m.filtered_skin_threshold.value_or(-1));
   // Importance.
   put_doubles(w, m.importance.normalized);
   put_doubles(w, m.importance.scaled);
@@ -385,11 +386,12 @@ Model deserialize_model(const std::string& bytes, const std::string& what,
   const std::size_t space_size = m.features.size();
   m.selected = get_selection(r, space_size, "");
   m.forest = get_forest(r, m.selected.size(), "");
-  m.skin_threshold = r.get<std::int32_t>("skin threshold");
-  m.filtered_skin_threshold = r.get<std::int32_t>("filtered skin threshold");
-  for (const int threshold : {m.skin_threshold, m.filtered_skin_threshold})
-    if (threshold < -1 || threshold > 255)  // votes are 8 bits
-      r.fail_at("a skin threshold of " + std::to_string(threshold) + " votes is outside [-1, 255]");
+  for (std::optional<int>* threshold : {&m.skin_threshold, &m.filtered_skin_threshold}) {
+    const std::int32_t t = r.get<std::int32_t>("skin threshold");
+    if (t < -1 || t > 255)  // votes are 8 bits; -1 is "not chosen"
+      r.fail_at("a skin threshold of " + std::to_string(t) + " votes is outside [-1, 255]");
+    if (t >= 0) *threshold = t;
+  }
   m.importance.normalized = get_doubles(r, "importance");
   m.importance.scaled = get_doubles(r, "scaled importance");
   m.importance.spread = get_doubles(r, "importance spread");
@@ -429,8 +431,8 @@ Model deserialize_model(const std::string& bytes, const std::string& what,
     const int trees = static_cast<int>(m.forest.tree_count());
     if (n.forest.tree_count() != m.forest.tree_count())
       r.fail_at("the no-depth forest's tree count differs from the forest's");
-    if (n.skin_threshold < 0 || n.skin_threshold >= trees || m.skin_threshold < 0 ||
-        m.skin_threshold >= trees)
+    if (n.skin_threshold < 0 || n.skin_threshold >= trees || !m.skin_threshold ||
+        *m.skin_threshold >= trees)
       r.fail_at("a model with a no-depth forest needs both skin thresholds within 0.." +
                 std::to_string(trees - 1));
     if (!m.uses_depth()) r.fail_at("a no-depth forest beside a forest that reads no depth");
@@ -515,10 +517,10 @@ std::string describe_model(const Model& m, std::size_t top_features) {
         << " color and texture features; threshold " << m.no_depth->skin_threshold
         << " votes, its votes put on the forest's scale\n";
   out << "skin threshold: "
-      << (m.skin_threshold >= 0 ? std::to_string(m.skin_threshold) + " votes" : "not chosen");
+      << (m.skin_threshold ? std::to_string(*m.skin_threshold) + " votes" : "not chosen");
   out << "; after post-filter: "
-      << (m.filtered_skin_threshold >= 0 ? std::to_string(m.filtered_skin_threshold) + " votes"
-                                         : "not chosen")
+      << (m.filtered_skin_threshold ? std::to_string(*m.filtered_skin_threshold) + " votes"
+                                    : "not chosen")
       << "\n";
   if (!m.importance.empty()) {
     out << "most important features (scaled importance, Fig. 4.2):\n";

@@ -37,8 +37,8 @@ LabelingResult label_nearest(const cv::Mat& depth, const Intrinsics& camera,
   }
   if (nearest == std::numeric_limits<std::uint16_t>::max())
     return result;  // no valid depth: no hand
-  const double cx = camera.cx >= 0 ? camera.cx : (depth.cols - 1) / 2.0;
-  const double cy = camera.cy >= 0 ? camera.cy : (depth.rows - 1) / 2.0;
+  const cv::Point2d principal = camera.principal_point(depth.size());
+  const double cx = principal.x, cy = principal.y;
   auto point = [&](int x, int y, std::uint16_t d) {
     const double z = d / 1000.0;
     return cv::Point3d((x - cx) * z / camera.fx, (y - cy) * z / camera.fy, z);

@@ -142,7 +142,7 @@ void mirror(Frame& frame, cv::Mat& truth) {
   cv::flip(frame.color, frame.color, 1);
   cv::flip(frame.depth, frame.depth, 1);
   if (!truth.empty()) cv::flip(truth, truth, 1);
-  if (frame.intrinsics.cx >= 0) frame.intrinsics.cx = frame.cols() - 1 - frame.intrinsics.cx;
+  if (frame.intrinsics.cx) frame.intrinsics.cx = frame.cols() - 1 - *frame.intrinsics.cx;
 }
 
 // The view of a camera with `scale` times the focal length, turned by `degrees` about the image
@@ -163,8 +163,8 @@ void zoom_and_turn(Frame& frame, cv::Mat& truth, double scale, double degrees) {
   Intrinsics& k = frame.intrinsics;
   if (k.fx > 0) k.fx *= scale;
   if (k.fy > 0) k.fy *= scale;
-  if (k.cx >= 0 && k.cy >= 0) {  // the principal point moves with the image
-    const double x = k.cx, y = k.cy;
+  if (k.cx && k.cy) {  // the principal point moves with the image
+    const double x = *k.cx, y = *k.cy;
     k.cx = m.at<double>(0, 0) * x + m.at<double>(0, 1) * y + m.at<double>(0, 2);
     k.cy = m.at<double>(1, 0) * x + m.at<double>(1, 1) * y + m.at<double>(1, 2);
   }

@@ -248,10 +248,10 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   }
 
   // 4. The skin threshold: given, or the best mean F1 on the training set (§4).
-  if (o.skin_threshold >= 0) {
-    if (o.skin_threshold >= o.forest.trees)
-      detail::fail("training: a skin threshold of ", o.skin_threshold, " votes of ", o.forest.trees,
-                   " trees marks no pixel");
+  if (o.skin_threshold) {
+    if (*o.skin_threshold < 0 || *o.skin_threshold >= o.forest.trees)
+      detail::fail("training: a skin threshold of ", *o.skin_threshold, " votes of ",
+                   o.forest.trees, " trees is outside 0..", o.forest.trees - 1);
     model.skin_threshold = o.skin_threshold;
   } else if (o.choose_threshold) {
     start = std::chrono::steady_clock::now();
@@ -262,9 +262,9 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
     e.ground_truth = o.ground_truth;
     e.max_images = o.threshold_images;
     report.training_evaluation = evaluate_model(segmenter, sessions, e, progress);
-    model.skin_threshold = report.training_evaluation.plain.best_threshold();
-    report.training_f1 =
-        report.training_evaluation.plain.mean_f1()[static_cast<std::size_t>(model.skin_threshold)];
+    const int best = report.training_evaluation.plain.best_threshold();
+    model.skin_threshold = best;
+    report.training_f1 = report.training_evaluation.plain.mean_f1()[static_cast<std::size_t>(best)];
     if (o.post_filter)
       model.filtered_skin_threshold = report.training_evaluation.filtered.best_threshold();
     report.threshold_seconds = seconds_since(start);
@@ -273,7 +273,7 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   // 5. The no-depth forest: the same recipe on the color and texture features alone.
   if (o.no_depth_forest && uses_depth) {
     start = std::chrono::steady_clock::now();
-    if (model.skin_threshold < 0)
+    if (!model.skin_threshold)
       detail::fail(
           "training: a no-depth forest needs the model's threshold (chosen or given) to put its "
           "votes on");
@@ -290,7 +290,7 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
       detail::fail(
           "training: a no-depth forest needs color or texture features among the chosen ones");
     c.subset = std::min(o.subset, color_features);
-    c.skin_threshold = -1;
+    c.skin_threshold.reset();
     c.choose_threshold = true;
     c.post_filter = false;
     c.forest.seed =
@@ -299,8 +299,9 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
                 "the no-depth forest, on " + std::to_string(color_features) +
                     " color and texture features");
     Model color = train_model(sessions, c, log, progress);
+    if (!color.skin_threshold) detail::fail("training: the no-depth forest chose no threshold");
     model.no_depth =
-        NoDepthForest{std::move(color.selected), std::move(color.forest), color.skin_threshold};
+        NoDepthForest{std::move(color.selected), std::move(color.forest), *color.skin_threshold};
     model.training.description += ", no-depth forest on " +
                                   std::to_string(model.no_depth->selected.size()) +
                                   " color and texture features";

@@ -43,11 +43,8 @@ std::optional<Roi> hand_roi(const cv::Mat& mask, const cv::Mat& depth, double fo
 HandTracker::HandTracker(std::shared_ptr<const Segmenter> segmenter, HandTrackerOptions options)
     : segmenter_(std::move(segmenter)), options_(options) {
   if (!segmenter_) detail::fail("hand tracker: no segmenter");
-  const Model& model = segmenter_->model();
-  threshold_ = resolve_threshold(model, options_.threshold, options_.post_filter);
-  if (threshold_ < 0)
-    detail::fail("hand tracker: the model has no chosen ",
-                 options_.post_filter ? "post-filter " : "", "threshold; give one");
+  // The segmenter's resolver: a given threshold is checked against the model's trees too.
+  threshold_ = segmenter_->chosen_threshold(options_.threshold, options_.post_filter);
 }
 
 void HandTracker::reset() {

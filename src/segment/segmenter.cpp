@@ -39,18 +39,19 @@ Segmenter::Engine::Engine(Model model, int threads)
         detail::fail("segmenter: the no-depth forest reads feature ", i,
                      ", which is not a color or texture feature");
     const int trees = static_cast<int>(model_.forest.tree_count());
-    if (model_.skin_threshold < 0 || model_.skin_threshold >= trees || n.skin_threshold < 0 ||
+    if (!model_.skin_threshold || *model_.skin_threshold >= trees || n.skin_threshold < 0 ||
         n.skin_threshold >= trees)
       detail::fail(
           "segmenter: a model with a no-depth forest needs both forests' thresholds chosen within "
           "0..",
-          trees - 1, " (", model_.skin_threshold, ", ", n.skin_threshold, ")");
+          trees - 1, " (", model_.skin_threshold ? std::to_string(*model_.skin_threshold) : "none",
+          ", ", n.skin_threshold, ")");
     no_depth_ = make_walk(n.selected, n.forest, true);
     planes_ |= features_.planes_needed(n.selected);
     margin_ = std::max(margin_, no_depth_->margin);
     for (int v = 0; v <= trees; ++v)
       no_depth_scale_[static_cast<std::size_t>(v)] =
-          no_depth_votes_on_main_scale(v, n.skin_threshold, model_.skin_threshold, trees);
+          no_depth_votes_on_main_scale(v, n.skin_threshold, *model_.skin_threshold, trees);
     // The scale is monotone, so [scaled votes > t] is [votes > c] for one c: the no-depth
     // forest's own threshold, at which its mask walk exits early.
     for (int t = 0; t <= trees; ++t) {
@@ -243,11 +244,11 @@ int Segmenter::Engine::chosen_threshold(std::optional<int> given, bool filtered)
   if (given && (*given < 0 || *given > trees()))
     detail::fail("segmenter: threshold ", *given, " is outside 0..", trees(),
                  ", the votes of the model's trees");
-  const int threshold = resolve_threshold(model_, given.value_or(-1), filtered);
-  if (threshold < 0)
+  const std::optional<int> threshold = resolve_threshold(model_, given, filtered);
+  if (!threshold)
     detail::fail("segmenter: the model has no chosen ", filtered ? "post-filter " : "",
                  "threshold; give one");
-  return threshold;
+  return *threshold;
 }
 
 std::vector<FeatureDescriptor> Segmenter::Engine::depth_probes_at(const Frame& frame,

@@ -169,4 +169,32 @@ TEST(Dataset, AveragesOnlyValidMeasurements) {
   EXPECT_EQ(mean.at<std::uint16_t>(0, 2), 0);
 }
 
+// The principal point is optional: written only when known, and "cx: -1" (what earlier versions
+// wrote for an unknown one) reads as not known; principal_point() then takes the image centre.
+TEST(CameraFile, ThePrincipalPointWhenKnownAndTheCentreWhenNot) {
+  testing::TemporaryFolder dir("camera-file");
+  Intrinsics known = Intrinsics::with_focal_length(525);
+  known.cx = 310.5;
+  known.cy = 250.25;
+  write_camera_file(dir.path(), known);
+  const Intrinsics back = read_camera_file(dir.path() / "camera.yml");
+  ASSERT_TRUE(back.cx && back.cy);
+  EXPECT_EQ(*back.cx, 310.5);
+  EXPECT_EQ(*back.cy, 250.25);
+  EXPECT_EQ(back.principal_point({640, 480}), cv::Point2d(310.5, 250.25));
+
+  write_camera_file(dir.path(), Intrinsics::with_focal_length(525));
+  std::ifstream in(dir.path() / "camera.yml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text.find("cx"), std::string::npos) << text;
+  const Intrinsics unknown = read_camera_file(dir.path() / "camera.yml");
+  EXPECT_FALSE(unknown.cx || unknown.cy);
+  EXPECT_EQ(unknown.principal_point({640, 480}), cv::Point2d(319.5, 239.5));
+
+  std::ofstream(dir.path() / "camera.yml") << "fx: 525\nfy: 525\ncx: -1\ncy: -1\n";
+  const Intrinsics earlier = read_camera_file(dir.path() / "camera.yml");
+  EXPECT_FALSE(earlier.cx || earlier.cy);
+  EXPECT_EQ(earlier.fx, 525);
+}
+
 }  // namespace handseg

@@ -87,8 +87,9 @@ TEST_F(Pipeline, TrainsAModelWithAChosenThreshold) {
   EXPECT_EQ(model_->selected.size(), 229u);
   EXPECT_EQ(report_->images, 9u);
   EXPECT_GT(report_->points, 9u * 400);
-  EXPECT_GE(model_->skin_threshold, 0);
-  EXPECT_LE(model_->skin_threshold, 12);
+  ASSERT_TRUE(model_->skin_threshold);
+  EXPECT_GE(*model_->skin_threshold, 0);
+  EXPECT_LE(*model_->skin_threshold, 12);
   EXPECT_GT(report_->oob_accuracy, 0.9);
   EXPECT_GT(report_->training_f1, 0.8);
   EXPECT_EQ(model_->importance.normalized.size(), 229u);
@@ -171,7 +172,7 @@ TEST_F(Pipeline, EarlyExitMaskEqualsTheFullVote) {
   const Segmenter segmenter(*model_, 2);
   expect_early_exit_mask_equals_votes(segmenter, (*sessions_)[0].read_frame("000001"));
   Model without_threshold = *model_;
-  without_threshold.skin_threshold = -1;
+  without_threshold.skin_threshold.reset();
   Segmenter::Workspace w;
   EXPECT_THROW(Segmenter(without_threshold, 1)
                    .segment((*sessions_)[0].read_frame("000001"), w, SegmentRequest().exactly()),
@@ -254,7 +255,7 @@ TEST_F(Pipeline, ColorOnlyModelsAndFeatureLists) {
   const Model color = train_model(*sessions_, o);
   EXPECT_FALSE(color.uses_depth());
   EXPECT_EQ(color.selected.size(), 129u);
-  EXPECT_EQ(color.skin_threshold, -1);
+  EXPECT_FALSE(color.skin_threshold);
   EXPECT_THROW(Segmenter(color).chosen_threshold(), Error);
   o.features = "0-26,129-139";
   o.subset = 5;

@@ -87,6 +87,27 @@ TEST(HandTracker, ResetSegmentsTheNextFrameWhole) {
   EXPECT_FALSE(tracker.track(frames[1]).area);
 }
 
+// The threshold through the segmenter's resolver: given, the model's own, the post-filter's; a
+// given one outside the trees' votes and a missing one are errors.
+TEST(HandTracker, ItsThresholdIsTheGivenOneOrTheModels) {
+  const auto segmenter = default_segmenter();
+  EXPECT_EQ(HandTracker(segmenter).threshold(), segmenter->model().skin_threshold.value());
+  HandTrackerOptions given;
+  given.threshold = 7;
+  EXPECT_EQ(HandTracker(segmenter, given).threshold(), 7);
+  given.threshold = segmenter->trees() + 1;
+  EXPECT_THROW(HandTracker(segmenter, given), Error);
+  Model unchosen = segmenter->model();
+  unchosen.skin_threshold.reset();
+  unchosen.filtered_skin_threshold = 12;
+  unchosen.no_depth.reset();  // a no-depth forest needs the model's threshold
+  const auto without = std::make_shared<const Segmenter>(std::move(unchosen), 1);
+  EXPECT_THROW(HandTracker{without}, Error) << "no threshold chosen and none given";
+  HandTrackerOptions filtered;
+  filtered.post_filter = true;
+  EXPECT_EQ(HandTracker(without, filtered).threshold(), 12);
+}
+
 // A generated session's reference frame (no hand, its color gray) with a small square of its
 // first frame's hand pasted in on the other side of the image: a false blob far from where the
 // hand then is.

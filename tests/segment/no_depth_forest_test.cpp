@@ -97,9 +97,9 @@ TEST_F(NoDepthForestTest, VotesOnPixelsWithoutDepthAndLeavesTheOthersAsTheyWere)
         ASSERT_EQ(v, main.at<std::uint8_t>(y, x)) << x << "," << y;
       } else {
         ASSERT_EQ(main.at<std::uint8_t>(y, x), 0);
-        ASSERT_EQ(
-            v, no_depth_votes_on_main_scale(color.at<std::uint8_t>(y, x), color_only.skin_threshold,
-                                            model_->skin_threshold, trees))
+        ASSERT_EQ(v, no_depth_votes_on_main_scale(color.at<std::uint8_t>(y, x),
+                                                  color_only.skin_threshold.value(),
+                                                  model_->skin_threshold.value(), trees))
             << x << "," << y;
         voted_without_depth += v > 0;
       }

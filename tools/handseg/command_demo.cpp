@@ -114,13 +114,14 @@ int run_demo(const std::vector<std::string>& args) {
     const fs::path model_path = out / (std::string(choice) + ".model");
     save_model(model, model_path);
     std::fprintf(stderr, "%s", training_summary(model, report).c_str());
+    const Segmenter segmenter(model, o.forest.threads);
+    const int threshold = segmenter.chosen_threshold();
     notes << "- `" << model_path.filename().string() << "`: " << model.selected.size()
           << " features, " << model.forest.node_count() << " nodes, out-of-bag accuracy "
           << static_cast<int>(1000 * report.oob_accuracy) / 10.0 << " %, chosen threshold "
-          << model.skin_threshold << " votes\n";
+          << threshold << " votes\n";
 
     std::fprintf(stderr, "3/4 evaluating the %s model on the verification set\n", choice);
-    const Segmenter segmenter(model, o.forest.threads);
     EvaluationOptions e;
     e.post_filter = o.post_filter;
     const bool keep_examples = std::string(choice) == "both";
@@ -132,8 +133,7 @@ int run_demo(const std::vector<std::string>& args) {
           examples.push_back(captioned(frame.color, s.name + "/" + id));
           examples.push_back(captioned(mask_overlay(frame.color, truth), "exact mask"));
           examples.push_back(captioned(votes_image(votes, segmenter.trees()), "votes"));
-          examples.push_back(
-              captioned(tint_overlay(frame.color, votes > model.skin_threshold), "segmented"));
+          examples.push_back(captioned(tint_overlay(frame.color, votes > threshold), "segmented"));
         });
     const std::string prefix = std::string(choice) + "_";
     table += write_sweep(evaluation.plain, model.skin_threshold, out, prefix,

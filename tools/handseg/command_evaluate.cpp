@@ -34,7 +34,7 @@ int run_evaluate(const std::vector<std::string>& args) {
   EvaluationOptions options;
   options.roi = a.has("roi");
   options.post_filter = a.has("post-filter");
-  if (options.post_filter && model.filtered_skin_threshold < 0)
+  if (options.post_filter && !model.filtered_skin_threshold)
     std::fprintf(
         stderr,
         "note: the model has no post-filter threshold; its chosen F1 is at the optimal one\n");

@@ -28,13 +28,13 @@ std::string training_summary(const Model& model, const ModelTrainingReport& r) {
         << " votes; it votes on the pixels without valid depth\n";
   out.precision(2);
   out << "  out-of-bag accuracy " << 100 * r.oob_accuracy << " %";
-  if (model.skin_threshold >= 0 && r.training_evaluation.plain.images.empty())
-    out << "; threshold " << model.skin_threshold << " votes (given)";
-  else if (model.skin_threshold >= 0)
-    out << "; chosen threshold " << model.skin_threshold << " votes (mean F1 on the training set "
+  if (model.skin_threshold && r.training_evaluation.plain.images.empty())
+    out << "; threshold " << *model.skin_threshold << " votes (given)";
+  else if (model.skin_threshold)
+    out << "; chosen threshold " << *model.skin_threshold << " votes (mean F1 on the training set "
         << 100 * r.training_f1 << " %)";
-  if (model.filtered_skin_threshold >= 0)
-    out << "; after the post-filter " << model.filtered_skin_threshold << " votes";
+  if (model.filtered_skin_threshold)
+    out << "; after the post-filter " << *model.filtered_skin_threshold << " votes";
   out << "\n";
   return out.str();
 }

@@ -12,13 +12,13 @@
 
 namespace handseg::cli {
 
-EvaluationSummary summarize(const ThresholdSweep& sweep, int chosen) {
+EvaluationSummary summarize(const ThresholdSweep& sweep, std::optional<int> chosen) {
   EvaluationSummary s;
   const auto mean = sweep.mean_f1();
   const auto pooled = sweep.pooled_f1();
   s.optimal_threshold = sweep.best_threshold();
   s.optimal_f1 = mean[static_cast<std::size_t>(s.optimal_threshold)];
-  s.chosen_threshold = chosen >= 0 ? chosen : s.optimal_threshold;
+  s.chosen_threshold = chosen.value_or(s.optimal_threshold);
   s.chosen_f1 = mean[static_cast<std::size_t>(s.chosen_threshold)];
   s.pooled_f1 = pooled[static_cast<std::size_t>(s.chosen_threshold)];
   s.precision = sweep.pooled_precision(s.chosen_threshold);
@@ -26,8 +26,9 @@ EvaluationSummary summarize(const ThresholdSweep& sweep, int chosen) {
   return s;
 }
 
-std::string write_sweep(const ThresholdSweep& sweep, int chosen, const std::filesystem::path& dir,
-                        const std::string& prefix, const std::string& title) {
+std::string write_sweep(const ThresholdSweep& sweep, std::optional<int> chosen,
+                        const std::filesystem::path& dir, const std::string& prefix,
+                        const std::string& title) {
   const EvaluationSummary s = summarize(sweep, chosen);
   const auto mean = sweep.mean_f1();
   const auto pooled = sweep.pooled_f1();

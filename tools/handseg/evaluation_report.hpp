@@ -2,6 +2,7 @@
 // Writing an evaluation: tables, CSV files and plots.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,17 +12,17 @@
 namespace handseg::cli {
 
 struct EvaluationSummary {
-  int chosen_threshold = -1;
+  int chosen_threshold = 0;
   double chosen_f1 = 0, optimal_f1 = 0, pooled_f1 = 0, precision = 0, recall = 0;
   int optimal_threshold = 0;
 };
 
-/// Chosen (the model's threshold) and optimal scores of a sweep.
-EvaluationSummary summarize(const ThresholdSweep& sweep, int chosen_threshold);
+/// Chosen (the model's threshold; none: the optimal one) and optimal scores of a sweep.
+EvaluationSummary summarize(const ThresholdSweep& sweep, std::optional<int> chosen_threshold);
 
 /// Writes DIR/PREFIXthresholds.csv, DIR/PREFIXimages.csv and DIR/PREFIXf1.png; returns a
 /// Markdown table of the scores.
-std::string write_sweep(const ThresholdSweep& sweep, int chosen_threshold,
+std::string write_sweep(const ThresholdSweep& sweep, std::optional<int> chosen_threshold,
                         const std::filesystem::path& dir, const std::string& prefix,
                         const std::string& title);
 

@@ -34,7 +34,7 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
   o.points.skin = o.points.non_skin = per_class;
   o.ground_truth = a.get("ground-truth", "mask");
   o.threshold_images = static_cast<std::size_t>(a.integer("threshold-images", 0));
-  o.skin_threshold = static_cast<int>(a.integer("threshold", -1));
+  if (a.has("threshold")) o.skin_threshold = static_cast<int>(a.integer("threshold", 0));
   o.reference_focal_px = a.number("reference-focal", o.reference_focal_px);
   o.depth.seed =
       static_cast<std::uint64_t>(a.integer("depth-seed", static_cast<long long>(o.depth.seed)));

@@ -54,16 +54,20 @@ inline SegmentationModel load_segmentation_model(const Arguments& a, const std::
   if (s.model.features.kind != FeatureSpace::Kind::Hand)
     throw Error(path + ": this model was trained on tabular data; " + tabular_hint);
   s.post_filter = a.has("post-filter");
-  s.threshold = static_cast<int>(a.integer("threshold", -1));
-  const int trees = static_cast<int>(s.model.forest.tree_count());
-  if (a.has("threshold") && (s.threshold < 0 || s.threshold >= trees))
-    throw UsageError("--threshold " + a.get("threshold") + ": the model has " +
-                     std::to_string(trees) + " trees; give 0 to " + std::to_string(trees - 1) +
-                     " (votes > T is hand)");
-  s.threshold = resolve_threshold(s.model, s.threshold, s.post_filter);
-  if (s.threshold < 0)
+  std::optional<int> given;
+  if (a.has("threshold")) {
+    given = static_cast<int>(a.integer("threshold", 0));
+    const int trees = static_cast<int>(s.model.forest.tree_count());
+    if (*given < 0 || *given >= trees)
+      throw UsageError("--threshold " + a.get("threshold") + ": the model has " +
+                       std::to_string(trees) + " trees; give 0 to " + std::to_string(trees - 1) +
+                       " (votes > T is hand)");
+  }
+  const std::optional<int> threshold = resolve_threshold(s.model, given, s.post_filter);
+  if (!threshold)
     throw Error(path + ": the model has no chosen threshold" +
                 (s.post_filter ? " for the post-filter" : "") + "; give --threshold");
+  s.threshold = *threshold;
   return s;
 }
 

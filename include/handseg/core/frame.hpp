@@ -4,6 +4,7 @@
 #include <opencv2/core.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "handseg/core/error.hpp"
@@ -19,15 +20,19 @@ inline bool is_valid_depth(std::uint16_t depth_mm) {
 
 /// Pinhole intrinsics of the color camera, in pixels. A focal length of 0 means unknown: models
 /// that read depth features need it, because their probes reach a metric distance (§3.2.2
-/// (3.19)); the grabbers and a session's camera.yml give it. The principal point defaults to the
-/// image centre when negative.
+/// (3.19)); the grabbers and a session's camera.yml give it. The principal point, when not
+/// known, is the image centre.
 struct Intrinsics {
   double fx = 0.0;
   double fy = 0.0;
-  double cx = -1.0;
-  double cy = -1.0;
+  std::optional<double> cx;
+  std::optional<double> cy;
 
   bool has_focal_length() const { return fx > 0.0 && fy > 0.0; }
+  /// (cx, cy), each the centre of an image of `size` where it is not known.
+  cv::Point2d principal_point(const cv::Size& size) const {
+    return {cx.value_or((size.width - 1) / 2.0), cy.value_or((size.height - 1) / 2.0)};
+  }
   /// Square pixels of focal length f (e.g. the Kinect v1's 525 px at 640x480).
   static Intrinsics with_focal_length(double f) {
     Intrinsics i;

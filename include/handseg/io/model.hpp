@@ -121,16 +121,16 @@ struct TrainingInfo {
 struct NoDepthForest {
   std::vector<std::uint16_t> selected;  // forest column j is feature selected[j]; none reads depth
   Forest forest;
-  int skin_threshold = -1;  // votes > threshold is hand, on its own votes
+  int skin_threshold = 0;  // votes > threshold is hand, on its own votes; always chosen
 };
 
 struct Model {
   FeatureSpace features;
   std::vector<std::uint16_t> selected;  // forest column j is feature selected[j] of the space
   Forest forest;
-  int skin_threshold = -1;           // a pixel is skin when votes > threshold; -1: not chosen
-  int filtered_skin_threshold = -1;  // the same after the post-filter (§4.4)
-  Importance importance;             // per forest column; may be empty
+  std::optional<int> skin_threshold;           // a pixel is skin when votes > threshold
+  std::optional<int> filtered_skin_threshold;  // the same after the post-filter (§4.4)
+  Importance importance;                       // per forest column; may be empty
   TrainingInfo training;
   // A depth model's votes on pixels without valid depth; without it they get 0 votes (§3.3.1).
   std::optional<NoDepthForest> no_depth;
@@ -144,10 +144,12 @@ struct Model {
   }
 };
 
-/// The threshold a segmentation applies: `given` when it is >= 0, else the model's chosen one,
-/// the post-filter's when the votes are post-filtered; -1 when the model has none chosen.
-inline int resolve_threshold(const Model& model, int given, bool post_filter) {
-  if (given >= 0) return given;
+/// The threshold a segmentation applies: `given` when there is one, else the model's chosen one,
+/// the post-filter's when the votes are post-filtered; none when the model has none chosen.
+/// Every front end (Segmenter, HandTracker, the tool, Python, ROS) resolves it here.
+inline std::optional<int> resolve_threshold(const Model& model, std::optional<int> given,
+                                            bool post_filter) {
+  if (given) return given;
   return post_filter ? model.filtered_skin_threshold : model.skin_threshold;
 }
 

@@ -4,6 +4,7 @@
 // chosen on the training set.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,9 +36,9 @@ struct ModelTrainingOptions {
   double reference_focal_px = kReferenceFocalPx;
   std::string ground_truth = "mask";
   bool choose_threshold = true;  // score the training set to choose the skin threshold (§4)
-  // >= 0: the model's skin threshold, given (e.g. the best on held-out people, found by
+  // The model's skin threshold, given (e.g. the best on held-out people, found by
   // scripts/cross-validate-sessions.sh), instead of one chosen on the training set.
-  int skin_threshold = -1;
+  std::optional<int> skin_threshold;
   bool post_filter = false;          // also choose the post-filter's threshold
   std::size_t threshold_images = 0;  // images scored to choose it (0: all)
   std::uint64_t seed = 1;            // training points

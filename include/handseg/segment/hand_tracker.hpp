@@ -18,9 +18,9 @@
 namespace handseg {
 
 struct HandTrackerOptions {
-  int threshold = -1;  // votes > threshold is hand; -1: the model's chosen one
+  std::optional<int> threshold;  // votes > threshold is hand; none: the model's chosen one
   bool post_filter =
-      false;  // the joint bilateral post-filter first (§4.4); then -1 takes its threshold
+      false;  // the joint bilateral post-filter first (§4.4); then none takes its threshold
   bool track_roi = true;     // segment the previous frame's hand RoI only
   int full_every = 15;       // and the whole frame every N-th frame, to find a lost hand (0: never)
   int lost_after = 1;        // and the whole frame after this many frames in a row whose RoI held
@@ -51,7 +51,7 @@ struct TrackedFrame {
 /// One per stream (it keeps the previous frame's hand); not to be shared between threads.
 class HandTracker {
  public:
-  /// Throws `Error` when the threshold is -1 and the model has none chosen.
+  /// Throws `Error` when no threshold is given and the model has none chosen.
   explicit HandTracker(std::shared_ptr<const Segmenter> segmenter, HandTrackerOptions options = {});
 
   /// Segments the next frame of the stream. `what` names it in error messages.
