@@ -9,8 +9,9 @@
 # sessions scores them; scripts/threshold-over-scene-types.sh); the final forest is trained on
 # all of it.
 # Usage: bash scripts/train-default-model.sh [NTU_FOLDER] [WORK]
-# (defaults ../shared/data/ntu and /tmp/handseg-default-model). About 35 minutes on 2 cores.
-# OPTIONS (default "--features both --missing-depth 8000") and MODEL (default
+# (defaults ../shared/data/ntu and /tmp/handseg-default-model). About 75 minutes on 2 cores:
+# nine cross-validation trainings and the final one, 7-8 minutes each with the no-depth forest.
+# OPTIONS (default "--features both --missing-depth 8000 --no-depth-forest") and MODEL (default
 # models/default.model) make another model the same way:
 # OPTIONS="--features subset:60 --trees 30 --missing-depth 8000" MODEL=models/realtime.model, or
 # with "--augment 1" (docs/augmentation.md). THRESHOLD=T skips the cross-validation and trains
@@ -21,7 +22,7 @@ ntu=${1:-../shared/data/ntu}
 work=${2:-/tmp/handseg-default-model}
 masked=${MASKED:-../shared/data/cerd}
 handseg=build/release/tools/handseg/handseg
-read -r -a options <<<"${OPTIONS:---features both --missing-depth 8000}"
+read -r -a options <<<"${OPTIONS:---features both --missing-depth 8000 --no-depth-forest}"
 model=${MODEL:-models/default.model}
 if [ ! -x "$handseg" ]; then
   echo "$handseg: build the project first (cmake --preset release, or scripts/test.sh)" >&2

@@ -179,6 +179,9 @@ void bind_models(py::module_& m) {
       .def_property_readonly("nodes", [](const Model& model) { return model.forest.node_count(); })
       .def_property_readonly("uses_depth", &Model::uses_depth)
       .def_property_readonly(
+          "has_no_depth_forest", [](const Model& model) { return model.no_depth.has_value(); },
+          "whether a color-and-texture forest votes on the pixels without valid depth")
+      .def_property_readonly(
           "oob_accuracy", [](const Model& model) { return model.training.oob_accuracy; },
           "the out-of-bag accuracy of the majority vote, measured in training")
       .def_property_readonly(

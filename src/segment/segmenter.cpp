@@ -143,14 +143,11 @@ cv::Mat Segmenter::Engine::segment(const Frame& frame, State& w,
     }
     case SegmentOutput::filtered_votes:
     case SegmentOutput::filtered_mask: {
+      // The filter smooths the anchored votes, so what it returns is post_filtered() of the
+      // request's votes, and the filtered mask is [those > threshold].
       cv::Mat f = post_filtered(frame, w, out, request.roi, request.post_filter);
-      if (output == SegmentOutput::filtered_votes) {
-        anchor_votes(frame, anchor, area, f);
-        return f;
-      }
-      cv::Mat mask = f > threshold;
-      anchor_mask(frame, anchor, area, mask);
-      return mask;
+      if (output == SegmentOutput::filtered_votes) return f;
+      return f > threshold;
     }
   }
   detail::fail("segmenter: unknown output ", static_cast<int>(output));

@@ -16,7 +16,9 @@ def segmenter():
     return handseg.Segmenter(threads=2)
 
 
-def test_the_mask_equals_the_tools_mask_for_the_same_frame(scene, cli, segmenter, tmp_path):
+def test_the_mask_equals_the_tools_mask_for_the_same_frame(
+    scene, cli, segmenter, tmp_path
+):
     color, depth, focal, color_path, depth_path = scene
     subprocess.run(
         [
@@ -33,12 +35,26 @@ def test_the_mask_equals_the_tools_mask_for_the_same_frame(scene, cli, segmenter
         capture_output=True,
     )
     tool_mask = cv2.imread(str(next(tmp_path.glob("*_mask.png"))), cv2.IMREAD_UNCHANGED)
-    mask = segmenter.mask(handseg.Frame(color, depth, fx=focal, color_order="bgr"), exact=True)
+    mask = segmenter.mask(
+        handseg.Frame(color, depth, fx=focal, color_order="bgr"), exact=True
+    )
     assert mask.dtype == np.uint8 and mask.shape == depth.shape
     assert (
         np.count_nonzero(mask) > 0
     ), "a test that can fail: the default model marks part of the hand"
     np.testing.assert_array_equal(mask, tool_mask)
+
+
+def same_in(roi_votes, votes, depth, area, segmenter):
+    """A RoI's votes are the whole frame's there; with a no-depth forest only on the pixels with
+    depth, since a pixel without depth is anchored on the hand pixels of the RoI alone.
+    """
+    if segmenter.model.has_no_depth_forest:
+        valid = depth[area] > 0
+        assert np.count_nonzero(valid) > 0
+        np.testing.assert_array_equal(roi_votes[area][valid], votes[area][valid])
+    else:
+        np.testing.assert_array_equal(roi_votes[area], votes[area])
 
 
 def test_votes_mask_and_probabilities_agree(scene, segmenter):
@@ -53,15 +69,20 @@ def test_votes_mask_and_probabilities_agree(scene, segmenter):
         segmenter.mask(frame, threshold=10, exact=True),
         np.where(votes > 10, 255, 0).astype(np.uint8),
     )
-    coarse = segmenter.mask(frame)  # coarse to fine: at most a few boundary pixels differ
+    coarse = segmenter.mask(
+        frame
+    )  # coarse to fine: at most a few boundary pixels differ
     assert np.count_nonzero(coarse != exact) <= exact.size // 100
     np.testing.assert_allclose(
         segmenter.probabilities(frame), votes / np.float32(segmenter.trees), rtol=1e-6
     )
     roi = (40, 30, 60, 50)
     roi_votes = segmenter.votes(frame, roi=roi)
-    assert np.count_nonzero(roi_votes[:30]) == 0 and np.count_nonzero(roi_votes[:, :40]) == 0
-    np.testing.assert_array_equal(roi_votes[30:80, 40:100], votes[30:80, 40:100])
+    assert (
+        np.count_nonzero(roi_votes[:30]) == 0
+        and np.count_nonzero(roi_votes[:, :40]) == 0
+    )
+    same_in(roi_votes, votes, depth, (slice(30, 80), slice(40, 100)), segmenter)
 
 
 def test_threads_calling_one_segmenter_get_the_same_votes(scene, segmenter):
@@ -92,7 +113,9 @@ def test_feature_values_are_the_models_columns(scene, segmenter):
     names = model.feature_names
     if "RGB R (0,0)" in names:
         assert values[0, names.index("RGB R (0,0)")] == pytest.approx(color[60, 80, 2])
-    with pytest.raises(handseg.Error, match=r"pixel \(200, 5\) is outside the 160x120 frame"):
+    with pytest.raises(
+        handseg.Error, match=r"pixel \(200, 5\) is outside the 160x120 frame"
+    ):
         model.feature_values(frame, np.array([[200, 5]]))
 
 
@@ -126,15 +149,21 @@ def test_the_hand_tracker_segments_the_previous_hands_roi(scene, segmenter):
     first = tracker.track(frame)
     assert first["area"] is None, "the first frame is segmented whole"
     np.testing.assert_array_equal(first["mask"], segmenter.mask(frame, exact=True))
-    assert first["hand"] is not None, "a test that can fail: the default model finds the hand"
+    assert (
+        first["hand"] is not None
+    ), "a test that can fail: the default model finds the hand"
     second = tracker.track(frame)
     x, y, w, h = second["area"]
     hx, hy, hw, hh = first["hand"]
     assert (
         x <= hx and y <= hy and x + w >= hx + hw and y + h >= hy + hh
     ), "the area holds the last hand's RoI"
-    np.testing.assert_array_equal(
-        second["votes"][y : y + h, x : x + w], segmenter.votes(frame)[y : y + h, x : x + w]
+    same_in(
+        second["votes"],
+        segmenter.votes(frame),
+        depth,
+        (slice(y, y + h), slice(x, x + w)),
+        segmenter,
     )
     assert np.count_nonzero(second["votes"][:y]) == 0
     tracker.reset()
@@ -148,7 +177,10 @@ def test_the_hand_tracker_segments_the_previous_hands_roi(scene, segmenter):
         np.testing.assert_array_equal(out["mask"], expected["mask"])
         fast = coarse.track(frame)
         assert fast["area"] == expected["area"]
-        assert np.count_nonzero(fast["mask"] != expected["mask"]) <= expected["mask"].size // 100
+        assert (
+            np.count_nonzero(fast["mask"] != expected["mask"])
+            <= expected["mask"].size // 100
+        )
 
 
 def test_a_model_with_extractors_of_another_program_is_refused_naming_them():
@@ -187,7 +219,9 @@ def test_a_segmenter_takes_a_model_name_or_path_wherever_a_model_goes(scene, tmp
     np.testing.assert_array_equal(
         handseg.Segmenter(path).mask(frame), by_name.mask(frame)
     )  # os.PathLike
-    np.testing.assert_array_equal(handseg.Segmenter(str(path)).mask(frame), by_name.mask(frame))
+    np.testing.assert_array_equal(
+        handseg.Segmenter(str(path)).mask(frame), by_name.mask(frame)
+    )
     with pytest.raises(
         handseg.Error,
         match=r"model must be a handseg.Model, a model file's path or an installed "
@@ -202,9 +236,13 @@ def test_the_tracker_does_not_follow_a_region_too_small_for_a_hand(scene, segmen
     first = handseg.HandTracker(segmenter, full_every=0).track(frame)
     assert first["hand"] is not None and first["confident"] and first["hand_cm2"] > 0
     assert 0.5 < first["valid_depth"] <= 1 and not first["depth_missing"]
-    picky = handseg.HandTracker(segmenter, full_every=0, min_hand_cm2=first["hand_cm2"] * 2)
+    picky = handseg.HandTracker(
+        segmenter, full_every=0, min_hand_cm2=first["hand_cm2"] * 2
+    )
     assert not picky.track(frame)["confident"]
-    assert picky.track(frame)["area"] is None, "nothing confident to follow: the whole frame again"
+    assert (
+        picky.track(frame)["area"] is None
+    ), "nothing confident to follow: the whole frame again"
 
 
 def test_another_thread_rewriting_the_depth_cannot_crash_a_call(scene, segmenter):
@@ -213,7 +251,9 @@ def test_another_thread_rewriting_the_depth_cannot_crash_a_call(scene, segmenter
     color, depth, focal, _, _ = scene
     mine = depth.copy()
     frame = handseg.Frame(color, mine, fx=focal, color_order="bgr")
-    assert np.shares_memory(frame.depth, mine), "the frame views the array another thread rewrites"
+    assert np.shares_memory(
+        frame.depth, mine
+    ), "the frame views the array another thread rewrites"
     stop = threading.Event()
 
     def rewrite():
@@ -260,13 +300,19 @@ def test_hostile_arguments_are_clear_errors(scene, segmenter):
     color, depth, focal, _, _ = scene
     frame = handseg.Frame(color, depth, fx=focal, color_order="bgr")
     huge = (0, 0, 2**31 - 1, 2**31 - 1)
-    np.testing.assert_array_equal(segmenter.votes(frame, roi=huge), segmenter.votes(frame))
-    np.testing.assert_array_equal(segmenter.mask(frame, roi=huge), segmenter.mask(frame))
+    np.testing.assert_array_equal(
+        segmenter.votes(frame, roi=huge), segmenter.votes(frame)
+    )
+    np.testing.assert_array_equal(
+        segmenter.mask(frame, roi=huge), segmenter.mask(frame)
+    )
     realtime = handseg.Segmenter("realtime")
     with pytest.raises(handseg.Error, match="more than the model's 30 trees"):
         realtime.filtered(frame, np.full(depth.shape, 255, np.uint8))
     with pytest.raises(handseg.Error, match=r"pixel \(4294967301, 5\) is outside"):
-        segmenter.model.feature_values(frame, np.array([[2**32 + 5, 5]], dtype=np.int64))
+        segmenter.model.feature_values(
+            frame, np.array([[2**32 + 5, 5]], dtype=np.int64)
+        )
 
 
 def test_frames_of_read_only_or_impossible_arrays(scene):

@@ -63,8 +63,11 @@ TEST(Segmenter, CoarseToFineMaskDiffersFromTheExactOneOnlyInBlocksItsCornersDeci
             << "pixel " << p << ", corner " << c;
       }
     }
-    // Pixels without depth get no votes from a model that reads depth, on either path.
-    EXPECT_EQ(cv::countNonZero(coarse & (f.frame.depth == 0)), 0);
+    // Pixels without depth get no votes from a model that reads depth, on either path, unless
+    // it has a no-depth forest.
+    if (!s.model().no_depth) {
+      EXPECT_EQ(cv::countNonZero(coarse & (f.frame.depth == 0)), 0);
+    }
   }
 }
 
