@@ -284,11 +284,14 @@ void augment(Frame& frame, cv::Mat& truth, const AugmentationOptions& o, std::ui
 
   // The view first (another camera), then what that camera's sensor does to it.
   if (o.geometric) zoom_and_turn(frame, truth, scale, degrees);
+  if (o.photometric || o.white_balance) {
+    const double light = o.photometric ? gain : 1.0, curve = o.photometric ? gamma : 1.0;
+    const std::array<double, 3> gains{light * blue, light, light * red};
+    apply_curves(frame.color, {[&](double x) { return gains[0] * std::pow(x, curve); },
+                               [&](double x) { return gains[1] * std::pow(x, curve); },
+                               [&](double x) { return gains[2] * std::pow(x, curve); }});
+  }
   if (o.photometric) {
-    const std::array<double, 3> gains{gain * blue, gain, gain * red};
-    apply_curves(frame.color, {[&](double x) { return gains[0] * std::pow(x, gamma); },
-                               [&](double x) { return gains[1] * std::pow(x, gamma); },
-                               [&](double x) { return gains[2] * std::pow(x, gamma); }});
     add_color_noise(frame.color, color_noise, noise_seed);
     if (blur) cv::GaussianBlur(frame.color, frame.color, {0, 0}, blur_sigma);
     if (jpeg) through_jpeg(frame.color, quality);

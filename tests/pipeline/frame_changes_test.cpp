@@ -156,6 +156,43 @@ TEST(FrameChanges, AnAugmentedCopyIsTheSameForASeedAndItsTruthFollowsTheMirror) 
   EXPECT_GT(kept, 0);
 }
 
+// The white balance alone: green, depth and truth stay; red and blue are each scaled by one
+// factor over the whole image, drawn from the seed, the same factors photometric copies use.
+TEST(FrameChanges, AWhiteBalanceCopyScalesRedAndBlueAlone) {
+  const Generated g = generated_frame();
+  AugmentationOptions wb;
+  wb.photometric = wb.sensor = wb.mirror = false;
+  wb.white_balance = true;
+  int changed = 0;
+  for (std::uint64_t seed = 0; seed < 8; ++seed) {
+    Frame f = g.frame;
+    cv::Mat t = g.truth;
+    augment(f, t, wb, seed);
+    EXPECT_TRUE(same(f.depth, g.frame.depth));
+    EXPECT_TRUE(same(t, g.truth));
+    std::vector<cv::Mat> before, after;
+    cv::split(g.frame.color, before);
+    cv::split(f.color, after);
+    EXPECT_TRUE(same(after[1], before[1])) << "green stays";
+    for (const int c : {0, 2}) {
+      // One factor per channel: a brighter input is never made darker than a dimmer one.
+      cv::Mat b, a;
+      before[static_cast<std::size_t>(c)].convertTo(b, CV_64F);
+      after[static_cast<std::size_t>(c)].convertTo(a, CV_64F);
+      const cv::Mat unsaturated = (a < 250) & (b > 20);
+      if (cv::countNonZero(unsaturated) == 0) continue;
+      cv::Mat ratio = a / b;
+      double lo = 0, hi = 0;
+      cv::minMaxLoc(ratio, &lo, &hi, nullptr, nullptr, unsaturated);
+      EXPECT_GE(lo, 0.74 - 0.03) << "seed " << seed << " channel " << c;
+      EXPECT_LE(hi, 1.35 + 0.03) << "seed " << seed << " channel " << c;
+      EXPECT_LE(hi - lo, 0.06) << "one factor for the whole channel";
+    }
+    if (!same(f.color, g.frame.color)) ++changed;
+  }
+  EXPECT_GT(changed, 0) << "a test that can fail: the copies change the color";
+}
+
 // The geometric change: the truth moves with the color (the hand's pixels keep the hand's
 // colors), the focal length scales with the image, and what comes in from outside the image
 // has no depth and no truth.

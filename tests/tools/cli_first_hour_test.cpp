@@ -120,7 +120,9 @@ TEST_F(CliFirstHour, TrainWithAugmentationSaysSoInTheModel) {
   const Outcome bad =
       run("train " + path("data").string() + " --model " + m.string() + " --augment-changes light");
   EXPECT_EQ(bad.status, 2);
-  EXPECT_TRUE(has(bad.output, "'light' is unknown (use photometric, sensor, mirror, geometric)"))
+  EXPECT_TRUE(has(bad.output,
+                  "'light' is unknown (use photometric, white-balance, sensor, mirror, "
+                  "geometric)"))
       << bad.output;
 }
 

@@ -53,12 +53,15 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
   o.augment.seed = static_cast<std::uint64_t>(a.integer("augment-seed", 1));
   if (a.has("augment-changes")) {
     const std::string list = a.get("augment-changes");
-    o.augment.photometric = o.augment.sensor = o.augment.mirror = o.augment.geometric = false;
+    o.augment.photometric = o.augment.white_balance = o.augment.sensor = o.augment.mirror =
+        o.augment.geometric = false;
     std::stringstream in(list);
     std::string kind;
     while (std::getline(in, kind, ',')) {
       if (kind == "photometric")
         o.augment.photometric = true;
+      else if (kind == "white-balance")
+        o.augment.white_balance = true;
       else if (kind == "sensor")
         o.augment.sensor = true;
       else if (kind == "mirror")
@@ -67,7 +70,8 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
         o.augment.geometric = true;
       else
         throw UsageError("--augment-changes: '" + kind +
-                         "' is unknown (use photometric, sensor, mirror, geometric)");
+                         "' is unknown (use photometric, white-balance, sensor, mirror, "
+                         "geometric)");
     }
   }
   return o;

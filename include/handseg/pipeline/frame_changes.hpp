@@ -47,6 +47,8 @@ void perturb(Frame& frame, Perturbation p, std::uint64_t seed = 1);
 struct AugmentationOptions {
   std::size_t copies = 0;   // changed copies of each training image beside the original (0: none)
   bool photometric = true;  // gain 0.25-2, gamma 0.7-1.4, white balance, sensor noise, blur, JPEG
+  bool white_balance = false;  // the white balance alone (red and blue times 0.74-1.35); part
+                               // of photometric
   bool sensor = true;      // depth noise, edge holes, misregistration up to 4 px, no depth near the
                            // camera, no depth far behind the hand (a range filter)
   bool mirror = true;      // half of the copies mirrored (right hands become left hands)
