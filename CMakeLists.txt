@@ -89,6 +89,7 @@ add_library(handseg_runtime
   src/features/spectrum_product.cpp
   src/features/custom_extractors.cpp
   src/features/extractor_catalog.cpp
+  src/io/model_check.cpp
   src/io/model_file.cpp
   src/io/camera_file.cpp
   src/io/dataset.cpp

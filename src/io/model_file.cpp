@@ -392,19 +392,9 @@ Model deserialize_model(const std::string& bytes, const std::string& what,
       r.fail_at("a skin threshold of " + std::to_string(t) + " votes is outside [-1, 255]");
     if (t >= 0) *threshold = t;
   }
-  m.importance.normalized = get_doubles(r, "importance");
+  m.importance.normalized = get_doubles(r, "importance");  // checked by check_model
   m.importance.scaled = get_doubles(r, "scaled importance");
   m.importance.spread = get_doubles(r, "importance spread");
-  for (const auto* list : {&m.importance.normalized, &m.importance.scaled, &m.importance.spread}) {
-    if (!list->empty() && list->size() != m.selected.size())
-      r.fail_at("an importance list has " + std::to_string(list->size()) + " values for " +
-                std::to_string(m.selected.size()) + " selected features");
-    for (double v : *list)
-      if (!std::isfinite(v)) r.fail_at("an importance value is not a finite number");
-  }
-  if (m.importance.normalized.size() != m.importance.scaled.size() ||
-      m.importance.scaled.size() != m.importance.spread.size())
-    r.fail_at("the importance lists differ in length");
   m.training.parameters = get_parameters(r);
   m.training.points = r.get<std::uint64_t>("training points");
   m.training.skin_points = r.get<std::uint64_t>("training skin points");
@@ -420,30 +410,20 @@ Model deserialize_model(const std::string& bytes, const std::string& what,
   if (has_no_depth) {
     if (m.features.kind != FeatureSpace::Kind::Hand)
       r.fail_at("a tabular model with a no-depth forest");
-    NoDepthForest n;
+    NoDepthForest n;  // its rules are check_model's
     n.selected = get_selection(r, space_size, "no-depth ");
-    for (const auto i : n.selected)
-      if (m.features.uses_depth(i))
-        r.fail_at("the no-depth forest selects feature " + std::to_string(i) +
-                  ", which reads depth");
     n.forest = get_forest(r, n.selected.size(), "no-depth ");
     n.skin_threshold = r.get<std::int32_t>("no-depth skin threshold");
-    const int trees = static_cast<int>(m.forest.tree_count());
-    if (n.forest.tree_count() != m.forest.tree_count())
-      r.fail_at("the no-depth forest's tree count differs from the forest's");
-    if (n.skin_threshold < 0 || n.skin_threshold >= trees || !m.skin_threshold ||
-        *m.skin_threshold >= trees)
-      r.fail_at("a model with a no-depth forest needs both skin thresholds within 0.." +
-                std::to_string(trees - 1));
-    if (!m.uses_depth()) r.fail_at("a no-depth forest beside a forest that reads no depth");
     m.no_depth = std::move(n);
   }
   if (!r.done()) r.fail_at("unexpected bytes after the last field");
+  check_model(m, what);
   for (SavedExtractor& e : m.features.extractors) catalog.make(e, what);
   return m;
 }
 
 void save_model(const Model& model, const std::filesystem::path& path) {
+  check_model(model, path.string());  // a file that no build would load is not written
   write_file_atomically(path, serialize_model(model));
 }
 

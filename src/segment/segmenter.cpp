@@ -18,34 +18,14 @@ namespace handseg {
 
 Segmenter::Engine::Engine(Model model, int threads)
     : model_(std::move(model)), threads_(threads), features_(model_.features.hand_features()) {
-  if (model_.forest.tree_count() == 0) detail::fail("segmenter: the model has no trees");
-  if (model_.forest.feature_count() != model_.selected.size())
-    detail::fail("segmenter: the model's forest and feature selection disagree");
+  check_model(model_, "segmenter");
   uses_depth_ = model_.uses_depth();
   main_ = make_walk(model_.selected, model_.forest, false);
   planes_ = features_.planes_needed(model_.selected);
   margin_ = main_.margin;
   if (model_.no_depth) {
     const NoDepthForest& n = *model_.no_depth;
-    if (!uses_depth_)
-      detail::fail("segmenter: a no-depth forest beside a forest that reads no depth");
-    if (n.forest.tree_count() != model_.forest.tree_count() ||
-        n.forest.feature_count() != n.selected.size())
-      detail::fail("segmenter: the no-depth forest has ", n.forest.tree_count(), " trees on ",
-                   n.forest.feature_count(), " columns for ", n.selected.size(),
-                   " features; it must have the model's ", model_.forest.tree_count());
-    for (const auto i : n.selected)
-      if (i >= model_.features.size() || model_.features.uses_depth(i))
-        detail::fail("segmenter: the no-depth forest reads feature ", i,
-                     ", which is not a color or texture feature");
     const int trees = static_cast<int>(model_.forest.tree_count());
-    if (!model_.skin_threshold || *model_.skin_threshold >= trees || n.skin_threshold < 0 ||
-        n.skin_threshold >= trees)
-      detail::fail(
-          "segmenter: a model with a no-depth forest needs both forests' thresholds chosen within "
-          "0..",
-          trees - 1, " (", model_.skin_threshold ? std::to_string(*model_.skin_threshold) : "none",
-          ", ", n.skin_threshold, ")");
     no_depth_ = make_walk(n.selected, n.forest, true);
     planes_ |= features_.planes_needed(n.selected);
     margin_ = std::max(margin_, no_depth_->margin);

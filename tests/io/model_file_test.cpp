@@ -8,7 +8,10 @@
 #include <filesystem>
 
 #include "handseg/forest/forest_trainer.hpp"
+#include "handseg/segment/segmenter.hpp"
+#include "support/error_of.hpp"
 #include "support/synthetic_tables.hpp"
+#include "support/temporary_folder.hpp"
 
 namespace handseg {
 namespace {
@@ -24,8 +27,8 @@ Model trained_model() {
   m.selected = {0, 60, 81, 129, 130, 228};
   m.forest = result.forest;
   m.importance = result.importance;
-  m.skin_threshold = 31;
-  m.filtered_skin_threshold = 28;
+  m.skin_threshold = 3;
+  m.filtered_skin_threshold = 2;
   m.training.parameters = p;
   m.training.points = result.points;
   m.training.skin_points = result.skin_points;
@@ -51,8 +54,8 @@ TEST(ModelFile, RoundTripsEveryField) {
   const Model back = deserialize_model(bytes);
   EXPECT_EQ(serialize_model(back), bytes);
   EXPECT_EQ(back.selected, m.selected);
-  EXPECT_EQ(back.skin_threshold, 31);
-  EXPECT_EQ(back.filtered_skin_threshold, 28);
+  EXPECT_EQ(back.skin_threshold, 3);
+  EXPECT_EQ(back.filtered_skin_threshold, 2);
   EXPECT_EQ(back.forest.node_count(), m.forest.node_count());
   EXPECT_EQ(back.features.probe_pairs.size(), 100u);
   EXPECT_EQ(back.features.probe_pairs[7].u[1], m.features.probe_pairs[7].u[1]);
@@ -163,6 +166,7 @@ TEST(ModelFile, RefusesFieldsThatDisagreeOrExceedTheLimits) {
   chain.back() = leaf;
   m.forest = Forest({Tree{chain}}, m.forest.feature_count());
   m.importance = Importance{};
+  m.skin_threshold = m.filtered_skin_threshold = 0;  // within the one tree's votes
   EXPECT_EQ(deserialize_model(serialize_model(m)).forest.node_count(), chain.size());
 }
 
@@ -171,7 +175,7 @@ TEST(ModelFile, SavesAtomicallyAndLoads) {
   std::filesystem::create_directories(dir);
   const auto path = dir / "m.model";
   save_model(trained_model(), path);
-  EXPECT_EQ(load_model(path).skin_threshold, 31);
+  EXPECT_EQ(load_model(path).skin_threshold, 3);
   for (const auto& entry : std::filesystem::directory_iterator(dir))
     EXPECT_EQ(entry.path().filename(), "m.model") << "no temporary is left behind";
   EXPECT_THROW(load_model(dir / "missing.model"), Error);
@@ -238,8 +242,39 @@ TEST(ModelFile, RejectsWrongMagicVersionTruncationAndCorruption) {
 TEST(ModelFile, DescribeNamesTheEssentials) {
   const std::string text = describe_model(trained_model());
   EXPECT_NE(text.find("5 trees"), std::string::npos);
-  EXPECT_NE(text.find("skin threshold: 31 votes"), std::string::npos);
+  EXPECT_NE(text.find("skin threshold: 3 votes"), std::string::npos);
   EXPECT_NE(text.find("6 of the 229-feature"), std::string::npos);
+}
+
+// One checking path: what the reader refuses, save_model and a Segmenter refuse too, each
+// naming the rule; a model that keeps the rules passes all three.
+TEST(ModelFile, SaveLoadAndTheSegmenterCheckAModelTheSameWay) {
+  const testing::TemporaryFolder dir("check-model");
+  const std::filesystem::path path = dir.path() / "m.model";
+  auto refused_everywhere = [&](const Model& m, const std::string& rule) {
+    EXPECT_NE(error_of(serialize_model(m)), "") << "the reader refuses it (" << rule << ")";
+    for (const std::string& message : {testing::error_of([&] { save_model(m, path); }),
+                                       testing::error_of([&] { Segmenter s(m); }),
+                                       testing::error_of([&] { check_model(m, "m"); })})
+      EXPECT_NE(message.find(rule), std::string::npos) << "expected '" << rule << "': " << message;
+    EXPECT_FALSE(std::filesystem::exists(path)) << "nothing written";
+  };
+  Model m = trained_model();
+  EXPECT_NO_THROW(check_model(m, "m"));
+  m.selected.pop_back();
+  refused_everywhere(m, "forest reads 6 columns for 5 selected features");
+  m = trained_model();
+  m.selected[2] = 229;
+  refused_everywhere(m, "selects feature 229 of a space of 229");
+  m = trained_model();
+  m.skin_threshold = 6;
+  refused_everywhere(m, "skin threshold 6 is outside 0..5");
+  m = trained_model();
+  m.filtered_skin_threshold = -2;
+  refused_everywhere(m, "post-filter threshold -2 is outside 0..5");
+  m = trained_model();
+  m.importance.spread[0] = std::nan("");
+  refused_everywhere(m, "an importance value is not a finite number");
 }
 
 }  // namespace handseg

@@ -83,6 +83,7 @@ TEST_F(NoDepthForestTest, VotesOnPixelsWithoutDepthAndLeavesTheOthersAsTheyWere)
   color_only.selected = model_->no_depth->selected;
   color_only.forest = model_->no_depth->forest;
   color_only.skin_threshold = model_->no_depth->skin_threshold;
+  color_only.importance = {};  // the main forest's, one value per main column
   SegmentRequest raw(SegmentOutput::votes);
   raw.no_depth_anchor_cm2 = 0;  // every no-depth vote
   const cv::Mat both = Segmenter(*model_, 2).segment(f, raw),
@@ -179,9 +180,10 @@ TEST_F(NoDepthForestTest, AFileOrModelThatBreaksItsRulesIsRefused) {
   reads_depth.no_depth->selected.back() =
       reads_depth.selected.back();  // a depth feature (the layout's last)
   ASSERT_TRUE(reads_depth.features.uses_depth(reads_depth.no_depth->selected.back()));
+  // One rule, one message (check_model), from the reader and the segmenter alike.
   EXPECT_NE(testing::error_of([&] {
               deserialize_model(serialize_model(reads_depth), "m");
-            }).find("which reads depth"),
+            }).find("not a color or texture feature"),
             std::string::npos);
   EXPECT_NE(
       testing::error_of([&] { Segmenter s(reads_depth); }).find("not a color or texture feature"),

@@ -144,6 +144,14 @@ struct Model {
   }
 };
 
+/// Throws `Error`, its message starting with `what`, unless the model keeps every rule a
+/// segmenter and a model file need: a non-empty selection of features of its space and a forest
+/// with trees on exactly those columns; chosen thresholds within the trees' votes; importance
+/// lists empty or one value per column, finite; a no-depth forest only beside a hand forest that
+/// reads depth, with as many trees, on color and texture features, both thresholds chosen.
+/// `Segmenter`, `save_model` and `load_model` all check a model through it.
+void check_model(const Model& model, const std::string& what);
+
 /// The threshold a segmentation applies: `given` when there is one, else the model's chosen one,
 /// the post-filter's when the votes are post-filtered; none when the model has none chosen.
 /// Every front end (Segmenter, HandTracker, the tool, Python, ROS) resolves it here.

@@ -37,15 +37,17 @@ inline std::uint32_t model_file_version(const Model& model) {
   return model.features.extractors.empty() ? 3 : 4;
 }
 
-/// The model's bytes; the same model gives the same bytes.
+/// The model's bytes; the same model gives the same bytes. Written as they are, unchecked: the
+/// reader refuses a model that breaks check_model's rules, so bytes can be made to test it.
 std::string serialize_model(const Model& model);
-/// Parses bytes; `what` names the source in error messages. A model whose features include
-/// extractors written outside the library needs them in `extractors` (an error naming the
-/// missing one otherwise, unless the catalog keeps unknown ones).
+/// Parses bytes and checks the model (check_model); `what` names the source in error messages.
+/// A model whose features include extractors written outside the library needs them in
+/// `extractors` (an error naming the missing one otherwise, unless the catalog keeps unknown
+/// ones).
 Model deserialize_model(const std::string& bytes, const std::string& what = "model",
                         const ExtractorCatalog& extractors = {});
 
-/// Writes to a temporary file and renames it into place.
+/// Checks the model (check_model), then writes it to a temporary file and renames it into place.
 void save_model(const Model& model, const std::filesystem::path& path);
 Model load_model(const std::filesystem::path& path, const ExtractorCatalog& extractors = {});
 

@@ -1,0 +1,68 @@
+// The rules every model keeps (io/model.hpp, check_model): one place, for models made in code,
+// saved or loaded.
+
+#include <cmath>
+
+#include "handseg/core/error.hpp"
+#include "handseg/io/model.hpp"
+
+namespace handseg {
+namespace {
+
+void check_selection(const std::vector<std::uint16_t>& selected, const Forest& forest,
+                     const FeatureSpace& space, const std::string& what, const char* which) {
+  if (selected.empty()) detail::fail(what, ": the ", which, "selects no features");
+  for (const auto i : selected)
+    if (i >= space.size())
+      detail::fail(what, ": the ", which, "selects feature ", i, " of a space of ", space.size());
+  if (forest.tree_count() == 0) detail::fail(what, ": the ", which, "has no trees");
+  if (forest.feature_count() != selected.size())
+    detail::fail(what, ": the ", which, "forest reads ", forest.feature_count(), " columns for ",
+                 selected.size(), " selected features");
+}
+
+void check_threshold(const std::optional<int>& t, int trees, const std::string& what,
+                     const char* which) {
+  if (t && (*t < 0 || *t > trees))
+    detail::fail(what, ": the ", which, "threshold ", *t, " is outside 0..", trees,
+                 ", the votes of its trees");
+}
+
+}  // namespace
+
+void check_model(const Model& m, const std::string& what) {
+  check_selection(m.selected, m.forest, m.features, what, "model ");
+  const int trees = static_cast<int>(m.forest.tree_count());
+  check_threshold(m.skin_threshold, trees, what, "skin ");
+  check_threshold(m.filtered_skin_threshold, trees, what, "post-filter ");
+  const Importance& i = m.importance;
+  for (const auto* list : {&i.normalized, &i.scaled, &i.spread}) {
+    if (!list->empty() && list->size() != m.selected.size())
+      detail::fail(what, ": an importance list has ", list->size(), " values for ",
+                   m.selected.size(), " selected features");
+    for (const double v : *list)
+      if (!std::isfinite(v)) detail::fail(what, ": an importance value is not a finite number");
+  }
+  if (i.normalized.size() != i.scaled.size() || i.scaled.size() != i.spread.size())
+    detail::fail(what, ": the importance lists differ in length");
+  if (!m.no_depth) return;
+  const NoDepthForest& n = *m.no_depth;
+  if (m.features.kind != FeatureSpace::Kind::Hand || !m.uses_depth())
+    detail::fail(what, ": a no-depth forest beside a forest that reads no depth");
+  check_selection(n.selected, n.forest, m.features, what, "no-depth ");
+  for (const auto f : n.selected)
+    if (m.features.uses_depth(f))
+      detail::fail(what, ": the no-depth forest reads feature ", f,
+                   ", which is not a color or texture feature");
+  if (n.forest.tree_count() != m.forest.tree_count())
+    detail::fail(what, ": the no-depth forest has ", n.forest.tree_count(),
+                 " trees; it must have the model's ", trees);
+  if (!m.skin_threshold || *m.skin_threshold >= trees || n.skin_threshold < 0 ||
+      n.skin_threshold >= trees)
+    detail::fail(what, ": a model with a no-depth forest needs both skin thresholds within 0..",
+                 trees - 1, " (",
+                 m.skin_threshold ? std::to_string(*m.skin_threshold) : std::string("none"), ", ",
+                 n.skin_threshold, ")");
+}
+
+}  // namespace handseg
