@@ -250,39 +250,45 @@ threads=0 uses every core. Calls release the GIL and may come from several threa
       .def_property_readonly("model", [](const PySegmenter& s) { return s.segmenter().model(); })
       .def(
           "votes",
-          [](PySegmenter& s, const PyFrame& f, const Roi& roi) {
+          [](PySegmenter& s, const PyFrame& f, const Roi& roi, double anchor) {
             const Frame frame = frame_to_segment(f, s.segmenter());
-            return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) {
-              return s.segmenter().segment(frame, w, {SegmentOutput::votes, roi_of(roi)});
-            }));
+            SegmentRequest request(SegmentOutput::votes, roi_of(roi));
+            request.no_depth_anchor_cm2 = anchor;
+            return to_numpy(s.with_workspace(
+                [&](Segmenter::Workspace& w) { return s.segmenter().segment(frame, w, request); }));
           },
-          py::arg("frame"), py::arg("roi") = py::none(),
-          "votes per pixel (H x W uint8, 0..trees); roi=(x, y, w, h) segments only that rectangle")
+          py::arg("frame"), py::arg("roi") = py::none(), py::arg("no_depth_anchor_cm2") = 15.0,
+          "votes per pixel (H x W uint8, 0..trees); roi=(x, y, w, h) segments only that "
+          "rectangle; a no-depth forest's votes count where they join no_depth_anchor_cm2 of "
+          "hand with depth (0: every vote)")
       .def(
           "mask",
           [](PySegmenter& s, const PyFrame& f, std::optional<int> threshold, const Roi& roi,
-             bool exact) {
+             bool exact, double anchor) {
             const Frame frame = frame_to_segment(f, s.segmenter());
             SegmentRequest request(SegmentOutput::mask, roi_of(roi));
             request.threshold = threshold;
             request.exact = exact;
+            request.no_depth_anchor_cm2 = anchor;
             return to_numpy(s.with_workspace(
                 [&](Segmenter::Workspace& w) { return s.segmenter().segment(frame, w, request); }));
           },
           py::arg("frame"), py::arg("threshold") = py::none(), py::arg("roi") = py::none(),
-          py::arg("exact") = false,
+          py::arg("exact") = false, py::arg("no_depth_anchor_cm2") = 15.0,
           "255 where the hand is, else 0 (H x W uint8), at threshold (default: the model's chosen "
           "one); by the "
           "coarse-to-fine path, or with exact=True the mask of votes > threshold exactly")
       .def(
           "probabilities",
-          [](PySegmenter& s, const PyFrame& f, const Roi& roi) {
+          [](PySegmenter& s, const PyFrame& f, const Roi& roi, double anchor) {
             const Frame frame = frame_to_segment(f, s.segmenter());
-            return to_numpy(s.with_workspace([&](Segmenter::Workspace& w) {
-              return s.segmenter().segment(frame, w, {SegmentOutput::probability, roi_of(roi)});
-            }));
+            SegmentRequest request(SegmentOutput::probability, roi_of(roi));
+            request.no_depth_anchor_cm2 = anchor;
+            return to_numpy(s.with_workspace(
+                [&](Segmenter::Workspace& w) { return s.segmenter().segment(frame, w, request); }));
           },
-          py::arg("frame"), py::arg("roi") = py::none(), "votes / trees (H x W float32)")
+          py::arg("frame"), py::arg("roi") = py::none(), py::arg("no_depth_anchor_cm2") = 15.0,
+          "votes / trees (H x W float32)")
       .def(
           "filtered",
           [](PySegmenter& s, const PyFrame& f,
@@ -311,7 +317,7 @@ the previous frame's confident hand (§3.4); the whole frame every full_every fr
 confident hand was found, and after lost_after frames whose RoI held none. One per stream.
 
 HandTracker(segmenter, threshold=None, post_filter=False, track_roi=True, full_every=15, votes=True,
-            lost_after=1, min_hand_cm2=15.0, exact=False)
+            lost_after=1, min_hand_cm2=15.0, exact=False, no_depth_anchor_cm2=15.0)
 track(frame) -> dict(votes, mask, area, hand, hand_cm2, confident, valid_depth, depth_missing):
 area is (x, y, w, h) of what was segmented or None (the whole frame); hand is the (x, y, w, h)
 RoI of the hand found, or None; hand_cm2 its region's area at its depth, confident whether that
@@ -321,7 +327,7 @@ With votes=False, votes is None and the mask is found coarse to fine (faster; Se
 with exact=True by every pixel's early exit (the mask of the votes).)doc")
       .def(py::init([](const PySegmenter& s, std::optional<int> threshold, bool post_filter,
                        bool track_roi, int full_every, bool votes, int lost_after,
-                       double min_hand_cm2, bool exact) {
+                       double min_hand_cm2, bool exact, double anchor) {
              HandTrackerOptions o;
              o.threshold = threshold;
              o.post_filter = post_filter;
@@ -331,11 +337,13 @@ with exact=True by every pixel's early exit (the mask of the votes).)doc")
              o.lost_after = lost_after;
              o.min_hand_cm2 = min_hand_cm2;
              o.exact = exact;
+             o.no_depth_anchor_cm2 = anchor;
              return std::make_unique<PyHandTracker>(s.shared(), o);
            }),
            py::arg("segmenter"), py::arg("threshold") = py::none(), py::arg("post_filter") = false,
            py::arg("track_roi") = true, py::arg("full_every") = 15, py::arg("votes") = true,
-           py::arg("lost_after") = 1, py::arg("min_hand_cm2") = 15.0, py::arg("exact") = false)
+           py::arg("lost_after") = 1, py::arg("min_hand_cm2") = 15.0, py::arg("exact") = false,
+           py::arg("no_depth_anchor_cm2") = 15.0)
       .def_property_readonly("threshold", [](PyHandTracker& t) { return t.tracker.threshold(); })
       .def(
           "warm_up",

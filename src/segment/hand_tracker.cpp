@@ -4,6 +4,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
+
 #include "segment/hand_pixel_roi.hpp"
 
 namespace handseg {
@@ -45,6 +47,9 @@ HandTracker::HandTracker(std::shared_ptr<const Segmenter> segmenter, HandTracker
   if (!segmenter_) detail::fail("hand tracker: no segmenter");
   // The segmenter's resolver: a given threshold is checked against the model's trees too.
   threshold_ = segmenter_->chosen_threshold(options_.threshold, options_.post_filter);
+  if (!(options_.no_depth_anchor_cm2 >= 0 && std::isfinite(options_.no_depth_anchor_cm2)))
+    detail::fail("hand tracker: the no-depth anchor is ", options_.no_depth_anchor_cm2,
+                 " cm2; give 0 or more");
 }
 
 void HandTracker::reset() {
@@ -69,6 +74,7 @@ TrackedFrame HandTracker::track(const Frame& frame, const std::string& what) {
   SegmentRequest request(SegmentOutput::mask, out.area);
   request.threshold = threshold_;
   request.exact = options_.exact;
+  request.no_depth_anchor_cm2 = options_.no_depth_anchor_cm2;
   request.name = what;
   if (!options_.votes && !options_.post_filter) {
     out.mask = segmenter_->segment(frame, workspace_, request);

@@ -85,6 +85,21 @@ def test_votes_mask_and_probabilities_agree(scene, segmenter):
     same_in(roi_votes, votes, depth, (slice(30, 80), slice(40, 100)), segmenter)
 
 
+def test_the_no_depth_anchor_only_lowers_votes_without_depth(scene, segmenter):
+    color, depth, focal, _, _ = scene
+    depth = depth.copy()
+    depth[: depth.shape[0] // 2] = 0  # the top half without depth
+    frame = handseg.Frame(color, depth, fx=focal, color_order="bgr")
+    anchored = segmenter.votes(frame)
+    every = segmenter.votes(frame, no_depth_anchor_cm2=0)
+    assert np.all(every >= anchored)
+    np.testing.assert_array_equal(every[depth > 0], anchored[depth > 0])
+    tracker = handseg.HandTracker(segmenter, no_depth_anchor_cm2=0)
+    np.testing.assert_array_equal(tracker.track(frame)["votes"], every)
+    with pytest.raises(handseg.Error, match="no-depth anchor"):
+        segmenter.mask(frame, no_depth_anchor_cm2=-1)
+
+
 def test_threads_calling_one_segmenter_get_the_same_votes(scene, segmenter):
     color, depth, focal, _, _ = scene
     frame = handseg.Frame(color, depth, fx=focal, color_order="bgr")

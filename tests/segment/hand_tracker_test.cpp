@@ -108,6 +108,28 @@ TEST(HandTracker, ItsThresholdIsTheGivenOneOrTheModels) {
   EXPECT_EQ(HandTracker(without, filtered).threshold(), 12);
 }
 
+// The no-depth anchor reaches the segmenter: anchoring only lowers the votes of pixels without
+// depth, so the votes without it are at least those with it, the same on pixels with depth, and
+// the tracker's equal the segmenter's request with the same anchor.
+TEST(HandTracker, PassesItsNoDepthAnchorToTheSegmenter) {
+  const auto segmenter = default_segmenter();
+  Frame frame = stream(1)[0];
+  frame.depth = frame.depth.clone();
+  frame.depth(cv::Rect(0, 0, frame.cols(), frame.rows() / 2)).setTo(0);  // the top half
+  HandTrackerOptions every_vote;
+  every_vote.no_depth_anchor_cm2 = 0;
+  const cv::Mat all = HandTracker(segmenter, every_vote).track(frame).votes;
+  const cv::Mat anchored = HandTracker(segmenter).track(frame).votes;
+  SegmentRequest request(SegmentOutput::votes);
+  request.no_depth_anchor_cm2 = 0;
+  EXPECT_EQ(cv::norm(all, segmenter->segment(frame, request), cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::countNonZero(all < anchored), 0);
+  const cv::Mat with_depth = frame.depth > 0;
+  EXPECT_EQ(cv::countNonZero((all != anchored) & with_depth), 0);
+  every_vote.no_depth_anchor_cm2 = -1;
+  EXPECT_THROW(HandTracker(segmenter, every_vote), Error);
+}
+
 // A generated session's reference frame (no hand, its color gray) with a small square of its
 // first frame's hand pasted in on the other side of the image: a false blob far from where the
 // hand then is.

@@ -54,6 +54,17 @@ TEST_F(CliFirstHour, AThresholdTheModelCannotReachIsRefused) {
   EXPECT_TRUE(has(o.output, "--threshold 99: the model has 6 trees; give 0 to 5")) << o.output;
 }
 
+TEST_F(CliFirstHour, ANegativeNoDepthAnchorIsRefusedByEveryCommandThatSegments) {
+  const std::string data = path("data").string(), out = path("o").string();
+  for (const std::string& command : {"segment " + model() + " " + data + " --out " + out,
+                                     "evaluate " + model() + " " + data + " --out " + out,
+                                     "live " + model() + " --folder " + data + " --no-display"}) {
+    const Outcome o = run(command + " --no-depth-anchor -3");
+    EXPECT_EQ(o.status, 2) << command << ": " << o.output;
+    EXPECT_TRUE(has(o.output, "--no-depth-anchor -3: give 0")) << command << ": " << o.output;
+  }
+}
+
 TEST_F(CliFirstHour, ASessionWithoutItsCameraFileIsAnErrorOrTakesFocal) {
   const testing::TemporaryFolder folder("cli-no-camera");
   const fs::path session = folder.path() / "session";

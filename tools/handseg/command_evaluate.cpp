@@ -34,6 +34,7 @@ int run_evaluate(const std::vector<std::string>& args) {
   EvaluationOptions options;
   options.roi = a.has("roi");
   options.post_filter = a.has("post-filter");
+  options.no_depth_anchor_cm2 = no_depth_anchor_option(a);
   if (options.post_filter && !model.filtered_skin_threshold)
     std::fprintf(
         stderr,

@@ -47,7 +47,7 @@ int run_live(const std::vector<std::string>& args) {
   if (!positional.empty())
     throw UsageError("'" + positional[0] +
                      "' is not a model file (give one model file, or none for the default model)");
-  const auto [model, threshold, post_filter] =
+  const auto [model, threshold, post_filter, no_depth_anchor] =
       load_segmentation_model(a, model_path, "it cannot segment frames");
   const bool display = a.has("display") || (!a.has("no-display") && display_available());
   if (a.has("display") && !display_available())
@@ -76,6 +76,7 @@ int run_live(const std::vector<std::string>& args) {
   tracking.min_hand_cm2 = a.number("min-hand", tracking.min_hand_cm2);
   tracking.votes = false;  // the mask alone is shown, written and scored
   tracking.exact = a.has("exact");
+  tracking.no_depth_anchor_cm2 = no_depth_anchor;
   HandTracker tracker(segmenter_ptr, tracking);
   std::unique_ptr<MjpegAviWriter> video;  // written under a temporary name, renamed when complete
   log(LogLevel::Info, "segmenting " + grabber->description() +

@@ -1,6 +1,7 @@
 #pragma once
 // The segmentation model named on a command line and the threshold to apply to its votes.
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -9,6 +10,7 @@
 #include "cli.hpp"
 #include "handseg/io/default_model.hpp"
 #include "handseg/io/model_file.hpp"
+#include "handseg/segment/segmenter.hpp"
 
 namespace handseg::cli {
 
@@ -16,7 +18,17 @@ struct SegmentationModel {
   Model model;
   int threshold = -1;  // votes above it are hand
   bool post_filter = false;
+  double no_depth_anchor_cm2 = SegmentRequest().no_depth_anchor_cm2;  // --no-depth-anchor
 };
+
+/// --no-depth-anchor CM2: how much hand with depth a no-depth forest's votes must join.
+inline double no_depth_anchor_option(const Arguments& a) {
+  const double cm2 = a.number("no-depth-anchor", SegmentRequest().no_depth_anchor_cm2);
+  if (!(cm2 >= 0 && std::isfinite(cm2)))
+    throw UsageError("--no-depth-anchor " + a.get("no-depth-anchor") +
+                     ": give 0 (every no-depth vote) or more cm2");
+  return cm2;
+}
 
 /// Whether `path` names a model file: it ends in ".model" or starts with the format's magic
 /// number. Commands whose model is optional tell it from their inputs (images, folders) so.
@@ -54,6 +66,7 @@ inline SegmentationModel load_segmentation_model(const Arguments& a, const std::
   if (s.model.features.kind != FeatureSpace::Kind::Hand)
     throw Error(path + ": this model was trained on tabular data; " + tabular_hint);
   s.post_filter = a.has("post-filter");
+  s.no_depth_anchor_cm2 = no_depth_anchor_option(a);
   std::optional<int> given;
   if (a.has("threshold")) {
     given = static_cast<int>(a.integer("threshold", 0));

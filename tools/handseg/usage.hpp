@@ -165,6 +165,8 @@ constexpr const char* live =
     "  --min-hand CM2        a region smaller than this at its depth is no confident hand: it is "
     "not\n"
     "                        followed, the whole frame is searched again (15)\n"
+    "  --no-depth-anchor CM2 a model with a no-depth forest: its votes count where they join this\n"
+    "                        many cm2 of hand with depth (15; 0: every vote)\n"
     "  --display | --no-display   force the window on or off\n"
     "  --threads N           threads for one frame (0 = all cores)\n"
     "  --quiet               no progress lines\n"
@@ -257,6 +259,8 @@ Options:
   --out DIR       the folder to write the images to
   --threshold T   votes > T is skin (default: the model's chosen threshold)
   --post-filter   filter the votes first (joint bilateral, §4.4) and use its threshold
+  --no-depth-anchor CM2  a model with a no-depth forest: its votes count where they join
+                  this many cm2 of hand with depth (15; 0: every vote)
   --focal F       focal length of folder and file inputs, pixels (needed by models that read
                   depth; sessions give theirs in camera.yml; Kinect v1 at 640x480: 525)
   --threads N     threads (default: every core)
@@ -279,6 +283,8 @@ Options:
   --out DIR         the folder to write the tables and plots to
   --roi             score inside each image's RoI (§3.4) instead of the entire image
   --post-filter     also score the post-filtered votes (filtered_*)
+  --no-depth-anchor CM2  a model with a no-depth forest: its votes count where they join
+                    this many cm2 of hand with depth (15; 0: every vote)
   --ground-truth G  mask (default) | label
   --max-images N    score at most N images, spread over the data set
   --perturb LIST    dark, bright, warm, cool, blur, jpeg, depth-noise, shift, holes, range
