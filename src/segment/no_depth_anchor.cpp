@@ -44,6 +44,32 @@ void anchor_no_depth_mask(cv::Mat& mask, const cv::Mat& depth, const AnchorCamer
   }
 }
 
+void anchorable_no_depth(const cv::Mat& depth, const cv::Mat& main, const cv::Rect& area,
+                         cv::Mat& candidates) {
+  candidates.create(depth.size(), CV_8U);
+  if (area.empty()) return;
+  cv::Mat out = candidates(area);
+  const cv::Mat missing = depth(area) <= kInvalidDepthMm;
+  const cv::Mat hand_with_depth = ~missing & (main(area) != 0);
+  cv::Mat touching;  // pixels without depth next to a hand pixel with depth (8-neighbourhood)
+  cv::dilate(hand_with_depth, touching, cv::Mat());
+  touching &= missing;
+  cv::Mat labels;
+  const int regions = cv::connectedComponents(missing, labels, 8, CV_32S);
+  std::vector<std::uint8_t> keep(static_cast<std::size_t>(regions), 0);
+  for (int y = 0; y < area.height; ++y) {
+    const auto* t = touching.ptr<std::uint8_t>(y);
+    const auto* l = labels.ptr<std::int32_t>(y);
+    for (int x = 0; x < area.width; ++x)
+      if (t[x]) keep[static_cast<std::size_t>(l[x])] = 1;
+  }
+  for (int y = 0; y < area.height; ++y) {
+    const auto* l = labels.ptr<std::int32_t>(y);
+    auto* c = out.ptr<std::uint8_t>(y);
+    for (int x = 0; x < area.width; ++x) c[x] = l[x] > 0 && keep[static_cast<std::size_t>(l[x])];
+  }
+}
+
 void anchor_no_depth_votes(cv::Mat& votes, const cv::Mat& depth, const AnchorCamera& camera,
                            const cv::Rect& area) {
   if (area.empty()) return;

@@ -20,6 +20,14 @@ struct AnchorCamera {
 void anchor_no_depth_mask(cv::Mat& mask, const cv::Mat& depth, const AnchorCamera& camera,
                           const cv::Rect& area);
 
+/// Marks in `candidates` (CV_8U of the frame's size; written within `area` only) the pixels
+/// without valid depth that anchoring can keep: those whose 8-connected region of pixels without
+/// depth touches a pixel with depth that `main` (the main forest's mask, or its votes) marks
+/// hand. Any other pixel without depth is in no region with depth at any threshold, so its
+/// no-depth votes would be anchored away: the no-depth forest need not walk it.
+void anchorable_no_depth(const cv::Mat& depth, const cv::Mat& main, const cv::Rect& area,
+                         cv::Mat& candidates);
+
 /// The votes (CV_8U) with every pixel without valid depth lowered to the largest v <= its votes
 /// at which its region of [votes >= v] is anchored as above (0 when there is none): thresholding
 /// the result at any t gives what anchor_no_depth_mask gives on [votes > t], so a threshold

@@ -104,10 +104,10 @@ cv::Mat Segmenter::Engine::segment(const Frame& frame, State& w,
                     planes_area(frame, request.roi, reach));
   cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
   const int walk_threshold = output == SegmentOutput::mask ? threshold : -1;
-  traverse(frame, w, request.roi, walk_threshold, out, request.name,
+  const double anchor = no_depth_ ? request.no_depth_anchor_cm2 : 0.0;
+  traverse(frame, w, request.roi, walk_threshold, anchor, out, request.name,
            coarse ? &request.coarse : nullptr);
   const cv::Rect area = area_to_prepare(frame, request.roi);
-  const double anchor = no_depth_ ? request.no_depth_anchor_cm2 : 0.0;
   if (output == SegmentOutput::mask)
     anchor_mask(frame, anchor, area, out);
   else
@@ -159,9 +159,9 @@ cv::Mat Segmenter::Engine::prepared_votes(const Frame& frame, State& w,
                      " of the workspace was not prepared for this frame; prepare() it");
   }
   cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
-  traverse(frame, w, roi, -1, out, "frame");
-  if (no_depth_)
-    anchor_votes(frame, SegmentRequest().no_depth_anchor_cm2, area_to_prepare(frame, roi), out);
+  const double anchor = SegmentRequest().no_depth_anchor_cm2;
+  traverse(frame, w, roi, -1, anchor, out, "frame");
+  if (no_depth_) anchor_votes(frame, anchor, area_to_prepare(frame, roi), out);
   return out;
 }
 
@@ -246,8 +246,8 @@ std::optional<cv::Rect> Segmenter::Engine::planes_area(const Frame& frame,
 }
 
 void Segmenter::Engine::traverse(const Frame& frame, State& w, const std::optional<cv::Rect>& roi,
-                                 int threshold, cv::Mat& out, const std::string& what,
-                                 const CoarseToFine* coarse) const {
+                                 int threshold, double anchor_cm2, cv::Mat& out,
+                                 const std::string& what, const CoarseToFine* coarse) const {
   const cv::Rect area = area_to_prepare(frame, roi);
   if (area.empty()) return;
   DepthProbeTable& depth_probes = w.depth_probes;
@@ -258,7 +258,13 @@ void Segmenter::Engine::traverse(const Frame& frame, State& w, const std::option
     return;
   }
   traverse_walk(main_, frame, w, area, threshold, out);
-  if (no_depth_) traverse_walk(*no_depth_, frame, w, area, threshold, out);
+  if (!no_depth_) return;
+  if (anchor_cm2 > 0) {  // the main forest's hand first: what cannot join it is not walked
+    detail::anchorable_no_depth(frame.depth, out, area, w.no_depth_candidates);
+    traverse_walk(*no_depth_, frame, w, area, threshold, out, {1, &w.no_depth_candidates});
+  } else {
+    traverse_walk(*no_depth_, frame, w, area, threshold, out);
+  }
 }
 
 void Segmenter::Engine::coarse_to_fine(const Frame& frame, State& w, const cv::Rect& area,

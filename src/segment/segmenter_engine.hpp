@@ -35,6 +35,8 @@ struct Segmenter::Workspace::State {
   std::vector<Band> bands;
   // The coarse-to-fine path's grid sides and the pixels it walks.
   cv::Mat above_low, above_high, refine;
+  // The pixels without depth the no-depth forest walks on an anchored exact path.
+  cv::Mat no_depth_candidates;
 };
 
 class Segmenter::Engine {
@@ -98,8 +100,11 @@ class Segmenter::Engine {
   void anchor_votes(const Frame& frame, double cm2, const cv::Rect& area, cv::Mat& votes) const;
   static detail::AnchorCamera anchor_camera(const Frame& frame, double cm2);
 
+  // `anchor_cm2` > 0: the no-depth forest walks only the pixels anchoring can keep (exact
+  // paths; the coarse-to-fine path walks them all).
   void traverse(const Frame& frame, State& w, const std::optional<cv::Rect>& roi, int threshold,
-                cv::Mat& out, const std::string& what, const CoarseToFine* coarse = nullptr) const;
+                double anchor_cm2, cv::Mat& out, const std::string& what,
+                const CoarseToFine* coarse = nullptr) const;
   void traverse_walk(const Walk& walk, const Frame& frame, State& w, const cv::Rect& area,
                      int threshold, cv::Mat& out, const Selection& select = {}) const;
 

@@ -175,6 +175,39 @@ TEST_F(NoDepthForestTest, SavesAsVersion5AndLoadsTheSame) {
   EXPECT_EQ(serialize_model(floor_loaded), v6);
 }
 
+// The no-depth forest walks only the pixels anchoring can keep: the anchored votes and exact
+// masks are those of every pixel's no-depth votes anchored afterwards, on the whole frame and in
+// a RoI, on a frame whose depth is lost on its left half and in a band far from the hand.
+TEST_F(NoDepthForestTest, WalkingOnlyWhatAnchoringCanKeepChangesNoVote) {
+  Frame f = half_without_depth();
+  f.depth(cv::Rect(f.cols() - 12, 0, 12, f.rows())).setTo(0);
+  const Segmenter segmenter(*model_, 2);
+  const detail::AnchorCamera camera{f.intrinsics.fx, f.intrinsics.fy, 1.0};
+  int kept_without_depth = 0;
+  for (const std::optional<cv::Rect> roi :
+       {std::optional<cv::Rect>(),
+        std::optional<cv::Rect>(cv::Rect(10, 8, f.cols() - 30, f.rows() - 20))}) {
+    const cv::Rect area = roi ? *roi : cv::Rect(0, 0, f.cols(), f.rows());
+    SegmentRequest every(SegmentOutput::votes, roi), anchored = every;
+    every.no_depth_anchor_cm2 = 0;
+    anchored.no_depth_anchor_cm2 = camera.min_cm2;
+    cv::Mat expected = segmenter.segment(f, every);
+    detail::anchor_no_depth_votes(expected, f.depth, camera, area);
+    const cv::Mat votes = segmenter.segment(f, anchored);
+    EXPECT_EQ(cv::norm(votes, expected, cv::NORM_INF), 0.0);
+    kept_without_depth += cv::countNonZero(votes & (f.depth == 0));
+    for (const int t : {1, *model_->skin_threshold, 6}) {
+      SegmentRequest m(SegmentOutput::mask, roi);
+      m.no_depth_anchor_cm2 = 0;
+      cv::Mat expected_mask = segmenter.segment(f, m.with_threshold(t).exactly());
+      detail::anchor_no_depth_mask(expected_mask, f.depth, camera, area);
+      m.no_depth_anchor_cm2 = camera.min_cm2;
+      EXPECT_EQ(cv::countNonZero(segmenter.segment(f, m) != expected_mask), 0) << "at " << t;
+    }
+  }
+  EXPECT_GT(kept_without_depth, 0) << "a test that can fail: anchored no-depth votes are kept";
+}
+
 TEST_F(NoDepthForestTest, AFileOrModelThatBreaksItsRulesIsRefused) {
   Model reads_depth = *model_;
   reads_depth.no_depth->selected.back() =
