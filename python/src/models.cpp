@@ -257,7 +257,8 @@ threads=0 uses every core. Calls release the GIL and may come from several threa
             return to_numpy(s.with_workspace(
                 [&](Segmenter::Workspace& w) { return s.segmenter().segment(frame, w, request); }));
           },
-          py::arg("frame"), py::arg("roi") = py::none(), py::arg("no_depth_anchor_cm2") = 15.0,
+          py::arg("frame"), py::arg("roi") = py::none(),
+          py::arg("no_depth_anchor_cm2") = kNoDepthAnchorCm2,
           "votes per pixel (H x W uint8, 0..trees); roi=(x, y, w, h) segments only that "
           "rectangle; a no-depth forest's votes count where they join no_depth_anchor_cm2 of "
           "hand with depth (0: every vote)")
@@ -274,7 +275,7 @@ threads=0 uses every core. Calls release the GIL and may come from several threa
                 [&](Segmenter::Workspace& w) { return s.segmenter().segment(frame, w, request); }));
           },
           py::arg("frame"), py::arg("threshold") = py::none(), py::arg("roi") = py::none(),
-          py::arg("exact") = false, py::arg("no_depth_anchor_cm2") = 15.0,
+          py::arg("exact") = false, py::arg("no_depth_anchor_cm2") = kNoDepthAnchorCm2,
           "255 where the hand is, else 0 (H x W uint8), at threshold (default: the model's chosen "
           "one); by the "
           "coarse-to-fine path, or with exact=True the mask of votes > threshold exactly")
@@ -287,8 +288,8 @@ threads=0 uses every core. Calls release the GIL and may come from several threa
             return to_numpy(s.with_workspace(
                 [&](Segmenter::Workspace& w) { return s.segmenter().segment(frame, w, request); }));
           },
-          py::arg("frame"), py::arg("roi") = py::none(), py::arg("no_depth_anchor_cm2") = 15.0,
-          "votes / trees (H x W float32)")
+          py::arg("frame"), py::arg("roi") = py::none(),
+          py::arg("no_depth_anchor_cm2") = kNoDepthAnchorCm2, "votes / trees (H x W float32)")
       .def(
           "filtered",
           [](PySegmenter& s, const PyFrame& f,
@@ -343,7 +344,7 @@ with exact=True by every pixel's early exit (the mask of the votes).)doc")
            py::arg("segmenter"), py::arg("threshold") = py::none(), py::arg("post_filter") = false,
            py::arg("track_roi") = true, py::arg("full_every") = 15, py::arg("votes") = true,
            py::arg("lost_after") = 1, py::arg("min_hand_cm2") = 15.0, py::arg("exact") = false,
-           py::arg("no_depth_anchor_cm2") = 15.0)
+           py::arg("no_depth_anchor_cm2") = kNoDepthAnchorCm2)
       .def_property_readonly("threshold", [](PyHandTracker& t) { return t.tracker.threshold(); })
       .def(
           "warm_up",

@@ -56,7 +56,7 @@ SegmentationNode::SegmentationNode(ros::NodeHandle nh, ros::NodeHandle private_n
   private_nh.param("full_every", options.full_every, 15);
   private_nh.param("lost_after", options.lost_after, 1);
   private_nh.param("min_hand_cm2", options.min_hand_cm2, 15.0);
-  private_nh.param("no_depth_anchor_cm2", options.no_depth_anchor_cm2, 15.0);
+  private_nh.param("no_depth_anchor_cm2", options.no_depth_anchor_cm2, kNoDepthAnchorCm2);
   // Without ~votes the node finds the mask alone, coarse to fine (faster), or with ~exact by
   // every pixel's early exit (the mask of the votes).
   private_nh.param("publish_votes", options.votes, true);

@@ -408,8 +408,6 @@ Model deserialize_model(const std::string& bytes, const std::string& what,
     has_no_depth = flag == 1;
   }
   if (has_no_depth) {
-    if (m.features.kind != FeatureSpace::Kind::Hand)
-      r.fail_at("a tabular model with a no-depth forest");
     NoDepthForest n;  // its rules are check_model's
     n.selected = get_selection(r, space_size, "no-depth ");
     n.forest = get_forest(r, n.selected.size(), "no-depth ");

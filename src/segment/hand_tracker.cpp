@@ -4,8 +4,6 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include <cmath>
-
 #include "segment/hand_pixel_roi.hpp"
 
 namespace handseg {
@@ -47,7 +45,7 @@ HandTracker::HandTracker(std::shared_ptr<const Segmenter> segmenter, HandTracker
   if (!segmenter_) detail::fail("hand tracker: no segmenter");
   // The segmenter's resolver: a given threshold is checked against the model's trees too.
   threshold_ = segmenter_->chosen_threshold(options_.threshold, options_.post_filter);
-  if (!(options_.no_depth_anchor_cm2 >= 0 && std::isfinite(options_.no_depth_anchor_cm2)))
+  if (!is_valid_no_depth_anchor(options_.no_depth_anchor_cm2))
     detail::fail("hand tracker: the no-depth anchor is ", options_.no_depth_anchor_cm2,
                  " cm2; give 0 or more");
 }

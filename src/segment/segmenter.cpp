@@ -88,7 +88,7 @@ cv::Mat Segmenter::Engine::segment(const Frame& frame, State& w,
       detail::fail("segmenter: the coarse-to-fine margin is ", c.margin,
                    "; give a fraction of the trees in [0, 1]");
   }
-  if (!(request.no_depth_anchor_cm2 >= 0 && std::isfinite(request.no_depth_anchor_cm2)))
+  if (!is_valid_no_depth_anchor(request.no_depth_anchor_cm2))
     detail::fail("segmenter: the no-depth anchor is ", request.no_depth_anchor_cm2,
                  " cm2; give 0 or more");
   if (request.roi && area_to_prepare(frame, request.roi).empty())
@@ -159,7 +159,7 @@ cv::Mat Segmenter::Engine::prepared_votes(const Frame& frame, State& w,
                      " of the workspace was not prepared for this frame; prepare() it");
   }
   cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
-  const double anchor = SegmentRequest().no_depth_anchor_cm2;
+  const double anchor = kNoDepthAnchorCm2;
   traverse(frame, w, roi, -1, anchor, out, "frame");
   if (no_depth_) anchor_votes(frame, anchor, area_to_prepare(frame, roi), out);
   return out;

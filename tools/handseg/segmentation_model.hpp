@@ -1,7 +1,6 @@
 #pragma once
 // The segmentation model named on a command line and the threshold to apply to its votes.
 
-#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -18,13 +17,13 @@ struct SegmentationModel {
   Model model;
   int threshold = -1;  // votes above it are hand
   bool post_filter = false;
-  double no_depth_anchor_cm2 = SegmentRequest().no_depth_anchor_cm2;  // --no-depth-anchor
+  double no_depth_anchor_cm2 = kNoDepthAnchorCm2;  // --no-depth-anchor
 };
 
 /// --no-depth-anchor CM2: how much hand with depth a no-depth forest's votes must join.
 inline double no_depth_anchor_option(const Arguments& a) {
-  const double cm2 = a.number("no-depth-anchor", SegmentRequest().no_depth_anchor_cm2);
-  if (!(cm2 >= 0 && std::isfinite(cm2)))
+  const double cm2 = a.number("no-depth-anchor", kNoDepthAnchorCm2);
+  if (!is_valid_no_depth_anchor(cm2))
     throw UsageError("--no-depth-anchor " + a.get("no-depth-anchor") +
                      ": give 0 (every no-depth vote) or more cm2");
   return cm2;

@@ -26,7 +26,7 @@ struct EvaluationOptions {
   std::size_t max_images = 0;  // 0: every image
   // Every frame changed so before it is segmented (a robustness report); the ground truth stays.
   std::optional<Perturbation> perturbation;
-  double no_depth_anchor_cm2 = 15;  // SegmentRequest::no_depth_anchor_cm2
+  double no_depth_anchor_cm2 = kNoDepthAnchorCm2;  // SegmentRequest::no_depth_anchor_cm2
 };
 
 struct Evaluation {

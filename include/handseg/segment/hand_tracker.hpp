@@ -27,9 +27,10 @@ struct HandTrackerOptions {
                              // no confident hand (0: never)
   double min_hand_cm2 = 15;  // a region smaller than this, by its depth, is not a confident hand:
                              // the whole frame is searched again instead of following it
-  double min_valid_depth = 0.5;     // TrackedFrame::depth_missing below this share of valid depth
-  double no_depth_anchor_cm2 = 15;  // a no-depth forest's votes count where they join this much
-                                    // hand with depth (SegmentRequest::no_depth_anchor_cm2)
+  double min_valid_depth = 0.5;  // TrackedFrame::depth_missing below this share of valid depth
+  double no_depth_anchor_cm2 = kNoDepthAnchorCm2;  // a no-depth forest's votes count where
+                                                   // they join this much hand with depth
+                                                   // (SegmentRequest::no_depth_anchor_cm2)
   bool votes = true;   // also the votes map; false: the mask alone, faster (the post-filter
                        // needs the votes)
   bool exact = false;  // with votes false: every pixel walked (the mask of the votes) instead

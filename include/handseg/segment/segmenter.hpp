@@ -5,6 +5,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -34,6 +35,13 @@ struct CoarseToFine {
   int step = 4;         // grid spacing in pixels, 2..16
   double margin = 0.1;  // of the trees, in [0, 1]
 };
+
+/// The hand with depth, in cm², a no-depth forest's votes must join by default
+/// (SegmentRequest::no_depth_anchor_cm2), and what a given one must be: 0 or more, finite.
+constexpr double kNoDepthAnchorCm2 = 15.0;
+inline bool is_valid_no_depth_anchor(double cm2) {
+  return cm2 >= 0 && std::isfinite(cm2);
+}
 
 /// One segmentation: which pixels, what to return, at which threshold, how exactly.
 /// `{}` asks for the whole frame's mask; `{SegmentOutput::votes, roi}` for a RoI's votes; the
@@ -74,7 +82,7 @@ struct SegmentRequest {
   /// depth, so that the color-only forest extends a hand into the pixels its camera lost
   /// (fingers nearer than the minimum range) without marking skin-colored things elsewhere.
   /// Every output honours it (docs/model-format.md); 0 keeps every no-depth vote.
-  double no_depth_anchor_cm2 = 15.0;
+  double no_depth_anchor_cm2 = kNoDepthAnchorCm2;
   std::string name = "frame";  // what errors call the frame
 };
 
