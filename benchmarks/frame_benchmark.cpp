@@ -8,6 +8,7 @@
 
 #include "benchmark_data.hpp"
 #include "handseg/forest/forest_trainer.hpp"
+#include "handseg/io/model.hpp"
 #include "handseg/labeling/training_points.hpp"
 #include "handseg/segment/segmenter.hpp"
 #include "handseg/synth/scene.hpp"

@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
     const handseg::Frame frame = handseg::read_frame(
         argv[1], argv[2], handseg::Intrinsics::with_focal_length(std::atof(argv[3])));
     const int runs = argc > 4 ? std::max(1, std::atoi(argv[4])) : 10;
-    const handseg::Segmenter segmenter(handseg::load_default_model());
+    const handseg::Segmenter segmenter = handseg::Segmenter::installed();
     handseg::Segmenter::Workspace workspace;
     segmenter.segment(
         frame, workspace,

@@ -82,6 +82,11 @@ add_test(NAME scripts.threshold_over_scene_types
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/threshold_over_scene_types_test.sh
                  ${PROJECT_SOURCE_DIR}/scripts/threshold-over-scene-types.sh)
 
+add_test(NAME install.the_small_umbrella_reads_few_headers
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER}
+                 -DOPENCV_INCLUDE=${OpenCV_INCLUDE_DIRS} -DMAX=9
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/count_umbrella_headers.cmake)
+
 if(HANDSEG_INSTALL)
   set(component_headers "")
   if(TARGET handseg::openni2)

@@ -13,6 +13,8 @@
 #include <cstdlib>
 
 #include "handseg/core/parallel.hpp"
+#include "handseg/io/default_model.hpp"
+#include "handseg/io/model_file.hpp"
 
 namespace handseg {
 
@@ -440,6 +442,13 @@ Segmenter::Workspace& Segmenter::Workspace::operator=(Workspace&&) noexcept = de
 
 Segmenter::Segmenter(Model model, int threads)
     : engine_(std::make_shared<const Engine>(std::move(model), threads)) {}
+
+Segmenter Segmenter::from_file(const std::filesystem::path& model_file, int threads) {
+  return Segmenter(load_model(model_file), threads);
+}
+Segmenter Segmenter::installed(const std::string& name, int threads) {
+  return Segmenter(load_model(installed_model_path(name)), threads);
+}
 
 const Model& Segmenter::model() const {
   return engine_->model();

@@ -14,6 +14,7 @@
 #include "features/depth_probe_table.hpp"
 #include "segment/no_depth_anchor.hpp"
 #include "handseg/features/feature_set.hpp"
+#include "handseg/io/model.hpp"
 #include "handseg/segment/segmenter.hpp"
 
 namespace handseg {

@@ -7,7 +7,7 @@
 
 int main() {
   try {
-    const handseg::Segmenter segmenter(handseg::load_default_model());
+    const handseg::Segmenter segmenter = handseg::Segmenter::installed();
     handseg::Frame frame;
     frame.color = cv::Mat(120, 160, CV_8UC3, cv::Scalar(120, 140, 190));
     frame.depth = cv::Mat(120, 160, CV_16UC1, cv::Scalar(800));

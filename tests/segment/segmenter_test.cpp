@@ -9,6 +9,7 @@
 #include "handseg/core/error.hpp"
 #include "handseg/io/dataset.hpp"
 #include "handseg/io/default_model.hpp"
+#include "handseg/io/model_file.hpp"
 #include "handseg/segment/segmenter.hpp"
 #include "handseg/synth/scene.hpp"
 
@@ -157,6 +158,31 @@ TEST(Segmenter, BadRequestsAreRefusedByName) {
   EXPECT_EQ(none.type(), CV_32FC1);
   EXPECT_EQ(none.size(), frame.color.size());
   EXPECT_EQ(cv::countNonZero(none), 0);
+}
+
+TEST(Segmenter, MadeFromAFileOrAnInstalledNameSegmentsAsTheLoadedModel) {
+  const Frame& frame = scenes().frames[0].frame;
+  const std::filesystem::path realtime = installed_model_path("realtime");
+  const cv::Mat expected =
+      Segmenter(load_model(realtime), 2).segment(frame, {SegmentOutput::votes});
+  for (const Segmenter& made :
+       {Segmenter::from_file(realtime, 2), Segmenter::installed("realtime", 2)}) {
+    EXPECT_EQ(made.trees(), 30);
+    EXPECT_EQ(cv::countNonZero(made.segment(frame, {SegmentOutput::votes}) != expected), 0);
+  }
+  auto message = [](auto make) {
+    try {
+      make();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string missing = message([] { Segmenter::from_file("no/such.model"); });
+  EXPECT_NE(missing.find("no/such.model"), std::string::npos) << missing;
+  const std::string unknown = message([] { Segmenter::installed("nosuch"); });
+  EXPECT_NE(unknown.find("nosuch"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("realtime"), std::string::npos) << unknown;  // the names there are
 }
 
 }  // namespace

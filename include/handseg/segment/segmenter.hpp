@@ -6,16 +6,18 @@
 #include <opencv2/core.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "handseg/core/error.hpp"
 #include "handseg/core/frame.hpp"
-#include "handseg/io/model.hpp"
 #include "handseg/segment/post_filter_parameters.hpp"
 
 namespace handseg {
+
+struct Model;  // handseg/io/model.hpp: what a program that makes or reads models includes
 
 /// What Segmenter::segment returns for the pixels of the request's area (0 outside it).
 enum class SegmentOutput {
@@ -108,6 +110,13 @@ class Segmenter {
   /// frame (0: every core).
   /// Copies share the engine, which never changes after construction.
   explicit Segmenter(Model model, int threads = 0);
+
+  /// A segmenter of the model file at `model_file` (load_model; models with extractors written
+  /// outside the library are loaded with their catalog, handseg/io/model_file.hpp), or of an
+  /// installed model by name: "default" or "realtime" (installed_model_path,
+  /// docs/default-model.md). Errors name the file or the places looked at.
+  static Segmenter from_file(const std::filesystem::path& model_file, int threads = 0);
+  static Segmenter installed(const std::string& name = "default", int threads = 0);
 
   /// Segments the frame as the request asks (see SegmentRequest), reusing the workspace's
   /// buffers. Pixels with invalid depth get 0 votes when the model uses depth features

@@ -1,0 +1,1 @@
+#include <handseg/segment.hpp>
