@@ -87,6 +87,7 @@ add_library(handseg_runtime
   src/features/depth_probe_table.cpp
   src/features/complex_dft.cpp
   src/features/spectrum_product.cpp
+  src/features/color_constancy.cpp
   src/features/custom_extractors.cpp
   src/features/extractor_catalog.cpp
   src/io/model_check.cpp

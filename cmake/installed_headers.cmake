@@ -18,6 +18,7 @@ set(HANDSEG_INSTALLED_HEADERS
     handseg/core/simd_level.hpp
     handseg/core/thread_pool.hpp
     handseg/eval/threshold_sweep.hpp
+    handseg/features/color_constancy.hpp
     handseg/features/color_patch.hpp
     handseg/features/color_space.hpp
     handseg/features/custom_extractors.hpp

@@ -19,6 +19,7 @@ add_executable(handseg_tests
   features/depth_difference_test.cpp
   features/depth_probe_table_test.cpp
   features/feature_set_test.cpp
+  features/color_constancy_test.cpp
   forest/forest_trainer_test.cpp
   forest/importance_test.cpp
   forest/probabilities_test.cpp
@@ -35,6 +36,7 @@ add_executable(handseg_tests
   pipeline/train_and_segment_test.cpp
   pipeline/custom_extractor_test.cpp
   pipeline/frame_changes_test.cpp
+  pipeline/color_constancy_model_test.cpp
   segment/hand_tracker_test.cpp
   segment/no_depth_anchor_test.cpp
   segment/no_depth_forest_test.cpp

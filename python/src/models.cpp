@@ -182,6 +182,15 @@ void bind_models(py::module_& m) {
           "has_no_depth_forest", [](const Model& model) { return model.no_depth.has_value(); },
           "whether a color-and-texture forest votes on the pixels without valid depth")
       .def_property_readonly(
+          "color_constancy",
+          [](const Model& model) -> py::object {
+            return model.features.color_constancy
+                       ? py::object(py::float_(model.features.color_constancy->p))
+                       : py::object(py::none());
+          },
+          "the norm p of the shades-of-gray balance applied to each frame's colors before its "
+          "features (None when the colors are used as they are)")
+      .def_property_readonly(
           "oob_accuracy", [](const Model& model) { return model.training.oob_accuracy; },
           "the out-of-bag accuracy of the majority vote, measured in training")
       .def_property_readonly(

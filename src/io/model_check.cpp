@@ -45,6 +45,12 @@ void check_model(const Model& m, const std::string& what) {
   }
   if (i.normalized.size() != i.scaled.size() || i.scaled.size() != i.spread.size())
     detail::fail(what, ": the importance lists differ in length");
+  if (const auto& c = m.features.color_constancy) {
+    if (m.features.kind != FeatureSpace::Kind::Hand)
+      detail::fail(what, ": a model of tabular data has color constancy");
+    if (!is_valid_shades_of_gray(*c))
+      detail::fail(what, ": the color constancy's norm p is ", c->p, ", not within 1..16");
+  }
   if (!m.no_depth) return;
   const NoDepthForest& n = *m.no_depth;
   if (m.features.kind != FeatureSpace::Kind::Hand || !m.uses_depth())

@@ -252,6 +252,10 @@ std::string serialize_model(const Model& m) {
       }
     }
     if (version >= 6) w.put<std::uint16_t>(m.features.depth.missing_depth_floor_mm);
+    if (version >= 7) {  // 0: none, 1: shades of gray with its norm
+      w.put<std::uint8_t>(m.features.color_constancy ? 1 : 0);
+      w.put<double>(m.features.color_constancy ? m.features.color_constancy->p : 0.0);
+    }
   } else {
     w.put<std::uint64_t>(m.features.column_names.size());
     for (const auto& name : m.features.column_names) w.put_string(name);
@@ -379,6 +383,14 @@ Model deserialize_model(const std::string& bytes, const std::string& what,
     }
     if (version >= 6)
       m.features.depth.missing_depth_floor_mm = r.get<std::uint16_t>("depth.missing_floor_mm");
+    if (version >= 7) {
+      const auto method = r.get<std::uint8_t>("color constancy");
+      const double p = r.get<double>("color constancy norm");
+      if (method > 1)
+        r.fail_at("the color constancy method " + std::to_string(method) +
+                  " is unknown (0 none, 1 shades of gray)");
+      if (method == 1) m.features.color_constancy = ShadesOfGray{p};
+    }
   } else {
     m.features.column_names.resize(r.get_count("column names", 4, 1u << 16));
     for (auto& name : m.features.column_names) name = r.get_string("column name");
@@ -463,6 +475,10 @@ std::string describe_model(const Model& m, std::size_t top_features) {
     if (m.features.depth.missing_depth_floor_mm)
       out << "  missing depth probes read the frame's maximum depth, at least "
           << m.features.depth.missing_depth_floor_mm << " mm\n";
+    if (m.features.color_constancy)
+      out << "  colors balanced per frame: shades of gray, p " << m.features.color_constancy->p
+          << std::setprecision(2) << " (each channel's gain within " << 1.0 / kMaxColorGain << ".."
+          << kMaxColorGain << ")\n";
     for (const SavedExtractor& e : m.features.extractors)
       out << "  extractor " << e.name << " version " << e.version << ": " << e.features
           << (e.features == 1 ? " feature" : " features") << (e.uses_depth ? " reading depth" : "")

@@ -48,7 +48,8 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
                   const LogCallback& log, const ProgressCallback& progress,
                   ModelTrainingReport* report_out) {
   ModelTrainingReport report;
-  const HandFeatures set = make_hand_features(o.gabor, DepthDifference(o.depth), o.extractors);
+  const HandFeatures set =
+      make_hand_features(o.gabor, DepthDifference(o.depth), o.extractors, o.color_constancy);
   const std::vector<std::uint16_t> chosen = parse_feature_choice(set, o.features);
   if (chosen.empty()) detail::fail("training: no features chosen");
   if (o.subset > chosen.size())

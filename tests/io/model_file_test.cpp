@@ -223,7 +223,7 @@ TEST(ModelFile, RejectsWrongMagicVersionTruncationAndCorruption) {
   version[8] = 9;
   EXPECT_NE(error_of(version).find("version 9 is not supported"), std::string::npos);
   version[8] = 1;  // before leaves held their skin share
-  EXPECT_NE(error_of(version).find("version 1 is not supported (this build reads versions 2 to 6)"),
+  EXPECT_NE(error_of(version).find("version 1 is not supported (this build reads versions 2 to 7)"),
             std::string::npos);
   for (std::size_t keep : {std::size_t{10}, std::size_t{30}, bytes.size() / 2, bytes.size() - 1}) {
     const std::string message = error_of(bytes.substr(0, keep));

@@ -137,5 +137,23 @@ TEST_F(CliFirstHour, TrainWithAugmentationSaysSoInTheModel) {
       << bad.output;
 }
 
+TEST_F(CliFirstHour, TrainWithColorConstancySaysSoInTheModel) {
+  const fs::path m = path("balanced.model");
+  const Outcome o = run("train " + path("data").string() + " --model " + m.string() +
+                        " --trees 4 --depth 8 --points 100 --color-constancy shades-of-gray=2 "
+                        "--quiet");
+  ASSERT_EQ(o.status, 0) << o.output;
+  const Outcome inspected = run("inspect " + m.string());
+  EXPECT_TRUE(has(inspected.output, "handseg model, format version 7")) << inspected.output;
+  EXPECT_TRUE(has(inspected.output, "colors balanced per frame: shades of gray, p 2.0"))
+      << inspected.output;
+  for (const std::string bad : {"shades-of-gray=0.5", "shades-of-gray=x", "grey"}) {
+    const Outcome refused = run("train " + path("data").string() + " --model " + m.string() +
+                                " --color-constancy " + bad);
+    EXPECT_EQ(refused.status, 2) << bad;
+    EXPECT_TRUE(has(refused.output, "--color-constancy " + bad + ":")) << refused.output;
+  }
+}
+
 }  // namespace
 }  // namespace handseg

@@ -1,6 +1,7 @@
 #pragma once
 // Options shared by the commands that train segmentation models.
 
+#include <cstdlib>
 #include <sstream>
 #include <string>
 
@@ -46,6 +47,21 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
                      ": give 0 (the frame's maximum depth) to 65535 mm");
   o.depth.missing_depth_floor_mm = static_cast<std::uint16_t>(floor_mm);
   o.no_depth_forest = a.has("no-depth-forest");
+  if (a.has("color-constancy")) {
+    const std::string c = a.get("color-constancy");
+    if (c == "shades-of-gray") {
+      o.color_constancy = ShadesOfGray{};
+    } else if (c.rfind("shades-of-gray=", 0) == 0) {
+      char* end = nullptr;
+      const double p = std::strtod(c.c_str() + 15, &end);
+      o.color_constancy = ShadesOfGray{p};
+      if (end == c.c_str() + 15 || *end != '\0' || !is_valid_shades_of_gray(*o.color_constancy))
+        throw UsageError("--color-constancy " + c + ": the norm P is a number from 1 to 16");
+    } else if (c != "none") {
+      throw UsageError("--color-constancy " + c +
+                       ": use none, shades-of-gray (p = 6) or shades-of-gray=P (1 = gray world)");
+    }
+  }
   const long long copies = a.integer("augment", 0);
   if (copies < 0 || copies > 64)
     throw UsageError("--augment " + std::to_string(copies) + ": give 0 to 64 copies per image");

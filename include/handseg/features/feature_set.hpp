@@ -17,6 +17,7 @@
 #include "handseg/core/error.hpp"
 #include "handseg/core/frame.hpp"
 #include "handseg/core/parallel.hpp"
+#include "handseg/features/color_constancy.hpp"
 #include "handseg/features/color_patch.hpp"
 #include "handseg/features/custom_extractors.hpp"
 #include "handseg/features/depth_difference.hpp"
@@ -38,6 +39,11 @@ class FeatureSet {
   const Extractor& get() const {
     return std::get<Extractor>(extractors_);
   }
+
+  /// Color constancy applied to each frame's color before its planes (features/
+  /// color_constancy.hpp); none by default. The extractors see the balanced colors.
+  void set_color_constancy(std::optional<ShadesOfGray> c) { color_constancy_ = c; }
+  const std::optional<ShadesOfGray>& color_constancy() const { return color_constancy_; }
 
   /// Number of features in the full layout.
   std::size_t size() const {
@@ -105,6 +111,12 @@ class FeatureSet {
                const std::string& what = "frame",
                std::optional<cv::Rect> area = std::nullopt) const {
     validate(frame, what);
+    Frame balanced;
+    if (color_constancy_) {
+      balanced = frame;
+      balanced.color = balance_colors(frame.color, *color_constancy_);
+    }
+    const Frame& input = color_constancy_ ? balanced : frame;
     // An extractor that reads around a pixel (Extractor::reach) gets the area grown by it, so
     // that its values in the area equal the whole frame's.
     int reach = 0;
@@ -121,7 +133,7 @@ class FeatureSet {
     double max_depth = 0.0;
     cv::minMaxLoc(frame.depth, nullptr, &max_depth);
     out.max_depth = static_cast<std::uint16_t>(max_depth);
-    std::apply([&](const auto&... e) { (e.prepare(frame, needed, out, threads, area), ...); },
+    std::apply([&](const auto&... e) { (e.prepare(input, needed, out, threads, area), ...); },
                extractors_);
     fill_plane_borders(out);
   }
@@ -187,6 +199,7 @@ class FeatureSet {
   }
 
   std::tuple<Extractors...> extractors_;
+  std::optional<ShadesOfGray> color_constancy_;
 };
 
 /// The thesis's 229-feature layout (3.21): RGB, HSV, CIELAB patches, Gabor bank, depth pairs;
@@ -194,12 +207,16 @@ class FeatureSet {
 using HandFeatures = FeatureSet<ColorPatch<RgbSpace>, ColorPatch<HsvSpace>, ColorPatch<LabSpace>,
                                 GaborBank, DepthDifference, CustomExtractors>;
 
-/// The layout with given Gabor and depth parameters, and extractors of one's own after the 229.
+/// The layout with given Gabor and depth parameters, extractors of one's own after the 229, and
+/// the colors balanced per frame when `color_constancy` is given.
 inline HandFeatures make_hand_features(
     const GaborBank::Parameters& gabor = {}, const DepthDifference& depth = DepthDifference(),
-    std::vector<std::shared_ptr<const Extractor>> extractors = {}) {
-  return HandFeatures(ColorPatch<RgbSpace>(), ColorPatch<HsvSpace>(), ColorPatch<LabSpace>(),
-                      GaborBank(gabor), depth, CustomExtractors(std::move(extractors)));
+    std::vector<std::shared_ptr<const Extractor>> extractors = {},
+    std::optional<ShadesOfGray> color_constancy = std::nullopt) {
+  HandFeatures set(ColorPatch<RgbSpace>(), ColorPatch<HsvSpace>(), ColorPatch<LabSpace>(),
+                   GaborBank(gabor), depth, CustomExtractors(std::move(extractors)));
+  set.set_color_constancy(color_constancy);
+  return set;
 }
 
 /// Parses a feature choice: "depth", "color", "both" (or "all"), or a list of indices and

@@ -28,6 +28,8 @@ struct FeatureSpace {
   double reference_focal_px = kReferenceFocalPx;
   // Kind::Hand: extractors written outside the library, whose features follow the 229.
   std::vector<SavedExtractor> extractors;
+  // Kind::Hand: each frame's colors balanced before its planes (features/color_constancy.hpp).
+  std::optional<ShadesOfGray> color_constancy;
   // Kind::Tabular: one name per column of the training data.
   std::vector<std::string> column_names;
 
@@ -39,6 +41,7 @@ struct FeatureSpace {
     space.probe_pairs = set.get<DepthDifference>().pairs();
     for (const auto& e : set.get<CustomExtractors>().extractors())
       space.extractors.push_back(SavedExtractor::of(e));
+    space.color_constancy = set.color_constancy();
     return space;
   }
   static FeatureSpace tabular(std::vector<std::string> names) {
@@ -62,7 +65,8 @@ struct FeatureSpace {
                      "ExtractorCatalog that has it");
       made.push_back(e.extractor);
     }
-    return make_hand_features(gabor, DepthDifference(depth, probe_pairs), std::move(made));
+    return make_hand_features(gabor, DepthDifference(depth, probe_pairs), std::move(made),
+                              color_constancy);
   }
 
   /// The number of built-in features: the 229 of (3.21) with the default probe count.

@@ -31,6 +31,9 @@ struct ModelTrainingOptions {
   // Extractors written outside the library (docs/custom-features.md): their features follow
   // the 229, are chosen like them ("both" takes them too) and are saved with the model.
   std::vector<std::shared_ptr<const Extractor>> extractors;
+  // Each frame's colors balanced before its features, in training and in every segmentation
+  // of the model (features/color_constancy.hpp); none by default.
+  std::optional<ShadesOfGray> color_constancy;
   // Every session's depth probes are applied at its own focal length, normalised to this one
   // (the model stores it), so sessions of different cameras and resolutions train one model.
   double reference_focal_px = kReferenceFocalPx;
