@@ -11,18 +11,20 @@
 # Usage: bash scripts/train-default-model.sh [NTU_FOLDER] [WORK]
 # (defaults ../shared/data/ntu and /tmp/handseg-default-model). About 75 minutes on 2 cores:
 # nine cross-validation trainings and the final one, 7-8 minutes each with the no-depth forest.
-# OPTIONS (default "--features both --missing-depth 8000 --no-depth-forest") and MODEL (default
-# models/default.model) make another model the same way:
-# OPTIONS="--features subset:60 --trees 30 --missing-depth 8000" MODEL=models/realtime.model, or
-# with "--augment 1" (docs/augmentation.md). THRESHOLD=T skips the cross-validation and trains
-# the final model at T votes.
+# OPTIONS (default "--features both --missing-depth 8000 --no-depth-forest --color-constancy
+# shades-of-gray") and MODEL (default models/default.model) make another model the same way:
+# OPTIONS="--features subset:60 --trees 30 --missing-depth 8000 --color-constancy
+# shades-of-gray" MODEL=models/realtime.model, or with "--augment 1" (docs/augmentation.md).
+# THRESHOLD=T skips the cross-validation and trains the final model at T votes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ntu=${1:-../shared/data/ntu}
 work=${2:-/tmp/handseg-default-model}
 masked=${MASKED:-../shared/data/cerd}
 handseg=build/release/tools/handseg/handseg
-read -r -a options <<<"${OPTIONS:---features both --missing-depth 8000 --no-depth-forest}"
+default_options="--features both --missing-depth 8000 --no-depth-forest"
+default_options+=" --color-constancy shades-of-gray"
+read -r -a options <<<"${OPTIONS:-$default_options}"
 model=${MODEL:-models/default.model}
 if [ ! -x "$handseg" ]; then
   echo "$handseg: build the project first (cmake --preset release, or scripts/test.sh)" >&2

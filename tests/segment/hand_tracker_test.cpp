@@ -147,11 +147,22 @@ struct FalseBlobThenHand {
     cv::minMaxLoc(inside, nullptr, nullptr, nullptr, &deepest);
     const int x = std::clamp(deepest.x - 3, 0, p.cols - 7),
               y = std::clamp(deepest.y - 3, 0, p.rows - 7);
-    const cv::Rect from(x, y, 7, 7), to(p.cols - 7 - x, y, 7, 7);
-    // Gray elsewhere: the square is the frame's only skin-colored region, whatever the model.
+    // The square goes to the corner farthest from the next frame's hand, so that a RoI around
+    // it holds little of that hand.
+    const cv::Moments next_hand = cv::moments(s.frames[1].exact_mask == mask_value::skin, true);
+    const cv::Point2d centre(next_hand.m10 / next_hand.m00, next_hand.m01 / next_hand.m00);
+    cv::Point corner(2, 2);
+    for (const cv::Point c :
+         {cv::Point(p.cols - 9, 2), cv::Point(2, p.rows - 9), cv::Point(p.cols - 9, p.rows - 9)})
+      if (cv::norm(cv::Point2d(c) - centre) > cv::norm(cv::Point2d(corner) - centre)) corner = c;
+    const cv::Rect from(x, y, 7, 7), to(corner.x, corner.y, 7, 7);
+    // A gray, flat wall elsewhere: the square is the frame's only skin-colored region and its
+    // only shape, whatever the model.
     false_blob = s.reference;
     false_blob.color = cv::Mat(s.reference.color.size(), CV_8UC3, cv::Scalar::all(128));
-    false_blob.depth = s.reference.depth.clone();
+    double far_mm = 0;
+    cv::minMaxLoc(s.reference.depth, nullptr, &far_mm);
+    false_blob.depth = cv::Mat(s.reference.depth.size(), CV_16UC1, cv::Scalar(far_mm));
     s.frames[0].frame.color(from).copyTo(false_blob.color(to));
     s.frames[0].frame.depth(from).copyTo(false_blob.depth(to));
     hand = s.frames[1].frame;
