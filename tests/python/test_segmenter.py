@@ -157,6 +157,17 @@ def test_models_load_save_and_pickle(tmp_path, segmenter):
         handseg.load_model(str(tmp_path / "missing.model"))
 
 
+def test_the_models_color_balance_is_the_one_it_describes():
+    for name in ("default", "realtime"):
+        model = handseg.load_model(name)
+        described = model.describe()
+        if model.color_constancy is None:
+            assert "colors balanced" not in described
+        else:
+            assert 1 <= model.color_constancy <= 16
+            assert f"shades of gray, p {model.color_constancy:.1f}" in described
+
+
 def test_the_hand_tracker_segments_the_previous_hands_roi(scene, segmenter):
     color, depth, focal, _, _ = scene
     frame = handseg.Frame(color, depth, fx=focal, color_order="bgr")
