@@ -45,6 +45,24 @@ class Writer {
   }
   std::string& bytes() { return bytes_; }
 
+  // The description's side of writing (payload_of() below): each field put as `Stored`, counts as
+  // u64, checks skipped (a model is written as it is).
+  static constexpr bool reading = false;
+  template <class Stored, class T>
+  void field(const T& value, const char*) {
+    put<Stored>(static_cast<Stored>(value));
+  }
+  void flag(const bool& value, const char*, const std::string&) {
+    put<std::uint8_t>(value ? 1 : 0);
+  }
+  void text(const std::string& s, const char*) { put_string(s); }
+  void size(const std::size_t& n, const char*, std::size_t, std::size_t) { put<std::uint64_t>(n); }
+  template <class List>
+  void count(const List& list, const char*, std::size_t, std::size_t) {
+    put<std::uint64_t>(list.size());
+  }
+  void check(bool, const std::string&) const {}
+
  private:
   std::string bytes_;
 };
@@ -96,6 +114,30 @@ class Reader {
   bool done() const { return at_ == end_; }
   std::size_t at() const { return at_; }
 
+  // The description's side of reading (payload_of() below): each field got as `Stored`, counts
+  // bounded by the bytes left, every check made.
+  static constexpr bool reading = true;
+  template <class Stored, class T>
+  void field(T& value, const char* name) {
+    value = static_cast<T>(get<Stored>(name));
+  }
+  void flag(bool& value, const char* name, const std::string& not_a_flag) {
+    const auto v = get<std::uint8_t>(name);
+    if (v > 1) fail_at(not_a_flag);
+    value = v == 1;
+  }
+  void text(std::string& s, const char* name) { s = get_string(name); }
+  void size(std::size_t& n, const char* name, std::size_t item_bytes, std::size_t limit) {
+    n = get_count(name, item_bytes, limit);
+  }
+  template <class List>
+  void count(List& list, const char* name, std::size_t item_bytes, std::size_t limit) {
+    list.resize(get_count(name, item_bytes, limit));
+  }
+  void check(bool ok, const std::string& message) const {
+    if (!ok) fail_at(message);
+  }
+
  private:
   void need(std::size_t n, const char* field) const {
     if (end_ - at_ < n)
@@ -108,47 +150,54 @@ class Reader {
   const std::string& what_;
 };
 
-void put_parameters(Writer& w, const ForestParameters& p) {
-  w.put<std::int32_t>(p.trees);
-  w.put<std::int32_t>(p.max_depth);
-  w.put<std::uint64_t>(p.min_samples_split);
-  w.put<std::int32_t>(p.features_per_node);
-  w.put<double>(p.sample_fraction);
-  w.put<std::uint8_t>(p.with_replacement ? 1 : 0);
-  w.put<std::uint64_t>(p.seed);
-  w.put<std::uint64_t>(p.max_bins);
-  w.put<std::uint64_t>(p.binning_subsample);
-  w.put<std::uint64_t>(p.importance_max_oob);
+// Each section of the payload (docs/model-format.md) is described once, for writing and for
+// reading: `Io` is Writer or Reader, and the described value is const when writing. So the
+// writer and the reader cannot drift apart.
+
+template <class Io, class P>
+void parameters_section(Io& io, P& p) {
+  io.template field<std::int32_t>(p.trees, "parameters.trees");
+  io.template field<std::int32_t>(p.max_depth, "parameters.max_depth");
+  io.template field<std::uint64_t>(p.min_samples_split, "parameters.min_samples_split");
+  io.template field<std::int32_t>(p.features_per_node, "parameters.features_per_node");
+  io.template field<double>(p.sample_fraction, "parameters.sample_fraction");
+  io.template field<std::uint8_t>(p.with_replacement, "parameters.with_replacement");
+  io.template field<std::uint64_t>(p.seed, "parameters.seed");
+  io.template field<std::uint64_t>(p.max_bins, "parameters.max_bins");
+  io.template field<std::uint64_t>(p.binning_subsample, "parameters.binning_subsample");
+  io.template field<std::uint64_t>(p.importance_max_oob, "parameters.importance_max_oob");
 }
 
-ForestParameters get_parameters(Reader& r) {
-  ForestParameters p;
-  p.trees = r.get<std::int32_t>("parameters.trees");
-  p.max_depth = r.get<std::int32_t>("parameters.max_depth");
-  p.min_samples_split = r.get<std::uint64_t>("parameters.min_samples_split");
-  p.features_per_node = r.get<std::int32_t>("parameters.features_per_node");
-  p.sample_fraction = r.get<double>("parameters.sample_fraction");
-  p.with_replacement = r.get<std::uint8_t>("parameters.with_replacement") != 0;
-  p.seed = r.get<std::uint64_t>("parameters.seed");
-  p.max_bins = r.get<std::uint64_t>("parameters.max_bins");
-  p.binning_subsample = r.get<std::uint64_t>("parameters.binning_subsample");
-  p.importance_max_oob = r.get<std::uint64_t>("parameters.importance_max_oob");
-  return p;
+template <class Io, class List>
+void doubles(Io& io, List& values, const char* name) {
+  io.count(values, name, 8, 1u << 20);
+  for (auto& v : values) io.template field<double>(v, name);
 }
 
-void put_doubles(Writer& w, const std::vector<double>& v) {
-  w.put<std::uint64_t>(v.size());
-  for (double x : v) w.put<double>(x);
-}
-std::vector<double> get_doubles(Reader& r, const char* field) {
-  std::vector<double> v(r.get_count(field, 8, 1u << 20));
-  for (auto& x : v) x = r.get<double>(field);
-  return v;
+// A forest's selected features; `which` ("" or "no-depth ") names it in messages.
+template <class Io, class List>
+void selection(Io& io, List& selected, std::size_t space_size, const std::string& which) {
+  const std::string field = which + "selected features";
+  io.count(selected, field.c_str(), 2, 1u << 16);
+  io.check(!selected.empty(), "the model's " + which + "forest selects no features");
+  for (auto& i : selected) {
+    io.template field<std::uint16_t>(i, "selected feature");
+    io.check(i < space_size,
+             which + "selected feature " + std::to_string(i) + " is outside the feature space");
+  }
 }
 
-void put_selection(Writer& w, const std::vector<std::uint16_t>& selected) {
-  w.put<std::uint64_t>(selected.size());
-  for (auto i : selected) w.put<std::uint16_t>(i);
+// A chosen threshold: -1 on disk when there is none.
+template <class Io, class Threshold>
+void threshold(Io& io, Threshold& t) {
+  const std::int32_t written = t.value_or(-1);
+  std::int32_t v = written;
+  io.template field<std::int32_t>(v, "skin threshold");
+  io.check(v >= -1 && v <= 255,  // votes are 8 bits
+           "a skin threshold of " + std::to_string(v) + " votes is outside [-1, 255]");
+  if constexpr (Io::reading) {
+    if (v >= 0) t = v;
+  }
 }
 
 void put_forest(Writer& w, const Forest& forest) {
@@ -158,20 +207,6 @@ void put_forest(Writer& w, const Forest& forest) {
     w.put<std::uint64_t>(tree.nodes.size());
     w.put_bytes(tree.nodes.data(), tree.nodes.size() * sizeof(TreeNode));
   }
-}
-
-// A forest's selected features; `which` ("" or "no-depth ") names it in messages.
-std::vector<std::uint16_t> get_selection(Reader& r, std::size_t space_size,
-                                         const std::string& which) {
-  const std::string field = which + "selected features";
-  std::vector<std::uint16_t> selected(r.get_count(field.c_str(), 2, 1u << 16));
-  if (selected.empty()) r.fail_at("the model's " + which + "forest selects no features");
-  for (auto& i : selected) {
-    i = r.get<std::uint16_t>("selected feature");
-    if (i >= space_size)
-      r.fail_at(which + "selected feature " + std::to_string(i) + " is outside the feature space");
-  }
-  return selected;
 }
 
 // A forest on `columns` columns; `which` ("" or "no-depth ") names it in messages.
@@ -220,6 +255,121 @@ Forest get_forest(Reader& r, std::size_t columns, const std::string& which) {
   return Forest(std::move(trees), static_cast<std::size_t>(feature_count));
 }
 
+template <class Io, class F>
+void forest_section(Io& io, F& forest, std::size_t columns, const std::string& which) {
+  if constexpr (Io::reading)
+    forest = get_forest(io, columns, which);
+  else
+    put_forest(io, forest);
+}
+
+// The feature space of a model file of `version` (what each version adds: model_file.hpp).
+template <class Io, class Space>
+void feature_space_section(Io& io, Space& s, std::uint32_t version) {
+  io.template field<std::uint8_t>(s.kind, "feature space kind");
+  const auto kind = static_cast<std::uint8_t>(s.kind);
+  io.check(kind <= 1, "unknown feature space kind " + std::to_string(kind));
+  if (s.kind == FeatureSpace::Kind::Tabular) {
+    io.count(s.column_names, "column names", 4, 1u << 16);
+    for (auto& name : s.column_names) io.text(name, "column name");
+    return;
+  }
+  io.template field<double>(s.gabor.sigma_start, "gabor.sigma_start");
+  io.check(s.gabor.sigma_start > 0 && s.gabor.sigma_start <= kMaxGaborSigmaStart,
+           "gabor.sigma_start is not in (0, " + std::to_string(kMaxGaborSigmaStart) + "]");
+  io.template field<double>(s.gabor.gamma, "gabor.gamma");
+  io.check(s.gabor.gamma > 0 && s.gabor.gamma <= kMaxGaborGamma,
+           "gabor.gamma is not in (0, " + std::to_string(kMaxGaborGamma) + "]");
+  io.template field<std::int32_t>(s.gabor.half_size, "gabor.half_size");
+  io.check(s.gabor.half_size >= 1 && s.gabor.half_size <= kMaxGaborHalfSize,
+           "gabor.half_size " + std::to_string(s.gabor.half_size) + " is not in [1, " +
+               std::to_string(kMaxGaborHalfSize) + "]");
+  io.template field<std::uint64_t>(s.depth.count, "depth.count");
+  io.template field<std::uint8_t>(s.depth.distribution, "depth.distribution");
+  const auto distribution = static_cast<std::uint8_t>(s.depth.distribution);
+  io.check(distribution <= 2, "unknown offset distribution " + std::to_string(distribution));
+  io.template field<std::uint64_t>(s.depth.seed, "depth.seed");
+  io.count(s.probe_pairs, "probe pairs", 16, 1u << 16);
+  for (auto& p : s.probe_pairs)
+    for (auto* c : {&p.u[0], &p.u[1], &p.v[0], &p.v[1]}) {
+      io.template field<float>(*c, "probe pair");
+      io.check(std::abs(*c) <= kMaxProbeOffset,
+               "a probe pair's offset is not a number within +-100000 px*m");
+    }
+  io.check(s.probe_pairs.size() == s.depth.count, "probe pair count differs from depth.count");
+  if (version >= 3) {
+    io.template field<double>(s.reference_focal_px, "depth.reference_focal_px");
+    io.check(s.reference_focal_px >= 1.0 && s.reference_focal_px <= 1e5,
+             "the probes' reference focal length is not in [1, 100000] px");
+  }
+  if (version >= 4) {  // versions 5 to 7 list them even when there is none
+    // The smallest record: a 1-byte name, the version, empty parameters, the count, the flag.
+    io.count(s.extractors, "extractors", 4 + 1 + 4 + 4 + 8 + 1, 64);
+    io.check(version != 4 || !s.extractors.empty(), "a version 4 model lists no extractor");
+    std::size_t features = s.built_in_size();
+    for (auto& e : s.extractors) {
+      io.text(e.name, "extractor name");
+      io.check(is_valid_extractor_name(e.name),
+               "an extractor's name is not 1 to 64 letters, digits and '_'");
+      io.template field<std::uint32_t>(e.version, "extractor version");
+      io.text(e.parameters, "extractor parameters");
+      io.size(e.features, "extractor features", 0, 65536);
+      io.check(e.features != 0, "extractor '" + e.name + "' has no features");
+      features += e.features;
+      io.check(features <= 65536, "the extractors' features exceed 65536 in all");
+      io.flag(e.uses_depth, "extractor uses depth",
+              "extractor '" + e.name + "': its depth flag is not 0 or 1");
+    }
+    for (std::size_t a = 0; a < s.extractors.size(); ++a)
+      for (std::size_t b = 0; b < a; ++b)
+        io.check(s.extractors[a].name != s.extractors[b].name,
+                 "extractor '" + s.extractors[a].name + "' is listed twice");
+  }
+  if (version >= 6)
+    io.template field<std::uint16_t>(s.depth.missing_depth_floor_mm, "depth.missing_floor_mm");
+  if (version >= 7) {  // 0: none, 1: shades of gray with its norm (0 with none)
+    std::uint8_t method = s.color_constancy ? 1 : 0;
+    double p = s.color_constancy ? s.color_constancy->p : 0.0;
+    io.template field<std::uint8_t>(method, "color constancy");
+    io.template field<double>(p, "color constancy norm");
+    io.check(method <= 1, "the color constancy method " + std::to_string(method) +
+                              " is unknown (0 none, 1 shades of gray)");
+    if constexpr (Io::reading) {
+      if (method == 1) s.color_constancy = ShadesOfGray{p};  // its range is check_model's
+    }
+  }
+}
+
+// The payload of a model file of `version`, after the header.
+template <class Io, class M>
+void payload_of(Io& io, M& m, std::uint32_t version) {
+  feature_space_section(io, m.features, version);
+  const std::size_t space_size = m.features.size();
+  selection(io, m.selected, space_size, "");
+  forest_section(io, m.forest, m.selected.size(), "");
+  threshold(io, m.skin_threshold);
+  threshold(io, m.filtered_skin_threshold);
+  doubles(io, m.importance.normalized, "importance");  // checked by check_model
+  doubles(io, m.importance.scaled, "scaled importance");
+  doubles(io, m.importance.spread, "importance spread");
+  parameters_section(io, m.training.parameters);
+  io.template field<std::uint64_t>(m.training.points, "training points");
+  io.template field<std::uint64_t>(m.training.skin_points, "training skin points");
+  io.template field<std::uint64_t>(m.training.images, "training images");
+  io.template field<double>(m.training.oob_accuracy, "oob accuracy");
+  io.text(m.training.description, "description");
+  // Version 5 has a no-depth forest; versions 6 and 7 say whether one follows.
+  bool has_no_depth = Io::reading ? version == 5 : m.no_depth.has_value();
+  if (version >= 6)
+    io.flag(has_no_depth, "no-depth forest flag", "the no-depth forest flag is neither 0 nor 1");
+  if (!has_no_depth) return;
+  if constexpr (Io::reading) m.no_depth.emplace();  // its rules are check_model's
+  auto& n = *m.no_depth;
+  selection(io, n.selected, space_size, "no-depth ");
+  forest_section(io, n.forest, n.selected.size(), "no-depth ");
+  io.template field<std::int32_t>(n.skin_threshold, "no-depth skin threshold");
+}
+
 constexpr std::size_t kHeaderBytes = 8 + 4 + 8;
 constexpr std::size_t kChecksumBytes = 8;
 
@@ -227,62 +377,7 @@ constexpr std::size_t kChecksumBytes = 8;
 
 std::string serialize_model(const Model& m) {
   Writer w;
-  // Feature space.
-  w.put<std::uint8_t>(static_cast<std::uint8_t>(m.features.kind));
-  if (m.features.kind == FeatureSpace::Kind::Hand) {
-    w.put<double>(m.features.gabor.sigma_start);
-    w.put<double>(m.features.gabor.gamma);
-    w.put<std::int32_t>(m.features.gabor.half_size);
-    w.put<std::uint64_t>(m.features.depth.count);
-    w.put<std::uint8_t>(static_cast<std::uint8_t>(m.features.depth.distribution));
-    w.put<std::uint64_t>(m.features.depth.seed);
-    w.put<std::uint64_t>(m.features.probe_pairs.size());
-    for (const auto& p : m.features.probe_pairs)
-      for (float c : {p.u[0], p.u[1], p.v[0], p.v[1]}) w.put<float>(c);
-    w.put<double>(m.features.reference_focal_px);
-    const std::uint32_t version = model_file_version(m);
-    if (version >= 4) {  // versions 5 and 6 list them even when there is none
-      w.put<std::uint64_t>(m.features.extractors.size());
-      for (const SavedExtractor& e : m.features.extractors) {
-        w.put_string(e.name);
-        w.put<std::uint32_t>(e.version);
-        w.put_string(e.parameters);
-        w.put<std::uint64_t>(e.features);
-        w.put<std::uint8_t>(e.uses_depth ? 1 : 0);
-      }
-    }
-    if (version >= 6) w.put<std::uint16_t>(m.features.depth.missing_depth_floor_mm);
-    if (version >= 7) {  // 0: none, 1: shades of gray with its norm
-      w.put<std::uint8_t>(m.features.color_constancy ? 1 : 0);
-      w.put<double>(m.features.color_constancy ? m.features.color_constancy->p : 0.0);
-    }
-  } else {
-    w.put<std::uint64_t>(m.features.column_names.size());
-    for (const auto& name : m.features.column_names) w.put_string(name);
-  }
-  put_selection(w, m.selected);
-  put_forest(w, m.forest);
-  // Thresholds.
-  // -1: not chosen.
-  w.put<std::int32_t>(m.skin_threshold.value_or(-1));
-  w.put<std::int32_t>(m.filtered_skin_threshold.value_or(-1));
-  // Importance.
-  put_doubles(w, m.importance.normalized);
-  put_doubles(w, m.importance.scaled);
-  put_doubles(w, m.importance.spread);
-  // Training metadata.
-  put_parameters(w, m.training.parameters);
-  w.put<std::uint64_t>(m.training.points);
-  w.put<std::uint64_t>(m.training.skin_points);
-  w.put<std::uint64_t>(m.training.images);
-  w.put<double>(m.training.oob_accuracy);
-  w.put_string(m.training.description);
-  if (model_file_version(m) >= 6) w.put<std::uint8_t>(m.no_depth ? 1 : 0);
-  if (m.no_depth) {  // version 5, or 6 with the flag above
-    put_selection(w, m.no_depth->selected);
-    put_forest(w, m.no_depth->forest);
-    w.put<std::int32_t>(m.no_depth->skin_threshold);
-  }
+  payload_of(w, m, model_file_version(m));
 
   std::string file(kModelMagic, 8);
   Writer header;
@@ -323,109 +418,7 @@ Model deserialize_model(const std::string& bytes, const std::string& what,
 
   Reader r(bytes, kHeaderBytes, end, what);
   Model m;
-  const auto kind = r.get<std::uint8_t>("feature space kind");
-  if (kind > 1) r.fail_at("unknown feature space kind " + std::to_string(kind));
-  m.features.kind = static_cast<FeatureSpace::Kind>(kind);
-  if (m.features.kind == FeatureSpace::Kind::Hand) {
-    m.features.gabor.sigma_start = r.get<double>("gabor.sigma_start");
-    if (!(m.features.gabor.sigma_start > 0 && m.features.gabor.sigma_start <= kMaxGaborSigmaStart))
-      r.fail_at("gabor.sigma_start is not in (0, " + std::to_string(kMaxGaborSigmaStart) + "]");
-    m.features.gabor.gamma = r.get<double>("gabor.gamma");
-    if (!(m.features.gabor.gamma > 0 && m.features.gabor.gamma <= kMaxGaborGamma))
-      r.fail_at("gabor.gamma is not in (0, " + std::to_string(kMaxGaborGamma) + "]");
-    m.features.gabor.half_size = r.get<std::int32_t>("gabor.half_size");
-    if (m.features.gabor.half_size < 1 || m.features.gabor.half_size > kMaxGaborHalfSize)
-      r.fail_at("gabor.half_size " + std::to_string(m.features.gabor.half_size) +
-                " is not in [1, " + std::to_string(kMaxGaborHalfSize) + "]");
-    m.features.depth.count = r.get<std::uint64_t>("depth.count");
-    const auto distribution = r.get<std::uint8_t>("depth.distribution");
-    if (distribution > 2) r.fail_at("unknown offset distribution " + std::to_string(distribution));
-    m.features.depth.distribution = static_cast<OffsetDistribution>(distribution);
-    m.features.depth.seed = r.get<std::uint64_t>("depth.seed");
-    m.features.probe_pairs.resize(r.get_count("probe pairs", 16, 1u << 16));
-    for (auto& p : m.features.probe_pairs)
-      for (float* c : {&p.u[0], &p.u[1], &p.v[0], &p.v[1]}) {
-        *c = r.get<float>("probe pair");
-        if (!(std::abs(*c) <= kMaxProbeOffset))
-          r.fail_at("a probe pair's offset is not a number within +-100000 px*m");
-      }
-    if (m.features.probe_pairs.size() != m.features.depth.count)
-      r.fail_at("probe pair count differs from depth.count");
-    if (version >= 3) {
-      m.features.reference_focal_px = r.get<double>("depth.reference_focal_px");
-      if (!(m.features.reference_focal_px >= 1.0 && m.features.reference_focal_px <= 1e5))
-        r.fail_at("the probes' reference focal length is not in [1, 100000] px");
-    }
-    if (version >= 4) {
-      // The smallest record: a 1-byte name, the version, empty parameters, the count, the flag.
-      m.features.extractors.resize(r.get_count("extractors", 4 + 1 + 4 + 4 + 8 + 1, 64));
-      if (version == 4 && m.features.extractors.empty())
-        r.fail_at("a version 4 model lists no extractor");
-      std::size_t features = m.features.built_in_size();
-      for (SavedExtractor& e : m.features.extractors) {
-        e.name = r.get_string("extractor name");
-        if (!is_valid_extractor_name(e.name))
-          r.fail_at("an extractor's name is not 1 to 64 letters, digits and '_'");
-        e.version = r.get<std::uint32_t>("extractor version");
-        e.parameters = r.get_string("extractor parameters");
-        e.features = r.get_count("extractor features", 0, 65536);
-        if (e.features == 0) r.fail_at("extractor '" + e.name + "' has no features");
-        features += e.features;
-        if (features > 65536) r.fail_at("the extractors' features exceed 65536 in all");
-        const auto depth = r.get<std::uint8_t>("extractor uses depth");
-        if (depth > 1) r.fail_at("extractor '" + e.name + "': its depth flag is not 0 or 1");
-        e.uses_depth = depth == 1;
-      }
-      for (std::size_t a = 0; a < m.features.extractors.size(); ++a)
-        for (std::size_t b = 0; b < a; ++b)
-          if (m.features.extractors[a].name == m.features.extractors[b].name)
-            r.fail_at("extractor '" + m.features.extractors[a].name + "' is listed twice");
-    }
-    if (version >= 6)
-      m.features.depth.missing_depth_floor_mm = r.get<std::uint16_t>("depth.missing_floor_mm");
-    if (version >= 7) {
-      const auto method = r.get<std::uint8_t>("color constancy");
-      const double p = r.get<double>("color constancy norm");
-      if (method > 1)
-        r.fail_at("the color constancy method " + std::to_string(method) +
-                  " is unknown (0 none, 1 shades of gray)");
-      if (method == 1) m.features.color_constancy = ShadesOfGray{p};
-    }
-  } else {
-    m.features.column_names.resize(r.get_count("column names", 4, 1u << 16));
-    for (auto& name : m.features.column_names) name = r.get_string("column name");
-  }
-  const std::size_t space_size = m.features.size();
-  m.selected = get_selection(r, space_size, "");
-  m.forest = get_forest(r, m.selected.size(), "");
-  for (std::optional<int>* threshold : {&m.skin_threshold, &m.filtered_skin_threshold}) {
-    const std::int32_t t = r.get<std::int32_t>("skin threshold");
-    if (t < -1 || t > 255)  // votes are 8 bits; -1 is "not chosen"
-      r.fail_at("a skin threshold of " + std::to_string(t) + " votes is outside [-1, 255]");
-    if (t >= 0) *threshold = t;
-  }
-  m.importance.normalized = get_doubles(r, "importance");  // checked by check_model
-  m.importance.scaled = get_doubles(r, "scaled importance");
-  m.importance.spread = get_doubles(r, "importance spread");
-  m.training.parameters = get_parameters(r);
-  m.training.points = r.get<std::uint64_t>("training points");
-  m.training.skin_points = r.get<std::uint64_t>("training skin points");
-  m.training.images = r.get<std::uint64_t>("training images");
-  m.training.oob_accuracy = r.get<double>("oob accuracy");
-  m.training.description = r.get_string("description");
-  bool has_no_depth = version == 5;
-  if (version >= 6) {
-    const auto flag = r.get<std::uint8_t>("no-depth forest flag");
-    if (flag > 1) r.fail_at("the no-depth forest flag is neither 0 nor 1");
-    has_no_depth = flag == 1;
-  }
-  if (has_no_depth) {
-    NoDepthForest n;  // its rules are check_model's
-    n.selected = get_selection(r, space_size, "no-depth ");
-    n.forest = get_forest(r, n.selected.size(), "no-depth ");
-    n.skin_threshold = r.get<std::int32_t>("no-depth skin threshold");
-    m.no_depth = std::move(n);
-  }
+  payload_of(r, m, version);
   if (!r.done()) r.fail_at("unexpected bytes after the last field");
   check_model(m, what);
   for (SavedExtractor& e : m.features.extractors) catalog.make(e, what);

@@ -6,8 +6,11 @@
 #include <cstring>
 #include <limits>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "handseg/forest/forest_trainer.hpp"
+#include "handseg/io/default_model.hpp"
 #include "handseg/segment/segmenter.hpp"
 #include "support/error_of.hpp"
 #include "support/synthetic_tables.hpp"
@@ -66,6 +69,17 @@ TEST(ModelFile, RoundTripsEveryField) {
   auto t = testing::informative_table(300, 3, 3, 2);
   EXPECT_EQ(back.forest.votes(t.x), m.forest.votes(t.x));
   EXPECT_EQ(back.forest.probabilities(t.x), m.forest.probabilities(t.x));
+}
+
+// Files written by the build that trained the installed models read and write back to their
+// own bytes: the one description of each section reads what it writes.
+TEST(ModelFile, TheInstalledModelsReadAndWriteBackToTheirOwnBytes) {
+  for (const std::string& name : installed_model_names()) {
+    std::ifstream in(installed_model_path(name), std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_GT(bytes.size(), 1000u) << name;
+    EXPECT_EQ(serialize_model(deserialize_model(bytes, name)), bytes) << name;
+  }
 }
 
 TEST(ModelFile, AFloorForMissingDepthProbesIsVersion6) {
