@@ -27,7 +27,7 @@ double mean_difference(const cv::Mat& a, const cv::Mat& b) {
 TEST(ColorConstancy, AFrameUnderAColoredLightIsBalancedBackToItsOwnColors) {
   const Frame f = scene_frame();
   const cv::Mat balanced = balance_colors(f.color, {});
-  for (const cv::Scalar light : {cv::Scalar(0.8, 1.0, 1.15), cv::Scalar(1.15, 1.0, 0.8)}) {
+  for (const cv::Scalar& light : {cv::Scalar(0.8, 1.0, 1.15), cv::Scalar(1.15, 1.0, 0.8)}) {
     cv::Mat tinted;
     cv::multiply(f.color, light, tinted);  // B, G, R scaled as a warm or cool light does
     const double before = mean_difference(tinted, f.color);

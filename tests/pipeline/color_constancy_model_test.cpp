@@ -69,7 +69,7 @@ TEST_F(ColorConstancyModel, TheSegmenterBalancesEveryFrameItSegments) {
   const Segmenter plain(plain_model, 2);
   const SegmentRequest votes(SegmentOutput::votes);
   int differ_unbalanced = 0;
-  for (const cv::Scalar light : {cv::Scalar(0.8, 1.0, 1.15), cv::Scalar(1.15, 1.0, 0.8)}) {
+  for (const cv::Scalar& light : {cv::Scalar(0.8, 1.0, 1.15), cv::Scalar(1.15, 1.0, 0.8)}) {
     Frame tinted = *frame_;
     tinted.color = cv::Mat();  // its own pixels, not the frame's
     cv::multiply(frame_->color, light, tinted.color);
