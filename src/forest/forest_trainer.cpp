@@ -368,14 +368,17 @@ TrainingResult ForestTrainer::train(const BinnedMatrix& x, const Labels& y, bool
   return result;
 }
 
+BinningParameters binning_for(const ForestParameters& p) {
+  BinningParameters binning = p.binning;
+  binning.seed = derive_seed(p.seed, 0xB1B1);
+  return binning;
+}
+
 TrainingResult ForestTrainer::train(const FeatureMatrix& x, const Labels& y,
                                     bool importance) const {
   validate_training_data(x, y, "training data");
-  BinningParameters binning;
-  binning.max_bins = parameters_.max_bins;
-  binning.subsample = parameters_.binning_subsample;
-  binning.seed = derive_seed(parameters_.seed, 0xB1B1);
-  return train(BinnedMatrix::build(x, binning, parameters_.threads), y, importance);
+  return train(BinnedMatrix::build(x, binning_for(parameters_), parameters_.threads), y,
+               importance);
 }
 
 TrainingResult ForestTrainer::train_on_top_features(const BinnedMatrix& x, const Labels& y,

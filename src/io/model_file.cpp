@@ -163,8 +163,8 @@ void parameters_section(Io& io, P& p) {
   io.template field<double>(p.sample_fraction, "parameters.sample_fraction");
   io.template field<std::uint8_t>(p.with_replacement, "parameters.with_replacement");
   io.template field<std::uint64_t>(p.seed, "parameters.seed");
-  io.template field<std::uint64_t>(p.max_bins, "parameters.max_bins");
-  io.template field<std::uint64_t>(p.binning_subsample, "parameters.binning_subsample");
+  io.template field<std::uint64_t>(p.binning.max_bins, "parameters.max_bins");
+  io.template field<std::uint64_t>(p.binning.subsample, "parameters.binning_subsample");
   io.template field<std::uint64_t>(p.importance_max_oob, "parameters.importance_max_oob");
 }
 

@@ -183,7 +183,7 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
                 sample.column(j) + at);
     at += n;
   }
-  BinnedMatrix x(rows, quantile_edges(sample, o.forest.max_bins, threads));
+  BinnedMatrix x(rows, quantile_edges(sample, o.forest.binning.max_bins, threads));
   sample = FeatureMatrix();
   std::size_t done = 0;
   std::mutex progress_mutex;

@@ -42,11 +42,7 @@ int train(const Arguments& a) {
   TrainingResult result;
   std::vector<std::string> names;
   if (is_npy(data)) {
-    BinningParameters binning;
-    binning.max_bins = p.max_bins;
-    binning.subsample = p.binning_subsample;
-    binning.seed = derive_seed(p.seed, 0xB1B1);
-    const BinnedMatrix x = read_npy_binned(data, binning, p.threads);
+    const BinnedMatrix x = read_npy_binned(data, binning_for(p), p.threads);
     const Labels y = read_labels(a.get("labels"), x.rows());
     for (std::size_t c = 0; c < x.cols(); ++c) names.push_back("c" + std::to_string(c));
     result = trainer.train(x, y, a.has("importance"));

@@ -15,15 +15,10 @@
 #include "handseg/core/parallel.hpp"
 #include "handseg/core/random.hpp"
 #include "handseg/forest/feature_matrix.hpp"
+#include "handseg/forest/forest_parameters.hpp"
 #include "handseg/core/simd_level.hpp"
 
 namespace handseg {
-
-struct BinningParameters {
-  std::size_t max_bins = 256;      // at most 255 edges
-  std::size_t subsample = 200000;  // points the quantiles are taken from
-  std::uint64_t seed = 0x5eed;
-};
 
 /// Reused buffers of sorted_distinct: a fresh pair per column was a third of the binning time
 /// in page faults and zeroing (two 800 KB blocks a column at 200k points).

@@ -26,6 +26,9 @@ struct TrainingResult {
   double seconds = 0.0;
 };
 
+/// The binning a training with `p` uses: p.binning, its subsample's seed derived from p.seed.
+BinningParameters binning_for(const ForestParameters& p);
+
 class ForestTrainer {
  public:
   explicit ForestTrainer(ForestParameters parameters = {}, LogCallback log = {},
