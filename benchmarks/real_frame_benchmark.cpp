@@ -1,7 +1,7 @@
 // Per-frame speed on what users run: a real 640x480 Kinect frame of the NTU gesture data (from
 // ../shared/data/ntu; skipped with a message when absent) and the installed default model, a
-// forest of real size (60 trees, about 489,000 nodes, trained on 759,000 points of real and
-// generated frames); and the same forest in cv::ml::RTrees on the frame's precomputed features.
+// forest of real size (60 trees, trained on real and generated frames); the color balance alone;
+// and the same forest in cv::ml::RTrees on the frame's precomputed features.
 
 #include <benchmark/benchmark.h>
 
@@ -9,6 +9,7 @@
 
 #include <opencv2/ml.hpp>
 
+#include "handseg/features/color_constancy.hpp"
 #include "handseg/io/default_model.hpp"
 #include "handseg/io/frame_io.hpp"
 #include "handseg/segment/roi.hpp"
@@ -110,6 +111,13 @@ void BM_RealFramePlanes_DefaultModel(benchmark::State& state) {
   for (auto _ : state) default_segmenter().prepare(real_frame(), w);
 }
 BENCHMARK(BM_RealFramePlanes_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The color balance of a model with color constancy (shades of gray, p 6), before its planes.
+void BM_RealFrameColorBalance(benchmark::State& state) {
+  if (skip_without_frame(state)) return;
+  for (auto _ : state) benchmark::DoNotOptimize(balance_colors(real_frame().color, {}).data);
+}
+BENCHMARK(BM_RealFrameColorBalance)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The trees alone on the frame's prepared planes: the tile walk (the default) against the
 // lock-step walk on a forest of real size (docs/performance.md, "What bounds it").
