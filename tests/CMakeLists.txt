@@ -86,7 +86,7 @@ add_test(NAME scripts.threshold_over_scene_types
 
 add_test(NAME install.the_small_umbrella_reads_few_headers
          COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER}
-                 -DOPENCV_INCLUDE=${OpenCV_INCLUDE_DIRS} -DMAX=9
+                 -DOPENCV_INCLUDE=${OpenCV_INCLUDE_DIRS} -DMAX=9 -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/count_umbrella_headers.cmake)
 
 if(HANDSEG_INSTALL)

@@ -1,8 +1,9 @@
 # The small umbrella stays small: a file that includes handseg/segment.hpp reads at most
 # MAX handseg headers (itself included), so a robot's perception code parses nearly as fast as
 # with OpenCV's core alone (docs/performance.md). Fails naming every header it reads.
-# cmake -DSOURCE=... -DCXX=... -DOPENCV_INCLUDE=... -DMAX=9 -P count_umbrella_headers.cmake
-set(unit ${CMAKE_CURRENT_BINARY_DIR}/umbrella_headers.cpp)
+# cmake -DSOURCE=... -DCXX=... -DOPENCV_INCLUDE=... -DMAX=9 -DWORK=folder
+#   -P count_umbrella_headers.cmake
+set(unit ${WORK}/umbrella_headers.cpp)
 file(WRITE ${unit} "#include <handseg/segment.hpp>\n")
 execute_process(COMMAND ${CXX} -std=c++17 -fsyntax-only -H -I${SOURCE}/include -isystem
                 ${OPENCV_INCLUDE} ${unit}

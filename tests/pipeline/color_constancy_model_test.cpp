@@ -9,7 +9,7 @@
 #include "handseg/pipeline/train_model.hpp"
 #include "handseg/segment/segmenter.hpp"
 #include "support/error_of.hpp"
-#include "support/generated_sessions.hpp"
+#include "support/small_trained_model.hpp"
 #include "support/temporary_folder.hpp"
 
 namespace handseg {
@@ -18,30 +18,18 @@ namespace {
 class ColorConstancyModel : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    folder_ = new testing::TemporaryFolder("color-constancy");
-    testing::write_generated_sessions(folder_->path(), 2, 2, 700, 128, 96);
-    const std::vector<Session> sessions = open_dataset(folder_->path());
-    ModelTrainingOptions o;
-    o.forest.trees = 8;
-    o.forest.max_depth = 10;
-    o.points.skin = o.points.non_skin = 200;
+    ModelTrainingOptions o = testing::small_model_options();
     o.features = "color";  // the color features alone, which a light changes
     o.color_constancy = ShadesOfGray{4.0};
-    model_ = new Model(train_model(sessions, o));
-    frame_ = new Frame(sessions[0].read_frame(sessions[0].frames[0]));
+    trained_ = new testing::SmallTrainedModel("color-constancy", 700, o);
+    model_ = &trained_->model;
+    frame_ = &trained_->frame;
   }
-  static void TearDownTestSuite() {
-    delete model_;
-    delete frame_;
-    delete folder_;
-  }
-  static testing::TemporaryFolder* folder_;
-  static Model* model_;
-  static Frame* frame_;
+  static void TearDownTestSuite() { delete trained_; }
+  inline static testing::SmallTrainedModel* trained_ = nullptr;
+  inline static const Model* model_ = nullptr;
+  inline static const Frame* frame_ = nullptr;
 };
-testing::TemporaryFolder* ColorConstancyModel::folder_ = nullptr;
-Model* ColorConstancyModel::model_ = nullptr;
-Frame* ColorConstancyModel::frame_ = nullptr;
 
 TEST_F(ColorConstancyModel, SavesAsVersion7AndLoadsTheSame) {
   ASSERT_TRUE(model_->features.color_constancy);

@@ -11,7 +11,7 @@
 #include "handseg/synth/scene.hpp"
 #include "segment/no_depth_anchor.hpp"
 #include "support/error_of.hpp"
-#include "support/generated_sessions.hpp"
+#include "support/small_trained_model.hpp"
 #include "support/temporary_folder.hpp"
 
 namespace handseg {
@@ -38,22 +38,13 @@ TEST(NoDepthVotes, KeepTheEndsAndTheThresholdsSide) {
 class NoDepthForestTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    folder_ = new testing::TemporaryFolder("no-depth");
-    testing::write_generated_sessions(folder_->path(), 2, 2, 500, 128, 96);
-    const std::vector<Session> sessions = open_dataset(folder_->path());
-    ModelTrainingOptions o;
-    o.forest.trees = 8;
-    o.forest.max_depth = 10;
-    o.points.skin = o.points.non_skin = 200;
+    ModelTrainingOptions o = testing::small_model_options();
     o.no_depth_forest = true;
-    model_ = new Model(train_model(sessions, o));
-    frame_ = new Frame(sessions[0].read_frame(sessions[0].frames[0]));
+    trained_ = new testing::SmallTrainedModel("no-depth", 500, o);
+    model_ = &trained_->model;
+    frame_ = &trained_->frame;
   }
-  static void TearDownTestSuite() {
-    delete model_;
-    delete frame_;
-    delete folder_;
-  }
+  static void TearDownTestSuite() { delete trained_; }
   // The frame with no depth on its left half: where a hand is too near the camera.
   static Frame half_without_depth() {
     Frame f = *frame_;
@@ -61,9 +52,9 @@ class NoDepthForestTest : public ::testing::Test {
     f.depth(cv::Rect(0, 0, f.cols() / 2, f.rows())).setTo(0);
     return f;
   }
-  inline static testing::TemporaryFolder* folder_ = nullptr;
-  inline static Model* model_ = nullptr;
-  inline static Frame* frame_ = nullptr;
+  inline static testing::SmallTrainedModel* trained_ = nullptr;
+  inline static const Model* model_ = nullptr;
+  inline static const Frame* frame_ = nullptr;
 };
 
 TEST_F(NoDepthForestTest, ReadsOnlyColorAndTextureWithTheModelsTreeCount) {

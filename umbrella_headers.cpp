@@ -1,1 +1,0 @@
-#include <handseg/segment.hpp>
