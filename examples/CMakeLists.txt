@@ -1,6 +1,6 @@
 # Each example links the component it needs (docs/components.md): segmenting and reading frames
 # is handseg::runtime; generating scenes and training is the whole library.
-foreach(example feature_planes segment_folder time_segmenter)
+foreach(example feature_planes compose_features segment_folder time_segmenter)
   add_executable(${example} ${example}.cpp)
   target_link_libraries(${example} PRIVATE handseg::runtime)
   handseg_warnings(${example})
@@ -29,6 +29,11 @@ if(HANDSEG_BUILD_TESTS)
            COMMAND feature_planes ${example_out}/training/session0/frames/000000_color.png
                    ${example_out}/training/session0/frames/000000_depth.png ${example_out}/planes)
   set_tests_properties(example.feature_planes PROPERTIES DEPENDS example.train_and_segment)
+  add_test(NAME example.compose_features
+           COMMAND compose_features ${example_out}/training/session0/frames/000000_color.png
+                   ${example_out}/training/session0/frames/000000_depth.png ${example_out}/composed)
+  set_tests_properties(example.compose_features PROPERTIES DEPENDS example.train_and_segment
+                       PASS_REGULAR_EXPRESSION "187 features \\(12 of them the extractors'\\)")
   foreach(build time_segmenter time_segmenter_O0)
     add_test(NAME example.${build}
              COMMAND ${build} ${example_out}/training/session0/frames/000000_color.png

@@ -60,8 +60,8 @@ int main(int argc, char** argv) {
     // 2. Train on the 229 alone, and on the 229 and the 12 future-work features: "both" takes
     //    every feature of the layout, the extractors' too.
     const handseg::Model built_in = handseg::train_model(training, options);
-    options.extractors = {std::make_shared<future_work::GaborEnergy>(),
-                          std::make_shared<future_work::ColorStatistics>(2)};
+    options.extractors = {handseg::make_extractor(future_work::GaborEnergy()),
+                          handseg::make_extractor(future_work::ColorStatistics(2))};
     const handseg::Model model = handseg::train_model(training, options);
     const fs::path model_file = out / "custom.model";
     handseg::save_model(model, model_file);

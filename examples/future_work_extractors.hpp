@@ -1,7 +1,9 @@
 #pragma once
 // Two extractors written outside the library: the features §6.1 of the thesis proposes as
 // future work. docs/custom-features.md walks through them; examples/custom_features.cpp trains
-// with them beside the 229.
+// with them beside the 229 (as run-time extractors, handseg::make_extractor), and
+// examples/compose_features.cpp composes them at compile time (FeatureSet<...>). Plain classes:
+// the extractor concept of handseg/features/extractor_of.hpp asks for no base class.
 //
 // - GaborEnergy ("gabor_energy"): per scale i, the sum over the 8 orientations of |Re| and,
 //   apart, of |Im| of the Gabor responses (3.18): 6 features, computed from the built-in
@@ -21,28 +23,29 @@
 #include "handseg/core/parallel.hpp"
 #include "handseg/features/extractor.hpp"
 #include "handseg/features/extractor_catalog.hpp"
+#include "handseg/features/extractor_of.hpp"
 #include "handseg/features/gabor_bank.hpp"
 
 namespace future_work {
 
-class GaborEnergy : public handseg::Extractor {
+class GaborEnergy {
  public:
-  std::string name() const override { return "gabor_energy"; }
-  std::uint32_t version() const override { return 1; }
-  std::size_t plane_count() const override { return 2 * handseg::GaborBank::kScales; }
-  std::size_t size() const override { return plane_count(); }
+  std::string name() const { return "gabor_energy"; }
+  std::uint32_t version() const { return 1; }
+  std::size_t plane_count() const { return 2 * handseg::GaborBank::kScales; }
+  std::size_t size() const { return plane_count(); }
   // "gabor_energy.s1.re": scale i as the thesis counts it, the sum of |Re| (or |Im|).
-  std::string feature_name(std::size_t k) const override {
+  std::string feature_name(std::size_t k) const {
     return name() + ".s" + std::to_string(k / 2 + 1) + (k % 2 ? ".im" : ".re");
   }
-  handseg::PlaneMask inputs() const override {
+  handseg::PlaneMask inputs() const {
     handseg::PlaneMask gabor;
     for (std::size_t i = 0; i < handseg::GaborBank::kSize; ++i)
       gabor.set(handseg::plane::gabor + i);
     return gabor;
   }
 
-  void prepare(const handseg::ExtractorPlanes& planes) const override {
+  void prepare(const handseg::ExtractorPlanes& planes) const {
     const cv::Rect a = planes.area();
     constexpr int orientations = handseg::GaborBank::kOrientations;
     handseg::parallel_for(static_cast<std::size_t>(a.height), planes.threads(), [&](std::size_t r) {
@@ -64,7 +67,7 @@ class GaborEnergy : public handseg::Extractor {
   }
 };
 
-class ColorStatistics : public handseg::Extractor {
+class ColorStatistics {
  public:
   explicit ColorStatistics(int half_size = 2) : half_size_(half_size) {
     if (half_size < 1 || half_size > 32)
@@ -81,24 +84,24 @@ class ColorStatistics : public handseg::Extractor {
     if (parameters.compare(0, key.size(), key) != 0)
       throw handseg::Error("color_statistics: parameters '" + parameters +
                            "' are not 'half_size=H'");
-    return std::make_shared<ColorStatistics>(std::stoi(parameters.substr(key.size())));
+    return handseg::make_extractor(ColorStatistics(std::stoi(parameters.substr(key.size()))));
   }
 
-  std::string name() const override { return "color_statistics"; }
-  std::uint32_t version() const override { return 1; }
-  std::string parameters() const override { return "half_size=" + std::to_string(half_size_); }
-  std::size_t plane_count() const override { return 6; }
-  std::size_t size() const override { return 6; }
+  std::string name() const { return "color_statistics"; }
+  std::uint32_t version() const { return 1; }
+  std::string parameters() const { return "half_size=" + std::to_string(half_size_); }
+  std::size_t plane_count() const { return 6; }
+  std::size_t size() const { return 6; }
   // "color_statistics.5x5.mean.r", then .std.
-  std::string feature_name(std::size_t k) const override {
+  std::string feature_name(std::size_t k) const {
     const std::string patch = std::to_string(2 * half_size_ + 1);
     return name() + "." + patch + "x" + patch + (k < 3 ? ".mean." : ".std.") + "rgb"[k % 3];
   }
-  int reach() const override { return half_size_; }
+  int reach() const { return half_size_; }
 
   // Integer sums of the 8-bit channels over each patch (cv::integral of the area with its edge
   // replicated): exact, so a RoI's values equal the whole frame's bit for bit.
-  void prepare(const handseg::ExtractorPlanes& planes) const override {
+  void prepare(const handseg::ExtractorPlanes& planes) const {
     const cv::Rect a = planes.area();
     const int h = half_size_;
     cv::Mat padded, sum, squares;
@@ -139,7 +142,7 @@ inline handseg::ExtractorCatalog catalog() {
           if (version != 1)
             throw handseg::Error("gabor_energy version " + std::to_string(version) +
                                  " is not known (this program has 1)");
-          return std::make_shared<GaborEnergy>();
+          return handseg::make_extractor(GaborEnergy());
         });
   c.add("color_statistics", ColorStatistics::from_saved);
   return c;

@@ -19,6 +19,7 @@ add_executable(handseg_tests
   features/depth_difference_test.cpp
   features/depth_probe_table_test.cpp
   features/feature_set_test.cpp
+  features/extractor_concept_test.cpp
   features/color_constancy_test.cpp
   forest/forest_trainer_test.cpp
   forest/importance_test.cpp

@@ -9,6 +9,7 @@
 #include "handseg/core/thread_pool.hpp"
 #include "handseg/features/extractor.hpp"
 #include "handseg/features/extractor_catalog.hpp"
+#include "handseg/features/extractor_of.hpp"
 #include "handseg/features/feature_set.hpp"
 #include "handseg/forest/forest.hpp"
 #include "handseg/forest/forest_trainer.hpp"

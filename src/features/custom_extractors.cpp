@@ -70,6 +70,14 @@ CustomExtractors::CustomExtractors(std::vector<std::shared_ptr<const Extractor>>
   first_plane_.push_back(static_cast<std::uint16_t>(planes));
 }
 
+void CustomExtractors::place_planes(std::size_t first) {
+  if (first + plane_count() > plane::capacity)
+    detail::fail("extractors: their ", plane_count(), " planes after the first ", first,
+                 " exceed the ", plane::capacity, " planes a frame holds");
+  const auto shift = static_cast<long>(first) - static_cast<long>(first_plane_.front());
+  for (auto& p : first_plane_) p = static_cast<std::uint16_t>(p + shift);
+}
+
 std::pair<std::size_t, std::size_t> CustomExtractors::locate(std::size_t i) const {
   if (i >= size()) detail::fail("custom feature ", i, " is out of range (", size(), " features)");
   const auto e =

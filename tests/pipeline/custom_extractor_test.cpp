@@ -23,8 +23,8 @@ namespace handseg {
 namespace {
 
 std::vector<std::shared_ptr<const Extractor>> future_work_extractors(int half_size = 2) {
-  return {std::make_shared<future_work::GaborEnergy>(),
-          std::make_shared<future_work::ColorStatistics>(half_size)};
+  return {make_extractor(future_work::GaborEnergy()),
+          make_extractor(future_work::ColorStatistics(half_size))};
 }
 
 using testing::error_of;
@@ -183,7 +183,7 @@ TEST_F(CustomModel, ALoaderWithoutTheExtractorsFailsNamingThem) {
             std::string::npos);
   ExtractorCatalog half;
   half.add("gabor_energy", [](std::uint32_t, const std::string&) {
-    return std::make_shared<future_work::GaborEnergy>();
+    return make_extractor(future_work::GaborEnergy());
   });
   EXPECT_NE(error_of([&] { deserialize_model(bytes, "m", half); })
                 .find("'color_statistics' (version 1), which this program does not provide (its "
@@ -212,7 +212,7 @@ TEST_F(CustomModel, ALoaderWithoutTheExtractorsFailsNamingThem) {
             std::string::npos);
   ExtractorCatalog other = future_work::catalog();
   other.add("color_statistics", [](std::uint32_t, const std::string&) {
-    return std::make_shared<future_work::ColorStatistics>(3);
+    return make_extractor(future_work::ColorStatistics(3));
   });
   EXPECT_NE(error_of([&] { deserialize_model(bytes, "m", other); }).find("other parameters"),
             std::string::npos);

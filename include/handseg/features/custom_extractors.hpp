@@ -1,7 +1,9 @@
 #pragma once
-// CustomExtractors: the extractors written outside the library (features/extractor.hpp) as one
-// member of a FeatureSet, after the built-in ones: their features follow the 229 of (3.21),
-// their planes follow the built-in planes. Compiled in src/features/custom_extractors.cpp.
+// CustomExtractors: extractors written outside the library (features/extractor.hpp), chosen at
+// run time, as one member of a FeatureSet: their features follow the members before them (the
+// 229 of (3.21) in HandFeatures), their planes follow the built-in planes and those of the
+// extractors before them. A FeatureSet composes an extractor given as its template argument
+// through the same class. Compiled in src/features/custom_extractors.cpp.
 
 #include <opencv2/core.hpp>
 
@@ -19,10 +21,17 @@ namespace handseg {
 
 class CustomExtractors {
  public:
-  CustomExtractors() = default;
+  CustomExtractors() : CustomExtractors(std::vector<std::shared_ptr<const Extractor>>{}) {}
   /// Checks each extractor (a valid, unique name; features on its own planes within
   /// kPlaneBorder; planes within plane::capacity) and fails naming the one that is wrong.
   explicit CustomExtractors(std::vector<std::shared_ptr<const Extractor>> extractors);
+
+  /// Puts the extractors' planes from plane `first` on (plane::count until told); FeatureSet
+  /// calls it so that its members' planes follow each other. Fails when they pass
+  /// plane::capacity.
+  void place_planes(std::size_t first);
+  /// The planes the extractors prepare, in all.
+  std::size_t plane_count() const { return first_plane_.back() - first_plane_.front(); }
 
   const std::vector<std::shared_ptr<const Extractor>>& extractors() const { return extractors_; }
   bool empty() const { return extractors_.empty(); }

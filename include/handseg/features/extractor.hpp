@@ -4,7 +4,10 @@
 // each of its features is one of its planes read at the pixel or a neighbour. Such features
 // compose with the 229 of (3.21): they train, are saved in the model file under the
 // extractor's name and version with its parameters, load through an ExtractorCatalog, and
-// segment on the same traversal as the built-in plane samples.
+// segment on the same traversal as the built-in plane samples. Extractor is the run-time form of
+// the extractor concept (features/extractor_of.hpp): a plain class with these methods is an
+// extractor too, composed at compile time in a FeatureSet and made an Extractor by
+// make_extractor.
 
 #include <opencv2/core.hpp>
 

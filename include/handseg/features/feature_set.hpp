@@ -1,7 +1,10 @@
 #pragma once
-// FeatureSet<Extractors...>: extractors composed at compile time into one feature layout, with
-// a stable name per feature, subsets, per-frame preparation of only the needed planes, and the
-// one evaluation path shared by bulk extraction and lazy per-pixel evaluation.
+// FeatureSet<Families...>: feature families composed at compile time into one feature layout,
+// with a stable name per feature, subsets, per-frame preparation of only the needed planes, and
+// the one evaluation path shared by bulk extraction and lazy per-pixel evaluation. A family is a
+// built-in one (ColorPatch, GaborBank, DepthDifference), the run-time list CustomExtractors, or
+// any extractor of the concept of features/extractor_of.hpp, composed through CustomExtractors:
+// an extractor of one's own is the same class as a template argument and in a model file.
 
 #include <opencv2/core.hpp>
 
@@ -9,8 +12,10 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -21,6 +26,7 @@
 #include "handseg/features/color_patch.hpp"
 #include "handseg/features/custom_extractors.hpp"
 #include "handseg/features/depth_difference.hpp"
+#include "handseg/features/extractor_of.hpp"
 #include "handseg/features/gabor_bank.hpp"
 #include "handseg/features/prepared_frame.hpp"
 
@@ -29,15 +35,60 @@ namespace handseg {
 /// A pixel position: x is the column, y the row.
 using Pixel = cv::Point;
 
-template <class... Extractors>
+namespace detail {
+
+/// An extractor of the concept as a member of a FeatureSet: a CustomExtractors of one, which
+/// gives it its planes, names and checks as it gives them to the extractors of a model file.
+template <class E>
+class ExtractorMember : public CustomExtractors {
+  using Held = std::conditional_t<std::is_base_of_v<Extractor, E>, E, ExtractorOf<E>>;
+
+ public:
+  ExtractorMember() : ExtractorMember(E{}) {}
+  explicit ExtractorMember(E extractor)
+      : ExtractorMember(std::make_shared<const Held>(std::move(extractor))) {}
+
+  const E& get() const {
+    if constexpr (std::is_base_of_v<Extractor, E>)
+      return *held_;
+    else
+      return held_->get();
+  }
+
+ private:
+  explicit ExtractorMember(std::shared_ptr<const Held> held)
+      : CustomExtractors({held}), held_(std::move(held)) {}
+  std::shared_ptr<const Held> held_;
+};
+
+template <class Family>
+using feature_family_t =
+    std::conditional_t<is_extractor_v<Family>, ExtractorMember<Family>, Family>;
+
+template <class F, class = void>
+struct has_add_inputs : std::false_type {};
+template <class F>
+struct has_add_inputs<
+    F, std::void_t<decltype(std::declval<const F&>().add_inputs(std::declval<PlaneMask&>()))>>
+    : std::true_type {};
+
+}  // namespace detail
+
+template <class... Families>
 class FeatureSet {
  public:
-  FeatureSet() = default;
-  explicit FeatureSet(Extractors... extractors) : extractors_(std::move(extractors)...) {}
+  FeatureSet() { place_planes(); }
+  explicit FeatureSet(Families... families) : extractors_(std::move(families)...) {
+    place_planes();
+  }
 
-  template <class Extractor>
-  const Extractor& get() const {
-    return std::get<Extractor>(extractors_);
+  /// The member of type Family (an extractor of the concept: the extractor given).
+  template <class Family>
+  const Family& get() const {
+    if constexpr (is_extractor_v<Family>)
+      return std::get<detail::ExtractorMember<Family>>(extractors_).get();
+    else
+      return std::get<Family>(extractors_);
   }
 
   /// Color constancy applied to each frame's color before its planes (features/
@@ -156,16 +207,34 @@ class FeatureSet {
   }
 
  private:
-  // Only CustomExtractors reads built-in planes or around the pixel.
-  template <class Extractor>
-  static void add_inputs_of(const Extractor&, PlaneMask&) {}
-  static void add_inputs_of(const CustomExtractors& e, PlaneMask& mask) { e.add_inputs(mask); }
-  template <class Extractor>
-  static int reach_of(const Extractor&, const PlaneMask&) {
-    return 0;
+  // Extractors (CustomExtractors) read built-in planes and around the pixel; the built-in
+  // families read neither.
+  template <class Family>
+  static void add_inputs_of(const Family& f, PlaneMask& mask) {
+    if constexpr (detail::has_add_inputs<Family>::value) f.add_inputs(mask);
   }
-  static int reach_of(const CustomExtractors& e, const PlaneMask& needed) {
-    return e.reach(needed);
+  template <class Family>
+  static int reach_of(const Family& f, const PlaneMask& needed) {
+    if constexpr (detail::has_add_inputs<Family>::value)
+      return f.reach(needed);
+    else
+      return 0;
+  }
+  // The extractors' planes follow the built-in ones, member after member; their names are
+  // unique across the members, as within one.
+  void place_planes() {
+    std::size_t next = plane::count;
+    std::set<std::string> names;
+    auto place = [&](auto& f) {
+      if constexpr (std::is_base_of_v<CustomExtractors, std::decay_t<decltype(f)>>) {
+        f.place_planes(next);
+        next += f.plane_count();
+        for (const auto& e : f.extractors())
+          if (!names.insert(e->name()).second)
+            detail::fail("extractor '", e->name(), "' is given twice");
+      }
+    };
+    std::apply([&](auto&... f) { (place(f), ...); }, extractors_);
   }
 
   template <class Function, std::size_t... I>
@@ -188,7 +257,7 @@ class FeatureSet {
   }
   template <class Function>
   auto visit(std::size_t index, Function&& f) const {
-    return visit_impl(index, std::forward<Function>(f), std::index_sequence_for<Extractors...>{});
+    return visit_impl(index, std::forward<Function>(f), std::index_sequence_for<Families...>{});
   }
   template <class Predicate>
   std::vector<std::uint16_t> where(Predicate keep) const {
@@ -198,7 +267,7 @@ class FeatureSet {
     return out;
   }
 
-  std::tuple<Extractors...> extractors_;
+  std::tuple<detail::feature_family_t<Families>...> extractors_;
   std::optional<ShadesOfGray> color_constancy_;
 };
 
