@@ -79,6 +79,7 @@ add_library(handseg_runtime
   src/segment/segmenter.cpp
   src/segment/hand_tracker.cpp
   src/segment/roi.cpp
+  src/forest/early_exit.cpp
   src/forest/forest.cpp
   src/forest/simd_tile_walk.cpp
   src/forest/simd_walk.cpp

@@ -47,7 +47,8 @@ bool skip_without_frame(benchmark::State& state) {
 }
 
 // One benchmark per path of the default model on the real frame, planes included: the exact
-// votes, the exact (early-exit) mask, and the coarse-to-fine mask (SegmentRequest::exact).
+// votes, the exact (early-exit) mask, and the coarse-to-fine mask (SegmentRequest::exact) with
+// its early exit at a risk (the default) and with the exact early exit.
 void time_request(benchmark::State& state, const SegmentRequest& request) {
   if (skip_without_frame(state)) return;
   Segmenter::Workspace w;
@@ -71,6 +72,15 @@ void BM_RealFrameMaskCoarseToFine_DefaultModel(benchmark::State& state) {
   time_request(state, SegmentRequest());
 }
 BENCHMARK(BM_RealFrameMaskCoarseToFine_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RealFrameMaskCoarseToFineExactExit_DefaultModel(benchmark::State& state) {
+  SegmentRequest request;
+  request.coarse.exit_risk = 0.0;
+  time_request(state, request);
+}
+BENCHMARK(BM_RealFrameMaskCoarseToFineExactExit_DefaultModel)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // Live tracking's step (§3.4): the thesis's 0.2 m RoI around the hand the default model finds
 // on the frame (the RoI of its mask), planes included; the votes, and the coarse-to-fine mask.

@@ -30,6 +30,7 @@ set(HANDSEG_INSTALLED_HEADERS
     handseg/features/gabor_bank.hpp
     handseg/features/prepared_frame.hpp
     handseg/forest/binned_matrix.hpp
+    handseg/forest/early_exit.hpp
     handseg/forest/feature_matrix.hpp
     handseg/forest/forest.hpp
     handseg/forest/forest_parameters.hpp

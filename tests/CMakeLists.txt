@@ -25,6 +25,7 @@ add_executable(handseg_tests
   forest/importance_test.cpp
   forest/probabilities_test.cpp
   forest/walk_kernel_test.cpp
+  forest/early_exit_test.cpp
   io/model_file_test.cpp
   io/dataset_test.cpp
   labeling/nearest_labeling_test.cpp

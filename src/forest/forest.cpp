@@ -60,7 +60,14 @@ void Forest::walk_all(const float* rows, std::size_t stride, std::size_t m, std:
 void Forest::decide(std::size_t n, int threshold, std::uint8_t* skin, std::uint8_t* votes,
                     std::uint32_t* active, const float* rows, std::size_t stride,
                     unsigned feature_shift) const {
-  engine_->decide(n, threshold, skin, votes, active, rows, stride, feature_shift);
+  engine_->decide(n, EarlyExit::exact(static_cast<int>(trees_.size()), threshold), skin, votes,
+                  active, rows, stride, feature_shift);
+}
+
+void Forest::decide(std::size_t n, const EarlyExit& exit, std::uint8_t* skin, std::uint8_t* votes,
+                    std::uint32_t* active, const float* rows, std::size_t stride,
+                    unsigned feature_shift) const {
+  engine_->decide(n, exit, skin, votes, active, rows, stride, feature_shift);
 }
 
 }  // namespace handseg

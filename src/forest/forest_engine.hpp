@@ -13,6 +13,7 @@
 #include "handseg/core/error.hpp"
 #include "handseg/core/huge_page_allocator.hpp"
 #include "handseg/core/parallel.hpp"
+#include "handseg/forest/early_exit.hpp"
 #include "handseg/forest/forest.hpp"
 
 namespace handseg::detail {
@@ -85,7 +86,7 @@ class ForestEngine {
   void walk_all(const float* rows, std::size_t stride, std::size_t m, std::uint8_t* votes,
                 unsigned feature_shift = 0) const {
     if (is_tile(m, stride, feature_shift)) {
-      walk_tile(rows, m, -1, votes);
+      walk_tile(rows, m, nullptr, votes);
       return;
     }
     std::uint32_t ids[kTile];
@@ -97,20 +98,23 @@ class ForestEngine {
     }
   }
 
-  void decide(std::size_t n, int threshold, std::uint8_t* skin, std::uint8_t* votes,
+  void decide(std::size_t n, const EarlyExit& exit, std::uint8_t* skin, std::uint8_t* votes,
               std::uint32_t* active, const float* rows, std::size_t stride,
               unsigned feature_shift = 0) const {
-    if (is_tile(n, stride, feature_shift) && threshold >= 0) {
-      walk_tile(rows, n, threshold, skin);
+    if (exit.trees() != static_cast<int>(spans_.size()))
+      fail("forest: an early-exit rule of ", exit.trees(), " trees for a forest of ",
+           spans_.size());
+    if (is_tile(n, stride, feature_shift)) {
+      walk_tile(rows, n, &exit, skin);
       return;
     }
     std::size_t m = 0;
     for (std::size_t i = 0; i < n; ++i) {
       votes[i] = 0;
-      if (passable(threshold)) active[m++] = static_cast<std::uint32_t>(i);
+      if (passable(exit.threshold())) active[m++] = static_cast<std::uint32_t>(i);
     }
-    decide_lock_step(0, threshold, rows, stride, feature_shift, active, m, votes);
-    for (std::size_t i = 0; i < n; ++i) skin[i] = votes[i] > threshold ? 1 : 0;
+    decide_lock_step(0, exit, rows, stride, feature_shift, active, m, votes);
+    for (std::size_t i = 0; i < n; ++i) skin[i] = votes[i] > exit.threshold() ? 1 : 0;
   }
 
  private:
@@ -182,15 +186,15 @@ class ForestEngine {
     const double trees = static_cast<double>(std::max<std::size_t>(spans_.size(), 1));
     for (std::size_t i = 0; i < m; ++i) out[i] = static_cast<float>(sum[i] / trees);
   }
-  // A column-major tile of m <= 64 points: with threshold < 0 adds every tree's vote to
-  // out[0..m), else out[i] = [votes > threshold] with exact early exit, as decide(). The tile walk
-  // first, the lock-step walk where it takes over.
-  void walk_tile(const float* tile, std::size_t m, int threshold, std::uint8_t* out) const {
+  // A column-major tile of m <= 64 points: without an exit rule adds every tree's vote to
+  // out[0..m), else out[i] = [votes > threshold] with the rule's early exit, as decide(). The tile
+  // walk first, the lock-step walk where it takes over.
+  void walk_tile(const float* tile, std::size_t m, const EarlyExit* exit, std::uint8_t* out) const {
     if (m == 0) return;
     alignas(64) std::uint8_t votes[kTile] = {};
-    if (threshold < 0) std::copy_n(out, m, votes);
+    if (!exit) std::copy_n(out, m, votes);
     const std::size_t trees = spans_.size();
-    std::uint64_t points = threshold < 0 || passable(threshold) ? points_of(m) : 0;
+    std::uint64_t points = !exit || passable(exit->threshold()) ? points_of(m) : 0;
     std::size_t walked = 0;
     // After a tile that was not coherent, this thread's next kSkippedTiles tiles walk in
     // lock-step without measuring (tables of unrelated rows then pay for 1 probe in 8). Only
@@ -205,47 +209,68 @@ class ForestEngine {
       const std::size_t probe = std::min(kProbeTrees, trees);
       TileWalkResult r =
           simd_tile_walk(simd_, packed_nodes_.data(), leaf_class_.data(), spans_.data(), probe,
-                         trees - probe, feature_bits_, tile, points, threshold, votes);
+                         trees - probe, feature_bits_, tile, points, exit, votes);
+      std::uint64_t inside = r.inside, outside = r.outside;
       walked = probe;
       if (probe < trees && r.visits <= probe * kCoherentVisits) {
         r = simd_tile_walk(simd_, packed_nodes_.data(), leaf_class_.data(), spans_.data() + probe,
-                           trees - probe, 0, feature_bits_, tile, r.points, threshold, votes);
+                           trees - probe, 0, feature_bits_, tile, r.points, exit, votes);
+        inside |= r.inside;
+        outside |= r.outside;
         walked = trees;
       } else {
         skipped = kSkippedTiles;
       }
       points = r.points;
+      // A point settled at a risk may have its votes on the other side: its side is the rule's.
+      if (exit) settle(votes, m, inside, outside, exit->threshold());
     }
     if (walked < trees && points != 0) {
       std::uint32_t ids[kTile];
       std::size_t n = 0;
       for (std::size_t i = 0; i < m; ++i)
         if (points >> i & 1u) ids[n++] = static_cast<std::uint32_t>(i);
-      if (threshold < 0)
+      if (!exit)
         for (std::size_t t = walked; t < trees; ++t)
           walk_tree(t, tile, 1, kTileShift, ids, n, votes);
       else
-        decide_lock_step(walked, threshold, tile, 1, kTileShift, ids, n, votes);
+        decide_lock_step(walked, *exit, tile, 1, kTileShift, ids, n, votes);
     }
-    if (threshold < 0)
+    if (!exit)
       std::copy_n(votes, m, out);
     else
-      for (std::size_t i = 0; i < m; ++i) out[i] = votes[i] > threshold ? 1 : 0;
+      for (std::size_t i = 0; i < m; ++i) out[i] = votes[i] > exit->threshold() ? 1 : 0;
+  }
+
+  // Puts the votes of the points settled inside (outside) the mask on that side of the threshold.
+  static void settle(std::uint8_t* votes, std::size_t m, std::uint64_t inside,
+                     std::uint64_t outside, int threshold) {
+    const auto above = static_cast<std::uint8_t>(threshold + 1);
+    for (std::size_t i = 0; i < m; ++i) {
+      if (inside >> i & 1u) votes[i] = std::max(votes[i], above);
+      if (outside >> i & 1u) votes[i] = std::min(votes[i], static_cast<std::uint8_t>(threshold));
+    }
   }
 
   // The early-exit walk from tree `first_tree` on for the points active[0..m) (their votes so far
-  // in votes[]), a tree at a time in lock-step.
-  void decide_lock_step(std::size_t first_tree, int threshold, const float* rows,
+  // in votes[]), a tree at a time in lock-step; a point settled inside gets votes above the
+  // threshold.
+  void decide_lock_step(std::size_t first_tree, const EarlyExit& exit, const float* rows,
                         std::size_t stride, unsigned shift, std::uint32_t* active, std::size_t m,
                         std::uint8_t* votes) const {
     const int trees = static_cast<int>(spans_.size());
+    const int threshold = exit.threshold();
     for (int t = static_cast<int>(first_tree); t < trees && m > 0; ++t) {
       walk_tree(static_cast<std::size_t>(t), rows, stride, shift, active, m, votes);
-      const int remaining = trees - t - 1;
+      const int left = trees - t - 1;
+      const int no = exit.no_at(left), yes = exit.yes_at(left);
       std::size_t kept = 0;
       for (std::size_t j = 0; j < m; ++j) {
-        const int v = votes[active[j]];
-        if (v <= threshold && v + remaining > threshold) active[kept++] = active[j];
+        std::uint8_t& v = votes[active[j]];
+        if (v >= yes)
+          v = std::max(v, static_cast<std::uint8_t>(threshold + 1));
+        else if (v > no)
+          active[kept++] = active[j];
       }
       m = kept;
     }

@@ -50,13 +50,13 @@ inline void tile_step(TreeWalk& w, unsigned feature_bits, std::uint32_t feature_
 
 // Every tree over the tile, kTreesInFlight at once; a slot whose tree is done adds that tree's
 // votes and takes the next tree. With early exit, a point leaves once settled after the trees
-// done so far, counting those still in flight as not done: whatever they and the rest vote, its
-// side stays, so the decision is exact.
+// done so far, counting those still in flight as not done (left to walk): with the exact rule,
+// whatever they and the rest vote, its side stays.
 template <class Isa>
 inline TileWalkResult tile_walk(Isa& isa, const PackedNode* nodes, const std::uint8_t* leaf_class,
                                 const TreeSpan* spans, std::size_t trees, std::size_t later_trees,
                                 unsigned feature_bits, const float* tile, std::uint64_t points,
-                                int threshold) {
+                                const EarlyExit* exit) {
   const std::uint32_t feature_mask = (1u << feature_bits) - 1u;
   TreeWalk walks[kTreesInFlight];
   std::size_t next = 0, done = 0;
@@ -73,6 +73,7 @@ inline TileWalkResult tile_walk(Isa& isa, const PackedNode* nodes, const std::ui
   };
   int running = 0;
   std::size_t visits = 0;
+  std::uint64_t inside = 0, outside = 0;
   for (TreeWalk& w : walks) running += start(w);
   while (running > 0) {
     for (TreeWalk& w : walks) {
@@ -82,12 +83,18 @@ inline TileWalkResult tile_walk(Isa& isa, const PackedNode* nodes, const std::ui
       if (w.pending != 0) continue;
       isa.add(w.hand);
       ++done;
-      if (threshold >= 0)
-        points &= ~isa.settled(threshold, static_cast<int>(trees - done + later_trees));
+      if (exit) {
+        const int left = static_cast<int>(trees - done + later_trees);
+        const std::uint64_t yes = isa.at_least(exit->yes_at(left)) & points;
+        const std::uint64_t no = isa.at_most(exit->no_at(left)) & points;
+        inside |= yes;
+        outside |= no;
+        points &= ~(yes | no);
+      }
       running -= 1 - start(w);
     }
   }
-  return {points, visits};
+  return {points, visits, inside, outside};
 }
 
 // Votes of the 64 points in one register; AVX512BW adds under a 64-bit mask.
@@ -106,15 +113,16 @@ struct Avx512 {
   __attribute__((target("avx512f,avx512bw"))) void add(std::uint64_t hand) {
     votes = _mm512_mask_add_epi8(votes, hand, votes, _mm512_set1_epi8(1));
   }
-  // The points whose side is settled: above the threshold, or too few trees left to pass it.
-  __attribute__((target("avx512f,avx512bw"))) std::uint64_t settled(int threshold,
-                                                                    int remaining) const {
-    std::uint64_t out =
-        _mm512_cmpgt_epu8_mask(votes, _mm512_set1_epi8(static_cast<char>(threshold)));
-    if (threshold >= remaining)
-      out |=
-          _mm512_cmple_epu8_mask(votes, _mm512_set1_epi8(static_cast<char>(threshold - remaining)));
-    return out;
+  // The points of at least (at most) `votes_wanted` votes; EarlyExit's bounds lie in [-1, 256].
+  __attribute__((target("avx512f,avx512bw"))) std::uint64_t at_least(int votes_wanted) const {
+    if (votes_wanted <= 0) return ~std::uint64_t{0};
+    if (votes_wanted > 255) return 0;
+    return _mm512_cmpge_epu8_mask(votes, _mm512_set1_epi8(static_cast<char>(votes_wanted)));
+  }
+  __attribute__((target("avx512f,avx512bw"))) std::uint64_t at_most(int votes_wanted) const {
+    if (votes_wanted < 0) return 0;
+    if (votes_wanted >= 255) return ~std::uint64_t{0};
+    return _mm512_cmple_epu8_mask(votes, _mm512_set1_epi8(static_cast<char>(votes_wanted)));
   }
 };
 
@@ -145,21 +153,26 @@ struct Avx2 {
     low = _mm256_sub_epi8(low, bytes_of(static_cast<std::uint32_t>(hand)));  // minus -1 adds 1
     high = _mm256_sub_epi8(high, bytes_of(static_cast<std::uint32_t>(hand >> 32)));
   }
-  // As Avx512::settled, by unsigned max and min (AVX2 has no unsigned byte compare); threshold
-  // < trees <= 255, so threshold + 1 fits a byte.
-  __attribute__((target("avx2"))) static std::uint32_t settled(__m256i v, int threshold,
-                                                               int remaining) {
-    const __m256i above = _mm256_set1_epi8(static_cast<char>(threshold + 1));
-    __m256i out = _mm256_cmpeq_epi8(_mm256_max_epu8(v, above), v);
-    if (threshold >= remaining) {
-      const __m256i below = _mm256_set1_epi8(static_cast<char>(threshold - remaining));
-      out = _mm256_or_si256(out, _mm256_cmpeq_epi8(_mm256_min_epu8(v, below), v));
-    }
-    return static_cast<std::uint32_t>(_mm256_movemask_epi8(out));
+  // As Avx512's, by unsigned max and min (AVX2 has no unsigned byte compare).
+  __attribute__((target("avx2"))) static std::uint64_t mask_of(__m256i low_bytes,
+                                                               __m256i high_bytes) {
+    return static_cast<std::uint32_t>(_mm256_movemask_epi8(low_bytes)) |
+           static_cast<std::uint64_t>(static_cast<std::uint32_t>(_mm256_movemask_epi8(high_bytes)))
+               << 32;
   }
-  __attribute__((target("avx2"))) std::uint64_t settled(int threshold, int remaining) const {
-    return settled(low, threshold, remaining) |
-           static_cast<std::uint64_t>(settled(high, threshold, remaining)) << 32;
+  __attribute__((target("avx2"))) std::uint64_t at_least(int votes_wanted) const {
+    if (votes_wanted <= 0) return ~std::uint64_t{0};
+    if (votes_wanted > 255) return 0;
+    const __m256i w = _mm256_set1_epi8(static_cast<char>(votes_wanted));
+    return mask_of(_mm256_cmpeq_epi8(_mm256_max_epu8(low, w), low),
+                   _mm256_cmpeq_epi8(_mm256_max_epu8(high, w), high));
+  }
+  __attribute__((target("avx2"))) std::uint64_t at_most(int votes_wanted) const {
+    if (votes_wanted < 0) return 0;
+    if (votes_wanted >= 255) return ~std::uint64_t{0};
+    const __m256i w = _mm256_set1_epi8(static_cast<char>(votes_wanted));
+    return mask_of(_mm256_cmpeq_epi8(_mm256_min_epu8(low, w), low),
+                   _mm256_cmpeq_epi8(_mm256_min_epu8(high, w), high));
   }
 };
 
@@ -168,10 +181,10 @@ struct Avx2 {
 __attribute__((target("avx512f,avx512bw"), flatten)) TileWalkResult tile_walk_avx512(
     const PackedNode* nodes, const std::uint8_t* leaf_class, const TreeSpan* spans,
     std::size_t trees, std::size_t later_trees, unsigned feature_bits, const float* tile,
-    std::uint64_t points, int threshold, std::uint8_t* votes) {
+    std::uint64_t points, const EarlyExit* exit, std::uint8_t* votes) {
   Avx512 isa{_mm512_loadu_si512(votes)};
   const TileWalkResult r = tile_walk(isa, nodes, leaf_class, spans, trees, later_trees,
-                                     feature_bits, tile, points, threshold);
+                                     feature_bits, tile, points, exit);
   _mm512_storeu_si512(votes, isa.votes);
   return r;
 }
@@ -179,11 +192,11 @@ __attribute__((target("avx512f,avx512bw"), flatten)) TileWalkResult tile_walk_av
 __attribute__((target("avx2"), flatten)) TileWalkResult tile_walk_avx2(
     const PackedNode* nodes, const std::uint8_t* leaf_class, const TreeSpan* spans,
     std::size_t trees, std::size_t later_trees, unsigned feature_bits, const float* tile,
-    std::uint64_t points, int threshold, std::uint8_t* votes) {
+    std::uint64_t points, const EarlyExit* exit, std::uint8_t* votes) {
   Avx2 isa{_mm256_loadu_si256(reinterpret_cast<const __m256i*>(votes)),
            _mm256_loadu_si256(reinterpret_cast<const __m256i*>(votes + 32))};
   const TileWalkResult r = tile_walk(isa, nodes, leaf_class, spans, trees, later_trees,
-                                     feature_bits, tile, points, threshold);
+                                     feature_bits, tile, points, exit);
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(votes), isa.low);
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(votes + 32), isa.high);
   return r;
@@ -194,23 +207,24 @@ __attribute__((target("avx2"), flatten)) TileWalkResult tile_walk_avx2(
 TileWalkResult simd_tile_walk(SimdLevel kernel, const PackedNode* nodes,
                               const std::uint8_t* leaf_class, const TreeSpan* spans,
                               std::size_t trees, std::size_t later_trees, unsigned feature_bits,
-                              const float* tile, std::uint64_t points, int threshold,
+                              const float* tile, std::uint64_t points, const EarlyExit* exit,
                               std::uint8_t votes[kTileWalkPoints]) {
   if (kernel == SimdLevel::Avx512)
     return tile_walk_avx512(nodes, leaf_class, spans, trees, later_trees, feature_bits, tile,
-                            points, threshold, votes);
+                            points, exit, votes);
   if (kernel == SimdLevel::Avx2)
     return tile_walk_avx2(nodes, leaf_class, spans, trees, later_trees, feature_bits, tile, points,
-                          threshold, votes);
-  return {points, 0};
+                          exit, votes);
+  return {points, 0, 0, 0};
 }
 
 #else
 
 TileWalkResult simd_tile_walk(SimdLevel, const PackedNode*, const std::uint8_t*, const TreeSpan*,
                               std::size_t, std::size_t, unsigned, const float*,
-                              std::uint64_t points, int, std::uint8_t[kTileWalkPoints]) {
-  return {points, 0};
+                              std::uint64_t points, const EarlyExit*,
+                              std::uint8_t[kTileWalkPoints]) {
+  return {points, 0, 0, 0};
 }
 
 #endif

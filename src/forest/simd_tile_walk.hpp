@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "forest/simd_walk.hpp"
+#include "handseg/forest/early_exit.hpp"
 
 namespace handseg::detail {
 
@@ -20,11 +21,14 @@ constexpr std::size_t kTileWalkPoints = std::size_t{1} << kTileWalkShift;
 /// Trees deeper than this walk by simd_walk instead (the walk keeps a pending node per level).
 constexpr int kTileWalkMaxDepth = 63;
 
-/// What a tile walk leaves: the points still walking (with early exit: those not settled) and
-/// the nodes it visited (the caller's measure of how coherent the tile is).
+/// What a tile walk leaves: the points still walking (with early exit: those not settled), the
+/// nodes it visited (the caller's measure of how coherent the tile is), and the points settled
+/// inside and outside the mask (their votes may have grown after: trees in flight still add).
 struct TileWalkResult {
   std::uint64_t points;
   std::size_t visits;
+  std::uint64_t inside;
+  std::uint64_t outside;
 };
 
 /// The mask of points 0..m-1 (m <= 64).
@@ -34,15 +38,13 @@ inline std::uint64_t points_of(std::size_t m) {
 
 /// Adds the vote of every tree spans[0..trees) to votes[i] for the points i set in `points` of
 /// one column-major tile (64 values per feature are read; those of points not set do not
-/// matter). With
-/// threshold >= 0, a point leaves after a tree once its side of [votes > threshold] is settled,
-/// counting `later_trees` more trees to come after these (exact early exit: its votes stop
-/// there, its side is final).
+/// matter). With an `exit` rule, a point leaves after a tree once the rule settles its side of
+/// [votes > threshold], counting `later_trees` more trees to come after these as left to walk.
 /// Leaf classes must be 0 or 1, trees at most kTileWalkMaxDepth deep, and `kernel` not None.
 TileWalkResult simd_tile_walk(SimdLevel kernel, const PackedNode* nodes,
                               const std::uint8_t* leaf_class, const TreeSpan* spans,
                               std::size_t trees, std::size_t later_trees, unsigned feature_bits,
-                              const float* tile, std::uint64_t points, int threshold,
+                              const float* tile, std::uint64_t points, const EarlyExit* exit,
                               std::uint8_t votes[kTileWalkPoints]);
 
 }  // namespace handseg::detail

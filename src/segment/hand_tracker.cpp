@@ -72,6 +72,7 @@ TrackedFrame HandTracker::track(const Frame& frame, const std::string& what) {
   SegmentRequest request(SegmentOutput::mask, out.area);
   request.threshold = threshold_;
   request.exact = options_.exact;
+  request.coarse.exit_risk = options_.exit_risk;
   request.no_depth_anchor_cm2 = options_.no_depth_anchor_cm2;
   request.name = what;
   if (!options_.votes && !options_.post_filter) {

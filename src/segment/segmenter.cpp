@@ -42,6 +42,8 @@ Segmenter::Engine::Engine(Model model, int threads)
       no_depth_threshold_[static_cast<std::size_t>(t)] = static_cast<std::uint8_t>(c);
     }
   }
+  exact_exits_ = EarlyExit::for_every_threshold(trees(), 0.0);
+  default_exits_ = EarlyExit::for_every_threshold(trees(), CoarseToFine().exit_risk);
   // The traversal reads a plane sample's neighbours outside the frame from the planes' border.
   if (margin_ > kPlaneBorder)
     detail::fail("segmenter: a plane sample ", margin_, " pixels away; the planes' border holds ",
@@ -89,6 +91,9 @@ cv::Mat Segmenter::Engine::segment(const Frame& frame, State& w,
     if (!(c.margin >= 0 && c.margin <= 1))
       detail::fail("segmenter: the coarse-to-fine margin is ", c.margin,
                    "; give a fraction of the trees in [0, 1]");
+    if (!(c.exit_risk >= 0 && c.exit_risk < 0.5))
+      detail::fail("segmenter: the coarse-to-fine early exit's risk is ", c.exit_risk,
+                   "; give 0 (exact) or more, below 0.5");
   }
   if (!is_valid_no_depth_anchor(request.no_depth_anchor_cm2))
     detail::fail("segmenter: the no-depth anchor is ", request.no_depth_anchor_cm2,
@@ -284,12 +289,14 @@ void Segmenter::Engine::coarse_to_fine(const Frame& frame, State& w, const cv::R
     m->create(frame.color.size(), CV_8U);
     (*m)(area).setTo(0);
   }
+  std::vector<EarlyExit> made;
+  const std::vector<EarlyExit>* exits = &exits_of(&c, made);
   const Selection grid(step);
-  traverse_walk(main_, frame, w, area, low, above_low, grid);
-  if (no_depth_) traverse_walk(*no_depth_, frame, w, area, low, above_low, grid);
+  traverse_walk(main_, frame, w, area, low, above_low, grid, exits);
+  if (no_depth_) traverse_walk(*no_depth_, frame, w, area, low, above_low, grid, exits);
   const Selection grid_above_low(step, &above_low);
-  traverse_walk(main_, frame, w, area, high, above_high, grid_above_low);
-  if (no_depth_) traverse_walk(*no_depth_, frame, w, area, high, above_high, grid_above_low);
+  traverse_walk(main_, frame, w, area, high, above_high, grid_above_low, exits);
+  if (no_depth_) traverse_walk(*no_depth_, frame, w, area, high, above_high, grid_above_low, exits);
   // -1 sure of no hand, 1 sure of the hand, 0 not sure; a pixel of a depth model without a
   // no-depth forest that has no depth is not voted on (it stays 0, as on the exact path).
   const bool every_pixel_votes = !uses_depth_ || no_depth_;
@@ -327,14 +334,24 @@ void Segmenter::Engine::coarse_to_fine(const Frame& frame, State& w, const cv::R
       }
     }
   });
-  traverse_walk(main_, frame, w, area, threshold, out, {1, &refine});
-  if (no_depth_) traverse_walk(*no_depth_, frame, w, area, threshold, out, {1, &refine});
+  traverse_walk(main_, frame, w, area, threshold, out, {1, &refine}, exits);
+  if (no_depth_) traverse_walk(*no_depth_, frame, w, area, threshold, out, {1, &refine}, exits);
+}
+
+const std::vector<EarlyExit>& Segmenter::Engine::exits_of(const CoarseToFine* coarse,
+                                                          std::vector<EarlyExit>& made) const {
+  if (!coarse || coarse->exit_risk == 0.0) return exact_exits_;
+  if (coarse->exit_risk == CoarseToFine().exit_risk) return default_exits_;
+  made = EarlyExit::for_every_threshold(trees(), coarse->exit_risk);
+  return made;
 }
 
 void Segmenter::Engine::traverse_walk(const Walk& walk, const Frame& frame, State& w,
                                       const cv::Rect& area, int threshold, cv::Mat& out,
-                                      const Selection& select) const {
+                                      const Selection& select,
+                                      const std::vector<EarlyExit>* exits) const {
   const PreparedFrame& prepared = w.prepared;
+  const std::vector<EarlyExit>& rules = exits ? *exits : exact_exits_;
   const Forest& forest = forest_of(walk);
   // A mask walk of the no-depth forest exits early at the threshold its votes pass exactly where
   // their main-scale votes pass the main one.
@@ -419,9 +436,9 @@ void Segmenter::Engine::traverse_walk(const Walk& walk, const Frame& frame, Stat
         if (walk_threshold < 0)
           forest.walk_all(values, 1, k, scratch.votes.data() + first, tile_shift);
         else
-          forest.decide(k, walk_threshold, scratch.skin.data() + first,
-                        scratch.votes.data() + first, scratch.active.data() + first, values, 1,
-                        tile_shift);
+          forest.decide(k, rules[static_cast<std::size_t>(walk_threshold)],
+                        scratch.skin.data() + first, scratch.votes.data() + first,
+                        scratch.active.data() + first, values, 1, tile_shift);
       }
       if (walk.no_depth && threshold < 0) {
         for (std::size_t i = 0; i < n; ++i) o[columns[i]] = no_depth_scale_[scratch.votes[i]];

@@ -70,6 +70,9 @@ class Segmenter::Engine {
   // The coarse-to-fine mask (CoarseToFine) of the area into `out` (planes prepared).
   void coarse_to_fine(const Frame& frame, State& w, const cv::Rect& area, int threshold,
                       const CoarseToFine& c, cv::Mat& out) const;
+  // The early-exit rules of a request (by threshold): exact, or the coarse-to-fine path's.
+  const std::vector<EarlyExit>& exits_of(const CoarseToFine* coarse,
+                                         std::vector<EarlyExit>& made) const;
 
   // One forest's walk over the pixels it votes on: the model's forest on the pixels with valid
   // depth (all pixels for a color-only model), or the no-depth forest on those without.
@@ -107,7 +110,8 @@ class Segmenter::Engine {
                 double anchor_cm2, cv::Mat& out, const std::string& what,
                 const CoarseToFine* coarse = nullptr) const;
   void traverse_walk(const Walk& walk, const Frame& frame, State& w, const cv::Rect& area,
-                     int threshold, cv::Mat& out, const Selection& select = {}) const;
+                     int threshold, cv::Mat& out, const Selection& select = {},
+                     const std::vector<EarlyExit>* exits = nullptr) const;
 
   Model model_;
   int threads_;
@@ -119,6 +123,8 @@ class Segmenter::Engine {
   std::optional<Walk> no_depth_;
   std::array<std::uint8_t, 256> no_depth_scale_{};  // the no-depth forest's votes on the main scale
   std::array<std::uint8_t, 256> no_depth_threshold_{};  // its threshold for each main one
+  // By threshold: the exact early exit, and the coarse-to-fine path's at its default risk.
+  std::vector<EarlyExit> exact_exits_, default_exits_;
 };
 
 }  // namespace handseg

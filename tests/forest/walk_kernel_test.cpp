@@ -8,6 +8,7 @@
 #include <string>
 
 #include "handseg/forest/forest_trainer.hpp"
+#include "support/forest_walks.hpp"
 #include "support/synthetic_tables.hpp"
 
 namespace handseg {
@@ -31,11 +32,7 @@ TEST(WalkKernel, EveryKernelGivesTheScalarVotesAndDecisions) {
       for (std::size_t c = 0; c < x->cols; ++c)
         for (std::size_t r = 0; r < x->rows; ++r)
           x->column(c)[r] = std::round(x->column(c)[r] * 2.f) / 2.f;
-    ForestParameters p;
-    p.trees = 25;
-    p.threads = 2;
-    Forest forest = ForestTrainer(p).train(train.x, train.y).forest;
-    forest.select_walk(Forest::WalkKernel::Scalar);
+    Forest forest = testing::scalar_forest(train.x, train.y, 25);
     const std::vector<std::uint8_t> expected = forest.votes(test.x, 2);
     const std::vector<float> rows = row_major(test.x);
     int spread = 0;
@@ -85,46 +82,31 @@ TEST_P(ColumnMajorBlocks, GiveTheRowMajorVotes) {
       for (std::size_t r = 0; r < test.x.rows; ++r) runs.column(c)[r] = test.x.column(c)[r / 16];
     test.x = runs;
   }
-  ForestParameters p;
-  p.trees = 25;
-  p.threads = 2;
-  Forest forest = ForestTrainer(p).train(train.x, train.y).forest;
-  forest.select_walk(Forest::WalkKernel::Scalar);
+  Forest forest = testing::scalar_forest(train.x, train.y, 25);
   const std::vector<std::uint8_t> expected = forest.votes(test.x, 2);
-  const std::size_t n = test.x.rows, F = test.x.cols;
-  int tile_walks = 0;
-  for (const auto kernel :
-       {Forest::WalkKernel::Scalar, Forest::WalkKernel::Avx2, Forest::WalkKernel::Avx512}) {
-    if (!forest.can_walk_with(kernel)) continue;
-    forest.select_walk(kernel);
-    for (const bool tile_walk : {false, true}) {
-      if (tile_walk && kernel == Forest::WalkKernel::Scalar) continue;
-      forest.select_tile_walk(tile_walk);
-      tile_walks += tile_walk;
-      for (const unsigned shift : {5u, 6u}) {
-        const std::size_t block = std::size_t{1} << shift;
-        const std::string what = "kernel " + std::to_string(int(kernel)) + ", tile walk " +
-                                 std::to_string(tile_walk) + ", blocks of " + std::to_string(block);
-        std::vector<std::uint8_t> votes(n, 0), skin(block), scratch(block);
-        std::vector<std::uint32_t> active(block);
-        std::vector<float> values(F * block);
-        for (std::size_t first = 0; first < n; first += block) {
-          const std::size_t k = std::min(block, n - first);
-          for (std::size_t f = 0; f < F; ++f)
-            for (std::size_t i = 0; i < k; ++i) values[f * block + i] = test.x.column(f)[first + i];
-          forest.walk_all(values.data(), 1, k, votes.data() + first, shift);
-          for (const int threshold : {0, 7, 12, 24, 25}) {
-            forest.decide(k, threshold, skin.data(), scratch.data(), active.data(), values.data(),
-                          1, shift);
-            for (std::size_t i = 0; i < k; ++i)
-              ASSERT_EQ(skin[i], expected[first + i] > threshold ? 1 : 0)
-                  << "point " << first + i << ", threshold " << threshold << ", " << what;
-          }
+  const std::size_t n = test.x.rows;
+  const int tile_walks = testing::for_each_walk(forest, [&](const std::string& walk) {
+    for (const unsigned shift : {5u, 6u}) {
+      const std::size_t block = std::size_t{1} << shift;
+      const std::string what = walk + ", blocks of " + std::to_string(block);
+      std::vector<std::uint8_t> votes(n, 0), skin(block), scratch(block);
+      std::vector<std::uint32_t> active(block);
+      std::vector<float> values;
+      for (std::size_t first = 0; first < n; first += block) {
+        const std::size_t k = std::min(block, n - first);
+        testing::copy_block(test.x, first, k, block, values);
+        forest.walk_all(values.data(), 1, k, votes.data() + first, shift);
+        for (const int threshold : {0, 7, 12, 24, 25}) {
+          forest.decide(k, threshold, skin.data(), scratch.data(), active.data(), values.data(), 1,
+                        shift);
+          for (std::size_t i = 0; i < k; ++i)
+            ASSERT_EQ(skin[i], expected[first + i] > threshold ? 1 : 0)
+                << "point " << first + i << ", threshold " << threshold << ", " << what;
         }
-        EXPECT_EQ(votes, expected) << what;
       }
+      EXPECT_EQ(votes, expected) << what;
     }
-  }
+  });
   if (tile_walks == 0) GTEST_SKIP() << "this CPU runs the scalar walk only";
 }
 INSTANTIATE_TEST_SUITE_P(WalkKernel, ColumnMajorBlocks, ::testing::Values(false, true),

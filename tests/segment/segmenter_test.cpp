@@ -41,26 +41,30 @@ double f1_of(const cv::Mat& mask, const cv::Mat& truth) {
 TEST(Segmenter, CoarseToFineMaskDiffersFromTheExactOneOnlyInBlocksItsCornersDecided) {
   const Segmenter& s = default_segmenter();
   const int step = SegmentRequest().coarse.step;
+  SegmentRequest exact_exit;
+  exact_exit.coarse.exit_risk = 0.0;
   for (const SyntheticFrame& f : scenes().frames) {
     Segmenter::Workspace w;
     const cv::Mat exact = s.segment(f.frame, w, SegmentRequest().exactly());
-    const cv::Mat coarse = s.segment(f.frame, w);
+    const cv::Mat coarse = s.segment(f.frame, w);  // with the early exit at a risk
     ASSERT_EQ(coarse.type(), CV_8UC1);
     ASSERT_EQ(cv::countNonZero((coarse != 0) & (coarse != 255)), 0) << "255 or 0";
-    const cv::Mat differ = coarse != exact;
-    EXPECT_LE(cv::countNonZero(differ), coarse.total() / 100) << "at most 1 % of the pixels";
+    EXPECT_LE(cv::countNonZero(coarse != exact), coarse.total() / 100)
+        << "at most 1 % of the pixels";
     EXPECT_NEAR(f1_of(coarse, f.exact_mask), f1_of(exact, f.exact_mask), 0.005)
         << "F1 within half a point";
-    // A pixel that differs lies in a block whose four grid corners all said what it says.
+    // With the exact early exit, a pixel that differs lies in a block whose four grid corners
+    // all said what it says.
+    const cv::Mat blocks = s.segment(f.frame, w, exact_exit);
     std::vector<cv::Point> where;
-    cv::findNonZero(differ, where);
+    cv::findNonZero(blocks != exact, where);
     for (const cv::Point& p : where) {
       const int x0 = p.x / step * step, y0 = p.y / step * step;
       for (const cv::Point c : {cv::Point(x0, y0), cv::Point(x0 + step, y0),
                                 cv::Point(x0, y0 + step), cv::Point(x0 + step, y0 + step)}) {
-        ASSERT_TRUE(c.x < coarse.cols && c.y < coarse.rows)
+        ASSERT_TRUE(c.x < blocks.cols && c.y < blocks.rows)
             << "an edge block is walked in full: " << p;
-        EXPECT_EQ(coarse.at<std::uint8_t>(c), coarse.at<std::uint8_t>(p))
+        EXPECT_EQ(blocks.at<std::uint8_t>(c), blocks.at<std::uint8_t>(p))
             << "pixel " << p << ", corner " << c;
       }
     }
@@ -146,6 +150,9 @@ TEST(Segmenter, BadRequestsAreRefusedByName) {
   r = SegmentRequest();
   r.coarse.margin = std::numeric_limits<double>::quiet_NaN();
   EXPECT_NE(message(r).find("margin"), std::string::npos);
+  r = SegmentRequest();
+  r.coarse.exit_risk = 0.5;
+  EXPECT_NE(message(r).find("early exit's risk is 0.5"), std::string::npos) << message(r);
   r = SegmentRequest().with_threshold(-1);
   EXPECT_NE(message(r).find("threshold -1"), std::string::npos);
   r = SegmentRequest().with_threshold(s.trees() + 1);

@@ -85,6 +85,12 @@ TEST_F(CliFirstHour, ASessionWithoutItsCameraFileIsAnErrorOrTakesFocal) {
           (folder.path() / "c").string() + " --quiet");
   EXPECT_EQ(live.status, 0) << live.output;
   EXPECT_TRUE(has(live.output, "2 frames in")) << live.output;
+  // The fast path's early exit is the user's to choose, within its range.
+  const Outcome risky =
+      run("live " + model() + " --folder " + session.string() + " --focal 105 --no-display --out " +
+          (folder.path() / "d").string() + " --quiet --exit-risk 0.5");
+  EXPECT_EQ(risky.status, 1) << risky.output;
+  EXPECT_TRUE(has(risky.output, "early exit's risk is 0.5")) << risky.output;
 }
 
 TEST_F(CliFirstHour, EvaluateWithPerturbationsWritesARobustnessReport) {

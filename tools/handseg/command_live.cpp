@@ -76,6 +76,7 @@ int run_live(const std::vector<std::string>& args) {
   tracking.min_hand_cm2 = a.number("min-hand", tracking.min_hand_cm2);
   tracking.votes = false;  // the mask alone is shown, written and scored
   tracking.exact = a.has("exact");
+  tracking.exit_risk = a.number("exit-risk", tracking.exit_risk);
   tracking.no_depth_anchor_cm2 = no_depth_anchor;
   HandTracker tracker(segmenter_ptr, tracking);
   std::unique_ptr<MjpegAviWriter> video;  // written under a temporary name, renamed when complete

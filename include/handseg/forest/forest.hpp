@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "handseg/forest/early_exit.hpp"
 #include "handseg/forest/feature_matrix.hpp"
 #include "handseg/forest/tree.hpp"
 
@@ -79,6 +80,12 @@ class Forest {
   /// threshold already, or too few trees left to pass it). Identical to thresholding the full
   /// votes. `votes` and `active` are scratch of n entries (reused by the caller).
   void decide(std::size_t n, int threshold, std::uint8_t* skin, std::uint8_t* votes,
+              std::uint32_t* active, const float* rows, std::size_t stride,
+              unsigned feature_shift = 0) const;
+  /// decide() with the early exit of `exit` (made for this forest's tree count and the mask's
+  /// threshold): with EarlyExit::exact the same as above, with a rule at a risk faster and equal
+  /// to the thresholded votes but for points near the threshold.
+  void decide(std::size_t n, const EarlyExit& exit, std::uint8_t* skin, std::uint8_t* votes,
               std::uint32_t* active, const float* rows, std::size_t stride,
               unsigned feature_shift = 0) const;
 

@@ -35,6 +35,8 @@ struct HandTrackerOptions {
                        // needs the votes)
   bool exact = false;  // with votes false: every pixel walked (the mask of the votes) instead
                        // of the coarse-to-fine path (SegmentRequest::exact)
+  double exit_risk = CoarseToFine().exit_risk;  // the coarse-to-fine path's early exit
+                                                // (CoarseToFine::exit_risk)
 };
 
 struct TrackedFrame {

@@ -36,6 +36,10 @@ enum class SegmentOutput {
 struct CoarseToFine {
   int step = 4;         // grid spacing in pixels, 2..16
   double margin = 0.1;  // of the trees, in [0, 1]
+  /// Every walk of the path leaves a pixel's trees once the chance that the trees left change
+  /// its side is below this (EarlyExit, handseg/forest/early_exit.hpp), in [0, 0.5); 0: the
+  /// exact early exit.
+  double exit_risk = 0.05;
 };
 
 /// The hand with depth, in cm², a no-depth forest's votes must join by default
