@@ -15,7 +15,6 @@ set(HANDSEG_INSTALLED_HEADERS
     handseg/core/log.hpp
     handseg/core/parallel.hpp
     handseg/core/random.hpp
-    handseg/core/simd_level.hpp
     handseg/core/thread_pool.hpp
     handseg/eval/threshold_sweep.hpp
     handseg/features/color_constancy.hpp
@@ -29,7 +28,6 @@ set(HANDSEG_INSTALLED_HEADERS
     handseg/features/feature_set.hpp
     handseg/features/gabor_bank.hpp
     handseg/features/prepared_frame.hpp
-    handseg/forest/binned_matrix.hpp
     handseg/forest/early_exit.hpp
     handseg/forest/feature_matrix.hpp
     handseg/forest/forest.hpp

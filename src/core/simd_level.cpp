@@ -1,7 +1,7 @@
 // The widest SIMD level this CPU runs (__builtin_cpu_supports reads what cpuid reported at
 // start-up).
 
-#include "handseg/core/simd_level.hpp"
+#include "core/simd_level.hpp"
 
 #include "core/x86_intrinsics.hpp"
 

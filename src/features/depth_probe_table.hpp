@@ -17,7 +17,7 @@
 #include "handseg/core/error.hpp"
 #include "handseg/core/parallel.hpp"
 #include "handseg/features/prepared_frame.hpp"
-#include "handseg/core/simd_level.hpp"
+#include "core/simd_level.hpp"
 
 namespace handseg {
 

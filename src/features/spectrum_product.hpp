@@ -8,7 +8,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "handseg/core/simd_level.hpp"
+#include "core/simd_level.hpp"
 
 namespace handseg {
 

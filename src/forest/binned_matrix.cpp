@@ -1,6 +1,6 @@
 // BinnedMatrix's searches of a value's bin, by the kernels of simd_binning.hpp.
 
-#include "handseg/forest/binned_matrix.hpp"
+#include "forest/binned_matrix.hpp"
 
 #include "forest/simd_binning.hpp"
 

@@ -2,6 +2,8 @@
 
 #include "handseg/forest/forest_trainer.hpp"
 
+#include "forest/binned_matrix.hpp"
+
 #include <algorithm>
 #include <array>
 #include <chrono>

@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "handseg/core/simd_level.hpp"
+#include "core/simd_level.hpp"
 
 namespace handseg::detail {
 

@@ -9,7 +9,7 @@
 
 #include "handseg/core/parallel.hpp"
 #include "handseg/core/random.hpp"
-#include "handseg/forest/binned_matrix.hpp"
+#include "forest/binned_matrix.hpp"
 #include "handseg/forest/forest_trainer.hpp"
 #include "handseg/segment/roi.hpp"
 

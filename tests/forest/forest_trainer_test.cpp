@@ -1,5 +1,7 @@
 #include "handseg/forest/forest_trainer.hpp"
 
+#include "forest/binned_matrix.hpp"
+
 #include <gtest/gtest.h>
 
 #include <limits>

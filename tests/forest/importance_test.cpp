@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "handseg/forest/binned_matrix.hpp"
+#include "forest/binned_matrix.hpp"
 
 namespace handseg {
 

@@ -51,3 +51,8 @@ target_compile_definitions(handseg_cli PRIVATE HANDSEG_VERSION="${PROJECT_VERSIO
                            HANDSEG_IMAGE_TOOL="$<TARGET_FILE_NAME:handseg_images_cli>")
 add_dependencies(handseg_cli handseg_images_cli)
 handseg_warnings(handseg_cli)
+# `handseg forest train` bins a .npy table as it streams it (table_io.cpp), with the engine's
+# BinnedMatrix (src/forest/binned_matrix.hpp), which is not installed; both programs hold it.
+foreach(program handseg_images_cli handseg_cli)
+  target_include_directories(${program} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+endforeach()

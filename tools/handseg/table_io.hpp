@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "handseg/forest/binned_matrix.hpp"
+#include "forest/binned_matrix.hpp"
 #include "handseg/forest/feature_matrix.hpp"
 
 namespace handseg::cli {

@@ -7,13 +7,16 @@
 #include <vector>
 
 #include "handseg/core/log.hpp"
-#include "handseg/forest/binned_matrix.hpp"
 #include "handseg/forest/feature_matrix.hpp"
 #include "handseg/forest/forest.hpp"
 #include "handseg/forest/forest_parameters.hpp"
 #include "handseg/forest/importance.hpp"
 
 namespace handseg {
+
+/// Binned training points: the library's own (src/forest/binned_matrix.hpp), made by
+/// train(FeatureMatrix) and by the library's training pipelines.
+class BinnedMatrix;
 
 /// What training produced and measured.
 struct TrainingResult {

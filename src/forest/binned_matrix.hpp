@@ -16,7 +16,7 @@
 #include "handseg/core/random.hpp"
 #include "handseg/forest/feature_matrix.hpp"
 #include "handseg/forest/forest_parameters.hpp"
-#include "handseg/core/simd_level.hpp"
+#include "core/simd_level.hpp"
 
 namespace handseg {
 
