@@ -8,7 +8,9 @@ foreach(target model_file camera_file oni_recording frame_buffers)
   target_link_options(${target}_fuzzer PRIVATE -fsanitize=fuzzer)
 endforeach()
 add_executable(table_fuzzer table_fuzzer.cpp ${PROJECT_SOURCE_DIR}/tools/handseg/table_io.cpp)
-target_include_directories(table_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/tools/handseg)
+# table_io bins a streamed .npy table with the engine's BinnedMatrix (src/forest/binned_matrix.hpp).
+target_include_directories(table_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/tools/handseg
+                           ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(table_fuzzer PRIVATE handseg::handseg)
 target_compile_options(table_fuzzer PRIVATE -fsanitize=fuzzer)
 target_link_options(table_fuzzer PRIVATE -fsanitize=fuzzer)
