@@ -299,6 +299,8 @@ void augment(Frame& frame, cv::Mat& truth, const AugmentationOptions& o, std::ui
   if (o.sensor) {
     if (shift) shift_depth(frame.depth, dx, dy);
     if (depth_noise) add_depth_noise(frame.depth, depth_k, noise_seed + 1);
+  }
+  if (o.sensor || o.depth_gaps) {
     if (holes) edge_holes(frame.depth, hole_radius, 40);
     if (near_missing) frame.depth.setTo(0, frame.depth < near_mm);
     if (far_cut) {

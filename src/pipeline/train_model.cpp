@@ -245,7 +245,8 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
       d << ", " << o.augment.copies << " augmented copies per image (seed " << o.augment.seed << ":"
         << (o.augment.photometric ? " photometric" : "")
         << (o.augment.white_balance ? " white-balance" : "") << (o.augment.sensor ? " sensor" : "")
-        << (o.augment.mirror ? " mirror" : "") << (o.augment.geometric ? " geometric" : "") << ")";
+        << (o.augment.depth_gaps ? " depth-gaps" : "") << (o.augment.mirror ? " mirror" : "")
+        << (o.augment.geometric ? " geometric" : "") << ")";
     model.training.description = d.str();
   }
 

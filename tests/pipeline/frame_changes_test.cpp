@@ -193,6 +193,27 @@ TEST(FrameChanges, AWhiteBalanceCopyScalesRedAndBlueAlone) {
   EXPECT_GT(changed, 0) << "a test that can fail: the copies change the color";
 }
 
+// The missing depth alone: color and truth stay, depth only loses values (edge holes, none near
+// the camera, the range filter), never moves or changes them.
+TEST(FrameChanges, ADepthGapsCopyOnlyRemovesDepth) {
+  const Generated g = generated_frame();
+  AugmentationOptions gaps;
+  gaps.photometric = gaps.sensor = gaps.mirror = false;
+  gaps.depth_gaps = true;
+  int changed = 0;
+  for (std::uint64_t seed = 0; seed < 12; ++seed) {
+    Frame f = g.frame;
+    cv::Mat t = g.truth;
+    augment(f, t, gaps, seed);
+    EXPECT_TRUE(same(f.color, g.frame.color));
+    EXPECT_TRUE(same(t, g.truth));
+    const cv::Mat differs = f.depth != g.frame.depth;
+    EXPECT_EQ(cv::countNonZero(differs & (f.depth != 0)), 0) << "seed " << seed;
+    if (cv::countNonZero(differs) > 0) ++changed;
+  }
+  EXPECT_GT(changed, 0) << "a test that can fail: the copies lose depth";
+}
+
 // The geometric change: the truth moves with the color (the hand's pixels keep the hand's
 // colors), the focal length scales with the image, and what comes in from outside the image
 // has no depth and no truth.

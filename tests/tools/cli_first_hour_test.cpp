@@ -128,18 +128,18 @@ TEST_F(CliFirstHour, TrainWithAugmentationSaysSoInTheModel) {
   const fs::path m = path("augmented.model");
   const Outcome o = run("train " + path("data").string() + " --model " + m.string() +
                         " --trees 4 --depth 8 --points 100 --augment 1 --augment-changes "
-                        "photometric,mirror,geometric --quiet");
+                        "photometric,depth-gaps,mirror,geometric --quiet");
   ASSERT_EQ(o.status, 0) << o.output;
   const Outcome inspected = run("inspect " + m.string());
-  EXPECT_TRUE(
-      has(inspected.output, "1 augmented copies per image (seed 1: photometric mirror geometric)"))
+  EXPECT_TRUE(has(inspected.output,
+                  "1 augmented copies per image (seed 1: photometric depth-gaps mirror geometric)"))
       << inspected.output;
   const Outcome bad =
       run("train " + path("data").string() + " --model " + m.string() + " --augment-changes light");
   EXPECT_EQ(bad.status, 2);
   EXPECT_TRUE(has(bad.output,
-                  "'light' is unknown (use photometric, white-balance, sensor, mirror, "
-                  "geometric)"))
+                  "'light' is unknown (use photometric, white-balance, sensor, depth-gaps, "
+                  "mirror, geometric)"))
       << bad.output;
 }
 

@@ -69,8 +69,8 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
   o.augment.seed = static_cast<std::uint64_t>(a.integer("augment-seed", 1));
   if (a.has("augment-changes")) {
     const std::string list = a.get("augment-changes");
-    o.augment.photometric = o.augment.white_balance = o.augment.sensor = o.augment.mirror =
-        o.augment.geometric = false;
+    o.augment.photometric = o.augment.white_balance = o.augment.sensor = o.augment.depth_gaps =
+        o.augment.mirror = o.augment.geometric = false;
     std::stringstream in(list);
     std::string kind;
     while (std::getline(in, kind, ',')) {
@@ -80,14 +80,16 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
         o.augment.white_balance = true;
       else if (kind == "sensor")
         o.augment.sensor = true;
+      else if (kind == "depth-gaps")
+        o.augment.depth_gaps = true;
       else if (kind == "mirror")
         o.augment.mirror = true;
       else if (kind == "geometric")
         o.augment.geometric = true;
       else
         throw UsageError("--augment-changes: '" + kind +
-                         "' is unknown (use photometric, white-balance, sensor, mirror, "
-                         "geometric)");
+                         "' is unknown (use photometric, white-balance, sensor, depth-gaps, "
+                         "mirror, geometric)");
     }
   }
   return o;

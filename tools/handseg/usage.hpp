@@ -29,8 +29,9 @@
   "                        holes, misregistration, missing near depth, mirror (default 0;\n"      \
   "                        docs/augmentation.md); training takes about N+1 times as long\n"       \
   "  --augment-seed S      the copies' seed (default 1)\n"                                        \
-  "  --augment-changes L   photometric,white-balance,sensor,mirror,geometric (default:\n"         \
-  "                        photometric,sensor,mirror; white-balance is part of photometric)\n"    \
+  "  --augment-changes L   photometric,white-balance,sensor,depth-gaps,mirror,geometric\n"        \
+  "                        (default: photometric,sensor,mirror; white-balance is part of\n"       \
+  "                        photometric, depth-gaps of sensor)\n"                                  \
   "  --no-depth-forest     also a forest on the color and texture features alone, which votes\n"  \
   "                        on the pixels without valid depth (too near the camera, sunlight,\n"   \
   "                        dark skin), also where skin that is no hand has lost its depth;\n"     \

@@ -49,11 +49,13 @@ struct AugmentationOptions {
   bool photometric = true;  // gain 0.25-2, gamma 0.7-1.4, white balance, sensor noise, blur, JPEG
   bool white_balance = false;  // the white balance alone (red and blue times 0.74-1.35); part
                                // of photometric
-  bool sensor = true;      // depth noise, edge holes, misregistration up to 4 px, no depth near the
-                           // camera, no depth far behind the hand (a range filter)
-  bool mirror = true;      // half of the copies mirrored (right hands become left hands)
-  bool geometric = false;  // a focal length 0.6-1.6 times the camera's (the image scaled about its
-                           // centre, depth kept) and an in-plane turn of up to 30 degrees
+  bool sensor = true;  // depth noise, edge holes, misregistration up to 4 px, no depth near the
+                       // camera, no depth far behind the hand (a range filter)
+  bool depth_gaps = false;  // the missing depth alone: edge holes, none near the camera, the
+                            // range filter; part of sensor
+  bool mirror = true;       // half of the copies mirrored (right hands become left hands)
+  bool geometric = false;   // a focal length 0.6-1.6 times the camera's (the image scaled about its
+                            // centre, depth kept) and an in-plane turn of up to 30 degrees
   std::uint64_t seed = 1;
 };
 
