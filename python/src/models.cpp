@@ -274,20 +274,23 @@ threads=0 uses every core. Calls release the GIL and may come from several threa
       .def(
           "mask",
           [](PySegmenter& s, const PyFrame& f, std::optional<int> threshold, const Roi& roi,
-             bool exact, double anchor) {
+             bool exact, double anchor, double exit_risk) {
             const Frame frame = frame_to_segment(f, s.segmenter());
             SegmentRequest request(SegmentOutput::mask, roi_of(roi));
             request.threshold = threshold;
             request.exact = exact;
             request.no_depth_anchor_cm2 = anchor;
+            request.coarse.exit_risk = exit_risk;
             return to_numpy(s.with_workspace(
                 [&](Segmenter::Workspace& w) { return s.segmenter().segment(frame, w, request); }));
           },
           py::arg("frame"), py::arg("threshold") = py::none(), py::arg("roi") = py::none(),
           py::arg("exact") = false, py::arg("no_depth_anchor_cm2") = kNoDepthAnchorCm2,
+          py::arg("exit_risk") = CoarseToFine().exit_risk,
           "255 where the hand is, else 0 (H x W uint8), at threshold (default: the model's chosen "
-          "one); by the "
-          "coarse-to-fine path, or with exact=True the mask of votes > threshold exactly")
+          "one); by the coarse-to-fine path, each pixel's trees stopping once the chance that "
+          "the rest change its side is below exit_risk (0: exactly settled), or with exact=True "
+          "the mask of votes > threshold exactly")
       .def(
           "probabilities",
           [](PySegmenter& s, const PyFrame& f, const Roi& roi, double anchor) {
@@ -337,7 +340,7 @@ With votes=False, votes is None and the mask is found coarse to fine (faster; Se
 with exact=True by every pixel's early exit (the mask of the votes).)doc")
       .def(py::init([](const PySegmenter& s, std::optional<int> threshold, bool post_filter,
                        bool track_roi, int full_every, bool votes, int lost_after,
-                       double min_hand_cm2, bool exact, double anchor) {
+                       double min_hand_cm2, bool exact, double anchor, double exit_risk) {
              HandTrackerOptions o;
              o.threshold = threshold;
              o.post_filter = post_filter;
@@ -348,12 +351,14 @@ with exact=True by every pixel's early exit (the mask of the votes).)doc")
              o.min_hand_cm2 = min_hand_cm2;
              o.exact = exact;
              o.no_depth_anchor_cm2 = anchor;
+             o.exit_risk = exit_risk;
              return std::make_unique<PyHandTracker>(s.shared(), o);
            }),
            py::arg("segmenter"), py::arg("threshold") = py::none(), py::arg("post_filter") = false,
            py::arg("track_roi") = true, py::arg("full_every") = 15, py::arg("votes") = true,
            py::arg("lost_after") = 1, py::arg("min_hand_cm2") = 15.0, py::arg("exact") = false,
-           py::arg("no_depth_anchor_cm2") = kNoDepthAnchorCm2)
+           py::arg("no_depth_anchor_cm2") = kNoDepthAnchorCm2,
+           py::arg("exit_risk") = CoarseToFine().exit_risk)
       .def_property_readonly("threshold", [](PyHandTracker& t) { return t.tracker.threshold(); })
       .def(
           "warm_up",

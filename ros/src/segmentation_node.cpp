@@ -61,6 +61,7 @@ SegmentationNode::SegmentationNode(ros::NodeHandle nh, ros::NodeHandle private_n
   // every pixel's early exit (the mask of the votes).
   private_nh.param("publish_votes", options.votes, true);
   private_nh.param("exact", options.exact, false);
+  private_nh.param("exit_risk", options.exit_risk, CoarseToFine().exit_risk);
   int threads = 0;
   private_nh.param("threads", threads, 0);
   int queue = 5;

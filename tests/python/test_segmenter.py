@@ -73,6 +73,11 @@ def test_votes_mask_and_probabilities_agree(scene, segmenter):
         frame
     )  # coarse to fine: at most a few boundary pixels differ
     assert np.count_nonzero(coarse != exact) <= exact.size // 100
+    # The early exit is the caller's: exactly settled, or refused out of [0, 0.5).
+    settled = segmenter.mask(frame, exit_risk=0.0)
+    assert np.count_nonzero(settled != exact) <= exact.size // 100
+    with pytest.raises(handseg.Error, match="early exit's risk is 0.5"):
+        segmenter.mask(frame, exit_risk=0.5)
     np.testing.assert_allclose(
         segmenter.probabilities(frame), votes / np.float32(segmenter.trees), rtol=1e-6
     )
