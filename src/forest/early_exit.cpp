@@ -33,6 +33,7 @@ std::vector<EarlyExit> EarlyExit::for_every_threshold(int trees, double risk) {
   std::vector<EarlyExit> rules;
   for (int t = 0; t <= trees; ++t) rules.push_back(EarlyExit(trees, t));
   if (risk == 0.0) return rules;
+  for (EarlyExit& rule : rules) rule.exact_ = false;
   // A point with v hand votes of the d trees walked: its share p of hand votes has the posterior
   // Beta(v + 1, d - v + 1) (a uniform prior), and the votes B of the `left` trees still to walk
   // are beta-binomial. It ends inside the mask when B >= threshold + 1 - v; the chance that the

@@ -198,9 +198,12 @@ class ForestEngine {
     std::size_t walked = 0;
     // After a tile that was not coherent, this thread's next kSkippedTiles tiles walk in
     // lock-step without measuring (tables of unrelated rows then pay for 1 probe in 8). Only
-    // the speed depends on it, never the votes.
+    // the speed depends on it, never the votes, nor an exact rule's decisions. A rule at a risk
+    // settles a point at other trees in the two walks, so then every tile is measured: its walk,
+    // and so its mask, depends on the tile alone, not on what the thread walked before.
     thread_local std::size_t skipped = 0;
-    if (tile_walk() && points != 0 && skipped > 0) {
+    const bool may_skip = !exit || exit->exact();
+    if (tile_walk() && points != 0 && skipped > 0 && may_skip) {
       --skipped;
     } else if (tile_walk() && points != 0) {
       // The first trees measure how coherent the tile is: past kCoherentVisits node visits a tree

@@ -261,7 +261,7 @@ void Segmenter::Engine::traverse(const Frame& frame, State& w, const std::option
   if (!main_.used_depths.empty())
     depth_probes.prepare(w.prepared, depth_probes_at(frame, what), area, threads_);
   if (coarse) {
-    coarse_to_fine(frame, w, area, threshold, *coarse, out);
+    coarse_to_fine(frame, w, area, threshold, anchor_cm2, *coarse, out);
     return;
   }
   traverse_walk(main_, frame, w, area, threshold, out);
@@ -275,7 +275,8 @@ void Segmenter::Engine::traverse(const Frame& frame, State& w, const std::option
 }
 
 void Segmenter::Engine::coarse_to_fine(const Frame& frame, State& w, const cv::Rect& area,
-                                       int threshold, const CoarseToFine& c, cv::Mat& out) const {
+                                       int threshold, double anchor_cm2, const CoarseToFine& c,
+                                       cv::Mat& out) const {
   const int step = c.step;
   // Whether each grid pixel is sure of its side, in two early-exit walks: [votes > low] on the
   // grid, then [votes > high] on the grid pixels above `low`. A grid pixel is sure of no hand
@@ -335,7 +336,17 @@ void Segmenter::Engine::coarse_to_fine(const Frame& frame, State& w, const cv::R
     }
   });
   traverse_walk(main_, frame, w, area, threshold, out, {1, &refine}, exits);
-  if (no_depth_) traverse_walk(*no_depth_, frame, w, area, threshold, out, {1, &refine}, exits);
+  if (!no_depth_) return;
+  if (anchor_cm2 > 0) {
+    // As on the exact path: a pixel without depth whose region without depth touches no hand
+    // pixel with depth is anchored away whatever it votes, so only the others are walked.
+    detail::anchorable_no_depth(frame.depth, out, area, w.no_depth_candidates);
+    cv::Mat walked = w.no_depth_candidates(area);
+    walked &= refine(area);
+    traverse_walk(*no_depth_, frame, w, area, threshold, out, {1, &w.no_depth_candidates}, exits);
+  } else {
+    traverse_walk(*no_depth_, frame, w, area, threshold, out, {1, &refine}, exits);
+  }
 }
 
 const std::vector<EarlyExit>& Segmenter::Engine::exits_of(const CoarseToFine* coarse,

@@ -69,7 +69,7 @@ class Segmenter::Engine {
 
   // The coarse-to-fine mask (CoarseToFine) of the area into `out` (planes prepared).
   void coarse_to_fine(const Frame& frame, State& w, const cv::Rect& area, int threshold,
-                      const CoarseToFine& c, cv::Mat& out) const;
+                      double anchor_cm2, const CoarseToFine& c, cv::Mat& out) const;
   // The early-exit rules of a request (by threshold): exact, or the coarse-to-fine path's.
   const std::vector<EarlyExit>& exits_of(const CoarseToFine* coarse,
                                          std::vector<EarlyExit>& made) const;
@@ -104,8 +104,8 @@ class Segmenter::Engine {
   void anchor_votes(const Frame& frame, double cm2, const cv::Rect& area, cv::Mat& votes) const;
   static detail::AnchorCamera anchor_camera(const Frame& frame, double cm2);
 
-  // `anchor_cm2` > 0: the no-depth forest walks only the pixels anchoring can keep (exact
-  // paths; the coarse-to-fine path walks them all).
+  // `anchor_cm2` > 0: the no-depth forest walks only the pixels anchoring can keep (on the
+  // coarse-to-fine path: of those its grid left undecided).
   void traverse(const Frame& frame, State& w, const std::optional<cv::Rect>& roi, int threshold,
                 double anchor_cm2, cv::Mat& out, const std::string& what,
                 const CoarseToFine* coarse = nullptr) const;

@@ -105,5 +105,39 @@ TEST(EarlyExit, DecideAtARiskAgreesWithTheVotesButNearTheThreshold) {
   });
 }
 
+// A rule at a risk settles a point at other trees in the tile walk and in the lock-step walk, so
+// the walk a tile takes must depend on the tile alone: after a tile of unrelated points (which
+// sends the tiles after it to the lock-step walk when the rule is exact) a tile's decisions are
+// those it gets first.
+TEST(EarlyExit, DecisionsAtARiskDoNotDependOnTheTilesBefore) {
+  auto train = testing::informative_table(3000, 4, 300, 41);
+  auto test = testing::informative_table(2048, 4, 300, 42);
+  Forest forest = testing::scalar_forest(train.x, train.y, 40);
+  const std::vector<EarlyExit> rules = EarlyExit::for_every_threshold(40, 0.05);
+  const std::size_t block = 64;
+  // Coherent tiles: 4 points of the table, 16 copies each, as neighbouring pixels are.
+  FeatureMatrix runs(test.x.rows, test.x.cols);
+  for (std::size_t c = 0; c < test.x.cols; ++c)
+    for (std::size_t r = 0; r < test.x.rows; ++r) runs.column(c)[r] = test.x.column(c)[r / 16];
+  int tile_walks = testing::for_each_walk(forest, [&](const std::string& what) {
+    std::vector<std::uint8_t> skin(block), again(block), scratch(block);
+    std::vector<std::uint32_t> active(block);
+    std::vector<float> values, unrelated;
+    for (std::size_t first = 0; first + block <= runs.rows; first += block) {
+      testing::copy_block(runs, first, block, block, values);
+      forest.decide(block, rules[20], skin.data(), scratch.data(), active.data(), values.data(), 1,
+                    6);
+      testing::copy_block(test.x, (first + 7 * block) % (test.x.rows - block), block, block,
+                          unrelated);
+      forest.decide(block, rules[20], again.data(), scratch.data(), active.data(), unrelated.data(),
+                    1, 6);
+      forest.decide(block, rules[20], again.data(), scratch.data(), active.data(), values.data(), 1,
+                    6);
+      ASSERT_EQ(again, skin) << "tile at " << first << ", " << what;
+    }
+  });
+  if (tile_walks == 0) GTEST_SKIP() << "this CPU runs the scalar walk only";
+}
+
 }  // namespace
 }  // namespace handseg

@@ -22,6 +22,9 @@ class EarlyExit {
 
   int trees() const { return trees_; }
   int threshold() const { return threshold_; }
+  /// Whether the rule is the exact one (then the mask is the thresholded votes, whichever walk
+  /// settles a point).
+  bool exact() const { return exact_; }
   /// With `left` trees still to walk (0 .. trees): a point of at most no_at(left) votes is
   /// settled outside the mask (-1: none is), one of at least yes_at(left) votes inside it
   /// (more than trees: none is).
@@ -32,6 +35,7 @@ class EarlyExit {
   EarlyExit(int trees, int threshold);
   int trees_ = 0;
   int threshold_ = 0;
+  bool exact_ = true;
   std::vector<int> no_, yes_;  // by trees left
 };
 
