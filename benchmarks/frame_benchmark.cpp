@@ -156,14 +156,32 @@ void BM_FrameMaskEarlyExit_handseg(benchmark::State& state) {
 }
 BENCHMARK(BM_FrameMaskEarlyExit_handseg)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void BM_FrameMaskEarlyExit_OpenCvRTrees(
-    benchmark::State& state) {  // RTrees has no early exit: its full vote
-  setup();                      // made once per run, outside the timing
+// RTrees has no early exit and no coarse-to-fine path: every mask is its full vote.
+void time_rtrees_prediction(benchmark::State& state) {
+  setup();  // made once per run, outside the timing
   rtrees();
   cv::Mat predicted;
   for (auto _ : state) rtrees()->predict(setup().frame_features, predicted);
 }
+
+void BM_FrameMaskEarlyExit_OpenCvRTrees(benchmark::State& state) {
+  time_rtrees_prediction(state);
+}
 BENCHMARK(BM_FrameMaskEarlyExit_OpenCvRTrees)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The default mask: coarse to fine, its early exit at a risk (docs/performance.md).
+void BM_FrameMaskCoarseToFine_handseg(benchmark::State& state) {
+  setup();  // made once per run, outside the timing
+  Segmenter::Workspace w;
+  segmenter().segment(setup().frame, w);  // the first frame also makes the Gabor kernels' spectra
+  for (auto _ : state) benchmark::DoNotOptimize(segmenter().segment(setup().frame, w).data);
+}
+BENCHMARK(BM_FrameMaskCoarseToFine_handseg)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_FrameMaskCoarseToFine_OpenCvRTrees(benchmark::State& state) {
+  time_rtrees_prediction(state);
+}
+BENCHMARK(BM_FrameMaskCoarseToFine_OpenCvRTrees)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Our forest on the same precomputed features as RTrees: the traversal without lazy features.
 void BM_FramePrecomputedVotes(benchmark::State& state) {
