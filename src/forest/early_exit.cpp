@@ -38,7 +38,7 @@ std::vector<EarlyExit> EarlyExit::for_every_threshold(int trees, double risk) {
   // Beta(v + 1, d - v + 1) (a uniform prior), and the votes B of the `left` trees still to walk
   // are beta-binomial. It ends inside the mask when B >= threshold + 1 - v; the chance that the
   // trees left change its side is that tail (for a point not yet inside) or one minus it.
-  std::vector<double> tail;
+  std::vector<double> tail, pmf;
   for (int left = 1; left < trees; ++left) {
     const int done = trees - left;
     tail.assign(static_cast<std::size_t>(left) + 2, 0.0);
@@ -46,7 +46,7 @@ std::vector<EarlyExit> EarlyExit::for_every_threshold(int trees, double risk) {
       const double a = v + 1.0, b = done - v + 1.0;
       // pmf(0) = prod (b + j) / (a + b + j); pmf(k + 1) / pmf(k) = (left - k) (a + k) /
       // ((k + 1) (b + left - k - 1)); the tail summed from the top.
-      std::vector<double> pmf(static_cast<std::size_t>(left) + 1);
+      pmf.resize(static_cast<std::size_t>(left) + 1);
       double p = 1.0;
       for (int j = 0; j < left; ++j) p *= (b + j) / (a + b + j);
       for (int k = 0; k <= left; ++k) {

@@ -21,35 +21,25 @@ namespace handseg {
 
 namespace detail {
 
-template <class E, class = void>
-struct has_parameters : std::false_type {};
+// Whether Op<E> names a type: E has the member Op asks for.
+template <class E, template <class> class Op, class = void>
+struct detected : std::false_type {};
+template <class E, template <class> class Op>
+struct detected<E, Op, std::void_t<Op<E>>> : std::true_type {};
+
+// The optional members of the concept.
 template <class E>
-struct has_parameters<E, std::void_t<decltype(std::declval<const E&>().parameters())>>
-    : std::true_type {};
-template <class E, class = void>
-struct has_feature_name : std::false_type {};
+using parameters_member = decltype(std::declval<const E&>().parameters());
 template <class E>
-struct has_feature_name<
-    E, std::void_t<decltype(std::declval<const E&>().feature_name(std::size_t{0}))>>
-    : std::true_type {};
-template <class E, class = void>
-struct has_feature : std::false_type {};
+using feature_name_member = decltype(std::declval<const E&>().feature_name(std::size_t{0}));
 template <class E>
-struct has_feature<E, std::void_t<decltype(std::declval<const E&>().feature(std::size_t{0}))>>
-    : std::true_type {};
-template <class E, class = void>
-struct has_uses_depth : std::false_type {};
+using feature_member = decltype(std::declval<const E&>().feature(std::size_t{0}));
 template <class E>
-struct has_uses_depth<E, std::void_t<decltype(std::declval<const E&>().uses_depth())>>
-    : std::true_type {};
-template <class E, class = void>
-struct has_reach : std::false_type {};
+using uses_depth_member = decltype(std::declval<const E&>().uses_depth());
 template <class E>
-struct has_reach<E, std::void_t<decltype(std::declval<const E&>().reach())>> : std::true_type {};
-template <class E, class = void>
-struct has_inputs : std::false_type {};
+using reach_member = decltype(std::declval<const E&>().reach());
 template <class E>
-struct has_inputs<E, std::void_t<decltype(std::declval<const E&>().inputs())>> : std::true_type {};
+using inputs_member = decltype(std::declval<const E&>().inputs());
 
 }  // namespace detail
 
@@ -84,7 +74,7 @@ class ExtractorOf final : public Extractor {
   std::string name() const override { return extractor_.name(); }
   std::uint32_t version() const override { return extractor_.version(); }
   std::string parameters() const override {
-    if constexpr (detail::has_parameters<E>::value)
+    if constexpr (detail::detected<E, detail::parameters_member>::value)
       return extractor_.parameters();
     else
       return Extractor::parameters();
@@ -92,31 +82,31 @@ class ExtractorOf final : public Extractor {
   std::size_t plane_count() const override { return extractor_.plane_count(); }
   std::size_t size() const override { return extractor_.size(); }
   std::string feature_name(std::size_t k) const override {
-    if constexpr (detail::has_feature_name<E>::value)
+    if constexpr (detail::detected<E, detail::feature_name_member>::value)
       return extractor_.feature_name(k);
     else
       return Extractor::feature_name(k);
   }
   ExtractorFeature feature(std::size_t k) const override {
-    if constexpr (detail::has_feature<E>::value)
+    if constexpr (detail::detected<E, detail::feature_member>::value)
       return extractor_.feature(k);
     else
       return Extractor::feature(k);
   }
   bool uses_depth() const override {
-    if constexpr (detail::has_uses_depth<E>::value)
+    if constexpr (detail::detected<E, detail::uses_depth_member>::value)
       return extractor_.uses_depth();
     else
       return Extractor::uses_depth();
   }
   int reach() const override {
-    if constexpr (detail::has_reach<E>::value)
+    if constexpr (detail::detected<E, detail::reach_member>::value)
       return extractor_.reach();
     else
       return Extractor::reach();
   }
   PlaneMask inputs() const override {
-    if constexpr (detail::has_inputs<E>::value)
+    if constexpr (detail::detected<E, detail::inputs_member>::value)
       return extractor_.inputs();
     else
       return Extractor::inputs();

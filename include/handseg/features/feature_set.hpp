@@ -65,12 +65,9 @@ template <class Family>
 using feature_family_t =
     std::conditional_t<is_extractor_v<Family>, ExtractorMember<Family>, Family>;
 
-template <class F, class = void>
-struct has_add_inputs : std::false_type {};
+// A family that reads built-in planes and around the pixel (CustomExtractors) has add_inputs.
 template <class F>
-struct has_add_inputs<
-    F, std::void_t<decltype(std::declval<const F&>().add_inputs(std::declval<PlaneMask&>()))>>
-    : std::true_type {};
+using add_inputs_member = decltype(std::declval<const F&>().add_inputs(std::declval<PlaneMask&>()));
 
 }  // namespace detail
 
@@ -211,11 +208,11 @@ class FeatureSet {
   // families read neither.
   template <class Family>
   static void add_inputs_of(const Family& f, PlaneMask& mask) {
-    if constexpr (detail::has_add_inputs<Family>::value) f.add_inputs(mask);
+    if constexpr (detail::detected<Family, detail::add_inputs_member>::value) f.add_inputs(mask);
   }
   template <class Family>
   static int reach_of(const Family& f, const PlaneMask& needed) {
-    if constexpr (detail::has_add_inputs<Family>::value)
+    if constexpr (detail::detected<Family, detail::add_inputs_member>::value)
       return f.reach(needed);
     else
       return 0;
