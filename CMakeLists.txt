@@ -81,6 +81,7 @@ add_library(handseg_runtime
   src/segment/roi.cpp
   src/forest/early_exit.cpp
   src/forest/forest.cpp
+  src/forest/feature_matrix.cpp
   src/forest/simd_tile_walk.cpp
   src/forest/simd_walk.cpp
   src/features/simd_depth_features.cpp

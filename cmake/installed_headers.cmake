@@ -11,7 +11,6 @@ set(HANDSEG_INSTALLED_HEADERS
     handseg/core/error.hpp
     handseg/core/frame.hpp
     handseg/core/frame_buffers.hpp
-    handseg/core/huge_page_allocator.hpp
     handseg/core/log.hpp
     handseg/core/parallel.hpp
     handseg/core/random.hpp

@@ -1,6 +1,6 @@
-// The operating system's part of HugePageAllocator, kept out of the installed header.
+// The operating system's part of HugePageAllocator.
 
-#include "handseg/core/huge_page_allocator.hpp"
+#include "core/huge_page_allocator.hpp"
 
 #if defined(__linux__)
 #include <sys/mman.h>

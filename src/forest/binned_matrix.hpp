@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "handseg/core/error.hpp"
-#include "handseg/core/huge_page_allocator.hpp"
+#include "core/huge_page_allocator.hpp"
 #include "handseg/core/parallel.hpp"
 #include "handseg/core/random.hpp"
 #include "handseg/forest/feature_matrix.hpp"

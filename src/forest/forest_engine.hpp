@@ -11,7 +11,7 @@
 #include "forest/simd_tile_walk.hpp"
 #include "forest/simd_walk.hpp"
 #include "handseg/core/error.hpp"
-#include "handseg/core/huge_page_allocator.hpp"
+#include "core/huge_page_allocator.hpp"
 #include "handseg/core/parallel.hpp"
 #include "handseg/forest/early_exit.hpp"
 #include "handseg/forest/forest.hpp"

@@ -250,6 +250,32 @@ void perturb(Frame& frame, Perturbation p, std::uint64_t seed) {
   }
 }
 
+std::string augmentation_changes(const AugmentationOptions& o) {
+  std::vector<std::string> names;
+  if (o.photometric) names.emplace_back("photometric");
+  if (o.white_balance && !o.photometric) names.emplace_back("white-balance");
+  const bool gaps = o.edge_holes && o.min_range && o.range_filter;
+  if (gaps && o.misregistration && o.depth_noise) {
+    names.emplace_back("sensor");
+  } else {
+    if (o.misregistration) names.emplace_back("misregistration");
+    if (o.depth_noise) names.emplace_back("depth-noise");
+    if (gaps) {
+      names.emplace_back("depth-gaps");
+    } else {
+      if (o.edge_holes) names.emplace_back("edge-holes");
+      if (o.min_range) names.emplace_back("min-range");
+      if (o.range_filter) names.emplace_back("range-filter");
+    }
+  }
+  if (o.mirror) names.emplace_back("mirror");
+  if (o.geometric) names.emplace_back("geometric");
+  if (names.empty()) return "none";
+  std::string out = names.front();
+  for (std::size_t i = 1; i < names.size(); ++i) out += " " + names[i];
+  return out;
+}
+
 void augment(Frame& frame, cv::Mat& truth, const AugmentationOptions& o, std::uint64_t seed) {
   validate(frame, "augmented frame");
   frame.color = frame.color.clone();
@@ -296,21 +322,17 @@ void augment(Frame& frame, cv::Mat& truth, const AugmentationOptions& o, std::ui
     if (blur) cv::GaussianBlur(frame.color, frame.color, {0, 0}, blur_sigma);
     if (jpeg) through_jpeg(frame.color, quality);
   }
-  if (o.sensor) {
-    if (shift) shift_depth(frame.depth, dx, dy);
-    if (depth_noise) add_depth_noise(frame.depth, depth_k, noise_seed + 1);
-  }
-  if (o.sensor || o.depth_gaps) {
-    if (holes) edge_holes(frame.depth, hole_radius, 40);
-    if (near_missing) frame.depth.setTo(0, frame.depth < near_mm);
-    if (far_cut) {
-      // Behind the hand (the median depth of its pixels; the nearest surfaces without one).
-      const double hand_mm =
-          truth.empty() ? 0 : valid_depth_quantile(frame.depth, truth == mask_value::skin, 0.5);
-      const double from_mm =
-          hand_mm > 0 ? hand_mm : valid_depth_quantile(frame.depth, cv::Mat(), 0.05);
-      if (from_mm > 0) cut_far_depth(frame.depth, from_mm + behind_mm);
-    }
+  if (o.misregistration && shift) shift_depth(frame.depth, dx, dy);
+  if (o.depth_noise && depth_noise) add_depth_noise(frame.depth, depth_k, noise_seed + 1);
+  if (o.edge_holes && holes) edge_holes(frame.depth, hole_radius, 40);
+  if (o.min_range && near_missing) frame.depth.setTo(0, frame.depth < near_mm);
+  if (o.range_filter && far_cut) {
+    // Behind the hand (the median depth of its pixels; the nearest surfaces without one).
+    const double hand_mm =
+        truth.empty() ? 0 : valid_depth_quantile(frame.depth, truth == mask_value::skin, 0.5);
+    const double from_mm =
+        hand_mm > 0 ? hand_mm : valid_depth_quantile(frame.depth, cv::Mat(), 0.05);
+    if (from_mm > 0) cut_far_depth(frame.depth, from_mm + behind_mm);
   }
   if (o.mirror && mirrored) mirror(frame, truth);
 }

@@ -242,11 +242,8 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
       << (o.roi ? "from the RoI" : "from the entire image") << ", " << sessions.size()
       << " sessions";
     if (o.augment.copies > 0)
-      d << ", " << o.augment.copies << " augmented copies per image (seed " << o.augment.seed << ":"
-        << (o.augment.photometric ? " photometric" : "")
-        << (o.augment.white_balance ? " white-balance" : "") << (o.augment.sensor ? " sensor" : "")
-        << (o.augment.depth_gaps ? " depth-gaps" : "") << (o.augment.mirror ? " mirror" : "")
-        << (o.augment.geometric ? " geometric" : "") << ")";
+      d << ", " << o.augment.copies << " augmented copies per image (seed " << o.augment.seed
+        << ": " << augmentation_changes(o.augment) << ")";
     model.training.description = d.str();
   }
 

@@ -133,7 +133,8 @@ TEST(FrameChanges, AnAugmentedCopyIsTheSameForASeedAndItsTruthFollowsTheMirror) 
 
   // The mirror alone: the truth is mirrored exactly when the frame is, so it stays on the hand.
   AugmentationOptions mirror_only;
-  mirror_only.photometric = mirror_only.sensor = false;
+  mirror_only.photometric = false;
+  mirror_only.set_sensor(false);
   cv::Mat flipped;
   cv::flip(g.truth, flipped, 1);
   int mirrored = 0, kept = 0;
@@ -161,7 +162,8 @@ TEST(FrameChanges, AnAugmentedCopyIsTheSameForASeedAndItsTruthFollowsTheMirror) 
 TEST(FrameChanges, AWhiteBalanceCopyScalesRedAndBlueAlone) {
   const Generated g = generated_frame();
   AugmentationOptions wb;
-  wb.photometric = wb.sensor = wb.mirror = false;
+  wb.photometric = wb.mirror = false;
+  wb.set_sensor(false);
   wb.white_balance = true;
   int changed = 0;
   for (std::uint64_t seed = 0; seed < 8; ++seed) {
@@ -198,8 +200,9 @@ TEST(FrameChanges, AWhiteBalanceCopyScalesRedAndBlueAlone) {
 TEST(FrameChanges, ADepthGapsCopyOnlyRemovesDepth) {
   const Generated g = generated_frame();
   AugmentationOptions gaps;
-  gaps.photometric = gaps.sensor = gaps.mirror = false;
-  gaps.depth_gaps = true;
+  gaps.photometric = gaps.mirror = false;
+  gaps.set_sensor(false);
+  gaps.set_depth_gaps(true);
   int changed = 0;
   for (std::uint64_t seed = 0; seed < 12; ++seed) {
     Frame f = g.frame;
@@ -214,13 +217,61 @@ TEST(FrameChanges, ADepthGapsCopyOnlyRemovesDepth) {
   EXPECT_GT(changed, 0) << "a test that can fail: the copies lose depth";
 }
 
+// Each of the sensor's depth changes can be drawn alone; it changes the depth only, and the
+// minimum range removes only depth nearer than its farthest draw (0.8 m).
+TEST(FrameChanges, EachDepthChangeAloneChangesOnlyTheDepth) {
+  const Generated g = generated_frame();
+  using Switch = bool AugmentationOptions::*;
+  for (const Switch change :
+       {&AugmentationOptions::misregistration, &AugmentationOptions::depth_noise,
+        &AugmentationOptions::edge_holes, &AugmentationOptions::min_range,
+        &AugmentationOptions::range_filter}) {
+    AugmentationOptions one;
+    one.photometric = one.mirror = false;
+    one.set_sensor(false);
+    one.*change = true;
+    int changed = 0;
+    for (std::uint64_t seed = 0; seed < 16; ++seed) {
+      Frame f = g.frame;
+      cv::Mat t = g.truth;
+      augment(f, t, one, seed);
+      EXPECT_TRUE(same(f.color, g.frame.color));
+      EXPECT_TRUE(same(t, g.truth));
+      const cv::Mat differs = f.depth != g.frame.depth;
+      if (cv::countNonZero(differs) > 0) ++changed;
+      if (change == &AugmentationOptions::min_range) {
+        const cv::Mat lost = differs & (g.frame.depth >= 800);
+        EXPECT_EQ(cv::countNonZero(lost), 0) << "seed " << seed;
+      }
+    }
+    EXPECT_GT(changed, 0) << augmentation_changes(one) << ": a change never drawn in 16 copies";
+  }
+}
+
+// The changes a model's description names: a group where all of its changes are on.
+TEST(FrameChanges, TheChangesAreNamedByGroupWhereAGroupIsWhole) {
+  AugmentationOptions o;
+  EXPECT_EQ(augmentation_changes(o), "photometric sensor mirror");
+  o.misregistration = false;
+  EXPECT_EQ(augmentation_changes(o), "photometric depth-noise depth-gaps mirror");
+  o.depth_noise = o.range_filter = o.photometric = false;
+  o.geometric = true;
+  EXPECT_EQ(augmentation_changes(o), "edge-holes min-range mirror geometric");
+  o.set_sensor(false);
+  o.mirror = o.geometric = false;
+  EXPECT_EQ(augmentation_changes(o), "none");
+  o.white_balance = true;
+  EXPECT_EQ(augmentation_changes(o), "white-balance");
+}
+
 // The geometric change: the truth moves with the color (the hand's pixels keep the hand's
 // colors), the focal length scales with the image, and what comes in from outside the image
 // has no depth and no truth.
 TEST(FrameChanges, AZoomedAndTurnedCopyKeepsItsTruthOnTheHandAndScalesTheFocalLength) {
   const Generated g = generated_frame();
   AugmentationOptions geometric_only;
-  geometric_only.photometric = geometric_only.sensor = geometric_only.mirror = false;
+  geometric_only.photometric = geometric_only.mirror = false;
+  geometric_only.set_sensor(false);
   geometric_only.geometric = true;
   const cv::Scalar hand_color = cv::mean(g.frame.color, g.truth == mask_value::skin);
   int zoomed_in = 0, zoomed_out = 0;

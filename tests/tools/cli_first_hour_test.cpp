@@ -139,6 +139,7 @@ TEST_F(CliFirstHour, TrainWithAugmentationSaysSoInTheModel) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_TRUE(has(bad.output,
                   "'light' is unknown (use photometric, white-balance, sensor, depth-gaps, "
+                  "misregistration, depth-noise, edge-holes, min-range, range-filter, "
                   "mirror, geometric)"))
       << bad.output;
 }

@@ -69,8 +69,9 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
   o.augment.seed = static_cast<std::uint64_t>(a.integer("augment-seed", 1));
   if (a.has("augment-changes")) {
     const std::string list = a.get("augment-changes");
-    o.augment.photometric = o.augment.white_balance = o.augment.sensor = o.augment.depth_gaps =
-        o.augment.mirror = o.augment.geometric = false;
+    o.augment.photometric = o.augment.white_balance = o.augment.mirror = o.augment.geometric =
+        false;
+    o.augment.set_sensor(false);
     std::stringstream in(list);
     std::string kind;
     while (std::getline(in, kind, ',')) {
@@ -79,9 +80,19 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
       else if (kind == "white-balance")
         o.augment.white_balance = true;
       else if (kind == "sensor")
-        o.augment.sensor = true;
+        o.augment.set_sensor(true);
       else if (kind == "depth-gaps")
-        o.augment.depth_gaps = true;
+        o.augment.set_depth_gaps(true);
+      else if (kind == "misregistration")
+        o.augment.misregistration = true;
+      else if (kind == "depth-noise")
+        o.augment.depth_noise = true;
+      else if (kind == "edge-holes")
+        o.augment.edge_holes = true;
+      else if (kind == "min-range")
+        o.augment.min_range = true;
+      else if (kind == "range-filter")
+        o.augment.range_filter = true;
       else if (kind == "mirror")
         o.augment.mirror = true;
       else if (kind == "geometric")
@@ -89,6 +100,7 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
       else
         throw UsageError("--augment-changes: '" + kind +
                          "' is unknown (use photometric, white-balance, sensor, depth-gaps, "
+                         "misregistration, depth-noise, edge-holes, min-range, range-filter, "
                          "mirror, geometric)");
     }
   }

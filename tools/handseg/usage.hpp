@@ -31,7 +31,8 @@
   "  --augment-seed S      the copies' seed (default 1)\n"                                        \
   "  --augment-changes L   photometric,white-balance,sensor,depth-gaps,mirror,geometric\n"        \
   "                        (default: photometric,sensor,mirror; white-balance is part of\n"       \
-  "                        photometric, depth-gaps of sensor)\n"                                  \
+  "                        photometric; sensor is misregistration,depth-noise,depth-gaps and\n"   \
+  "                        depth-gaps is edge-holes,min-range,range-filter, each also alone)\n"   \
   "  --no-depth-forest     also a forest on the color and texture features alone, which votes\n"  \
   "                        on the pixels without valid depth (too near the camera, sunlight,\n"   \
   "                        dark skin), also where skin that is no hand has lost its depth;\n"     \

@@ -7,19 +7,19 @@
 #include <vector>
 
 #include "handseg/core/error.hpp"
-#include "handseg/core/huge_page_allocator.hpp"
 
 namespace handseg {
 
-/// rows x cols float values, column-major: values[col * rows + row]. Large matrices take
-/// huge pages: filling 183 MB in 4 KiB page faults took a quarter of a second here.
+/// rows x cols float values, column-major: values[col * rows + row].
 struct FeatureMatrix {
   std::size_t rows = 0;
   std::size_t cols = 0;
-  std::vector<float, detail::HugePageAllocator<float>> values;
+  std::vector<float> values;
 
   FeatureMatrix() = default;
-  FeatureMatrix(std::size_t r, std::size_t c) : rows(r), cols(c), values(r * c) {}
+  /// rows x cols zeros. A large matrix is offered to the kernel for huge pages before it is
+  /// filled, so that filling it takes a few page faults instead of one per 4 KiB.
+  FeatureMatrix(std::size_t rows, std::size_t cols);
 
   float* column(std::size_t c) { return values.data() + c * rows; }
   const float* column(std::size_t c) const { return values.data() + c * rows; }

@@ -49,15 +49,30 @@ struct AugmentationOptions {
   bool photometric = true;  // gain 0.25-2, gamma 0.7-1.4, white balance, sensor noise, blur, JPEG
   bool white_balance = false;  // the white balance alone (red and blue times 0.74-1.35); part
                                // of photometric
-  bool sensor = true;  // depth noise, edge holes, misregistration up to 4 px, no depth near the
-                       // camera, no depth far behind the hand (a range filter)
-  bool depth_gaps = false;  // the missing depth alone: edge holes, none near the camera, the
-                            // range filter; part of sensor
-  bool mirror = true;       // half of the copies mirrored (right hands become left hands)
-  bool geometric = false;   // a focal length 0.6-1.6 times the camera's (the image scaled about its
-                            // centre, depth kept) and an in-plane turn of up to 30 degrees
+  // The depth sensor's changes (together the `sensor` group of `handseg train --augment-changes`;
+  // the three that remove depth are its `depth-gaps`), each drawn for a share of the copies:
+  bool misregistration = true;  // the depth moved up to 4 px in x and y against the color (1 in 2)
+  bool depth_noise = true;      // Gaussian depth noise of sigma k z^2, k up to 4e-6 (1 in 2)
+  bool edge_holes = true;       // no depth within 1-3 px of a depth edge (1 in 3)
+  bool min_range = true;        // no depth nearer than 0.4-0.8 m: a camera's minimum range (1 in 4)
+  bool range_filter = true;     // no depth 0.1-0.6 m behind the hand: a range filter (1 in 5)
+  bool mirror = true;           // half of the copies mirrored (right hands become left hands)
+  bool geometric = false;  // a focal length 0.6-1.6 times the camera's (the image scaled about its
+                           // centre, depth kept) and an in-plane turn of up to 30 degrees
   std::uint64_t seed = 1;
+
+  /// Every depth change on or off (the `sensor` group).
+  void set_sensor(bool on) {
+    misregistration = depth_noise = on;
+    set_depth_gaps(on);
+  }
+  /// The three changes that remove depth on or off (the `depth-gaps` group).
+  void set_depth_gaps(bool on) { edge_holes = min_range = range_filter = on; }
 };
+
+/// The changes `options` makes, as `handseg train --augment-changes` names them, separated by
+/// spaces ("photometric sensor mirror"; a group where all of its changes are on, "none" for none).
+std::string augmentation_changes(const AugmentationOptions& options);
 
 /// A random changed copy of a training frame and its ground truth, drawn from `seed` (the same
 /// seed gives the same copy on every machine). The mirror changes both; the rest the frame only.
