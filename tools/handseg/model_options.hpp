@@ -1,9 +1,12 @@
 #pragma once
 // Options shared by the commands that train segmentation models.
 
+#include <algorithm>
 #include <cstdlib>
+#include <iterator>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "cli.hpp"
 #include "handseg/pipeline/train_model.hpp"
@@ -72,36 +75,30 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
     o.augment.photometric = o.augment.white_balance = o.augment.mirror = o.augment.geometric =
         false;
     o.augment.set_sensor(false);
+    using Turn = void (*)(AugmentationOptions&);
+    static const std::pair<const char*, Turn> kChanges[] = {
+        {"photometric", [](AugmentationOptions& g) { g.photometric = true; }},
+        {"white-balance", [](AugmentationOptions& g) { g.white_balance = true; }},
+        {"sensor", [](AugmentationOptions& g) { g.set_sensor(true); }},
+        {"depth-gaps", [](AugmentationOptions& g) { g.set_depth_gaps(true); }},
+        {"misregistration", [](AugmentationOptions& g) { g.misregistration = true; }},
+        {"depth-noise", [](AugmentationOptions& g) { g.depth_noise = true; }},
+        {"edge-holes", [](AugmentationOptions& g) { g.edge_holes = true; }},
+        {"min-range", [](AugmentationOptions& g) { g.min_range = true; }},
+        {"range-filter", [](AugmentationOptions& g) { g.range_filter = true; }},
+        {"mirror", [](AugmentationOptions& g) { g.mirror = true; }},
+        {"geometric", [](AugmentationOptions& g) { g.geometric = true; }}};
     std::stringstream in(list);
     std::string kind;
     while (std::getline(in, kind, ',')) {
-      if (kind == "photometric")
-        o.augment.photometric = true;
-      else if (kind == "white-balance")
-        o.augment.white_balance = true;
-      else if (kind == "sensor")
-        o.augment.set_sensor(true);
-      else if (kind == "depth-gaps")
-        o.augment.set_depth_gaps(true);
-      else if (kind == "misregistration")
-        o.augment.misregistration = true;
-      else if (kind == "depth-noise")
-        o.augment.depth_noise = true;
-      else if (kind == "edge-holes")
-        o.augment.edge_holes = true;
-      else if (kind == "min-range")
-        o.augment.min_range = true;
-      else if (kind == "range-filter")
-        o.augment.range_filter = true;
-      else if (kind == "mirror")
-        o.augment.mirror = true;
-      else if (kind == "geometric")
-        o.augment.geometric = true;
-      else
-        throw UsageError("--augment-changes: '" + kind +
-                         "' is unknown (use photometric, white-balance, sensor, depth-gaps, "
-                         "misregistration, depth-noise, edge-holes, min-range, range-filter, "
-                         "mirror, geometric)");
+      const auto* found = std::find_if(std::begin(kChanges), std::end(kChanges),
+                                       [&](const auto& c) { return kind == c.first; });
+      if (found == std::end(kChanges)) {
+        std::string names;
+        for (const auto& c : kChanges) names += (names.empty() ? "" : ", ") + std::string(c.first);
+        throw UsageError("--augment-changes: '" + kind + "' is unknown (use " + names + ")");
+      }
+      found->second(o.augment);
     }
   }
   return o;
