@@ -22,8 +22,9 @@ struct NamedPerturbation {
   const char* name;
 };
 
-constexpr std::array<NamedPerturbation, 10> kPerturbations{
+constexpr std::array<NamedPerturbation, 11> kPerturbations{
     {{Perturbation::Dark, "dark"},
+     {Perturbation::Dim, "dim"},
      {Perturbation::Bright, "bright"},
      {Perturbation::Warm, "warm"},
      {Perturbation::Cool, "cool"},
@@ -59,6 +60,32 @@ void add_color_noise(cv::Mat& color, double sigma, std::uint64_t seed) {
   cv::Mat noisy;
   cv::add(color, noise, noisy, cv::noArray(), CV_8UC3);
   color = noisy;
+}
+
+// A dim room after the camera's gain: the light times `light`, with the sensor's shot noise
+// (variance 0.6 levels per level of signal) and read noise (2 levels), correlated over
+// `correlation_px` as demosaicing and the camera's noise reduction leave it, then amplified to
+// `brightness` times the original values.
+void low_light(cv::Mat& color, double light, double brightness, double correlation_px,
+               std::uint64_t seed) {
+  cv::Mat noise(color.size(), CV_32FC3);
+  cv::RNG rng(seed);
+  rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
+  if (correlation_px > 0) {
+    cv::GaussianBlur(noise, noise, {0, 0}, correlation_px);
+    cv::Scalar mean, deviation;
+    cv::meanStdDev(noise, mean, deviation);
+    std::vector<cv::Mat> channels;
+    cv::split(noise, channels);
+    for (int c = 0; c < 3; ++c) channels[static_cast<std::size_t>(c)] /= deviation[c];
+    cv::merge(channels, noise);
+  }
+  cv::Mat signal;
+  color.convertTo(signal, CV_32FC3, light);
+  cv::Mat deviation;
+  cv::sqrt(signal * 0.6 + cv::Scalar::all(4.0), deviation);
+  const cv::Mat out = (signal + noise.mul(deviation)) * (brightness / light);
+  out.convertTo(color, CV_8UC3);
 }
 
 void through_jpeg(cv::Mat& color, int quality) {
@@ -220,6 +247,9 @@ void perturb(Frame& frame, Perturbation p, std::uint64_t seed) {
     case Perturbation::Dark:
       scale_channels(frame.color, 0.3, 0.3, 0.3);
       break;
+    case Perturbation::Dim:
+      low_light(frame.color, 0.08, 0.6, 1.2, seed);
+      break;
     case Perturbation::Bright:
       scale_channels(frame.color, 1.6, 1.6, 1.6);
       break;
@@ -268,6 +298,7 @@ std::string augmentation_changes(const AugmentationOptions& o) {
       if (o.range_filter) names.emplace_back("range-filter");
     }
   }
+  if (o.low_light) names.emplace_back("low-light");
   if (o.mirror) names.emplace_back("mirror");
   if (o.geometric) names.emplace_back("geometric");
   if (names.empty()) return "none";
@@ -307,6 +338,10 @@ void augment(Frame& frame, cv::Mat& truth, const AugmentationOptions& o, std::ui
   const double behind_mm = random.uniform(100.0, 600.0);
   const double scale = std::exp(random.uniform(std::log(0.6), std::log(1.6)));
   const double degrees = random.uniform(-30.0, 30.0);
+  const bool dim = random.uniform() < 0.5;
+  const double light_share = std::exp(random.uniform(std::log(0.05), std::log(0.4)));
+  const double brightness = random.uniform(0.4, 1.0);
+  const double correlation_px = random.uniform(0.5, 1.5);
 
   // The view first (another camera), then what that camera's sensor does to it.
   if (o.geometric) zoom_and_turn(frame, truth, scale, degrees);
@@ -317,6 +352,8 @@ void augment(Frame& frame, cv::Mat& truth, const AugmentationOptions& o, std::ui
                                [&](double x) { return gains[1] * std::pow(x, curve); },
                                [&](double x) { return gains[2] * std::pow(x, curve); }});
   }
+  if (o.low_light && dim)
+    low_light(frame.color, light_share, brightness, correlation_px, noise_seed + 2);
   if (o.photometric) {
     add_color_noise(frame.color, color_noise, noise_seed);
     if (blur) cv::GaussianBlur(frame.color, frame.color, {0, 0}, blur_sigma);

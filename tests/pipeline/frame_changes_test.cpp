@@ -58,6 +58,32 @@ TEST(FrameChanges, DarkScalesTheColorAndLeavesTheDepth) {
   EXPECT_FALSE(same(f.color, g.frame.color)) << "a test that can fail";
 }
 
+// A dim room after the camera's gain: 60 % of the brightness on average, with noise that a
+// flat color shows (about 24 levels at mid gray, less on dark pixels), the same for a seed.
+TEST(FrameChanges, DimLowersTheBrightnessAndAddsNoiseThatGrowsWithTheSignal) {
+  Frame f;
+  f.color = cv::Mat(60, 80, CV_8UC3, cv::Scalar(128, 128, 128));
+  f.color(cv::Rect(0, 0, 40, 60)).setTo(cv::Scalar(32, 32, 32));
+  f.depth = cv::Mat(60, 80, CV_16U, cv::Scalar(900));
+  Frame a = f, b = f, c = f;
+  perturb(a, Perturbation::Dim, 3);
+  perturb(b, Perturbation::Dim, 3);
+  perturb(c, Perturbation::Dim, 4);
+  EXPECT_TRUE(same(a.color, b.color));
+  EXPECT_FALSE(same(a.color, c.color));
+  EXPECT_TRUE(same(a.depth, f.depth));
+  const cv::Rect dark(0, 0, 40, 60), gray(40, 0, 40, 60);
+  cv::Scalar mean, deviation;
+  cv::meanStdDev(a.color(gray), mean, deviation);
+  EXPECT_NEAR(mean[1], 0.6 * 128, 4.0);
+  EXPECT_GT(deviation[1], 15.0);
+  EXPECT_LT(deviation[1], 35.0);
+  cv::Scalar dark_mean, dark_deviation;
+  cv::meanStdDev(a.color(dark), dark_mean, dark_deviation);
+  EXPECT_NEAR(dark_mean[1], 0.6 * 32, 4.0);
+  EXPECT_LT(dark_deviation[1], deviation[1]) << "shot noise grows with the signal";
+}
+
 TEST(FrameChanges, WarmAndCoolMoveRedAndBlueOppositeWays) {
   const Generated g = generated_frame();
   Frame warm = g.frame, cool = g.frame;
@@ -262,6 +288,32 @@ TEST(FrameChanges, TheChangesAreNamedByGroupWhereAGroupIsWhole) {
   EXPECT_EQ(augmentation_changes(o), "none");
   o.white_balance = true;
   EXPECT_EQ(augmentation_changes(o), "white-balance");
+  o.low_light = true;
+  EXPECT_EQ(augmentation_changes(o), "white-balance low-light");
+}
+
+// Low-light copies: about one in two is dimmed (darker, noisy), the depth and the truth stay, and
+// the other changes a seed draws are the same with them on or off.
+TEST(FrameChanges, LowLightCopiesDimHalfOfTheCopiesAndLeaveTheOtherDraws) {
+  const Generated g = generated_frame();
+  AugmentationOptions depth_only;
+  depth_only.photometric = depth_only.mirror = false;
+  AugmentationOptions dimmed = depth_only;
+  dimmed.low_light = true;
+  int dim = 0;
+  for (std::uint64_t seed = 0; seed < 16; ++seed) {
+    Frame a = g.frame, b = g.frame;
+    cv::Mat ta = g.truth, tb = g.truth;
+    augment(a, ta, depth_only, seed);
+    augment(b, tb, dimmed, seed);
+    EXPECT_TRUE(same(a.depth, b.depth)) << "seed " << seed;
+    EXPECT_TRUE(same(tb, g.truth));
+    if (same(b.color, g.frame.color)) continue;
+    ++dim;
+    EXPECT_LT(cv::mean(b.color)[1], cv::mean(g.frame.color)[1] + 3.0) << "seed " << seed;
+  }
+  EXPECT_GE(dim, 4);
+  EXPECT_LE(dim, 12);
 }
 
 // The geometric change: the truth moves with the color (the hand's pixels keep the hand's

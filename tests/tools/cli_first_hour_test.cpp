@@ -140,7 +140,7 @@ TEST_F(CliFirstHour, TrainWithAugmentationSaysSoInTheModel) {
   EXPECT_TRUE(has(bad.output,
                   "'light' is unknown (use photometric, white-balance, sensor, depth-gaps, "
                   "misregistration, depth-noise, edge-holes, min-range, range-filter, "
-                  "mirror, geometric)"))
+                  "low-light, mirror, geometric)"))
       << bad.output;
 }
 

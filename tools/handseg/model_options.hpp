@@ -86,6 +86,7 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
         {"edge-holes", [](AugmentationOptions& g) { g.edge_holes = true; }},
         {"min-range", [](AugmentationOptions& g) { g.min_range = true; }},
         {"range-filter", [](AugmentationOptions& g) { g.range_filter = true; }},
+        {"low-light", [](AugmentationOptions& g) { g.low_light = true; }},
         {"mirror", [](AugmentationOptions& g) { g.mirror = true; }},
         {"geometric", [](AugmentationOptions& g) { g.geometric = true; }}};
     std::stringstream in(list);

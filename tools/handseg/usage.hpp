@@ -29,10 +29,11 @@
   "                        holes, misregistration, missing near depth, mirror (default 0;\n"      \
   "                        docs/augmentation.md); training takes about N+1 times as long\n"       \
   "  --augment-seed S      the copies' seed (default 1)\n"                                        \
-  "  --augment-changes L   photometric,white-balance,sensor,depth-gaps,mirror,geometric\n"        \
-  "                        (default: photometric,sensor,mirror; white-balance is part of\n"       \
-  "                        photometric; sensor is misregistration,depth-noise,depth-gaps and\n"   \
-  "                        depth-gaps is edge-holes,min-range,range-filter, each also alone)\n"   \
+  "  --augment-changes L   photometric,white-balance,sensor,depth-gaps,low-light,mirror,\n"       \
+  "                        geometric (default: photometric,sensor,mirror; white-balance is\n"     \
+  "                        part of photometric; sensor is misregistration,depth-noise and\n"      \
+  "                        depth-gaps, which is edge-holes,min-range,range-filter; each\n"        \
+  "                        also alone)\n"                                                         \
   "  --no-depth-forest     also a forest on the color and texture features alone, which votes\n"  \
   "                        on the pixels without valid depth (too near the camera, sunlight,\n"   \
   "                        dark skin), also where skin that is no hand has lost its depth;\n"     \
@@ -295,8 +296,8 @@ Options:
                     this many cm2 of hand with depth (15; 0: every vote)
   --ground-truth G  mask (default) | label
   --max-images N    score at most N images, spread over the data set
-  --perturb LIST    dark, bright, warm, cool, blur, jpeg, depth-noise, shift, holes, range
-                    (comma-separated), or all
+  --perturb LIST    dark, dim, bright, warm, cool, blur, jpeg, depth-noise, shift, holes,
+                    range (comma-separated), or all
   --threads N       threads (default: every core)
   --quiet           no progress output
 )";

@@ -19,6 +19,9 @@ namespace handseg {
 /// A fixed change of a frame, for robustness reports.
 enum class Perturbation : std::uint8_t {
   Dark,        // 30 % of the light: every color value times 0.3
+  Dim,         // a dim room: 8 % of the light, amplified by the camera's gain back to 60 % of the
+               // brightness, with the sensor's shot and read noise (about 24 levels at mid gray),
+               // correlated over about a pixel as demosaicing leaves it
   Bright,      // every color value times 1.6 (saturating)
   Warm,        // white balance: red times 1.15, blue times 0.8
   Cool,        // white balance: red times 0.8, blue times 1.15
@@ -57,6 +60,8 @@ struct AugmentationOptions {
   bool min_range = true;        // no depth nearer than 0.4-0.8 m: a camera's minimum range (1 in 4)
   bool range_filter = true;     // no depth 0.1-0.6 m behind the hand: a range filter (1 in 5)
   bool mirror = true;           // half of the copies mirrored (right hands become left hands)
+  bool low_light = false;  // a dim room after the camera's gain (one copy in two): 5-40 % of the
+                           // light, amplified to 40-100 % of the brightness, with its noise
   bool geometric = false;  // a focal length 0.6-1.6 times the camera's (the image scaled about its
                            // centre, depth kept) and an in-plane turn of up to 30 degrees
   std::uint64_t seed = 1;
