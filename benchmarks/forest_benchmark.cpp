@@ -109,18 +109,14 @@ BENCHMARK(BM_Probabilities307200_handseg)->Unit(benchmark::kMillisecond)->UseRea
 
 // Loading the 200k-point forest's model file (1.25M nodes, 15 MB), as `forest predict` does.
 void BM_LoadModel(benchmark::State& state) {
-  Model model;
-  std::vector<std::string> names;
+  TabularModel model;
   for (std::size_t c = 0; c < our_forest().feature_count(); ++c)
-    names.push_back("c" + std::to_string(c));
-  model.features = FeatureSpace::tabular(names);
-  for (std::size_t c = 0; c < names.size(); ++c)
-    model.selected.push_back(static_cast<std::uint16_t>(c));
+    model.column_names.push_back("c" + std::to_string(c));
   model.forest = our_forest();
   const std::filesystem::path path =
       std::filesystem::temp_directory_path() / "handseg_benchmark_load.model";
   save_model(model, path);
-  for (auto _ : state) benchmark::DoNotOptimize(load_model(path).forest.node_count());
+  for (auto _ : state) benchmark::DoNotOptimize(load_tabular_model(path).forest.node_count());
   std::filesystem::remove(path);
   state.counters["nodes"] = static_cast<double>(model.forest.node_count());
 }

@@ -47,16 +47,22 @@ const handseg::ExtractorCatalog& catalog() {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string bytes(reinterpret_cast<const char*>(data), size);
+  try {  // as a tabular model: it is one, or refused with a message
+    const handseg::TabularModel tabular = handseg::deserialize_tabular_model(bytes, "fuzz.model");
+    (void)handseg::describe_model(tabular);
+    const float row[1] = {0.5f};
+    std::uint8_t votes = 0;
+    if (tabular.forest.feature_count() == 1) tabular.forest.votes_of_rows(row, 1, &votes, 1);
+  } catch (const handseg::Error&) {
+  }
   handseg::Model model;
   try {
-    model = handseg::deserialize_model(std::string(reinterpret_cast<const char*>(data), size),
-                                       "fuzz.model", catalog());
+    model = handseg::deserialize_model(bytes, "fuzz.model", catalog());
   } catch (const handseg::Error&) {
     return 0;  // refused with a message: what should happen to most inputs
   }
   (void)handseg::describe_model(model);
-  if (model.features.kind != handseg::FeatureSpace::Kind::Hand || model.forest.tree_count() == 0)
-    return 0;
   handseg::Frame frame;
   frame.color = cv::Mat(24, 32, CV_8UC3, cv::Scalar(90, 120, 200));
   frame.depth = cv::Mat(24, 32, CV_16U, cv::Scalar(800));

@@ -1,4 +1,4 @@
-// The forest on numpy tables: train_forest, and Model.votes_of_rows / probabilities_of_rows.
+// The forest on numpy tables: train_forest and TabularModel.
 
 #include <pybind11/stl.h>
 
@@ -9,6 +9,7 @@
 
 #include "bindings.hpp"
 #include "handseg/forest/forest_trainer.hpp"
+#include "handseg/io/model_file.hpp"
 #include "handseg/pipeline/tabular_model.hpp"
 
 namespace handseg::python {
@@ -24,17 +25,11 @@ void check_rows(const Rows& x, std::size_t columns, const char* what) {
                 " columns; the model was trained on " + std::to_string(columns));
 }
 
-const Forest& tabular_forest(const Model& model) {
-  if (model.features.kind != FeatureSpace::Kind::Tabular)
-    throw Error(
-        "this model segments RGB-D frames; use Segmenter (or feature_values, then votes_of_rows)");
-  return model.forest;
-}
-
-Model train_forest(Rows x, py::array_t<double, py::array::c_style | py::array::forcecast> y,
-                   int trees, int max_depth, std::size_t min_samples_split, int features_per_node,
-                   double sample_fraction, bool with_replacement, std::uint64_t seed, int threads,
-                   bool importance, std::optional<std::vector<std::string>> names) {
+TabularModel train_forest(Rows x, py::array_t<double, py::array::c_style | py::array::forcecast> y,
+                          int trees, int max_depth, std::size_t min_samples_split,
+                          int features_per_node, double sample_fraction, bool with_replacement,
+                          std::uint64_t seed, int threads, bool importance,
+                          std::optional<std::vector<std::string>> names) {
   check_rows(x, 0, "X");
   const std::size_t n = static_cast<std::size_t>(x.shape(0)),
                     d = static_cast<std::size_t>(x.shape(1));
@@ -56,7 +51,7 @@ Model train_forest(Rows x, py::array_t<double, py::array::c_style | py::array::f
   p.with_replacement = with_replacement;
   p.seed = seed;
   p.threads = threads;
-  Model model;
+  TabularModel model;
   {
     py::gil_scoped_release release;
     FeatureMatrix matrix(n, d);  // the trainer's column-major layout
@@ -87,6 +82,12 @@ Model train_forest(Rows x, py::array_t<double, py::array::c_style | py::array::f
 
 }  // namespace
 
+py::object importance_array(const Importance& importance) {
+  if (importance.empty()) return py::none();
+  return py::array_t<double>(static_cast<py::ssize_t>(importance.normalized.size()),
+                             importance.normalized.data());
+}
+
 void bind_forest(py::module_& m) {
   m.def("train_forest", &train_forest, py::arg("X"), py::arg("y"), py::kw_only(),
         py::arg("trees") = 60, py::arg("max_depth") = 20, py::arg("min_samples_split") = 10,
@@ -99,11 +100,23 @@ sqrt(F) features tried per node (features_per_node=0), 60 % of the points per tr
 replacement. importance=True also computes the out-of-bag permutation importance (2.20).
 The same data, parameters and seed give the same model, whatever the thread count.)doc");
 
-  auto model = py::reinterpret_borrow<py::class_<Model>>(m.attr("Model"));
+  py::class_<TabularModel> model(
+      m, "TabularModel",
+      "A forest trained on a table (train_forest, handseg forest train): every column a feature.");
+  model
+      .def_property_readonly(
+          "kind", [](const TabularModel&) { return "tabular"; },
+          "'tabular' (a handseg.Model, which segments RGB-D frames, says 'hand')")
+      .def_property_readonly(
+          "feature_names", [](const TabularModel& self) { return self.column_names; },
+          "the name of each column, in order");
+  bind_model_file(model, [](const std::string& bytes, const char* what) {
+    return deserialize_tabular_model(bytes, what);
+  });
   model.def(
       "votes_of_rows",
-      [](const Model& self, Rows x, int threads) {
-        const Forest& forest = tabular_forest(self);
+      [](const TabularModel& self, Rows x, int threads) {
+        const Forest& forest = self.forest;
         check_rows(x, forest.feature_count(), "X");
         py::array_t<std::uint8_t> out(x.shape(0));
         {
@@ -116,8 +129,8 @@ The same data, parameters and seed give the same model, whatever the thread coun
       py::arg("X"), py::arg("threads") = 0, "trees voting 1 per row of X (N uint8)");
   model.def(
       "probabilities_of_rows",
-      [](const Model& self, Rows x, int threads) {
-        const Forest& forest = tabular_forest(self);
+      [](const TabularModel& self, Rows x, int threads) {
+        const Forest& forest = self.forest;
         check_rows(x, forest.feature_count(), "X");
         py::array_t<float> out(x.shape(0));
         {

@@ -152,14 +152,12 @@ py::array_t<float> feature_values(
 }  // namespace
 
 void bind_models(py::module_& m) {
-  py::class_<Model>(m, "Model",
-                    "A trained model: its features, forest, chosen thresholds and importance.")
+  py::class_<Model> model_class(
+      m, "Model", "A trained model: its features, forest, chosen thresholds and importance.");
+  model_class
       .def_property_readonly(
-          "kind",
-          [](const Model& model) {
-            return model.features.kind == FeatureSpace::Kind::Hand ? "hand" : "tabular";
-          },
-          "'hand' for a model of RGB-D frames, 'tabular' for one trained on a table")
+          "kind", [](const Model&) { return "hand"; },
+          "'hand': a model of RGB-D frames (a handseg.TabularModel says 'tabular')")
       .def_property_readonly(
           "threshold",
           [](const Model& model) -> py::object {
@@ -175,8 +173,6 @@ void bind_models(py::module_& m) {
                        : py::object(py::none());
           },
           "the chosen threshold after the post-filter (None when not chosen)")
-      .def_property_readonly("trees", [](const Model& model) { return model.forest.tree_count(); })
-      .def_property_readonly("nodes", [](const Model& model) { return model.forest.node_count(); })
       .def_property_readonly("uses_depth", &Model::uses_depth)
       .def_property_readonly(
           "has_no_depth_forest", [](const Model& model) { return model.no_depth.has_value(); },
@@ -191,9 +187,6 @@ void bind_models(py::module_& m) {
           "the norm p of the shades-of-gray balance applied to each frame's colors before its "
           "features (None when the colors are used as they are)")
       .def_property_readonly(
-          "oob_accuracy", [](const Model& model) { return model.training.oob_accuracy; },
-          "the out-of-bag accuracy of the majority vote, measured in training")
-      .def_property_readonly(
           "feature_names",
           [](const Model& model) {
             std::vector<std::string> names;
@@ -201,35 +194,34 @@ void bind_models(py::module_& m) {
             return names;
           },
           "the name of each forest column, in order")
-      .def_property_readonly(
-          "importance",
-          [](const Model& model) -> py::object {
-            if (model.importance.empty()) return py::none();
-            return py::array_t<double>(static_cast<py::ssize_t>(model.importance.normalized.size()),
-                                       model.importance.normalized.data());
-          },
-          "the out-of-bag permutation importance (2.20) per forest column, or None")
-      .def("to_bytes", [](const Model& model) { return py::bytes(serialize_model(model)); })
-      .def_static("from_bytes",
-                  [](py::bytes b) { return deserialize_model(std::string(b), "bytes"); })
-      .def(
-          "save", [](const Model& model, const std::string& path) { save_model(model, path); },
-          py::arg("path"), "writes the model file (to a temporary name, then renamed)")
-      .def("describe", [](const Model& model) { return describe_model(model); })
       .def("feature_values", &feature_values, py::arg("frame"), py::arg("pixels"),
-           "the values of the forest's columns at pixels (N x 2 of x, y): N x F float32")
-      .def(py::pickle([](const Model& model) { return py::bytes(serialize_model(model)); },
-                      [](py::bytes b) { return deserialize_model(std::string(b), "pickle"); }));
+           "the values of the forest's columns at pixels (N x 2 of x, y): N x F float32");
+  bind_model_file(model_class, [](const std::string& bytes, const char* what) {
+    return deserialize_model(bytes, what);
+  });
 
   m.def(
       "load_model",
-      [](std::optional<std::string> path) {
-        py::gil_scoped_release release;
-        return load_named_model(path);
+      [](std::optional<std::string> path) -> py::object {
+        if (path && !is_installed_model_name(*path)) {
+          std::optional<TabularModel> tabular;
+          {
+            py::gil_scoped_release release;
+            if (model_file_kind(*path) == ModelKind::Tabular) tabular = load_tabular_model(*path);
+          }
+          if (tabular) return py::cast(std::move(*tabular));
+        }
+        std::optional<Model> model;
+        {
+          py::gil_scoped_release release;
+          model = load_named_model(path);
+        }
+        return py::cast(std::move(*model));
       },
       py::arg("path") = py::none(),
-      "loads a model file, or an installed model by name ('default', 'realtime'); without one, the "
-      "default model");
+      "loads a model file (a handseg.Model, or a handseg.TabularModel for a forest trained on a "
+      "table), or an installed model by name ('default', 'realtime'); without one, the default "
+      "model");
   m.def("installed_model_names", &installed_model_names,
         "the names load_model() takes besides files");
   m.def(

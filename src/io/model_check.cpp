@@ -28,32 +28,41 @@ void check_threshold(const std::optional<int>& t, int trees, const std::string& 
                  ", the votes of its trees");
 }
 
+// Importance lists empty or one finite value per forest column, all three alike.
+void check_importance(const Importance& i, std::size_t columns, const std::string& what) {
+  for (const auto* list : {&i.normalized, &i.scaled, &i.spread}) {
+    if (!list->empty() && list->size() != columns)
+      detail::fail(what, ": an importance list has ", list->size(), " values for ", columns,
+                   " selected features");
+    for (const double v : *list)
+      if (!std::isfinite(v)) detail::fail(what, ": an importance value is not a finite number");
+  }
+  if (i.normalized.size() != i.scaled.size() || i.scaled.size() != i.spread.size())
+    detail::fail(what, ": the importance lists differ in length");
+}
+
 }  // namespace
+
+void check_model(const TabularModel& m, const std::string& what) {
+  if (m.forest.tree_count() == 0) detail::fail(what, ": the tabular model has no trees");
+  if (m.column_names.empty() || m.forest.feature_count() != m.column_names.size())
+    detail::fail(what, ": the tabular model's forest reads ", m.forest.feature_count(),
+                 " columns and it names ", m.column_names.size());
+  check_importance(m.importance, m.column_names.size(), what);
+}
 
 void check_model(const Model& m, const std::string& what) {
   check_selection(m.selected, m.forest, m.features, what, "model ");
   const int trees = static_cast<int>(m.forest.tree_count());
   check_threshold(m.skin_threshold, trees, what, "skin ");
   check_threshold(m.filtered_skin_threshold, trees, what, "post-filter ");
-  const Importance& i = m.importance;
-  for (const auto* list : {&i.normalized, &i.scaled, &i.spread}) {
-    if (!list->empty() && list->size() != m.selected.size())
-      detail::fail(what, ": an importance list has ", list->size(), " values for ",
-                   m.selected.size(), " selected features");
-    for (const double v : *list)
-      if (!std::isfinite(v)) detail::fail(what, ": an importance value is not a finite number");
-  }
-  if (i.normalized.size() != i.scaled.size() || i.scaled.size() != i.spread.size())
-    detail::fail(what, ": the importance lists differ in length");
-  if (const auto& c = m.features.color_constancy) {
-    if (m.features.kind != FeatureSpace::Kind::Hand)
-      detail::fail(what, ": a model of tabular data has color constancy");
+  check_importance(m.importance, m.selected.size(), what);
+  if (const auto& c = m.features.color_constancy)
     if (!is_valid_shades_of_gray(*c))
       detail::fail(what, ": the color constancy's norm p is ", c->p, ", not within 1..16");
-  }
   if (!m.no_depth) return;
   const NoDepthForest& n = *m.no_depth;
-  if (m.features.kind != FeatureSpace::Kind::Hand || !m.uses_depth())
+  if (!m.uses_depth())
     detail::fail(what, ": a no-depth forest beside a forest that reads no depth");
   check_selection(n.selected, n.forest, m.features, what, "no-depth ");
   for (const auto f : n.selected)

@@ -263,17 +263,17 @@ void forest_section(Io& io, F& forest, std::size_t columns, const std::string& w
     put_forest(io, forest);
 }
 
+// The payload's first field: the kind of model (deserialize_* have checked it with model_kind).
+template <class Io>
+void kind_field(Io& io, ModelKind kind) {
+  auto stored = static_cast<std::uint8_t>(kind);
+  io.template field<std::uint8_t>(stored, "feature space kind");
+  io.check(stored == static_cast<std::uint8_t>(kind), "the feature space kind changed");
+}
+
 // The feature space of a model file of `version` (what each version adds: model_file.hpp).
 template <class Io, class Space>
 void feature_space_section(Io& io, Space& s, std::uint32_t version) {
-  io.template field<std::uint8_t>(s.kind, "feature space kind");
-  const auto kind = static_cast<std::uint8_t>(s.kind);
-  io.check(kind <= 1, "unknown feature space kind " + std::to_string(kind));
-  if (s.kind == FeatureSpace::Kind::Tabular) {
-    io.count(s.column_names, "column names", 4, 1u << 16);
-    for (auto& name : s.column_names) io.text(name, "column name");
-    return;
-  }
   io.template field<double>(s.gabor.sigma_start, "gabor.sigma_start");
   io.check(s.gabor.sigma_start > 0 && s.gabor.sigma_start <= kMaxGaborSigmaStart,
            "gabor.sigma_start is not in (0, " + std::to_string(kMaxGaborSigmaStart) + "]");
@@ -340,24 +340,31 @@ void feature_space_section(Io& io, Space& s, std::uint32_t version) {
   }
 }
 
-// The payload of a model file of `version`, after the header.
+// The importance and how the model was trained, alike in both kinds of model.
+template <class Io, class I, class T>
+void importance_and_training(Io& io, I& importance, T& training) {
+  doubles(io, importance.normalized, "importance");  // checked by check_model
+  doubles(io, importance.scaled, "scaled importance");
+  doubles(io, importance.spread, "importance spread");
+  parameters_section(io, training.parameters);
+  io.template field<std::uint64_t>(training.points, "training points");
+  io.template field<std::uint64_t>(training.skin_points, "training skin points");
+  io.template field<std::uint64_t>(training.images, "training images");
+  io.template field<double>(training.oob_accuracy, "oob accuracy");
+  io.text(training.description, "description");
+}
+
+// The payload of a segmentation model's file of `version`, after the header.
 template <class Io, class M>
 void payload_of(Io& io, M& m, std::uint32_t version) {
+  kind_field(io, ModelKind::Segmentation);
   feature_space_section(io, m.features, version);
   const std::size_t space_size = m.features.size();
   selection(io, m.selected, space_size, "");
   forest_section(io, m.forest, m.selected.size(), "");
   threshold(io, m.skin_threshold);
   threshold(io, m.filtered_skin_threshold);
-  doubles(io, m.importance.normalized, "importance");  // checked by check_model
-  doubles(io, m.importance.scaled, "scaled importance");
-  doubles(io, m.importance.spread, "importance spread");
-  parameters_section(io, m.training.parameters);
-  io.template field<std::uint64_t>(m.training.points, "training points");
-  io.template field<std::uint64_t>(m.training.skin_points, "training skin points");
-  io.template field<std::uint64_t>(m.training.images, "training images");
-  io.template field<double>(m.training.oob_accuracy, "oob accuracy");
-  io.text(m.training.description, "description");
+  importance_and_training(io, m.importance, m.training);
   // Version 5 has a no-depth forest; versions 6 and 7 say whether one follows.
   bool has_no_depth = Io::reading ? version == 5 : m.no_depth.has_value();
   if (version >= 6)
@@ -370,29 +377,59 @@ void payload_of(Io& io, M& m, std::uint32_t version) {
   io.template field<std::int32_t>(n.skin_threshold, "no-depth skin threshold");
 }
 
+// The payload of a tabular model's file of `version`: the segmentation model's layout with the
+// column names for a feature space, every column selected in order, no threshold and no
+// no-depth forest.
+template <class Io, class M>
+void tabular_payload_of(Io& io, M& m, std::uint32_t version) {
+  kind_field(io, ModelKind::Tabular);
+  io.count(m.column_names, "column names", 4, 1u << 16);
+  for (auto& name : m.column_names) io.text(name, "column name");
+  std::vector<std::uint16_t> order;
+  if constexpr (!Io::reading)
+    for (std::size_t c = 0; c < m.column_names.size(); ++c)
+      order.push_back(static_cast<std::uint16_t>(c));
+  selection(io, order, m.column_names.size(), "");
+  for (std::size_t c = 0; c < order.size(); ++c)
+    io.check(order[c] == c, "a tabular model's forest reads its columns out of order");
+  forest_section(io, m.forest, order.size(), "");
+  for (int i = 0; i < 2; ++i) {
+    std::optional<int> none;
+    threshold(io, none);
+    io.check(!none, "a tabular model has a skin threshold");
+  }
+  importance_and_training(io, m.importance, m.training);
+  bool has_no_depth = false;
+  if (version >= 6)
+    io.flag(has_no_depth, "no-depth forest flag", "the no-depth forest flag is neither 0 nor 1");
+  io.check(!has_no_depth, "a tabular model has a no-depth forest");
+}
+
 constexpr std::size_t kHeaderBytes = 8 + 4 + 8;
 constexpr std::size_t kChecksumBytes = 8;
 
 }  // namespace
 
-std::string serialize_model(const Model& m) {
-  Writer w;
-  payload_of(w, m, model_file_version(m));
+namespace {
 
+// A file of `version` around `payload`: magic, version, payload size, payload, checksum.
+std::string file_of(const std::string& payload, std::uint32_t version) {
   std::string file(kModelMagic, 8);
   Writer header;
-  header.put<std::uint32_t>(model_file_version(m));
-  header.put<std::uint64_t>(w.bytes().size());
+  header.put<std::uint32_t>(version);
+  header.put<std::uint64_t>(payload.size());
   file += header.bytes();
-  file += w.bytes();
+  file += payload;
   Writer checksum;
   checksum.put<std::uint64_t>(fnv1a(file.data(), file.size()));
   file += checksum.bytes();
   return file;
 }
 
-Model deserialize_model(const std::string& bytes, const std::string& what,
-                        const ExtractorCatalog& catalog) {
+// The file's version and where its payload ends, after checking the magic number, the version,
+// the payload size and the checksum.
+std::pair<std::uint32_t, std::size_t> checked_envelope(const std::string& bytes,
+                                                       const std::string& what) {
   if (bytes.size() < 8 || std::memcmp(bytes.data(), kModelMagic, 8) != 0)
     detail::fail(what, ": not a handseg model file (wrong magic number)");
   if (bytes.size() < kHeaderBytes + kChecksumBytes)
@@ -404,8 +441,7 @@ Model deserialize_model(const std::string& bytes, const std::string& what,
     detail::fail(what, ": model file version ", version,
                  " is not supported (this build reads versions 2 to ", kModelVersion, ")");
   const auto payload = header.get<std::uint64_t>("payload size");
-  if (bytes.size() < kHeaderBytes + kChecksumBytes ||
-      payload > bytes.size() - kHeaderBytes - kChecksumBytes)
+  if (payload > bytes.size() - kHeaderBytes - kChecksumBytes)
     detail::fail(what, ": truncated: ", bytes.size(), " bytes, the header announces ",
                  payload + kHeaderBytes + kChecksumBytes);
   if (payload != bytes.size() - kHeaderBytes - kChecksumBytes)
@@ -415,22 +451,33 @@ Model deserialize_model(const std::string& bytes, const std::string& what,
   Reader tail(bytes, end, bytes.size(), what);
   if (tail.get<std::uint64_t>("checksum") != fnv1a(bytes.data(), end))
     detail::fail(what, ": corrupted: the checksum does not match the contents");
+  return {version, end};
+}
 
+// Reads the payload of a checked file of the `wanted` kind into `m`; an error that says which
+// call reads the other kind.
+template <class M, class Payload>
+M read_payload(const std::string& bytes, const std::string& what, ModelKind wanted,
+               Payload payload) {
+  const auto [version, end] = checked_envelope(bytes, what);
+  const ModelKind kind = model_kind(bytes, what);
+  if (kind != wanted)
+    detail::fail(what, kind == ModelKind::Tabular
+                           ? ": holds a tabular model (a forest trained on a table by handseg "
+                             "forest train or handseg.train_forest), which cannot segment RGB-D "
+                             "frames: load it with load_tabular_model, or use 'handseg forest "
+                             "predict'"
+                           : ": holds a model that segments RGB-D frames, not a tabular model: "
+                             "load it with load_model, or use 'handseg segment'");
   Reader r(bytes, kHeaderBytes, end, what);
-  Model m;
-  payload_of(r, m, version);
+  M m;
+  payload(r, m, version);
   if (!r.done()) r.fail_at("unexpected bytes after the last field");
   check_model(m, what);
-  for (SavedExtractor& e : m.features.extractors) catalog.make(e, what);
   return m;
 }
 
-void save_model(const Model& model, const std::filesystem::path& path) {
-  check_model(model, path.string());  // a file that no build would load is not written
-  write_file_atomically(path, serialize_model(model));
-}
-
-Model load_model(const std::filesystem::path& path, const ExtractorCatalog& extractors) {
+std::string read_file(const std::filesystem::path& path) {
   std::error_code error;
   if (std::filesystem::is_directory(path, error))
     detail::fail(path.string(), ": is a directory, not a model file");
@@ -443,61 +490,133 @@ Model load_model(const std::filesystem::path& path, const ExtractorCatalog& extr
   in.seekg(0);
   if (!in.read(contents.data(), static_cast<std::streamsize>(contents.size())))
     detail::fail(path.string(), ": cannot read the model file");
-  return deserialize_model(contents, path.string(), extractors);
+  return contents;
 }
+
+}  // namespace
+
+ModelKind model_kind(const std::string& bytes, const std::string& what) {
+  const std::size_t end = checked_envelope(bytes, what).second;
+  Reader r(bytes, kHeaderBytes, end, what);
+  const auto kind = r.get<std::uint8_t>("feature space kind");
+  if (kind > 1) r.fail_at("unknown feature space kind " + std::to_string(kind));
+  return static_cast<ModelKind>(kind);
+}
+
+ModelKind model_file_kind(const std::filesystem::path& path) {
+  return model_kind(read_file(path), path.string());
+}
+
+std::string serialize_model(const Model& m) {
+  Writer w;
+  payload_of(w, m, model_file_version(m));
+  return file_of(w.bytes(), model_file_version(m));
+}
+
+std::string serialize_model(const TabularModel& m) {
+  Writer w;
+  tabular_payload_of(w, m, kTabularModelVersion);
+  return file_of(w.bytes(), kTabularModelVersion);
+}
+
+Model deserialize_model(const std::string& bytes, const std::string& what,
+                        const ExtractorCatalog& catalog) {
+  Model m = read_payload<Model>(bytes, what, ModelKind::Segmentation, &payload_of<Reader, Model>);
+  for (SavedExtractor& e : m.features.extractors) catalog.make(e, what);
+  return m;
+}
+
+TabularModel deserialize_tabular_model(const std::string& bytes, const std::string& what) {
+  return read_payload<TabularModel>(bytes, what, ModelKind::Tabular,
+                                    &tabular_payload_of<Reader, TabularModel>);
+}
+
+void save_model(const Model& model, const std::filesystem::path& path) {
+  check_model(model, path.string());  // a file that no build would load is not written
+  write_file_atomically(path, serialize_model(model));
+}
+
+Model load_model(const std::filesystem::path& path, const ExtractorCatalog& extractors) {
+  return deserialize_model(read_file(path), path.string(), extractors);
+}
+
+void save_model(const TabularModel& model, const std::filesystem::path& path) {
+  check_model(model, path.string());
+  write_file_atomically(path, serialize_model(model));
+}
+
+TabularModel load_tabular_model(const std::filesystem::path& path) {
+  return deserialize_tabular_model(read_file(path), path.string());
+}
+
+namespace {
+
+// The forest's size and how it was trained, alike in both kinds of model.
+void describe_forest_and_training(std::ostream& out, const Forest& forest,
+                                  const TrainingInfo& training, std::size_t columns) {
+  std::size_t leaves = 0;
+  int depth = 0;
+  for (const auto& t : forest.trees()) {
+    for (const auto& n : t.nodes) leaves += n.is_leaf();
+    depth = std::max(depth, t.depth());
+  }
+  out << "forest: " << forest.tree_count() << " trees, " << forest.node_count() << " nodes ("
+      << leaves << " leaves, " << forest.node_count() * sizeof(TreeNode) / 1024
+      << " KiB), deepest leaf at depth " << depth << "\n";
+  const ForestParameters& p = training.parameters;
+  out << "training: " << training.points << " points (" << training.skin_points << " skin)";
+  if (training.images) out << " from " << training.images << " images";
+  out << ", max depth " << p.max_depth << ", min split " << p.min_samples_split << ", mtry "
+      << p.mtry(columns) << ", " << std::setprecision(0) << p.sample_fraction * 100 << " % "
+      << (p.with_replacement ? "with" : "without") << " replacement, seed " << p.seed << "\n";
+  out << std::setprecision(4) << "  out-of-bag accuracy " << training.oob_accuracy * 100 << " %\n";
+  if (!training.description.empty()) out << "  " << training.description << "\n";
+}
+
+// The most important features, `name(c)` naming forest column c.
+template <class Name>
+void describe_importance(std::ostream& out, const Importance& importance, std::size_t top_features,
+                         const std::vector<std::uint16_t>* selected, Name name) {
+  if (importance.empty()) return;
+  out << "most important features (scaled importance, Fig. 4.2):\n";
+  for (auto j : importance.top(top_features))
+    out << "  " << std::setw(4) << (selected ? (*selected)[j] : j) << "  " << std::setw(22)
+        << std::left << name(j) << std::right << std::setprecision(1) << std::setw(7)
+        << importance.scaled[j] << " %\n";
+}
+
+}  // namespace
 
 std::string describe_model(const Model& m, std::size_t top_features) {
   std::ostringstream out;
   out << std::fixed;
   out << "handseg model, format version " << model_file_version(m) << "\n";
-  if (m.features.kind == FeatureSpace::Kind::Hand) {
-    out << "features: " << m.selected.size() << " of the " << m.features.size()
-        << "-feature RGB-D layout";
-    out << (!m.uses_depth() ? " (color only: every pixel is classified, whatever its depth)"
-            : m.no_depth
-                ? " (uses depth; pixels of invalid depth are voted on by the no-depth forest)"
-                : " (uses depth: pixels of invalid depth get 0 votes)")
-        << "\n";
-    out << "  gabor: sigma_start " << std::setprecision(3) << m.features.gabor.sigma_start
-        << ", gamma " << m.features.gabor.gamma << ", kernel " << 2 * m.features.gabor.half_size + 1
-        << "x" << 2 * m.features.gabor.half_size + 1 << "\n";
-    out << "  depth: " << m.features.depth.count << " probe pairs, "
-        << to_string(m.features.depth.distribution) << ", seed " << m.features.depth.seed
-        << ", offsets at a focal length of " << std::setprecision(1)
-        << m.features.reference_focal_px << " px (scaled to each frame's)\n";
-    if (m.features.depth.missing_depth_floor_mm)
-      out << "  missing depth probes read the frame's maximum depth, at least "
-          << m.features.depth.missing_depth_floor_mm << " mm\n";
-    if (m.features.color_constancy)
-      out << "  colors balanced per frame: shades of gray, p " << m.features.color_constancy->p
-          << std::setprecision(2) << " (each channel's gain within " << 1.0 / kMaxColorGain << ".."
-          << kMaxColorGain << ")\n";
-    for (const SavedExtractor& e : m.features.extractors)
-      out << "  extractor " << e.name << " version " << e.version << ": " << e.features
-          << (e.features == 1 ? " feature" : " features") << (e.uses_depth ? " reading depth" : "")
-          << (e.extractor ? "" : " (not provided by this program)") << "\n";
-  } else {
-    out << "features: " << m.selected.size() << " of " << m.features.size() << " tabular columns\n";
-  }
-  std::size_t leaves = 0;
-  int depth = 0;
-  for (const auto& t : m.forest.trees()) {
-    for (const auto& n : t.nodes) leaves += n.is_leaf();
-    depth = std::max(depth, t.depth());
-  }
-  out << "forest: " << m.forest.tree_count() << " trees, " << m.forest.node_count() << " nodes ("
-      << leaves << " leaves, " << m.forest.node_count() * sizeof(TreeNode) / 1024
-      << " KiB), deepest leaf at depth " << depth << "\n";
-  const ForestParameters& p = m.training.parameters;
-  out << "training: " << m.training.points << " points (" << m.training.skin_points << " skin)";
-  if (m.training.images) out << " from " << m.training.images << " images";
-  out << ", max depth " << p.max_depth << ", min split " << p.min_samples_split << ", mtry "
-      << p.mtry(m.selected.size()) << ", " << std::setprecision(0) << p.sample_fraction * 100
-      << " % " << (p.with_replacement ? "with" : "without") << " replacement, seed " << p.seed
+  out << "features: " << m.selected.size() << " of the " << m.features.size()
+      << "-feature RGB-D layout";
+  out << (!m.uses_depth() ? " (color only: every pixel is classified, whatever its depth)"
+          : m.no_depth
+              ? " (uses depth; pixels of invalid depth are voted on by the no-depth forest)"
+              : " (uses depth: pixels of invalid depth get 0 votes)")
       << "\n";
-  out << std::setprecision(4) << "  out-of-bag accuracy " << m.training.oob_accuracy * 100
-      << " %\n";
-  if (!m.training.description.empty()) out << "  " << m.training.description << "\n";
+  out << "  gabor: sigma_start " << std::setprecision(3) << m.features.gabor.sigma_start
+      << ", gamma " << m.features.gabor.gamma << ", kernel " << 2 * m.features.gabor.half_size + 1
+      << "x" << 2 * m.features.gabor.half_size + 1 << "\n";
+  out << "  depth: " << m.features.depth.count << " probe pairs, "
+      << to_string(m.features.depth.distribution) << ", seed " << m.features.depth.seed
+      << ", offsets at a focal length of " << std::setprecision(1) << m.features.reference_focal_px
+      << " px (scaled to each frame's)\n";
+  if (m.features.depth.missing_depth_floor_mm)
+    out << "  missing depth probes read the frame's maximum depth, at least "
+        << m.features.depth.missing_depth_floor_mm << " mm\n";
+  if (m.features.color_constancy)
+    out << "  colors balanced per frame: shades of gray, p " << m.features.color_constancy->p
+        << std::setprecision(2) << " (each channel's gain within " << 1.0 / kMaxColorGain << ".."
+        << kMaxColorGain << ")\n";
+  for (const SavedExtractor& e : m.features.extractors)
+    out << "  extractor " << e.name << " version " << e.version << ": " << e.features
+        << (e.features == 1 ? " feature" : " features") << (e.uses_depth ? " reading depth" : "")
+        << (e.extractor ? "" : " (not provided by this program)") << "\n";
+  describe_forest_and_training(out, m.forest, m.training, m.selected.size());
   if (m.no_depth)
     out << "no-depth forest: " << m.no_depth->forest.tree_count() << " trees, "
         << m.no_depth->forest.node_count() << " nodes on " << m.no_depth->selected.size()
@@ -509,13 +628,19 @@ std::string describe_model(const Model& m, std::size_t top_features) {
       << (m.filtered_skin_threshold ? std::to_string(*m.filtered_skin_threshold) + " votes"
                                     : "not chosen")
       << "\n";
-  if (!m.importance.empty()) {
-    out << "most important features (scaled importance, Fig. 4.2):\n";
-    for (auto j : m.importance.top(top_features))
-      out << "  " << std::setw(4) << m.selected[j] << "  " << std::setw(22) << std::left
-          << m.features.name(m.selected[j]) << std::right << std::setprecision(1) << std::setw(7)
-          << m.importance.scaled[j] << " %\n";
-  }
+  describe_importance(out, m.importance, top_features, &m.selected,
+                      [&](std::size_t j) { return m.features.name(m.selected[j]); });
+  return out.str();
+}
+
+std::string describe_model(const TabularModel& m, std::size_t top_features) {
+  std::ostringstream out;
+  out << std::fixed;
+  out << "handseg model, format version " << kTabularModelVersion << "\n";
+  out << "features: " << m.column_names.size() << " tabular columns\n";
+  describe_forest_and_training(out, m.forest, m.training, m.column_names.size());
+  describe_importance(out, m.importance, top_features, nullptr,
+                      [&](std::size_t j) { return m.column_names[j]; });
   return out.str();
 }
 

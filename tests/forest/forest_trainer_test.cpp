@@ -76,9 +76,8 @@ TEST(ForestTrainer, SameSeedSameModelBytesOnAnyThreadCount) {
   std::string bytes[2];
   for (int threads : {1, 2}) {
     p.threads = threads;
-    Model model;
-    model.features = FeatureSpace::tabular(std::vector<std::string>(10, "c"));
-    for (std::uint16_t c = 0; c < 10; ++c) model.selected.push_back(c);
+    TabularModel model;
+    model.column_names = std::vector<std::string>(10, "c");
     const auto result = ForestTrainer(p).train(train.x, train.y, true);
     model.forest = result.forest;
     model.importance = result.importance;

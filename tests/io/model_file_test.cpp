@@ -11,6 +11,7 @@
 
 #include "handseg/forest/forest_trainer.hpp"
 #include "handseg/io/default_model.hpp"
+#include "handseg/pipeline/tabular_model.hpp"
 #include "handseg/segment/segmenter.hpp"
 #include "support/error_of.hpp"
 #include "support/synthetic_tables.hpp"
@@ -73,6 +74,60 @@ TEST(ModelFile, RoundTripsEveryField) {
 
 // Files written by the build that trained the installed models read and write back to their
 // own bytes: the one description of each section reads what it writes.
+TabularModel trained_tabular_model() {
+  auto t = testing::informative_table(2000, 3, 3, 1);
+  ForestParameters p;
+  p.trees = 4;
+  p.threads = 1;
+  return tabular_model(ForestTrainer(p).train(t.x, t.y, true), {"a", "b", "c", "d", "e", "f"}, p,
+                       "test");
+}
+
+// A tabular model is a type of its own, in the same file format (version 3, the feature space
+// kind 1): it reads back to its own bytes, and each kind read as the other is an error that says
+// which call reads it.
+TEST(ModelFile, ATabularModelRoundTripsAndIsNotReadAsASegmentationModel) {
+  const TabularModel t = trained_tabular_model();
+  const std::string bytes = serialize_model(t);
+  EXPECT_EQ(model_kind(bytes), ModelKind::Tabular);
+  const TabularModel back = deserialize_tabular_model(bytes);
+  EXPECT_EQ(back.column_names, t.column_names);
+  EXPECT_EQ(back.forest.node_count(), t.forest.node_count());
+  EXPECT_EQ(back.importance.normalized, t.importance.normalized);
+  EXPECT_EQ(serialize_model(back), bytes);
+  std::uint32_t version = 0;
+  std::memcpy(&version, bytes.data() + 8, 4);
+  EXPECT_EQ(version, kTabularModelVersion);
+  const std::string as_segmentation =
+      testing::error_of([&] { deserialize_model(bytes, "t.model"); });
+  EXPECT_NE(as_segmentation.find("t.model: holds a tabular model"), std::string::npos)
+      << as_segmentation;
+  EXPECT_NE(as_segmentation.find("load_tabular_model"), std::string::npos) << as_segmentation;
+
+  const std::string segmentation = serialize_model(trained_model());
+  EXPECT_EQ(model_kind(segmentation), ModelKind::Segmentation);
+  const std::string as_tabular =
+      testing::error_of([&] { deserialize_tabular_model(segmentation, "m.model"); });
+  EXPECT_NE(as_tabular.find("m.model: holds a model that segments RGB-D frames"), std::string::npos)
+      << as_tabular;
+  EXPECT_NE(testing::error_of([&] { model_kind("not a model"); }).find("wrong magic number"),
+            std::string::npos);
+}
+
+// check_model's rules for tabular models: as many names as columns, importance per column.
+TEST(ModelFile, ATabularModelNamesEveryColumn) {
+  TabularModel t = trained_tabular_model();
+  t.column_names.pop_back();
+  EXPECT_NE(testing::error_of([&] { check_model(t, "t"); }).find("reads 6 columns and it names 5"),
+            std::string::npos);
+  t = trained_tabular_model();
+  t.importance.scaled.pop_back();
+  EXPECT_NE(testing::error_of([&] { check_model(t, "t"); }).find("importance"), std::string::npos);
+  t = trained_tabular_model();
+  EXPECT_NO_THROW(check_model(t, "t"));
+  EXPECT_NE(describe_model(t).find("6 tabular columns"), std::string::npos) << describe_model(t);
+}
+
 TEST(ModelFile, TheInstalledModelsReadAndWriteBackToTheirOwnBytes) {
   for (const std::string& name : installed_model_names()) {
     std::ifstream in(installed_model_path(name), std::ios::binary);

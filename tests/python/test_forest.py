@@ -112,3 +112,23 @@ def test_train_forest_takes_only_labels_of_exactly_0_or_1_and_a_finite_fraction(
     assert (
         handseg.train_forest(X, y.astype(np.float64), trees=2).trees == 2
     ), "0.0 and 1.0 as floats are labels"
+
+
+def test_a_table_forest_is_a_tabular_model_that_loads_as_one_and_cannot_segment(tmp_path):
+    X, y = data(n=300)
+    model = handseg.train_forest(X, y.astype(np.uint8), trees=3, names=list("abcdefgh"))
+    assert isinstance(model, handseg.TabularModel) and model.kind == "tabular"
+    assert model.feature_names == list("abcdefgh")
+    path = tmp_path / "t.model"
+    model.save(str(path))
+    again = handseg.load_model(str(path))
+    assert isinstance(again, handseg.TabularModel)
+    assert again.to_bytes() == model.to_bytes()
+    np.testing.assert_array_equal(again.votes_of_rows(X), model.votes_of_rows(X))
+    assert pickle.loads(pickle.dumps(model)).to_bytes() == model.to_bytes()
+    with pytest.raises(handseg.Error, match="holds a tabular model"):
+        handseg.Segmenter(str(path))
+    with pytest.raises(handseg.Error, match="got TabularModel"):
+        handseg.Segmenter(model)
+    with pytest.raises(handseg.Error, match="holds a model that segments RGB-D frames"):
+        handseg.TabularModel.from_bytes(handseg.load_model("realtime").to_bytes())

@@ -396,7 +396,7 @@ TEST_F(Cli, PredictWritesTheLibrarysSoftVotes) {
                 path("soft.model").string() + " --trees 7 --depth 3 --quiet")
                 .status,
             0);
-  const Model model = load_model(path("soft.model"));
+  const TabularModel model = load_tabular_model(path("soft.model"));
   FeatureMatrix x(rows, 2);
   for (std::size_t r = 0; r < rows; ++r)
     for (std::size_t c = 0; c < 2; ++c) x.column(c)[r] = static_cast<float>(value(r, c));

@@ -28,8 +28,6 @@ int run_evaluate(const std::vector<std::string>& args) {
   const std::vector<Perturbation> perturbations =
       a.has("perturb") ? perturbations_named(a.get("perturb")) : std::vector<Perturbation>{};
   const Model model = load_model(model_path);
-  if (model.features.kind != FeatureSpace::Kind::Hand)
-    throw Error(a.positional()[0] + ": a tabular model cannot segment frames");
   const auto sessions = open_dataset(a.positional()[1]);
   EvaluationOptions options;
   options.roi = a.has("roi");

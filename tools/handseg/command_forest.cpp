@@ -53,7 +53,7 @@ int train(const Arguments& a) {
   }
   const std::size_t points = result.points;
   const double seconds = result.seconds;
-  const Model model =
+  const TabularModel model =
       tabular_model(std::move(result), std::move(names), p, "handseg forest train " + data);
   save_model(model, a.get("model"));
   std::fprintf(stderr,
@@ -70,9 +70,7 @@ int predict(const Arguments& a) {
   if (!a.has("out"))
     throw UsageError(
         "give --out VOTES.csv or --out VOTES.npy (or PROBABILITIES with --probabilities)");
-  const Model model = load_model(a.positional()[1]);
-  if (model.features.kind != FeatureSpace::Kind::Tabular)
-    throw Error(a.positional()[1] + ": this model segments RGB-D frames; use 'handseg segment'");
+  const TabularModel model = load_tabular_model(a.positional()[1]);
   const std::string data = a.positional()[2];
   const int threads = static_cast<int>(a.integer("threads", 0));
   const bool soft = a.has("probabilities");
@@ -105,9 +103,9 @@ int predict(const Arguments& a) {
   } else {
     // Columns by name, so a label column or a different order does no harm.
     Table table = read_csv(data, "");
-    x = FeatureMatrix(table.values.rows, model.selected.size());
-    for (std::size_t j = 0; j < model.selected.size(); ++j) {
-      const std::string& wanted = model.features.column_names[model.selected[j]];
+    x = FeatureMatrix(table.values.rows, model.column_names.size());
+    for (std::size_t j = 0; j < model.column_names.size(); ++j) {
+      const std::string& wanted = model.column_names[j];
       std::size_t found = table.names.size();
       for (std::size_t c = 0; c < table.names.size(); ++c)
         if (table.names[c] == wanted) found = c;
@@ -129,15 +127,30 @@ int predict(const Arguments& a) {
 
 int importance(const Arguments& a) {
   if (a.positional().size() != 2) throw UsageError("give a model: handseg forest importance MODEL");
-  const Model model = load_model(a.positional()[1]);
-  if (model.importance.empty())
-    throw Error(a.positional()[1] + ": the model has no importance (train with --importance)");
+  // Either kind of model: a segmentation model's columns are features of its space.
+  const std::string path = a.positional()[1];
+  std::vector<std::uint16_t> index;
+  std::vector<std::string> names;
+  Importance importance;
+  if (model_file_kind(path) == ModelKind::Tabular) {
+    TabularModel model = load_tabular_model(path);
+    for (std::size_t c = 0; c < model.column_names.size(); ++c)
+      index.push_back(static_cast<std::uint16_t>(c));
+    names = std::move(model.column_names);
+    importance = std::move(model.importance);
+  } else {
+    const Model model = load_model(path);
+    index = model.selected;
+    for (const auto i : model.selected) names.push_back(model.features.name(i));
+    importance = model.importance;
+  }
+  if (importance.empty())
+    throw Error(path + ": the model has no importance (train with --importance)");
   std::printf("rank,index,name,importance,scaled_percent,spread\n");
   std::size_t rank = 0;
-  for (auto j : model.importance.top(model.importance.normalized.size()))
-    std::printf("%zu,%u,\"%s\",%.6g,%.3f,%.6g\n", ++rank, unsigned(model.selected[j]),
-                model.features.name(model.selected[j]).c_str(), model.importance.normalized[j],
-                model.importance.scaled[j], model.importance.spread[j]);
+  for (auto j : importance.top(importance.normalized.size()))
+    std::printf("%zu,%u,\"%s\",%.6g,%.3f,%.6g\n", ++rank, unsigned(index[j]), names[j].c_str(),
+                importance.normalized[j], importance.scaled[j], importance.spread[j]);
   return 0;
 }
 

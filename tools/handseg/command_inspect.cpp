@@ -23,8 +23,13 @@ int run_inspect(const std::vector<std::string>& args) {
   if (installed) std::printf("%s\n", path.string().c_str());
   // A model with extractors of a program of its own is described, though this tool cannot make
   // them.
+  const auto top = static_cast<std::size_t>(a.integer("top", 20));
+  if (model_file_kind(path) == ModelKind::Tabular) {
+    std::printf("%s", describe_model(load_tabular_model(path), top).c_str());
+    return 0;
+  }
   const Model model = load_model(path, ExtractorCatalog().keep_unknown());
-  std::printf("%s", describe_model(model, static_cast<std::size_t>(a.integer("top", 20))).c_str());
+  std::printf("%s", describe_model(model, top).c_str());
   return 0;
 }
 

@@ -48,7 +48,7 @@ int run_live(const std::vector<std::string>& args) {
     throw UsageError("'" + positional[0] +
                      "' is not a model file (give one model file, or none for the default model)");
   const auto [model, threshold, post_filter, no_depth_anchor] =
-      load_segmentation_model(a, model_path, "it cannot segment frames");
+      load_segmentation_model(a, model_path);
   const bool display = a.has("display") || (!a.has("no-display") && display_available());
   if (a.has("display") && !display_available())
     throw Error(

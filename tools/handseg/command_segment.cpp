@@ -92,7 +92,7 @@ int run_segment(const std::vector<std::string>& args) {
   if (items.empty()) throw UsageError("give at least one input");
   if (!a.has("out")) throw UsageError("give --out FOLDER for the images");
   const auto [model, threshold, post_filter, no_depth_anchor_cm2] =
-      load_segmentation_model(a, model_path, "use 'handseg forest predict'");
+      load_segmentation_model(a, model_path);
   // Files and plain folders carry no intrinsics: --focal gives them (sessions have camera.yml).
   const Intrinsics intrinsics =
       a.has("focal") ? Intrinsics::with_focal_length(a.number("focal", 0.0)) : Intrinsics{};

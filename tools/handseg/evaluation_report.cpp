@@ -114,7 +114,7 @@ std::string write_robustness(const std::vector<RobustnessRow>& rows,
 
 bool write_importance_plot(const Model& model, const std::filesystem::path& dir,
                            const std::string& prefix, const std::string& title) {
-  if (model.importance.empty() || model.features.kind != FeatureSpace::Kind::Hand) return false;
+  if (model.importance.empty()) return false;
   const HandFeatures set = model.features.hand_features();
   // In layout order, so that the groups read left to right as in Fig. 4.2.
   std::vector<std::pair<std::uint16_t, double>> by_index;

@@ -57,13 +57,10 @@ inline std::string take_model_path(std::vector<std::string>& positional) {
 }
 
 /// Loads a hand model; the threshold is --threshold, else the model's chosen one (the
-/// post-filter's with --post-filter). `tabular_hint` says what to use for a tabular model.
-inline SegmentationModel load_segmentation_model(const Arguments& a, const std::string& path,
-                                                 const std::string& tabular_hint) {
+/// post-filter's with --post-filter). A tabular model's file is an error that says so.
+inline SegmentationModel load_segmentation_model(const Arguments& a, const std::string& path) {
   SegmentationModel s;
   s.model = load_model(path);
-  if (s.model.features.kind != FeatureSpace::Kind::Hand)
-    throw Error(path + ": this model was trained on tabular data; " + tabular_hint);
   s.post_filter = a.has("post-filter");
   s.no_depth_anchor_cm2 = no_depth_anchor_option(a);
   std::optional<int> given;

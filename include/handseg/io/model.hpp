@@ -1,6 +1,7 @@
 #pragma once
 // A trained model: what the forest's columns are, the forest, the chosen thresholds, the
-// importance and how it was trained. Saved and loaded by io/model_file.hpp.
+// importance and how it was trained; a segmentation model (Model) reads features of RGB-D frames,
+// a tabular model (TabularModel) the columns of a table. Saved and loaded by io/model_file.hpp.
 
 #include <cstdint>
 #include <optional>
@@ -15,27 +16,23 @@
 
 namespace handseg {
 
-/// The feature space a model's columns come from.
+/// The feature space a segmentation model's columns come from: the 229 features of (3.21) with
+/// their parameters, then the features of extractors written outside the library.
 struct FeatureSpace {
-  enum class Kind : std::uint8_t { Hand = 0, Tabular = 1 };
-  Kind kind = Kind::Hand;
-  // Kind::Hand: the parameters of the 229 layout (3.21).
+  // The parameters of the 229 layout (3.21).
   GaborBank::Parameters gabor;
   DepthDifference::Parameters depth;
   std::vector<ProbePair> probe_pairs;
   // The focal length (pixels) at which probe_pairs' offsets apply; a frame of another camera
   // or resolution scales them by its own focal length over this (depth_probes_for_camera).
   double reference_focal_px = kReferenceFocalPx;
-  // Kind::Hand: extractors written outside the library, whose features follow the 229.
+  // Extractors written outside the library, whose features follow the 229.
   std::vector<SavedExtractor> extractors;
-  // Kind::Hand: each frame's colors balanced before its planes (features/color_constancy.hpp).
+  // Each frame's colors balanced before its planes (features/color_constancy.hpp).
   std::optional<ShadesOfGray> color_constancy;
-  // Kind::Tabular: one name per column of the training data.
-  std::vector<std::string> column_names;
 
   static FeatureSpace hand(const HandFeatures& set) {
     FeatureSpace space;
-    space.kind = Kind::Hand;
     space.gabor = set.get<GaborBank>().parameters();
     space.depth = set.get<DepthDifference>().parameters();
     space.probe_pairs = set.get<DepthDifference>().pairs();
@@ -44,18 +41,10 @@ struct FeatureSpace {
     space.color_constancy = set.color_constancy();
     return space;
   }
-  static FeatureSpace tabular(std::vector<std::string> names) {
-    FeatureSpace space;
-    space.kind = Kind::Tabular;
-    space.column_names = std::move(names);
-    return space;
-  }
 
-  /// The 229 layout of a Kind::Hand space, and its extractors written outside the library
-  /// (an error naming one that the program loading the model did not provide).
+  /// The 229 layout, and the extractors written outside the library (an error naming one that
+  /// the program loading the model did not provide).
   HandFeatures hand_features() const {
-    if (kind != Kind::Hand)
-      detail::fail("the model was trained on tabular data, not on RGB-D frames");
     std::vector<std::shared_ptr<const Extractor>> made;
     for (const SavedExtractor& e : extractors) {
       if (!e.extractor)
@@ -75,14 +64,12 @@ struct FeatureSpace {
   }
 
   std::size_t size() const {
-    if (kind == Kind::Tabular) return column_names.size();
     std::size_t n = built_in_size();
     for (const SavedExtractor& e : extractors) n += e.features;
     return n;
   }
   /// A feature's name; "extractor.k" for a feature of an extractor that the program lacks.
   std::string name(std::size_t index) const {
-    if (kind == Kind::Tabular) return column_names.at(index);
     if (index < built_in_size())
       return make_hand_features(gabor, DepthDifference(depth, probe_pairs)).name(index);
     const auto [e, k] = saved_extractor_of(index);
@@ -90,7 +77,6 @@ struct FeatureSpace {
   }
   /// Whether a feature reads depth (the depth pairs, and an extractor's that says so).
   bool uses_depth(std::size_t index) const {
-    if (kind == Kind::Tabular) return false;
     if (index < built_in_size()) return index >= 3 * ColorPatch<RgbSpace>::kSize + GaborBank::kSize;
     return saved_extractor_of(index).first->uses_depth;
   }
@@ -148,6 +134,15 @@ struct Model {
   }
 };
 
+/// A forest trained on a table (`handseg forest train`, Python's `handseg.train_forest`): every
+/// column of the table a feature, named, the forest reading them in that order.
+struct TabularModel {
+  std::vector<std::string> column_names;  // one per column of the training table
+  Forest forest;                          // on exactly those columns
+  Importance importance;                  // per column; may be empty
+  TrainingInfo training;
+};
+
 /// Throws `Error`, its message starting with `what`, unless the model keeps every rule a
 /// segmenter and a model file need: a non-empty selection of features of its space and a forest
 /// with trees on exactly those columns; chosen thresholds within the trees' votes; importance
@@ -155,6 +150,9 @@ struct Model {
 /// reads depth, with as many trees, on color and texture features, both thresholds chosen.
 /// `Segmenter`, `save_model` and `load_model` all check a model through it.
 void check_model(const Model& model, const std::string& what);
+/// The same for a tabular model: a forest with trees on exactly its columns, one name per column,
+/// importance lists empty or one finite value per column.
+void check_model(const TabularModel& model, const std::string& what);
 
 /// The threshold a segmentation applies: `given` when there is one, else the model's chosen one,
 /// the post-filter's when the votes are post-filtered; none when the model has none chosen.

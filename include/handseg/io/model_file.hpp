@@ -30,13 +30,21 @@ constexpr double kMaxProbeOffset = 1e5;
 /// The format version `model` is written in: 7 with color constancy, 6 with a floor for missing
 /// depth probes, 5 with a no-depth forest, 4 with extractors of its own, else 3.
 inline std::uint32_t model_file_version(const Model& model) {
-  if (model.features.kind == FeatureSpace::Kind::Hand && model.features.color_constancy) return 7;
-  if (model.features.kind == FeatureSpace::Kind::Hand &&
-      model.features.depth.missing_depth_floor_mm)
-    return 6;
+  if (model.features.color_constancy) return 7;
+  if (model.features.depth.missing_depth_floor_mm) return 6;
   if (model.no_depth) return 5;
   return model.features.extractors.empty() ? 3 : 4;
 }
+/// Tabular models are written in version 3 (every later version reads them).
+constexpr std::uint32_t kTabularModelVersion = 3;
+
+/// What a model file holds: a model that segments RGB-D frames (Model) or a forest trained on a
+/// table (TabularModel).
+enum class ModelKind : std::uint8_t { Segmentation = 0, Tabular = 1 };
+/// The kind of model in a file's bytes, after checking the file's header and checksum (an error
+/// naming `what` otherwise); the rest is checked when the model is read.
+ModelKind model_kind(const std::string& bytes, const std::string& what = "model");
+ModelKind model_file_kind(const std::filesystem::path& path);
 
 /// The model's bytes; the same model gives the same bytes. Written as they are, unchecked: the
 /// reader refuses a model that breaks check_model's rules, so bytes can be made to test it.
@@ -52,7 +60,15 @@ Model deserialize_model(const std::string& bytes, const std::string& what = "mod
 void save_model(const Model& model, const std::filesystem::path& path);
 Model load_model(const std::filesystem::path& path, const ExtractorCatalog& extractors = {});
 
+/// The same for tabular models. A segmentation model's file read as a tabular one, or the other
+/// way round, is an error that says which call reads it.
+std::string serialize_model(const TabularModel& model);
+TabularModel deserialize_tabular_model(const std::string& bytes, const std::string& what = "model");
+void save_model(const TabularModel& model, const std::filesystem::path& path);
+TabularModel load_tabular_model(const std::filesystem::path& path);
+
 /// A readable summary (for `handseg inspect`).
 std::string describe_model(const Model& model, std::size_t top_features = 20);
+std::string describe_model(const TabularModel& model, std::size_t top_features = 20);
 
 }  // namespace handseg

@@ -13,7 +13,7 @@ namespace handseg {
 /// The model of `result`, its columns named `column_names` (one per forest column), trained with
 /// `parameters` (their thread count is not kept: it is no property of the model, and so the same
 /// training gives the same bytes).
-Model tabular_model(TrainingResult result, std::vector<std::string> column_names,
-                    const ForestParameters& parameters, std::string description);
+TabularModel tabular_model(TrainingResult result, std::vector<std::string> column_names,
+                           const ForestParameters& parameters, std::string description);
 
 }  // namespace handseg
