@@ -454,13 +454,21 @@ std::pair<std::uint32_t, std::size_t> checked_envelope(const std::string& bytes,
   return {version, end};
 }
 
+// The kind of model in a checked file whose payload ends at `end`: its first byte.
+ModelKind payload_kind(const std::string& bytes, std::size_t end, const std::string& what) {
+  Reader r(bytes, kHeaderBytes, end, what);
+  const auto kind = r.get<std::uint8_t>("feature space kind");
+  if (kind > 1) r.fail_at("unknown feature space kind " + std::to_string(kind));
+  return static_cast<ModelKind>(kind);
+}
+
 // Reads the payload of a checked file of the `wanted` kind into `m`; an error that says which
 // call reads the other kind.
 template <class M, class Payload>
 M read_payload(const std::string& bytes, const std::string& what, ModelKind wanted,
                Payload payload) {
   const auto [version, end] = checked_envelope(bytes, what);
-  const ModelKind kind = model_kind(bytes, what);
+  const ModelKind kind = payload_kind(bytes, end, what);
   if (kind != wanted)
     detail::fail(what, kind == ModelKind::Tabular
                            ? ": holds a tabular model (a forest trained on a table by handseg "
@@ -477,12 +485,17 @@ M read_payload(const std::string& bytes, const std::string& what, ModelKind want
   return m;
 }
 
-std::string read_file(const std::filesystem::path& path) {
+std::ifstream open_model_file(const std::filesystem::path& path, std::ios::openmode mode) {
   std::error_code error;
   if (std::filesystem::is_directory(path, error))
     detail::fail(path.string(), ": is a directory, not a model file");
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  std::ifstream in(path, std::ios::binary | mode);
   if (!in) detail::fail(path.string(), ": cannot open the model file");
+  return in;
+}
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in = open_model_file(path, std::ios::ate);
   // One read into a string of the file's size (a stream buffer grows by copies).
   const std::streamoff size = in.tellg();
   if (size < 0) detail::fail(path.string(), ": cannot read the model file");
@@ -496,15 +509,21 @@ std::string read_file(const std::filesystem::path& path) {
 }  // namespace
 
 ModelKind model_kind(const std::string& bytes, const std::string& what) {
-  const std::size_t end = checked_envelope(bytes, what).second;
-  Reader r(bytes, kHeaderBytes, end, what);
-  const auto kind = r.get<std::uint8_t>("feature space kind");
-  if (kind > 1) r.fail_at("unknown feature space kind " + std::to_string(kind));
-  return static_cast<ModelKind>(kind);
+  return payload_kind(bytes, checked_envelope(bytes, what).second, what);
 }
 
 ModelKind model_file_kind(const std::filesystem::path& path) {
-  return model_kind(read_file(path), path.string());
+  // The header and the payload's first byte only: a loader reads and checks the whole file.
+  const std::string what = path.string();
+  std::ifstream in = open_model_file(path, {});
+  std::string start(kHeaderBytes + 1, '\0');
+  in.read(start.data(), static_cast<std::streamsize>(start.size()));
+  start.resize(static_cast<std::size_t>(in.gcount()));
+  if (start.size() < 8 || std::memcmp(start.data(), kModelMagic, 8) != 0)
+    detail::fail(what, ": not a handseg model file (wrong magic number)");
+  if (start.size() < kHeaderBytes + 1)
+    detail::fail(what, ": truncated: ", start.size(), " bytes is shorter than the header");
+  return payload_kind(start, start.size(), what);
 }
 
 std::string serialize_model(const Model& m) {

@@ -114,6 +114,30 @@ TEST(ModelFile, ATabularModelRoundTripsAndIsNotReadAsASegmentationModel) {
             std::string::npos);
 }
 
+// A file's kind is read from its header and first field: each kind saved and told apart, and
+// a file too short for it, or no model file, named.
+TEST(ModelFile, AFilesKindIsReadFromItsHeader) {
+  const testing::TemporaryFolder dir("handseg_model_kind");
+  save_model(trained_model(), dir.path() / "m.model");
+  save_model(trained_tabular_model(), dir.path() / "t.model");
+  EXPECT_EQ(model_file_kind(dir.path() / "m.model"), ModelKind::Segmentation);
+  EXPECT_EQ(model_file_kind(dir.path() / "t.model"), ModelKind::Tabular);
+  EXPECT_EQ(load_tabular_model(dir.path() / "t.model").column_names.size(), 6u);
+  const std::string bytes = serialize_model(trained_model());
+  std::ofstream(dir.path() / "short.model", std::ios::binary) << bytes.substr(0, 12);
+  EXPECT_NE(testing::error_of([&] {
+              model_file_kind(dir.path() / "short.model");
+            }).find("short.model: truncated"),
+            std::string::npos);
+  std::ofstream(dir.path() / "text.model") << "not a model file at all";
+  EXPECT_NE(testing::error_of([&] {
+              model_file_kind(dir.path() / "text.model");
+            }).find("wrong magic number"),
+            std::string::npos);
+  EXPECT_NE(testing::error_of([&] { model_file_kind(dir.path()); }).find("is a directory"),
+            std::string::npos);
+}
+
 // check_model's rules for tabular models: as many names as columns, importance per column.
 TEST(ModelFile, ATabularModelNamesEveryColumn) {
   TabularModel t = trained_tabular_model();

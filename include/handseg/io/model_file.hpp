@@ -44,6 +44,8 @@ enum class ModelKind : std::uint8_t { Segmentation = 0, Tabular = 1 };
 /// The kind of model in a file's bytes, after checking the file's header and checksum (an error
 /// naming `what` otherwise); the rest is checked when the model is read.
 ModelKind model_kind(const std::string& bytes, const std::string& what = "model");
+/// The kind of model in a file, from its header and first field alone (the magic number
+/// checked); loading it checks the rest.
 ModelKind model_file_kind(const std::filesystem::path& path);
 
 /// The model's bytes; the same model gives the same bytes. Written as they are, unchecked: the
