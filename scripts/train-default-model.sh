@@ -9,12 +9,15 @@
 # sessions scores them; scripts/threshold-over-scene-types.sh); the final forest is trained on
 # all of it.
 # Usage: bash scripts/train-default-model.sh [NTU_FOLDER] [WORK]
-# (defaults ../shared/data/ntu and /tmp/handseg-default-model). About 75 minutes on 2 cores:
-# nine cross-validation trainings and the final one, 7-8 minutes each with the no-depth forest.
+# (defaults ../shared/data/ntu and /tmp/handseg-default-model). About an hour on 2 cores: nine
+# cross-validation trainings and the final one, 4-6 minutes each with the no-depth forest and
+# the copies.
 # OPTIONS (default "--features both --missing-depth 8000 --no-depth-forest --color-constancy
-# shades-of-gray") and MODEL (default models/default.model) make another model the same way:
-# OPTIONS="--features subset:60 --trees 30 --missing-depth 8000 --color-constancy
-# shades-of-gray" MODEL=models/realtime.model, or with "--augment 1" (docs/augmentation.md).
+# shades-of-gray --augment 1 --augment-changes
+# geometric,misregistration,depth-noise,edge-holes,min-range") and MODEL (default
+# models/default.model) make another model the same way: OPTIONS="--features subset:60 --trees 30
+# --missing-depth 8000 --color-constancy shades-of-gray" MODEL=models/realtime.model, or with
+# other copies (docs/augmentation.md).
 # THRESHOLD=T skips the cross-validation and trains the final model at T votes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,6 +27,8 @@ masked=${MASKED:-../shared/data/cerd}
 handseg=build/release/tools/handseg/handseg
 default_options="--features both --missing-depth 8000 --no-depth-forest"
 default_options+=" --color-constancy shades-of-gray"
+default_options+=" --augment 1 --augment-changes"
+default_options+=" geometric,misregistration,depth-noise,edge-holes,min-range"
 read -r -a options <<<"${OPTIONS:-$default_options}"
 model=${MODEL:-models/default.model}
 if [ ! -x "$handseg" ]; then

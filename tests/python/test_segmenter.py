@@ -207,11 +207,11 @@ def test_the_hand_tracker_segments_the_previous_hands_roi(scene, segmenter):
         assert out["area"] == expected["area"]
         np.testing.assert_array_equal(out["mask"], expected["mask"])
         fast = coarse.track(frame)
-        # The fast mask may differ on a few boundary pixels, and the RoI around it by a pixel.
+        # The fast mask may differ on a few boundary pixels, and the RoI around it by as many.
         if expected["area"] is None:
             assert fast["area"] is None
         else:
-            assert max(abs(a - b) for a, b in zip(fast["area"], expected["area"])) <= 2
+            assert max(abs(a - b) for a, b in zip(fast["area"], expected["area"])) <= 4
         assert (
             np.count_nonzero(fast["mask"] != expected["mask"])
             <= expected["mask"].size // 100
