@@ -383,15 +383,14 @@ TrainingResult ForestTrainer::train(const FeatureMatrix& x, const Labels& y,
                importance);
 }
 
-TrainingResult ForestTrainer::train_on_top_features(const BinnedMatrix& x, const Labels& y,
-                                                    std::size_t k,
-                                                    std::vector<std::uint16_t>& selected,
-                                                    Importance* full_importance) const {
+TopFeaturesResult ForestTrainer::train_on_top_features(const BinnedMatrix& x, const Labels& y,
+                                                       std::size_t k) const {
   if (k == 0 || k > x.cols()) detail::fail("feature subset: ", k, " features asked of ", x.cols());
-  TrainingResult full = train(x, y, true);
-  selected = full.importance.top(k);
-  if (full_importance) *full_importance = full.importance;
-  return train(x.select_columns(selected), y, true);
+  TopFeaturesResult out;
+  out.full_importance = train(x, y, true).importance;
+  out.selected = out.full_importance.top(k);
+  out.retrained = train(x.select_columns(out.selected), y, true);
+  return out;
 }
 
 }  // namespace handseg

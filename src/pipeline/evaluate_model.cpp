@@ -9,11 +9,18 @@
 
 namespace handseg {
 
-cv::Mat read_ground_truth(const Session& session, const std::string& id,
-                          const std::string& ground_truth) {
-  if (ground_truth == "mask") return session.read_mask(id);
-  if (ground_truth == "label") return session.read_label(id);
-  detail::fail("ground truth '", ground_truth, "' is unknown (use mask or label)");
+GroundTruth ground_truth_named(const std::string& name) {
+  if (name == "mask") return GroundTruth::Mask;
+  if (name == "label") return GroundTruth::Label;
+  detail::fail("ground truth '", name, "' is unknown (use mask or label)");
+}
+
+std::string ground_truth_name(GroundTruth ground_truth) {
+  return ground_truth == GroundTruth::Label ? "label" : "mask";
+}
+
+cv::Mat read_ground_truth(const Session& session, const std::string& id, GroundTruth ground_truth) {
+  return ground_truth == GroundTruth::Label ? session.read_label(id) : session.read_mask(id);
 }
 
 Evaluation evaluate_model(const Segmenter& segmenter, const std::vector<Session>& sessions,

@@ -217,10 +217,11 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   model.features.reference_focal_px = o.reference_focal_px;
   TrainingResult result;
   if (o.subset > 0) {
-    std::vector<std::uint16_t> top;
-    result = trainer.train_on_top_features(x, labels, o.subset, top, &report.full_importance);
+    TopFeaturesResult top = trainer.train_on_top_features(x, labels, o.subset);
+    result = std::move(top.retrained);
+    report.full_importance = std::move(top.full_importance);
     report.full_selection = chosen;
-    for (auto j : top) model.selected.push_back(chosen[j]);
+    for (auto j : top.selected) model.selected.push_back(chosen[j]);
   } else {
     result = trainer.train(x, labels, true);
     model.selected = chosen;

@@ -167,15 +167,15 @@ TEST(ForestTrainer, InBagDrawsTheFraction) {
 
 TEST(ForestTrainer, TopFeaturesRetrain) {
   auto train = testing::informative_table(4000, 3, 10, 11);
-  std::vector<std::uint16_t> selected;
-  const auto result =
+  const TopFeaturesResult top =
       ForestTrainer(small_forest(20))
-          .train_on_top_features(BinnedMatrix::build(train.x), train.y, 3, selected);
-  std::vector<std::uint16_t> sorted = selected;
+          .train_on_top_features(BinnedMatrix::build(train.x), train.y, 3);
+  std::vector<std::uint16_t> sorted = top.selected;
   std::sort(sorted.begin(), sorted.end());
   EXPECT_EQ(sorted, (std::vector<std::uint16_t>{0, 1, 2}));
-  EXPECT_EQ(result.forest.feature_count(), 3u);
-  EXPECT_GT(result.oob_accuracy, 0.85);
+  EXPECT_EQ(top.retrained.forest.feature_count(), 3u);
+  EXPECT_GT(top.retrained.oob_accuracy, 0.85);
+  EXPECT_EQ(top.full_importance.normalized.size(), train.x.cols) << "every column's importance";
 }
 
 }  // namespace handseg

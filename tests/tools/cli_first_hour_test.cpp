@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "handseg/pipeline/evaluate_model.hpp"
 #include "support/run_cli.hpp"
 #include "support/temporary_folder.hpp"
 
@@ -52,6 +53,21 @@ TEST_F(CliFirstHour, AThresholdTheModelCannotReachIsRefused) {
                         path("o").string() + " --threshold 99");
   EXPECT_EQ(o.status, 2);
   EXPECT_TRUE(has(o.output, "--threshold 99: the model has 6 trees; give 0 to 5")) << o.output;
+}
+
+TEST_F(CliFirstHour, AnUnknownGroundTruthIsRefusedWithTheNamesByTrainAndEvaluate) {
+  const std::string data = path("data").string();
+  for (const std::string& command :
+       {"train " + data + " --model " + path("g.model").string() + " --trees 2",
+        "evaluate " + model() + " " + data + " --out " + path("o").string()}) {
+    const Outcome o = run(command + " --ground-truth masks");
+    EXPECT_EQ(o.status, 2) << command << ": " << o.output;
+    EXPECT_TRUE(
+        has(o.output, "--ground-truth: ground truth 'masks' is unknown (use mask or label)"))
+        << command << ": " << o.output;
+  }
+  EXPECT_EQ(ground_truth_named(ground_truth_name(GroundTruth::Label)), GroundTruth::Label);
+  EXPECT_EQ(ground_truth_named("mask"), GroundTruth::Mask);
 }
 
 TEST_F(CliFirstHour, ANegativeNoDepthAnchorIsRefusedByEveryCommandThatSegments) {

@@ -5,6 +5,7 @@
 #include "cli.hpp"
 #include "usage.hpp"
 #include "evaluation_report.hpp"
+#include "model_options.hpp"
 #include "segmentation_model.hpp"
 #include "handseg/io/model_file.hpp"
 
@@ -37,7 +38,7 @@ int run_evaluate(const std::vector<std::string>& args) {
     std::fprintf(
         stderr,
         "note: the model has no post-filter threshold; its chosen F1 is at the optimal one\n");
-  options.ground_truth = a.get("ground-truth", "mask");
+  options.ground_truth = ground_truth_option(a);
   options.max_images = static_cast<std::size_t>(a.integer("max-images", 0));
   const std::filesystem::path out = a.get("out");
   std::filesystem::create_directories(out);

@@ -13,6 +13,16 @@
 
 namespace handseg::cli {
 
+/// --ground-truth mask|label (default mask).
+inline GroundTruth ground_truth_option(const Arguments& a) {
+  const std::string name = a.get("ground-truth", "mask");
+  try {
+    return ground_truth_named(name);
+  } catch (const Error& e) {
+    throw UsageError(std::string("--ground-truth: ") + e.what());
+  }
+}
+
 /// The option names read by model_training_options.
 inline ModelTrainingOptions model_training_options(const Arguments& a) {
   ModelTrainingOptions o;
@@ -36,7 +46,7 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
   o.seed = o.forest.seed;
   const auto per_class = static_cast<std::size_t>(a.integer("points", 1000));
   o.points.skin = o.points.non_skin = per_class;
-  o.ground_truth = a.get("ground-truth", "mask");
+  o.ground_truth = ground_truth_option(a);
   o.threshold_images = static_cast<std::size_t>(a.integer("threshold-images", 0));
   if (a.has("threshold")) o.skin_threshold = static_cast<int>(a.integer("threshold", 0));
   o.reference_focal_px = a.number("reference-focal", o.reference_focal_px);

@@ -29,6 +29,13 @@ struct TrainingResult {
   double seconds = 0.0;
 };
 
+/// A forest retrained on the most important features of a first one (§3.3 (3.23)).
+struct TopFeaturesResult {
+  TrainingResult retrained;             // on the selected columns, with importance
+  std::vector<std::uint16_t> selected;  // their column indices, most important first
+  Importance full_importance;           // the first forest's, on every column
+};
+
 /// The binning a training with `p` uses: p.binning, its subsample's seed derived from p.seed.
 BinningParameters binning_for(const ForestParameters& p);
 
@@ -47,10 +54,8 @@ class ForestTrainer {
   TrainingResult train(const FeatureMatrix& x, const Labels& y, bool importance = false) const;
 
   /// Trains with importance on every feature, keeps the k most important, retrains on those.
-  /// `selected` receives their column indices, most important first.
-  TrainingResult train_on_top_features(const BinnedMatrix& x, const Labels& y, std::size_t k,
-                                       std::vector<std::uint16_t>& selected,
-                                       Importance* full_importance = nullptr) const;
+  TopFeaturesResult train_on_top_features(const BinnedMatrix& x, const Labels& y,
+                                          std::size_t k) const;
 
   /// The in-bag points of tree `tree` (sorted; repeated under sampling with replacement).
   std::vector<std::uint32_t> in_bag(std::size_t points, std::size_t tree) const;

@@ -2,6 +2,7 @@
 // Scoring a model on data-set sessions: votes of every image against its mask, for every
 // threshold, on the entire image or inside each image's RoI, with and without the post-filter.
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -15,14 +16,22 @@
 
 namespace handseg {
 
-/// Which ground truth a session's frames use: "mask" (`_mask.png`) or "label" (`_label.png`).
-cv::Mat read_ground_truth(const Session& session, const std::string& id,
-                          const std::string& ground_truth);
+/// Which ground truth of a session's frames a training or an evaluation reads.
+enum class GroundTruth : std::uint8_t {
+  Mask,   // `_mask.png`: masks drawn or generated (docs/dataset.md)
+  Label,  // `_label.png`: the labels `handseg label` made (docs/labeling.md)
+};
+/// "mask" or "label" (`--ground-truth`), and the other way round; an error naming the names.
+GroundTruth ground_truth_named(const std::string& name);
+std::string ground_truth_name(GroundTruth ground_truth);
+
+/// A frame's ground truth of that kind.
+cv::Mat read_ground_truth(const Session& session, const std::string& id, GroundTruth ground_truth);
 
 struct EvaluationOptions {
   bool roi = false;          // score inside each image's RoI (from its ground truth, §3.4)
   bool post_filter = false;  // also score the post-filtered votes
-  std::string ground_truth = "mask";
+  GroundTruth ground_truth = GroundTruth::Mask;
   std::size_t max_images = 0;  // 0: every image
   // Every frame changed so before it is segmented (a robustness report); the ground truth stays.
   std::optional<Perturbation> perturbation;

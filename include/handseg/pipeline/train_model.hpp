@@ -37,7 +37,7 @@ struct ModelTrainingOptions {
   // Every session's depth probes are applied at its own focal length, normalised to this one
   // (the model stores it), so sessions of different cameras and resolutions train one model.
   double reference_focal_px = kReferenceFocalPx;
-  std::string ground_truth = "mask";
+  GroundTruth ground_truth = GroundTruth::Mask;
   bool choose_threshold = true;  // score the training set to choose the skin threshold (§4)
   // The model's skin threshold, given (e.g. the best on held-out people, found by
   // scripts/cross-validate-sessions.sh), instead of one chosen on the training set.
