@@ -199,6 +199,44 @@ TEST_F(NoDepthForestTest, WalkingOnlyWhatAnchoringCanKeepChangesNoVote) {
   EXPECT_GT(kept_without_depth, 0) << "a test that can fail: anchored no-depth votes are kept";
 }
 
+// The coarse-to-fine mask with anchoring: a patch of the hand's colors without depth, far from
+// the hand, which the no-depth forest marks unanchored, is left out; every pixel without depth
+// it marks is anchored (anchoring it again changes nothing); and it is the exact anchored mask
+// but for a few boundary pixels.
+TEST_F(NoDepthForestTest, TheCoarseToFineMaskMarksOnlyAnchoredPixelsWithoutDepth) {
+  Frame f = half_without_depth();
+  const Segmenter segmenter(*model_, 2);
+  const detail::AnchorCamera camera{f.intrinsics.fx, f.intrinsics.fy, 1.0};
+  SegmentRequest fast(SegmentOutput::mask);
+  fast.no_depth_anchor_cm2 = camera.min_cm2;
+  // The hand: where the exact mask of the frame with all its depth says so.
+  const cv::Rect hand =
+      cv::boundingRect(segmenter.segment(*frame_, SegmentRequest(fast).exactly()));
+  ASSERT_GE(hand.width, 16);
+  ASSERT_GE(hand.height, 16);
+  const cv::Rect from(hand.x + (hand.width - 16) / 2, hand.y + (hand.height - 16) / 2, 16, 16);
+  const cv::Rect to(hand.x + hand.width / 2 < f.cols() / 2 ? f.cols() - 20 : 4,
+                    hand.y + hand.height / 2 < f.rows() / 2 ? f.rows() - 20 : 4, 16, 16);
+  ASSERT_TRUE((to & cv::Rect(hand.x - 4, hand.y - 4, hand.width + 8, hand.height + 8)).empty())
+      << "the patch lies away from the hand";
+  f.color = f.color.clone();
+  frame_->color(from).copyTo(f.color(to));
+  f.depth(to).setTo(0);
+  const cv::Mat mask = segmenter.segment(f, fast);
+  cv::Mat anchored = mask.clone();
+  detail::anchor_no_depth_mask(anchored, f.depth, camera, cv::Rect(0, 0, f.cols(), f.rows()));
+  EXPECT_EQ(cv::countNonZero(anchored != mask), 0);
+  EXPECT_EQ(cv::countNonZero(mask(to)), 0) << "the patch far from the hand is not marked";
+  SegmentRequest every = fast;
+  every.no_depth_anchor_cm2 = 0;
+  EXPECT_GT(cv::countNonZero(segmenter.segment(f, every)(to)), 0)
+      << "a test that can fail: unanchored, the no-depth forest marks the patch";
+  EXPECT_GT(cv::countNonZero(mask & (f.depth == 0)), 0)
+      << "a test that can fail: hand pixels without depth are kept";
+  const cv::Mat exact = segmenter.segment(f, SegmentRequest(fast).exactly());
+  EXPECT_LE(cv::countNonZero(exact != mask), static_cast<int>(mask.total()) / 50);
+}
+
 TEST_F(NoDepthForestTest, AFileOrModelThatBreaksItsRulesIsRefused) {
   Model reads_depth = *model_;
   reads_depth.no_depth->selected.back() =
