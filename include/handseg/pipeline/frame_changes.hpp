@@ -1,10 +1,10 @@
 #pragma once
-// Changes of an RGB-D frame the way other rooms and cameras change it: the light, the white
-// balance, sensor noise, blur, JPEG, depth noise and holes, depth that lies off the color,
-// missing depth near the camera, a mirrored view, another focal length and a turned camera. Fixed
-// ones measure how a model degrades
-// (`handseg evaluate --perturb`); random ones, drawn from a seed, augment the training images
-// (`handseg train --augment`). docs/augmentation.md says what each does.
+// Changes of an RGB-D frame the way other rooms and cameras change it: the light, a dim room's
+// amplified noise, the white balance, sensor noise, blur, JPEG, depth noise and holes, depth that
+// lies off the color, missing depth near the camera or behind a range filter, a mirrored view,
+// another focal length and a turned camera. Fixed ones measure how a model degrades (`handseg
+// evaluate --perturb`); random ones, drawn from a seed, augment the training images (`handseg
+// train --augment`). docs/augmentation.md says what each does.
 
 #include <opencv2/core.hpp>
 
