@@ -203,20 +203,20 @@ void bind_models(py::module_& m) {
   m.def(
       "load_model",
       [](std::optional<std::string> path) -> py::object {
-        if (path && !is_installed_model_name(*path)) {
-          std::optional<TabularModel> tabular;
-          {
+        // A file's kind is in its first bytes; the loading itself runs without the GIL.
+        if (path && !is_installed_model_name(*path) &&
+            model_file_kind(*path) == ModelKind::Tabular) {
+          TabularModel tabular = [&] {
             py::gil_scoped_release release;
-            if (model_file_kind(*path) == ModelKind::Tabular) tabular = load_tabular_model(*path);
-          }
-          if (tabular) return py::cast(std::move(*tabular));
+            return load_tabular_model(*path);
+          }();
+          return py::cast(std::move(tabular));
         }
-        std::optional<Model> model;
-        {
+        Model model = [&] {
           py::gil_scoped_release release;
-          model = load_named_model(path);
-        }
-        return py::cast(std::move(*model));
+          return load_named_model(path);
+        }();
+        return py::cast(std::move(model));
       },
       py::arg("path") = py::none(),
       "loads a model file (a handseg.Model, or a handseg.TabularModel for a forest trained on a "

@@ -75,10 +75,7 @@ void low_light(cv::Mat& color, double light, double brightness, double correlati
     cv::GaussianBlur(noise, noise, {0, 0}, correlation_px);
     cv::Scalar mean, deviation;
     cv::meanStdDev(noise, mean, deviation);
-    std::vector<cv::Mat> channels;
-    cv::split(noise, channels);
-    for (int c = 0; c < 3; ++c) channels[static_cast<std::size_t>(c)] /= deviation[c];
-    cv::merge(channels, noise);
+    cv::divide(noise, deviation, noise);  // each channel back to unit variance
   }
   cv::Mat signal;
   color.convertTo(signal, CV_32FC3, light);

@@ -33,6 +33,26 @@ bool same(const cv::Mat& a, const cv::Mat& b) {
          cv::countNonZero(cv::Mat(a != b).reshape(1)) == 0;
 }
 
+// The copies of seeds 0..n-1 made with `options`, each of which must keep the color and the
+// truth; `check(differs, depth, seed)` sees where a copy's depth differs and its depth. Returns
+// how many copies changed the depth.
+template <class Check>
+int depth_changing_copies(const Generated& g, const AugmentationOptions& options, std::uint64_t n,
+                          Check check) {
+  int changed = 0;
+  for (std::uint64_t seed = 0; seed < n; ++seed) {
+    Frame f = g.frame;
+    cv::Mat t = g.truth;
+    augment(f, t, options, seed);
+    EXPECT_TRUE(same(f.color, g.frame.color)) << "seed " << seed;
+    EXPECT_TRUE(same(t, g.truth)) << "seed " << seed;
+    const cv::Mat differs = f.depth != g.frame.depth;
+    check(differs, f.depth, seed);
+    if (cv::countNonZero(differs) > 0) ++changed;
+  }
+  return changed;
+}
+
 TEST(FrameChanges, NamesRoundTripAndUnknownOnesAreRefusedWithTheList) {
   for (const Perturbation p : all_perturbations())
     EXPECT_EQ(perturbation_named(perturbation_name(p)), p);
@@ -229,17 +249,10 @@ TEST(FrameChanges, ADepthGapsCopyOnlyRemovesDepth) {
   gaps.photometric = gaps.mirror = false;
   gaps.set_sensor(false);
   gaps.set_depth_gaps(true);
-  int changed = 0;
-  for (std::uint64_t seed = 0; seed < 12; ++seed) {
-    Frame f = g.frame;
-    cv::Mat t = g.truth;
-    augment(f, t, gaps, seed);
-    EXPECT_TRUE(same(f.color, g.frame.color));
-    EXPECT_TRUE(same(t, g.truth));
-    const cv::Mat differs = f.depth != g.frame.depth;
-    EXPECT_EQ(cv::countNonZero(differs & (f.depth != 0)), 0) << "seed " << seed;
-    if (cv::countNonZero(differs) > 0) ++changed;
-  }
+  const int changed = depth_changing_copies(
+      g, gaps, 12, [](const cv::Mat& differs, const cv::Mat& depth, auto seed) {
+        EXPECT_EQ(cv::countNonZero(differs & (depth != 0)), 0) << "seed " << seed;
+      });
   EXPECT_GT(changed, 0) << "a test that can fail: the copies lose depth";
 }
 
@@ -256,20 +269,13 @@ TEST(FrameChanges, EachDepthChangeAloneChangesOnlyTheDepth) {
     one.photometric = one.mirror = false;
     one.set_sensor(false);
     one.*change = true;
-    int changed = 0;
-    for (std::uint64_t seed = 0; seed < 16; ++seed) {
-      Frame f = g.frame;
-      cv::Mat t = g.truth;
-      augment(f, t, one, seed);
-      EXPECT_TRUE(same(f.color, g.frame.color));
-      EXPECT_TRUE(same(t, g.truth));
-      const cv::Mat differs = f.depth != g.frame.depth;
-      if (cv::countNonZero(differs) > 0) ++changed;
-      if (change == &AugmentationOptions::min_range) {
-        const cv::Mat lost = differs & (g.frame.depth >= 800);
-        EXPECT_EQ(cv::countNonZero(lost), 0) << "seed " << seed;
-      }
-    }
+    const int changed =
+        depth_changing_copies(g, one, 16, [&](const cv::Mat& differs, const cv::Mat&, auto seed) {
+          if (change == &AugmentationOptions::min_range) {
+            const cv::Mat lost = differs & (g.frame.depth >= 800);
+            EXPECT_EQ(cv::countNonZero(lost), 0) << "seed " << seed;
+          }
+        });
     EXPECT_GT(changed, 0) << augmentation_changes(one) << ": a change never drawn in 16 copies";
   }
 }
