@@ -92,6 +92,7 @@ add_library(handseg_runtime
   src/features/color_constancy.cpp
   src/features/custom_extractors.cpp
   src/features/extractor_catalog.cpp
+  src/features/feature_choice.cpp
   src/io/model_check.cpp
   src/io/model_file.cpp
   src/io/camera_file.cpp

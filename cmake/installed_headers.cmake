@@ -24,6 +24,7 @@ set(HANDSEG_INSTALLED_HEADERS
     handseg/features/extractor.hpp
     handseg/features/extractor_catalog.hpp
     handseg/features/extractor_of.hpp
+    handseg/features/feature_choice.hpp
     handseg/features/feature_set.hpp
     handseg/features/gabor_bank.hpp
     handseg/features/prepared_frame.hpp

@@ -18,6 +18,7 @@ add_executable(handseg_tests
   features/spectrum_product_test.cpp
   features/depth_difference_test.cpp
   features/depth_probe_table_test.cpp
+  features/feature_choice_test.cpp
   features/feature_set_test.cpp
   features/extractor_concept_test.cpp
   features/color_constancy_test.cpp

@@ -10,6 +10,7 @@
 #include "handseg/features/extractor.hpp"
 #include "handseg/features/extractor_catalog.hpp"
 #include "handseg/features/extractor_of.hpp"
+#include "handseg/features/feature_choice.hpp"
 #include "handseg/features/feature_set.hpp"
 #include "handseg/forest/forest.hpp"
 #include "handseg/forest/forest_trainer.hpp"

@@ -74,7 +74,9 @@ TabularModel train_forest(Rows x, py::array_t<double, py::array::c_style | py::a
     std::vector<std::string> column_names;
     for (std::size_t c = 0; c < d; ++c)
       column_names.push_back(names ? (*names)[c] : "c" + std::to_string(c));
-    model = tabular_model(ForestTrainer(p).train(matrix, labels, importance),
+    model = tabular_model(ForestTrainer(p).train(matrix, labels,
+                                                 importance ? ImportanceMeasure::OutOfBagPermutation
+                                                            : ImportanceMeasure::None),
                           std::move(column_names), p, "handseg.train_forest");
   }
   return model;

@@ -278,7 +278,9 @@ std::vector<std::uint32_t> ForestTrainer::in_bag(std::size_t points, std::size_t
   return rows;
 }
 
-TrainingResult ForestTrainer::train(const BinnedMatrix& x, const Labels& y, bool importance) const {
+TrainingResult ForestTrainer::train(const BinnedMatrix& x, const Labels& y,
+                                    ImportanceMeasure measure) const {
+  const bool importance = measure == ImportanceMeasure::OutOfBagPermutation;
   const auto start = std::chrono::steady_clock::now();
   const ForestParameters& p = parameters_;
   if (x.rows() == 0 || x.cols() == 0)
@@ -377,7 +379,7 @@ BinningParameters binning_for(const ForestParameters& p) {
 }
 
 TrainingResult ForestTrainer::train(const FeatureMatrix& x, const Labels& y,
-                                    bool importance) const {
+                                    ImportanceMeasure importance) const {
   validate_training_data(x, y, "training data");
   return train(BinnedMatrix::build(x, binning_for(parameters_), parameters_.threads), y,
                importance);
@@ -387,9 +389,9 @@ TopFeaturesResult ForestTrainer::train_on_top_features(const BinnedMatrix& x, co
                                                        std::size_t k) const {
   if (k == 0 || k > x.cols()) detail::fail("feature subset: ", k, " features asked of ", x.cols());
   TopFeaturesResult out;
-  out.full_importance = train(x, y, true).importance;
+  out.full_importance = train(x, y, ImportanceMeasure::OutOfBagPermutation).importance;
   out.selected = out.full_importance.top(k);
-  out.retrained = train(x.select_columns(out.selected), y, true);
+  out.retrained = train(x.select_columns(out.selected), y, ImportanceMeasure::OutOfBagPermutation);
   return out;
 }
 

@@ -50,7 +50,7 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   ModelTrainingReport report;
   const HandFeatures set =
       make_hand_features(o.gabor, DepthDifference(o.depth), o.extractors, o.color_constancy);
-  const std::vector<std::uint16_t> chosen = parse_feature_choice(set, o.features);
+  const std::vector<std::uint16_t> chosen = o.features.resolve(set);
   if (chosen.empty()) detail::fail("training: no features chosen");
   if (o.subset > chosen.size())
     detail::fail("training: a subset of ", o.subset, " of ", chosen.size(), " features");
@@ -223,7 +223,7 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
     report.full_selection = chosen;
     for (auto j : top.selected) model.selected.push_back(chosen[j]);
   } else {
-    result = trainer.train(x, labels, true);
+    result = trainer.train(x, labels, ImportanceMeasure::OutOfBagPermutation);
     model.selected = chosen;
   }
   report.train_seconds = seconds_since(start);
@@ -238,7 +238,7 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   model.training.oob_accuracy = result.oob_accuracy;
   {
     std::ostringstream d;
-    d << "features " << o.features
+    d << "features " << o.features.text()
       << (o.subset ? " subset " + std::to_string(o.subset) : std::string()) << ", points "
       << (o.roi ? "from the RoI" : "from the entire image") << ", " << sessions.size()
       << " sessions";
@@ -280,13 +280,11 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
           "votes on");
     ModelTrainingOptions c = o;
     c.no_depth_forest = false;
-    c.features.clear();
-    std::size_t color_features = 0;
+    std::vector<std::uint16_t> color_chosen;
     for (const auto i : chosen)
-      if (!set.uses_depth(i)) {
-        c.features += (c.features.empty() ? "" : ",") + std::to_string(i);
-        ++color_features;
-      }
+      if (!set.uses_depth(i)) color_chosen.push_back(i);
+    const std::size_t color_features = color_chosen.size();
+    c.features = FeatureChoice::indices(color_chosen);
     if (color_features == 0)
       detail::fail(
           "training: a no-depth forest needs color or texture features among the chosen ones");

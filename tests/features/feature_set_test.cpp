@@ -32,21 +32,19 @@ TEST(FeatureSet, TheThesisLayout) {
 
 TEST(FeatureSet, Subsets) {
   const HandFeatures features = make_hand_features();
-  const auto depth = parse_feature_choice(features, "depth");
+  const auto depth = features.depth_only();
   ASSERT_EQ(depth.size(), 100u);
   EXPECT_EQ(depth.front(), 129);
-  const auto color = parse_feature_choice(features, "color");
+  const auto color = features.color_only();
   ASSERT_EQ(color.size(), 129u);
   EXPECT_EQ(color.back(), 128);
-  EXPECT_EQ(parse_feature_choice(features, "both").size(), 229u);
-  const auto list = parse_feature_choice(features, "0-2,81,lab[-1,0].a,depth.3");
-  EXPECT_EQ(list, (std::vector<std::uint16_t>{0, 1, 2, 81, 54 + 4, 132}));
-  EXPECT_THROW(parse_feature_choice(features, "5-2"), Error);
-  EXPECT_THROW(parse_feature_choice(features, "0,,1"), Error);
-  EXPECT_THROW(parse_feature_choice(features, "300"), Error);
+  EXPECT_EQ(features.all().size(), 229u);
   // Depth features need no float plane; HSV ones need the HSV planes only.
   EXPECT_EQ(features.planes_needed(depth).count(), 0u);
-  const PlaneMask hsv = features.planes_needed(parse_feature_choice(features, "27-53"));
+  std::vector<std::uint16_t> hsv_features(27);
+  for (std::size_t i = 0; i < hsv_features.size(); ++i)
+    hsv_features[i] = static_cast<std::uint16_t>(27 + i);
+  const PlaneMask hsv = features.planes_needed(hsv_features);
   EXPECT_EQ(hsv.count(), 3u);
   EXPECT_TRUE(hsv[plane::hsv] && hsv[plane::hsv + 1] && hsv[plane::hsv + 2]);
 }

@@ -40,7 +40,8 @@ TEST(ForestTrainer, InformativeFeaturesWinAndOobTracksHeldOut) {
   auto train = testing::informative_table(6000, 3, 12, 5);
   auto test = testing::informative_table(4000, 3, 12, 6);
   ForestParameters p = small_forest(40);
-  const auto result = ForestTrainer(p).train(train.x, train.y, true);
+  const auto result =
+      ForestTrainer(p).train(train.x, train.y, ImportanceMeasure::OutOfBagPermutation);
   const double held_out = accuracy(result.forest.votes(test.x), test.y, 40);
   EXPECT_GT(held_out, 0.85);
   EXPECT_NEAR(result.oob_accuracy, held_out, 0.03);
@@ -65,7 +66,8 @@ TEST(ForestTrainer, FeaturesATreeNeverTestsScoreZero) {
   // A third, constant column: no tree can split on it.
   FeatureMatrix x(train.x.rows, 3);
   std::copy(train.x.values.begin(), train.x.values.end(), x.values.begin());
-  const auto result = ForestTrainer(small_forest()).train(x, train.y, true);
+  const auto result =
+      ForestTrainer(small_forest()).train(x, train.y, ImportanceMeasure::OutOfBagPermutation);
   EXPECT_EQ(result.importance.normalized[2], 0.0);
   EXPECT_EQ(result.importance.spread[2], 0.0);
 }
@@ -78,7 +80,8 @@ TEST(ForestTrainer, SameSeedSameModelBytesOnAnyThreadCount) {
     p.threads = threads;
     TabularModel model;
     model.column_names = std::vector<std::string>(10, "c");
-    const auto result = ForestTrainer(p).train(train.x, train.y, true);
+    const auto result =
+        ForestTrainer(p).train(train.x, train.y, ImportanceMeasure::OutOfBagPermutation);
     model.forest = result.forest;
     model.importance = result.importance;
     model.training.parameters = p;

@@ -25,7 +25,7 @@ Model trained_model() {
   ForestParameters p;
   p.trees = 5;
   p.threads = 1;
-  const auto result = ForestTrainer(p).train(t.x, t.y, true);
+  const auto result = ForestTrainer(p).train(t.x, t.y, ImportanceMeasure::OutOfBagPermutation);
   Model m;
   m.features = FeatureSpace::hand(make_hand_features());
   m.selected = {0, 60, 81, 129, 130, 228};
@@ -79,8 +79,8 @@ TabularModel trained_tabular_model() {
   ForestParameters p;
   p.trees = 4;
   p.threads = 1;
-  return tabular_model(ForestTrainer(p).train(t.x, t.y, true), {"a", "b", "c", "d", "e", "f"}, p,
-                       "test");
+  return tabular_model(ForestTrainer(p).train(t.x, t.y, ImportanceMeasure::OutOfBagPermutation),
+                       {"a", "b", "c", "d", "e", "f"}, p, "test");
 }
 
 // A tabular model is a type of its own, in the same file format (version 3, the feature space

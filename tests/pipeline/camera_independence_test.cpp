@@ -45,7 +45,7 @@ TEST(CameraIndependence, AModelTrainedAt320x240SegmentsAt640x480) {
   ASSERT_EQ(small[0].intrinsics.fx, 262.5);
   ASSERT_EQ(large[0].intrinsics.fx, 525.0);
   ModelTrainingOptions o;
-  o.features = "depth";
+  o.features = FeatureChoice::depth();
   o.forest.trees = 20;
   o.forest.threads = 2;
   o.points.skin = o.points.non_skin = 800;

@@ -19,7 +19,7 @@ class ColorConstancyModel : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     ModelTrainingOptions o = testing::small_model_options();
-    o.features = "color";  // the color features alone, which a light changes
+    o.features = FeatureChoice::color();  // the color features alone, which a light changes
     o.color_constancy = ShadesOfGray{4.0};
     trained_ = new testing::SmallTrainedModel("color-constancy", 700, o);
     model_ = &trained_->model;

@@ -56,7 +56,7 @@ TEST(CustomExtractors, FollowTheBuiltInFeaturesWithTheirNamesPlanesAndInputs) {
   EXPECT_FALSE(energy[plane::rgb] || energy[plane::count + 6]);
   const PlaneMask statistics = set.planes_needed({235});
   EXPECT_EQ(statistics.count(), 1u);
-  EXPECT_EQ(parse_feature_choice(set, "both").size(), 241u);
+  EXPECT_EQ(FeatureChoice::all().resolve(set).size(), 241u);
 }
 
 TEST(CustomExtractors, PrepareWhatTheyPromiseOverTheFrameAndOverAnArea) {
@@ -109,7 +109,7 @@ class CustomModel : public ::testing::Test {
     o.points.skin = o.points.non_skin = 200;
     o.extractors = future_work_extractors();
     model_ = new Model(train_model(open_dataset(folder_->path()), o));
-    o.features = "229-240";  // the 12 new features alone
+    o.features = FeatureChoice::range(229, 240);  // the 12 new features alone
     own_only_ = new Model(train_model(open_dataset(folder_->path()), o));
   }
   static void TearDownTestSuite() {

@@ -250,14 +250,14 @@ TEST_F(Pipeline, ColorOnlyModelsAndFeatureLists) {
   o.forest.trees = 4;
   o.forest.max_depth = 8;
   o.points.skin = o.points.non_skin = 100;
-  o.features = "color";
+  o.features = FeatureChoice::color();
   o.choose_threshold = false;
   const Model color = train_model(*sessions_, o);
   EXPECT_FALSE(color.uses_depth());
   EXPECT_EQ(color.selected.size(), 129u);
   EXPECT_FALSE(color.skin_threshold);
   EXPECT_THROW(Segmenter(color).chosen_threshold(), Error);
-  o.features = "0-26,129-139";
+  o.features = FeatureChoice::range(0, 26).then(FeatureChoice::range(129, 139));
   o.subset = 5;
   const Model subset = train_model(*sessions_, o);
   EXPECT_EQ(subset.selected.size(), 5u);

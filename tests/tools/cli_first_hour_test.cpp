@@ -70,6 +70,22 @@ TEST_F(CliFirstHour, AnUnknownGroundTruthIsRefusedWithTheNamesByTrainAndEvaluate
   EXPECT_EQ(ground_truth_named("mask"), GroundTruth::Mask);
 }
 
+TEST_F(CliFirstHour, ABadFeatureChoiceIsRefusedWithTheItemThatIsWrong) {
+  const std::string train =
+      "train " + path("data").string() + " --model " + path("f.model").string() + " --trees 2 ";
+  const Outcome backwards = run(train + "--features 0-26,9-3");
+  EXPECT_EQ(backwards.status, 2) << backwards.output;
+  EXPECT_TRUE(has(backwards.output, "--features: feature range '9-3' runs backwards"))
+      << backwards.output;
+  const Outcome subset = run(train + "--features subset:sixty");
+  EXPECT_EQ(subset.status, 2) << subset.output;
+  EXPECT_TRUE(has(subset.output, "--features subset:sixty: give subset:N")) << subset.output;
+  const Outcome twice = run(train + "--features color,0");
+  EXPECT_EQ(twice.status, 1) << twice.output;
+  EXPECT_TRUE(has(twice.output, "chooses feature 0 (rgb[-1,-1].r) twice")) << twice.output;
+  EXPECT_FALSE(fs::exists(path("f.model"))) << "no model is written from a bad choice";
+}
+
 TEST_F(CliFirstHour, ANegativeNoDepthAnchorIsRefusedByEveryCommandThatSegments) {
   const std::string data = path("data").string(), out = path("o").string();
   for (const std::string& command : {"segment " + model() + " " + data + " --out " + out,

@@ -107,7 +107,7 @@ int run_demo(const std::vector<std::string>& args) {
   for (const char* choice : choices) {
     std::fprintf(stderr, "2/4 training on %s features\n", choice);
     ModelTrainingOptions o = model_training_options(a);
-    o.features = choice;
+    o.features = FeatureChoice::parse(choice);
     o.post_filter = std::string(choice) == "both";
     ModelTrainingReport report;
     const Model model = train_model(training, o, terminal.log(), terminal.progress(), &report);

@@ -59,7 +59,7 @@ int run_experiment(const std::vector<std::string>& args) {
       std::fprintf(stderr, "training %s (%zu training, %zu verification sessions)\n", name.c_str(),
                    training.size(), verification.size());
       ModelTrainingOptions o = model_training_options(a);
-      o.features = features == "subset" ? "both" : features;
+      o.features = features == "subset" ? FeatureChoice::all() : FeatureChoice::parse(features);
       o.subset = features == "subset" ? subset_size : 0;
       o.roi = mode == "RoI";
       o.post_filter = features == "both";

@@ -9,6 +9,7 @@
 #include "cli.hpp"
 #include "usage.hpp"
 #include "handseg/core/atomic_file.hpp"
+#include "handseg/features/feature_choice.hpp"
 #include "handseg/features/feature_set.hpp"
 #include "handseg/io/frame_io.hpp"
 #include "handseg/io/model_file.hpp"
@@ -117,7 +118,7 @@ int run_features(const std::vector<std::string>& args) {
     if (p.x < 0 || p.y < 0 || p.x >= frame.cols() || p.y >= frame.rows())
       throw Error("pixel " + std::to_string(p.x) + "," + std::to_string(p.y) + " is outside the " +
                   std::to_string(frame.cols()) + "x" + std::to_string(frame.rows()) + " frame");
-  const auto chosen = parse_feature_choice(set, a.get("features", "both"));
+  const auto chosen = FeatureChoice::parse(a.get("features", "both")).resolve(set);
   PreparedFrame prepared;
   set.prepare(frame, set.planes_needed(chosen), prepared, 0, a.positional()[0]);
   // Depth probes at the frame's focal length when given (docs/features.md), else as stored.

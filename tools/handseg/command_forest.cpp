@@ -39,17 +39,19 @@ int train(const Arguments& a) {
   Terminal terminal(a.has("quiet"));
   const ForestParameters p = forest_parameters(a);
   const ForestTrainer trainer(p, terminal.log(), terminal.progress());
+  const ImportanceMeasure importance =
+      a.has("importance") ? ImportanceMeasure::OutOfBagPermutation : ImportanceMeasure::None;
   TrainingResult result;
   std::vector<std::string> names;
   if (is_npy(data)) {
     const BinnedMatrix x = read_npy_binned(data, binning_for(p), p.threads);
     const Labels y = read_labels(a.get("labels"), x.rows());
     for (std::size_t c = 0; c < x.cols(); ++c) names.push_back("c" + std::to_string(c));
-    result = trainer.train(x, y, a.has("importance"));
+    result = trainer.train(x, y, importance);
   } else {
     Table table = read_csv(data, a.get("labels"));
     names = table.names;
-    result = trainer.train(table.values, table.labels, a.has("importance"));
+    result = trainer.train(table.values, table.labels, importance);
   }
   const std::size_t points = result.points;
   const double seconds = result.seconds;

@@ -26,11 +26,20 @@ inline GroundTruth ground_truth_option(const Arguments& a) {
 /// The option names read by model_training_options.
 inline ModelTrainingOptions model_training_options(const Arguments& a) {
   ModelTrainingOptions o;
-  o.features = a.get("features", "both");
+  const std::string features = a.get("features", "both");
   o.subset = static_cast<std::size_t>(a.integer("subset", 0));
-  if (o.features.rfind("subset:", 0) == 0) {  // "--features subset:60" = all 229, then the top 60
-    o.subset = static_cast<std::size_t>(std::stoul(o.features.substr(7)));
-    o.features = "both";
+  if (features.rfind("subset:", 0) == 0) {  // "--features subset:60" = all 229, then the top 60
+    const std::string count = features.substr(7);
+    if (count.empty() || count.size() > 5 || count.find_first_not_of("0123456789") != count.npos ||
+        std::stoul(count) == 0)
+      throw UsageError("--features " + features + ": give subset:N with N a number of features");
+    o.subset = static_cast<std::size_t>(std::stoul(count));
+  } else {
+    try {
+      o.features = FeatureChoice::parse(features);
+    } catch (const Error& e) {
+      throw UsageError(std::string("--features: ") + e.what());
+    }
   }
   o.roi = a.has("roi");
   o.post_filter = a.has("post-filter");

@@ -285,44 +285,4 @@ inline HandFeatures make_hand_features(
   return set;
 }
 
-/// Parses a feature choice: "depth", "color", "both" (or "all"), or a list of indices and
-/// ranges ("0-26,81,129-228"), or names ("lab[0,0].a,depth.3").
-template <class Set>
-std::vector<std::uint16_t> parse_feature_choice(const Set& set, const std::string& choice) {
-  if (choice == "depth") return set.depth_only();
-  if (choice == "color") return set.color_only();
-  if (choice == "both" || choice == "all") return set.all();
-  std::vector<std::uint16_t> out;
-  std::size_t start = 0;
-  while (start <= choice.size()) {
-    // Names contain commas inside brackets ("rgb[-1,0].r"): split on commas outside them.
-    std::size_t end = start;
-    int depth = 0;
-    while (end < choice.size() && (choice[end] != ',' || depth > 0)) {
-      if (choice[end] == '[') ++depth;
-      if (choice[end] == ']') --depth;
-      ++end;
-    }
-    const std::string item = choice.substr(start, end - start);
-    if (item.empty()) detail::fail("feature choice '", choice, "' has an empty item");
-    const bool numeric = item.find_first_not_of("0123456789-") == std::string::npos;
-    if (numeric) {
-      const auto dash = item.find('-');
-      try {
-        const std::size_t first = std::stoul(item.substr(0, dash));
-        const std::size_t last =
-            dash == std::string::npos ? first : std::stoul(item.substr(dash + 1));
-        if (last < first) detail::fail("feature range '", item, "' runs backwards");
-        for (std::size_t i = first; i <= last; ++i) out.push_back(set.check(i));
-      } catch (const std::logic_error&) {
-        detail::fail("feature choice '", choice, "': '", item, "' is not an index or a range");
-      }
-    } else {
-      out.push_back(set.index_of(item));
-    }
-    start = end + 1;
-  }
-  return out;
-}
-
 }  // namespace handseg

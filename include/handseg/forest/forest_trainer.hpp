@@ -36,6 +36,10 @@ struct TopFeaturesResult {
   Importance full_importance;           // the first forest's, on every column
 };
 
+/// Whether training also measures each feature's importance: the out-of-bag permutation
+/// importance (§2.4.2, (2.20)) costs a walk of every tree's out-of-bag points per feature.
+enum class ImportanceMeasure { None, OutOfBagPermutation };
+
 /// The binning a training with `p` uses: p.binning, its subsample's seed derived from p.seed.
 BinningParameters binning_for(const ForestParameters& p);
 
@@ -47,11 +51,13 @@ class ForestTrainer {
 
   const ForestParameters& parameters() const { return parameters_; }
 
-  /// Trains on binned points; with `importance`, also the OOB permutation importance.
-  TrainingResult train(const BinnedMatrix& x, const Labels& y, bool importance = false) const;
+  /// Trains on binned points, measuring the importance as asked.
+  TrainingResult train(const BinnedMatrix& x, const Labels& y,
+                       ImportanceMeasure importance = ImportanceMeasure::None) const;
 
   /// Bins `x` (quantiles from a subsample) and trains.
-  TrainingResult train(const FeatureMatrix& x, const Labels& y, bool importance = false) const;
+  TrainingResult train(const FeatureMatrix& x, const Labels& y,
+                       ImportanceMeasure importance = ImportanceMeasure::None) const;
 
   /// Trains with importance on every feature, keeps the k most important, retrains on those.
   TopFeaturesResult train_on_top_features(const BinnedMatrix& x, const Labels& y,

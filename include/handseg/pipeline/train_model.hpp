@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "handseg/core/log.hpp"
+#include "handseg/features/feature_choice.hpp"
 #include "handseg/features/feature_set.hpp"
 #include "handseg/forest/forest_parameters.hpp"
 #include "handseg/io/dataset.hpp"
@@ -20,7 +21,7 @@
 namespace handseg {
 
 struct ModelTrainingOptions {
-  std::string features = "both";  // depth | color | both | an index / name list (docs/features.md)
+  FeatureChoice features = FeatureChoice::all();  // groups, index ranges, names (docs/features.md)
   std::size_t subset =
       0;             // > 0: train on the chosen features, keep the top N by importance, retrain
   bool roi = false;  // draw training points inside each image's RoI (experiment RoI)
