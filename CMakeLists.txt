@@ -90,6 +90,7 @@ add_library(handseg_runtime
   src/features/complex_dft.cpp
   src/features/spectrum_product.cpp
   src/features/color_constancy.cpp
+  src/features/color_smoothing.cpp
   src/features/custom_extractors.cpp
   src/features/extractor_catalog.cpp
   src/features/feature_choice.cpp

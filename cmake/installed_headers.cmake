@@ -18,6 +18,7 @@ set(HANDSEG_INSTALLED_HEADERS
     handseg/eval/threshold_sweep.hpp
     handseg/features/color_constancy.hpp
     handseg/features/color_patch.hpp
+    handseg/features/color_smoothing.hpp
     handseg/features/color_space.hpp
     handseg/features/custom_extractors.hpp
     handseg/features/depth_difference.hpp

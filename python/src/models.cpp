@@ -187,6 +187,10 @@ void bind_models(py::module_& m) {
           "the norm p of the shades-of-gray balance applied to each frame's colors before its "
           "features (None when the colors are used as they are)")
       .def_property_readonly(
+          "color_smoothing", [](const Model& model) { return model.features.color_smoothing_px; },
+          "the sigma (pixels) of the Gaussian that smooths each frame's colors before its "
+          "features (0 when they are not smoothed)")
+      .def_property_readonly(
           "feature_names",
           [](const Model& model) {
             std::vector<std::string> names;

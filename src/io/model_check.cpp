@@ -60,6 +60,10 @@ void check_model(const Model& m, const std::string& what) {
   if (const auto& c = m.features.color_constancy)
     if (!is_valid_shades_of_gray(*c))
       detail::fail(what, ": the color constancy's norm p is ", c->p, ", not within 1..16");
+  const double smoothing = m.features.color_smoothing_px;
+  if (!(smoothing >= 0.0 && smoothing <= kMaxColorSmoothingPx))
+    detail::fail(what, ": the color smoothing's sigma is ", smoothing, " px, not within 0..",
+                 kMaxColorSmoothingPx);
   if (!m.no_depth) return;
   const NoDepthForest& n = *m.no_depth;
   if (!m.uses_depth())

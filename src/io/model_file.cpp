@@ -338,6 +338,8 @@ void feature_space_section(Io& io, Space& s, std::uint32_t version) {
       if (method == 1) s.color_constancy = ShadesOfGray{p};  // its range is check_model's
     }
   }
+  if (version >= 8)  // 0: none; its range is check_model's
+    io.template field<double>(s.color_smoothing_px, "color smoothing sigma");
 }
 
 // The importance and how the model was trained, alike in both kinds of model.
@@ -631,6 +633,9 @@ std::string describe_model(const Model& m, std::size_t top_features) {
     out << "  colors balanced per frame: shades of gray, p " << m.features.color_constancy->p
         << std::setprecision(2) << " (each channel's gain within " << 1.0 / kMaxColorGain << ".."
         << kMaxColorGain << ")\n";
+  if (m.features.color_smoothing_px > 0.0)
+    out << "  colors smoothed per frame: Gaussian, sigma " << std::setprecision(2)
+        << m.features.color_smoothing_px << " px\n";
   for (const SavedExtractor& e : m.features.extractors)
     out << "  extractor " << e.name << " version " << e.version << ": " << e.features
         << (e.features == 1 ? " feature" : " features") << (e.uses_depth ? " reading depth" : "")

@@ -61,6 +61,9 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   if (!(o.reference_focal_px >= 1.0 && o.reference_focal_px <= 1e5))
     detail::fail("training: the reference focal length ", o.reference_focal_px,
                  " px is not in [1, 100000]");
+  if (!(o.color_smoothing_px >= 0.0 && o.color_smoothing_px <= kMaxColorSmoothingPx))
+    detail::fail("training: a color smoothing of sigma ", o.color_smoothing_px,
+                 " px is not within 0..", kMaxColorSmoothingPx);
   const int threads = resolve_threads(o.forest.threads);
 
   // 1. Training points of every image (masks only: cheap), so that the row count is known.
@@ -215,6 +218,9 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   Model model;
   model.features = FeatureSpace::hand(set);
   model.features.reference_focal_px = o.reference_focal_px;
+  // The training frames' features are those of the frames as recorded; the model smooths the
+  // frames it segments (its threshold is chosen on them so, below).
+  model.features.color_smoothing_px = o.color_smoothing_px;
   TrainingResult result;
   if (o.subset > 0) {
     TopFeaturesResult top = trainer.train_on_top_features(x, labels, o.subset);

@@ -6,17 +6,15 @@
 
 #include "handseg/features/color_constancy.hpp"
 #include "handseg/features/feature_set.hpp"
-#include "handseg/synth/scene.hpp"
+#include "support/generated_sessions.hpp"
+#include "support/prepared_planes.hpp"
 #include "support/error_of.hpp"
 
 namespace handseg {
 namespace {
 
 Frame scene_frame() {
-  SceneParameters p;
-  p.cols = 160;
-  p.rows = 120;
-  return generate_session(p, 1, 5).frames[0].frame;
+  return testing::generated_frame(160, 120, 5);
 }
 
 // Mean absolute difference per pixel and channel.
@@ -68,16 +66,10 @@ TEST(ColorConstancy, TheFeatureSetsPlanesAreThoseOfTheBalancedFrame) {
   balancing.prepare(f, planes, a);
   plain.prepare(balanced, planes, b);
   plain.prepare(f, planes, c);
-  int compared = 0, changed = 0;
-  for (std::size_t id = 0; id < a.planes.size(); ++id) {
-    if (!a.ready[id]) continue;
-    ASSERT_TRUE(b.ready[id]);
-    EXPECT_EQ(cv::norm(a.planes[id], b.planes[id], cv::NORM_INF), 0.0) << "plane " << id;
-    ++compared;
-    changed += cv::norm(a.planes[id], c.planes[id], cv::NORM_INF) > 0;
-  }
-  EXPECT_GT(compared, 0);
-  EXPECT_GT(changed, 0) << "a test that can fail: balancing changes the color planes";
+  const testing::PlanesCompared planes_compared = testing::expect_planes_equal(a, b, c);
+  EXPECT_GT(planes_compared.compared, 0);
+  EXPECT_GT(planes_compared.changed, 0)
+      << "a test that can fail: balancing changes the color planes";
 }
 
 TEST(ColorConstancy, BadInputIsNamed) {

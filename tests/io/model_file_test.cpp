@@ -178,6 +178,22 @@ TEST(ModelFile, AFloorForMissingDepthProbesIsVersion6) {
       << "the segmenter's features read it";
 }
 
+TEST(ModelFile, AColorSmoothingIsVersion8AndTheSegmentersFeaturesReadIt) {
+  Model m = trained_model();
+  m.features.color_smoothing_px = 2.5;
+  ASSERT_EQ(model_file_version(m), 8u);
+  const std::string bytes = serialize_model(m);
+  const Model back = deserialize_model(bytes);
+  EXPECT_EQ(back.features.color_smoothing_px, 2.5);
+  EXPECT_EQ(serialize_model(back), bytes);
+  EXPECT_NE(describe_model(back).find("colors smoothed per frame: Gaussian, sigma 2.50 px"),
+            std::string::npos)
+      << describe_model(back);
+  EXPECT_EQ(back.features.hand_features().color_smoothing(), 2.5);
+  m.features.color_smoothing_px = 0.0;
+  EXPECT_LT(model_file_version(m), 8u) << "models without it keep the older bytes";
+}
+
 TEST(ModelFile, RejectsALeafSkinShareOutsideZeroToOne) {
   Model m = trained_model();
   std::vector<Tree> trees = m.forest.trees();
@@ -223,6 +239,11 @@ TEST(ModelFile, RefusesFieldsThatDisagreeOrExceedTheLimits) {
   m = trained_model();
   m.importance.spread.push_back(1.0);
   refused(m, "an importance list has 7 values");
+  for (const double sigma : {-1.0, 16.5, std::nan("")}) {
+    m = trained_model();
+    m.features.color_smoothing_px = sigma;
+    refused(m, "the color smoothing's sigma is ");
+  }
   m = trained_model();
   m.skin_threshold = 999;
   refused(m, "a skin threshold of 999 votes is outside [-1, 255]");
@@ -316,7 +337,7 @@ TEST(ModelFile, RejectsWrongMagicVersionTruncationAndCorruption) {
   version[8] = 9;
   EXPECT_NE(error_of(version).find("version 9 is not supported"), std::string::npos);
   version[8] = 1;  // before leaves held their skin share
-  EXPECT_NE(error_of(version).find("version 1 is not supported (this build reads versions 2 to 7)"),
+  EXPECT_NE(error_of(version).find("version 1 is not supported (this build reads versions 2 to 8)"),
             std::string::npos);
   for (std::size_t keep : {std::size_t{10}, std::size_t{30}, bytes.size() / 2, bytes.size() - 1}) {
     const std::string message = error_of(bytes.substr(0, keep));

@@ -162,7 +162,7 @@ def test_models_load_save_and_pickle(tmp_path, segmenter):
         handseg.load_model(str(tmp_path / "missing.model"))
 
 
-def test_the_models_color_balance_is_the_one_it_describes():
+def test_the_models_color_balance_and_smoothing_are_the_ones_it_describes():
     for name in ("default", "realtime"):
         model = handseg.load_model(name)
         described = model.describe()
@@ -171,6 +171,11 @@ def test_the_models_color_balance_is_the_one_it_describes():
         else:
             assert 1 <= model.color_constancy <= 16
             assert f"shades of gray, p {model.color_constancy:.1f}" in described
+        if model.color_smoothing == 0:
+            assert "colors smoothed" not in described
+        else:
+            assert 0 < model.color_smoothing <= 16
+            assert f"Gaussian, sigma {model.color_smoothing:.2f} px" in described
 
 
 def test_the_hand_tracker_segments_the_previous_hands_roi(scene, segmenter):

@@ -21,4 +21,12 @@ inline void write_generated_sessions(const std::filesystem::path& folder, int se
                   folder / ("s" + std::to_string(s)));
 }
 
+/// The first frame of a generated session (a hand over a desk) of cols x rows pixels.
+inline Frame generated_frame(int cols, int rows, std::uint64_t seed) {
+  SceneParameters p;
+  p.cols = cols;
+  p.rows = rows;
+  return generate_session(p, 1, seed).frames.at(0).frame;
+}
+
 }  // namespace handseg::testing

@@ -86,6 +86,18 @@ TEST_F(CliFirstHour, ABadFeatureChoiceIsRefusedWithTheItemThatIsWrong) {
   EXPECT_FALSE(fs::exists(path("f.model"))) << "no model is written from a bad choice";
 }
 
+TEST_F(CliFirstHour, AColorSmoothingOutsideItsRangeIsRefused) {
+  const std::string train =
+      "train " + path("data").string() + " --model " + path("s.model").string() + " --trees 2 ";
+  for (const std::string sigma : {"20", "-1"}) {
+    const Outcome o = run(train + "--smooth-colors " + sigma);
+    EXPECT_EQ(o.status, 2) << o.output;
+    EXPECT_TRUE(has(o.output, "--smooth-colors " + sigma + ": give a sigma of 0 (none) to 16 px"))
+        << o.output;
+  }
+  EXPECT_FALSE(fs::exists(path("s.model")));
+}
+
 TEST_F(CliFirstHour, ANegativeNoDepthAnchorIsRefusedByEveryCommandThatSegments) {
   const std::string data = path("data").string(), out = path("o").string();
   for (const std::string& command : {"segment " + model() + " " + data + " --out " + out,

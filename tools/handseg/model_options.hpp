@@ -84,6 +84,10 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
                        ": use none, shades-of-gray (p = 6) or shades-of-gray=P (1 = gray world)");
     }
   }
+  o.color_smoothing_px = a.number("smooth-colors", 0.0);
+  if (!(o.color_smoothing_px >= 0.0 && o.color_smoothing_px <= kMaxColorSmoothingPx))
+    throw UsageError("--smooth-colors " + a.get("smooth-colors") +
+                     ": give a sigma of 0 (none) to 16 px");
   const long long copies = a.integer("augment", 0);
   if (copies < 0 || copies > 64)
     throw UsageError("--augment " + std::to_string(copies) + ": give 0 to 64 copies per image");

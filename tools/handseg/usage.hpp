@@ -42,6 +42,10 @@
   "                        before its features, in training and whenever the model segments,\n"   \
   "                        so a camera's white balance matters less (P 1-16, default 6;\n"        \
   "                        docs/features.md)\n"                                                   \
+  "  --smooth-colors S     whenever the model segments, each frame's colors smoothed by a\n"      \
+  "                        Gaussian of sigma S px (0-16; default 0: none) before its features,\n" \
+  "                        so a dim room's camera noise matters less; training reads its\n"       \
+  "                        frames as recorded (docs/features.md)\n"                               \
   "  --threads N           threads (default: every core)\n"
 
 namespace handseg::cli::usage {

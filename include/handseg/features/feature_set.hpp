@@ -24,6 +24,7 @@
 #include "handseg/core/parallel.hpp"
 #include "handseg/features/color_constancy.hpp"
 #include "handseg/features/color_patch.hpp"
+#include "handseg/features/color_smoothing.hpp"
 #include "handseg/features/custom_extractors.hpp"
 #include "handseg/features/depth_difference.hpp"
 #include "handseg/features/extractor_of.hpp"
@@ -93,6 +94,17 @@ class FeatureSet {
   void set_color_constancy(std::optional<ShadesOfGray> c) { color_constancy_ = c; }
   const std::optional<ShadesOfGray>& color_constancy() const { return color_constancy_; }
 
+  /// A Gaussian smoothing of each frame's color (after its balance) before every plane, of this
+  /// sigma in pixels; 0 (the default) leaves the colors as they are. It averages the camera's
+  /// noise out of the per-pixel color features, which a dim room raises (docs/features.md).
+  void set_color_smoothing(double sigma_px) {
+    if (!(sigma_px >= 0.0 && sigma_px <= kMaxColorSmoothingPx))
+      detail::fail("a color smoothing of sigma ", sigma_px, " px is not within 0..",
+                   kMaxColorSmoothingPx);
+    color_smoothing_px_ = sigma_px;
+  }
+  double color_smoothing() const { return color_smoothing_px_; }
+
   /// Number of features in the full layout.
   std::size_t size() const {
     return std::apply([](const auto&... e) { return (std::size_t{0} + ... + e.size()); },
@@ -159,12 +171,6 @@ class FeatureSet {
                const std::string& what = "frame",
                std::optional<cv::Rect> area = std::nullopt) const {
     validate(frame, what);
-    Frame balanced;
-    if (color_constancy_) {
-      balanced = frame;
-      balanced.color = balance_colors(frame.color, *color_constancy_);
-    }
-    const Frame& input = color_constancy_ ? balanced : frame;
     // An extractor that reads around a pixel (Extractor::reach) gets the area grown by it, so
     // that its values in the area equal the whole frame's.
     int reach = 0;
@@ -173,6 +179,15 @@ class FeatureSet {
     if (area && reach > 0)
       area = cv::Rect(area->x - reach, area->y - reach, area->width + 2 * reach,
                       area->height + 2 * reach);
+    Frame adjusted;
+    const bool adjust = color_constancy_ || color_smoothing_px_ > 0.0;
+    if (adjust) {
+      adjusted = frame;
+      if (color_constancy_) adjusted.color = balance_colors(frame.color, *color_constancy_);
+      if (color_smoothing_px_ > 0.0)
+        adjusted.color = smoothed_colors(adjusted.color, color_smoothing_px_);
+    }
+    const Frame& input = adjust ? adjusted : frame;
     out.ready.reset();
     out.area = area_to_prepare(frame, area);
     out.rows = frame.rows();
@@ -266,6 +281,7 @@ class FeatureSet {
 
   std::tuple<detail::feature_family_t<Families>...> extractors_;
   std::optional<ShadesOfGray> color_constancy_;
+  double color_smoothing_px_ = 0.0;
 };
 
 /// The thesis's 229-feature layout (3.21): RGB, HSV, CIELAB patches, Gabor bank, depth pairs;
@@ -274,14 +290,16 @@ using HandFeatures = FeatureSet<ColorPatch<RgbSpace>, ColorPatch<HsvSpace>, Colo
                                 GaborBank, DepthDifference, CustomExtractors>;
 
 /// The layout with given Gabor and depth parameters, extractors of one's own after the 229, and
-/// the colors balanced per frame when `color_constancy` is given.
+/// the colors balanced per frame when `color_constancy` is given, and smoothed by a Gaussian of
+/// `color_smoothing_px` when it is above 0.
 inline HandFeatures make_hand_features(
     const GaborBank::Parameters& gabor = {}, const DepthDifference& depth = DepthDifference(),
     std::vector<std::shared_ptr<const Extractor>> extractors = {},
-    std::optional<ShadesOfGray> color_constancy = std::nullopt) {
+    std::optional<ShadesOfGray> color_constancy = std::nullopt, double color_smoothing_px = 0.0) {
   HandFeatures set(ColorPatch<RgbSpace>(), ColorPatch<HsvSpace>(), ColorPatch<LabSpace>(),
                    GaborBank(gabor), depth, CustomExtractors(std::move(extractors)));
   set.set_color_constancy(color_constancy);
+  set.set_color_smoothing(color_smoothing_px);
   return set;
 }
 

@@ -30,6 +30,9 @@ struct FeatureSpace {
   std::vector<SavedExtractor> extractors;
   // Each frame's colors balanced before its planes (features/color_constancy.hpp).
   std::optional<ShadesOfGray> color_constancy;
+  // Each frame's colors smoothed by a Gaussian of this sigma (pixels) after their balance; 0:
+  // none (features/color_smoothing.hpp).
+  double color_smoothing_px = 0.0;
 
   static FeatureSpace hand(const HandFeatures& set) {
     FeatureSpace space;
@@ -39,6 +42,7 @@ struct FeatureSpace {
     for (const auto& e : set.get<CustomExtractors>().extractors())
       space.extractors.push_back(SavedExtractor::of(e));
     space.color_constancy = set.color_constancy();
+    space.color_smoothing_px = set.color_smoothing();
     return space;
   }
 
@@ -55,7 +59,7 @@ struct FeatureSpace {
       made.push_back(e.extractor);
     }
     return make_hand_features(gabor, DepthDifference(depth, probe_pairs), std::move(made),
-                              color_constancy);
+                              color_constancy, color_smoothing_px);
   }
 
   /// The number of built-in features: the 229 of (3.21) with the default probe count.

@@ -35,6 +35,10 @@ struct ModelTrainingOptions {
   // Each frame's colors balanced before its features, in training and in every segmentation
   // of the model (features/color_constancy.hpp); none by default.
   std::optional<ShadesOfGray> color_constancy;
+  // Every frame the model segments has its colors smoothed by a Gaussian of this sigma (pixels)
+  // before its features, averaging out a dim room's camera noise; the training frames are used
+  // as recorded (features/color_smoothing.hpp, docs/features.md). 0: none.
+  double color_smoothing_px = 0.0;
   // Every session's depth probes are applied at its own focal length, normalised to this one
   // (the model stores it), so sessions of different cameras and resolutions train one model.
   double reference_focal_px = kReferenceFocalPx;
