@@ -13,11 +13,12 @@
 # cross-validation trainings and the final one, 4-6 minutes each with the no-depth forest and
 # the copies.
 # OPTIONS (default "--features both --missing-depth 8000 --no-depth-forest --color-constancy
-# shades-of-gray --augment 1 --augment-changes
+# shades-of-gray --smooth-colors 3 --augment 1 --augment-changes
 # geometric,misregistration,depth-noise,edge-holes,min-range") and MODEL (default
 # models/default.model) make another model the same way: OPTIONS="--features subset:60 --trees 30
-# --missing-depth 8000 --color-constancy shades-of-gray" MODEL=models/realtime.model, or with
-# other copies (docs/augmentation.md).
+# --missing-depth 8000 --color-constancy shades-of-gray --smooth-colors 3 --augment 1
+# --augment-changes geometric,misregistration,depth-noise,edge-holes,min-range"
+# MODEL=models/realtime.model, or with other copies (docs/augmentation.md).
 # THRESHOLD=T skips the cross-validation and trains the final model at T votes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,7 +27,7 @@ work=${2:-/tmp/handseg-default-model}
 masked=${MASKED:-../shared/data/cerd}
 handseg=build/release/tools/handseg/handseg
 default_options="--features both --missing-depth 8000 --no-depth-forest"
-default_options+=" --color-constancy shades-of-gray"
+default_options+=" --color-constancy shades-of-gray --smooth-colors 3"
 default_options+=" --augment 1 --augment-changes"
 default_options+=" geometric,misregistration,depth-noise,edge-holes,min-range"
 read -r -a options <<<"${OPTIONS:-$default_options}"
