@@ -10,8 +10,8 @@ namespace handseg {
 constexpr double kMaxColorSmoothingPx = 16.0;
 
 /// `bgr` (CV_8UC3) smoothed by a Gaussian of `sigma_px`, the whole frame even when only an area's
-/// planes are wanted: about 0.6 ms at 640x480 and sigma 3, and an area's colors are exactly the
-/// whole frame's.
+/// planes are wanted (a separable filter, cheap beside the planes; docs/features.md gives its
+/// cost), so that an area's colors are exactly the whole frame's.
 cv::Mat smoothed_colors(const cv::Mat& bgr, double sigma_px);
 
 }  // namespace handseg
