@@ -61,7 +61,7 @@ void check_model(const Model& m, const std::string& what) {
     if (!is_valid_shades_of_gray(*c))
       detail::fail(what, ": the color constancy's norm p is ", c->p, ", not within 1..16");
   const double smoothing = m.features.color_smoothing_px;
-  if (!(smoothing >= 0.0 && smoothing <= kMaxColorSmoothingPx))
+  if (!is_valid_color_smoothing(smoothing))
     detail::fail(what, ": the color smoothing's sigma is ", smoothing, " px, not within 0..",
                  kMaxColorSmoothingPx);
   if (!m.no_depth) return;

@@ -61,7 +61,7 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   if (!(o.reference_focal_px >= 1.0 && o.reference_focal_px <= 1e5))
     detail::fail("training: the reference focal length ", o.reference_focal_px,
                  " px is not in [1, 100000]");
-  if (!(o.color_smoothing_px >= 0.0 && o.color_smoothing_px <= kMaxColorSmoothingPx))
+  if (!is_valid_color_smoothing(o.color_smoothing_px))
     detail::fail("training: a color smoothing of sigma ", o.color_smoothing_px,
                  " px is not within 0..", kMaxColorSmoothingPx);
   const int threads = resolve_threads(o.forest.threads);

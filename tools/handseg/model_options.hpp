@@ -85,7 +85,7 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
     }
   }
   o.color_smoothing_px = a.number("smooth-colors", 0.0);
-  if (!(o.color_smoothing_px >= 0.0 && o.color_smoothing_px <= kMaxColorSmoothingPx))
+  if (!is_valid_color_smoothing(o.color_smoothing_px))
     throw UsageError("--smooth-colors " + a.get("smooth-colors") +
                      ": give a sigma of 0 (none) to 16 px");
   const long long copies = a.integer("augment", 0);

@@ -98,7 +98,7 @@ class FeatureSet {
   /// sigma in pixels; 0 (the default) leaves the colors as they are. It averages the camera's
   /// noise out of the per-pixel color features, which a dim room raises (docs/features.md).
   void set_color_smoothing(double sigma_px) {
-    if (!(sigma_px >= 0.0 && sigma_px <= kMaxColorSmoothingPx))
+    if (!is_valid_color_smoothing(sigma_px))
       detail::fail("a color smoothing of sigma ", sigma_px, " px is not within 0..",
                    kMaxColorSmoothingPx);
     color_smoothing_px_ = sigma_px;
