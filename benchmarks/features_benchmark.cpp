@@ -16,13 +16,14 @@ namespace {
 // transformed at ComplexDft::fast_size(670 x 510).
 void BM_InverseDft(benchmark::State& state) {
   const cv::Size size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
-  cv::Mat in(size, CV_32FC2), out;
-  cv::randu(in, -1.0, 1.0);
   const ComplexDft dft(size);
-  for (auto _ : state) dft.inverse(in, out);
+  cv::Mat in(dft.spectrum_size(), CV_32FC2), out, scratch;
+  cv::randu(in, -1.0, 1.0);
+  for (auto _ : state) dft.inverse(in, out, scratch);
   state.SetLabel(ComplexDft::backend());
 }
 BENCHMARK(BM_InverseDft)
+    ->Args({672, 512})
     ->Args({720, 512})
     ->Args({675, 512})
     ->Args({640, 512})

@@ -14,12 +14,19 @@
 namespace handseg {
 namespace {
 
-void check_argument(const cv::Mat& in, const cv::Mat& out, cv::Size size) {
+void check_input(const cv::Mat& in, cv::Size size, const char* what) {
   if (in.type() != CV_32FC2 || in.size() != size || !in.isContinuous())
-    throw Error("ComplexDft: the input must be a continuous CV_32FC2 matrix of " +
-                std::to_string(size.width) + " x " + std::to_string(size.height));
-  if (!out.empty() && out.data == in.data)
-    throw Error("ComplexDft: the output must not be the input");
+    throw Error(std::string("ComplexDft: the ") + what +
+                " must be a continuous CV_32FC2 matrix of " + std::to_string(size.width) + " x " +
+                std::to_string(size.height));
+}
+
+void check_outputs(const cv::Mat& in, const cv::Mat& out, const cv::Mat& scratch) {
+  for (const cv::Mat* m : {&out, &scratch})
+    if (!m->empty() && m->data == in.data)
+      throw Error("ComplexDft: the output and the scratch must not be the input");
+  if (!out.empty() && out.data == scratch.data)
+    throw Error("ComplexDft: the output must not be the scratch");
 }
 
 }  // namespace
@@ -28,23 +35,33 @@ void check_argument(const cv::Mat& in, const cv::Mat& out, cv::Size size) {
 
 namespace {
 
-// n = 2^a 3^b 5^c, with min_twos <= a <= max_twos.
-bool smooth(int n, int min_twos, int max_twos) {
-  int twos = 0;
-  for (; n % 2 == 0; n /= 2) ++twos;
-  for (int p : {3, 5})
+// n = 2^a 3^b 5^c.
+bool smooth(int n) {
+  for (int p : {2, 3, 5})
     while (n % p == 0) n /= p;
-  return n == 1 && twos >= min_twos && twos <= max_twos;
+  return n == 1;
+}
+
+// A side that FFTW_ESTIMATE's plans transform fast past 64 (BM_InverseDft, docs/features.md):
+// 2^a, 3 2^a or 5 2^a, and three sizes measured fast with a second odd factor (a 640x480
+// frame's 670 columns take 672, 0.7x the time of 720 = 2^4 3^2 5; 224 = 2^5 7 took 1.7x the
+// time of 240).
+bool fast_side(int n) {
+  if (n == 240 || n == 672 || n == 1344) return true;
+  while (n % 2 == 0) n /= 2;
+  return n == 1 || n == 3 || n == 5;
 }
 
 }  // namespace
 
-// Rows first (out of place), then columns (in place in `out`), each one FFTW "many" plan. FFTW's
-// planner is not thread-safe, so planning and destroying take one lock; executing a plan on new
-// arrays (fftwf_execute_dft) is thread-safe.
+// Four FFTW "many" plans of contiguous rows: the forward transform's rows (out of place, into
+// the scratch) and its columns (in place in the transposed spectrum), the inverse's columns
+// (out of place, into the scratch) and rows (in place in the output). FFTW's planner is not
+// thread-safe, so planning and destroying take one lock; executing a plan on new arrays
+// (fftwf_execute_dft) is thread-safe.
 struct ComplexDft::Plans {
-  fftwf_plan rows[2] = {nullptr, nullptr};  // forward, inverse
-  fftwf_plan columns[2] = {nullptr, nullptr};
+  fftwf_plan forward_rows = nullptr, forward_columns = nullptr;
+  fftwf_plan inverse_columns = nullptr, inverse_rows = nullptr;
 
   static std::mutex& planner() {
     static std::mutex m;
@@ -52,7 +69,7 @@ struct ComplexDft::Plans {
   }
   ~Plans() {
     std::lock_guard<std::mutex> lock(planner());
-    for (fftwf_plan p : {rows[0], rows[1], columns[0], columns[1]})
+    for (fftwf_plan p : {forward_rows, forward_columns, inverse_columns, inverse_rows})
       if (p) fftwf_destroy_plan(p);
   }
 };
@@ -65,55 +82,63 @@ ComplexDft::ComplexDft(cv::Size size) : size_(size), plans_(std::make_unique<Pla
   // FFTW_ESTIMATE neither reads nor writes the arrays; they only give the plans their alignment.
   auto* a = static_cast<fftwf_complex*>(fftwf_malloc(sizeof(fftwf_complex) * n));
   auto* b = static_cast<fftwf_complex*>(fftwf_malloc(sizeof(fftwf_complex) * n));
-  for (int d = 0; d < 2; ++d) {
-    const int sign = d == 0 ? FFTW_FORWARD : FFTW_BACKWARD;
-    plans_->rows[d] = fftwf_plan_many_dft(1, &cols, rows, a, nullptr, 1, cols, b, nullptr, 1, cols,
-                                          sign, FFTW_ESTIMATE);
-    plans_->columns[d] = fftwf_plan_many_dft(1, &rows, cols, b, nullptr, cols, 1, b, nullptr, cols,
-                                             1, sign, FFTW_ESTIMATE);
-  }
+  // `count` transforms of `length` contiguous elements each.
+  auto many = [](int length, int count, fftwf_complex* in, fftwf_complex* out, int sign) {
+    return fftwf_plan_many_dft(1, &length, count, in, nullptr, 1, length, out, nullptr, 1, length,
+                               sign, FFTW_ESTIMATE);
+  };
+  plans_->forward_rows = many(cols, rows, a, b, FFTW_FORWARD);
+  plans_->forward_columns = many(rows, cols, b, b, FFTW_FORWARD);
+  plans_->inverse_columns = many(rows, cols, a, b, FFTW_BACKWARD);
+  plans_->inverse_rows = many(cols, rows, b, b, FFTW_BACKWARD);
   fftwf_free(a);
   fftwf_free(b);
-  for (int d = 0; d < 2; ++d)
-    if (!plans_->rows[d] || !plans_->columns[d])
+  for (fftwf_plan p : {plans_->forward_rows, plans_->forward_columns, plans_->inverse_columns,
+                       plans_->inverse_rows})
+    if (!p)
       throw Error("ComplexDft: FFTW could not plan a " + std::to_string(cols) + " x " +
                   std::to_string(rows) + " transform");
 }
 
-void ComplexDft::run(bool inverse, const cv::Mat& in, cv::Mat& out) const {
-  check_argument(in, out, size_);
-  out.create(size_, CV_32FC2);
-  auto* src = reinterpret_cast<fftwf_complex*>(
-      const_cast<uchar*>(in.data));  // FFTW does not write an out-of-place input
-  auto* dst = reinterpret_cast<fftwf_complex*>(out.data);
+namespace {
+
+fftwf_complex* complex_data(const cv::Mat& m) {
+  auto* data = reinterpret_cast<fftwf_complex*>(m.data);  // FFTW does not write an input
   // cv::Mat allocations are 64-byte aligned, as the planning arrays are; a plan may only run on
   // arrays aligned like those it was planned for.
-  if (fftwf_alignment_of(reinterpret_cast<float*>(src)) != 0 ||
-      fftwf_alignment_of(reinterpret_cast<float*>(dst)) != 0)
+  if (fftwf_alignment_of(reinterpret_cast<float*>(data)) != 0)
     throw Error("ComplexDft: the matrices must be 16-byte aligned");
-  fftwf_execute_dft(plans_->rows[inverse], src, dst);
-  fftwf_execute_dft(plans_->columns[inverse], dst, dst);
+  return data;
+}
+
+}  // namespace
+
+void ComplexDft::forward(const cv::Mat& in, cv::Mat& spectrum, cv::Mat& scratch) const {
+  check_input(in, size_, "input");
+  check_outputs(in, spectrum, scratch);
+  scratch.create(size_, CV_32FC2);
+  fftwf_execute_dft(plans_->forward_rows, complex_data(in), complex_data(scratch));
+  cv::transpose(scratch, spectrum);
+  fftwf_execute_dft(plans_->forward_columns, complex_data(spectrum), complex_data(spectrum));
+}
+
+void ComplexDft::inverse(const cv::Mat& spectrum, cv::Mat& out, cv::Mat& scratch) const {
+  check_input(spectrum, spectrum_size(), "spectrum");
+  check_outputs(spectrum, out, scratch);
+  scratch.create(spectrum_size(), CV_32FC2);
+  fftwf_execute_dft(plans_->inverse_columns, complex_data(spectrum), complex_data(scratch));
+  cv::transpose(scratch, out);
+  fftwf_execute_dft(plans_->inverse_rows, complex_data(out), complex_data(out));
 }
 
 cv::Size ComplexDft::fast_size(cv::Size at_least) {
-  // The column pass strides by a row; a width with a large power of two maps a column's
-  // elements onto few cache sets (512 x 640 is several times slower than 512 x 720), so widths
-  // keep at most 2^4 once past 64. Sides with few twos are slow too (FFTW's odd radices), so a
-  // side past 64 takes the smallest size with at least 2^4, else 2^3, else any, that lies
-  // within a quarter above the request (BM_InverseDft compares sizes).
-  auto next = [](int n, int max_twos) {
+  // Up to 64 any 2^a 3^b 5^c; past it the next fast side, at most a third above the request.
+  auto next = [](int n) {
     n = std::max(n, 1);
-    auto first = [&](int min_twos) {
-      int m = n;
-      while (!smooth(m, min_twos, m > 64 ? max_twos : 30)) ++m;
-      return m;
-    };
-    if (n <= 64) return first(0);
-    for (int min_twos : {4, 3})
-      if (const int m = first(min_twos); m <= n + n / 4) return m;
-    return first(0);
+    while (!(n <= 64 ? smooth(n) : fast_side(n))) ++n;
+    return n;
   };
-  return {next(at_least.width, 4), next(at_least.height, 30)};
+  return {next(at_least.width), next(at_least.height)};
 }
 
 const char* ComplexDft::backend() {
@@ -128,9 +153,18 @@ ComplexDft::ComplexDft(cv::Size size) : size_(size) {
   if (size.width <= 0 || size.height <= 0) throw Error("ComplexDft: an empty transform size");
 }
 
-void ComplexDft::run(bool inverse, const cv::Mat& in, cv::Mat& out) const {
-  check_argument(in, out, size_);
-  cv::dft(in, out, cv::DFT_COMPLEX_OUTPUT | (inverse ? cv::DFT_INVERSE : 0));
+void ComplexDft::forward(const cv::Mat& in, cv::Mat& spectrum, cv::Mat& scratch) const {
+  check_input(in, size_, "input");
+  check_outputs(in, spectrum, scratch);
+  cv::dft(in, scratch, cv::DFT_COMPLEX_OUTPUT);
+  cv::transpose(scratch, spectrum);
+}
+
+void ComplexDft::inverse(const cv::Mat& spectrum, cv::Mat& out, cv::Mat& scratch) const {
+  check_input(spectrum, spectrum_size(), "spectrum");
+  check_outputs(spectrum, out, scratch);
+  cv::transpose(spectrum, scratch);
+  cv::dft(scratch, out, cv::DFT_COMPLEX_OUTPUT | cv::DFT_INVERSE);
 }
 
 cv::Size ComplexDft::fast_size(cv::Size at_least) {
@@ -144,12 +178,5 @@ const char* ComplexDft::backend() {
 #endif
 
 ComplexDft::~ComplexDft() = default;
-
-void ComplexDft::forward(const cv::Mat& in, cv::Mat& out) const {
-  run(false, in, out);
-}
-void ComplexDft::inverse(const cv::Mat& in, cv::Mat& out) const {
-  run(true, in, out);
-}
 
 }  // namespace handseg

@@ -29,23 +29,24 @@ void GaborBank::prepare(const Frame& frame, const PlaneMask& needed, PreparedFra
       ComplexDft::fast_size(cv::Size(rounded(grown.width), rounded(grown.height)));
   GaborSpectra& cached = spectra_for(out, size);
   const ComplexDft& dft = *cached.dft;
-  pad_greyscale(frame, grown, size, out.gabor_image, threads);
-  cv::Mat& spectrum = out.gabor_spectrum;
-  dft.forward(out.gabor_image, spectrum);
-  // Pairs are dealt to the workers in turn, each with its own product and response buffers,
-  // kept from frame to frame.
+  // Pairs are dealt to the workers in turn, each with its own product, response and scratch
+  // buffers, kept from frame to frame.
   const std::size_t workers =
       std::min<std::size_t>(static_cast<std::size_t>(resolve_threads(threads)), pairs.size());
   if (out.gabor_scratch.size() < workers) out.gabor_scratch.resize(workers);
+  pad_greyscale(frame, grown, size, out.gabor_image, threads);
+  cv::Mat& spectrum = out.gabor_spectrum;
+  dft.forward(out.gabor_image, spectrum, out.gabor_scratch[0][2]);
   parallel_for(workers, threads, [&](std::size_t worker) {
     cv::Mat& product = out.gabor_scratch[worker][0];
     cv::Mat& response = out.gabor_scratch[worker][1];
+    cv::Mat& scratch = out.gabor_scratch[worker][2];
     for (std::size_t w = worker; w < pairs.size(); w += workers) {
       const std::size_t k = pairs[w];
       cv::Mat& kernel_spectrum = cached.spectra[k];
       if (kernel_spectrum.empty()) kernel_spectrum = spectrum_of_kernel(k, dft);
       multiply_by_real_spectrum(spectrum, kernel_spectrum, product);
-      dft.inverse(product, response);  // the 1/N is in the kernel's spectrum
+      dft.inverse(product, response, scratch);  // the 1/N is in the kernel's spectrum
       cv::Mat* planes[2] = {nullptr, nullptr};
       for (int part = 0; part < 2; ++part) {
         if (!needed[plane::gabor + 2 * k + part]) continue;
@@ -113,8 +114,8 @@ cv::Mat GaborBank::spectrum_of_kernel(std::size_t k, const ComplexDft& dft) cons
       wrapped.at<cv::Vec2f>(y, x) = cv::Vec2f(static_cast<float>(re.at<double>(r, c)),
                                               static_cast<float>(im.at<double>(r, c)));
     }
-  cv::Mat spectrum, real;
-  dft.forward(wrapped, spectrum);
+  cv::Mat spectrum, scratch, real;
+  dft.forward(wrapped, spectrum, scratch);
   cv::extractChannel(spectrum, real, 0);
   real *= 1.0 / (static_cast<double>(size.width) * size.height);
   return real;

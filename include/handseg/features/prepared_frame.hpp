@@ -80,7 +80,8 @@ struct PreparedFrame {
   int cols = 0;
   // The Gabor kernels' spectra of the last few transform sizes (GaborBank::prepare).
   std::vector<GaborSpectra> gabor_spectra;
-  std::vector<std::array<cv::Mat, 2>> gabor_scratch;  // per worker: a product and its transform
+  // Per worker: a product, its transform, and the transform's scratch.
+  std::vector<std::array<cv::Mat, 3>> gabor_scratch;
   cv::Mat gabor_image, gabor_spectrum;  // the padded greyscale image and its transform
   // Per color space (rgb, hsv, lab) and block of rows: direct-mapped caches of converted colors
   // (ColorPatch::prepare). An entry is its key's exact conversion, so they are kept from frame
