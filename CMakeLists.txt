@@ -89,6 +89,7 @@ add_library(handseg_runtime
   src/features/depth_probe_table.cpp
   src/features/complex_dft.cpp
   src/features/spectrum_product.cpp
+  src/features/color_rows.cpp
   src/features/color_constancy.cpp
   src/features/color_smoothing.cpp
   src/features/custom_extractors.cpp
@@ -165,6 +166,9 @@ if(NOT HANDSEG_WITH_FFTW STREQUAL "OFF")
             "handseg: HANDSEG_WITH_FFTW=ON but FFTW is not found (apt-get install libfftw3-dev)")
   endif()
 endif()
+# The color rows' kernels give one value to the last bit, scalar or AVX2: no fused multiply-add.
+set_source_files_properties(src/features/color_rows.cpp PROPERTIES COMPILE_OPTIONS
+                            -ffp-contract=off)
 if(HANDSEG_HAS_FFTW)
   target_include_directories(handseg_runtime SYSTEM PRIVATE ${FFTW3_INCLUDE_DIR})
   target_link_libraries(handseg_runtime PRIVATE ${FFTW3F_LIBRARY})

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 
 namespace handseg {
 
@@ -15,16 +16,25 @@ using ColorTriplet = std::array<double, 3>;
 /// R, G, B scaled to [0, 1].
 struct RgbSpace {
   static constexpr const char* name = "rgb";
-  static constexpr bool costly = false;  // worth caching per color (ColorPatch)
   static constexpr std::array<const char*, 3> channels{"r", "g", "b"};
   static ColorTriplet convert(double r, double g, double b) { return {r, g, b}; }
+  /// The planes' values of `n` 8-bit BGR pixels at `bgr`: convert's, as float.
+  static void convert_row(const std::uint8_t* bgr, int n, float* r, float* g, float* b) {
+    for (int x = 0; x < n; ++x) {
+      r[x] = static_cast<float>(bgr[3 * x + 2] / 255.0);
+      g[x] = static_cast<float>(bgr[3 * x + 1] / 255.0);
+      b[x] = static_cast<float>(bgr[3 * x] / 255.0);
+    }
+  }
 };
 
 /// HSV (2.1)-(2.6), each channel in [0, 1]; H = 0 for greys (the thesis leaves it undefined).
 struct HsvSpace {
   static constexpr const char* name = "hsv";
-  static constexpr bool costly = true;
   static constexpr std::array<const char*, 3> channels{"h", "s", "v"};
+  /// The planes' values of `n` 8-bit BGR pixels at `bgr`: convert's, as float, to the last bit
+  /// (four pixels at a time with AVX2 where the CPU has it).
+  static void convert_row(const std::uint8_t* bgr, int n, float* h, float* s, float* v);
   static ColorTriplet convert(double r, double g, double b) {
     const double high = std::max({r, g, b});
     const double low = std::min({r, g, b});
@@ -61,7 +71,6 @@ inline ColorTriplet rgb_to_xyz(double r, double g, double b) {
 /// f(X/Xn), a typo: docs/method.md).
 struct LabSpace {
   static constexpr const char* name = "lab";
-  static constexpr bool costly = true;
   static constexpr std::array<const char*, 3> channels{"l", "a", "b"};
   static constexpr double white_x = 0.950456, white_y = 1.0, white_z = 1.088754;
   static constexpr double epsilon = 0.008856;
@@ -76,6 +85,13 @@ struct LabSpace {
     const double fx = f(xyz[0] / white_x), fy = f(xyz[1] / white_y), fz = f(xyz[2] / white_z);
     return {116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz)};
   }
+
+  /// The planes' values of `n` 8-bit BGR pixels at `bgr`: convert's, as float, with the cube
+  /// root of a Newton iteration of our own instead of std::cbrt (no division, four pixels at a
+  /// time with AVX2): of the 3 x 2^24 values of all colors, 161 differ from convert's (158 a* or
+  /// b* of greys near 0 by less than 2.5e-13, 3 by one unit in the last place of the float), the
+  /// others are equal (docs/features.md).
+  static void convert_row(const std::uint8_t* bgr, int n, float* l, float* a, float* b);
 };
 
 }  // namespace handseg

@@ -59,12 +59,6 @@ struct GaborSpectra {
 /// clamp. The 3x3 color patches reach one pixel.
 constexpr int kPlaneBorder = 1;
 
-/// A converted color (ColorPatch's cache): a 24-bit BGR key, its three channels in one space.
-struct ConvertedColor {
-  std::uint32_t key = ~std::uint32_t{0};  // no 24-bit color: the entry is empty
-  std::array<float, 3> value{};
-};
-
 /// A frame's planes. Reusable: `prepare` keeps the buffers of an earlier frame of the same size.
 struct PreparedFrame {
   // By plane id: CV_32F, frame size; empty when not prepared. Built-in planes first, an
@@ -83,10 +77,6 @@ struct PreparedFrame {
   // Per worker: a product, its transform, and the transform's scratch.
   std::vector<std::array<cv::Mat, 3>> gabor_scratch;
   cv::Mat gabor_image, gabor_spectrum;  // the padded greyscale image and its transform
-  // Per color space (rgb, hsv, lab) and block of rows: direct-mapped caches of converted colors
-  // (ColorPatch::prepare). An entry is its key's exact conversion, so they are kept from frame
-  // to frame, never emptied.
-  std::array<std::vector<std::vector<ConvertedColor>>, 3> color_caches;
 
   bool depth_valid(int x, int y) const { return is_valid_depth(depth.at<std::uint16_t>(y, x)); }
 };
