@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -45,9 +46,21 @@ class DepthProbeTable {
       std::uint16_t* out = probes_.data() + static_cast<std::size_t>(y + 1) * stride_ + 1;
       for (int x = 0; x < frame.cols; ++x) out[x] = is_valid_depth(in[x]) ? in[x] : frame.max_depth;
     }
-    // One row of shifts per distinct valid depth of the area.
-    row_of_.assign(std::size_t{frame.max_depth} + 1, kNoRow);
-    depths_.clear();
+    // One row of shifts per distinct valid depth. Rows are kept from call to call while the
+    // features and the frame's size stay (a camera's frames share most of their depths, and a
+    // row depends on nothing else), so a frame computes only the rows of depths new to it.
+    const int limit = std::max(frame.cols, frame.rows) + 1;
+    if (!same_features(features) || limit != limit_) {
+      offsets_.clear();
+      for (const FeatureDescriptor& f : features)
+        offsets_.push_back({f.u[0], f.u[1], f.v[0], f.v[1]});
+      limit_ = limit;
+      row_of_.clear();
+      depths_.clear();
+    }
+    if (row_of_.size() < std::size_t{frame.max_depth} + 1)
+      row_of_.resize(std::size_t{frame.max_depth} + 1, kNoRow);
+    const std::size_t known = depths_.size();
     for (int y = area.y; y < area.y + area.height; ++y) {
       const std::uint16_t* in = frame.depth.ptr<std::uint16_t>(y);
       for (int x = area.x; x < area.x + area.width; ++x)
@@ -61,7 +74,6 @@ class DepthProbeTable {
                    " features do not fit");
     shifts_.resize(depths_.size() * feature_count_ * 2);
     // A shift beyond the frame's size lands outside it either way; clamped, it fits 16 bits.
-    const int limit = std::max(frame.cols, frame.rows) + 1;
     auto shift = [limit](const float* offset,
                          std::uint16_t d) {  // dx in the low, dy in the high 16 bits
       const auto dx =
@@ -70,16 +82,17 @@ class DepthProbeTable {
           static_cast<std::uint16_t>(std::clamp(probe_shift(offset[1], d), -limit, limit));
       return static_cast<std::int32_t>(std::uint32_t{dx} | (std::uint32_t{dy} << 16));
     };
-    parallel_for(depths_.size(), threads, [&](std::size_t r) {
-      std::int32_t* row = shifts_.data() + r * feature_count_ * 2;
+    parallel_for(depths_.size() - known, threads, [&](std::size_t i) {
+      std::int32_t* row = shifts_.data() + (known + i) * feature_count_ * 2;
       for (std::size_t k = 0; k < feature_count_; ++k) {
-        row[2 * k + 0] = shift(features[k].u, depths_[r]);
-        row[2 * k + 1] = shift(features[k].v, depths_[r]);
+        row[2 * k + 0] = shift(features[k].u, depths_[known + i]);
+        row[2 * k + 1] = shift(features[k].v, depths_[known + i]);
       }
     });
-    // A probe whose shift is zero at every depth of the area reads the pixel itself.
-    own_.assign(feature_count_, 3);
-    for (std::size_t r = 0; r < depths_.size(); ++r) {
+    // A probe whose shift is zero at every depth of the table (those of the area among them)
+    // reads the pixel itself.
+    if (known == 0) own_.assign(feature_count_, 3);
+    for (std::size_t r = known; r < depths_.size(); ++r) {
       const std::int32_t* row = shifts_.data() + r * feature_count_ * 2;
       for (std::size_t k = 0; k < feature_count_; ++k)
         own_[k] &= static_cast<std::uint8_t>((row[2 * k] == 0 ? 1u : 0u) |
@@ -101,6 +114,8 @@ class DepthProbeTable {
   void values_of_row(const std::int32_t* xs, std::size_t n, int y, const std::uint16_t* depth_row,
                      const std::uint16_t* out_rows, float* out, std::size_t out_stride) const;
 
+  /// The depths the table has rows of: those of every area prepared since the features or the
+  /// frame's size last changed.
   std::size_t distinct_depths() const { return depths_.size(); }
 
   /// The shifts of `d`, the valid depth of a pixel of the prepared area: pass to value().
@@ -117,6 +132,16 @@ class DepthProbeTable {
  private:
   static constexpr std::uint32_t kNoRow = std::numeric_limits<std::uint32_t>::max();
 
+  // Whether `features` have the offsets the rows were computed for.
+  bool same_features(const std::vector<FeatureDescriptor>& features) const {
+    if (features.size() != offsets_.size()) return false;
+    for (std::size_t k = 0; k < features.size(); ++k) {
+      const FeatureDescriptor& f = features[k];
+      if (offsets_[k] != std::array<float, 4>{f.u[0], f.u[1], f.v[0], f.v[1]}) return false;
+    }
+    return true;
+  }
+
   // The depth a probe of pixel (x, y) with shift `packed` reads.
   std::uint16_t probe(int x, int y, std::int32_t packed) const {
     const auto word = static_cast<std::uint32_t>(packed);
@@ -128,11 +153,13 @@ class DepthProbeTable {
 
   int cols_ = 0, rows_ = 0, stride_ = 0;
   std::size_t feature_count_ = 0;
-  std::vector<std::uint16_t> probes_;  // depth, invalid and a one-pixel border = max depth
-  std::vector<std::uint32_t> row_of_;  // depth in mm -> row of shifts_
-  std::vector<std::uint16_t> depths_;  // row -> depth
-  std::vector<std::int32_t> shifts_;   // row-major: per feature u then v, each dx | dy << 16
-  std::vector<std::uint8_t> own_;      // per feature: bit 0 (u), bit 1 (v): shift 0 at every depth
+  std::vector<std::uint16_t> probes_;          // depth, invalid and a one-pixel border = max depth
+  std::vector<std::array<float, 4>> offsets_;  // per feature: the u and v the rows are of
+  int limit_ = 0;                              // and the clamp of their shifts
+  std::vector<std::uint32_t> row_of_;          // depth in mm -> row of shifts_
+  std::vector<std::uint16_t> depths_;          // row -> depth
+  std::vector<std::int32_t> shifts_;  // row-major: per feature u then v, each dx | dy << 16
+  std::vector<std::uint8_t> own_;     // per feature: bit 0 (u), bit 1 (v): shift 0 at every depth
   detail::SimdLevel simd_ = detail::best_simd_level();
 };
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "handseg/features/feature_set.hpp"
 #include "support/test_frames.hpp"
 
@@ -100,6 +102,52 @@ TEST(DepthProbeTable, EveryKernelsRowsEqualValue) {
     }
   }
   EXPECT_GE(kernels, 1);
+}
+
+// The rows of earlier frames are kept (the second frame adds only its new depths) and stay
+// right; other features, or another frame size, start the table again.
+TEST(DepthProbeTable, KeepsItsRowsFromFrameToFrameWhileTheFeaturesStay) {
+  const std::vector<FeatureDescriptor> features = probe_features();
+  const std::vector<FeatureDescriptor> others = [&] {
+    std::vector<FeatureDescriptor> o = features;
+    for (FeatureDescriptor& f : o) f.u[0] *= 2.f;
+    return o;
+  }();
+  struct Step {
+    int seed, cols;
+    const std::vector<FeatureDescriptor>* features;
+    bool kept;  // whether the table keeps the rows of the step before
+  };
+  DepthProbeTable table;
+  std::size_t before = 0;
+  for (const Step& step : {Step{7, 80, &features, false}, Step{8, 80, &features, true},
+                           Step{8, 80, &others, false}, Step{9, 90, &others, false}}) {
+    SCOPED_TRACE("seed " + std::to_string(step.seed));
+    const Frame frame = testing::random_frame(60, step.cols, step.seed, 0.15);
+    PreparedFrame prepared;
+    make_hand_features().prepare(frame, PlaneMask(), prepared);
+    table.prepare(prepared, *step.features, cv::Rect(0, 0, step.cols, 60), 2);
+    std::size_t depths = 0;
+    std::vector<bool> seen(65536);
+    for (int y = 0; y < 60; ++y)
+      for (int x = 0; x < step.cols; ++x) {
+        const std::uint16_t d = frame.depth.at<std::uint16_t>(y, x);
+        if (!is_valid_depth(d)) continue;
+        depths += !seen[d];
+        seen[d] = true;
+        for (std::size_t k = 0; k < step.features->size(); ++k)
+          ASSERT_EQ(table.value(k, x, y, table.shifts_of(d)),
+                    evaluate(prepared, (*step.features)[k], x, y))
+              << "feature " << k << " at (" << x << ", " << y << ")";
+      }
+    if (step.kept) {  // the earlier frame's depths and this one's new ones
+      EXPECT_GT(table.distinct_depths(), depths);
+      EXPECT_GT(table.distinct_depths(), before);
+    } else {  // a new table: this frame's depths alone
+      EXPECT_EQ(table.distinct_depths(), depths);
+    }
+    before = table.distinct_depths();
+  }
 }
 
 TEST(DepthProbeTable, RefusesAFeatureThatIsNotADepthFeature) {
