@@ -148,7 +148,7 @@ constexpr const char* live =
     "frame.\n"
     "Segments frames as they come: each frame's votes inside the region of interest around the\n"
     "hand found in the previous frame (the whole frame when there was none), then [votes > T]\n"
-    "coarse to fine: a grid of every 4th pixel first, then the pixels near the hand's boundary\n"
+    "coarse to fine: a grid of every 8th pixel first, then the pixels near the hand's boundary\n"
     "(docs/performance.md); --exact walks every pixel.\n"
     "Shows a window where there is a display (q or Esc stops); else writes overlays to DIR\n"
     "(handseg-live when neither --out nor --video is given). Prints frames per second; on sources\n"

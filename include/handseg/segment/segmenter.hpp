@@ -34,7 +34,7 @@ enum class SegmentOutput {
 /// other blocks are walked, each with early exit. A hand is a large smooth region, so most
 /// blocks are decided by their corners.
 struct CoarseToFine {
-  int step = 4;         // grid spacing in pixels, 2..16
+  int step = 8;         // grid spacing in pixels, 2..16
   double margin = 0.1;  // of the trees, in [0, 1]
   /// Every walk of the path leaves a pixel's trees once the chance that the trees left change
   /// its side is below this (EarlyExit, handseg/forest/early_exit.hpp), in [0, 0.5); 0: the
