@@ -14,15 +14,13 @@
 namespace handseg::detail {
 namespace {
 
-// k / 255 for every 8-bit value: R, G, B in [0, 1] as the formulas take them.
-const std::array<double, 256>& unit_levels() {
-  static const std::array<double, 256> levels = [] {
-    std::array<double, 256> l{};
-    for (int k = 0; k < 256; ++k) l[static_cast<std::size_t>(k)] = k / 255.0;
-    return l;
-  }();
-  return levels;
-}
+// k / 255 for every 8-bit value: R, G, B in [0, 1] as the formulas take them (a constant
+// expression's division rounds as the run-time one does).
+constexpr std::array<double, 256> kUnitLevels = [] {
+  std::array<double, 256> l{};
+  for (int k = 0; k < 256; ++k) l[static_cast<std::size_t>(k)] = k / 255.0;
+  return l;
+}();
 
 // The cubic's coefficients: 1 / cbrt(c) on [0.125, 1] within 2 %, so that four Newton steps
 // reach double precision.
@@ -36,7 +34,7 @@ double lab_f(double c) {  // (2.8)
 }
 
 void hsv_scalar(const std::uint8_t* bgr, int from, int n, float* h, float* s, float* v) {
-  const auto& unit = unit_levels();
+  const auto& unit = kUnitLevels;
   for (int x = from; x < n; ++x) {
     const std::uint8_t* p = bgr + 3 * x;
     const ColorTriplet c = HsvSpace::convert(unit[p[2]], unit[p[1]], unit[p[0]]);
@@ -47,7 +45,7 @@ void hsv_scalar(const std::uint8_t* bgr, int from, int n, float* h, float* s, fl
 }
 
 void lab_scalar(const std::uint8_t* bgr, int from, int n, float* l, float* a, float* b) {
-  const auto& unit = unit_levels();
+  const auto& unit = kUnitLevels;
   for (int x = from; x < n; ++x) {
     const std::uint8_t* p = bgr + 3 * x;
     const ColorTriplet xyz = rgb_to_xyz(unit[p[2]], unit[p[1]], unit[p[0]]);
@@ -63,7 +61,7 @@ void lab_scalar(const std::uint8_t* bgr, int from, int n, float* l, float* a, fl
 // One channel of four pixels, as the scalar kernel reads it.
 __attribute__((target("avx2"), always_inline)) inline __m256d channel(const std::uint8_t* p,
                                                                       int c) {
-  const auto& unit = unit_levels();
+  const auto& unit = kUnitLevels;
   return _mm256_setr_pd(unit[p[c]], unit[p[3 + c]], unit[p[6 + c]], unit[p[9 + c]]);
 }
 

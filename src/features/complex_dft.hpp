@@ -7,8 +7,9 @@
 //
 // The spectrum is kept transposed: a transform of W x H (columns x rows) has a spectrum of H
 // columns and W rows, entry (row kx, column ky). Both passes then run along contiguous rows,
-// with one blocked transpose between them: FFTW_ESTIMATE's column pass, strided by a row, took
-// 1.4-1.6x the time of rows, transpose and rows on a 640x480 frame's transform. The Gabor bank
+// with one blocked transpose between them: a column pass strided by a row maps a column onto
+// few cache sets at widths with many twos (640 x 512 took 6.4 ms so, against 0.83 ms with the
+// transpose; BM_InverseDft), and sides with one odd factor are FFTW's fastest. The Gabor bank
 // only multiplies spectra element by element, so it needs no other layout.
 
 #include <opencv2/core.hpp>

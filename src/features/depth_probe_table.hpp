@@ -69,9 +69,11 @@ class DepthProbeTable {
           depths_.push_back(in[x]);
         }
     }
-    if (depths_.size() * feature_count_ * 2 >= std::size_t{1} << 31)
+    if (depths_.size() * feature_count_ * 2 >= std::size_t{1} << 31) {
+      offsets_.clear();  // the new depths have no rows: the next call starts the table again
       detail::fail("depth probe table: ", depths_.size(), " depths x ", feature_count_,
                    " features do not fit");
+    }
     shifts_.resize(depths_.size() * feature_count_ * 2);
     // A shift beyond the frame's size lands outside it either way; clamped, it fits 16 bits.
     auto shift = [limit](const float* offset,

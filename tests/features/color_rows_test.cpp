@@ -105,10 +105,13 @@ TEST(ColorRows, TheCubeRootIsWithinAFewUnitsInTheLastPlaceOfStdCbrt) {
 }
 
 TEST(ColorRows, RefuseAKernelThisCpuCannotRun) {
-  if (detail::best_simd_level() != SimdLevel::None) GTEST_SKIP() << "this CPU runs AVX2";
+  const SimdLevel best = detail::best_simd_level();
+  if (best == SimdLevel::Avx512) GTEST_SKIP() << "this CPU runs every kernel";
+  const auto above = static_cast<SimdLevel>(static_cast<int>(best) + 1);
   std::uint8_t bgr[3] = {1, 2, 3};
-  float h, s, v;
-  EXPECT_THROW(detail::hsv_row(bgr, 1, &h, &s, &v, SimdLevel::Avx2), Error);
+  float c[3];
+  EXPECT_THROW(detail::hsv_row(bgr, 1, &c[0], &c[1], &c[2], above), Error);
+  EXPECT_THROW(detail::lab_row(bgr, 1, &c[0], &c[1], &c[2], above), Error);
 }
 
 }  // namespace
