@@ -85,6 +85,7 @@ add_library(handseg_runtime
   src/forest/simd_tile_walk.cpp
   src/forest/simd_walk.cpp
   src/features/simd_depth_features.cpp
+  src/features/gabor_at_pixels.cpp
   src/features/gabor_bank.cpp
   src/features/depth_probe_table.cpp
   src/features/complex_dft.cpp

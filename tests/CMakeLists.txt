@@ -14,6 +14,7 @@ add_executable(handseg_tests
   core/random_test.cpp
   features/color_space_test.cpp
   features/color_rows_test.cpp
+  features/gabor_at_pixels_test.cpp
   features/gabor_bank_test.cpp
   features/complex_dft_test.cpp
   features/spectrum_product_test.cpp

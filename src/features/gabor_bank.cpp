@@ -13,9 +13,7 @@ namespace handseg {
 
 void GaborBank::prepare(const Frame& frame, const PlaneMask& needed, PreparedFrame& out,
                         int threads, const std::optional<cv::Rect>& area) const {
-  std::vector<std::size_t> pairs;  // kernel k = (scale, orientation) gives planes 2k and 2k + 1
-  for (std::size_t k = 0; k < kSize / 2; ++k)
-    if (needed[plane::gabor + 2 * k] || needed[plane::gabor + 2 * k + 1]) pairs.push_back(k);
+  const std::vector<std::size_t> pairs = needed_pairs(needed);
   const cv::Rect kept = area_to_prepare(frame, area);
   if (pairs.empty() || kept.empty()) return;
   const int L = parameters_.half_size;
@@ -43,29 +41,50 @@ void GaborBank::prepare(const Frame& frame, const PlaneMask& needed, PreparedFra
     cv::Mat& scratch = out.gabor_scratch[worker][2];
     for (std::size_t w = worker; w < pairs.size(); w += workers) {
       const std::size_t k = pairs[w];
-      cv::Mat& kernel_spectrum = cached.spectra[k];
-      if (kernel_spectrum.empty()) kernel_spectrum = spectrum_of_kernel(k, dft);
-      multiply_by_real_spectrum(spectrum, kernel_spectrum, product);
+      multiply_by_real_spectrum(spectrum, kernel_spectrum(cached, k), product);
       dft.inverse(product, response, scratch);  // the 1/N is in the kernel's spectrum
-      cv::Mat* planes[2] = {nullptr, nullptr};
-      for (int part = 0; part < 2; ++part) {
-        if (!needed[plane::gabor + 2 * k + part]) continue;
-        planes[part] = &create_plane(out, static_cast<std::uint16_t>(plane::gabor + 2 * k + part),
-                                     frame.color.size());
-      }
-      for (int y = 0; y < kept.height; ++y) {  // the real and imaginary parts, de-interleaved
-        const float* r = response.ptr<float>(y + L) + 2 * L;
-        for (int part = 0; part < 2; ++part)
-          if (planes[part]) {
-            float* o = planes[part]->ptr<float>(kept.y + y) + kept.x;
-            for (int x = 0; x < kept.width; ++x) o[x] = r[2 * x + part];
-          }
-      }
+      write_responses(response, cv::Point(L, L), kept,
+                      planes_of_pair(k, needed, out, frame.color.size()));
     }
   });
   for (std::size_t k : pairs)
     for (std::size_t part = 0; part < 2; ++part)
       if (needed[plane::gabor + 2 * k + part]) out.ready.set(plane::gabor + 2 * k + part);
+}
+
+std::vector<std::size_t> GaborBank::needed_pairs(const PlaneMask& needed) {
+  std::vector<std::size_t> pairs;  // kernel k = (scale, orientation) gives planes 2k and 2k + 1
+  for (std::size_t k = 0; k < kSize / 2; ++k)
+    if (needed[plane::gabor + 2 * k] || needed[plane::gabor + 2 * k + 1]) pairs.push_back(k);
+  return pairs;
+}
+
+std::array<cv::Mat*, 2> GaborBank::planes_of_pair(std::size_t k, const PlaneMask& needed,
+                                                  PreparedFrame& out, cv::Size frame_size) {
+  std::array<cv::Mat*, 2> planes{nullptr, nullptr};
+  for (std::size_t part = 0; part < 2; ++part)
+    if (needed[plane::gabor + 2 * k + part])
+      planes[part] =
+          &create_plane(out, static_cast<std::uint16_t>(plane::gabor + 2 * k + part), frame_size);
+  return planes;
+}
+
+void GaborBank::write_responses(const cv::Mat& response, cv::Point corner, const cv::Rect& kept,
+                                const std::array<cv::Mat*, 2>& planes) {
+  for (int y = 0; y < kept.height; ++y) {
+    const float* r = response.ptr<float>(corner.y + y) + 2 * corner.x;
+    for (std::size_t part = 0; part < 2; ++part)
+      if (planes[part]) {
+        float* o = planes[part]->ptr<float>(kept.y + y) + kept.x;
+        for (int x = 0; x < kept.width; ++x) o[x] = r[2 * x + part];
+      }
+  }
+}
+
+const cv::Mat& GaborBank::kernel_spectrum(GaborSpectra& spectra, std::size_t k) const {
+  cv::Mat& s = spectra.spectra[k];
+  if (s.empty()) s = spectrum_of_kernel(k, *spectra.dft);
+  return s;
 }
 
 void GaborBank::pad_greyscale(const Frame& frame, const cv::Rect& grown, const cv::Size& size,

@@ -42,6 +42,20 @@ Segmenter::Engine::Engine(Model model, int threads)
       no_depth_threshold_[static_cast<std::size_t>(t)] = static_cast<std::uint8_t>(c);
     }
   }
+  // The coarse-to-fine mask computes the Gabor planes only where its walks read them (the grid,
+  // then the undecided pixels), which needs every Gabor feature read at its pixel and no
+  // extractor of the model's own (which could read the planes anywhere).
+  bool in_place = true;
+  for (std::size_t p = plane::count; p < planes_.size(); ++p) in_place = in_place && !planes_[p];
+  for (const Walk* walk : {&main_, no_depth_ ? &*no_depth_ : nullptr})
+    if (walk)
+      for (const FeatureDescriptor& d : walk->descriptors)
+        if (d.kind == FeatureDescriptor::Kind::PlaneSample && d.plane >= plane::gabor &&
+            d.plane < plane::count && (d.dx != 0 || d.dy != 0))
+          in_place = false;
+  if (in_place)
+    for (std::uint16_t p = plane::gabor; p < plane::count; ++p)
+      if (planes_[p]) sparse_gabor_.set(p);
   exact_exits_ = EarlyExit::for_every_threshold(trees(), 0.0);
   default_exits_ = EarlyExit::for_every_threshold(trees(), CoarseToFine().exit_risk);
   // The traversal reads a plane sample's neighbours outside the frame from the planes' border.
@@ -102,6 +116,7 @@ cv::Mat Segmenter::Engine::segment(const Frame& frame, State& w,
     return cv::Mat(frame.color.size(), output == SegmentOutput::probability ? CV_32F : CV_8U,
                    cv::Scalar(0));
   PlaneMask planes = planes_;
+  if (coarse) planes &= ~sparse_gabor_;  // computed where the walks read them (coarse_to_fine)
   int reach = margin_;
   if (filtering) {  // the post-filter's guide, read within half its window of each pixel
     for (std::uint16_t c = 0; c < 3; ++c) planes.set(plane::lab + c);
@@ -292,6 +307,15 @@ void Segmenter::Engine::coarse_to_fine(const Frame& frame, State& w, const cv::R
   }
   std::vector<EarlyExit> made;
   const std::vector<EarlyExit>* exits = &exits_of(&c, made);
+  // The Gabor planes at the grid's pixels, and below at the undecided ones; or, where the
+  // grid does not fold onto a fast transform, over the whole area.
+  const GaborBank& gabor = features_.get<GaborBank>();
+  const Frame colors{w.prepared.color, frame.depth, frame.intrinsics};
+  bool gabor_undecided = false;
+  if (sparse_gabor_.any()) {
+    gabor_undecided = gabor.prepare_grid(colors, sparse_gabor_, w.prepared, threads_, area, step);
+    if (!gabor_undecided) gabor.prepare(colors, sparse_gabor_, w.prepared, threads_, area);
+  }
   const Selection grid(step);
   traverse_walk(main_, frame, w, area, low, above_low, grid, exits);
   if (no_depth_) traverse_walk(*no_depth_, frame, w, area, low, above_low, grid, exits);
@@ -335,6 +359,8 @@ void Segmenter::Engine::coarse_to_fine(const Frame& frame, State& w, const cv::R
       }
     }
   });
+  if (gabor_undecided)
+    gabor.prepare_where(colors, sparse_gabor_, w.prepared, threads_, refine, area);
   traverse_walk(main_, frame, w, area, threshold, out, {1, &refine}, exits);
   if (!no_depth_) return;
   if (anchor_cm2 > 0) {

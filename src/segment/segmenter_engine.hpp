@@ -117,6 +117,9 @@ class Segmenter::Engine {
   int threads_;
   HandFeatures features_;
   PlaneMask planes_;  // of both walks
+  // The Gabor planes of planes_ that the coarse-to-fine mask computes only where its walks read
+  // them; none where a walk reads one away from its pixel or the model has its own extractors.
+  PlaneMask sparse_gabor_;
   bool uses_depth_ = false;
   int margin_ = 0;  // of both walks
   Walk main_;

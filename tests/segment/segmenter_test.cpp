@@ -90,6 +90,20 @@ TEST(Segmenter, CoarseToFineWithinARoiLeavesTheRestZero) {
   EXPECT_LE(cv::countNonZero(coarse != exact), roi.area() / 100);
 }
 
+// The coarse-to-fine mask computes the Gabor planes only where it walks, so its workspace's
+// planes are not ready for prepared_votes() until prepare() makes them whole.
+TEST(Segmenter, TheCoarseMasksGaborPlanesAreNotReadyForPreparedVotes) {
+  const Segmenter& s = default_segmenter();
+  const Frame& frame = scenes().frames[2].frame;
+  Segmenter::Workspace w;
+  const cv::Mat votes = s.segment(frame, w, {SegmentOutput::votes});
+  EXPECT_EQ(cv::norm(s.prepared_votes(frame, w), votes, cv::NORM_INF), 0.0);
+  s.segment(frame, w);
+  EXPECT_THROW(s.prepared_votes(frame, w), Error);
+  s.prepare(frame, w);
+  EXPECT_EQ(cv::norm(s.prepared_votes(frame, w), votes, cv::NORM_INF), 0.0);
+}
+
 TEST(Segmenter, EachOutputOfARequest) {
   const Segmenter& s = default_segmenter();
   const Frame& frame = scenes().frames[1].frame;

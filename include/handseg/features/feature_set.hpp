@@ -193,6 +193,7 @@ class FeatureSet {
     out.rows = frame.rows();
     out.cols = frame.cols();
     out.depth = frame.depth;
+    out.color = input.color;
     double max_depth = 0.0;
     cv::minMaxLoc(frame.depth, nullptr, &max_depth);
     out.max_depth = static_cast<std::uint16_t>(max_depth);

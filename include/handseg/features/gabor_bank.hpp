@@ -1,12 +1,14 @@
 #pragma once
 // GaborBank: 3 scales x 8 orientations x (Re, Im) = 48 texture features (§2.2, §3.2.1,
 // (2.10), (3.13)-(3.18); docs/features.md). The transforms that compute the responses are in
-// src/features/gabor_bank.cpp.
+// src/features/gabor_bank.cpp, those of some pixels only in
+// src/features/gabor_at_pixels.cpp.
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -115,6 +117,24 @@ class GaborBank {
   void prepare(const Frame& frame, const PlaneMask& needed, PreparedFrame& out, int threads,
                const std::optional<cv::Rect>& area = std::nullopt) const;
 
+  /// The needed responses at the grid pixels (area.x + i step, area.y + j step) of `area` only,
+  /// for the coarse-to-fine mask (docs/performance.md). A response sampled every `step` pixels
+  /// is the inverse transform of its spectrum folded onto a step-times-smaller grid (the sum of
+  /// its aliases), so one forward transform, one fold per kernel and transforms 1/step^2 the
+  /// size give each grid value, (3.18)'s up to rounding. The planes' other pixels keep what
+  /// they held, and the planes are not marked ready (`out.ready`). Returns false and computes
+  /// nothing when no fast transform size is a multiple of `step`.
+  bool prepare_grid(const Frame& frame, const PlaneMask& needed, PreparedFrame& out, int threads,
+                    const cv::Rect& area, int step) const;
+
+  /// The needed responses at (at least) the pixels of `area` where `where` (CV_8U, the frame's
+  /// size) is non-zero: transforms of strips, bands of rows cut to the columns that hold such
+  /// pixels (merged where the gap is narrower than a kernel), each the same convolution as the
+  /// whole frame's up to rounding. Cheaper than the whole frame's transforms where the pixels
+  /// are few and gathered, as the coarse-to-fine mask's undecided blocks are. Not marked ready.
+  void prepare_where(const Frame& frame, const PlaneMask& needed, PreparedFrame& out, int threads,
+                     const cv::Mat& where, const cv::Rect& area) const;
+
  private:
   // The transform's input: the greyscale image of `grown` as Re, its pixels outside the frame
   // replicating the frame's border (cv::BORDER_REPLICATE), zero beyond `grown` and in Im.
@@ -125,6 +145,18 @@ class GaborBank {
   // The kernel spectra for transforms of `size`: the whole frame's and a few areas' sizes are
   // kept (a tracked RoI changes size from frame to frame).
   GaborSpectra& spectra_for(PreparedFrame& out, const cv::Size& size) const;
+  // The spectrum of pair k in `spectra`, computed on first use. Not thread-safe for one k.
+  const cv::Mat& kernel_spectrum(GaborSpectra& spectra, std::size_t k) const;
+
+  // The (scale, orientation) pairs k whose planes 2k or 2k + 1 are needed.
+  static std::vector<std::size_t> needed_pairs(const PlaneMask& needed);
+  // Pair k's needed planes (null where not needed), made of the frame's size.
+  static std::array<cv::Mat*, 2> planes_of_pair(std::size_t k, const PlaneMask& needed,
+                                                PreparedFrame& out, cv::Size frame_size);
+  // Copies the real and imaginary parts of `response` from `corner` on into `planes` over
+  // `kept`, de-interleaved.
+  static void write_responses(const cv::Mat& response, cv::Point corner, const cv::Rect& kept,
+                              const std::array<cv::Mat*, 2>& planes);
 
   // The DFT of the complex kernel Re + i Im of pair k, point-reflected (filter2D's correlation
   // with getGaborKernel's kernel is the convolution of (3.18)) and wrapped around the origin,

@@ -77,6 +77,15 @@ struct PreparedFrame {
   // Per worker: a product, its transform, and the transform's scratch.
   std::vector<std::array<cv::Mat, 3>> gabor_scratch;
   cv::Mat gabor_image, gabor_spectrum;  // the padded greyscale image and its transform
+  // The responses at some pixels only (GaborBank::prepare_grid, prepare_where): the folded
+  // grid's transform, the kernel spectra of the strips' sizes, and per worker the buffers on
+  // which a strip's or a fold's matrices lie.
+  std::shared_ptr<const ComplexDft> gabor_grid_dft;
+  std::vector<GaborSpectra> gabor_strip_spectra;
+  std::vector<std::array<cv::Mat, 5>> gabor_pixel_scratch;
+  // The colors the planes were computed from: the frame's, balanced and smoothed where the
+  // features ask it (sharing the frame's data where they do not).
+  cv::Mat color;
 
   bool depth_valid(int x, int y) const { return is_valid_depth(depth.at<std::uint16_t>(y, x)); }
 };
