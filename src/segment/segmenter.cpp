@@ -322,19 +322,22 @@ void Segmenter::Engine::coarse_to_fine(const Frame& frame, State& w, const cv::R
   const Selection grid_above_low(step, &above_low);
   traverse_walk(main_, frame, w, area, high, above_high, grid_above_low, exits);
   if (no_depth_) traverse_walk(*no_depth_, frame, w, area, high, above_high, grid_above_low, exits);
-  // -1 sure of no hand, 1 sure of the hand, 0 not sure; a pixel of a depth model without a
-  // no-depth forest that has no depth is not voted on (it stays 0, as on the exact path).
+  // -1 sure of no hand, 1 sure of the hand, 0 not sure. A pixel of a depth model without a
+  // no-depth forest that has no depth is not voted on: it stays 0, as on the exact path, so as
+  // a corner it is sure of no hand (the Kinect's invalid border and depth shadows then leave
+  // no blocks undecided along them).
   const bool every_pixel_votes = !uses_depth_ || no_depth_;
   auto votes_here = [&](int x, int y) {
     return every_pixel_votes || is_valid_depth(frame.depth.at<std::uint16_t>(y, x));
   };
   auto side = [&](int x, int y) {
-    if (!votes_here(x, y)) return 0;
+    if (!votes_here(x, y)) return -1;
     return above_high.at<std::uint8_t>(y, x) ? 1 : above_low.at<std::uint8_t>(y, x) ? 0 : -1;
   };
   // A block between four grid pixels sure of one side takes it; the other blocks' pixels are
-  // marked in `refine` and walked. A block at the area's right or bottom edge has no far
-  // corners: its pixels are walked. Block rows are filled in parallel, each writing its own.
+  // marked in `refine` and walked. A block at the area's right or bottom edge, which has no far
+  // corners there, is decided by the corners it has (as a block is, the pixels up to the edge
+  // follow their nearest grid pixels). Block rows are filled in parallel, each writing its own.
   const int right = area.x + area.width, bottom = area.y + area.height;
   const int block_rows = (area.height + step - 1) / step;
   parallel_for(static_cast<std::size_t>(block_rows), threads_, [&](std::size_t b) {
@@ -342,8 +345,11 @@ void Segmenter::Engine::coarse_to_fine(const Frame& frame, State& w, const cv::R
     for (int x0 = area.x; x0 < right; x0 += step) {
       const int x1 = x0 + step;
       const int corner = side(x0, y0);
-      int s = (x1 < right && y1 < bottom) ? corner : 0;
-      if (s != 0 && (side(x1, y0) != s || side(x0, y1) != s || side(x1, y1) != s)) s = 0;
+      const bool has_right = x1 < right, has_bottom = y1 < bottom;
+      int s = corner;
+      if (s != 0 && ((has_right && side(x1, y0) != s) || (has_bottom && side(x0, y1) != s) ||
+                     (has_right && has_bottom && side(x1, y1) != s)))
+        s = 0;
       for (int y = y0; y < std::min(y1, bottom); ++y) {
         std::uint8_t* o = out.ptr<std::uint8_t>(y);
         std::uint8_t* r = refine.ptr<std::uint8_t>(y);

@@ -12,6 +12,7 @@
 #include "handseg/io/model_file.hpp"
 #include "handseg/segment/segmenter.hpp"
 #include "handseg/synth/scene.hpp"
+#include "support/small_trained_model.hpp"
 
 namespace handseg {
 namespace {
@@ -53,8 +54,8 @@ TEST(Segmenter, CoarseToFineMaskDiffersFromTheExactOneOnlyInBlocksItsCornersDeci
         << "at most 1 % of the pixels";
     EXPECT_NEAR(f1_of(coarse, f.exact_mask), f1_of(exact, f.exact_mask), 0.005)
         << "F1 within half a point";
-    // With the exact early exit, a pixel that differs lies in a block whose four grid corners
-    // all said what it says.
+    // With the exact early exit, a pixel that differs lies in a block whose grid corners all
+    // said what it says (those it has: a block at the right or bottom edge lacks its far ones).
     const cv::Mat blocks = s.segment(f.frame, w, exact_exit);
     std::vector<cv::Point> where;
     cv::findNonZero(blocks != exact, where);
@@ -62,8 +63,7 @@ TEST(Segmenter, CoarseToFineMaskDiffersFromTheExactOneOnlyInBlocksItsCornersDeci
       const int x0 = p.x / step * step, y0 = p.y / step * step;
       for (const cv::Point c : {cv::Point(x0, y0), cv::Point(x0 + step, y0),
                                 cv::Point(x0, y0 + step), cv::Point(x0 + step, y0 + step)}) {
-        ASSERT_TRUE(c.x < blocks.cols && c.y < blocks.rows)
-            << "an edge block is walked in full: " << p;
+        if (c.x >= blocks.cols || c.y >= blocks.rows) continue;
         EXPECT_EQ(blocks.at<std::uint8_t>(c), blocks.at<std::uint8_t>(p))
             << "pixel " << p << ", corner " << c;
       }
@@ -74,6 +74,28 @@ TEST(Segmenter, CoarseToFineMaskDiffersFromTheExactOneOnlyInBlocksItsCornersDeci
       EXPECT_EQ(cv::countNonZero(coarse & (f.frame.depth == 0)), 0);
     }
   }
+}
+
+// A depth model without a no-depth forest gives a pixel without depth no votes (no hand), on
+// both paths; on the coarse-to-fine path such a pixel is, as a grid corner, sure of no hand.
+// So a block whose four corners lack depth is no hand, whatever its other pixels would vote,
+// and a block at the edge is decided by the corners it has.
+TEST(Segmenter, ACornerWithoutDepthIsSureOfNoHandForADepthModelWithoutANoDepthForest) {
+  const testing::SmallTrainedModel trained("coarse-corners", 31, testing::small_model_options());
+  ASSERT_FALSE(trained.model.no_depth);
+  const Segmenter s(trained.model, 2);
+  const int step = SegmentRequest().coarse.step;
+  Frame f = trained.frame;
+  f.depth = trained.frame.depth.clone();
+  for (int y = 0; y < f.rows(); y += step)
+    for (int x = 0; x < f.cols(); x += step) f.depth.at<std::uint16_t>(y, x) = 0;
+  const cv::Mat exact = s.segment(f, SegmentRequest().exactly());
+  ASSERT_GT(cv::countNonZero(exact), 100) << "a test that can fail: the exact mask holds a hand";
+  const cv::Mat coarse = s.segment(f);
+  EXPECT_EQ(cv::countNonZero(coarse), 0) << "every block's corners lack depth";
+  // With depth at the corners the coarse mask finds the hand.
+  const cv::Mat whole = s.segment(trained.frame);
+  EXPECT_GT(cv::countNonZero(whole), 100);
 }
 
 TEST(Segmenter, CoarseToFineWithinARoiLeavesTheRestZero) {

@@ -32,7 +32,9 @@ enum class SegmentOutput {
 /// `step`-th pixel first; a block between four grid pixels that all lie at least `margin` of
 /// the trees' votes on one side of the threshold takes that side, and only the pixels of the
 /// other blocks are walked, each with early exit. A hand is a large smooth region, so most
-/// blocks are decided by their corners.
+/// blocks are decided by their corners. A block at the area's right or bottom edge is decided
+/// by the corners it has; a depth model's pixel without depth that gets no votes (the model
+/// has no no-depth forest) is, as a corner, sure of no hand.
 struct CoarseToFine {
   int step = 8;         // grid spacing in pixels, 2..16
   double margin = 0.1;  // of the trees, in [0, 1]
