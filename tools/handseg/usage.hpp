@@ -170,7 +170,7 @@ constexpr const char* live =
     "for\n"
     "                        a few pixels at the hand's boundary)\n"
     "  --exit-risk R         without --exact, each pixel's trees stop once the chance that the\n"
-    "                        trees left change its side is below R (0.05; 0: exactly settled)\n"
+    "                        trees left change its side is below R (0.01; 0: exactly settled)\n"
     "  --full-every N        segment the whole frame every N-th frame to find a lost hand (15; 0 "
     "never)\n"
     "  --lost-after K        the whole frame after K frames whose RoI held no confident hand (1; 0 "

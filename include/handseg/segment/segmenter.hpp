@@ -41,7 +41,7 @@ struct CoarseToFine {
   /// Every walk of the path leaves a pixel's trees once the chance that the trees left change
   /// its side is below this (EarlyExit, handseg/forest/early_exit.hpp), in [0, 0.5); 0: the
   /// exact early exit.
-  double exit_risk = 0.05;
+  double exit_risk = 0.01;
 };
 
 /// The hand with depth, in cm², a no-depth forest's votes must join by default
