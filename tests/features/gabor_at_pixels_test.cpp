@@ -80,7 +80,7 @@ TEST(GaborAtPixels, TheGridsResponsesAreTheWholeFramesAtItsPixels) {
   };
   for (const Case& c :
        {Case{&vga, cv::Rect(0, 0, 640, 480), 8}, Case{&small, cv::Rect(0, 0, 131, 97), 4},
-        Case{&small, cv::Rect(17, 5, 80, 91), 2}, Case{&small, cv::Rect(40, 30, 91, 67), 7},
+        Case{&small, cv::Rect(17, 5, 80, 91), 2}, Case{&small, cv::Rect(40, 30, 91, 67), 6},
         Case{&small, cv::Rect(-5, 90, 300, 50), 16}}) {
     Planes p = planes_of(bank, *c.frame);
     ASSERT_TRUE(bank.prepare_grid(*c.frame, every_gabor_plane(), p.partial, 2, c.area, c.step));
@@ -95,7 +95,8 @@ TEST(GaborAtPixels, AGridNoFastTransformFoldsOntoComputesNothing) {
   const GaborBank bank;
   const Frame frame = testing::random_frame(60, 80, 23);
   Planes p = planes_of(bank, frame);
-  // No fast side (2^a, 3 2^a, 5 2^a, 240, 672, 1344) is a multiple of 11.
+  // No fast side of either transform (FFTW's 2^a, 3 2^a, 5 2^a, 240, 672, 1344; OpenCV's
+  // 2^a 3^b 5^c) is a multiple of 11.
   EXPECT_FALSE(
       bank.prepare_grid(frame, every_gabor_plane(), p.partial, 1, cv::Rect(0, 0, 80, 60), 11));
   for (std::uint16_t id = plane::gabor; id < plane::count; ++id) {
