@@ -175,13 +175,17 @@ void GaborBank::prepare_where(const Frame& frame, const PlaneMask& needed, Prepa
   for (const cv::Size& size : new_sizes)
     cache.push_back(
         GaborSpectra{L, std::make_shared<const ComplexDft>(size), std::vector<cv::Mat>(kSize / 2)});
+  for (std::size_t i = 0; i < strips.size(); ++i) strips[i].spectra = &*cached(sizes[i]);
+  // The kernel spectra these strips' sizes still lack, each computed once.
   std::vector<std::pair<GaborSpectra*, std::size_t>> missing;
-  for (GaborSpectra& s : cache)
+  for (const Strip& strip : strips)
     for (std::size_t k : pairs)
-      if (s.spectra[k].empty()) missing.emplace_back(&s, k);
+      if (strip.spectra->spectra[k].empty() &&
+          std::find(missing.begin(), missing.end(), std::make_pair(strip.spectra, k)) ==
+              missing.end())
+        missing.emplace_back(strip.spectra, k);
   parallel_for(missing.size(), threads,
                [&](std::size_t i) { kernel_spectrum(*missing[i].first, missing[i].second); });
-  for (std::size_t i = 0; i < strips.size(); ++i) strips[i].spectra = &*cached(sizes[i]);
   // The widest strips first, dealt to whichever worker is free.
   std::sort(strips.begin(), strips.end(),
             [](const Strip& a, const Strip& b) { return a.kept.area() > b.kept.area(); });

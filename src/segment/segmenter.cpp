@@ -45,8 +45,7 @@ Segmenter::Engine::Engine(Model model, int threads)
   // The coarse-to-fine mask computes the Gabor planes only where its walks read them (the grid,
   // then the undecided pixels), which needs every Gabor feature read at its pixel and no
   // extractor of the model's own (which could read the planes anywhere).
-  bool in_place = true;
-  for (std::size_t p = plane::count; p < planes_.size(); ++p) in_place = in_place && !planes_[p];
+  bool in_place = (planes_ >> plane::count).none();
   for (const Walk* walk : {&main_, no_depth_ ? &*no_depth_ : nullptr})
     if (walk)
       for (const FeatureDescriptor& d : walk->descriptors)

@@ -127,10 +127,18 @@ TEST(GaborAtPixels, TheResponsesWhereAskedAreTheWholeFramesThere) {
     }
     cv::Mat expected = cv::Mat::zeros(frame.color.size(), CV_8U);
     expected(area).setTo(1, (scattered | gathered)(area));
-    // Strips hold more pixels than asked; those are right too, and set to NaN again first.
+    // Strips hold more of the area's pixels than asked: those written are the whole frame's
+    // too, and are set to NaN again; outside the area nothing is written.
     for (std::uint16_t id = plane::gabor; id < plane::count; ++id) {
-      cv::Mat nan(frame.color.size(), CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
-      nan.copyTo(p.partial.planes[id], expected == 0);
+      cv::Mat& got = p.partial.planes[id];
+      for (int y = area.y; y < area.br().y; ++y)
+        for (int x = area.x; x < area.br().x; ++x) {
+          float& g = got.at<float>(y, x);
+          if (expected.at<std::uint8_t>(y, x) || std::isnan(g)) continue;
+          const float v = p.whole.planes[id].at<float>(y, x);
+          ASSERT_NEAR(g, v, 1e-5 * std::max(1.0f, std::abs(v))) << "plane " << id;
+          g = std::numeric_limits<float>::quiet_NaN();
+        }
     }
     std::ostringstream what;
     what << "area " << area;
