@@ -255,49 +255,54 @@ threads=0 uses every core. Calls release the GIL and may come from several threa
       .def_property_readonly("model", [](const PySegmenter& s) { return s.segmenter().model(); })
       .def(
           "votes",
-          [](PySegmenter& s, const PyFrame& f, const Roi& roi, double anchor) {
+          [](PySegmenter& s, const PyFrame& f, const Roi& roi, double anchor, double min_hand) {
             const Frame frame = frame_to_segment(f, s.segmenter());
             SegmentRequest request(SegmentOutput::votes, roi_of(roi));
             request.no_depth_anchor_cm2 = anchor;
+            request.min_hand_cm2 = min_hand;
             return to_numpy(s.with_workspace(
                 [&](Segmenter::Workspace& w) { return s.segmenter().segment(frame, w, request); }));
           },
           py::arg("frame"), py::arg("roi") = py::none(),
-          py::arg("no_depth_anchor_cm2") = kNoDepthAnchorCm2,
+          py::arg("no_depth_anchor_cm2") = kNoDepthAnchorCm2, py::arg("min_hand_cm2") = kMinHandCm2,
           "votes per pixel (H x W uint8, 0..trees); roi=(x, y, w, h) segments only that "
           "rectangle; a no-depth forest's votes count where they join no_depth_anchor_cm2 of "
-          "hand with depth (0: every vote)")
+          "hand with depth (0: every vote); a model that reads depth keeps, at every threshold, "
+          "only the regions whose pixels with depth cover min_hand_cm2 (0: every region)")
       .def(
           "mask",
           [](PySegmenter& s, const PyFrame& f, std::optional<int> threshold, const Roi& roi,
-             bool exact, double anchor, double exit_risk) {
+             bool exact, double anchor, double exit_risk, double min_hand) {
             const Frame frame = frame_to_segment(f, s.segmenter());
             SegmentRequest request(SegmentOutput::mask, roi_of(roi));
             request.threshold = threshold;
             request.exact = exact;
             request.no_depth_anchor_cm2 = anchor;
             request.coarse.exit_risk = exit_risk;
+            request.min_hand_cm2 = min_hand;
             return to_numpy(s.with_workspace(
                 [&](Segmenter::Workspace& w) { return s.segmenter().segment(frame, w, request); }));
           },
           py::arg("frame"), py::arg("threshold") = py::none(), py::arg("roi") = py::none(),
           py::arg("exact") = false, py::arg("no_depth_anchor_cm2") = kNoDepthAnchorCm2,
-          py::arg("exit_risk") = CoarseToFine().exit_risk,
+          py::arg("exit_risk") = CoarseToFine().exit_risk, py::arg("min_hand_cm2") = kMinHandCm2,
           "255 where the hand is, else 0 (H x W uint8), at threshold (default: the model's chosen "
           "one); by the coarse-to-fine path, each pixel's trees stopping once the chance that "
           "the rest change its side is below exit_risk (0: exactly settled), or with exact=True "
           "the mask of votes > threshold exactly")
       .def(
           "probabilities",
-          [](PySegmenter& s, const PyFrame& f, const Roi& roi, double anchor) {
+          [](PySegmenter& s, const PyFrame& f, const Roi& roi, double anchor, double min_hand) {
             const Frame frame = frame_to_segment(f, s.segmenter());
             SegmentRequest request(SegmentOutput::probability, roi_of(roi));
             request.no_depth_anchor_cm2 = anchor;
+            request.min_hand_cm2 = min_hand;
             return to_numpy(s.with_workspace(
                 [&](Segmenter::Workspace& w) { return s.segmenter().segment(frame, w, request); }));
           },
           py::arg("frame"), py::arg("roi") = py::none(),
-          py::arg("no_depth_anchor_cm2") = kNoDepthAnchorCm2, "votes / trees (H x W float32)")
+          py::arg("no_depth_anchor_cm2") = kNoDepthAnchorCm2, py::arg("min_hand_cm2") = kMinHandCm2,
+          "votes / trees (H x W float32)")
       .def(
           "filtered",
           [](PySegmenter& s, const PyFrame& f,

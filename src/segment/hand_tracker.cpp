@@ -74,6 +74,7 @@ TrackedFrame HandTracker::track(const Frame& frame, const std::string& what) {
   request.exact = options_.exact;
   request.coarse.exit_risk = options_.exit_risk;
   request.no_depth_anchor_cm2 = options_.no_depth_anchor_cm2;
+  request.min_hand_cm2 = options_.min_hand_cm2;
   request.name = what;
   if (!options_.votes && !options_.post_filter) {
     out.mask = segmenter_->segment(frame, workspace_, request);

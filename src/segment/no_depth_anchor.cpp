@@ -4,6 +4,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <numeric>
 #include <vector>
@@ -25,21 +26,22 @@ void anchor_no_depth_mask(cv::Mat& mask, const cv::Mat& depth, const AnchorCamer
   if (area.empty()) return;
   cv::Mat labels;
   const int regions = cv::connectedComponents(mask(area), labels, 8, CV_32S);
-  std::vector<double> anchor(static_cast<std::size_t>(regions), 0.0);
+  std::vector<double> surface(static_cast<std::size_t>(regions), 0.0);
   for (int y = 0; y < area.height; ++y) {
     const auto* l = labels.ptr<std::int32_t>(y);
     const auto* d = depth.ptr<std::uint16_t>(area.y + y) + area.x;
     for (int x = 0; x < area.width; ++x)
       if (l[x] > 0 && is_valid_depth(d[x]))
-        anchor[static_cast<std::size_t>(l[x])] += pixel_cm2(d[x], camera);
+        surface[static_cast<std::size_t>(l[x])] += pixel_cm2(d[x], camera);
   }
+  const double without_depth = std::max(camera.min_cm2, camera.min_region_cm2);
   for (int y = 0; y < area.height; ++y) {
     const auto* l = labels.ptr<std::int32_t>(y);
     const auto* d = depth.ptr<std::uint16_t>(area.y + y) + area.x;
     auto* m = mask.ptr<std::uint8_t>(area.y + y) + area.x;
     for (int x = 0; x < area.width; ++x)
-      if (l[x] > 0 && !is_valid_depth(d[x]) &&
-          anchor[static_cast<std::size_t>(l[x])] < camera.min_cm2)
+      if (l[x] > 0 && surface[static_cast<std::size_t>(l[x])] <
+                          (is_valid_depth(d[x]) ? camera.min_region_cm2 : without_depth))
         m[x] = 0;
   }
 }
@@ -92,13 +94,21 @@ void anchor_no_depth_votes(cv::Mat& votes, const cv::Mat& depth, const AnchorCam
       order[next[255 - vote_at(i)]++] = static_cast<std::uint32_t>(i);
   }
   // Regions of [votes >= level] grow as the level falls: a union-find over the pixels added so
-  // far. A region's pixels without depth wait in a list until it is anchored, then all take
-  // the level at which it was; a pixel without depth joining an anchored region takes its own.
+  // far. A region's pixels of each kind (0: with depth, 1: without) wait in a list until the
+  // region holds the surface that kind needs, then all take the level at which it did; a pixel
+  // joining a region that already holds it takes its own.
   constexpr std::int32_t kAbsent = -1;
-  std::vector<std::int32_t> parent(n, kAbsent), size(n, 1), head(n, kAbsent), tail(n, kAbsent),
-      next(n, kAbsent);
-  std::vector<double> anchor_cm2(n, 0.0);
-  std::vector<std::uint8_t> anchored(n, 0), level_of(n, 0);
+  const double needed[2] = {camera.min_region_cm2, std::max(camera.min_cm2, camera.min_region_cm2)};
+  std::vector<std::int32_t> parent(n, kAbsent), size(n, 1), next(n, kAbsent);
+  std::vector<std::int32_t> head[2], tail[2];
+  std::vector<std::uint8_t> reached[2];
+  for (int k = 0; k < 2; ++k) {
+    head[k].assign(n, kAbsent);
+    tail[k].assign(n, kAbsent);
+    reached[k].assign(n, 0);
+  }
+  std::vector<double> surface(n, 0.0);
+  std::vector<std::uint8_t> level_of(n, 0);
   auto find = [&](std::int32_t i) {
     while (parent[static_cast<std::size_t>(i)] != i) {
       auto& p = parent[static_cast<std::size_t>(i)];
@@ -107,31 +117,36 @@ void anchor_no_depth_votes(cv::Mat& votes, const cv::Mat& depth, const AnchorCam
     }
     return i;
   };
-  auto release = [&](std::int32_t root, std::uint8_t level) {
-    for (std::int32_t i = head[static_cast<std::size_t>(root)]; i != kAbsent;
-         i = next[static_cast<std::size_t>(i)])
-      level_of[static_cast<std::size_t>(i)] = level;
-    head[static_cast<std::size_t>(root)] = tail[static_cast<std::size_t>(root)] = kAbsent;
+  // Releases the waiting pixels of `root`'s region of each kind whose need it now meets.
+  auto settle = [&](std::size_t root, std::uint8_t level) {
+    for (int k = 0; k < 2; ++k) {
+      reached[k][root] = reached[k][root] || surface[root] >= needed[k];
+      if (!reached[k][root]) continue;
+      for (std::int32_t i = head[k][root]; i != kAbsent; i = next[static_cast<std::size_t>(i)])
+        level_of[static_cast<std::size_t>(i)] = level;
+      head[k][root] = tail[k][root] = kAbsent;
+    }
   };
   auto unite = [&](std::int32_t a, std::int32_t b, std::uint8_t level) {
     a = find(a);
     b = find(b);
     if (a == b) return;
     auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
-    if (size[ua] < size[ub]) std::swap(ua, ub), std::swap(a, b);
-    parent[ub] = a;
+    if (size[ua] < size[ub]) std::swap(ua, ub);
+    parent[ub] = static_cast<std::int32_t>(ua);
     size[ua] += size[ub];
-    anchor_cm2[ua] += anchor_cm2[ub];
-    if (head[ub] != kAbsent) {  // b's waiting pixels join a's list
-      if (head[ua] == kAbsent) {
-        head[ua] = head[ub];
+    surface[ua] += surface[ub];
+    for (int k = 0; k < 2; ++k) {
+      reached[k][ua] = reached[k][ua] || reached[k][ub];
+      if (head[k][ub] == kAbsent) continue;  // b's waiting pixels join a's list
+      if (head[k][ua] == kAbsent) {
+        head[k][ua] = head[k][ub];
       } else {
-        next[static_cast<std::size_t>(tail[ua])] = head[ub];
+        next[static_cast<std::size_t>(tail[k][ua])] = head[k][ub];
       }
-      tail[ua] = tail[ub];
+      tail[k][ua] = tail[k][ub];
     }
-    anchored[ua] = anchored[ua] || anchored[ub] || anchor_cm2[ua] >= camera.min_cm2;
-    if (anchored[ua]) release(a, level);
+    settle(ua, level);
   };
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t i = order[k];
@@ -141,13 +156,10 @@ void anchor_no_depth_votes(cv::Mat& votes, const cv::Mat& depth, const AnchorCam
     const auto ii = static_cast<std::int32_t>(i);
     parent[u] = ii;
     const std::uint16_t z = depth_at(i);
-    if (is_valid_depth(z)) {
-      anchor_cm2[u] = pixel_cm2(z, camera);
-    } else {
-      head[u] = tail[u] = ii;
-    }
-    anchored[u] = anchor_cm2[u] >= camera.min_cm2;
-    if (anchored[u]) release(ii, level);
+    const int kind = is_valid_depth(z) ? 0 : 1;
+    if (kind == 0) surface[u] = pixel_cm2(z, camera);
+    head[kind][u] = tail[kind][u] = ii;
+    settle(u, level);
     const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
     for (int ny = y - 1; ny <= y + 1; ++ny)
       for (int nx = x - 1; nx <= x + 1; ++nx) {
@@ -158,9 +170,8 @@ void anchor_no_depth_votes(cv::Mat& votes, const cv::Mat& depth, const AnchorCam
       }
   }
   for (std::size_t i = 0; i < n; ++i)
-    if (!is_valid_depth(depth_at(i)))
-      votes.at<std::uint8_t>(area.y + static_cast<int>(i / w), area.x + static_cast<int>(i % w)) =
-          level_of[i];
+    votes.at<std::uint8_t>(area.y + static_cast<int>(i / w), area.x + static_cast<int>(i % w)) =
+        level_of[i];
 }
 
 }  // namespace handseg::detail

@@ -1,9 +1,10 @@
 #pragma once
-// A no-depth forest's votes kept only where they join a hand that has depth: the pixels without
-// valid depth (too near the camera, sunlight, dark skin) are classified from color and texture
-// alone, which also fires on skin-colored things far from any hand; a region of such votes
-// counts only where it is connected to at least `min_cm2` of hand pixels with valid depth
-// (docs/model-format.md, SegmentRequest::no_depth_anchor_cm2). Private to the library.
+// A hand region counts by the surface it holds with valid depth. A region of the mask with less
+// than `min_region_cm2` of it is no hand (a speck of skin color, a fleck of noise: a hand is
+// larger), and a no-depth forest's votes on pixels without valid depth (too near the camera,
+// sunlight, dark skin), which also fire on skin-colored things far from any hand, count only in a
+// region that holds at least `min_cm2` (docs/model-format.md, SegmentRequest::min_hand_cm2 and
+// SegmentRequest::no_depth_anchor_cm2). Private to the library.
 
 #include <opencv2/core.hpp>
 
@@ -11,12 +12,14 @@ namespace handseg::detail {
 
 /// The surface a pixel with valid depth covers, summed per connected region: (z / fx)(z / fy).
 struct AnchorCamera {
-  double fx = 0, fy = 0;  // the color camera's focal lengths in pixels (> 0)
-  double min_cm2 = 0;     // the least area of valid-depth hand a region needs
+  double fx = 0, fy = 0;      // the color camera's focal lengths in pixels (> 0)
+  double min_cm2 = 0;         // the least surface with depth a region's pixels without it need
+  double min_region_cm2 = 0;  // the least surface with depth any region's pixels need
 };
 
-/// Clears, within `area`, the mask's (CV_8U, non-zero = hand) pixels without valid depth whose
-/// 8-connected region holds less than `camera.min_cm2` of pixels with valid depth.
+/// Clears, within `area`, the mask's (CV_8U, non-zero = hand) pixels whose 8-connected region
+/// holds less than `camera.min_region_cm2` of pixels with valid depth, and its pixels without
+/// valid depth whose region holds less than `camera.min_cm2`.
 void anchor_no_depth_mask(cv::Mat& mask, const cv::Mat& depth, const AnchorCamera& camera,
                           const cv::Rect& area);
 
@@ -28,10 +31,10 @@ void anchor_no_depth_mask(cv::Mat& mask, const cv::Mat& depth, const AnchorCamer
 void anchorable_no_depth(const cv::Mat& depth, const cv::Mat& main, const cv::Rect& area,
                          cv::Mat& candidates);
 
-/// The votes (CV_8U) with every pixel without valid depth lowered to the largest v <= its votes
-/// at which its region of [votes >= v] is anchored as above (0 when there is none): thresholding
-/// the result at any t gives what anchor_no_depth_mask gives on [votes > t], so a threshold
-/// sweep over anchored votes scores the anchored masks. Pixels with valid depth keep their votes.
+/// The votes (CV_8U) with every pixel lowered to the largest v <= its votes at which its region
+/// of [votes >= v] is kept as above (0 when there is none): thresholding the result at any t
+/// gives what anchor_no_depth_mask gives on [votes > t], so a threshold sweep over these votes
+/// scores the kept masks (a grey-level area opening by the surface with depth).
 void anchor_no_depth_votes(cv::Mat& votes, const cv::Mat& depth, const AnchorCamera& camera,
                            const cv::Rect& area);
 

@@ -111,6 +111,9 @@ cv::Mat Segmenter::Engine::segment(const Frame& frame, State& w,
   if (!is_valid_no_depth_anchor(request.no_depth_anchor_cm2))
     detail::fail("segmenter: the no-depth anchor is ", request.no_depth_anchor_cm2,
                  " cm2; give 0 or more");
+  if (!is_valid_no_depth_anchor(request.min_hand_cm2))
+    detail::fail("segmenter: the least hand is ", request.min_hand_cm2,
+                 " cm2; give 0 (every region) or more");
   if (request.roi && area_to_prepare(frame, request.roi).empty())
     return cv::Mat(frame.color.size(), output == SegmentOutput::probability ? CV_32F : CV_8U,
                    cv::Scalar(0));
@@ -125,14 +128,11 @@ cv::Mat Segmenter::Engine::segment(const Frame& frame, State& w,
                     planes_area(frame, request.roi, reach));
   cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
   const int walk_threshold = output == SegmentOutput::mask ? threshold : -1;
-  const double anchor = no_depth_ ? request.no_depth_anchor_cm2 : 0.0;
-  traverse(frame, w, request.roi, walk_threshold, anchor, out, request.name,
+  const auto rule = region_rule(frame, request.no_depth_anchor_cm2, request.min_hand_cm2);
+  traverse(frame, w, request.roi, walk_threshold, rule ? rule->min_cm2 : 0.0, out, request.name,
            coarse ? &request.coarse : nullptr);
-  const cv::Rect area = area_to_prepare(frame, request.roi);
-  if (output == SegmentOutput::mask)
-    anchor_mask(frame, anchor, area, out);
-  else
-    anchor_votes(frame, anchor, area, out);
+  keep_regions(rule, frame, area_to_prepare(frame, request.roi), output != SegmentOutput::mask,
+               out);
   switch (output) {
     case SegmentOutput::mask:
     case SegmentOutput::votes:
@@ -180,25 +180,32 @@ cv::Mat Segmenter::Engine::prepared_votes(const Frame& frame, State& w,
                      " of the workspace was not prepared for this frame; prepare() it");
   }
   cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
-  const double anchor = kNoDepthAnchorCm2;
-  traverse(frame, w, roi, -1, anchor, out, "frame");
-  if (no_depth_) anchor_votes(frame, anchor, area_to_prepare(frame, roi), out);
+  const auto rule = region_rule(frame, kNoDepthAnchorCm2, kMinHandCm2);
+  traverse(frame, w, roi, -1, rule ? rule->min_cm2 : 0.0, out, "frame");
+  keep_regions(rule, frame, area_to_prepare(frame, roi), true, out);
   return out;
 }
 
-void Segmenter::Engine::anchor_mask(const Frame& frame, double cm2, const cv::Rect& area,
-                                    cv::Mat& mask) const {
-  if (cm2 > 0) detail::anchor_no_depth_mask(mask, frame.depth, anchor_camera(frame, cm2), area);
-}
-
-void Segmenter::Engine::anchor_votes(const Frame& frame, double cm2, const cv::Rect& area,
-                                     cv::Mat& votes) const {
-  if (cm2 > 0) detail::anchor_no_depth_votes(votes, frame.depth, anchor_camera(frame, cm2), area);
-}
-
-detail::AnchorCamera Segmenter::Engine::anchor_camera(const Frame& frame, double cm2) {
+std::optional<detail::AnchorCamera> Segmenter::Engine::region_rule(const Frame& frame,
+                                                                   double anchor_cm2,
+                                                                   double min_hand_cm2) const {
+  if (!uses_depth_) return std::nullopt;  // a color-only model's frames may have no depth
+  const double regions = min_hand_cm2;
+  // A pixel without depth needs what every region needs, and a no-depth forest's the anchor too.
+  const double without_depth = std::max(no_depth_ ? anchor_cm2 : 0.0, regions);
+  if (without_depth <= 0) return std::nullopt;
   const Intrinsics& k = frame.intrinsics;  // known: the depth features read it
-  return {k.fx, k.fy > 0 ? k.fy : k.fx, cm2};
+  return detail::AnchorCamera{k.fx, k.fy > 0 ? k.fy : k.fx, without_depth, regions};
+}
+
+void Segmenter::Engine::keep_regions(const std::optional<detail::AnchorCamera>& rule,
+                                     const Frame& frame, const cv::Rect& area, bool votes,
+                                     cv::Mat& out) const {
+  if (!rule) return;
+  if (votes)
+    detail::anchor_no_depth_votes(out, frame.depth, *rule, area);
+  else
+    detail::anchor_no_depth_mask(out, frame.depth, *rule, area);
 }
 
 void Segmenter::Engine::warm_up(State& w, cv::Size size) const {

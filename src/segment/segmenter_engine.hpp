@@ -98,14 +98,18 @@ class Segmenter::Engine {
   std::optional<cv::Rect> planes_area(const Frame& frame, const std::optional<cv::Rect>& roi,
                                       int reach = -1) const;
 
-  // A no-depth forest's mask or votes within `area`, kept where anchored on `cm2` of hand with
-  // depth (SegmentRequest::no_depth_anchor_cm2; nothing changes at 0).
-  void anchor_mask(const Frame& frame, double cm2, const cv::Rect& area, cv::Mat& mask) const;
-  void anchor_votes(const Frame& frame, double cm2, const cv::Rect& area, cv::Mat& votes) const;
-  static detail::AnchorCamera anchor_camera(const Frame& frame, double cm2);
+  // The rule the mask's and the votes' regions are kept by within an area (no_depth_anchor.hpp):
+  // a no-depth forest's pixels need `anchor_cm2` (SegmentRequest::no_depth_anchor_cm2), every
+  // region of a model that reads depth `min_hand_cm2` (SegmentRequest::min_hand_cm2); none when
+  // neither applies.
+  std::optional<detail::AnchorCamera> region_rule(const Frame& frame, double anchor_cm2,
+                                                  double min_hand_cm2) const;
+  void keep_regions(const std::optional<detail::AnchorCamera>& rule, const Frame& frame,
+                    const cv::Rect& area, bool votes, cv::Mat& out) const;
 
   // `anchor_cm2` > 0: the no-depth forest walks only the pixels anchoring can keep (on the
-  // coarse-to-fine path: of those its grid left undecided).
+  // coarse-to-fine path: of those its grid left undecided); the surface with depth a region's
+  // pixels without depth need (region_rule).
   void traverse(const Frame& frame, State& w, const std::optional<cv::Rect>& roi, int threshold,
                 double anchor_cm2, cv::Mat& out, const std::string& what,
                 const CoarseToFine* coarse = nullptr) const;

@@ -102,7 +102,9 @@ TEST_F(Pipeline, SegmenterVotesEqualTheStraightforwardPath) {
   const Session& s = (*sessions_)[1];
   const Frame frame = s.read_frame("000002");
   const Segmenter segmenter(*model_, 2);
-  const cv::Mat votes = segmenter.segment(frame, {SegmentOutput::votes});
+  // The forest's votes as they are: every region, however small.
+  const SegmentRequest forest_votes = SegmentRequest(SegmentOutput::votes).with_min_hand(0);
+  const cv::Mat votes = segmenter.segment(frame, forest_votes);
   const HandFeatures set = model_->features.hand_features();
   PreparedFrame prepared;
   set.prepare(frame, set.planes_needed(model_->selected), prepared);
@@ -121,13 +123,12 @@ TEST_F(Pipeline, SegmenterVotesEqualTheStraightforwardPath) {
   const auto matrix_votes = model_->forest.votes(x, 1);
   EXPECT_TRUE(std::equal(matrix_votes.begin(), matrix_votes.end(), expected.begin()));
   // Any thread count, and a RoI (0 outside, the same inside).
-  EXPECT_EQ(
-      cv::norm(Segmenter(*model_, 1).segment(frame, {SegmentOutput::votes}), votes, cv::NORM_L1),
-      0.0);
+  EXPECT_EQ(cv::norm(Segmenter(*model_, 1).segment(frame, forest_votes), votes, cv::NORM_L1), 0.0);
   // A RoI: 0 outside; inside, the straightforward path on planes prepared for the RoI and its
   // one-pixel surroundings (their Gabor responses come from a transform of that area alone).
   const cv::Rect roi(20, 10, 50, 40);
-  const cv::Mat in_roi = segmenter.segment(frame, {SegmentOutput::votes, roi});
+  const cv::Mat in_roi =
+      segmenter.segment(frame, SegmentRequest(SegmentOutput::votes, roi).with_min_hand(0));
   PreparedFrame roi_prepared;
   set.prepare(frame, set.planes_needed(model_->selected), roi_prepared, 2, "frame",
               cv::Rect(roi.x - 1, roi.y - 1, roi.width + 2, roi.height + 2));
@@ -149,7 +150,9 @@ TEST_F(Pipeline, SegmenterVotesEqualTheStraightforwardPath) {
   // In two steps; planes prepared for the RoI do not serve the whole frame.
   Segmenter::Workspace roi_only;
   segmenter.prepare(frame, roi_only, "frame", roi);
-  EXPECT_EQ(cv::norm(segmenter.prepared_votes(frame, roi_only, roi), in_roi, cv::NORM_L1), 0.0);
+  EXPECT_EQ(cv::norm(segmenter.prepared_votes(frame, roi_only, roi),
+                     segmenter.segment(frame, {SegmentOutput::votes, roi}), cv::NORM_L1),
+            0.0);
   EXPECT_THROW(segmenter.prepared_votes(frame, roi_only), Error);
   // A workspace prepared for another frame is refused.
   Segmenter::Workspace other;
@@ -230,7 +233,8 @@ TEST_F(Pipeline, FastPathsAreExactOnRealFrames) {
       read_frame(ntu / "P01_G01_01_color.jpg", ntu / "P01_G01_01_depth.png", kinect);
   const Segmenter segmenter(*model_, 2);
   expect_early_exit_mask_equals_votes(segmenter, frame);
-  const cv::Mat votes = segmenter.segment(frame, {SegmentOutput::votes});
+  const cv::Mat votes =
+      segmenter.segment(frame, SegmentRequest(SegmentOutput::votes).with_min_hand(0));
   const HandFeatures set = model_->features.hand_features();
   PreparedFrame prepared;
   set.prepare(frame, set.planes_needed(model_->selected), prepared);

@@ -81,13 +81,19 @@ def test_votes_mask_and_probabilities_agree(scene, segmenter):
     np.testing.assert_allclose(
         segmenter.probabilities(frame), votes / np.float32(segmenter.trees), rtol=1e-6
     )
+    # A region the RoI cuts counts by its pixels inside; with every region kept, the RoI's votes
+    # are the whole frame's.
     roi = (40, 30, 60, 50)
-    roi_votes = segmenter.votes(frame, roi=roi)
+    roi_votes = segmenter.votes(frame, roi=roi, min_hand_cm2=0)
     assert (
         np.count_nonzero(roi_votes[:30]) == 0
         and np.count_nonzero(roi_votes[:, :40]) == 0
     )
-    same_in(roi_votes, votes, depth, (slice(30, 80), slice(40, 100)), segmenter)
+    every_region = segmenter.votes(frame, min_hand_cm2=0)
+    same_in(roi_votes, every_region, depth, (slice(30, 80), slice(40, 100)), segmenter)
+    assert np.all(votes <= every_region) and np.count_nonzero(votes != every_region) > 0, (
+        "a region too small for a hand loses its votes"
+    )
 
 
 def test_the_no_depth_anchor_only_lowers_votes_without_depth(scene, segmenter):
@@ -181,10 +187,12 @@ def test_the_models_color_balance_and_smoothing_are_the_ones_it_describes():
 def test_the_hand_tracker_segments_the_previous_hands_roi(scene, segmenter):
     color, depth, focal, _, _ = scene
     frame = handseg.Frame(color, depth, fx=focal, color_order="bgr")
-    tracker = handseg.HandTracker(segmenter, full_every=0)
+    tracker = handseg.HandTracker(segmenter, full_every=0, min_hand_cm2=0)
     first = tracker.track(frame)
     assert first["area"] is None, "the first frame is segmented whole"
-    np.testing.assert_array_equal(first["mask"], segmenter.mask(frame, exact=True))
+    np.testing.assert_array_equal(
+        first["mask"], segmenter.mask(frame, exact=True, min_hand_cm2=0)
+    )
     assert (
         first["hand"] is not None
     ), "a test that can fail: the default model finds the hand"
@@ -196,7 +204,7 @@ def test_the_hand_tracker_segments_the_previous_hands_roi(scene, segmenter):
     ), "the area holds the last hand's RoI"
     same_in(
         second["votes"],
-        segmenter.votes(frame),
+        segmenter.votes(frame, min_hand_cm2=0),
         depth,
         (slice(y, y + h), slice(x, x + w)),
         segmenter,
@@ -204,8 +212,10 @@ def test_the_hand_tracker_segments_the_previous_hands_roi(scene, segmenter):
     assert np.count_nonzero(second["votes"][:y]) == 0
     tracker.reset()
     assert tracker.track(frame)["area"] is None
-    mask_only = handseg.HandTracker(segmenter, full_every=0, votes=False, exact=True)
-    coarse = handseg.HandTracker(segmenter, full_every=0, votes=False)
+    mask_only = handseg.HandTracker(
+        segmenter, full_every=0, votes=False, exact=True, min_hand_cm2=0
+    )
+    coarse = handseg.HandTracker(segmenter, full_every=0, votes=False, min_hand_cm2=0)
     for expected in (first, second):
         out = mask_only.track(frame)
         assert out["votes"] is None

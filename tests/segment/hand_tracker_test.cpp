@@ -173,7 +173,8 @@ TEST(HandTracker, AFalseBlobTooSmallForAHandIsNotFollowed) {
   const FalseBlobThenHand f;
   HandTrackerOptions o;
   o.votes = false;
-  o.full_every = 0;  // only the confidence rule sends it back to the whole frame
+  o.full_every = 0;    // only the confidence rule sends it back to the whole frame
+  o.min_hand_cm2 = 0;  // every region: the square is marked
   HandTracker probe(default_segmenter(), o);
   const TrackedFrame blob = probe.track(f.false_blob);
   probe.reset();
@@ -188,7 +189,8 @@ TEST(HandTracker, AFalseBlobTooSmallForAHandIsNotFollowed) {
   EXPECT_FALSE(first.confident);
   const TrackedFrame next = tracker.track(f.hand);
   EXPECT_FALSE(next.area) << "the whole frame is searched, not the false blob's RoI";
-  EXPECT_EQ(cv::countNonZero(next.mask != whole.mask), 0);
+  HandTracker fresh(default_segmenter(), o);  // its first frame is segmented whole
+  EXPECT_EQ(cv::countNonZero(next.mask != fresh.track(f.hand).mask), 0);
   EXPECT_TRUE(next.confident);
 
   // A test that can fail: following every blob (no size rule) misses the hand in its RoI.

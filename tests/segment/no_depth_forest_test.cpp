@@ -77,9 +77,10 @@ TEST_F(NoDepthForestTest, VotesOnPixelsWithoutDepthAndLeavesTheOthersAsTheyWere)
   color_only.importance = {};  // the main forest's, one value per main column
   SegmentRequest raw(SegmentOutput::votes);
   raw.no_depth_anchor_cm2 = 0;  // every no-depth vote
+  raw.min_hand_cm2 = 0;         // in every region
   const cv::Mat both = Segmenter(*model_, 2).segment(f, raw),
-                main = Segmenter(main_only, 2).segment(f, {SegmentOutput::votes}),
-                color = Segmenter(color_only, 2).segment(f, {SegmentOutput::votes});
+                main = Segmenter(main_only, 2).segment(f, raw),
+                color = Segmenter(color_only, 2).segment(f, raw);
   const int trees = static_cast<int>(model_->forest.tree_count());
   int voted_without_depth = 0;
   for (int y = 0; y < f.rows(); ++y)
@@ -97,6 +98,9 @@ TEST_F(NoDepthForestTest, VotesOnPixelsWithoutDepthAndLeavesTheOthersAsTheyWere)
       }
     }
   EXPECT_GT(voted_without_depth, 0) << "a test that can fail: some pixel without depth gets votes";
+  EXPECT_EQ(cv::countNonZero(Segmenter(color_only, 2).segment(f, {SegmentOutput::votes}) != color),
+            0)
+      << "a color-only model keeps every region, with depth or not";
 }
 
 TEST_F(NoDepthForestTest, TheEarlyExitMaskIsTheMaskOfTheVotes) {
@@ -120,18 +124,21 @@ TEST_F(NoDepthForestTest, TheEarlyExitMaskIsTheMaskOfTheVotes) {
   }
 }
 
-// By default the no-depth votes count only in regions anchored on 15 cm^2 of hand with depth;
-// every output and the tracker agree on it.
+// By default the no-depth votes count only in regions anchored on 15 cm^2 of hand with depth,
+// and every region needs 15 cm^2 with depth; every output and the tracker agree on it.
 TEST_F(NoDepthForestTest, NoDepthVotesCountWhereTheyJoinAHandWithDepth) {
   const Frame f = half_without_depth();
   const Segmenter s(*model_, 2);
   Segmenter::Workspace w;
   SegmentRequest raw(SegmentOutput::votes);
   raw.no_depth_anchor_cm2 = 0;
+  raw.min_hand_cm2 = 0;
   cv::Mat expected = s.segment(f, w, raw);
   const cv::Mat raw_votes = expected.clone();
   detail::anchor_no_depth_votes(
-      expected, f.depth, {f.intrinsics.fx, f.intrinsics.fy, SegmentRequest().no_depth_anchor_cm2},
+      expected, f.depth,
+      {f.intrinsics.fx, f.intrinsics.fy, SegmentRequest().no_depth_anchor_cm2,
+       SegmentRequest().min_hand_cm2},
       cv::Rect(0, 0, f.cols(), f.rows()));
   const cv::Mat votes = s.segment(f, w, {SegmentOutput::votes});
   EXPECT_EQ(cv::countNonZero(votes != expected), 0);
@@ -140,9 +147,23 @@ TEST_F(NoDepthForestTest, NoDepthVotesCountWhereTheyJoinAHandWithDepth) {
   EXPECT_EQ(cv::countNonZero(s.segment(f, w, SegmentRequest().with_threshold(t).exactly()) !=
                              (votes > t)),
             0);
+  EXPECT_GT(cv::countNonZero((votes != raw_votes) & (f.depth > 0)), 0)
+      << "some regions with depth are too small for a hand";
+  // The coarse-to-fine mask keeps no region the rule would clear either.
+  const cv::Mat coarse = s.segment(f, w, {});
+  cv::Mat kept = coarse.clone();
+  detail::anchor_no_depth_mask(kept, f.depth,
+                               {f.intrinsics.fx, f.intrinsics.fy, kNoDepthAnchorCm2, kMinHandCm2},
+                               cv::Rect(0, 0, f.cols(), f.rows()));
+  EXPECT_EQ(cv::countNonZero(kept != coarse), 0);
+  EXPECT_GT(cv::countNonZero(coarse), 0);
   SegmentRequest bad;
   bad.no_depth_anchor_cm2 = -1;
   EXPECT_NE(testing::error_of([&] { s.segment(f, w, bad); }).find("no-depth anchor"),
+            std::string::npos);
+  EXPECT_NE(testing::error_of([&] {
+              s.segment(f, w, SegmentRequest().with_min_hand(-2));
+            }).find("least hand is -2 cm2"),
             std::string::npos);
 }
 
@@ -179,7 +200,9 @@ TEST_F(NoDepthForestTest, WalkingOnlyWhatAnchoringCanKeepChangesNoVote) {
        {std::optional<cv::Rect>(),
         std::optional<cv::Rect>(cv::Rect(10, 8, f.cols() - 30, f.rows() - 20))}) {
     const cv::Rect area = roi ? *roi : cv::Rect(0, 0, f.cols(), f.rows());
-    SegmentRequest every(SegmentOutput::votes, roi), anchored = every;
+    SegmentRequest every(SegmentOutput::votes, roi);
+    every.min_hand_cm2 = 0;  // the anchor alone
+    SegmentRequest anchored = every;
     every.no_depth_anchor_cm2 = 0;
     anchored.no_depth_anchor_cm2 = camera.min_cm2;
     cv::Mat expected = segmenter.segment(f, every);
@@ -189,6 +212,7 @@ TEST_F(NoDepthForestTest, WalkingOnlyWhatAnchoringCanKeepChangesNoVote) {
     kept_without_depth += cv::countNonZero(votes & (f.depth == 0));
     for (const int t : {1, *model_->skin_threshold, 6}) {
       SegmentRequest m(SegmentOutput::mask, roi);
+      m.min_hand_cm2 = 0;
       m.no_depth_anchor_cm2 = 0;
       cv::Mat expected_mask = segmenter.segment(f, m.with_threshold(t).exactly());
       detail::anchor_no_depth_mask(expected_mask, f.depth, camera, area);
@@ -209,6 +233,7 @@ TEST_F(NoDepthForestTest, TheCoarseToFineMaskMarksOnlyAnchoredPixelsWithoutDepth
   const detail::AnchorCamera camera{f.intrinsics.fx, f.intrinsics.fy, 1.0};
   SegmentRequest fast(SegmentOutput::mask);
   fast.no_depth_anchor_cm2 = camera.min_cm2;
+  fast.min_hand_cm2 = 0;  // the anchor alone
   // The hand: where the exact mask of the frame with all its depth says so.
   const cv::Rect hand =
       cv::boundingRect(segmenter.segment(*frame_, SegmentRequest(fast).exactly()));

@@ -98,7 +98,7 @@ TEST_F(CliFirstHour, AColorSmoothingOutsideItsRangeIsRefused) {
   EXPECT_FALSE(fs::exists(path("s.model")));
 }
 
-TEST_F(CliFirstHour, ANegativeNoDepthAnchorIsRefusedByEveryCommandThatSegments) {
+TEST_F(CliFirstHour, ANegativeNoDepthAnchorOrLeastHandIsRefusedByEveryCommandThatSegments) {
   const std::string data = path("data").string(), out = path("o").string();
   for (const std::string& command : {"segment " + model() + " " + data + " --out " + out,
                                      "evaluate " + model() + " " + data + " --out " + out,
@@ -106,6 +106,10 @@ TEST_F(CliFirstHour, ANegativeNoDepthAnchorIsRefusedByEveryCommandThatSegments) 
     const Outcome o = run(command + " --no-depth-anchor -3");
     EXPECT_EQ(o.status, 2) << command << ": " << o.output;
     EXPECT_TRUE(has(o.output, "--no-depth-anchor -3: give 0")) << command << ": " << o.output;
+    const Outcome hand = run(command + " --min-hand -1");
+    EXPECT_EQ(hand.status, 2) << command << ": " << hand.output;
+    EXPECT_TRUE(has(hand.output, "--min-hand -1: give 0 (every region) or more cm2"))
+        << command << ": " << hand.output;
   }
 }
 

@@ -72,6 +72,7 @@ int run_experiment(const std::vector<std::string>& args) {
         EvaluationOptions e;
         e.roi = roi;
         e.post_filter = o.post_filter;
+        e.min_hand_cm2 = 0;  // §4 scores the forest's votes, every region however small
         const Evaluation ev = evaluate_model(segmenter, verification, e, terminal.progress());
         const std::string area = roi ? "RoI" : "EI";
         t.scores[area] = summarize(ev.plain, t.model.skin_threshold);
@@ -83,6 +84,7 @@ int run_experiment(const std::vector<std::string>& args) {
       if (!extreme.empty() && mode == "RoI") {
         EvaluationOptions e;
         e.roi = true;
+        e.min_hand_cm2 = 0;
         t.scores["extreme"] =
             summarize(evaluate_model(segmenter, extreme, e, terminal.progress()).plain,
                       t.model.skin_threshold);
@@ -158,6 +160,7 @@ int run_experiment(const std::vector<std::string>& args) {
                both.forest.feature_count());
     const Segmenter segmenter(part, model_training_options(a).forest.threads);
     EvaluationOptions e;
+    e.min_hand_cm2 = 0;
     const ThresholdSweep sweep =
         evaluate_model(segmenter, verification, e, terminal.progress()).plain;
     const int groups = static_cast<int>(k / 10);

@@ -47,7 +47,7 @@ int run_live(const std::vector<std::string>& args) {
   if (!positional.empty())
     throw UsageError("'" + positional[0] +
                      "' is not a model file (give one model file, or none for the default model)");
-  const auto [model, threshold, post_filter, no_depth_anchor] =
+  const auto [model, threshold, post_filter, no_depth_anchor, min_hand] =
       load_segmentation_model(a, model_path);
   const bool display = a.has("display") || (!a.has("no-display") && display_available());
   if (a.has("display") && !display_available())
@@ -73,7 +73,7 @@ int run_live(const std::vector<std::string>& args) {
   tracking.track_roi = !a.has("no-roi");
   tracking.full_every = static_cast<int>(full_every);
   tracking.lost_after = static_cast<int>(a.integer("lost-after", tracking.lost_after));
-  tracking.min_hand_cm2 = a.number("min-hand", tracking.min_hand_cm2);
+  tracking.min_hand_cm2 = min_hand;
   tracking.votes = false;  // the mask alone is shown, written and scored
   tracking.exact = a.has("exact");
   tracking.exit_risk = a.number("exit-risk", tracking.exit_risk);

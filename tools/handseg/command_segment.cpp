@@ -91,7 +91,7 @@ int run_segment(const std::vector<std::string>& args) {
   const std::string model_path = take_model_path(items);
   if (items.empty()) throw UsageError("give at least one input");
   if (!a.has("out")) throw UsageError("give --out FOLDER for the images");
-  const auto [model, threshold, post_filter, no_depth_anchor_cm2] =
+  const auto [model, threshold, post_filter, no_depth_anchor_cm2, min_hand_cm2] =
       load_segmentation_model(a, model_path);
   // Files and plain folders carry no intrinsics: --focal gives them (sessions have camera.yml).
   const Intrinsics intrinsics =
@@ -119,6 +119,7 @@ int run_segment(const std::vector<std::string>& args) {
     SegmentRequest request(post_filter ? SegmentOutput::filtered_votes : SegmentOutput::votes);
     request.name = in.color.string();
     request.no_depth_anchor_cm2 = no_depth_anchor_cm2;
+    request.min_hand_cm2 = min_hand_cm2;
     const cv::Mat votes = segmenter.segment(frame, workspace, request);
     const cv::Mat mask = votes > threshold;
     write_image_atomically(out / (in.name + "_votes.png"), votes_image(votes, segmenter.trees()));

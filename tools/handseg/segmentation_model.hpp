@@ -18,6 +18,7 @@ struct SegmentationModel {
   int threshold = -1;  // votes above it are hand
   bool post_filter = false;
   double no_depth_anchor_cm2 = kNoDepthAnchorCm2;  // --no-depth-anchor
+  double min_hand_cm2 = kMinHandCm2;               // --min-hand
 };
 
 /// --no-depth-anchor CM2: how much hand with depth a no-depth forest's votes must join.
@@ -26,6 +27,14 @@ inline double no_depth_anchor_option(const Arguments& a) {
   if (!is_valid_no_depth_anchor(cm2))
     throw UsageError("--no-depth-anchor " + a.get("no-depth-anchor") +
                      ": give 0 (every no-depth vote) or more cm2");
+  return cm2;
+}
+
+/// --min-hand CM2: the surface with depth a region of hand needs (SegmentRequest::min_hand_cm2).
+inline double min_hand_option(const Arguments& a) {
+  const double cm2 = a.number("min-hand", kMinHandCm2);
+  if (!is_valid_no_depth_anchor(cm2))
+    throw UsageError("--min-hand " + a.get("min-hand") + ": give 0 (every region) or more cm2");
   return cm2;
 }
 
@@ -63,6 +72,7 @@ inline SegmentationModel load_segmentation_model(const Arguments& a, const std::
   s.model = load_model(path);
   s.post_filter = a.has("post-filter");
   s.no_depth_anchor_cm2 = no_depth_anchor_option(a);
+  s.min_hand_cm2 = min_hand_option(a);
   std::optional<int> given;
   if (a.has("threshold")) {
     given = static_cast<int>(a.integer("threshold", 0));

@@ -175,9 +175,9 @@ constexpr const char* live =
     "never)\n"
     "  --lost-after K        the whole frame after K frames whose RoI held no confident hand (1; 0 "
     "never)\n"
-    "  --min-hand CM2        a region smaller than this at its depth is no confident hand: it is "
-    "not\n"
-    "                        followed, the whole frame is searched again (15)\n"
+    "  --min-hand CM2        a region whose pixels with depth cover less than this is no hand,\n"
+    "                        and one smaller at its depth no confident hand: it is not followed,\n"
+    "                        the whole frame is searched again (15; 0: every region)\n"
     "  --no-depth-anchor CM2 a model with a no-depth forest: its votes count where they join this\n"
     "                        many cm2 of hand with depth (15; 0: every vote)\n"
     "  --display | --no-display   force the window on or off\n"
@@ -274,6 +274,8 @@ Options:
   --post-filter   filter the votes first (joint bilateral, §4.4) and use its threshold
   --no-depth-anchor CM2  a model with a no-depth forest: its votes count where they join
                   this many cm2 of hand with depth (15; 0: every vote)
+  --min-hand CM2  a model that reads depth: a region of hand whose pixels with depth cover
+                  less than this is no hand (15; 0: every region)
   --focal F       focal length of folder and file inputs, pixels (needed by models that read
                   depth; sessions give theirs in camera.yml; Kinect v1 at 640x480: 525)
   --threads N     threads (default: every core)
@@ -298,6 +300,8 @@ Options:
   --post-filter     also score the post-filtered votes (filtered_*)
   --no-depth-anchor CM2  a model with a no-depth forest: its votes count where they join
                     this many cm2 of hand with depth (15; 0: every vote)
+  --min-hand CM2     a model that reads depth: a region of hand whose pixels with depth
+                    cover less than this is no hand, at every threshold (15; 0: every region)
   --ground-truth G  mask (default) | label
   --max-images N    score at most N images, spread over the data set
   --perturb LIST    dark, dim, bright, warm, cool, blur, jpeg, depth-noise, shift, holes,

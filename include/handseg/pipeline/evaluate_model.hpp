@@ -36,6 +36,7 @@ struct EvaluationOptions {
   // Every frame changed so before it is segmented (a robustness report); the ground truth stays.
   std::optional<Perturbation> perturbation;
   double no_depth_anchor_cm2 = kNoDepthAnchorCm2;  // SegmentRequest::no_depth_anchor_cm2
+  double min_hand_cm2 = kMinHandCm2;               // SegmentRequest::min_hand_cm2
 };
 
 struct Evaluation {

@@ -21,13 +21,15 @@ struct HandTrackerOptions {
   std::optional<int> threshold;  // votes > threshold is hand; none: the model's chosen one
   bool post_filter =
       false;  // the joint bilateral post-filter first (§4.4); then none takes its threshold
-  bool track_roi = true;     // segment the previous frame's hand RoI only
-  int full_every = 15;       // and the whole frame every N-th frame, to find a lost hand (0: never)
-  int lost_after = 1;        // and the whole frame after this many frames in a row whose RoI held
-                             // no confident hand (0: never)
-  double min_hand_cm2 = 15;  // a region smaller than this, by its depth, is not a confident hand:
-                             // the whole frame is searched again instead of following it
-  double min_valid_depth = 0.5;  // TrackedFrame::depth_missing below this share of valid depth
+  bool track_roi = true;  // segment the previous frame's hand RoI only
+  int full_every = 15;    // and the whole frame every N-th frame, to find a lost hand (0: never)
+  int lost_after = 1;     // and the whole frame after this many frames in a row whose RoI held
+                          // no confident hand (0: never)
+  double min_hand_cm2 = kMinHandCm2;  // a region with less surface with depth is no hand
+                                      // (SegmentRequest::min_hand_cm2), and one smaller than
+                                      // this at its mean depth no confident hand: the whole
+                                      // frame is searched again instead of following it
+  double min_valid_depth = 0.5;       // TrackedFrame::depth_missing below this share of valid depth
   double no_depth_anchor_cm2 = kNoDepthAnchorCm2;  // a no-depth forest's votes count where
                                                    // they join this much hand with depth
                                                    // (SegmentRequest::no_depth_anchor_cm2)

@@ -51,6 +51,12 @@ inline bool is_valid_no_depth_anchor(double cm2) {
   return cm2 >= 0 && std::isfinite(cm2);
 }
 
+/// The surface with depth, in cm², a region of hand needs by default (SegmentRequest::min_hand_cm2;
+/// a given one is valid as is_valid_no_depth_anchor says). A hand seen from any side shows more:
+/// the side of a typing hand, 0.5 m from a Kinect with a quarter of its pixels without depth,
+/// about 20.
+constexpr double kMinHandCm2 = 15.0;
+
 /// One segmentation: which pixels, what to return, at which threshold, how exactly.
 /// `{}` asks for the whole frame's mask; `{SegmentOutput::votes, roi}` for a RoI's votes; the
 /// other fields are set by name.
@@ -66,6 +72,10 @@ struct SegmentRequest {
   }
   SegmentRequest& exactly(bool yes = true) {
     exact = yes;
+    return *this;
+  }
+  SegmentRequest& with_min_hand(double cm2) {
+    min_hand_cm2 = cm2;
     return *this;
   }
   SegmentRequest& named(std::string what) {
@@ -91,6 +101,12 @@ struct SegmentRequest {
   /// (fingers nearer than the minimum range) without marking skin-colored things elsewhere.
   /// Every output honours it (docs/model-format.md); 0 keeps every no-depth vote.
   double no_depth_anchor_cm2 = kNoDepthAnchorCm2;
+  /// For a model that reads depth: a region of hand (8-connected, in the mask at the threshold;
+  /// for votes, at every threshold) counts only when its pixels with valid depth cover at least
+  /// this many cm², (z / fx)(z / fy) each, so that specks of skin color and noise far smaller
+  /// than a hand are not marked. Every output honours it; 0 keeps every region (the votes of
+  /// §3.3 as the forest gives them).
+  double min_hand_cm2 = kMinHandCm2;
   std::string name = "frame";  // what errors call the frame
 };
 
@@ -165,7 +181,8 @@ class Segmenter {
   votes(const Frame& frame, Workspace& w, const std::optional<cv::Rect>& roi = std::nullopt,
         const std::string& what = "frame") const;
 
-  /// votes() in two steps, for callers that time them or segment several areas of one frame:
+  /// The votes of a default request (SegmentRequest's anchor and least hand) in two steps, for
+  /// callers that time them or segment several areas of one frame:
   /// prepare() computes the planes the forest reads into `w` (over the whole frame, or only
   /// where the pixels of `roi` read them); prepared_votes() walks the forest on them (`frame`
   /// must be the one prepared, `roi` inside the prepared one).
