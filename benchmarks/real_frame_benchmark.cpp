@@ -63,6 +63,16 @@ void BM_RealFrameVotes_DefaultModel(benchmark::State& state) {
 }
 BENCHMARK(BM_RealFrameVotes_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The same votes as the forests give them: no region dropped for its size, no no-depth vote for
+// want of an anchor; against BM_RealFrameVotes_DefaultModel, what the two rules cost.
+void BM_RealFrameVotesEveryRegion_DefaultModel(benchmark::State& state) {
+  SegmentRequest request(SegmentOutput::votes);
+  request.no_depth_anchor_cm2 = 0;
+  request.min_hand_cm2 = 0;
+  time_request(state, request);
+}
+BENCHMARK(BM_RealFrameVotesEveryRegion_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 void BM_RealFrameMask_DefaultModel(benchmark::State& state) {
   time_request(state, SegmentRequest().exactly());
 }
