@@ -73,105 +73,106 @@ void anchorable_no_depth(const cv::Mat& depth, const cv::Mat& main, const cv::Re
 }
 
 void anchor_no_depth_votes(cv::Mat& votes, const cv::Mat& depth, const AnchorCamera& camera,
-                           const cv::Rect& area) {
+                           const cv::Rect& area, RegionScratch* scratch) {
   if (area.empty()) return;
+  RegionScratch own;
+  RegionScratch& r = scratch ? *scratch : own;
   const int w = area.width, h = area.height;
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   // The area's pixels in one row-major run each.
-  const cv::Mat area_votes = votes(area).clone(), area_depth = depth(area).clone();
-  const auto* vote = area_votes.ptr<std::uint8_t>();
-  const auto* z_mm = area_depth.ptr<std::uint16_t>();
-  auto vote_at = [&](std::size_t i) { return vote[i]; };
-  auto depth_at = [&](std::size_t i) { return z_mm[i]; };
-  // The pixels by votes, highest first (a counting sort); votes 0 are never hand.
+  votes(area).copyTo(r.votes);
+  depth(area).copyTo(r.depth);
+  const auto* vote = r.votes.ptr<std::uint8_t>();
+  const auto* z_mm = r.depth.ptr<std::uint16_t>();
+  // The pixels with votes by votes, highest first, by index within a level (a counting sort);
+  // votes 0 are never hand.
   std::vector<std::uint32_t> start(257, 0);
-  for (std::size_t i = 0; i < n; ++i) ++start[256 - vote_at(i)];
+  for (std::size_t i = 0; i < n; ++i) ++start[256 - vote[i]];
   std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<std::uint32_t> order(n);
+  const std::size_t voted = start[255];
+  std::vector<std::uint32_t>& order = r.order;
+  order.resize(voted);
   {
     std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
-      order[next[255 - vote_at(i)]++] = static_cast<std::uint32_t>(i);
+      if (vote[i] > 0) order[next[255 - vote[i]]++] = static_cast<std::uint32_t>(i);
   }
   // Regions of [votes >= level] grow as the level falls: a union-find over the pixels added so
   // far. A region's pixels of each kind (0: with depth, 1: without) wait in a list until the
   // region holds the surface that kind needs, then all take the level at which it did; a pixel
-  // joining a region that already holds it takes its own.
+  // joining a region that already holds it takes its own. A pixel's entry is written when it
+  // is added (pixels without votes are never read), and a neighbour is added before the pixel
+  // when it has more votes, or as many and a smaller index.
   constexpr std::int32_t kAbsent = -1;
   const double needed[2] = {camera.min_region_cm2, std::max(camera.min_cm2, camera.min_region_cm2)};
-  std::vector<std::int32_t> parent(n, kAbsent), size(n, 1), next(n, kAbsent);
-  std::vector<std::int32_t> head[2], tail[2];
-  std::vector<std::uint8_t> reached[2];
-  for (int k = 0; k < 2; ++k) {
-    head[k].assign(n, kAbsent);
-    tail[k].assign(n, kAbsent);
-    reached[k].assign(n, 0);
-  }
-  std::vector<double> surface(n, 0.0);
-  std::vector<std::uint8_t> level_of(n, 0);
+  using Entry = RegionScratch::Entry;
+  if (r.entries.size() < n) r.entries.resize(n);
+  Entry* e = r.entries.data();
   auto find = [&](std::int32_t i) {
-    while (parent[static_cast<std::size_t>(i)] != i) {
-      auto& p = parent[static_cast<std::size_t>(i)];
-      p = parent[static_cast<std::size_t>(p)];  // path halving
-      i = p;
+    while (e[i].parent != i) {
+      e[i].parent = e[e[i].parent].parent;  // path halving
+      i = e[i].parent;
     }
     return i;
   };
   // Releases the waiting pixels of `root`'s region of each kind whose need it now meets.
-  auto settle = [&](std::size_t root, std::uint8_t level) {
+  auto settle = [&](Entry& root, std::uint8_t level) {
     for (int k = 0; k < 2; ++k) {
-      reached[k][root] = reached[k][root] || surface[root] >= needed[k];
-      if (!reached[k][root]) continue;
-      for (std::int32_t i = head[k][root]; i != kAbsent; i = next[static_cast<std::size_t>(i)])
-        level_of[static_cast<std::size_t>(i)] = level;
-      head[k][root] = tail[k][root] = kAbsent;
+      root.reached[k] = root.reached[k] || root.surface >= needed[k];
+      if (!root.reached[k]) continue;
+      for (std::int32_t i = root.head[k]; i != kAbsent; i = e[i].next) e[i].level = level;
+      root.head[k] = root.tail[k] = kAbsent;
     }
   };
   auto unite = [&](std::int32_t a, std::int32_t b, std::uint8_t level) {
     a = find(a);
     b = find(b);
     if (a == b) return;
-    auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
-    if (size[ua] < size[ub]) std::swap(ua, ub);
-    parent[ub] = static_cast<std::int32_t>(ua);
-    size[ua] += size[ub];
-    surface[ua] += surface[ub];
+    if (e[a].size < e[b].size) std::swap(a, b);
+    Entry &ra = e[a], &rb = e[b];
+    rb.parent = a;
+    ra.size += rb.size;
+    ra.surface += rb.surface;
     for (int k = 0; k < 2; ++k) {
-      reached[k][ua] = reached[k][ua] || reached[k][ub];
-      if (head[k][ub] == kAbsent) continue;  // b's waiting pixels join a's list
-      if (head[k][ua] == kAbsent) {
-        head[k][ua] = head[k][ub];
+      ra.reached[k] = ra.reached[k] || rb.reached[k];
+      if (rb.head[k] == kAbsent) continue;  // b's waiting pixels join a's list
+      if (ra.head[k] == kAbsent) {
+        ra.head[k] = rb.head[k];
       } else {
-        next[static_cast<std::size_t>(tail[k][ua])] = head[k][ub];
+        e[ra.tail[k]].next = rb.head[k];
       }
-      tail[k][ua] = tail[k][ub];
+      ra.tail[k] = rb.tail[k];
     }
-    settle(ua, level);
+    settle(ra, level);
   };
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::uint32_t i = order[k];
-    const std::uint8_t level = vote_at(i);
-    if (level == 0) break;
-    const auto u = static_cast<std::size_t>(i);
-    const auto ii = static_cast<std::int32_t>(i);
-    parent[u] = ii;
-    const std::uint16_t z = depth_at(i);
+  for (std::size_t k = 0; k < voted; ++k) {
+    const auto ii = static_cast<std::int32_t>(order[k]);
+    const std::uint8_t level = vote[ii];
+    Entry& u = e[ii];
+    const std::uint16_t z = z_mm[ii];
     const int kind = is_valid_depth(z) ? 0 : 1;
-    if (kind == 0) surface[u] = pixel_cm2(z, camera);
-    head[kind][u] = tail[kind][u] = ii;
+    u.surface = kind == 0 ? pixel_cm2(z, camera) : 0.0;
+    u.parent = ii;
+    u.size = 1;
+    u.next = kAbsent;
+    u.level = 0;
+    u.head[1 - kind] = u.tail[1 - kind] = kAbsent;
+    u.head[kind] = u.tail[kind] = ii;
+    u.reached[0] = u.reached[1] = 0;
     settle(u, level);
-    const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
-    for (int ny = y - 1; ny <= y + 1; ++ny)
-      for (int nx = x - 1; nx <= x + 1; ++nx) {
-        if ((nx == x && ny == y) || nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-        const auto j = static_cast<std::size_t>(ny) * static_cast<std::size_t>(w) +
-                       static_cast<std::size_t>(nx);
-        if (parent[j] != kAbsent) unite(ii, static_cast<std::int32_t>(j), level);
+    const int x = ii % w, y = ii / w;
+    for (int ny = std::max(y - 1, 0); ny <= std::min(y + 1, h - 1); ++ny)
+      for (int nx = std::max(x - 1, 0); nx <= std::min(x + 1, w - 1); ++nx) {
+        const std::int32_t j = ny * w + nx;
+        if (j != ii && (vote[j] > level || (vote[j] == level && j < ii))) unite(ii, j, level);
       }
   }
-  for (std::size_t i = 0; i < n; ++i)
-    votes.at<std::uint8_t>(area.y + static_cast<int>(i / w), area.x + static_cast<int>(i % w)) =
-        level_of[i];
+  for (std::size_t k = 0; k < voted; ++k) {
+    const std::uint32_t i = order[k];
+    votes.at<std::uint8_t>(area.y + static_cast<int>(i / static_cast<std::uint32_t>(w)),
+                           area.x + static_cast<int>(i % static_cast<std::uint32_t>(w))) =
+        e[i].level;
+  }
 }
 
 }  // namespace handseg::detail

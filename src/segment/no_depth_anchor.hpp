@@ -8,6 +8,9 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstdint>
+#include <vector>
+
 namespace handseg::detail {
 
 /// The surface a pixel with valid depth covers, summed per connected region: (z / fx)(z / fy).
@@ -31,11 +34,24 @@ void anchor_no_depth_mask(cv::Mat& mask, const cv::Mat& depth, const AnchorCamer
 void anchorable_no_depth(const cv::Mat& depth, const cv::Mat& main, const cv::Rect& area,
                          cv::Mat& candidates);
 
+/// What anchor_no_depth_votes reuses from call to call: give one per thread (a segmenter's
+/// workspace holds one) so that a frame's buffers are not allocated and faulted in anew.
+struct RegionScratch {
+  struct Entry {
+    double surface;  // of the region's pixels with depth, when the entry is its root
+    std::int32_t parent, size, next, head[2], tail[2];
+    std::uint8_t reached[2], level;
+  };
+  std::vector<Entry> entries;
+  std::vector<std::uint32_t> order;
+  cv::Mat votes, depth;  // the area's, in one run each
+};
+
 /// The votes (CV_8U) with every pixel lowered to the largest v <= its votes at which its region
 /// of [votes >= v] is kept as above (0 when there is none): thresholding the result at any t
 /// gives what anchor_no_depth_mask gives on [votes > t], so a threshold sweep over these votes
 /// scores the kept masks (a grey-level area opening by the surface with depth).
 void anchor_no_depth_votes(cv::Mat& votes, const cv::Mat& depth, const AnchorCamera& camera,
-                           const cv::Rect& area);
+                           const cv::Rect& area, RegionScratch* scratch = nullptr);
 
 }  // namespace handseg::detail

@@ -131,7 +131,7 @@ cv::Mat Segmenter::Engine::segment(const Frame& frame, State& w,
   const auto rule = region_rule(frame, request.no_depth_anchor_cm2, request.min_hand_cm2);
   traverse(frame, w, request.roi, walk_threshold, rule ? rule->min_cm2 : 0.0, out, request.name,
            coarse ? &request.coarse : nullptr);
-  keep_regions(rule, frame, area_to_prepare(frame, request.roi), output != SegmentOutput::mask,
+  keep_regions(rule, frame, area_to_prepare(frame, request.roi), output != SegmentOutput::mask, w,
                out);
   switch (output) {
     case SegmentOutput::mask:
@@ -182,7 +182,7 @@ cv::Mat Segmenter::Engine::prepared_votes(const Frame& frame, State& w,
   cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
   const auto rule = region_rule(frame, kNoDepthAnchorCm2, kMinHandCm2);
   traverse(frame, w, roi, -1, rule ? rule->min_cm2 : 0.0, out, "frame");
-  keep_regions(rule, frame, area_to_prepare(frame, roi), true, out);
+  keep_regions(rule, frame, area_to_prepare(frame, roi), true, w, out);
   return out;
 }
 
@@ -199,11 +199,11 @@ std::optional<detail::AnchorCamera> Segmenter::Engine::region_rule(const Frame& 
 }
 
 void Segmenter::Engine::keep_regions(const std::optional<detail::AnchorCamera>& rule,
-                                     const Frame& frame, const cv::Rect& area, bool votes,
+                                     const Frame& frame, const cv::Rect& area, bool votes, State& w,
                                      cv::Mat& out) const {
   if (!rule) return;
   if (votes)
-    detail::anchor_no_depth_votes(out, frame.depth, *rule, area);
+    detail::anchor_no_depth_votes(out, frame.depth, *rule, area, &w.regions);
   else
     detail::anchor_no_depth_mask(out, frame.depth, *rule, area);
 }

@@ -38,6 +38,8 @@ struct Segmenter::Workspace::State {
   cv::Mat above_low, above_high, refine;
   // The pixels without depth the no-depth forest walks on an anchored exact path.
   cv::Mat no_depth_candidates;
+  // The votes' regions kept by their surface with depth (no_depth_anchor.hpp).
+  detail::RegionScratch regions;
 };
 
 class Segmenter::Engine {
@@ -105,7 +107,7 @@ class Segmenter::Engine {
   std::optional<detail::AnchorCamera> region_rule(const Frame& frame, double anchor_cm2,
                                                   double min_hand_cm2) const;
   void keep_regions(const std::optional<detail::AnchorCamera>& rule, const Frame& frame,
-                    const cv::Rect& area, bool votes, cv::Mat& out) const;
+                    const cv::Rect& area, bool votes, State& w, cv::Mat& out) const;
 
   // `anchor_cm2` > 0: the no-depth forest walks only the pixels anchoring can keep (on the
   // coarse-to-fine path: of those its grid left undecided); the surface with depth a region's
