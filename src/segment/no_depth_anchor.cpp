@@ -1,4 +1,5 @@
-// Anchoring a no-depth forest's votes on the hand pixels with depth (no_depth_anchor.hpp).
+// Regions of hand kept by their surface with depth: the least hand, and the no-depth anchor
+// (no_depth_anchor.hpp).
 
 #include "segment/no_depth_anchor.hpp"
 
