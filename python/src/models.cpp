@@ -335,7 +335,8 @@ HandTracker(segmenter, threshold=None, post_filter=False, track_roi=True, full_e
 track(frame) -> dict(votes, mask, area, hand, hand_cm2, confident, valid_depth, depth_missing):
 area is (x, y, w, h) of what was segmented or None (the whole frame); hand is the (x, y, w, h)
 RoI of the hand found, or None; hand_cm2 its region's area at its depth, confident whether that
-is at least min_hand_cm2; valid_depth the share of the area with depth, depth_missing whether
+is at least min_hand_cm2 (a region whose pixels with depth cover less is not marked at all,
+Segmenter.votes); valid_depth the share of the area with depth, depth_missing whether
 that is under a half (too close to the camera, sunlight: a depth model sees no hand there).
 With votes=False, votes is None and the mask is found coarse to fine (faster; Segmenter.mask), or
 with exact=True by every pixel's early exit (the mask of the votes).)doc")
