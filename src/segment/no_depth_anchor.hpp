@@ -22,7 +22,8 @@ struct AnchorCamera {
 
 /// Clears, within `area`, the mask's (CV_8U, non-zero = hand) pixels whose 8-connected region
 /// holds less than `camera.min_region_cm2` of pixels with valid depth, and its pixels without
-/// valid depth whose region holds less than `camera.min_cm2`.
+/// valid depth whose region holds less than `camera.min_cm2` (or than `min_region_cm2`, when
+/// that is larger).
 void anchor_no_depth_mask(cv::Mat& mask, const cv::Mat& depth, const AnchorCamera& camera,
                           const cv::Rect& area);
 

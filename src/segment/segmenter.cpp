@@ -190,12 +190,11 @@ std::optional<detail::AnchorCamera> Segmenter::Engine::region_rule(const Frame& 
                                                                    double anchor_cm2,
                                                                    double min_hand_cm2) const {
   if (!uses_depth_) return std::nullopt;  // a color-only model's frames may have no depth
-  const double regions = min_hand_cm2;
   // A pixel without depth needs what every region needs, and a no-depth forest's the anchor too.
-  const double without_depth = std::max(no_depth_ ? anchor_cm2 : 0.0, regions);
+  const double without_depth = std::max(no_depth_ ? anchor_cm2 : 0.0, min_hand_cm2);
   if (without_depth <= 0) return std::nullopt;
   const Intrinsics& k = frame.intrinsics;  // known: the depth features read it
-  return detail::AnchorCamera{k.fx, k.fy > 0 ? k.fy : k.fx, without_depth, regions};
+  return detail::AnchorCamera{k.fx, k.fy > 0 ? k.fy : k.fx, without_depth, min_hand_cm2};
 }
 
 void Segmenter::Engine::keep_regions(const std::optional<detail::AnchorCamera>& rule,

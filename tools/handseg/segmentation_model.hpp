@@ -21,21 +21,23 @@ struct SegmentationModel {
   double min_hand_cm2 = kMinHandCm2;               // --min-hand
 };
 
+/// An option of a surface in cm2 (0 or more, finite; `zero` says what 0 does).
+inline double surface_option(const Arguments& a, const std::string& name, double fallback,
+                             const std::string& zero) {
+  const double cm2 = a.number(name, fallback);
+  if (!is_valid_no_depth_anchor(cm2))
+    throw UsageError("--" + name + " " + a.get(name) + ": give 0 (" + zero + ") or more cm2");
+  return cm2;
+}
+
 /// --no-depth-anchor CM2: how much hand with depth a no-depth forest's votes must join.
 inline double no_depth_anchor_option(const Arguments& a) {
-  const double cm2 = a.number("no-depth-anchor", kNoDepthAnchorCm2);
-  if (!is_valid_no_depth_anchor(cm2))
-    throw UsageError("--no-depth-anchor " + a.get("no-depth-anchor") +
-                     ": give 0 (every no-depth vote) or more cm2");
-  return cm2;
+  return surface_option(a, "no-depth-anchor", kNoDepthAnchorCm2, "every no-depth vote");
 }
 
 /// --min-hand CM2: the surface with depth a region of hand needs (SegmentRequest::min_hand_cm2).
 inline double min_hand_option(const Arguments& a) {
-  const double cm2 = a.number("min-hand", kMinHandCm2);
-  if (!is_valid_no_depth_anchor(cm2))
-    throw UsageError("--min-hand " + a.get("min-hand") + ": give 0 (every region) or more cm2");
-  return cm2;
+  return surface_option(a, "min-hand", kMinHandCm2, "every region");
 }
 
 /// Whether `path` names a model file: it ends in ".model" or starts with the format's magic

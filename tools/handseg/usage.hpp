@@ -300,7 +300,7 @@ Options:
   --post-filter     also score the post-filtered votes (filtered_*)
   --no-depth-anchor CM2  a model with a no-depth forest: its votes count where they join
                     this many cm2 of hand with depth (15; 0: every vote)
-  --min-hand CM2     a model that reads depth: a region of hand whose pixels with depth
+  --min-hand CM2    a model that reads depth: a region of hand whose pixels with depth
                     cover less than this is no hand, at every threshold (15; 0: every region)
   --ground-truth G  mask (default) | label
   --max-images N    score at most N images, spread over the data set
