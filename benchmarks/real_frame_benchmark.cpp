@@ -1,7 +1,8 @@
 // Per-frame speed on what users run: a real 640x480 Kinect frame of the NTU gesture data (from
 // ../shared/data/ntu; skipped with a message when absent) and the installed default model, a
-// forest of real size (60 trees, trained on real and generated frames); the color balance alone;
-// and the same forest in cv::ml::RTrees on the frame's precomputed features.
+// forest of real size (60 trees, trained on real and generated frames), as recorded and behind a
+// range filter; the color balance alone; and the same forest in cv::ml::RTrees on the frame's
+// precomputed features.
 
 #include <benchmark/benchmark.h>
 
@@ -12,6 +13,7 @@
 #include "handseg/features/color_constancy.hpp"
 #include "handseg/io/default_model.hpp"
 #include "handseg/io/frame_io.hpp"
+#include "handseg/pipeline/frame_changes.hpp"
 #include "handseg/segment/roi.hpp"
 #include "handseg/segment/segmenter.hpp"
 #include "rtrees_of_forest.hpp"
@@ -49,14 +51,41 @@ bool skip_without_frame(benchmark::State& state) {
 // One benchmark per path of the default model on the real frame, planes included: the exact
 // votes, the exact (early-exit) mask, and the coarse-to-fine mask (SegmentRequest::exact) with
 // its early exit at a risk (the default) and with the exact early exit.
-void time_request(benchmark::State& state, const SegmentRequest& request) {
+void time_request(benchmark::State& state, const SegmentRequest& request,
+                  const Frame& frame = real_frame()) {
   if (skip_without_frame(state)) return;
   Segmenter::Workspace w;
-  default_segmenter().segment(real_frame(), w, request);  // the Gabor kernels' spectra, made once
-  for (auto _ : state)
-    benchmark::DoNotOptimize(default_segmenter().segment(real_frame(), w, request));
+  default_segmenter().segment(frame, w, request);  // the Gabor kernels' spectra, made once
+  for (auto _ : state) benchmark::DoNotOptimize(default_segmenter().segment(frame, w, request));
   state.counters["nodes"] = static_cast<double>(default_segmenter().model().forest.node_count());
 }
+
+// The frame behind a camera's range filter (`handseg evaluate --perturb range`): no depth farther
+// than 0.3 m behind the nearest surfaces, so most of the frame has none and the no-depth forest
+// walks only a band around the hand (docs/model-format.md).
+const Frame& range_filtered_frame() {
+  static const Frame frame = [] {
+    Frame f = real_frame();
+    if (f.color.empty()) return f;
+    f.color = f.color.clone();
+    f.depth = f.depth.clone();
+    perturb(f, Perturbation::Range);
+    return f;
+  }();
+  return frame;
+}
+
+void BM_RealFrameVotesRangeFiltered_DefaultModel(benchmark::State& state) {
+  time_request(state, {SegmentOutput::votes}, range_filtered_frame());
+}
+BENCHMARK(BM_RealFrameVotesRangeFiltered_DefaultModel)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_RealFrameMaskRangeFiltered_DefaultModel(benchmark::State& state) {
+  time_request(state, SegmentRequest().exactly(), range_filtered_frame());
+}
+BENCHMARK(BM_RealFrameMaskRangeFiltered_DefaultModel)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_RealFrameVotes_DefaultModel(benchmark::State& state) {
   time_request(state, {SegmentOutput::votes});
