@@ -144,8 +144,8 @@ constexpr const char* live =
     "Usage: handseg live [MODEL] SOURCE [--out DIR] [--video FILE.avi] [OPTIONS]\n"
     "\n"
     "Without MODEL, the installed default model (trained on real Kinect frames of people,\n"
-    "docs/default-model.md); MODEL 'realtime' is the installed one of a third of its time per "
-    "frame.\n"
+    "docs/default-model.md); MODEL 'realtime' is the installed one of a third to a half of its\n"
+    "time per frame.\n"
     "Segments frames as they come: each frame's votes inside the region of interest around the\n"
     "hand found in the previous frame (the whole frame when there was none), then [votes > T]\n"
     "coarse to fine: a grid of every 8th pixel first, then the pixels near the hand's boundary\n"
@@ -264,7 +264,8 @@ constexpr const char* segment =
 Segments frames and writes, per frame, NAME_votes.png (the votes map as a color map),
 NAME_mask.png (255 skin) and NAME_overlay.png (the hand tinted on the color image).
 Without MODEL (a model file), the installed default model (docs/default-model.md); MODEL
-'realtime' is the installed real-time model, a third of the default's time per frame.
+'realtime' is the installed real-time model, a third to a half of the default's time per
+frame.
 INPUTS are data-set or session folders, folders of NAME_color.png|jpg + NAME_depth.png pairs,
 or COLOR DEPTH file pairs.
 
