@@ -61,8 +61,8 @@ void time_request(benchmark::State& state, const SegmentRequest& request,
 }
 
 // The frame behind a camera's range filter (`handseg evaluate --perturb range`): no depth farther
-// than 0.3 m behind the nearest surfaces, so most of the frame has none and the no-depth forest
-// walks only a band around the hand (docs/model-format.md).
+// than 0.3 m behind the nearest surfaces, so most of the frame has none, and the no-depth forest
+// walks the background without depth that touches the hand (docs/model-format.md).
 const Frame& range_filtered_frame() {
   static const Frame frame = [] {
     Frame f = real_frame();
