@@ -86,6 +86,13 @@ Frame frame_to_segment(const PyFrame& f, const Segmenter& segmenter) {
   return frame;
 }
 
+// One call of the Segmenter on a workspace of the pool, as a numpy array.
+py::array segment_to_numpy(PySegmenter& s, const PyFrame& f, const SegmentRequest& request) {
+  const Frame frame = frame_to_segment(f, s.segmenter());
+  return to_numpy(s.with_workspace(
+      [&](Segmenter::Workspace& w) { return s.segmenter().segment(frame, w, request); }));
+}
+
 // A model file's path or an installed model's name; nothing: the default model.
 Model load_named_model(const std::optional<std::string>& path) {
   if (!path) return load_default_model();
@@ -256,12 +263,10 @@ threads=0 uses every core. Calls release the GIL and may come from several threa
       .def(
           "votes",
           [](PySegmenter& s, const PyFrame& f, const Roi& roi, double anchor, double min_hand) {
-            const Frame frame = frame_to_segment(f, s.segmenter());
             SegmentRequest request(SegmentOutput::votes, roi_of(roi));
             request.no_depth_anchor_cm2 = anchor;
             request.min_hand_cm2 = min_hand;
-            return to_numpy(s.with_workspace(
-                [&](Segmenter::Workspace& w) { return s.segmenter().segment(frame, w, request); }));
+            return segment_to_numpy(s, f, request);
           },
           py::arg("frame"), py::arg("roi") = py::none(),
           py::arg("no_depth_anchor_cm2") = kNoDepthAnchorCm2, py::arg("min_hand_cm2") = kMinHandCm2,
@@ -273,15 +278,13 @@ threads=0 uses every core. Calls release the GIL and may come from several threa
           "mask",
           [](PySegmenter& s, const PyFrame& f, std::optional<int> threshold, const Roi& roi,
              bool exact, double anchor, double exit_risk, double min_hand) {
-            const Frame frame = frame_to_segment(f, s.segmenter());
             SegmentRequest request(SegmentOutput::mask, roi_of(roi));
             request.threshold = threshold;
             request.exact = exact;
             request.no_depth_anchor_cm2 = anchor;
             request.coarse.exit_risk = exit_risk;
             request.min_hand_cm2 = min_hand;
-            return to_numpy(s.with_workspace(
-                [&](Segmenter::Workspace& w) { return s.segmenter().segment(frame, w, request); }));
+            return segment_to_numpy(s, f, request);
           },
           py::arg("frame"), py::arg("threshold") = py::none(), py::arg("roi") = py::none(),
           py::arg("exact") = false, py::arg("no_depth_anchor_cm2") = kNoDepthAnchorCm2,
@@ -293,12 +296,10 @@ threads=0 uses every core. Calls release the GIL and may come from several threa
       .def(
           "probabilities",
           [](PySegmenter& s, const PyFrame& f, const Roi& roi, double anchor, double min_hand) {
-            const Frame frame = frame_to_segment(f, s.segmenter());
             SegmentRequest request(SegmentOutput::probability, roi_of(roi));
             request.no_depth_anchor_cm2 = anchor;
             request.min_hand_cm2 = min_hand;
-            return to_numpy(s.with_workspace(
-                [&](Segmenter::Workspace& w) { return s.segmenter().segment(frame, w, request); }));
+            return segment_to_numpy(s, f, request);
           },
           py::arg("frame"), py::arg("roi") = py::none(),
           py::arg("no_depth_anchor_cm2") = kNoDepthAnchorCm2, py::arg("min_hand_cm2") = kMinHandCm2,
