@@ -54,6 +54,9 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
   if (chosen.empty()) detail::fail("training: no features chosen");
   if (o.subset > chosen.size())
     detail::fail("training: a subset of ", o.subset, " of ", chosen.size(), " features");
+  if (o.no_depth_subset > 0 && !o.no_depth_forest)
+    detail::fail("training: a no-depth subset of ", o.no_depth_subset,
+                 " features, but no no-depth forest is asked for");
   const auto descriptors = set.descriptors(chosen);
   const PlaneMask planes = set.planes_needed(chosen);
   bool uses_depth = false;
@@ -294,7 +297,8 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
     if (color_features == 0)
       detail::fail(
           "training: a no-depth forest needs color or texture features among the chosen ones");
-    c.subset = std::min(o.subset, color_features);
+    c.subset = std::min(o.no_depth_subset > 0 ? o.no_depth_subset : o.subset, color_features);
+    c.no_depth_subset = 0;
     c.skin_threshold.reset();
     c.choose_threshold = true;
     c.post_filter = false;

@@ -65,6 +65,32 @@ TEST_F(NoDepthForestTest, ReadsOnlyColorAndTextureWithTheModelsTreeCount) {
   EXPECT_NE(model_->training.description.find("no-depth forest"), std::string::npos);
 }
 
+// Its size is its own: a subset of the main forest's features leaves it that many color and
+// texture features, --no-depth-subset another number, and asking for one without the no-depth
+// forest is refused instead of ignored.
+TEST(NoDepthForestSubset, KeepsAsManyColorAndTextureFeaturesAsAsked) {
+  ModelTrainingOptions o = testing::small_model_options();
+  o.no_depth_forest = true;
+  o.subset = 20;
+  o.no_depth_subset = 5;
+  const testing::SmallTrainedModel capped("no-depth-subset", 700, o);
+  ASSERT_TRUE(capped.model.no_depth);
+  EXPECT_EQ(capped.model.selected.size(), 20u);
+  EXPECT_EQ(capped.model.no_depth->selected.size(), 5u);
+  for (const auto i : capped.model.no_depth->selected)
+    EXPECT_FALSE(capped.model.features.uses_depth(i)) << i;
+  o.no_depth_subset = 0;
+  const testing::SmallTrainedModel as_main("no-depth-subset", 700, o);
+  ASSERT_TRUE(as_main.model.no_depth);
+  EXPECT_EQ(as_main.model.no_depth->selected.size(), 20u);
+  o.no_depth_forest = false;
+  o.no_depth_subset = 5;
+  EXPECT_NE(testing::error_of([&] {
+              testing::SmallTrainedModel("no-depth-subset", 700, o);
+            }).find("a no-depth subset of 5 features, but no no-depth forest is asked for"),
+            std::string::npos);
+}
+
 TEST_F(NoDepthForestTest, VotesOnPixelsWithoutDepthAndLeavesTheOthersAsTheyWere) {
   const Frame f = half_without_depth();
   Model main_only = *model_;

@@ -86,6 +86,22 @@ TEST_F(CliFirstHour, ABadFeatureChoiceIsRefusedWithTheItemThatIsWrong) {
   EXPECT_FALSE(fs::exists(path("f.model"))) << "no model is written from a bad choice";
 }
 
+TEST_F(CliFirstHour, ANoDepthSubsetNeedsTheNoDepthForestAndACount) {
+  const std::string train =
+      "train " + path("data").string() + " --model " + path("n.model").string() + " --trees 2 ";
+  const Outcome alone = run(train + "--no-depth-subset 10");
+  EXPECT_EQ(alone.status, 2) << alone.output;
+  EXPECT_TRUE(has(alone.output,
+                  "--no-depth-subset 10: it sizes the no-depth forest; give "
+                  "--no-depth-forest too"))
+      << alone.output;
+  const Outcome zero = run(train + "--no-depth-forest --no-depth-subset 0");
+  EXPECT_EQ(zero.status, 2) << zero.output;
+  EXPECT_TRUE(has(zero.output, "--no-depth-subset 0: give the number of color and texture"))
+      << zero.output;
+  EXPECT_FALSE(fs::exists(path("n.model"))) << "no model is written from a bad option";
+}
+
 TEST_F(CliFirstHour, AColorSmoothingOutsideItsRangeIsRefused) {
   const std::string train =
       "train " + path("data").string() + " --model " + path("s.model").string() + " --trees 2 ";

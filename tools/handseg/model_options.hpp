@@ -69,6 +69,16 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
                      ": give 0 (the frame's maximum depth) to 65535 mm");
   o.depth.missing_depth_floor_mm = static_cast<std::uint16_t>(floor_mm);
   o.no_depth_forest = a.has("no-depth-forest");
+  if (a.has("no-depth-subset")) {
+    const long long n = a.integer("no-depth-subset", 0);
+    if (n < 1 || n > 65536)
+      throw UsageError("--no-depth-subset " + a.get("no-depth-subset") +
+                       ": give the number of color and texture features to keep, 1 or more");
+    if (!o.no_depth_forest)
+      throw UsageError("--no-depth-subset " + a.get("no-depth-subset") +
+                       ": it sizes the no-depth forest; give --no-depth-forest too");
+    o.no_depth_subset = static_cast<std::size_t>(n);
+  }
   if (a.has("color-constancy")) {
     const std::string c = a.get("color-constancy");
     if (c == "shades-of-gray") {

@@ -38,6 +38,8 @@
   "                        on the pixels without valid depth (too near the camera, sunlight,\n"   \
   "                        dark skin), also where skin that is no hand has lost its depth;\n"     \
   "                        training takes two to four times as long (docs/model-format.md)\n"     \
+  "  --no-depth-subset N   the no-depth forest keeps its N most important features (default:\n"   \
+  "                        as many as the subset, or all); each costs time per frame\n"           \
   "  --color-constancy C   none (default) | shades-of-gray[=P]: each frame's colors balanced\n"   \
   "                        before its features, in training and whenever the model segments,\n"   \
   "                        so a camera's white balance matters less (P 1-16, default 6;\n"        \

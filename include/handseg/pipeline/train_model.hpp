@@ -56,6 +56,11 @@ struct ModelTrainingOptions {
   // A depth model also gets a forest for the pixels without valid depth (Model::no_depth): the
   // same recipe on the chosen color and texture features alone, trained on every labelled pixel.
   bool no_depth_forest = false;
+  // The no-depth forest keeps this many of its color and texture features, the most important
+  // (0: as many as `subset`, or every one without a subset; never more than there are). Its
+  // features cost a frame's time as the main forest's do: a subset of 150 of the 229 leaves it
+  // all 129, the 48 Gabor planes among them (docs/default-model.md).
+  std::size_t no_depth_subset = 0;
 };
 
 struct ModelTrainingReport {
