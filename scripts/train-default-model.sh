@@ -15,11 +15,11 @@
 # OPTIONS (default "--features both --missing-depth 8000 --no-depth-forest --color-constancy
 # shades-of-gray --smooth-colors 3 --augment 1 --augment-changes
 # geometric,misregistration,depth-noise,edge-holes,min-range") and MODEL (default
-# models/default.model) make another model the same way: OPTIONS="--features subset:60 --trees 30
-# --missing-depth 8000 --no-depth-forest --color-constancy shades-of-gray --smooth-colors 3
-# --augment 1 --augment-changes geometric,misregistration,depth-noise,edge-holes,min-range"
-# MODEL=models/realtime.model (with THRESHOLD=20: docs/default-model.md), or with other copies
-# (docs/augmentation.md).
+# models/default.model) make another model the same way: OPTIONS="--features subset:150
+# --no-depth-subset 60 --trees 30 --missing-depth 8000 --no-depth-forest --color-constancy
+# shades-of-gray --smooth-colors 3 --augment 1 --augment-changes
+# geometric,misregistration,depth-noise,edge-holes,min-range" MODEL=models/realtime.model (with
+# THRESHOLD=21: docs/default-model.md), or with other copies (docs/augmentation.md).
 # THRESHOLD=T skips the cross-validation and trains the final model at T votes.
 set -euo pipefail
 cd "$(dirname "$0")/.."

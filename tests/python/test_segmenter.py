@@ -252,7 +252,8 @@ def test_installed_models_load_by_name(scene):
     color, depth, focal, _, _ = scene
     assert handseg.installed_model_names() == ["default", "realtime"]
     realtime = handseg.load_model("realtime")
-    assert realtime.trees == 30 and len(realtime.feature_names) == 60
+    assert realtime.trees == 30 and len(realtime.feature_names) == 150
+    assert realtime.has_no_depth_forest
     frame = handseg.Frame(color, depth, fx=focal, color_order="bgr")
     assert np.count_nonzero(handseg.Segmenter(realtime).mask(frame)) > 0
     with pytest.raises(handseg.Error, match="realtim"):

@@ -520,12 +520,14 @@ TEST_F(Cli, TheDefaultModelFindsTheHandOnARealFrame) {
       << "the tool names its own option: " << unknown.output;
 }
 
-// The installed real-time model by name: it finds the same hand, with 30 trees on 60 features.
+// The installed real-time model by name: it finds the same hand, with 30 trees on 150 features
+// and a no-depth forest on 60.
 TEST_F(Cli, TheRealtimeModelByNameFindsTheHandOnARealFrame) {
   const Outcome inspected = run("inspect realtime");
   ASSERT_EQ(inspected.status, 0) << inspected.output;
   EXPECT_TRUE(has(inspected.output, "realtime.model")) << inspected.output;
-  EXPECT_TRUE(has(inspected.output, "features: 60 of the 229")) << inspected.output;
+  EXPECT_TRUE(has(inspected.output, "features: 150 of the 229")) << inspected.output;
+  EXPECT_TRUE(has(inspected.output, "on 60 color and texture features")) << inspected.output;
   EXPECT_TRUE(has(inspected.output, "forest: 30 trees")) << inspected.output;
   const Outcome typo = run("inspect realtim");
   EXPECT_EQ(typo.status, 2);

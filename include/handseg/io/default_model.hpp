@@ -22,7 +22,8 @@ std::filesystem::path default_model_path();
 Model load_default_model();
 
 /// The installed models by name (docs/default-model.md): "default", and "realtime", a forest of
-/// 30 trees on the 60 most important features, about a third of the default's time per frame.
+/// 30 trees on the 150 most important features with a no-depth forest on 60, a third to a half of
+/// the default's time per frame.
 std::vector<std::string> installed_model_names();
 
 /// Whether `argument` names an installed model rather than a file: one of the names, and no file
