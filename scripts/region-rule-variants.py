@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
-"""The region rule (docs/model-format.md, SegmentRequest::min_hand_cm2) against two variants, on a
-model's votes with every region kept: per session, the mean per-image F1 over the whole frame
-without the rule, with it, with a smaller least hand, and with hysteresis (a pixel of
-[votes > t] kept when its 8-connected region of [votes > t - k] holds the least hand's surface
-with depth). The rule computed here gives what `handseg evaluate MODEL SESSION` gives, so the
-variants compare with it. --warm changes every frame as `--perturb warm` does (red x1.15, blue
-x0.8), where a hand that breaks into small regions loses the most.
+"""The region rule (docs/model-format.md, SegmentRequest::min_hand_cm2) against two variants: per
+session, the mean per-image F1 over the whole frame without the rule, with it, with a smaller
+least hand, and with hysteresis (a pixel of [votes > t] kept when its 8-connected region of
+[votes > t - k] holds the least hand's surface with depth). Every column comes from the
+segmenter's own votes: with the rule they are lowered to the level at which a pixel's region is
+kept, so [ruled votes > t - k] is the kept regions of [votes > t - k]. The rule's column gives
+what `handseg evaluate MODEL SESSION` gives. --warm changes every frame as `--perturb warm` does
+(red x1.15, blue x0.8), where a hand that breaks into small regions loses the most.
 Needs the Python module (PYTHONPATH=build/release/python) and python3-opencv.
-Usage: region-rule-variants.py MODEL SESSION... [--warm] [--least 5,10,15] [--below 2,4,8]
+Usage: region-rule-variants.py MODEL SESSION... [--warm] [--least 5,10] [--below 2,4,8]
   e.g. PYTHONPATH=build/release/python python3 scripts/region-rule-variants.py realtime \\
        /tmp/handseg-captured/captured ../shared/data/cerd/pour_water_01 --warm"""
 
@@ -51,15 +52,6 @@ def f1(pred, mask):
     return 2.0 * tp / (2 * tp + fp + fn)
 
 
-def kept(hand, level, surface, least_cm2):
-    """The pixels of `hand` whose region of `level` holds at least `least_cm2` with depth."""
-    regions, labels = cv2.connectedComponents(level.astype(np.uint8), connectivity=8)
-    held = np.bincount(labels.ravel(), weights=surface.ravel(), minlength=regions)
-    keep = held >= least_cm2
-    keep[0] = False
-    return hand & keep[labels]
-
-
 def frames(session):
     for color_path in sorted(glob.glob(os.path.join(session, "frames", "*_color.*"))):
         stem = re.sub(r"_color\.[A-Za-z]+$", "", color_path)
@@ -80,7 +72,7 @@ def main():
     except handseg.Error as error:
         sys.exit(f"region-rule-variants.py: {error}")
     segmenter = handseg.Segmenter(model)
-    t, rule_cm2 = model.threshold, 15.0
+    t = model.threshold
     least = [float(c) for c in args.least.split(",") if c]
     below = [int(k) for k in args.below.split(",") if k]
     columns = ["no rule", "the rule"] + [f"{c:g} cm²" for c in least] + [f"t - {k}" for k in below]
@@ -98,13 +90,12 @@ def main():
             depth = cv2.imread(depth_path, cv2.IMREAD_UNCHANGED)
             mask = cv2.imread(mask_path, cv2.IMREAD_GRAYSCALE)
             frame = handseg.Frame(color, depth, fx=fx, fy=fy, color_order="bgr")
-            votes = segmenter.votes(frame, min_hand_cm2=0)
-            z = depth.astype(np.float64)
-            surface = np.where(depth > 0, (z / fx) * (z / fy) / 100.0, 0.0)  # mm² -> cm²
-            hand = votes > t
-            row = [f1(hand, mask), f1(kept(hand, hand, surface, rule_cm2), mask)]
-            row += [f1(kept(hand, hand, surface, c), mask) for c in least]
-            row += [f1(kept(hand, votes > t - k, surface, rule_cm2), mask) for k in below]
+            every = segmenter.votes(frame, min_hand_cm2=0)
+            ruled = segmenter.votes(frame)  # the library's least hand
+            hand = every > t
+            row = [f1(hand, mask), f1(ruled > t, mask)]
+            row += [f1(segmenter.votes(frame, min_hand_cm2=c) > t, mask) for c in least]
+            row += [f1(hand & (ruled > t - k), mask) for k in below]
             scores.append(row)
         if not scores:
             sys.exit(f"{session}: no frame with a NAME_mask.png under frames/ to score")
