@@ -92,6 +92,7 @@ add_library(handseg_runtime
   src/features/spectrum_product.cpp
   src/features/color_rows.cpp
   src/features/color_constancy.cpp
+  src/features/depth_registration.cpp
   src/features/color_smoothing.cpp
   src/features/custom_extractors.cpp
   src/features/extractor_catalog.cpp

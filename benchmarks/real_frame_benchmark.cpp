@@ -11,6 +11,7 @@
 #include <opencv2/ml.hpp>
 
 #include "handseg/features/color_constancy.hpp"
+#include "handseg/features/depth_registration.hpp"
 #include "handseg/io/default_model.hpp"
 #include "handseg/io/frame_io.hpp"
 #include "handseg/pipeline/frame_changes.hpp"
@@ -167,6 +168,16 @@ void BM_RealFrameColorBalance(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(balance_colors(real_frame().color, {}).data);
 }
 BENCHMARK(BM_RealFrameColorBalance)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The depth's offset against the color, which a model with a depth registration finds on every
+// frame before its planes.
+void BM_RealFrameDepthOffset(benchmark::State& state) {
+  if (skip_without_frame(state)) return;
+  DepthOffsetScratch scratch;  // as a segmenter's workspace keeps it
+  for (auto _ : state)
+    benchmark::DoNotOptimize(estimate_depth_offset(real_frame(), kReferenceFocalPx, &scratch));
+}
+BENCHMARK(BM_RealFrameDepthOffset)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The trees alone on the frame's prepared planes: the tile walk (the default) against the
 // lock-step walk on a forest of real size (docs/performance.md, "What bounds it").

@@ -22,6 +22,7 @@ set(HANDSEG_INSTALLED_HEADERS
     handseg/features/color_space.hpp
     handseg/features/custom_extractors.hpp
     handseg/features/depth_difference.hpp
+    handseg/features/depth_registration.hpp
     handseg/features/extractor.hpp
     handseg/features/extractor_catalog.hpp
     handseg/features/extractor_of.hpp

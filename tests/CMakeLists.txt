@@ -24,6 +24,7 @@ add_executable(handseg_tests
   features/feature_set_test.cpp
   features/extractor_concept_test.cpp
   features/color_constancy_test.cpp
+  features/depth_registration_test.cpp
   features/color_smoothing_test.cpp
   forest/forest_trainer_test.cpp
   forest/importance_test.cpp
@@ -43,6 +44,7 @@ add_executable(handseg_tests
   pipeline/custom_extractor_test.cpp
   pipeline/frame_changes_test.cpp
   pipeline/color_constancy_model_test.cpp
+  pipeline/depth_registration_model_test.cpp
   pipeline/color_smoothing_model_test.cpp
   segment/hand_tracker_test.cpp
   segment/no_depth_anchor_test.cpp

@@ -64,6 +64,14 @@ void check_model(const Model& m, const std::string& what) {
   if (!is_valid_color_smoothing(smoothing))
     detail::fail(what, ": the color smoothing's sigma is ", smoothing, " px, not within 0..",
                  kMaxColorSmoothingPx);
+  if (const auto& r = m.features.depth_registration) {
+    if (!is_valid_depth_registration(*r))
+      detail::fail(what, ": the depth registration's offsets ", r->min_dx, "..", r->max_dx, ", ",
+                   r->min_dy, "..", r->max_dy, " px are not ranges within -", kDepthOffsetSearchPx,
+                   "..", kDepthOffsetSearchPx);
+    if (!m.uses_depth())
+      detail::fail(what, ": a depth registration beside a forest that reads no depth");
+  }
   if (!m.no_depth) return;
   const NoDepthForest& n = *m.no_depth;
   if (!m.uses_depth())

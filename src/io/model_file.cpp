@@ -340,6 +340,21 @@ void feature_space_section(Io& io, Space& s, std::uint32_t version) {
   }
   if (version >= 8)  // 0: none; its range is check_model's
     io.template field<double>(s.color_smoothing_px, "color smoothing sigma");
+  if (version >= 9) {  // a flag, then the ranges (check_model's)
+    bool registered = s.depth_registration.has_value();
+    io.flag(registered, "depth registration flag",
+            "the depth registration flag is neither 0 nor 1");
+    if constexpr (Io::reading) {
+      if (registered) s.depth_registration.emplace();
+    }
+    if (registered) {
+      auto& r = *s.depth_registration;
+      io.template field<std::int8_t>(r.min_dx, "depth registration min dx");
+      io.template field<std::int8_t>(r.max_dx, "depth registration max dx");
+      io.template field<std::int8_t>(r.min_dy, "depth registration min dy");
+      io.template field<std::int8_t>(r.max_dy, "depth registration max dy");
+    }
+  }
 }
 
 // The importance and how the model was trained, alike in both kinds of model.
@@ -636,6 +651,11 @@ std::string describe_model(const Model& m, std::size_t top_features) {
   if (m.features.color_smoothing_px > 0.0)
     out << "  colors smoothed per frame: Gaussian, sigma " << std::setprecision(2)
         << m.features.color_smoothing_px << " px\n";
+  if (const auto& r = m.features.depth_registration)
+    out << "  depth registration: the training frames' depth lay " << r->min_dx << ".." << r->max_dx
+        << " px right and " << r->min_dy << ".." << r->max_dy
+        << " px below the color (at the reference focal length); depth further off is moved "
+           "back\n";
   for (const SavedExtractor& e : m.features.extractors)
     out << "  extractor " << e.name << " version " << e.version << ": " << e.features
         << (e.features == 1 ? " feature" : " features") << (e.uses_depth ? " reading depth" : "")

@@ -65,6 +65,7 @@ Evaluation evaluate_model(const Segmenter& segmenter, const std::vector<Session>
     request.name = s.color(id).string();
     request.no_depth_anchor_cm2 = options.no_depth_anchor_cm2;
     request.min_hand_cm2 = options.min_hand_cm2;
+    request.correct_registration = options.correct_registration;
     const cv::Mat votes = segmenter.segment(frame, workspace, request);
     const cv::Rect scored = area ? *area : cv::Rect();
     const bool empty_area = area && area->area() == 0;

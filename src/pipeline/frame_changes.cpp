@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "handseg/core/random.hpp"
+#include "handseg/features/depth_registration.hpp"
 #include "handseg/io/dataset.hpp"
 
 namespace handseg {
@@ -108,16 +109,6 @@ void add_depth_noise(cv::Mat& depth, double k, std::uint64_t seed) {
       d[x] = static_cast<std::uint16_t>(std::clamp(noisy, double(kInvalidDepthMm + 1), 65535.0));
     }
   }
-}
-
-// The depth moved by (dx, dy) pixels against the color; what comes in from the border has none.
-void shift_depth(cv::Mat& depth, int dx, int dy) {
-  if (dx == 0 && dy == 0) return;
-  const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, dx, 0, 1, dy);
-  cv::Mat shifted;
-  cv::warpAffine(depth, shifted, m, depth.size(), cv::INTER_NEAREST, cv::BORDER_CONSTANT,
-                 cv::Scalar(0));
-  depth = shifted;
 }
 
 // No depth within `radius` px of a jump of more than `jump_mm` between valid neighbours: the
@@ -266,7 +257,7 @@ void perturb(Frame& frame, Perturbation p, std::uint64_t seed) {
       add_depth_noise(frame.depth, 2.85e-6, seed);
       break;
     case Perturbation::Shift:
-      shift_depth(frame.depth, 4, 0);
+      frame.depth = shifted_depth(frame.depth, {4, 0});
       break;
     case Perturbation::Holes:
       edge_holes(frame.depth, 2, 40);
@@ -356,7 +347,7 @@ void augment(Frame& frame, cv::Mat& truth, const AugmentationOptions& o, std::ui
     if (blur) cv::GaussianBlur(frame.color, frame.color, {0, 0}, blur_sigma);
     if (jpeg) through_jpeg(frame.color, quality);
   }
-  if (o.misregistration && shift) shift_depth(frame.depth, dx, dy);
+  if (o.misregistration && shift) frame.depth = shifted_depth(frame.depth, {dx, dy});
   if (o.depth_noise && depth_noise) add_depth_noise(frame.depth, depth_k, noise_seed + 1);
   if (o.edge_holes && holes) edge_holes(frame.depth, hole_radius, 40);
   if (o.min_range && near_missing) frame.depth.setTo(0, frame.depth < near_mm);

@@ -207,6 +207,24 @@ void Segmenter::Engine::keep_regions(const std::optional<detail::AnchorCamera>& 
     detail::anchor_no_depth_mask(out, frame.depth, *rule, area);
 }
 
+const Frame& Segmenter::Engine::registered(const Frame& frame, State& w, bool reuse) const {
+  const std::optional<DepthRegistration>& r = model_.features.depth_registration;
+  // A frame the engine refuses is left for it to name what is wrong.
+  const bool readable = frame.color.type() == CV_8UC3 && frame.depth.type() == CV_16UC1 &&
+                        !frame.color.empty() && frame.color.size() == frame.depth.size() &&
+                        frame.intrinsics.has_focal_length();
+  if (!r || !readable) return frame;
+  if (reuse) return w.registered_from == frame.depth.data ? w.registered : frame;
+  w.registered_from = nullptr;
+  const cv::Point shift =
+      registration_shift(frame, *r, model_.features.reference_focal_px, &w.registration);
+  if (shift == cv::Point(0, 0)) return frame;
+  w.registered = frame;
+  w.registered.depth = shifted_depth(frame.depth, shift);
+  w.registered_from = frame.depth.data;
+  return w.registered;
+}
+
 void Segmenter::Engine::warm_up(State& w, cv::Size size) const {
   if (size.width <= 0 || size.height <= 0)
     detail::fail("segmenter: warm-up for a ", size.width, "x", size.height,
@@ -528,7 +546,9 @@ Segmenter::Workspace::State& Segmenter::state_of(Workspace& w) {
 }
 
 cv::Mat Segmenter::segment(const Frame& frame, Workspace& w, const SegmentRequest& request) const {
-  return engine_->segment(frame, state_of(w), request);
+  auto& state = state_of(w);
+  if (!request.correct_registration) return engine_->segment(frame, state, request);
+  return engine_->segment(engine_->registered(frame, state), state, request);
 }
 
 cv::Mat Segmenter::post_filtered(const Frame& frame, Workspace& w, const cv::Mat& votes,
@@ -543,12 +563,14 @@ int Segmenter::chosen_threshold(std::optional<int> given, bool filtered) const {
 
 void Segmenter::prepare(const Frame& frame, Workspace& w, const std::string& what,
                         const std::optional<cv::Rect>& roi) const {
-  engine_->prepare(frame, state_of(w), what, roi);
+  auto& state = state_of(w);
+  engine_->prepare(engine_->registered(frame, state), state, what, roi);
 }
 
 cv::Mat Segmenter::prepared_votes(const Frame& frame, Workspace& w,
                                   const std::optional<cv::Rect>& roi) const {
-  return engine_->prepared_votes(frame, state_of(w), roi);
+  auto& state = state_of(w);
+  return engine_->prepared_votes(engine_->registered(frame, state, true), state, roi);
 }
 
 void Segmenter::warm_up(Workspace& w, cv::Size size) const {

@@ -40,6 +40,11 @@ struct Segmenter::Workspace::State {
   cv::Mat no_depth_candidates;
   // The votes' regions kept by their surface with depth (no_depth_anchor.hpp).
   detail::RegionScratch regions;
+  // The frame with its depth moved back into the model's registration (registered()), and the
+  // depth it was made from.
+  Frame registered;
+  const void* registered_from = nullptr;
+  DepthOffsetScratch registration;
 };
 
 class Segmenter::Engine {
@@ -58,6 +63,11 @@ class Segmenter::Engine {
   void prepare(const Frame& frame, State& w, const std::string& what,
                const std::optional<cv::Rect>& roi) const;
   cv::Mat prepared_votes(const Frame& frame, State& w, const std::optional<cv::Rect>& roi) const;
+  /// The frame as the model reads it: `frame` itself, or, when the model has a depth
+  /// registration and the frame's depth lies further off its color, a copy in `w` with the depth
+  /// moved back into it (features/depth_registration.hpp). `reuse`: the copy last made from the
+  /// same depth, as prepare() left it for prepared_votes().
+  const Frame& registered(const Frame& frame, State& w, bool reuse = false) const;
   void warm_up(State& w, cv::Size size) const;
 
  private:

@@ -334,10 +334,10 @@ TEST(ModelFile, RejectsWrongMagicVersionTruncationAndCorruption) {
   const std::string bytes = serialize_model(trained_model());
   EXPECT_NE(error_of("PK\x03\x04 not a model").find("wrong magic"), std::string::npos);
   std::string version = bytes;
-  version[8] = 9;
-  EXPECT_NE(error_of(version).find("version 9 is not supported"), std::string::npos);
+  version[8] = 10;
+  EXPECT_NE(error_of(version).find("version 10 is not supported"), std::string::npos);
   version[8] = 1;  // before leaves held their skin share
-  EXPECT_NE(error_of(version).find("version 1 is not supported (this build reads versions 2 to 8)"),
+  EXPECT_NE(error_of(version).find("version 1 is not supported (this build reads versions 2 to 9)"),
             std::string::npos);
   for (std::size_t keep : {std::size_t{10}, std::size_t{30}, bytes.size() / 2, bytes.size() - 1}) {
     const std::string message = error_of(bytes.substr(0, keep));

@@ -226,5 +226,35 @@ TEST_F(CliFirstHour, TrainWithColorConstancySaysSoInTheModel) {
   }
 }
 
+// A depth model keeps its training frames' depth registration and says so; --no-depth-registration
+// keeps none; evaluate --as-registered scores the depth as it comes, which on depth moved 4 px
+// (--perturb shift) scores otherwise than the depth moved back.
+TEST_F(CliFirstHour, TrainingKeepsTheDepthRegistrationUnlessToldNot) {
+  const std::string data = path("registered").string();
+  ASSERT_EQ(
+      run("generate " + data + " --sessions 4 --frames 4 --size 320x240 --seed 5 --quiet").status,
+      0);
+  const std::string kept = path("kept.model").string(), none = path("none.model").string();
+  const Outcome train = run("train " + data + " --model " + kept + " --trees 4 --depth 8");
+  ASSERT_EQ(train.status, 0) << train.output;
+  EXPECT_TRUE(has(train.output, "depth registration of ")) << train.output;
+  EXPECT_FALSE(has(train.output, "no depth registration")) << train.output;
+  EXPECT_TRUE(has(run("inspect " + kept).output, "depth registration: the training frames"));
+  ASSERT_EQ(run("train " + data + " --model " + none +
+                " --trees 4 --depth 8 --no-depth-registration --quiet")
+                .status,
+            0);
+  const Outcome plain = run("inspect " + none);
+  EXPECT_FALSE(has(plain.output, "depth registration")) << plain.output;
+  auto shifted_f1 = [&](const std::string& extra) {
+    const Outcome o = run("evaluate " + kept + " " + data + " --out " + path("ev").string() +
+                          " --perturb shift --quiet" + extra);
+    EXPECT_EQ(o.status, 0) << o.output;
+    std::ifstream in(path("ev") / "robustness.csv");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_NE(shifted_f1(""), shifted_f1(" --as-registered"));
+}
+
 }  // namespace
 }  // namespace handseg

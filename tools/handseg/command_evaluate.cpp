@@ -35,6 +35,7 @@ int run_evaluate(const std::vector<std::string>& args) {
   options.post_filter = a.has("post-filter");
   options.no_depth_anchor_cm2 = no_depth_anchor_option(a);
   options.min_hand_cm2 = min_hand_option(a);
+  options.correct_registration = !a.has("as-registered");
   if (options.post_filter && !model.filtered_skin_threshold)
     std::fprintf(
         stderr,

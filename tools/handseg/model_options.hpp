@@ -69,6 +69,7 @@ inline ModelTrainingOptions model_training_options(const Arguments& a) {
                      ": give 0 (the frame's maximum depth) to 65535 mm");
   o.depth.missing_depth_floor_mm = static_cast<std::uint16_t>(floor_mm);
   o.no_depth_forest = a.has("no-depth-forest");
+  o.depth_registration = !a.has("no-depth-registration");
   if (a.has("no-depth-subset")) {
     const long long n = a.integer("no-depth-subset", 0);
     if (n < 1 || n > 65536)

@@ -48,6 +48,10 @@
   "                        Gaussian of sigma S px (0-16; default 0: none) before its features,\n" \
   "                        so a dim room's camera noise matters less; training reads its\n"       \
   "                        frames as recorded (docs/features.md)\n"                               \
+  "  --no-depth-registration  a depth model keeps no depth registration: by default it keeps\n"   \
+  "                        how far its training frames' depth lay off their color, and moves\n"   \
+  "                        a frame's depth further off back into that range before it\n"          \
+  "                        segments it (docs/features.md)\n"                                      \
   "  --threads N           threads (default: every core)\n"
 
 namespace handseg::cli::usage {
@@ -309,6 +313,8 @@ Options:
   --max-images N    score at most N images, spread over the data set
   --perturb LIST    dark, dim, bright, warm, cool, blur, jpeg, depth-noise, shift, holes,
                     range (comma-separated), or all
+  --as-registered   a model with a depth registration: each frame's depth as it comes, even
+                    where it lies further off the color than in the model's training frames
   --threads N       threads (default: every core)
   --quiet           no progress output
 )";

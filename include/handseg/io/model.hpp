@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "handseg/features/depth_registration.hpp"
 #include "handseg/features/extractor_catalog.hpp"
 #include "handseg/features/feature_set.hpp"
 #include "handseg/forest/forest.hpp"
@@ -33,6 +34,10 @@ struct FeatureSpace {
   // Each frame's colors smoothed by a Gaussian of this sigma (pixels) after their balance; 0:
   // none (features/color_smoothing.hpp).
   double color_smoothing_px = 0.0;
+  // The depth's offsets against the color in the training frames, at reference_focal_px; a
+  // frame whose depth lies further off is moved back into them before it is segmented
+  // (features/depth_registration.hpp). None: each frame's depth as it comes.
+  std::optional<DepthRegistration> depth_registration;
 
   static FeatureSpace hand(const HandFeatures& set) {
     FeatureSpace space;

@@ -15,9 +15,10 @@ namespace handseg {
 constexpr char kModelMagic[8] = {'H', 'A', 'N', 'D', 'S', 'E', 'G', '\x1a'};
 // 2: a leaf's threshold field holds its skin share; 3: the probes' reference focal length;
 // 4: extractors written outside the library; 5: the no-depth forest; 6: the depth features'
-// floor for missing probes; 7: color constancy. Each model is written in the oldest version that
-// holds it, so that older builds read what they can.
-constexpr std::uint32_t kModelVersion = 8;
+// floor for missing probes; 7: color constancy; 8: color smoothing; 9: the training frames' depth
+// registration. Each model is written in the oldest version that holds it, so that older builds
+// read what they can.
+constexpr std::uint32_t kModelVersion = 9;
 
 /// Limits a model file's fields must keep (docs/model-format.md), so that a loaded model is
 /// always safe to run: larger Gabor kernels take minutes and gigabytes per frame. Trees are at
@@ -27,10 +28,11 @@ constexpr double kMaxGaborSigmaStart = 64.0;
 constexpr double kMaxGaborGamma = 16.0;
 constexpr double kMaxProbeOffset = 1e5;
 
-/// The format version `model` is written in: 8 with color smoothing, 7 with color constancy, 6
-/// with a floor for missing depth probes, 5 with a no-depth forest, 4 with extractors of its
-/// own, else 3.
+/// The format version `model` is written in: 9 with a depth registration, 8 with color
+/// smoothing, 7 with color constancy, 6 with a floor for missing depth probes, 5 with a no-depth
+/// forest, 4 with extractors of its own, else 3.
 inline std::uint32_t model_file_version(const Model& model) {
+  if (model.features.depth_registration) return 9;
   if (!(model.features.color_smoothing_px == 0.0)) return 8;  // a bad sigma too: refused on read
   if (model.features.color_constancy) return 7;
   if (model.features.depth.missing_depth_floor_mm) return 6;

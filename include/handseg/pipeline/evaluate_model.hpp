@@ -37,6 +37,7 @@ struct EvaluationOptions {
   std::optional<Perturbation> perturbation;
   double no_depth_anchor_cm2 = kNoDepthAnchorCm2;  // SegmentRequest::no_depth_anchor_cm2
   double min_hand_cm2 = kMinHandCm2;               // SegmentRequest::min_hand_cm2
+  bool correct_registration = true;                // SegmentRequest::correct_registration
 };
 
 struct Evaluation {

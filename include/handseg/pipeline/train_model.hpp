@@ -61,6 +61,11 @@ struct ModelTrainingOptions {
   // features cost a frame's time as the main forest's do: a subset of 150 of the 229 leaves it
   // all 129, the 48 Gabor planes among them (docs/default-model.md).
   std::size_t no_depth_subset = 0;
+  // A depth model keeps the depth registration of its training frames as recorded (the 10th to
+  // 90th percentile of their depth's offsets against the color), and a frame it segments whose
+  // depth lies further off has it moved back into that range (features/depth_registration.hpp,
+  // docs/features.md). Needs 10 frames whose offset can be told; none otherwise.
+  bool depth_registration = true;
 };
 
 struct ModelTrainingReport {
@@ -74,7 +79,8 @@ struct ModelTrainingReport {
   Importance full_importance;  // importance of every chosen feature before the subset
   std::vector<std::uint16_t> full_selection;
   double extract_seconds = 0, train_seconds = 0, threshold_seconds = 0;
-  double no_depth_seconds = 0;  // the no-depth forest, all its steps
+  double no_depth_seconds = 0;        // the no-depth forest, all its steps
+  std::size_t registered_images = 0;  // training images whose depth offset could be told
 };
 
 Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptions& options,

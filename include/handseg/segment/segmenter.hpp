@@ -107,6 +107,10 @@ struct SegmentRequest {
   /// than a hand are not marked. Every output honours it; 0 keeps every region (the votes of
   /// §3.3 as the forest gives them).
   double min_hand_cm2 = kMinHandCm2;
+  /// For a model with a depth registration (docs/features.md): a frame whose depth lies further
+  /// off its color than the model's training frames' did is segmented with its depth moved back
+  /// into their range. false: the depth as it comes.
+  bool correct_registration = true;
   std::string name = "frame";  // what errors call the frame
 };
 
