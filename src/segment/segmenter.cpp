@@ -217,11 +217,12 @@ const Frame& Segmenter::Engine::registered(const Frame& frame, State& w, bool re
   if (reuse) return w.registered_from == frame.depth.data ? w.registered : frame;
   w.registered_from = nullptr;
   const cv::Point shift =
-      registration_shift(frame, *r, model_.features.reference_focal_px, &w.registration);
+      handseg::registration_shift(frame, *r, model_.features.reference_focal_px, &w.registration);
   if (shift == cv::Point(0, 0)) return frame;
   w.registered = frame;
   w.registered.depth = shifted_depth(frame.depth, shift);
   w.registered_from = frame.depth.data;
+  w.applied_shift = shift;
   return w.registered;
 }
 
@@ -538,6 +539,12 @@ const Model& Segmenter::model() const {
 }
 int Segmenter::trees() const {
   return engine_->trees();
+}
+
+cv::Point Segmenter::registration_shift(const Frame& frame) const {
+  Workspace::State scratch;
+  const Frame& registered = engine_->registered(frame, scratch);
+  return &registered == &frame ? cv::Point(0, 0) : scratch.applied_shift;
 }
 
 Segmenter::Workspace::State& Segmenter::state_of(Workspace& w) {

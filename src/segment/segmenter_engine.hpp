@@ -44,6 +44,7 @@ struct Segmenter::Workspace::State {
   // depth it was made from.
   Frame registered;
   const void* registered_from = nullptr;
+  cv::Point applied_shift;  // what registered() moved that depth by
   DepthOffsetScratch registration;
 };
 

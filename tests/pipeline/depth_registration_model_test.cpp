@@ -92,8 +92,11 @@ TEST_F(DepthRegistrationModel, DepthFurtherOffIsMovedBackBeforeTheFrameIsSegment
   registering.prepare(off, w);
   EXPECT_EQ(cv::norm(registering.prepared_votes(off, w), plain.segment(on, votes), cv::NORM_INF),
             0.0);
+  EXPECT_EQ(registering.registration_shift(off), cv::Point(-4, 0));
+  EXPECT_EQ(plain.registration_shift(off), cv::Point(0, 0));
   // Depth within the range is left as it comes.
   const Frame within = box_frame({0, 0});
+  EXPECT_EQ(registering.registration_shift(within), cv::Point(0, 0));
   EXPECT_EQ(
       cv::norm(registering.segment(within, votes), plain.segment(within, votes), cv::NORM_INF),
       0.0);

@@ -7,6 +7,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include <opencv2/imgcodecs.hpp>
+
+#include "handseg/features/depth_registration.hpp"
 #include "handseg/pipeline/evaluate_model.hpp"
 #include "support/run_cli.hpp"
 #include "support/temporary_folder.hpp"
@@ -254,6 +257,22 @@ TEST_F(CliFirstHour, TrainingKeepsTheDepthRegistrationUnlessToldNot) {
     return std::string(std::istreambuf_iterator<char>(in), {});
   };
   EXPECT_NE(shifted_f1(""), shifted_f1(" --as-registered"));
+  // live says so when a camera's depth lies further off: a session of its frames moved 6 px.
+  const fs::path session = path("registered") / "session000", moved = path("moved");
+  fs::copy(session, moved, fs::copy_options::recursive);
+  for (const auto& f : fs::directory_iterator(moved / "frames")) {
+    const std::string name = f.path().string();
+    if (name.size() < 10 || name.compare(name.size() - 10, 10, "_depth.png") != 0) continue;
+    const cv::Mat depth = cv::imread(name, cv::IMREAD_UNCHANGED);
+    ASSERT_TRUE(cv::imwrite(name, shifted_depth(depth, {6, 0})));
+  }
+  const Outcome live =
+      run("live " + kept + " --folder " + moved.string() + " --out " + path("live").string());
+  EXPECT_EQ(live.status, 0) << live.output;
+  EXPECT_TRUE(has(live.output, "frame 0: the depth lies further off the color")) << live.output;
+  const Outcome recorded =
+      run("live " + kept + " --folder " + session.string() + " --out " + path("live").string());
+  EXPECT_FALSE(has(recorded.output, "the depth lies further off")) << recorded.output;
 }
 
 }  // namespace

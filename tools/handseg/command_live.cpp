@@ -100,6 +100,18 @@ int run_live(const std::vector<std::string>& args) {
     const std::optional<cv::Rect>& area = tracked.area;
     segment_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     roi_frames += area ? 1 : 0;
+    if (frames % 30 == 0) {  // the camera's registration, on the first frame and every 30th
+      const cv::Point moved = segmenter_ptr->registration_shift(frame);
+      if (moved != cv::Point(0, 0)) {
+        char note[240];
+        std::snprintf(note, sizeof note,
+                      "frame %lld: the depth lies further off the color than in the model's "
+                      "training frames; segmented with it moved %d px right and %d px down (is "
+                      "the camera's depth registered to its color? docs/features.md)",
+                      static_cast<long long>(g->index), moved.x, moved.y);
+        log(LogLevel::Warning, note);
+      }
+    }
     if (tracked.depth_missing) {
       // Said on the first such frame and then every 30th, not on every frame.
       if (depth_missing_frames++ % 30 == 0) {

@@ -31,7 +31,7 @@ struct DepthOffset {
 /// The offsets searched, in pixels at the reference focal length (scaled to a frame's own).
 constexpr int kDepthOffsetSearchPx = 8;
 /// An estimate counts when its contrast is at least this and it rests on this many edge pixels:
-/// real frames with a person or objects in front of a background give 1.7 to 2.5, generated
+/// real frames with a person or objects in front of a background give 1.6 to 2.5, generated
 /// ones 3 to 8; a side view of a desk, whose depth has few jumps, 1.1 to 1.3.
 constexpr double kMinDepthOffsetContrast = 1.5;
 constexpr std::size_t kMinDepthEdgePixels = 200;

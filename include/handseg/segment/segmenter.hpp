@@ -169,6 +169,11 @@ class Segmenter {
 
   const Model& model() const;
   int trees() const;
+  /// The shift, in pixels, that segmenting the frame applies to its depth: its depth moved back
+  /// into the model's depth registration (docs/features.md); (0, 0) without one, when the depth
+  /// lies within it or when its offset cannot be told. For telling a user that the camera's
+  /// registration is off; segment() finds it by itself.
+  cv::Point registration_shift(const Frame& frame) const;
 
   /// Votes of every pixel of the frame, or of the RoI only (0 outside). Pixels with invalid
   /// depth get 0 votes when the model uses depth features (§3.3.1), or its no-depth forest's
