@@ -117,6 +117,7 @@ add_library(handseg_training
   src/eval/threshold_sweep.cpp
   src/pipeline/evaluate_model.cpp
   src/pipeline/train_model.cpp
+  src/pipeline/measure_depth_registration.cpp
   src/pipeline/tabular_model.cpp
   src/pipeline/frame_changes.cpp
 )

@@ -50,6 +50,7 @@ set(HANDSEG_INSTALLED_HEADERS
     handseg/labeling/training_points.hpp
     handseg/pipeline/evaluate_model.hpp
     handseg/pipeline/frame_changes.hpp
+    handseg/pipeline/measure_depth_registration.hpp
     handseg/pipeline/tabular_model.hpp
     handseg/pipeline/train_model.hpp
     handseg/report/images.hpp

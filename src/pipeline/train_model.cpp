@@ -10,6 +10,7 @@
 
 #include "handseg/core/parallel.hpp"
 #include "handseg/core/random.hpp"
+#include "handseg/pipeline/measure_depth_registration.hpp"
 #include "forest/binned_matrix.hpp"
 #include "handseg/forest/forest_trainer.hpp"
 #include "handseg/segment/roi.hpp"
@@ -321,33 +322,11 @@ Model train_model(const std::vector<Session>& sessions, const ModelTrainingOptio
 
   // 6. The depth registration of the frames as recorded, at the reference focal length.
   if (o.depth_registration && uses_depth) {
-    std::vector<std::optional<cv::Point>> offsets(images.size());
-    parallel_for(images.size(), threads, [&](std::size_t i) {
-      if (images[i].copy > 0) return;
-      const Frame f = images[i].session->read_frame(images[i].id);
-      if (!f.intrinsics.has_focal_length()) return;
-      if (const auto d = estimate_depth_offset(f, o.reference_focal_px)) {
-        const double to_reference = o.reference_focal_px / f.intrinsics.fx;
-        auto at_reference = [&](int v) {
-          return std::clamp(static_cast<int>(std::lround(v * to_reference)), -kDepthOffsetSearchPx,
-                            kDepthOffsetSearchPx);
-        };
-        offsets[i] = cv::Point(at_reference(d->dx), at_reference(d->dy));
-      }
-    });
-    std::vector<cv::Point> told;
-    for (const auto& d : offsets)
-      if (d) told.push_back(*d);
-    report.registered_images = told.size();
-    model.features.depth_registration = registration_of(told);
-    const auto& r = model.features.depth_registration;
-    detail::log(log, LogLevel::Info,
-                r ? "depth registration of " + std::to_string(told.size()) +
-                        " frames: " + std::to_string(r->min_dx) + ".." + std::to_string(r->max_dx) +
-                        " px right, " + std::to_string(r->min_dy) + ".." +
-                        std::to_string(r->max_dy) + " px below the color"
-                  : "no depth registration: the offset of only " + std::to_string(told.size()) +
-                        " training frames could be told (10 needed)");
+    const MeasuredRegistration m =
+        measure_depth_registration(sessions, o.reference_focal_px, threads);
+    report.registered_images = m.told;
+    model.features.depth_registration = m.registration;
+    detail::log(log, LogLevel::Info, describe_registration(m));
   }
   if (report_out) *report_out = std::move(report);
   return model;

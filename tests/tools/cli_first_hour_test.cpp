@@ -230,8 +230,9 @@ TEST_F(CliFirstHour, TrainWithColorConstancySaysSoInTheModel) {
 }
 
 // A depth model keeps its training frames' depth registration and says so; --no-depth-registration
-// keeps none; evaluate --as-registered scores the depth as it comes, which on depth moved 4 px
-// (--perturb shift) scores otherwise than the depth moved back.
+// keeps none, and register adds it later; evaluate --as-registered scores the depth as it comes,
+// which on depth moved 4 px (--perturb shift) scores otherwise than the depth moved back; live
+// warns of depth further off.
 TEST_F(CliFirstHour, TrainingKeepsTheDepthRegistrationUnlessToldNot) {
   const std::string data = path("registered").string();
   ASSERT_EQ(
@@ -249,6 +250,22 @@ TEST_F(CliFirstHour, TrainingKeepsTheDepthRegistrationUnlessToldNot) {
             0);
   const Outcome plain = run("inspect " + none);
   EXPECT_FALSE(has(plain.output, "depth registration")) << plain.output;
+  // register adds it to a model trained without it: the same as training with it.
+  const std::string added = path("added.model").string();
+  const Outcome registered = run("register " + none + " " + data + " --model " + added);
+  ASSERT_EQ(registered.status, 0) << registered.output;
+  const std::string line = "depth registration: the training frames";
+  const Outcome a = run("inspect " + added), k = run("inspect " + kept);
+  ASSERT_TRUE(has(a.output, line)) << a.output;
+  EXPECT_EQ(a.output.substr(a.output.find(line), 120), k.output.substr(k.output.find(line), 120));
+  const Outcome few = run("register " + none + " " + (fs::path(data) / "session000").string() +
+                          " --model " + path("few.model").string());
+  EXPECT_EQ(few.status, 1) << few.output;
+  EXPECT_TRUE(has(few.output, "of 4 frames could be told (10 needed)")) << few.output;
+  EXPECT_FALSE(fs::exists(path("few.model")));
+  const Outcome not_a_model = run("register " + data + " " + data + " --model " + added);
+  EXPECT_EQ(not_a_model.status, 2) << not_a_model.output;
+  EXPECT_TRUE(has(not_a_model.output, "is not a model file")) << not_a_model.output;
   auto shifted_f1 = [&](const std::string& extra) {
     const Outcome o = run("evaluate " + kept + " " + data + " --out " + path("ev").string() +
                           " --perturb shift --quiet" + extra);

@@ -7,6 +7,7 @@ add_executable(handseg_images_cli
   command_generate.cpp
   command_label.cpp
   command_train.cpp
+  command_register.cpp
   command_segment.cpp
   command_evaluate.cpp
   command_demo.cpp

@@ -169,6 +169,7 @@ const std::vector<Command>& commands();
 int run_features(const std::vector<std::string>& args);
 int run_forest(const std::vector<std::string>& args);
 int run_inspect(const std::vector<std::string>& args);
+int run_register(const std::vector<std::string>& args);
 int run_generate(const std::vector<std::string>& args);
 int run_label(const std::vector<std::string>& args);
 int run_train(const std::vector<std::string>& args);

@@ -54,6 +54,8 @@ const std::vector<Command>& commands() {
       {"generate", "write a data set of generated RGB-D desk scenes with exact masks",
        usage::generate, HANDSEG_IMAGE_COMMAND(run_generate)},
       {"inspect", "print a readable summary of a model file", usage::inspect, run_inspect},
+      {"register", "keep a data set's depth registration in a model trained without one",
+       usage::register_depth, HANDSEG_IMAGE_COMMAND(run_register)},
   };
   return all;
 }

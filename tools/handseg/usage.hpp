@@ -225,6 +225,20 @@ Options:
   --top N               the most important features to list (default 20)
 )";
 
+constexpr const char* register_depth =
+    R"(Usage: handseg register MODEL DATASET --model OUT [--threads N]
+
+Measures the depth registration of DATASET's frames (how far each frame's depth lies off its
+color; docs/features.md) and writes MODEL with it to OUT, its forests unchanged: for a model
+trained before models kept one, or with --no-depth-registration. Give the data set the model
+was trained on. A frame the model then segments whose depth lies further off is segmented with
+its depth moved back into that range. MODEL is a model file or an installed model's name.
+
+Options:
+  --model OUT           the file to write the model to
+  --threads N           threads (default: every core)
+)";
+
 constexpr const char* generate =
     R"(Usage: handseg generate OUT [--sessions N] [--frames M] [--seed S] [OPTIONS]
 
