@@ -198,6 +198,16 @@ void bind_models(py::module_& m) {
           "the sigma (pixels) of the Gaussian that smooths each frame's colors before its "
           "features (0 when they are not smoothed)")
       .def_property_readonly(
+          "depth_registration",
+          [](const Model& model) -> py::object {
+            const auto& r = model.features.depth_registration;
+            if (!r) return py::none();
+            return py::make_tuple(r->min_dx, r->max_dx, r->min_dy, r->max_dy);
+          },
+          "(min_dx, max_dx, min_dy, max_dy): how far the training frames' depth lay right of and "
+          "below their color, in pixels at the reference focal length; a frame's depth further "
+          "off is moved back before it is segmented (None: each frame's depth as it comes)")
+      .def_property_readonly(
           "feature_names",
           [](const Model& model) {
             std::vector<std::string> names;
@@ -260,6 +270,17 @@ threads=0 uses every core. Calls release the GIL and may come from several threa
           "the first real one is fast")
       .def_property_readonly("trees", [](const PySegmenter& s) { return s.segmenter().trees(); })
       .def_property_readonly("model", [](const PySegmenter& s) { return s.segmenter().model(); })
+      .def(
+          "registration_shift",
+          [](PySegmenter& s, const PyFrame& f) {
+            const cv::Point shift =
+                s.segmenter().registration_shift(frame_to_segment(f, s.segmenter()));
+            return py::make_tuple(shift.x, shift.y);
+          },
+          py::arg("frame"),
+          "(dx, dy): the pixels segmenting the frame moves its depth by, right and down, to bring "
+          "it back into the model's depth registration ((0, 0) when it lies within it, when its "
+          "offset cannot be told, or for a model without one)")
       .def(
           "votes",
           [](PySegmenter& s, const PyFrame& f, const Roi& roi, double anchor, double min_hand) {

@@ -184,6 +184,24 @@ def test_the_models_color_balance_and_smoothing_are_the_ones_it_describes():
             assert f"Gaussian, sigma {model.color_smoothing:.2f} px" in described
 
 
+def test_a_depth_further_off_its_color_is_moved_back_into_the_models_registration(segmenter):
+    low_x, high_x, low_y, high_y = segmenter.model.depth_registration
+    assert low_x <= high_x and low_y <= high_y
+    assert f"{low_x}..{high_x} px right" in segmenter.model.describe()
+    # A textured wall at 2 m with a box at 0.8 m, its depth `dx` px right of its color.
+    rng = np.random.default_rng(7)
+    color = rng.integers(90, 110, size=(480, 640, 3), dtype=np.uint8)
+    color[150:330, 200:420] = (120, 150, 210)
+
+    def frame(dx):
+        depth = np.full((480, 640), 2000, np.uint16)
+        depth[150:330, 200 + dx : 420 + dx] = 800
+        return handseg.Frame(color, depth, fx=525, color_order="bgr")
+
+    assert segmenter.registration_shift(frame(0)) == (0, 0), "depth within it is left"
+    assert segmenter.registration_shift(frame(high_x + 4)) == (-4, 0)
+
+
 def test_the_hand_tracker_segments_the_previous_hands_roi(scene, segmenter):
     color, depth, focal, _, _ = scene
     frame = handseg.Frame(color, depth, fx=focal, color_order="bgr")
