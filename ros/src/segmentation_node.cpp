@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "handseg/core/frame_buffers.hpp"
+#include "handseg/features/depth_registration.hpp"
 #include "handseg/io/default_model.hpp"
 #include "handseg/io/model_file.hpp"
 #include "image_message.hpp"
@@ -111,6 +112,11 @@ void SegmentationNode::on_frame(const sensor_msgs::ImageConstPtr& color,
       roi.height = static_cast<std::uint32_t>(tracked.hand->rect.height);
     }
     roi_.publish(roi);
+    if (frames_++ % 30 == 0) {  // the camera's registration, on the first frame and every 30th
+      const cv::Point moved = tracker_->segmenter().registration_shift(frame);
+      if (moved != cv::Point(0, 0))
+        ROS_WARN("handseg: %s", describe_registration_shift(moved).c_str());
+    }
     if (tracked.depth_missing)
       ROS_WARN_THROTTLE(
           5.0,

@@ -10,6 +10,7 @@
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 
+#include <cstdint>
 #include <memory>
 
 #include "handseg/segment/hand_tracker.hpp"
@@ -30,6 +31,7 @@ class SegmentationNode {
                 const sensor_msgs::CameraInfoConstPtr& info);
 
   std::unique_ptr<HandTracker> tracker_;
+  std::uint64_t frames_ = 0;  // frames received, for the registration's note every 30th
   message_filters::Subscriber<sensor_msgs::Image> color_;
   message_filters::Subscriber<sensor_msgs::Image> depth_;
   message_filters::Subscriber<sensor_msgs::CameraInfo> info_;

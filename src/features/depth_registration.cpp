@@ -147,6 +147,13 @@ cv::Point registration_shift(const Frame& frame, const DepthRegistration& r,
   return {back_into(o->dx, r.min_dx, r.max_dx), back_into(o->dy, r.min_dy, r.max_dy)};
 }
 
+std::string describe_registration_shift(cv::Point shift) {
+  return "the depth lies further off the color than in the model's training frames; segmented "
+         "with it moved " +
+         std::to_string(shift.x) + " px right and " + std::to_string(shift.y) +
+         " px down (is the camera's depth registered to its color? docs/features.md)";
+}
+
 cv::Mat shifted_depth(const cv::Mat& depth, cv::Point by) {
   if (by == cv::Point(0, 0)) return depth;
   const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, by.x, 0, 1, by.y);

@@ -13,6 +13,7 @@
 #endif
 
 #include "cli.hpp"
+#include "handseg/features/depth_registration.hpp"
 #include "usage.hpp"
 #include "frame_source.hpp"
 #include "mjpeg_avi_writer.hpp"
@@ -102,15 +103,9 @@ int run_live(const std::vector<std::string>& args) {
     roi_frames += area ? 1 : 0;
     if (frames % 30 == 0) {  // the camera's registration, on the first frame and every 30th
       const cv::Point moved = segmenter_ptr->registration_shift(frame);
-      if (moved != cv::Point(0, 0)) {
-        char note[240];
-        std::snprintf(note, sizeof note,
-                      "frame %lld: the depth lies further off the color than in the model's "
-                      "training frames; segmented with it moved %d px right and %d px down (is "
-                      "the camera's depth registered to its color? docs/features.md)",
-                      static_cast<long long>(g->index), moved.x, moved.y);
-        log(LogLevel::Warning, note);
-      }
+      if (moved != cv::Point(0, 0))
+        log(LogLevel::Warning,
+            "frame " + std::to_string(g->index) + ": " + describe_registration_shift(moved));
     }
     if (tracked.depth_missing) {
       // Said on the first such frame and then every 30th, not on every frame.

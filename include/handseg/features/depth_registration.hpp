@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "handseg/core/frame.hpp"
@@ -69,6 +70,10 @@ bool is_valid_depth_registration(const DepthRegistration& r);
 /// pixels; (0, 0) when the depth lies within it or its offset cannot be told.
 cv::Point registration_shift(const Frame& frame, const DepthRegistration& r,
                              double reference_focal_px, DepthOffsetScratch* scratch = nullptr);
+
+/// What a front end tells its user when a frame's depth was moved by `shift`: that the camera's
+/// depth lies further off its color than the model's training frames' did, and by how much.
+std::string describe_registration_shift(cv::Point shift);
 
 /// The depth moved by `by` pixels against the color; what comes in from the border has none.
 cv::Mat shifted_depth(const cv::Mat& depth, cv::Point by);
