@@ -53,8 +53,9 @@ std::optional<DepthOffset> estimate_depth_offset(const Frame& frame, double refe
                                                  DepthOffsetScratch* scratch = nullptr);
 
 /// The offsets a model's training frames had, in pixels at the model's reference focal length:
-/// the 10th to the 90th percentile of each axis (the generated scenes' own offsets, anywhere
-/// within 3 px, widen it less). Depth within it is left as it is.
+/// the 10th to the 90th percentile of each axis, so that the few frames in the tails (generated
+/// scenes drawn with offsets of up to 3 px, a frame whose edges mislead the estimate) do not
+/// widen it. Depth within it is left as it is.
 struct DepthRegistration {
   int min_dx = 0, max_dx = 0, min_dy = 0, max_dy = 0;
 };
