@@ -93,16 +93,18 @@ std::optional<DepthOffset> estimate_depth_offset(const Frame& frame, double refe
   color_gradient(frame.color, s);
   // Each edge pixel as an index into the gradient, so that a shift is one offset for all.
   const int stride = static_cast<int>(s.gradient.step1());
+  // Counted from (r, r) up and left of each, so that every shift's base lies inside the gradient
+  // (the edges keep a margin of r + 1).
   s.at.clear();
-  for (const cv::Point& p : s.edges) s.at.push_back(p.y * stride + p.x);
+  for (const cv::Point& p : s.edges) s.at.push_back((p.y - r) * stride + p.x - r);
   const float* g = s.gradient.ptr<float>();
   const int side = 2 * r + 1;
   s.score.assign(static_cast<std::size_t>(side * side), 0.0);
   for (int dy = -r; dy <= r; ++dy)
     for (int dx = -r; dx <= r; ++dx) {
-      const float* shifted = g - (dy * stride + dx);
+      const float* base = g + (r - dy) * stride + (r - dx);
       float sum = 0.0f;
-      for (const int i : s.at) sum += shifted[i];
+      for (const int i : s.at) sum += base[i];
       s.score[static_cast<std::size_t>((dy + r) * side + dx + r)] = sum;
     }
   const auto best = std::max_element(s.score.begin(), s.score.end());
