@@ -119,13 +119,11 @@ cv::Mat Segmenter::Engine::segment(const Frame& frame, State& w,
                    cv::Scalar(0));
   PlaneMask planes = planes_;
   if (coarse) planes &= ~sparse_gabor_;  // computed where the walks read them (coarse_to_fine)
-  int reach = margin_;
-  if (filtering) {  // the post-filter's guide, read within half its window of each pixel
-    for (std::uint16_t c = 0; c < 3; ++c) planes.set(plane::lab + c);
-    reach = std::max(reach, request.post_filter.window / 2);
-  }
+  // The planes of a votes request whatever the output, so that a filtered request filters the
+  // very votes a votes request gives (a plane computed over a larger area, as the Gabor DFT is,
+  // can round differently); post_filtered() prepares the guide it lacks.
   features_.prepare(frame, planes, w.prepared, threads_, request.name,
-                    planes_area(frame, request.roi, reach));
+                    planes_area(frame, request.roi));
   cv::Mat out(frame.color.size(), CV_8U, cv::Scalar(0));
   const int walk_threshold = output == SegmentOutput::mask ? threshold : -1;
   const auto rule = region_rule(frame, request.no_depth_anchor_cm2, request.min_hand_cm2);
